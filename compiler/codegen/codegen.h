@@ -1,0 +1,98 @@
+// IR -> Direct3D 9 instructions.
+//   select.cpp   chooses instructions on virtual registers: source modifiers (neg), swizzles, _sat folding,
+//                results written straight into output registers and into the components of a composed vector,
+//                literal constants packed into def registers, read-port and swizzle legalisation, X4532
+//   regalloc.cpp assigns virtual registers to r# components (vectors keep identity placement, scalars pack into
+//                free components), minimising the number of registers
+//   emit.cpp     builds the isa::Program (dcl, def, code), the constant table, the listing and the C header
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compiler/ir/ir.h"
+#include "profiles/profiles.h"
+
+namespace hlslc::codegen {
+
+enum class OperandKind : uint8_t { VReg, Input, ConstReg, Sampler };
+
+struct Operand {
+  OperandKind kind = OperandKind::VReg;
+  uint32_t id = 0;                 // vreg, input index, constant register number, sampler register
+  std::array<int8_t, 4> lane{-1, -1, -1, -1};  // per instruction lane: logical component of the base read there
+  bool neg = false;
+};
+
+struct Dest {
+  bool isOutput = false;
+  uint32_t id = 0;     // vreg or output index
+  uint8_t mask = 0;    // logical components written (vreg) / components of the output register
+};
+
+struct MInst {
+  isa::Opcode op = isa::Opcode::Nop;
+  Dest dst;
+  bool hasDst = true;
+  bool sat = false;
+  bool dstNotSrc = false;  // nrm/pow: destination must differ from the sources
+  bool componentWise = true;  // operand lanes are indexed by destination component (else by position: dp3/dp4)
+  std::vector<Operand> srcs;
+  SourceLoc loc;
+};
+
+struct VReg {
+  uint8_t width = 1;   // logical components
+  bool vector = false; // identity placement
+  int fixedOutput = -1;
+  // after allocation
+  int reg = -1;
+  int comp = 0;  // scalars: the physical component
+};
+
+struct ConstDef {
+  int reg;
+  std::array<float, 4> v;
+  uint8_t used;  // components holding a value
+};
+
+struct RegisterBinding {
+  int uniform;  // index into ir::Function::uniforms
+  int reg;      // first register
+  int count;
+  char set;     // 'c', 's', 'i', 'b'
+};
+
+struct Selection {
+  std::vector<MInst> code;
+  std::vector<VReg> vregs;
+  std::vector<ConstDef> defs;
+  std::vector<RegisterBinding> bindings;
+  std::vector<int> inputReg;    // ir input index -> v#/t# register (-1 unused)
+  std::vector<int> outputReg;   // ir output index -> register number of its type
+  std::vector<uint8_t> inputMask;  // components read
+  int tempsUsed = 0;
+};
+
+// Selects instructions; reports X4532 for operations the profile cannot express. nullopt on error.
+std::optional<Selection> Select(const ir::Function& f, const profiles::Profile& profile, DiagEngine& diags);
+// Assigns r# registers. False (with a diagnostic) when the profile's temporaries run out.
+bool AllocateRegisters(Selection& sel, const profiles::Profile& profile, DiagEngine& diags, const SourceLoc& loc);
+
+struct Output {
+  isa::Program program;
+  std::string listing;     // /Fc text
+  std::vector<uint32_t> tokens;
+  isa::SlotCount slots;
+};
+
+// Builds the program, CTAB and listing. `commandLine` goes into the listing header.
+Output Emit(const ir::Function& f, const Selection& sel, const profiles::Profile& profile,
+            const std::string& commandLine);
+std::string HeaderFile(const Output& out, const std::string& variableName);
+
+// Output register (type, index) for an ir output in this profile.
+std::pair<isa::RegType, int> OutputRegister(const ir::Signature& s, const profiles::Profile& p, int sequential);
+std::pair<isa::RegType, int> InputRegister(const ir::Signature& s, const profiles::Profile& p, int sequential);
+
+}  // namespace hlslc::codegen

@@ -1,0 +1,323 @@
+// Program, constant table (CTAB), /Fc listing and /Fh header.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "compiler/codegen/codegen.h"
+
+namespace hlslc::codegen {
+
+namespace {
+
+constexpr const char* kCreator = "hlslc 0.1.0";
+
+isa::DclUsage UsageOf(const std::string& sem) {
+  static const std::pair<const char*, isa::DclUsage> kMap[] = {
+      {"POSITION", isa::DclUsage::Position}, {"BLENDWEIGHT", isa::DclUsage::BlendWeight},
+      {"BLENDINDICES", isa::DclUsage::BlendIndices}, {"NORMAL", isa::DclUsage::Normal},
+      {"PSIZE", isa::DclUsage::PSize}, {"TEXCOORD", isa::DclUsage::TexCoord}, {"TANGENT", isa::DclUsage::Tangent},
+      {"BINORMAL", isa::DclUsage::Binormal}, {"TESSFACTOR", isa::DclUsage::TessFactor},
+      {"POSITIONT", isa::DclUsage::PositionT}, {"COLOR", isa::DclUsage::Color}, {"FOG", isa::DclUsage::Fog},
+      {"DEPTH", isa::DclUsage::Depth}, {"SAMPLE", isa::DclUsage::Sample}};
+  for (auto& [n, u] : kMap)
+    if (sem == n) return u;
+  return isa::DclUsage::TexCoord;
+}
+
+struct Emitter {
+  const ir::Function& f;
+  const Selection& sel;
+  const profiles::Profile& p;
+  isa::Version v;
+
+  int PhysComp(const Operand& o, int logical) const {
+    if (logical < 0) return -1;
+    if (o.kind == OperandKind::VReg) {
+      const VReg& r = sel.vregs[o.id];
+      return r.vector ? logical : r.comp;
+    }
+    return logical;
+  }
+
+  uint8_t Swizzle(const std::array<int8_t, 4>& lanes) const {
+    std::array<int, 4> s{-1, -1, -1, -1};
+    int first = -1;
+    bool same = true;
+    for (int l = 0; l < 4; ++l) {
+      s[size_t(l)] = lanes[size_t(l)];
+      if (lanes[size_t(l)] >= 0) {
+        if (first < 0) first = lanes[size_t(l)];
+        same = same && lanes[size_t(l)] == first;
+      }
+    }
+    if (first < 0) return isa::kSwizzleIdentity;
+    if (same) return isa::MakeSwizzle(first, first, first, first);
+    // Unused lanes: identity when that keeps the swizzle simple, else repeat the previous lane.
+    bool identityUsed = true;
+    for (int l = 0; l < 4; ++l) identityUsed = identityUsed && (s[size_t(l)] < 0 || s[size_t(l)] == l);
+    int last = first;
+    for (int l = 0; l < 4; ++l) {
+      if (s[size_t(l)] < 0) s[size_t(l)] = identityUsed || p.arbitrarySwizzle ? l : last;
+      last = s[size_t(l)];
+    }
+    if (!identityUsed && !p.arbitrarySwizzle) {
+      // keep the legal patterns intact (.yzxw / .zxyw need w in lane 3)
+      if (lanes[3] < 0) s[3] = 3;
+    }
+    return isa::MakeSwizzle(s[0], s[1], s[2], s[3]);
+  }
+
+  isa::Src Src(const MInst& m, const Operand& o) const {
+    isa::Src s;
+    switch (o.kind) {
+      case OperandKind::VReg:
+        s.type = isa::RegType::Temp;
+        s.index = uint16_t(sel.vregs[o.id].reg);
+        break;
+      case OperandKind::Input: {
+        auto [type, reg] = InputRegister(f.inputs[o.id], p, sel.inputReg[o.id]);
+        s.type = type;
+        s.index = uint16_t(p.IsPixel() && p.major < 3 ? reg : sel.inputReg[o.id]);
+        break;
+      }
+      case OperandKind::ConstReg:
+        s.type = isa::RegType::Const;
+        s.index = uint16_t(o.id);
+        break;
+      case OperandKind::Sampler:
+        s.type = isa::RegType::Sampler;
+        s.index = uint16_t(o.id);
+        s.swizzle = isa::kSwizzleIdentity;
+        return s;
+    }
+    std::array<int8_t, 4> phys{-1, -1, -1, -1};
+    if (m.componentWise) {
+      for (int k = 0; k < 4; ++k) {
+        if (!(m.dst.mask & (1 << k)) || o.lane[size_t(k)] < 0) continue;
+        int lane = m.dst.isOutput ? k : PhysComp(Operand{OperandKind::VReg, m.dst.id, {}, false}, k);
+        phys[size_t(lane)] = int8_t(PhysComp(o, o.lane[size_t(k)]));
+      }
+    } else {
+      for (int l = 0; l < 4; ++l) phys[size_t(l)] = int8_t(PhysComp(o, o.lane[size_t(l)]));
+    }
+    s.swizzle = Swizzle(phys);
+    s.mod = o.neg ? isa::SrcMod::Neg : isa::SrcMod::None;
+    return s;
+  }
+
+  isa::Dst Dst(const MInst& m) const {
+    isa::Dst d;
+    if (m.dst.isOutput) {
+      auto [type, reg] = OutputRegister(f.outputs[m.dst.id], p, sel.outputReg[m.dst.id]);
+      d.type = type;
+      d.index = uint16_t(reg);
+      d.mask = m.dst.mask;
+    } else {
+      const VReg& r = sel.vregs[m.dst.id];
+      d.type = isa::RegType::Temp;
+      d.index = uint16_t(r.reg);
+      d.mask = r.vector ? m.dst.mask : uint8_t(1 << r.comp);
+    }
+    // A write of all four components of a vector shorter than 4 still prints as the declared mask.
+    d.sat = m.sat;
+    return d;
+  }
+
+  isa::Program Build() const {
+    isa::Program prog;
+    prog.version = v;
+    for (const ConstDef& d : sel.defs) {
+      isa::Instruction in;
+      in.op = isa::Opcode::Def;
+      in.hasDst = true;
+      in.dst.type = isa::RegType::Const;
+      in.dst.index = uint16_t(d.reg);
+      std::memcpy(in.values.data(), d.v.data(), 16);
+      prog.code.push_back(in);
+    }
+    const bool ps2 = p.IsPixel() && p.major < 3;
+    for (size_t i = 0; i < f.inputs.size(); ++i) {
+      if (sel.inputReg[i] < 0) continue;
+      isa::Instruction in;
+      in.op = isa::Opcode::Dcl;
+      in.hasDst = true;
+      auto [type, reg] = InputRegister(f.inputs[i], p, sel.inputReg[i]);
+      in.dst.type = type;
+      in.dst.index = uint16_t(ps2 ? reg : sel.inputReg[i]);
+      in.dst.mask = p.IsPixel() ? sel.inputMask[i] : 0xF;
+      in.usage = UsageOf(f.inputs[i].semantic);
+      in.usageIndex = uint8_t(f.inputs[i].index);
+      prog.code.push_back(in);
+    }
+    if (p.major >= 3 && !p.IsPixel())
+      for (size_t o = 0; o < f.outputs.size(); ++o) {
+        isa::Instruction in;
+        in.op = isa::Opcode::Dcl;
+        in.hasDst = true;
+        in.dst.type = isa::RegType::Output;
+        in.dst.index = uint16_t(sel.outputReg[o]);
+        in.dst.mask = f.outputs[o].semantic == "POSITION" ? 0xF : uint8_t((1 << f.outputs[o].width) - 1);
+        in.usage = UsageOf(f.outputs[o].semantic);
+        in.usageIndex = uint8_t(f.outputs[o].index);
+        prog.code.push_back(in);
+      }
+    for (const RegisterBinding& b : sel.bindings) {
+      if (b.set != 's') continue;
+      isa::Instruction in;
+      in.op = isa::Opcode::Dcl;
+      in.hasDst = true;
+      in.dst.type = isa::RegType::Sampler;
+      in.dst.index = uint16_t(b.reg);
+      const ir::Uniform& u = f.uniforms[size_t(b.uniform)];
+      in.samplerType = u.kind == ir::Uniform::Kind::SamplerCube ? isa::SamplerType::Cube : isa::SamplerType::Tex2D;
+      prog.code.push_back(in);
+    }
+    for (const MInst& m : sel.code) {
+      isa::Instruction in;
+      in.op = m.op;
+      if (m.op == isa::Opcode::Texkill) {
+        in.hasDst = true;
+        in.dst = Dst(m);
+        prog.code.push_back(in);
+        continue;
+      }
+      in.hasDst = m.hasDst;
+      in.dst = Dst(m);
+      for (const Operand& o : m.srcs) in.srcs.push_back(Src(m, o));
+      prog.code.push_back(in);
+    }
+    return prog;
+  }
+};
+
+void Put16(std::vector<uint8_t>& b, size_t at, uint16_t v) {
+  b[at] = uint8_t(v);
+  b[at + 1] = uint8_t(v >> 8);
+}
+void Put32(std::vector<uint8_t>& b, size_t at, uint32_t v) {
+  for (int i = 0; i < 4; ++i) b[at + size_t(i)] = uint8_t(v >> (8 * i));
+}
+
+// D3DXSHADER_CONSTANTTABLE: header (28 bytes), D3DXSHADER_CONSTANTINFO[n] (20 bytes), D3DXSHADER_TYPEINFO[n]
+// (16 bytes), then strings. Offsets are relative to the table (after the 'CTAB' tag).
+std::vector<uint32_t> ConstantTable(const ir::Function& f, const Selection& sel, const profiles::Profile& p) {
+  std::vector<RegisterBinding> binds = sel.bindings;
+  std::sort(binds.begin(), binds.end(), [&](const RegisterBinding& a, const RegisterBinding& b) {
+    return f.uniforms[size_t(a.uniform)].name < f.uniforms[size_t(b.uniform)].name;
+  });
+  size_t n = binds.size();
+  size_t infoAt = 28, typeAt = infoAt + 20 * n, strAt = typeAt + 16 * n;
+  std::vector<uint8_t> b(strAt, 0);
+  auto addString = [&](const std::string& s) {
+    size_t at = b.size();
+    b.insert(b.end(), s.begin(), s.end());
+    b.push_back(0);
+    while (b.size() % 4) b.push_back(0xAB);
+    return uint32_t(at);
+  };
+  Put32(b, 0, 28);
+  Put32(b, 12, uint32_t(n));
+  Put32(b, 16, uint32_t(infoAt));
+  Put32(b, 20, 0);
+  Put32(b, 8, p.Version().Token());
+  for (size_t i = 0; i < n; ++i) {
+    const ir::Uniform& u = f.uniforms[size_t(binds[i].uniform)];
+    size_t at = infoAt + 20 * i;
+    uint16_t set = binds[i].set == 's' ? 3 : u.kind == ir::Uniform::Kind::Bool ? 0 : 2;
+    Put16(b, at + 4, set);
+    Put16(b, at + 6, uint16_t(binds[i].reg));
+    Put16(b, at + 8, uint16_t(binds[i].count));
+    Put32(b, at + 12, uint32_t(typeAt + 16 * i));
+    size_t t = typeAt + 16 * i;
+    uint16_t cls = uint16_t(u.cls), type = 3;
+    switch (u.kind) {
+      case ir::Uniform::Kind::Float: type = 3; break;
+      case ir::Uniform::Kind::Int: type = 2; break;
+      case ir::Uniform::Kind::Bool: type = 1; break;
+      case ir::Uniform::Kind::Sampler2D: type = 12; break;
+      case ir::Uniform::Kind::SamplerCube: type = 14; break;
+      case ir::Uniform::Kind::Sampler: type = 10; break;
+    }
+    Put16(b, t, cls);
+    Put16(b, t + 2, type);
+    Put16(b, t + 4, uint16_t(u.cls == ir::Uniform::Class::Object ? 1 : u.rows));
+    Put16(b, t + 6, uint16_t(u.cls == ir::Uniform::Class::Object ? 1 : u.cols));
+    Put16(b, t + 8, uint16_t(u.elements));
+  }
+  for (size_t i = 0; i < n; ++i) Put32(b, infoAt + 20 * i, addString(f.uniforms[size_t(binds[i].uniform)].name));
+  Put32(b, 24, addString(p.name));
+  Put32(b, 4, addString(kCreator));
+  std::vector<uint32_t> words(1 + b.size() / 4);
+  words[0] = 0x42415443;  // 'CTAB'
+  std::memcpy(words.data() + 1, b.data(), b.size());
+  return words;
+}
+
+std::string TypeText(const ir::Uniform& u) {
+  std::string t = u.typeText;
+  if (u.cls == ir::Uniform::Class::MatrixRows) t = "row_major " + t;
+  return t;
+}
+
+}  // namespace
+
+Output Emit(const ir::Function& f, const Selection& sel, const profiles::Profile& profile,
+            const std::string& commandLine) {
+  Emitter e{f, sel, profile, profile.Version()};
+  Output out;
+  out.program = e.Build();
+  out.program.comments.push_back(ConstantTable(f, sel, profile));
+  out.tokens = isa::Encode(out.program);
+  out.slots = isa::CountSlots(out.program);
+
+  std::string L = "//\n// Generated by " + std::string(kCreator) + "\n//\n";
+  if (!commandLine.empty()) L += "//   " + commandLine + "\n//\n";
+  if (!sel.bindings.empty()) {
+    std::vector<const RegisterBinding*> byName;
+    for (const RegisterBinding& b : sel.bindings) byName.push_back(&b);
+    std::sort(byName.begin(), byName.end(), [&](auto* a, auto* b) {
+      return f.uniforms[size_t(a->uniform)].name < f.uniforms[size_t(b->uniform)].name;
+    });
+    L += "//\n// Parameters:\n//\n";
+    for (auto* b : byName) {
+      const ir::Uniform& u = f.uniforms[size_t(b->uniform)];
+      L += fmt::format("//   {} {}{};\n", TypeText(u), u.name, u.elements > 1 ? fmt::format("[{}]", u.elements) : "");
+    }
+    size_t w = 4;
+    for (const RegisterBinding& b : sel.bindings) w = std::max(w, f.uniforms[size_t(b.uniform)].name.size());
+    L += "//\n//\n// Registers:\n//\n";
+    L += fmt::format("//   {:<{}} Reg   Size\n", "Name", w);
+    L += fmt::format("//   {} ----- ----\n", std::string(w, '-'));
+    for (const RegisterBinding& b : sel.bindings)
+      L += fmt::format("//   {:<{}} {:<5} {:>4}\n", f.uniforms[size_t(b.uniform)].name, w, fmt::format("{}{}", b.set, b.reg),
+                       b.count);
+    L += "//\n";
+  }
+  L += "\n" + isa::Disassemble(out.program);
+  const isa::SlotCount& s = out.slots;
+  int total = s.Total();
+  if (profile.IsPixel() && s.texture > 0)
+    L += fmt::format("\n// approximately {} instruction slots used ({} texture, {} arithmetic)\n", total, s.texture,
+                     s.arithmetic + s.flow);
+  else
+    L += fmt::format("\n// approximately {} instruction slot{} used\n", total, total == 1 ? "" : "s");
+  out.listing = L;
+  return out;
+}
+
+std::string HeaderFile(const Output& out, const std::string& name) {
+  std::string h = "#if 0\n" + out.listing + "#endif\n\nconst BYTE " + name + "[] =\n{\n";
+  std::vector<uint8_t> bytes(out.tokens.size() * 4);
+  std::memcpy(bytes.data(), out.tokens.data(), bytes.size());
+  for (size_t i = 0; i < bytes.size(); ++i) {
+    if (i % 16 == 0) h += "    ";
+    h += fmt::format("{:3}", bytes[i]);
+    if (i + 1 < bytes.size()) h += ",";
+    h += (i % 16 == 15 || i + 1 == bytes.size()) ? "\n" : " ";
+  }
+  h += "};\n";
+  return h;
+}
+
+}  // namespace hlslc::codegen

@@ -1,0 +1,625 @@
+// Instruction selection (see codegen.h). Two phases over the straight-line IR:
+//   1. backwards: decide where each computed value lives: its own virtual register, the components of the
+//      vector it is composed into, an output register, or (for a saturate) its operand's register with _sat;
+//   2. forwards: emit instructions; free values (inputs, uniforms, literals, swizzles, negations) become
+//      operands with swizzles and source modifiers instead of instructions.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstring>
+#include <map>
+
+#include "compiler/codegen/codegen.h"
+
+namespace hlslc::codegen {
+
+using ir::Op;
+
+std::pair<isa::RegType, int> OutputRegister(const ir::Signature& s, const profiles::Profile& p, int sequential) {
+  if (p.IsPixel()) {
+    if (s.semantic == "DEPTH") return {isa::RegType::DepthOut, 0};
+    return {isa::RegType::ColorOut, s.index};
+  }
+  if (p.major >= 3) return {isa::RegType::Output, sequential};
+  if (s.semantic == "POSITION") return {isa::RegType::RastOut, 0};
+  if (s.semantic == "FOG") return {isa::RegType::RastOut, 1};
+  if (s.semantic == "PSIZE") return {isa::RegType::RastOut, 2};
+  if (s.semantic == "COLOR") return {isa::RegType::AttrOut, s.index};
+  return {isa::RegType::TexCrdOut, s.index};
+}
+
+std::pair<isa::RegType, int> InputRegister(const ir::Signature& s, const profiles::Profile& p, int sequential) {
+  if (p.IsPixel() && p.major < 3) {
+    if (s.semantic == "COLOR") return {isa::RegType::Input, s.index};
+    return {isa::RegType::Texture, s.index};
+  }
+  return {isa::RegType::Input, sequential};
+}
+
+namespace {
+
+bool Computed(Op op) {
+  switch (op) {
+    case Op::Input: case Op::Uniform: case Op::Const: case Op::Swizzle: case Op::Neg: case Op::Output: case Op::Kill:
+      return false;
+    default: return true;
+  }
+}
+
+bool ComponentWise(Op op) {
+  switch (op) {
+    case Op::Abs: case Op::Sat: case Op::Frc: case Op::Add: case Op::Mul: case Op::Min: case Op::Max:
+    case Op::Slt: case Op::Sge: case Op::Mad: case Op::Lrp: case Op::Cmp: case Op::Compose:
+    case Op::Rcp: case Op::Rsq: case Op::Exp2: case Op::Log2: case Op::Pow:
+      return true;
+    default: return false;
+  }
+}
+
+isa::Opcode Opcode(Op op, int argWidth) {
+  switch (op) {
+    case Op::Abs: return isa::Opcode::Abs;
+    case Op::Sat: return isa::Opcode::Mov;
+    case Op::Frc: return isa::Opcode::Frc;
+    case Op::Add: return isa::Opcode::Add;
+    case Op::Mul: return isa::Opcode::Mul;
+    case Op::Min: return isa::Opcode::Min;
+    case Op::Max: return isa::Opcode::Max;
+    case Op::Slt: return isa::Opcode::Slt;
+    case Op::Sge: return isa::Opcode::Sge;
+    case Op::Mad: return isa::Opcode::Mad;
+    case Op::Lrp: return isa::Opcode::Lrp;
+    case Op::Cmp: return isa::Opcode::Cmp;
+    case Op::Rcp: return isa::Opcode::Rcp;
+    case Op::Rsq: return isa::Opcode::Rsq;
+    case Op::Exp2: return isa::Opcode::Exp;
+    case Op::Log2: return isa::Opcode::Log;
+    case Op::Pow: return isa::Opcode::Pow;
+    case Op::Nrm: return isa::Opcode::Nrm;
+    case Op::Cross: return isa::Opcode::Crs;
+    case Op::Dot: return argWidth == 4 ? isa::Opcode::Dp4 : isa::Opcode::Dp3;
+    case Op::Tex: return isa::Opcode::Tex;
+    default: return isa::Opcode::Nop;
+  }
+}
+
+// ps_2_0-class swizzles: .xyzw, replicates, .yzxw, .zxyw, .wzyx. `want` holds -1 for lanes nobody reads.
+bool LegalSwizzle(const std::array<int8_t, 4>& want) {
+  static constexpr uint8_t kLegal[][4] = {{0, 1, 2, 3}, {0, 0, 0, 0}, {1, 1, 1, 1}, {2, 2, 2, 2}, {3, 3, 3, 3},
+                                          {1, 2, 0, 3}, {2, 0, 1, 3}, {3, 2, 1, 0}};
+  for (const auto& s : kLegal) {
+    bool ok = true;
+    for (int l = 0; l < 4; ++l) ok = ok && (want[size_t(l)] < 0 || want[size_t(l)] == s[l]);
+    if (ok) return true;
+  }
+  return false;
+}
+
+struct Place {
+  enum Kind : uint8_t { None, InVReg, InOutput } kind = None;
+  uint32_t id = 0;
+  int offset = 0;
+};
+
+class Selector {
+ public:
+  Selector(const ir::Function& f, const profiles::Profile& p, DiagEngine& d)
+      : f_(f), p_(p), v_(p.Version()), diags_(d) {}
+
+  std::optional<Selection> Run() {
+    uses_ = ir::UseCounts(f_);
+    BindRegisters();
+    if (!CheckExpressible()) return std::nullopt;
+    Decide();
+    for (size_t i = 0; i < f_.insts.size(); ++i) EmitInst(ir::ValueId(i));
+    if (diags_.HasErrors()) return std::nullopt;
+    return std::move(sel_);
+  }
+
+ private:
+  bool Has(isa::Opcode op) const {
+    const isa::OpInfo* info = isa::FindOp(uint16_t(op));
+    return info && isa::Available(*info, v_);
+  }
+
+  // X4532 for every operation the profile has no instruction for (after legalisation).
+  bool CheckExpressible() {
+    bool ok = true;
+    const char* stage = p_.IsPixel() ? "pixel" : "vertex";
+    for (const ir::Inst& in : f_.insts) {
+      isa::Opcode op = isa::Opcode::Nop;
+      if (in.op == Op::Dot) op = Opcode(in.op, f_.insts[in.args[0]].width);
+      else if (Computed(in.op) && in.op != Op::Compose) op = Opcode(in.op, in.width);
+      else if (in.op == Op::Kill) op = isa::Opcode::Texkill;
+      bool missing = op != isa::Opcode::Nop && !Has(op);
+      if (in.op == Op::Dot && f_.insts[in.args[0]].width == 2 && !Has(isa::Opcode::Dp3)) missing = true;
+      if (in.op == Op::Tex && !p_.IsPixel() && p_.major < 3) missing = true;
+      if (missing) {
+        diags_.Error(in.loc, 4532, fmt::format("cannot map expression to {} shader instruction set", stage));
+        ok = false;
+      }
+    }
+    if (ok && p_.IsPixel() && p_.major == 1) {
+      diags_.Error(f_.insts.empty() ? SourceLoc{} : f_.insts.back().loc, 9001,
+                   fmt::format("not supported by hlslc: code generation for {} (the expression itself fits; "
+                               "ps_1_x code generation is not implemented yet)", p_.name));
+      ok = false;
+    }
+    return ok;
+  }
+
+  void BindRegisters() {
+    // Uniforms that live code reads get registers: explicit register(c#) first, then declaration order.
+    std::vector<bool> used(f_.uniforms.size(), false);
+    for (const ir::Inst& in : f_.insts)
+      if (in.op == Op::Uniform || in.op == Op::Tex) used[size_t(in.param)] = true;
+    std::vector<int> order;
+    for (size_t u = 0; u < f_.uniforms.size(); ++u)
+      if (used[u]) order.push_back(int(u));
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      const SourceLoc& la = f_.uniforms[size_t(a)].loc;
+      const SourceLoc& lb = f_.uniforms[size_t(b)].loc;
+      return std::tie(la.physFile, la.physLine, la.col) < std::tie(lb.physFile, lb.physLine, lb.col);
+    });
+    std::map<char, std::vector<bool>> taken;
+    auto setOf = [&](const ir::Uniform& u) {
+      switch (u.kind) {
+        case ir::Uniform::Kind::Sampler:
+        case ir::Uniform::Kind::Sampler2D:
+        case ir::Uniform::Kind::SamplerCube: return 's';
+        default: return 'c';
+      }
+    };
+    auto fits = [&](char set, int reg, int count) {
+      auto& t = taken[set];
+      for (int r = reg; r < reg + count; ++r)
+        if (size_t(r) < t.size() && t[size_t(r)]) return false;
+      return true;
+    };
+    auto take = [&](char set, int reg, int count) {
+      auto& t = taken[set];
+      if (t.size() < size_t(reg + count)) t.resize(size_t(reg + count), false);
+      for (int r = reg; r < reg + count; ++r) t[size_t(r)] = true;
+    };
+    uniformReg_.assign(f_.uniforms.size(), -1);
+    for (int pass = 0; pass < 2; ++pass)
+      for (int u : order) {
+        const ir::Uniform& un = f_.uniforms[size_t(u)];
+        if ((un.explicitReg >= 0) != (pass == 0)) continue;
+        char set = setOf(un);
+        int reg = un.explicitReg;
+        if (reg < 0)
+          for (reg = 0; !fits(set, reg, un.regCount); ++reg) {
+          }
+        take(set, reg, un.regCount);
+        uniformReg_[size_t(u)] = reg;
+        sel_.bindings.push_back({u, reg, un.regCount, set});
+      }
+    std::sort(sel_.bindings.begin(), sel_.bindings.end(),
+              [](const RegisterBinding& a, const RegisterBinding& b) { return std::tie(a.set, a.reg) < std::tie(b.set, b.reg); });
+    nextConst_ = int(taken['c'].size());
+    // Inputs and outputs.
+    sel_.inputReg.assign(f_.inputs.size(), -1);
+    sel_.inputMask.assign(f_.inputs.size(), 0);
+    std::vector<bool> inputUsed(f_.inputs.size(), false);
+    for (const ir::Inst& in : f_.insts)
+      if (in.op == Op::Input) inputUsed[size_t(in.param)] = true;
+    int seq = 0;
+    for (size_t i = 0; i < f_.inputs.size(); ++i)
+      if (inputUsed[i]) {
+        sel_.inputReg[i] = InputRegister(f_.inputs[i], p_, seq++).second;
+        sel_.inputMask[i] = uint8_t((1u << f_.inputs[i].width) - 1);
+      }
+    sel_.outputReg.assign(f_.outputs.size(), -1);
+    for (size_t o = 0; o < f_.outputs.size(); ++o) sel_.outputReg[o] = OutputRegister(f_.outputs[o], p_, int(o)).second;
+  }
+
+  bool CanWriteOutput(Op op) const {
+    if (p_.IsPixel() && p_.major < 3) return false;  // ps_2_x: oC#/oDepth are written by mov only
+    return op != Op::Nrm && op != Op::Pow && op != Op::Cross && op != Op::Tex;
+  }
+  bool CanSat(Op op) const { return op != Op::Frc && op != Op::Tex && op != Op::Compose && op != Op::Sat; }
+
+  uint32_t NewVReg(int width, bool vector) {
+    VReg r;
+    r.width = uint8_t(width);
+    r.vector = vector;
+    sel_.vregs.push_back(r);
+    return uint32_t(sel_.vregs.size() - 1);
+  }
+
+  void Decide() {
+    place_.assign(f_.insts.size(), {});
+    satFolded_.assign(f_.insts.size(), false);
+    for (size_t i = f_.insts.size(); i-- > 0;) {
+      const ir::Inst& in = f_.insts[i];
+      if (in.op == Op::Output) {
+        ir::ValueId x = in.args[0];
+        if (Computed(f_.insts[x].op) && uses_[x] == 1 && place_[x].kind == Place::None && CanWriteOutput(f_.insts[x].op) &&
+            f_.insts[x].width == in.width)
+          place_[x] = {Place::InOutput, uint32_t(in.param), 0};
+        continue;
+      }
+      if (!Computed(in.op)) continue;
+      if (place_[i].kind == Place::None) {
+        bool vector = in.width > 1 || in.op == Op::Nrm || in.op == Op::Cross || in.op == Op::Tex;
+        place_[i] = {Place::InVReg, NewVReg(in.width, vector), 0};
+      }
+      if (in.op == Op::Compose) {
+        int offset = 0;
+        for (ir::ValueId part : in.args) {
+          const ir::Inst& p = f_.insts[part];
+          bool vectorOk = offset == 0 && p.op != Op::Nrm && p.op != Op::Cross && p.op != Op::Tex;
+          if (Computed(p.op) && uses_[part] == 1 && place_[part].kind == Place::None && (p.width == 1 || vectorOk) &&
+              (place_[i].kind == Place::InVReg || CanWriteOutput(p.op)))
+            place_[part] = {place_[i].kind, place_[i].id, place_[i].offset + offset};
+          offset += p.width;
+        }
+      } else if (in.op == Op::Sat) {
+        ir::ValueId x = in.args[0];
+        if (Computed(f_.insts[x].op) && uses_[x] == 1 && place_[x].kind == Place::None && CanSat(f_.insts[x].op) &&
+            f_.insts[x].width == in.width) {
+          place_[x] = place_[i];
+          satFolded_[i] = true;
+          satOn_.push_back(x);
+        }
+      }
+    }
+  }
+
+  // ---- operands ----
+  struct Base {
+    OperandKind kind;
+    uint32_t id;
+    std::array<int8_t, 4> map;  // logical component of the value -> logical component of the base
+    bool neg;
+    bool scalarBase;            // base holds one component (replicate-friendly)
+  };
+
+  int ConstComponent(float v, int reg) {
+    for (ConstDef& d : sel_.defs)
+      if (d.reg == reg) {
+        for (int c = 0; c < 4; ++c)
+          if ((d.used & (1 << c)) && std::memcmp(&d.v[size_t(c)], &v, sizeof v) == 0) return c;
+        for (int c = 0; c < 4; ++c)
+          if (!(d.used & (1 << c))) {
+            d.v[size_t(c)] = v;
+            d.used |= uint8_t(1 << c);
+            return c;
+          }
+      }
+    return -1;
+  }
+
+  Base ConstBase(const ir::Inst& c) {
+    Base b{OperandKind::ConstReg, 0, {0, 1, 2, 3}, false, false};
+    auto same = [](float a, float x) { return std::memcmp(&a, &x, sizeof a) == 0; };
+    if (c.width == 1) {
+      for (ConstDef& d : sel_.defs)
+        for (int k = 0; k < 4; ++k)
+          if ((d.used & (1 << k)) && same(d.v[size_t(k)], c.f[0])) {
+            b.id = uint32_t(d.reg);
+            b.map = {int8_t(k), int8_t(k), int8_t(k), int8_t(k)};
+            b.scalarBase = true;
+            return b;
+          }
+      for (ConstDef& d : sel_.defs) {
+        int k = ConstComponent(c.f[0], d.reg);
+        if (k >= 0) {
+          b.id = uint32_t(d.reg);
+          b.map = {int8_t(k), int8_t(k), int8_t(k), int8_t(k)};
+          b.scalarBase = true;
+          return b;
+        }
+      }
+      sel_.defs.push_back({nextConst_++, {c.f[0], 0, 0, 0}, 1});
+      b.id = uint32_t(sel_.defs.back().reg);
+      b.map = {0, 0, 0, 0};
+      b.scalarBase = true;
+      return b;
+    }
+    // Vectors keep their components in place: reuse a def whose components match (or are free).
+    for (ConstDef& d : sel_.defs) {
+      bool ok = true;
+      for (int k = 0; k < c.width; ++k)
+        ok = ok && (!(d.used & (1 << k)) || same(d.v[size_t(k)], c.f[size_t(k)]));
+      if (!ok) continue;
+      for (int k = 0; k < c.width; ++k) {
+        d.v[size_t(k)] = c.f[size_t(k)];
+        d.used |= uint8_t(1 << k);
+      }
+      b.id = uint32_t(d.reg);
+      return b;
+    }
+    ConstDef d{nextConst_++, {0, 0, 0, 0}, 0};
+    for (int k = 0; k < c.width; ++k) {
+      d.v[size_t(k)] = c.f[size_t(k)];
+      d.used |= uint8_t(1 << k);
+    }
+    sel_.defs.push_back(d);
+    b.id = uint32_t(d.reg);
+    return b;
+  }
+
+  Base Resolve(ir::ValueId v) {
+    const ir::Inst& in = f_.insts[v];
+    switch (in.op) {
+      case Op::Swizzle: {
+        Base b = Resolve(in.args[0]);
+        std::array<int8_t, 4> m{-1, -1, -1, -1};
+        for (int k = 0; k < in.width; ++k) m[size_t(k)] = b.map[in.swz[size_t(k)]];
+        b.map = m;
+        return b;
+      }
+      case Op::Neg: {
+        Base b = Resolve(in.args[0]);
+        b.neg = !b.neg;
+        return b;
+      }
+      case Op::Input:
+        return {OperandKind::Input, uint32_t(in.param), {0, 1, 2, 3}, false, false};
+      case Op::Uniform:
+        return {OperandKind::ConstReg, uint32_t(uniformReg_[size_t(in.param)] + in.param2), {0, 1, 2, 3}, false, false};
+      case Op::Const: return ConstBase(in);
+      default: {
+        const Place& pl = place_[v];
+        Base b{OperandKind::VReg, pl.id, {-1, -1, -1, -1}, false, false};
+        for (int k = 0; k < in.width; ++k) b.map[size_t(k)] = int8_t(pl.offset + k);
+        b.scalarBase = !sel_.vregs[pl.id].vector;
+        return b;
+      }
+    }
+  }
+
+  // Operand reading logical components `comps` of value v (comps[lane] = component of v, -1 = unused lane).
+  Operand MakeOperand(ir::ValueId v, const std::array<int8_t, 4>& comps, const SourceLoc& loc, bool allowModifiers = true) {
+    Base b = Resolve(v);
+    Operand o;
+    o.kind = b.kind;
+    o.id = b.id;
+    o.neg = b.neg;
+    for (int l = 0; l < 4; ++l) o.lane[size_t(l)] = comps[size_t(l)] < 0 ? -1 : b.map[size_t(comps[size_t(l)])];
+    bool legal = p_.arbitrarySwizzle || b.scalarBase || LegalSwizzle(o.lane);
+    if (legal && (allowModifiers || !o.neg)) return o;
+    // Copy the needed components into a temporary, one replicate-swizzled mov each (always legal).
+    int width = f_.insts[v].width;
+    uint32_t t = NewVReg(width, width > 1);
+    for (int k = 0; k < width; ++k) {
+      bool needed = false;
+      for (int l = 0; l < 4; ++l) needed = needed || comps[size_t(l)] == k;
+      if (!needed) continue;
+      MInst m;
+      m.op = isa::Opcode::Mov;
+      m.dst = {false, t, uint8_t(1 << k)};
+      Operand s;
+      s.kind = b.kind;
+      s.id = b.id;
+      s.neg = b.neg;
+      s.lane = {-1, -1, -1, -1};
+      s.lane[size_t(k)] = b.map[size_t(k)];
+      m.srcs = {s};
+      m.loc = loc;
+      Push(m, true);
+    }
+    Operand r;
+    r.kind = OperandKind::VReg;
+    r.id = t;
+    for (int l = 0; l < 4; ++l) r.lane[size_t(l)] = comps[size_t(l)];
+    return r;
+  }
+
+  // Read-port limits: an instruction reads at most p_.constReadPorts distinct c# (and inputReadPorts v# in
+  // vertex shaders); the rest are copied to temporaries first.
+  void Push(MInst m, bool componentWise) {
+    for (int kind = 0; kind < 2; ++kind) {
+      OperandKind k = kind == 0 ? OperandKind::ConstReg : OperandKind::Input;
+      int limit = kind == 0 ? p_.constReadPorts : (p_.IsPixel() ? 99 : p_.inputReadPorts);
+      std::vector<uint32_t> distinct;
+      for (Operand& s : m.srcs) {
+        if (s.kind != k) continue;
+        if (std::find(distinct.begin(), distinct.end(), s.id) != distinct.end()) continue;
+        if (int(distinct.size()) < limit) {
+          distinct.push_back(s.id);
+          continue;
+        }
+        uint32_t t = NewVReg(4, true);
+        MInst mv;
+        mv.op = isa::Opcode::Mov;
+        mv.dst = {false, t, 0xF};
+        Operand src = s;
+        src.neg = false;
+        src.lane = {0, 1, 2, 3};
+        mv.srcs = {src};
+        mv.loc = m.loc;
+        mv.componentWise = true;
+        sel_.code.push_back(mv);
+        uint32_t oldId = s.id;
+        for (Operand& other : m.srcs)
+          if (other.kind == k && other.id == oldId) {
+            other.kind = OperandKind::VReg;
+            other.id = t;
+          }
+      }
+    }
+    m.componentWise = componentWise;
+    sel_.code.push_back(std::move(m));
+  }
+
+  Dest DestFor(ir::ValueId v, int width) {
+    const Place& pl = place_[v];
+    Dest d;
+    d.isOutput = pl.kind == Place::InOutput;
+    d.id = pl.id;
+    for (int k = 0; k < width; ++k) d.mask |= uint8_t(1 << (pl.offset + k));
+    return d;
+  }
+
+  void EmitInst(ir::ValueId v) {
+    const ir::Inst& in = f_.insts[v];
+    if (!Computed(in.op) && in.op != Op::Output && in.op != Op::Kill) return;
+    if (in.op == Op::Sat && satFolded_[v]) return;
+    const Place& pl = place_[v];
+    auto cwComps = [&](ir::ValueId a) {
+      // component-wise: instruction lane = destination component (pl.offset + k) reads component k of a
+      std::array<int8_t, 4> c{-1, -1, -1, -1};
+      int w = f_.insts[a].width;
+      for (int k = 0; k < in.width; ++k) c[size_t(pl.offset + k)] = int8_t(w == 1 ? 0 : k);
+      return c;
+    };
+    if (in.op == Op::Output) {
+      ir::ValueId x = in.args[0];
+      if (place_[x].kind == Place::InOutput && place_[x].id == uint32_t(in.param)) return;
+      MInst m;
+      m.op = isa::Opcode::Mov;
+      m.dst = {true, uint32_t(in.param), uint8_t((1 << in.width) - 1)};
+      std::array<int8_t, 4> c{-1, -1, -1, -1};
+      int w = f_.insts[x].width;
+      for (int k = 0; k < in.width; ++k) c[size_t(k)] = int8_t(w == 1 ? 0 : k);
+      m.srcs = {MakeOperand(x, c, in.loc)};
+      m.loc = in.loc;
+      Push(m, true);
+      return;
+    }
+    if (in.op == Op::Kill) {
+      // texkill reads a register: put the condition in every component.
+      uint32_t t = NewVReg(4, true);
+      MInst mv;
+      mv.op = isa::Opcode::Mov;
+      mv.dst = {false, t, 0xF};
+      mv.srcs = {MakeOperand(in.args[0], {0, 0, 0, 0}, in.loc)};
+      mv.loc = in.loc;
+      Push(mv, true);
+      MInst k;
+      k.op = isa::Opcode::Texkill;
+      k.dst = {false, t, 0xF};
+      k.loc = in.loc;
+      Push(k, true);
+      return;
+    }
+    if (in.op == Op::Compose) {
+      int offset = 0;
+      for (ir::ValueId part : in.args) {
+        const ir::Inst& p = f_.insts[part];
+        const Place& pp = place_[part];
+        bool coalesced = pp.kind == pl.kind && pp.id == pl.id && pp.offset == pl.offset + offset && Computed(p.op);
+        if (!coalesced) {
+          MInst m;
+          m.op = isa::Opcode::Mov;
+          m.dst = {pl.kind == Place::InOutput, pl.id, 0};
+          std::array<int8_t, 4> c{-1, -1, -1, -1};
+          for (int k = 0; k < p.width; ++k) {
+            m.dst.mask |= uint8_t(1 << (pl.offset + offset + k));
+            c[size_t(pl.offset + offset + k)] = int8_t(k);
+          }
+          m.srcs = {MakeOperand(part, c, in.loc)};
+          m.loc = in.loc;
+          Push(m, true);
+        }
+        offset += p.width;
+      }
+      return;
+    }
+    MInst m;
+    m.loc = in.loc;
+    m.dst = DestFor(v, in.width);
+    m.sat = std::find(satOn_.begin(), satOn_.end(), v) != satOn_.end();
+    m.op = Opcode(in.op, in.args.empty() ? 0 : f_.insts[in.args[0]].width);
+    bool cw = ComponentWise(in.op);
+    if (cw) {
+      for (ir::ValueId a : in.args) m.srcs.push_back(MakeOperand(a, cwComps(a), in.loc));
+      if (in.op == Op::Sat) m.sat = true;
+      if (in.op == Op::Pow) m.dstNotSrc = true;
+      Push(m, true);
+      return;
+    }
+    switch (in.op) {
+      case Op::Dot: {
+        int n = f_.insts[in.args[0]].width;
+        std::array<int8_t, 4> c{-1, -1, -1, -1};
+        for (int k = 0; k < n; ++k) c[size_t(k)] = int8_t(k);
+        if (n == 2) {
+          // dp2: dp3 with z of one operand forced to 0 is not expressible without a constant; use mul + add.
+          uint32_t t = NewVReg(2, true);
+          MInst mul;
+          mul.op = isa::Opcode::Mul;
+          mul.dst = {false, t, 3};
+          mul.srcs = {MakeOperand(in.args[0], {0, 1, -1, -1}, in.loc), MakeOperand(in.args[1], {0, 1, -1, -1}, in.loc)};
+          mul.loc = in.loc;
+          Push(mul, true);
+          m.op = isa::Opcode::Add;
+          Operand x{OperandKind::VReg, t, {-1, -1, -1, -1}, false}, y = x;
+          for (int l = 0; l < 4; ++l) {
+            x.lane[size_t(l)] = 0;
+            y.lane[size_t(l)] = 1;
+          }
+          m.srcs = {x, y};
+          Push(m, false);
+          return;
+        }
+        m.srcs = {MakeOperand(in.args[0], c, in.loc), MakeOperand(in.args[1], c, in.loc)};
+        Push(m, false);
+        return;
+      }
+      case Op::Nrm:
+      case Op::Cross: {
+        for (ir::ValueId a : in.args) m.srcs.push_back(MakeOperand(a, {0, 1, 2, -1}, in.loc));
+        m.dstNotSrc = true;
+        Push(m, true);
+        return;
+      }
+      case Op::Tex: {
+        int n = in.param2 == 3 ? 3 : 2;
+        std::array<int8_t, 4> c{0, 1, int8_t(n == 3 ? 2 : -1), -1};
+        Operand coord = MakeOperand(in.args[0], c, in.loc, false);
+        // ps_2_x texld takes a plain register: no swizzle, no modifier.
+        bool plain = coord.kind != OperandKind::ConstReg && !coord.neg;
+        for (int l = 0; l < n; ++l) plain = plain && coord.lane[size_t(l)] == l;
+        if (!plain) {
+          uint32_t t = NewVReg(4, true);
+          MInst mv;
+          mv.op = isa::Opcode::Mov;
+          mv.dst = {false, t, uint8_t((1 << n) - 1)};
+          mv.srcs = {coord};
+          mv.loc = in.loc;
+          Push(mv, true);
+          coord = Operand{OperandKind::VReg, t, {0, 1, int8_t(n == 3 ? 2 : -1), -1}, false};
+        }
+        for (int l = n; l < 4; ++l) coord.lane[size_t(l)] = -1;
+        Operand s;
+        s.kind = OperandKind::Sampler;
+        s.id = uint32_t(uniformReg_[size_t(in.param)]);
+        s.lane = {0, 1, 2, 3};
+        m.srcs = {coord, s};
+        m.dst.mask = 0xF;
+        Push(m, true);
+        return;
+      }
+      default:
+        diags_.Error(in.loc, 4532, fmt::format("cannot map expression to {} shader instruction set",
+                                               p_.IsPixel() ? "pixel" : "vertex"));
+        return;
+    }
+  }
+
+  const ir::Function& f_;
+  const profiles::Profile& p_;
+  isa::Version v_;
+  DiagEngine& diags_;
+  Selection sel_;
+  std::vector<int> uses_;
+  std::vector<int> uniformReg_;
+  std::vector<Place> place_;
+  std::vector<bool> satFolded_;
+  std::vector<ir::ValueId> satOn_;
+  int nextConst_ = 0;
+};
+
+}  // namespace
+
+std::optional<Selection> Select(const ir::Function& f, const profiles::Profile& profile, DiagEngine& diags) {
+  Selector s(f, profile, diags);
+  auto sel = s.Run();
+  return sel;
+}
+
+}  // namespace hlslc::codegen

@@ -1,0 +1,49 @@
+// The compiler as a library: source text in, listing and bytecode out, diagnostics in a DiagEngine.
+// No global state: any number of compilations may run in one process.
+#pragma once
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compiler/support/diag.h"
+#include "vm/isa/isa.h"
+
+namespace hlslc::driver {
+
+struct CompileOptions {
+  std::string file;             // path (names the file in diagnostics)
+  std::string target;           // vs_1_1 ... ps_3_0, fx_2_0
+  std::string entry = "main";
+  std::vector<std::string> includeDirs;
+  std::vector<std::pair<std::string, std::string>> defines;
+  bool rowMajor = false;        // /Zpr
+  int optLevel = 1;             // /Od = 0
+  bool warningsAsErrors = false;
+  bool preprocessOnly = false;  // /P
+  bool traceIr = false;         // --dump-ir
+  std::string commandLine;      // echoed in the listing header
+  std::function<std::optional<std::string>(const std::string&)> readFile;
+};
+
+struct ShaderResult {
+  std::string label;      // "technique Phong, pass P0, PixelShader" for effects; empty otherwise
+  std::string profile;
+  std::string entry;
+  std::string listing;
+  std::vector<uint32_t> tokens;
+  isa::SlotCount slots;
+  int temps = 0;
+};
+
+struct CompileResult {
+  bool ok = false;
+  std::vector<ShaderResult> shaders;
+  std::string preprocessed;
+  std::string irTrace;
+};
+
+// Compiles `source`. Diagnostics go to `diags` (whose SourceManager is `sm`).
+CompileResult Compile(const std::string& source, const CompileOptions& options, SourceManager& sm, DiagEngine& diags);
+
+}  // namespace hlslc::driver

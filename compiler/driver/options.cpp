@@ -1,0 +1,183 @@
+#include "compiler/driver/options.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace hlslc::driver {
+
+const char* HelpText() {
+  return R"(usage: hlslc [options] <file>
+       hlslc disasm <file.bin>
+
+Options (prefix '/' or '-'; values glued or separate: /Tps_2_0 or /T ps_2_0):
+  /T <profile>      target: vs_1_1 vs_2_0 vs_2_a vs_2_x vs_2_sw vs_3_0 ps_2_0 ps_2_a ps_2_b ps_3_0 fx_2_0 ...
+  /E <name>         entry point (default main)
+  /Fo <file>        write the object (bytecode)
+  /Fc <file>        write the assembly listing
+  /Fh <file>        write a C header with the bytecode (and the listing)
+  /Vn <name>        variable name in the /Fh header (default g_<entry>)
+  /D <id>=<text>    define a macro
+  /I <dir>          add an include directory
+  /Zpr /Zpc         row- / column-major matrix packing (default column-major)
+  /Gpp              force partial precision (accepted; no effect yet)
+  /Od /O0../O3      disable optimisations / optimisation level (default /O1)
+  /WX               treat warnings as errors
+  /P <file>         preprocess to a file
+  /nologo           no banner
+  @<file>           read more arguments from a response file
+  --diagnostics-format=fxc|clang|json
+  --color=auto|always|never (NO_COLOR in the environment turns colour off)
+  --dump-ir         print the IR after every pass that changed it (to stderr)
+  --help, --version
+  --                end of options
+)";
+}
+
+namespace {
+
+std::vector<std::string> ExpandResponseFiles(const std::vector<std::string>& args, std::vector<std::string>& errors,
+                                             int depth = 0) {
+  std::vector<std::string> out;
+  for (const std::string& a : args) {
+    if (a.size() > 1 && a[0] == '@') {
+      std::ifstream in(a.substr(1));
+      if (!in || depth > 8) {
+        errors.push_back(fmt::format("cannot read response file '{}'", a.substr(1)));
+        continue;
+      }
+      std::vector<std::string> words;
+      std::string w;
+      char c;
+      bool quote = false;
+      std::string cur;
+      bool have = false;
+      while (in.get(c)) {
+        if (c == '"') {
+          quote = !quote;
+          have = true;
+          continue;
+        }
+        if (!quote && std::isspace(static_cast<unsigned char>(c))) {
+          if (have) words.push_back(cur);
+          cur.clear();
+          have = false;
+          continue;
+        }
+        cur += c;
+        have = true;
+      }
+      if (have) words.push_back(cur);
+      auto nested = ExpandResponseFiles(words, errors, depth + 1);
+      out.insert(out.end(), nested.begin(), nested.end());
+      continue;
+    }
+    out.push_back(a);
+  }
+  return out;
+}
+
+}  // namespace
+
+CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
+  CommandLine cl;
+  std::vector<std::string> args = ExpandResponseFiles(rawArgs, cl.errors);
+  // Options with a value; the value may be glued (/Tps_2_0) or follow as the next argument.
+  static const char* kValued[] = {"Fo", "Fc", "Fh", "Vn", "Fe", "P", "T", "E", "D", "I"};
+  static const char* kFlags[] = {"Zpr", "Zpc", "Gpp", "Od", "O0", "O1", "O2", "O3", "WX", "nologo", "Zi", "Vd",
+                                 "Gfa", "Gfp", "Gec", "Ges", "Gis", "Op", "Ni", "No", "Cc", "LD", "?"};
+  bool endOfOptions = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (!endOfOptions && a == "--") {
+      endOfOptions = true;
+      continue;
+    }
+    if (!endOfOptions && a.rfind("--", 0) == 0) {
+      if (a == "--help") cl.help = true;
+      else if (a == "--version") cl.version = true;
+      else if (a == "--dump-ir") cl.compile.traceIr = true;
+      else if (a.rfind("--diagnostics-format=", 0) == 0) {
+        std::string f = a.substr(21);
+        if (f == "fxc" || f == "msvc") cl.diagFormat = DiagFormat::Fxc;
+        else if (f == "clang") cl.diagFormat = DiagFormat::Clang;
+        else if (f == "json") cl.diagFormat = DiagFormat::Json;
+        else cl.errors.push_back(fmt::format("unknown diagnostics format '{}'", f));
+      } else if (a.rfind("--color=", 0) == 0) {
+        cl.color = a.substr(8);
+      } else {
+        cl.errors.push_back(fmt::format("unknown option '{}'", a));
+      }
+      continue;
+    }
+    bool optionLike = !endOfOptions && a.size() > 1 && (a[0] == '/' || a[0] == '-');
+    if (optionLike) {
+      std::string body = a.substr(1);
+      bool matched = false;
+      for (const char* f : kFlags) {
+        if (body != f) continue;
+        matched = true;
+        std::string s = f;
+        if (s == "Zpr") cl.compile.rowMajor = true;
+        else if (s == "Zpc") cl.compile.rowMajor = false;
+        else if (s == "Od" || s == "O0") cl.compile.optLevel = 0;
+        else if (s[0] == 'O' && s.size() == 2) cl.compile.optLevel = s[1] - '0';
+        else if (s == "WX") cl.compile.warningsAsErrors = true;
+        else if (s == "nologo") cl.nologo = true;
+        else if (s == "?") cl.help = true;
+      }
+      for (const char* v : kValued) {
+        if (matched) break;
+        std::string name = v;
+        if (body.compare(0, name.size(), name) != 0) continue;
+        // /P and /D /I /T /E must not swallow longer flags such as /Gpp (handled above) or paths like /tmp/x
+        std::string value = body.substr(name.size());
+        if (!value.empty() && value[0] == ':') value = value.substr(1);
+        if (value.empty()) {
+          if (i + 1 >= args.size()) {
+            cl.errors.push_back(fmt::format("option '{}' needs a value", a));
+            matched = true;
+            break;
+          }
+          value = args[++i];
+        } else if (a[0] == '/' && (name == "T" || name == "E" || name == "D" || name == "I" || name == "P")) {
+          // A glued value after '/' could be a Unix path (/tmp/x.fx): accept it only for a plausible value.
+          bool plausible = value.find('/') == std::string::npos;
+          if (!plausible) break;
+        }
+        matched = true;
+        if (name == "Fo") cl.objectFile = value;
+        else if (name == "Fc") cl.listingFile = value;
+        else if (name == "Fh") cl.headerFile = value;
+        else if (name == "Vn") cl.variableName = value;
+        else if (name == "P") {
+          cl.preprocessFile = value;
+          cl.compile.preprocessOnly = true;
+        } else if (name == "T") cl.compile.target = value;
+        else if (name == "E") cl.compile.entry = value;
+        else if (name == "I") cl.compile.includeDirs.push_back(value);
+        else if (name == "D") {
+          size_t eq = value.find('=');
+          if (eq == std::string::npos) cl.compile.defines.push_back({value, "1"});
+          else cl.compile.defines.push_back({value.substr(0, eq), value.substr(eq + 1)});
+        }
+        break;
+      }
+      if (matched) continue;
+      if (a[0] == '-') {
+        cl.errors.push_back(fmt::format("unknown option '{}'", a));
+        continue;
+      }
+      // '/' + unknown: a path
+    }
+    if (!cl.input.empty()) {
+      cl.errors.push_back(fmt::format("more than one input file ('{}' and '{}')", cl.input, a));
+      continue;
+    }
+    cl.input = a;
+  }
+  return cl;
+}
+
+}  // namespace hlslc::driver

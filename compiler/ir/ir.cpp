@@ -1,0 +1,296 @@
+#include "compiler/ir/ir.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+namespace hlslc::ir {
+
+const char* OpName(Op op) {
+  static constexpr const char* kNames[] = {
+#define IR_OP(name, text, arity) text,
+#include "compiler/ir/ir_ops.def"
+#undef IR_OP
+  };
+  return kNames[size_t(op)];
+}
+
+int OpArity(Op op) {
+  static constexpr int kArity[] = {
+#define IR_OP(name, text, arity) arity,
+#include "compiler/ir/ir_ops.def"
+#undef IR_OP
+  };
+  return kArity[size_t(op)];
+}
+
+bool HasValue(Op op) { return op != Op::Output && op != Op::Kill; }
+
+ValueId Builder::Add(Inst inst) {
+  if (auto folded = Evaluate(f_, inst)) {
+    Inst c;
+    c.op = Op::Const;
+    c.width = inst.width;
+    c.f = *folded;
+    c.loc = inst.loc;
+    f_.insts.push_back(c);
+  } else {
+    f_.insts.push_back(std::move(inst));
+  }
+  return ValueId(f_.insts.size() - 1);
+}
+
+ValueId Builder::Const(std::array<float, 4> v, int width, const SourceLoc& loc) {
+  Inst i;
+  i.op = Op::Const;
+  i.width = uint8_t(width);
+  for (int k = width; k < 4; ++k) v[size_t(k)] = 0;
+  i.f = v;
+  i.loc = loc;
+  return Add(i);
+}
+
+ValueId Builder::Unary(Op op, ValueId a, int width, const SourceLoc& loc) {
+  Inst i;
+  i.op = op;
+  i.width = uint8_t(width);
+  i.args = {a};
+  i.loc = loc;
+  return Add(i);
+}
+
+ValueId Builder::Binary(Op op, ValueId a, ValueId b, int width, const SourceLoc& loc) {
+  Inst i;
+  i.op = op;
+  i.width = uint8_t(width);
+  i.args = {a, b};
+  i.loc = loc;
+  return Add(i);
+}
+
+ValueId Builder::Ternary(Op op, ValueId a, ValueId b, ValueId c, int width, const SourceLoc& loc) {
+  Inst i;
+  i.op = op;
+  i.width = uint8_t(width);
+  i.args = {a, b, c};
+  i.loc = loc;
+  return Add(i);
+}
+
+ValueId Builder::Swizzle(ValueId a, const std::vector<uint8_t>& comps, const SourceLoc& loc) {
+  const Inst& src = f_.insts[a];
+  bool identity = comps.size() == src.width;
+  for (size_t k = 0; k < comps.size(); ++k) identity = identity && comps[k] == k;
+  if (identity) return a;
+  Inst i;
+  i.op = Op::Swizzle;
+  i.width = uint8_t(comps.size());
+  for (size_t k = 0; k < comps.size(); ++k) i.swz[k] = comps[k];
+  i.args = {a};
+  i.loc = loc;
+  return Add(i);
+}
+
+ValueId Builder::Compose(const std::vector<ValueId>& parts, const SourceLoc& loc) {
+  if (parts.size() == 1) return parts[0];
+  Inst i;
+  i.op = Op::Compose;
+  int w = 0;
+  for (ValueId p : parts) w += f_.insts[p].width;
+  i.width = uint8_t(w);
+  i.args = parts;
+  i.loc = loc;
+  return Add(i);
+}
+
+namespace {
+float Comp(const Inst& c, int k) { return c.width == 1 ? c.f[0] : c.f[size_t(k)]; }
+}  // namespace
+
+std::optional<std::array<float, 4>> Evaluate(const Function& f, const Inst& inst) {
+  if (!HasValue(inst.op) || inst.op == Op::Input || inst.op == Op::Uniform || inst.op == Op::Tex ||
+      inst.op == Op::Const)
+    return std::nullopt;
+  for (ValueId a : inst.args)
+    if (a >= f.insts.size() || f.insts[a].op != Op::Const) return std::nullopt;
+  auto arg = [&](size_t n) -> const Inst& { return f.insts[inst.args[n]]; };
+  std::array<float, 4> r{};
+  const int w = inst.width;
+  constexpr float kMax = std::numeric_limits<float>::max();
+  switch (inst.op) {
+    case Op::Swizzle:
+      for (int k = 0; k < w; ++k) r[size_t(k)] = arg(0).f[inst.swz[size_t(k)]];
+      return r;
+    case Op::Compose: {
+      int k = 0;
+      for (size_t n = 0; n < inst.args.size(); ++n)
+        for (int c = 0; c < arg(n).width && k < 4; ++c) r[size_t(k++)] = arg(n).f[size_t(c)];
+      return r;
+    }
+    case Op::Dot: {
+      float s = 0;
+      for (int k = 0; k < arg(0).width; ++k) s += arg(0).f[size_t(k)] * arg(1).f[size_t(k)];
+      r[0] = s;
+      return r;
+    }
+    case Op::Cross: {
+      auto& a = arg(0).f;
+      auto& b = arg(1).f;
+      r = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0], 0};
+      return r;
+    }
+    case Op::Nrm: {
+      auto& a = arg(0).f;
+      float l = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+      float s = l == 0 ? 0 : 1 / std::sqrt(l);  // nrm of a zero vector is 0 (docs/numeric-policy.md)
+      for (int k = 0; k < w; ++k) r[size_t(k)] = a[size_t(k)] * s;
+      return r;
+    }
+    default: break;
+  }
+  for (int k = 0; k < w; ++k) {
+    float a = inst.args.size() > 0 ? Comp(arg(0), k) : 0;
+    float b = inst.args.size() > 1 ? Comp(arg(1), k) : 0;
+    float c = inst.args.size() > 2 ? Comp(arg(2), k) : 0;
+    float v = 0;
+    switch (inst.op) {
+      case Op::Neg: v = -a; break;
+      case Op::Abs: v = std::fabs(a); break;
+      case Op::Sat: v = a > 1 ? 1 : (a > 0 ? a : 0); break;
+      case Op::Rcp: v = a == 0 ? kMax : (a == 1 ? 1 : 1 / a); break;
+      case Op::Rsq: v = a == 0 ? kMax : 1 / std::sqrt(std::fabs(a)); break;
+      case Op::Exp2: v = std::exp2(a); break;
+      case Op::Log2: v = a == 0 ? -kMax : std::log2(std::fabs(a)); break;
+      case Op::Frc: v = a - std::floor(a); break;
+      case Op::Add: v = a + b; break;
+      case Op::Mul: v = a * b; break;
+      case Op::Min: v = a < b ? a : b; break;
+      case Op::Max: v = a >= b ? a : b; break;
+      case Op::Pow: v = std::pow(std::fabs(a), b); break;
+      case Op::Slt: v = a < b ? 1.f : 0.f; break;
+      case Op::Sge: v = a >= b ? 1.f : 0.f; break;
+      case Op::Mad: v = a * b + c; break;
+      case Op::Lrp: v = a * (b - c) + c; break;
+      case Op::Cmp: v = a >= 0 ? b : c; break;
+      default: return std::nullopt;
+    }
+    r[size_t(k)] = v;
+  }
+  return r;
+}
+
+std::string Print(const Function& f) {
+  std::string out;
+  for (size_t i = 0; i < f.insts.size(); ++i) {
+    const Inst& in = f.insts[i];
+    if (in.dead) continue;
+    std::string line = HasValue(in.op) ? fmt::format("%{}:{} = {}", i, int(in.width), OpName(in.op)) : OpName(in.op);
+    switch (in.op) {
+      case Op::Const:
+        for (int k = 0; k < in.width; ++k) line += (k ? ", " : " ") + isa::FormatFloat(in.f[size_t(k)]);
+        break;
+      case Op::Input: line += fmt::format(" {}{}", f.inputs[size_t(in.param)].semantic, f.inputs[size_t(in.param)].index); break;
+      case Op::Uniform: line += fmt::format(" {}[{}]", f.uniforms[size_t(in.param)].name, in.param2); break;
+      case Op::Output: line += fmt::format(" {}{}", f.outputs[size_t(in.param)].semantic, f.outputs[size_t(in.param)].index); break;
+      case Op::Tex: line += fmt::format(" {}", f.uniforms[size_t(in.param)].name); break;
+      default: break;
+    }
+    for (size_t a = 0; a < in.args.size(); ++a) line += fmt::format("{}%{}", a || in.op == Op::Output || in.op == Op::Tex ? ", " : " ", in.args[a]);
+    if (in.op == Op::Swizzle) {
+      line += ".";
+      for (int k = 0; k < in.width; ++k) line += "xyzw"[in.swz[size_t(k)] & 3];
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
+bool Verify(const Function& f, std::string& error) {
+  for (size_t i = 0; i < f.insts.size(); ++i) {
+    const Inst& in = f.insts[i];
+    if (in.dead) continue;
+    auto fail = [&](std::string m) {
+      error = fmt::format("%{} ({}): {}", i, OpName(in.op), m);
+      return false;
+    };
+    int arity = OpArity(in.op);
+    if (arity >= 0 && int(in.args.size()) != arity) return fail("wrong number of arguments");
+    if (in.width < 1 || in.width > 4) return fail("width out of range");
+    for (ValueId a : in.args) {
+      if (a >= i) return fail(fmt::format("argument %{} is not defined before use", a));
+      if (f.insts[a].dead) return fail(fmt::format("argument %{} is dead", a));
+      if (!HasValue(f.insts[a].op)) return fail(fmt::format("argument %{} has no value", a));
+    }
+    auto w = [&](size_t n) { return int(f.insts[in.args[n]].width); };
+    switch (in.op) {
+      case Op::Swizzle:
+        for (int k = 0; k < in.width; ++k)
+          if (in.swz[size_t(k)] >= w(0)) return fail("swizzle selects a component the argument lacks");
+        break;
+      case Op::Compose: {
+        int total = 0;
+        for (size_t n = 0; n < in.args.size(); ++n) total += w(n);
+        if (total != in.width) return fail("compose width differs from the sum of its parts");
+        break;
+      }
+      case Op::Dot:
+        if (in.width != 1 || w(0) != w(1) || w(0) < 2) return fail("dot needs two equal vectors and width 1");
+        break;
+      case Op::Rcp:
+      case Op::Rsq:
+      case Op::Exp2:
+      case Op::Log2:
+      case Op::Pow:
+        if (in.width != 1) return fail("scalar operation with width > 1");
+        for (size_t n = 0; n < in.args.size(); ++n)
+          if (w(n) != 1) return fail("scalar operation with a vector argument");
+        break;
+      case Op::Nrm:
+      case Op::Cross:
+        if (in.width != 3) return fail("nrm/cross produce 3 components");
+        break;
+      case Op::Input:
+        if (in.param < 0 || size_t(in.param) >= f.inputs.size()) return fail("input index out of range");
+        break;
+      case Op::Output:
+        if (in.param < 0 || size_t(in.param) >= f.outputs.size()) return fail("output index out of range");
+        break;
+      case Op::Uniform:
+      case Op::Tex:
+        if (in.param < 0 || size_t(in.param) >= f.uniforms.size()) return fail("uniform index out of range");
+        break;
+      case Op::Const: break;
+      default:
+        // component-wise: every argument is as wide as the result or a scalar
+        for (size_t n = 0; n < in.args.size(); ++n)
+          if (w(n) != in.width && w(n) != 1) return fail("component-wise operation with mismatched widths");
+        break;
+    }
+  }
+  return true;
+}
+
+void Compact(Function& f) {
+  std::vector<ValueId> remap(f.insts.size(), 0);
+  std::vector<Inst> out;
+  out.reserve(f.insts.size());
+  for (size_t i = 0; i < f.insts.size(); ++i) {
+    if (f.insts[i].dead) continue;
+    Inst in = std::move(f.insts[i]);
+    for (ValueId& a : in.args) a = remap[a];
+    remap[i] = ValueId(out.size());
+    out.push_back(std::move(in));
+  }
+  f.insts = std::move(out);
+}
+
+std::vector<int> UseCounts(const Function& f) {
+  std::vector<int> uses(f.insts.size(), 0);
+  for (const Inst& in : f.insts)
+    if (!in.dead)
+      for (ValueId a : in.args) ++uses[a];
+  return uses;
+}
+
+}  // namespace hlslc::ir

@@ -1,0 +1,59 @@
+// Constant folding: operations on constants become constants (ir::Evaluate holds the rules), plus the
+// algebraic identities fxc applies: x*1, x+0, x*0, -(-x), sat(sat(x)), and x*2 -> x+x (no constant register).
+#include "compiler/opt/pass.h"
+
+namespace hlslc::opt {
+
+namespace {
+bool IsSplat(const ir::Function& f, ir::ValueId v, float value) {
+  const ir::Inst& c = f.insts[v];
+  if (c.op != ir::Op::Const) return false;
+  for (int k = 0; k < c.width; ++k)
+    if (c.f[size_t(k)] != value) return false;
+  return true;
+}
+}  // namespace
+
+bool ConstFold(ir::Function& f, const PassContext&) {
+  bool changed = false;
+  for (size_t i = 0; i < f.insts.size(); ++i) {
+    ir::Inst& in = f.insts[i];
+    if (in.dead || in.op == ir::Op::Const) continue;
+    if (auto v = ir::Evaluate(f, in)) {
+      in.op = ir::Op::Const;
+      in.f = *v;
+      in.args.clear();
+      changed = true;
+      continue;
+    }
+    auto replaceBy = [&](ir::ValueId to) {
+      if (f.insts[to].width != in.width) return false;
+      ReplaceUses(f, ir::ValueId(i), to);
+      in.dead = true;
+      return true;
+    };
+    if (in.op == ir::Op::Mul) {
+      for (int k = 0; k < 2 && !in.dead; ++k) {
+        ir::ValueId x = in.args[size_t(k)], y = in.args[size_t(1 - k)];
+        if (IsSplat(f, y, 1.0f) && replaceBy(x)) changed = true;
+        else if (IsSplat(f, y, 0.0f) && f.insts[y].width == in.width && replaceBy(y)) changed = true;
+        else if (IsSplat(f, y, 2.0f) && f.insts[x].width == in.width) {
+          in.op = ir::Op::Add;
+          in.args = {x, x};
+          changed = true;
+          break;
+        }
+      }
+    } else if (in.op == ir::Op::Add) {
+      for (int k = 0; k < 2 && !in.dead; ++k)
+        if (IsSplat(f, in.args[size_t(1 - k)], 0.0f) && replaceBy(in.args[size_t(k)])) changed = true;
+    } else if (in.op == ir::Op::Neg && f.insts[in.args[0]].op == ir::Op::Neg) {
+      if (replaceBy(f.insts[in.args[0]].args[0])) changed = true;
+    } else if (in.op == ir::Op::Sat && f.insts[in.args[0]].op == ir::Op::Sat) {
+      if (replaceBy(in.args[0])) changed = true;
+    }
+  }
+  return changed;
+}
+
+}  // namespace hlslc::opt

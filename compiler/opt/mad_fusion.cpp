@@ -1,0 +1,44 @@
+// Multiply-add fusion: add(mul(a, b), c) -> mad(a, b, c) when the product has no other use;
+// add(neg(mul(a, b)), c) -> mad(neg(a), b, c).
+#include "compiler/opt/pass.h"
+
+namespace hlslc::opt {
+
+bool MadFusion(ir::Function& f, const PassContext&) {
+  bool changed = false;
+  std::vector<int> uses = ir::UseCounts(f);
+  for (size_t i = 0; i < f.insts.size(); ++i) {
+    ir::Inst& in = f.insts[i];
+    if (in.dead || in.op != ir::Op::Add) continue;
+    for (int k = 0; k < 2; ++k) {
+      ir::ValueId m = in.args[size_t(k)], c = in.args[size_t(1 - k)];
+      bool negated = false;
+      if (f.insts[m].op == ir::Op::Neg && uses[m] == 1) {
+        negated = true;
+        m = f.insts[m].args[0];
+      }
+      const ir::Inst& mul = f.insts[m];
+      if (mul.op != ir::Op::Mul || uses[m] != 1 || mul.width != in.width) continue;
+      ir::ValueId a = mul.args[0], b = mul.args[1];
+      if (negated) {
+        ir::Inst neg;
+        neg.op = ir::Op::Neg;
+        neg.width = f.insts[a].width;
+        neg.args = {a};
+        neg.loc = mul.loc;
+        a = Append(f, neg);
+      }
+      ir::Inst& add = f.insts[i];  // Append may have reallocated
+      if (negated) f.insts[add.args[size_t(k)]].dead = true;
+      add.op = ir::Op::Mad;
+      add.args = {a, b, c};
+      f.insts[m].dead = true;
+      changed = true;
+      break;
+    }
+  }
+  if (changed) Reorder(f);
+  return changed;
+}
+
+}  // namespace hlslc::opt

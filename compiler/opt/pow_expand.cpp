@@ -1,0 +1,46 @@
+// pow(x, n) for a small integer literal n becomes a chain of multiplications (binary exponentiation):
+// x^8 = ((x^2)^2)^2, three mul instead of pow's three slots (or log/mul/exp where pow is missing).
+#include <cmath>
+
+#include "compiler/opt/pass.h"
+
+namespace hlslc::opt {
+
+bool PowExpand(ir::Function& f, const PassContext&) {
+  bool changed = false;
+  for (size_t i = 0; i < f.insts.size(); ++i) {
+    if (f.insts[i].dead || f.insts[i].op != ir::Op::Pow) continue;
+    const ir::Inst& e = f.insts[f.insts[i].args[1]];
+    if (e.op != ir::Op::Const) continue;
+    float n = e.f[0];
+    if (n != std::floor(n) || n < 1 || n > 16) continue;
+    ir::ValueId x = f.insts[i].args[0];
+    SourceLoc loc = f.insts[i].loc;
+    auto mul = [&](ir::ValueId a, ir::ValueId b) {
+      ir::Inst m;
+      m.op = ir::Op::Mul;
+      m.width = 1;
+      m.args = {a, b};
+      m.loc = loc;
+      return Append(f, m);
+    };
+    int k = int(n);
+    ir::ValueId result = 0, square = x;
+    bool have = false;
+    while (k) {
+      if (k & 1) {
+        result = have ? mul(result, square) : square;
+        have = true;
+      }
+      k >>= 1;
+      if (k) square = mul(square, square);
+    }
+    ReplaceUses(f, ir::ValueId(i), result);
+    f.insts[i].dead = true;
+    changed = true;
+  }
+  if (changed) Reorder(f);
+  return changed;
+}
+
+}  // namespace hlslc::opt

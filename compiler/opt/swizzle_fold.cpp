@@ -1,0 +1,130 @@
+// Swizzle merging: x.yzx.zy -> x.xz; compose(a, b, c).y -> b; compose(a, b, c).xy -> compose(a, b) (parts
+// whole and in order); compose(x.x, x.y, x.z) -> x.xyz; and swizzles sink into single-use component-wise
+// operations: (a * b).xyz -> a.xyz * b.xyz, so a float4 result truncated to float3 is computed as float3 and
+// can be fused (mad) and written straight to a float3 output.
+#include "compiler/opt/pass.h"
+
+namespace hlslc::opt {
+
+namespace {
+bool ComponentWise(ir::Op op) {
+  switch (op) {
+    case ir::Op::Neg: case ir::Op::Abs: case ir::Op::Sat: case ir::Op::Frc: case ir::Op::Add: case ir::Op::Mul:
+    case ir::Op::Min: case ir::Op::Max: case ir::Op::Slt: case ir::Op::Sge: case ir::Op::Mad: case ir::Op::Lrp:
+    case ir::Op::Cmp: return true;
+    default: return false;
+  }
+}
+}  // namespace
+
+bool SwizzleFold(ir::Function& f, const PassContext&) {
+  bool changed = false;
+  bool appended = false;
+  std::vector<int> uses = ir::UseCounts(f);
+  size_t n = f.insts.size();
+  for (size_t i = 0; i < n; ++i) {
+    if (f.insts[i].dead) continue;
+    if (f.insts[i].op == ir::Op::Swizzle && ComponentWise(f.insts[f.insts[i].args[0]].op) &&
+        uses[f.insts[i].args[0]] == 1 && f.insts[i].width < f.insts[f.insts[i].args[0]].width) {
+      ir::ValueId x = f.insts[i].args[0];
+      ir::Inst op = f.insts[x];
+      std::array<uint8_t, 4> swz = f.insts[i].swz;
+      int width = f.insts[i].width;
+      std::vector<ir::ValueId> args;
+      for (ir::ValueId a : op.args) {
+        if (f.insts[a].width == 1) {
+          args.push_back(a);
+          continue;
+        }
+        ir::Inst s;
+        s.op = ir::Op::Swizzle;
+        s.width = uint8_t(width);
+        s.swz = swz;
+        s.args = {a};
+        s.loc = op.loc;
+        args.push_back(Append(f, s));
+      }
+      ir::Inst& in = f.insts[i];
+      in.op = op.op;
+      in.args = args;
+      in.loc = op.loc;
+      f.insts[x].dead = true;
+      changed = appended = true;
+      continue;
+    }
+    ir::Inst& in = f.insts[i];
+    if (in.op == ir::Op::Swizzle) {
+      const ir::Inst& src = f.insts[in.args[0]];
+      if (src.op == ir::Op::Swizzle) {
+        for (int k = 0; k < in.width; ++k) in.swz[size_t(k)] = src.swz[in.swz[size_t(k)]];
+        in.args[0] = src.args[0];
+        changed = true;
+      } else if (src.op == ir::Op::Compose) {
+        // Which part does each selected component come from?
+        std::vector<std::pair<ir::ValueId, uint8_t>> picks;
+        for (int k = 0; k < in.width; ++k) {
+          int c = in.swz[size_t(k)];
+          for (ir::ValueId part : src.args) {
+            int w = f.insts[part].width;
+            if (c < w) {
+              picks.push_back({part, uint8_t(c)});
+              break;
+            }
+            c -= w;
+          }
+        }
+        bool samePart = true;
+        for (auto& p : picks) samePart = samePart && p.first == picks[0].first;
+        if (samePart && picks.size() == size_t(in.width)) {
+          in.args[0] = picks[0].first;
+          for (int k = 0; k < in.width; ++k) in.swz[size_t(k)] = picks[size_t(k)].second;
+          changed = true;
+        } else if (picks.size() == size_t(in.width)) {
+          // whole parts in order: compose(a, b, c, d).xyz -> compose(a, b, c)
+          std::vector<ir::ValueId> parts;
+          size_t k = 0;
+          bool whole = true;
+          while (whole && k < picks.size()) {
+            ir::ValueId part = picks[k].first;
+            int w = f.insts[part].width;
+            for (int c = 0; c < w; ++c)
+              whole = whole && k + size_t(c) < picks.size() && picks[k + size_t(c)].first == part &&
+                      picks[k + size_t(c)].second == c;
+            parts.push_back(part);
+            k += size_t(w);
+          }
+          if (whole && parts.size() > 1 && uses[in.args[0]] == 1) {
+            in.op = ir::Op::Compose;
+            in.args = parts;
+            changed = true;
+          }
+        }
+      }
+    } else if (in.op == ir::Op::Compose) {
+      // All parts are swizzles (or whole copies) of one value -> a single swizzle.
+      ir::ValueId base = UINT32_MAX;
+      std::vector<uint8_t> comps;
+      bool ok = true;
+      for (ir::ValueId part : in.args) {
+        const ir::Inst& p = f.insts[part];
+        ir::ValueId b = p.op == ir::Op::Swizzle ? p.args[0] : part;
+        if (base == UINT32_MAX) base = b;
+        if (b != base) {
+          ok = false;
+          break;
+        }
+        for (int k = 0; k < p.width; ++k) comps.push_back(p.op == ir::Op::Swizzle ? p.swz[size_t(k)] : uint8_t(k));
+      }
+      if (ok && base != UINT32_MAX && comps.size() <= 4) {
+        in.op = ir::Op::Swizzle;
+        in.args = {base};
+        for (size_t k = 0; k < comps.size(); ++k) in.swz[k] = comps[k];
+        changed = true;
+      }
+    }
+  }
+  if (appended) Reorder(f);
+  return changed;
+}
+
+}  // namespace hlslc::opt

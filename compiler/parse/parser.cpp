@@ -1,0 +1,917 @@
+// Grammar (informal):
+//   unit       := { struct | typedef | technique | declaration | function | ';' }
+//   declaration:= modifiers type declarator { ',' declarator } ';'
+//   declarator := ID [ '[' int ']' ] [ ':' SEMANTIC | ':' register '(' REG ')' ] [ annotations ] [ '=' init ]
+//   function   := modifiers type ID '(' params ')' [ ':' SEMANTIC ] ( block | ';' )
+//   technique  := technique [ID] [annotations] '{' { pass } '}'
+//   pass       := pass [ID] [annotations] '{' { state-assignment } '}'
+#include "compiler/parse/parser.h"
+
+#include <fmt/format.h>
+
+#include <cctype>
+#include <map>
+#include <set>
+
+namespace hlslc {
+
+using namespace ast;
+
+bool IsBuiltinTypeName(const std::string& n) {
+  static const std::set<std::string> kObjects = {
+      "void", "texture", "texture1D", "texture2D", "texture3D", "textureCUBE", "Texture", "Texture2D",
+      "sampler", "sampler1D", "sampler2D", "sampler3D", "samplerCUBE", "sampler_state", "SamplerState", "string",
+      "vector", "matrix", "dword", "uint", "double", "min16float", "min10float", "min16int", "min12int", "min16uint"};
+  if (kObjects.count(n)) return true;
+  for (const char* base : {"float", "half", "int", "bool", "uint", "double", "dword"}) {
+    size_t len = std::char_traits<char>::length(base);
+    if (n.compare(0, len, base) != 0) continue;
+    std::string rest = n.substr(len);
+    if (rest.empty()) return true;
+    if (rest.size() == 1 && rest[0] >= '1' && rest[0] <= '4') return true;
+    if (rest.size() == 3 && rest[0] >= '1' && rest[0] <= '4' && rest[1] == 'x' && rest[2] >= '1' && rest[2] <= '4')
+      return true;
+  }
+  return false;
+}
+
+namespace {
+
+bool IEquals(const std::string& a, const char* b) {
+  size_t n = std::char_traits<char>::length(b);
+  if (a.size() != n) return false;
+  for (size_t i = 0; i < n; ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) != b[i]) return false;
+  return true;
+}
+
+struct ParseError {};
+
+class Parser {
+ public:
+  Parser(const std::vector<Token>& toks, DiagEngine& diags) : t_(toks), diags_(diags) {}
+
+  TranslationUnit Run() {
+    while (!AtEnd()) {
+      if (diags_.TooMany()) break;
+      size_t before = pos_;
+      if (!TopLevelItem()) Sync(true);
+      if (pos_ == before) ++pos_;  // always progress
+    }
+    return std::move(unit_);
+  }
+
+ private:
+  // ---- token helpers ----
+  const Token& Peek(size_t k = 0) const { return t_[std::min(pos_ + k, t_.size() - 1)]; }
+  bool AtEnd() const { return Peek().kind == TokenKind::End; }
+  bool Is(const char* p, size_t k = 0) const { return Peek(k).Is(p); }
+  bool Accept(const char* p) {
+    if (Is(p)) {
+      ++pos_;
+      return true;
+    }
+    return false;
+  }
+  const Token& Advance() {
+    const Token& tok = Peek();
+    if (!AtEnd()) ++pos_;
+    return tok;
+  }
+  bool Unexpected() {
+    const Token& tok = Peek();
+    if (!reported_) {
+      if (tok.kind == TokenKind::End)
+        diags_.Error(tok.loc, 3000, "syntax error: unexpected end of file");
+      else
+        diags_.Error(tok.loc, 3000, fmt::format("syntax error: unexpected token '{}'", tok.text));
+    }
+    reported_ = true;
+    return false;
+  }
+  bool Expect(const char* p) {
+    if (Accept(p)) return true;
+    return Unexpected();
+  }
+  // Skip to the end of the broken statement or block.
+  void Sync(bool topLevel) {
+    int depth = 0;
+    while (!AtEnd()) {
+      if (Is("{")) ++depth;
+      if (Is("}")) {
+        if (depth == 0) {
+          if (topLevel) ++pos_;
+          break;
+        }
+        if (--depth == 0 && topLevel) {
+          ++pos_;
+          Accept(";");
+          break;
+        }
+      }
+      if (Is(";") && depth == 0) {
+        ++pos_;
+        break;
+      }
+      ++pos_;
+    }
+    reported_ = false;
+  }
+  void HandlePragmas() {
+    while (Peek().kind == TokenKind::Pragma) {
+      rowMajor_ = Peek().text == "row_major";
+      ++pos_;
+    }
+  }
+
+  // ---- types ----
+  bool IsTypeName(const Token& tok) const {
+    return tok.kind == TokenKind::Identifier &&
+           (IsBuiltinTypeName(tok.text) || structs_.count(tok.text) || typedefs_.count(tok.text));
+  }
+  bool IsModifier(const Token& tok) const {
+    static const std::set<std::string> kMods = {"static", "const", "uniform", "extern", "shared", "volatile",
+                                                "row_major", "column_major", "in", "out", "inout", "inline",
+                                                "precise", "nointerpolation", "linear", "centroid"};
+    return tok.kind == TokenKind::Identifier && kMods.count(tok.text);
+  }
+  uint32_t Modifiers() {
+    uint32_t m = 0;
+    while (IsModifier(Peek())) {
+      const std::string& s = Advance().text;
+      if (s == "static") m |= kStatic;
+      else if (s == "const") m |= kConst;
+      else if (s == "uniform") m |= kUniform;
+      else if (s == "extern") m |= kExtern;
+      else if (s == "shared") m |= kShared;
+      else if (s == "volatile") m |= kVolatile;
+      else if (s == "row_major") m |= kRowMajor;
+      else if (s == "column_major") m |= kColumnMajor;
+      else if (s == "in") m |= kIn;
+      else if (s == "out") m |= kOut;
+      else if (s == "inout") m |= kIn | kOut;
+      else if (s == "inline") m |= kInline;
+      else if (s == "precise") m |= kPrecise;
+    }
+    return m;
+  }
+  // type := builtin | struct-name | 'struct' ID | vector '<' T ',' N '>' | matrix '<' T ',' R ',' C '>'
+  bool Type(std::string& name, SourceLoc& loc) {
+    if (Is("struct")) Advance();
+    const Token& tok = Peek();
+    loc = tok.loc;
+    if (!IsTypeName(tok)) return Unexpected();
+    Advance();
+    name = tok.text;
+    if (auto it = typedefs_.find(name); it != typedefs_.end()) name = it->second;
+    if ((name == "vector" || name == "matrix") && Accept("<")) {
+      std::string base = Peek().text;
+      if (!IsBuiltinTypeName(base)) return Unexpected();
+      Advance();
+      std::vector<std::string> dims;
+      while (Accept(",")) {
+        if (Peek().kind != TokenKind::IntLit) return Unexpected();
+        dims.push_back(Advance().text);
+      }
+      if (!Expect(">")) return false;
+      if (name == "vector" && dims.size() == 1) name = base + dims[0];
+      else if (name == "matrix" && dims.size() == 2) name = base + dims[0] + "x" + dims[1];
+      else return Unexpected();
+    } else if (name == "vector") {
+      name = "float4";
+    } else if (name == "matrix") {
+      name = "float4x4";
+    }
+    if ((name == "texture" || name == "sampler" || name.rfind("sampler", 0) == 0) && Is("<")) {
+      // texture<float4> / sampler<...>: template argument ignored
+      while (!AtEnd() && !Accept(">")) Advance();
+    }
+    return true;
+  }
+
+  // ---- annotations, semantics ----
+  bool Annotations(std::vector<Annotation>& out) {
+    if (!Accept("<")) return true;
+    while (!Is(">") && !AtEnd()) {
+      Annotation a;
+      std::string t;
+      SourceLoc tl;
+      Modifiers();
+      if (!Type(t, tl)) return false;
+      a.type = t;
+      if (Peek().kind != TokenKind::Identifier) return Unexpected();
+      a.loc = Peek().loc;
+      a.name = Advance().text;
+      if (!Expect("=")) return false;
+      if (Is("{")) a.value = InitList();
+      else a.value = Conditional();
+      if (!a.value) return false;
+      if (!Expect(";")) return false;
+      out.push_back(std::move(a));
+    }
+    return Expect(">");
+  }
+  bool ColonSuffix(std::string& semantic, SourceLoc& semLoc, std::string* reg, SourceLoc* regLoc) {
+    while (Accept(":")) {
+      if (Is("register")) {
+        Advance();
+        if (!Expect("(")) return false;
+        if (Peek().kind != TokenKind::Identifier) return Unexpected();
+        if (regLoc) *regLoc = Peek().loc;
+        std::string r = Advance().text;
+        if (Accept(",")) r = Advance().text;  // register(ps, c0)
+        if (reg) *reg = r;
+        if (!Expect(")")) return false;
+        continue;
+      }
+      if (Peek().kind != TokenKind::Identifier) return Unexpected();
+      semLoc = Peek().loc;
+      semantic = Advance().text;
+    }
+    return true;
+  }
+
+  // ---- top level ----
+  bool TopLevelItem() {
+    HandlePragmas();
+    if (AtEnd()) return true;
+    if (Accept(";")) return true;
+    const Token& tok = Peek();
+    if (tok.kind == TokenKind::Identifier && (IEquals(tok.text, "technique") || tok.text == "technique9" ||
+                                              tok.text == "technique10" || tok.text == "technique11"))
+      return TechniqueDecl();
+    if (tok.Is("struct") && Peek(1).kind == TokenKind::Identifier && (Peek(2).Is("{"))) return StructDef();
+    if (tok.Is("typedef")) return TypedefDecl();
+    return DeclOrFunction();
+  }
+
+  bool TypedefDecl() {
+    Advance();
+    Modifiers();
+    Typedef td;
+    if (!Type(td.typeName, td.loc)) return false;
+    if (Peek().kind != TokenKind::Identifier) return Unexpected();
+    td.name = Advance().text;
+    typedefs_[td.name] = td.typeName;
+    unit_.typedefs.push_back(td);
+    unit_.order.push_back({TopKind::Typedef, unit_.typedefs.size() - 1});
+    return Expect(";");
+  }
+
+  bool StructDef() {
+    Advance();
+    StructDecl s;
+    s.loc = Peek().loc;
+    s.name = Advance().text;
+    structs_.insert(s.name);
+    if (!Expect("{")) return false;
+    while (!Is("}") && !AtEnd()) {
+      VarDecl base;
+      base.mods = Modifiers();
+      if (!Type(base.typeName, base.typeLoc)) {
+        Sync(false);
+        continue;
+      }
+      do {
+        VarDecl f;
+        f.mods = base.mods;
+        f.typeName = base.typeName;
+        f.typeLoc = base.typeLoc;
+        f.packRowMajor = rowMajor_;
+        if (Peek().kind != TokenKind::Identifier) {
+          Unexpected();
+          break;
+        }
+        f.loc = Peek().loc;
+        f.name = Advance().text;
+        if (Accept("[")) {
+          if (Peek().kind != TokenKind::IntLit) {
+            Unexpected();
+            break;
+          }
+          f.arraySize = int(std::strtol(Advance().text.c_str(), nullptr, 0));
+          if (!Expect("]")) break;
+        }
+        if (!ColonSuffix(f.semantic, f.semLoc, nullptr, nullptr)) break;
+        s.fields.push_back(std::move(f));
+      } while (Accept(","));
+      if (!Expect(";")) Sync(false);
+    }
+    if (!Expect("}")) return false;
+    Accept(";");
+    unit_.structs.push_back(std::move(s));
+    unit_.order.push_back({TopKind::Struct, unit_.structs.size() - 1});
+    return true;
+  }
+
+  bool StateAssignment(StateAssign& s) {
+    if (Peek().kind != TokenKind::Identifier) return Unexpected();
+    s.loc = Peek().loc;
+    s.name = Advance().text;
+    if (Accept("[")) {
+      if (Peek().kind != TokenKind::IntLit) return Unexpected();
+      s.index = int(std::strtol(Advance().text.c_str(), nullptr, 0));
+      if (!Expect("]")) return false;
+    }
+    if (!Expect("=")) return false;
+    if (Is("compile")) {
+      Advance();
+      s.isCompile = true;
+      if (Peek().kind != TokenKind::Identifier) return Unexpected();
+      s.profileLoc = Peek().loc;
+      s.profile = Advance().text;
+      if (Peek().kind != TokenKind::Identifier) return Unexpected();
+      s.funcLoc = Peek().loc;
+      s.func = Advance().text;
+      if (!Expect("(")) return false;
+      if (!Is(")")) {
+        do {
+          auto e = Assignment();
+          if (!e) return false;
+          s.compileArgs.push_back(std::move(e));
+        } while (Accept(","));
+      }
+      if (!Expect(")")) return false;
+    } else if (Is("<") && Peek(1).kind == TokenKind::Identifier && Peek(2).Is(">")) {
+      Advance();
+      s.isRef = true;
+      s.refName = Advance().text;
+      Advance();
+    } else if (Is("(") && Peek(1).kind == TokenKind::Identifier && Peek(2).Is(")")) {
+      Advance();
+      s.isRef = true;
+      s.refName = Advance().text;
+      Advance();
+    } else {
+      s.value = Is("{") ? InitList() : Assignment();
+      if (!s.value) return false;
+    }
+    return Expect(";");
+  }
+
+  bool TechniqueDecl() {
+    Technique tech;
+    tech.loc = Advance().loc;
+    if (Peek().kind == TokenKind::Identifier) tech.name = Advance().text;
+    if (!Annotations(tech.annotations)) return false;
+    if (!Expect("{")) return false;
+    while (!Is("}") && !AtEnd()) {
+      if (!(Peek().kind == TokenKind::Identifier && IEquals(Peek().text, "pass"))) {
+        Unexpected();
+        Sync(false);
+        continue;
+      }
+      Pass p;
+      p.loc = Advance().loc;
+      if (Peek().kind == TokenKind::Identifier) p.name = Advance().text;
+      if (!Annotations(p.annotations) || !Expect("{")) {
+        Sync(false);
+        continue;
+      }
+      while (!Is("}") && !AtEnd()) {
+        StateAssign s;
+        if (!StateAssignment(s)) {
+          Sync(false);
+          continue;
+        }
+        // "Passes ignore all but the last assignment" to one state.
+        bool replaced = false;
+        for (auto& old : p.states)
+          if (IEquals(old.name, "") || (old.index == s.index && old.name.size() == s.name.size() &&
+                                        std::equal(old.name.begin(), old.name.end(), s.name.begin(),
+                                                   [](char a, char b) { return std::tolower(a) == std::tolower(b); }))) {
+            old = std::move(s);
+            replaced = true;
+            break;
+          }
+        if (!replaced) p.states.push_back(std::move(s));
+      }
+      Expect("}");
+      tech.passes.push_back(std::move(p));
+    }
+    if (!Expect("}")) return false;
+    Accept(";");
+    unit_.techniques.push_back(std::move(tech));
+    unit_.order.push_back({TopKind::Technique, unit_.techniques.size() - 1});
+    return true;
+  }
+
+  bool DeclOrFunction() {
+    uint32_t mods = Modifiers();
+    std::string typeName;
+    SourceLoc typeLoc;
+    if (!Type(typeName, typeLoc)) return false;
+    if (Peek().kind != TokenKind::Identifier) return Unexpected();
+    if (Is("(", 1)) return Function(mods, typeName, typeLoc);
+    VarDecl base;
+    base.mods = mods;
+    base.typeName = typeName;
+    base.typeLoc = typeLoc;
+    std::vector<VarDecl> decls;
+    if (!Declarators(base, decls, true)) return false;
+    for (auto& d : decls) {
+      unit_.vars.push_back(std::move(d));
+      unit_.order.push_back({TopKind::Var, unit_.vars.size() - 1});
+    }
+    return true;
+  }
+
+  bool Declarators(const VarDecl& base, std::vector<VarDecl>& out, bool global) {
+    do {
+      VarDecl d;
+      d.mods = base.mods;
+      d.typeName = base.typeName;
+      d.typeLoc = base.typeLoc;
+      d.packRowMajor = rowMajor_;
+      if (Peek().kind != TokenKind::Identifier) return Unexpected();
+      d.loc = Peek().loc;
+      d.name = Advance().text;
+      if (Accept("[")) {
+        if (Is("]")) {
+          d.arraySize = 0;
+        } else {
+          auto size = Conditional();
+          if (!size) return false;
+          if (size->kind != ExprKind::IntLit) {
+            diags_.Error(size->loc, 3058, "array dimensions must be literal scalar expressions");
+            d.arraySize = 1;
+          } else {
+            d.arraySize = int(size->ival);
+          }
+        }
+        if (!Expect("]")) return false;
+      }
+      if (!ColonSuffix(d.semantic, d.semLoc, &d.reg, &d.regLoc)) return false;
+      if (global && !Annotations(d.annotations)) return false;
+      if (Accept("=")) {
+        if (Is("sampler_state") && Is("{", 1)) {
+          Advance();
+          Advance();
+          d.samplerState = true;
+          while (!Is("}") && !AtEnd()) {
+            StateAssign s;
+            if (!StateAssignment(s)) {
+              Sync(false);
+              continue;
+            }
+            d.states.push_back(std::move(s));
+          }
+          if (!Expect("}")) return false;
+        } else if (Is("{")) {
+          d.init = InitList();
+          if (!d.init) return false;
+        } else {
+          d.init = Assignment();
+          if (!d.init) return false;
+        }
+      }
+      out.push_back(std::move(d));
+    } while (Accept(","));
+    return Expect(";");
+  }
+
+  bool Function(uint32_t mods, const std::string& retType, SourceLoc retLoc) {
+    (void)mods;
+    FuncDecl f;
+    f.retType = retType;
+    f.retLoc = retLoc;
+    f.loc = Peek().loc;
+    f.name = Advance().text;
+    Expect("(");
+    if (!Is(")") && !(Is("void") && Is(")", 1))) {
+      do {
+        Param p;
+        p.mods = Modifiers();
+        p.packRowMajor = rowMajor_;
+        if (!Type(p.typeName, p.typeLoc)) return false;
+        if (Peek().kind != TokenKind::Identifier) return Unexpected();
+        p.loc = Peek().loc;
+        p.name = Advance().text;
+        if (Accept("[")) {
+          if (Peek().kind != TokenKind::IntLit) return Unexpected();
+          p.arraySize = int(std::strtol(Advance().text.c_str(), nullptr, 0));
+          if (!Expect("]")) return false;
+        }
+        if (!ColonSuffix(p.semantic, p.semLoc, nullptr, nullptr)) return false;
+        if (Accept("=")) {
+          p.defaultValue = Conditional();
+          if (!p.defaultValue) return false;
+        }
+        f.params.push_back(std::move(p));
+      } while (Accept(","));
+    } else if (Is("void")) {
+      Advance();
+    }
+    if (!Expect(")")) return false;
+    if (!ColonSuffix(f.semantic, f.semLoc, nullptr, nullptr)) return false;
+    if (Accept(";")) {
+      unit_.funcs.push_back(std::move(f));
+      unit_.order.push_back({TopKind::Func, unit_.funcs.size() - 1});
+      return true;
+    }
+    if (!Is("{")) return Unexpected();
+    f.body = Block();
+    unit_.funcs.push_back(std::move(f));
+    unit_.order.push_back({TopKind::Func, unit_.funcs.size() - 1});
+    return true;
+  }
+
+  // ---- statements ----
+  StmtPtr Block() {
+    auto s = std::make_unique<Stmt>();
+    s->kind = StmtKind::Block;
+    s->loc = Peek().loc;
+    Expect("{");
+    while (!Is("}") && !AtEnd()) {
+      if (diags_.TooMany()) break;
+      size_t before = pos_;
+      auto st = Statement();
+      if (st) s->body.push_back(std::move(st));
+      else Sync(false);
+      if (pos_ == before) ++pos_;
+    }
+    Expect("}");
+    reported_ = false;
+    return s;
+  }
+
+  bool StartsDecl() const {
+    size_t k = 0;
+    while (IsModifier(Peek(k))) ++k;
+    if (Peek(k).Is("struct")) return true;
+    if (!IsTypeName(Peek(k))) return false;
+    // `float4(1,2,3,4);` is an expression; `float4 x` and `vector<float,3> x` are declarations
+    return Peek(k + 1).kind == TokenKind::Identifier || Peek(k + 1).Is("<");
+  }
+
+  StmtPtr Statement() {
+    HandlePragmas();
+    auto s = std::make_unique<Stmt>();
+    s->loc = Peek().loc;
+    if (Is("{")) return Block();
+    if (Accept(";")) return s;
+    if (Is("return")) {
+      Advance();
+      s->kind = StmtKind::Return;
+      if (!Is(";")) {
+        s->expr = Expression();
+        if (!s->expr) return nullptr;
+      }
+      if (!Expect(";")) return nullptr;
+      return s;
+    }
+    if (Is("if")) {
+      Advance();
+      s->kind = StmtKind::If;
+      if (!Expect("(")) return nullptr;
+      s->expr = Expression();
+      if (!s->expr || !Expect(")")) return nullptr;
+      auto then = Statement();
+      if (!then) return nullptr;
+      s->body.push_back(std::move(then));
+      if (Accept("else")) {
+        auto els = Statement();
+        if (!els) return nullptr;
+        s->body.push_back(std::move(els));
+      }
+      return s;
+    }
+    if (Is("while")) {
+      Advance();
+      s->kind = StmtKind::While;
+      if (!Expect("(")) return nullptr;
+      s->expr = Expression();
+      if (!s->expr || !Expect(")")) return nullptr;
+      auto body = Statement();
+      if (!body) return nullptr;
+      s->body.push_back(std::move(body));
+      return s;
+    }
+    if (Is("do")) {
+      Advance();
+      s->kind = StmtKind::Do;
+      auto body = Statement();
+      if (!body) return nullptr;
+      s->body.push_back(std::move(body));
+      if (!Expect("while") || !Expect("(")) return nullptr;
+      s->expr = Expression();
+      if (!s->expr || !Expect(")") || !Expect(";")) return nullptr;
+      return s;
+    }
+    if (Is("for")) {
+      Advance();
+      s->kind = StmtKind::For;
+      if (!Expect("(")) return nullptr;
+      if (!Is(";")) {
+        s->init = StartsDecl() ? DeclStatement() : ExprStatement();
+        if (!s->init) return nullptr;
+      } else {
+        Advance();
+      }
+      if (!Is(";")) {
+        s->expr = Expression();
+        if (!s->expr) return nullptr;
+      }
+      if (!Expect(";")) return nullptr;
+      if (!Is(")")) {
+        s->step = Expression();
+        if (!s->step) return nullptr;
+      }
+      if (!Expect(")")) return nullptr;
+      auto body = Statement();
+      if (!body) return nullptr;
+      s->body.push_back(std::move(body));
+      return s;
+    }
+    if (Is("break") || Is("continue") || Is("discard")) {
+      s->kind = Is("break") ? StmtKind::Break : Is("continue") ? StmtKind::Continue : StmtKind::Discard;
+      Advance();
+      if (!Expect(";")) return nullptr;
+      return s;
+    }
+    if (Peek().Is("[")) {  // attributes like [unroll], [loop]
+      while (!AtEnd() && !Accept("]")) Advance();
+      return Statement();
+    }
+    if (StartsDecl()) return DeclStatement();
+    return ExprStatement();
+  }
+
+  StmtPtr DeclStatement() {
+    auto s = std::make_unique<Stmt>();
+    s->kind = StmtKind::Decl;
+    s->loc = Peek().loc;
+    VarDecl base;
+    base.mods = Modifiers();
+    if (!Type(base.typeName, base.typeLoc)) return nullptr;
+    if (!Declarators(base, s->decls, false)) return nullptr;
+    return s;
+  }
+
+  StmtPtr ExprStatement() {
+    auto s = std::make_unique<Stmt>();
+    s->kind = StmtKind::Expr;
+    s->loc = Peek().loc;
+    s->expr = Expression();
+    if (!s->expr || !Expect(";")) return nullptr;
+    return s;
+  }
+
+  // ---- expressions ----
+  ExprPtr Make(ExprKind k, SourceLoc loc, std::string op = {}) {
+    auto e = std::make_unique<Expr>();
+    e->kind = k;
+    e->loc = loc;
+    e->op = std::move(op);
+    return e;
+  }
+  static SourceLoc Span(SourceLoc a, const SourceLoc& b) {
+    if (a.line == b.line && a.file == b.file && b.endCol > a.endCol) a.endCol = b.endCol;
+    return a;
+  }
+  ExprPtr InitList() {
+    auto e = Make(ExprKind::InitList, Peek().loc);
+    Expect("{");
+    while (!Is("}") && !AtEnd()) {
+      auto el = Is("{") ? InitList() : Assignment();
+      if (!el) return nullptr;
+      e->args.push_back(std::move(el));
+      if (!Accept(",")) break;
+    }
+    e->loc = Span(e->loc, Peek().loc);
+    if (!Expect("}")) return nullptr;
+    return e;
+  }
+  ExprPtr Expression() {
+    auto e = Assignment();
+    while (e && Is(",")) {
+      auto loc = Advance().loc;
+      auto rhs = Assignment();
+      if (!rhs) return nullptr;
+      auto c = Make(ExprKind::Binary, loc, ",");
+      c->args.push_back(std::move(e));
+      c->args.push_back(std::move(rhs));
+      e = std::move(c);
+    }
+    return e;
+  }
+  ExprPtr Assignment() {
+    auto lhs = Conditional();
+    if (!lhs) return nullptr;
+    static const char* kOps[] = {"=", "+=", "-=", "*=", "/=", "%=", "&=", "|=", "^=", "<<=", ">>="};
+    for (const char* op : kOps) {
+      if (Is(op)) {
+        SourceLoc loc = Advance().loc;
+        auto rhs = Assignment();
+        if (!rhs) return nullptr;
+        auto e = Make(ExprKind::Assign, Span(lhs->loc, rhs->loc), op);
+        (void)loc;
+        e->args.push_back(std::move(lhs));
+        e->args.push_back(std::move(rhs));
+        return e;
+      }
+    }
+    return lhs;
+  }
+  ExprPtr Conditional() {
+    auto c = Binary(0);
+    if (!c || !Is("?")) return c;
+    SourceLoc loc = Advance().loc;
+    auto a = Assignment();
+    if (!a || !Expect(":")) return nullptr;
+    auto b = Conditional();
+    if (!b) return nullptr;
+    auto e = Make(ExprKind::Ternary, Span(c->loc, b->loc));
+    (void)loc;
+    e->args.push_back(std::move(c));
+    e->args.push_back(std::move(a));
+    e->args.push_back(std::move(b));
+    return e;
+  }
+  static int Prec(const Token& tok) {
+    if (tok.kind != TokenKind::Punct) return -1;
+    static const std::pair<const char*, int> kTable[] = {{"||", 1}, {"&&", 2}, {"|", 3},  {"^", 4},  {"&", 5},
+                                                         {"==", 6}, {"!=", 6}, {"<", 7},  {">", 7},  {"<=", 7},
+                                                         {">=", 7}, {"<<", 8}, {">>", 8}, {"+", 9},  {"-", 9},
+                                                         {"*", 10}, {"/", 10}, {"%", 10}};
+    for (auto& [o, p] : kTable)
+      if (tok.text == o) return p;
+    return -1;
+  }
+  ExprPtr Binary(int minPrec) {
+    auto lhs = Unary();
+    while (lhs) {
+      int p = Prec(Peek());
+      if (p < 0 || p < minPrec) break;
+      Token op = Advance();
+      auto rhs = Binary(p + 1);
+      if (!rhs) return nullptr;
+      auto e = Make(ExprKind::Binary, Span(lhs->loc, rhs->loc), op.text);
+      e->args.push_back(std::move(lhs));
+      e->args.push_back(std::move(rhs));
+      lhs = std::move(e);
+    }
+    return lhs;
+  }
+  ExprPtr Unary() {
+    const Token& tok = Peek();
+    if (tok.Is("-") || tok.Is("+") || tok.Is("!") || tok.Is("~")) {
+      SourceLoc loc = Advance().loc;
+      auto operand = Unary();
+      if (!operand) return nullptr;
+      auto e = Make(ExprKind::Unary, Span(loc, operand->loc), tok.text);
+      e->args.push_back(std::move(operand));
+      return e;
+    }
+    if (tok.Is("++") || tok.Is("--")) {
+      std::string op = tok.text;
+      SourceLoc loc = Advance().loc;
+      auto operand = Unary();
+      if (!operand) return nullptr;
+      auto e = Make(ExprKind::PreIncDec, Span(loc, operand->loc), op);
+      e->args.push_back(std::move(operand));
+      return e;
+    }
+    // cast: '(' type ')' unary
+    if (tok.Is("(")) {
+      size_t k = 1;
+      while (IsModifier(Peek(k))) ++k;
+      if (IsTypeName(Peek(k)) && (Peek(k + 1).Is(")") || Peek(k + 1).Is("<") || Peek(k + 1).Is("["))) {
+        SourceLoc loc = Advance().loc;
+        Modifiers();
+        std::string typeName;
+        SourceLoc typeLoc;
+        if (!Type(typeName, typeLoc)) return nullptr;
+        if (Accept("[")) {  // (float[2]) casts are not supported by sema; keep the syntax error clear
+          return Unexpected(), nullptr;
+        }
+        if (!Expect(")")) return nullptr;
+        auto operand = Unary();
+        if (!operand) return nullptr;
+        auto e = Make(ExprKind::Cast, Span(loc, operand->loc), typeName);
+        e->args.push_back(std::move(operand));
+        return e;
+      }
+    }
+    return Postfix();
+  }
+  ExprPtr Postfix() {
+    auto e = Primary();
+    while (e) {
+      if (Is(".")) {
+        Advance();
+        if (Peek().kind != TokenKind::Identifier) return Unexpected(), nullptr;
+        const Token& m = Advance();
+        auto x = Make(ExprKind::Member, Span(e->loc, m.loc), m.text);
+        x->args.push_back(std::move(e));
+        e = std::move(x);
+      } else if (Is("[")) {
+        Advance();
+        auto idx = Expression();
+        if (!idx) return nullptr;
+        SourceLoc close = Peek().loc;
+        if (!Expect("]")) return nullptr;
+        auto x = Make(ExprKind::Index, Span(e->loc, close));
+        x->args.push_back(std::move(e));
+        x->args.push_back(std::move(idx));
+        e = std::move(x);
+      } else if (Is("++") || Is("--")) {
+        const Token& op = Advance();
+        auto x = Make(ExprKind::PostIncDec, Span(e->loc, op.loc), op.text);
+        x->args.push_back(std::move(e));
+        e = std::move(x);
+      } else {
+        break;
+      }
+    }
+    return e;
+  }
+  bool Args(Expr& call) {
+    Expect("(");
+    if (!Is(")")) {
+      do {
+        auto a = Assignment();
+        if (!a) return false;
+        call.args.push_back(std::move(a));
+      } while (Accept(","));
+    }
+    call.loc = Span(call.loc, Peek().loc);
+    return Expect(")");
+  }
+  ExprPtr Primary() {
+    const Token& tok = Peek();
+    switch (tok.kind) {
+      case TokenKind::IntLit: {
+        Advance();
+        auto e = Make(ExprKind::IntLit, tok.loc);
+        e->ival = std::strtoll(tok.text.c_str(), nullptr, 0);
+        return e;
+      }
+      case TokenKind::FloatLit: {
+        Advance();
+        auto e = Make(ExprKind::FloatLit, tok.loc);
+        e->fval = std::strtod(tok.text.c_str(), nullptr);
+        e->halfLit = !tok.text.empty() && (tok.text.back() == 'h' || tok.text.back() == 'H');
+        return e;
+      }
+      case TokenKind::String: {
+        Advance();
+        auto e = Make(ExprKind::StringLit, tok.loc, tok.text);
+        return e;
+      }
+      case TokenKind::Identifier: {
+        if (tok.text == "true" || tok.text == "false") {
+          Advance();
+          auto e = Make(ExprKind::BoolLit, tok.loc);
+          e->ival = tok.text == "true";
+          return e;
+        }
+        if (IsTypeName(tok)) {
+          std::string typeName;
+          SourceLoc loc;
+          if (!Type(typeName, loc)) return nullptr;
+          if (!Is("(")) return Unexpected(), nullptr;
+          auto e = Make(ExprKind::Construct, tok.loc, typeName);
+          if (!Args(*e)) return nullptr;
+          return e;
+        }
+        Advance();
+        if (Is("(")) {
+          auto e = Make(ExprKind::Call, tok.loc, tok.text);
+          if (!Args(*e)) return nullptr;
+          return e;
+        }
+        return Make(ExprKind::Ident, tok.loc, tok.text);
+      }
+      case TokenKind::Punct:
+        if (tok.Is("(")) {
+          Advance();
+          auto e = Expression();
+          if (!e || !Expect(")")) return nullptr;
+          return e;
+        }
+        break;
+      default: break;
+    }
+    Unexpected();
+    return nullptr;
+  }
+
+  const std::vector<Token>& t_;
+  DiagEngine& diags_;
+  size_t pos_ = 0;
+  bool reported_ = false;
+  bool rowMajor_ = false;
+  std::set<std::string> structs_;
+  std::map<std::string, std::string> typedefs_;
+  TranslationUnit unit_;
+};
+
+}  // namespace
+
+TranslationUnit Parse(const std::vector<Token>& tokens, DiagEngine& diags) {
+  Parser p(tokens, diags);
+  return p.Run();
+}
+
+}  // namespace hlslc

@@ -1,0 +1,829 @@
+// Lowering, part 1: the entry point's signature, declarations, statements, conversions and inlined calls.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cctype>
+
+#include "compiler/sema/lowerer.h"
+
+namespace hlslc::sema {
+
+using ast::ExprKind;
+using ast::StmtKind;
+
+int RegistersFor(const Type& t, bool rowMajor) {
+  switch (t.cls) {
+    case Class::Scalar:
+    case Class::Vector:
+    case Class::Object: return 1;
+    case Class::Matrix: return rowMajor ? t.rows : t.cols;
+    case Class::Array: return t.arrayLen * (t.elem ? RegistersFor(*t.elem, rowMajor) : 1);
+    case Class::Struct: {
+      int n = 0;
+      for (const Field& f : t.st->fields) n += RegistersFor(f.type, rowMajor);
+      return n;
+    }
+    default: return 0;
+  }
+}
+
+Lowerer::Lowerer(const ast::TranslationUnit& unit, const EntryRequest& req, DiagEngine& diags)
+    : unit_(unit), req_(req), diags_(diags) {
+  func_.stage = req.stage;
+  func_.name = req.name;
+}
+
+void Lowerer::NotSupported(const SourceLoc& loc, const std::string& what) {
+  diags_.Error(loc, 9001, fmt::format("not supported by hlslc: {}", what));
+}
+
+Type Lowerer::ResolveType(const std::string& name, const SourceLoc& loc, bool rowMajorDefault, uint32_t mods) {
+  (void)rowMajorDefault;
+  (void)mods;
+  Type t = BuiltinType(name);
+  if (!t.IsError()) return t;
+  auto it = structByName_.find(name);
+  if (it != structByName_.end()) {
+    Type s = Type::Make(Class::Struct, Base::Struct, 1, 1);
+    s.st = it->second;
+    return s;
+  }
+  diags_.Error(loc, 3000, fmt::format("unrecognized identifier '{}'", name));
+  return Type::Error();
+}
+
+namespace {
+
+std::string Upper(std::string s) {
+  for (char& c : s) c = char(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// "TEXCOORD1" -> ("TEXCOORD", 1)
+std::pair<std::string, int> SplitSemantic(const std::string& sem) {
+  std::string u = Upper(sem);
+  size_t i = u.size();
+  while (i > 0 && std::isdigit(static_cast<unsigned char>(u[i - 1]))) --i;
+  int index = i < u.size() ? std::atoi(u.c_str() + i) : 0;
+  std::string name = u.substr(0, i);
+  if (name == "SV_POSITION") name = "POSITION";
+  if (name == "SV_TARGET") name = "COLOR";
+  if (name == "SV_DEPTH") name = "DEPTH";
+  return {name, index};
+}
+
+bool ValidSemantic(isa::ShaderType stage, int major, bool input, const std::string& name, int index) {
+  static const char* kUsages[] = {"POSITION", "BLENDWEIGHT", "BLENDINDICES", "NORMAL", "PSIZE", "TEXCOORD", "TANGENT",
+                                  "BINORMAL", "TESSFACTOR", "POSITIONT", "COLOR", "FOG", "DEPTH", "SAMPLE"};
+  bool known = std::find_if(std::begin(kUsages), std::end(kUsages), [&](const char* u) { return name == u; }) !=
+               std::end(kUsages);
+  if (stage == isa::ShaderType::Vertex) {
+    if (input || major >= 3) return known && index < 16;
+    if (name == "POSITION" || name == "PSIZE" || name == "FOG") return index == 0;
+    if (name == "COLOR") return index < 2;
+    if (name == "TEXCOORD") return index < 8;
+    return false;
+  }
+  if (input) {
+    if (major >= 3) return (known && index < 16) || name == "VPOS" || name == "VFACE";
+    if (name == "COLOR") return index < 2;
+    if (name == "TEXCOORD") return index < 8;
+    return false;
+  }
+  if (name == "COLOR") return index < 4;
+  if (name == "DEPTH") return index == 0;
+  return false;
+}
+
+}  // namespace
+
+std::optional<ir::Function> Lowerer::Run() {
+  // Structs first: they may be referenced by anything after them.
+  for (const ast::StructDecl& sd : unit_.structs) {
+    if (structByName_.count(sd.name)) {
+      diags_.Error(sd.loc, 3003, fmt::format("redefinition of '{}'", sd.name));
+      continue;
+    }
+    StructInfo& info = structs_.emplace_back();
+    info.name = sd.name;
+    for (const ast::VarDecl& fd : sd.fields) {
+      Field f;
+      f.name = fd.name;
+      f.type = ResolveType(fd.typeName, fd.typeLoc, fd.packRowMajor, fd.mods);
+      if (fd.arraySize > 0) {
+        Type arr = Type::Make(Class::Array, f.type.base, 1, 1);
+        arr.arrayLen = fd.arraySize;
+        arr.elem = std::make_shared<Type>(f.type);
+        f.type = arr;
+      }
+      f.semantic = fd.semantic;
+      f.offset = info.components;
+      for (const Field& other : info.fields)
+        if (other.name == f.name) diags_.Error(fd.loc, 3003, fmt::format("redefinition of '{}'", f.name));
+      info.components += f.type.Components();
+      info.fields.push_back(f);
+    }
+    structByName_[sd.name] = &info;
+  }
+  for (const ast::VarDecl& v : unit_.vars) {
+    auto [it, inserted] = globals_.emplace(v.name, &v);
+    if (!inserted) diags_.Error(v.loc, 3003, fmt::format("redefinition of '{}'", v.name));
+  }
+  // Entry point: the last definition with a body.
+  const ast::FuncDecl* entry = nullptr;
+  for (const ast::FuncDecl& f : unit_.funcs)
+    if (f.name == req_.name && f.body) entry = &f;
+  if (!entry) {
+    diags_.Error(req_.requestLoc, 3501, fmt::format("'{}': entrypoint not found", req_.name));
+    return std::nullopt;
+  }
+  if (diags_.HasErrors()) return std::nullopt;
+
+  scopes_.emplace_back();
+  // Static globals are variables of the shader, initialised once at the top.
+  for (const ast::VarDecl& v : unit_.vars) {
+    if (!(v.mods & ast::kStatic)) continue;
+    Type t = ResolveType(v.typeName, v.typeLoc, v.packRowMajor, v.mods);
+    Var var;
+    var.type = t;
+    var.isConst = v.mods & ast::kConst;
+    if (v.init) {
+      Val init = InitializerFor(*v.init, t, v.loc);
+      var.comps = init.comps;
+    } else {
+      Val zero = Splat(ConstVal(0, v.loc), t);
+      var.comps = zero.comps;
+    }
+    statics_[v.name] = var;
+  }
+
+  const bool pixel = req_.stage == isa::ShaderType::Pixel;
+  auto addSignature = [&](bool input, const std::string& semantic, const SourceLoc& semLoc, const Type& t,
+                          const SourceLoc& loc, const std::string& owner) -> int {
+    if (semantic.empty()) {
+      diags_.Error(loc, input ? 3502 : 3503,
+                   input ? fmt::format("'{}': input parameter '{}' missing semantics", req_.name, owner)
+                         : fmt::format("'{}': function return value missing semantics", req_.name));
+      return -1;
+    }
+    if (!t.IsNumeric() || t.Components() > 4) {
+      NotSupported(loc, fmt::format("'{}' of type '{}' as a shader {}", owner, t.Name(), input ? "input" : "output"));
+      return -1;
+    }
+    auto [name, index] = SplitSemantic(semantic);
+    if (!ValidSemantic(req_.stage, req_.shaderMajor, input, name, index)) {
+      diags_.Error(semLoc, 4502, fmt::format("invalid {} {} semantic '{}'", req_.profile, input ? "input" : "output", semantic));
+      return -1;
+    }
+    auto& list = input ? func_.inputs : func_.outputs;
+    for (const ir::Signature& s : list)
+      if (s.semantic == name && s.index == index) {
+        diags_.Error(semLoc, 4502, fmt::format("{} semantic '{}' used more than once", input ? "input" : "output", semantic));
+        return -1;
+      }
+    list.push_back({name, index, uint8_t(t.Components()), semLoc});
+    return int(list.size() - 1);
+  };
+  (void)pixel;
+
+  struct OutBinding {
+    std::string param;
+    Type type;
+    std::vector<std::pair<int, int>> slices;  // (output index, component offset)
+  };
+  std::vector<OutBinding> outParams;
+  frames_.push_back({});
+  frames_.back().retType = ResolveType(entry->retType, entry->retLoc, false, 0);
+  size_t uniformArg = 0;
+  for (const ast::Param& p : entry->params) {
+    Type t = ResolveType(p.typeName, p.typeLoc, p.packRowMajor, p.mods);
+    if (t.IsError()) continue;
+    Var var;
+    var.type = t;
+    if (p.mods & ast::kUniform) {
+      if (req_.uniformArgs && uniformArg < req_.uniformArgs->size()) {
+        Val v = Convert(Expr(*(*req_.uniformArgs)[uniformArg++]), t, p.loc, false);
+        var.comps = v.comps;
+        var.isConst = true;
+      } else {
+        NotSupported(p.loc, fmt::format("uniform entry-point parameter '{}' without a value from compile", p.name));
+      }
+      scopes_.back()[p.name] = var;
+      continue;
+    }
+    bool isOut = p.mods & ast::kOut;
+    bool isIn = !isOut || (p.mods & ast::kIn);
+    OutBinding ob{p.name, t, {}};
+    auto bind = [&](const std::string& sem, const SourceLoc& semLoc, const Type& ft, int offset, const std::string& owner) {
+      if (isIn) {
+        int idx = addSignature(true, sem, semLoc, ft, p.loc, owner);
+        if (idx >= 0) {
+          ir::Inst in;
+          in.op = ir::Op::Input;
+          in.width = 4;
+          in.param = idx;
+          in.loc = p.loc;
+          ir::ValueId id = b_.Add(in);
+          for (int k = 0; k < ft.Components(); ++k) var.comps[size_t(offset + k)] = {id, uint8_t(k)};
+        }
+      }
+      if (isOut) {
+        int idx = addSignature(false, sem, semLoc, ft, p.loc, owner);
+        if (idx >= 0) ob.slices.push_back({idx, offset});
+      }
+    };
+    Val zero = Splat(ConstVal(0, p.loc), t);
+    var.comps = zero.comps;
+    if (t.cls == Class::Struct) {
+      for (const Field& f : t.st->fields) {
+        const ast::StructDecl* sd = nullptr;
+        for (const auto& s : unit_.structs)
+          if (s.name == t.st->name) sd = &s;
+        SourceLoc semLoc = p.loc;
+        if (sd)
+          for (const auto& fd : sd->fields)
+            if (fd.name == f.name) semLoc = fd.semLoc.Valid() ? fd.semLoc : fd.loc;
+        bind(f.semantic, semLoc, f.type, f.offset, p.name + "." + f.name);
+      }
+    } else {
+      bind(p.semantic, p.semLoc.Valid() ? p.semLoc : p.loc, t, 0, p.name);
+    }
+    scopes_.back()[p.name] = var;
+    if (isOut) outParams.push_back(std::move(ob));
+  }
+
+  Statement(*entry->body);
+  Frame frame = frames_.back();
+  frames_.pop_back();
+
+  auto emitOutput = [&](int idx, const std::vector<Comp>& comps, const SourceLoc& loc) {
+    ir::ValueId v = MaterializeComps(comps, loc);
+    ir::Inst out;
+    out.op = ir::Op::Output;
+    out.width = uint8_t(comps.size());
+    out.args = {v};
+    out.param = idx;
+    out.loc = loc;
+    func_.insts.push_back(out);
+  };
+  const Type& rt = frame.retType;
+  if (rt.cls != Class::Void && !rt.IsError()) {
+    if (!frame.returned) {
+      diags_.Error(entry->loc, 3080, fmt::format("'{}': function must return a value", entry->name));
+    } else if (!frame.ret.IsError()) {
+      if (rt.cls == Class::Struct) {
+        const ast::StructDecl* sd = nullptr;
+        for (const auto& s : unit_.structs)
+          if (s.name == rt.st->name) sd = &s;
+        for (const Field& f : rt.st->fields) {
+          SourceLoc semLoc = entry->loc;
+          if (sd)
+            for (const auto& fd : sd->fields)
+              if (fd.name == f.name) semLoc = fd.semLoc.Valid() ? fd.semLoc : fd.loc;
+          int idx = addSignature(false, f.semantic, semLoc, f.type, semLoc, f.name);
+          if (idx < 0) continue;
+          std::vector<Comp> comps(frame.ret.comps.begin() + f.offset,
+                                  frame.ret.comps.begin() + f.offset + f.type.Components());
+          emitOutput(idx, comps, semLoc);
+        }
+      } else {
+        int idx = addSignature(false, entry->semantic, entry->semLoc.Valid() ? entry->semLoc : entry->loc, rt,
+                               entry->loc, entry->name);
+        if (idx >= 0) emitOutput(idx, frame.ret.comps, entry->semLoc.Valid() ? entry->semLoc : entry->loc);
+      }
+    }
+  }
+  for (const OutBinding& ob : outParams) {
+    Var* var = Lookup(ob.param);
+    if (!var) continue;
+    for (auto [idx, offset] : ob.slices) {
+      int w = func_.outputs[size_t(idx)].width;
+      std::vector<Comp> comps(var->comps.begin() + offset, var->comps.begin() + offset + w);
+      emitOutput(idx, comps, func_.outputs[size_t(idx)].loc);
+    }
+  }
+  if (diags_.HasErrors()) return std::nullopt;
+  return std::move(func_);
+}
+
+Var* Lowerer::Lookup(const std::string& name) {
+  for (auto it = scopes_.rbegin(); it != scopes_.rend(); ++it) {
+    auto f = it->find(name);
+    if (f != it->end()) return &f->second;
+  }
+  auto s = statics_.find(name);
+  if (s != statics_.end()) return &s->second;
+  return nullptr;
+}
+
+bool Lowerer::GlobalVal(const std::string& name, const SourceLoc& loc, Val& out) {
+  auto it = globals_.find(name);
+  if (it == globals_.end()) return false;
+  const ast::VarDecl& d = *it->second;
+  Type t = ResolveType(d.typeName, d.typeLoc, d.packRowMajor, d.mods);
+  if (d.arraySize > 0) {
+    Type arr = Type::Make(Class::Array, t.base, 1, 1);
+    arr.arrayLen = d.arraySize;
+    arr.elem = std::make_shared<Type>(t);
+    t = arr;
+  }
+  if (t.IsError()) {
+    out = Error();
+    return true;
+  }
+  bool rowMajor = (d.mods & ast::kRowMajor) || (!(d.mods & ast::kColumnMajor) && (d.packRowMajor || req_.rowMajorDefault));
+  auto idxIt = uniformIndex_.find(name);
+  int index;
+  if (idxIt == uniformIndex_.end()) {
+    ir::Uniform u;
+    u.name = name;
+    u.typeText = d.typeName;
+    u.loc = d.loc;
+    u.rowMajor = rowMajor;
+    Type et = t.cls == Class::Array ? *t.elem : t;
+    u.elements = t.cls == Class::Array ? t.arrayLen : 1;
+    u.rows = et.rows;
+    u.cols = et.cols;
+    switch (et.cls) {
+      case Class::Scalar: u.cls = ir::Uniform::Class::Scalar; break;
+      case Class::Vector: u.cls = ir::Uniform::Class::Vector; break;
+      case Class::Matrix: u.cls = rowMajor ? ir::Uniform::Class::MatrixRows : ir::Uniform::Class::MatrixColumns; break;
+      case Class::Object: u.cls = ir::Uniform::Class::Object; break;
+      default: u.cls = ir::Uniform::Class::Struct; break;
+    }
+    if (et.cls == Class::Struct) {
+      NotSupported(loc, fmt::format("struct uniform '{}'", name));
+      out = Error();
+      return true;
+    }
+    if (et.cls == Class::Object) {
+      if (et.base != Base::Sampler) {
+        NotSupported(loc, fmt::format("'{}' of type '{}' used as a value", name, et.Name()));
+        out = Error();
+        return true;
+      }
+      u.kind = et.samplerDim == 4 ? ir::Uniform::Kind::SamplerCube
+               : et.samplerDim == 2 ? ir::Uniform::Kind::Sampler2D
+                                    : ir::Uniform::Kind::Sampler;
+    } else {
+      u.kind = et.base == Base::Bool ? ir::Uniform::Kind::Bool
+               : (et.base == Base::Int || et.base == Base::Uint) ? ir::Uniform::Kind::Int
+                                                                  : ir::Uniform::Kind::Float;
+    }
+    u.regCount = RegistersFor(t, rowMajor);
+    if (!d.reg.empty()) {
+      char kind = char(std::tolower(static_cast<unsigned char>(d.reg[0])));
+      int n = std::atoi(d.reg.c_str() + 1);
+      bool ok = d.reg.size() > 1 && std::isdigit(static_cast<unsigned char>(d.reg[1]));
+      if (!ok || (kind != 'c' && kind != 's' && kind != 'i' && kind != 'b'))
+        diags_.Error(d.regLoc, 3530, fmt::format("invalid register specification '{}'", d.reg));
+      else
+        u.explicitReg = n;
+    }
+    func_.uniforms.push_back(u);
+    index = int(func_.uniforms.size() - 1);
+    uniformIndex_[name] = index;
+  } else {
+    index = idxIt->second;
+  }
+  Val v;
+  v.type = t;
+  v.type.isConst = true;
+  if (t.cls == Class::Object) {
+    v.object = index;
+    out = v;
+    return true;
+  }
+  auto reg = [&](int r) {
+    auto key = std::make_pair(index, r);
+    auto f = uniformRegs_.find(key);
+    if (f != uniformRegs_.end()) return f->second;
+    ir::Inst in;
+    in.op = ir::Op::Uniform;
+    in.width = 4;
+    in.param = index;
+    in.param2 = r;
+    in.loc = loc;
+    ir::ValueId id = b_.Add(in);
+    uniformRegs_[key] = id;
+    return id;
+  };
+  Type et = t.cls == Class::Array ? *t.elem : t;
+  int elems = t.cls == Class::Array ? t.arrayLen : 1;
+  int stride = RegistersFor(et, rowMajor);
+  for (int e = 0; e < elems; ++e) {
+    int base = e * stride;
+    if (et.cls == Class::Matrix) {
+      for (int r = 0; r < et.rows; ++r)
+        for (int c = 0; c < et.cols; ++c)
+          v.comps.push_back(rowMajor ? Comp{reg(base + r), uint8_t(c)} : Comp{reg(base + c), uint8_t(r)});
+    } else {
+      for (int c = 0; c < et.Components(); ++c) v.comps.push_back({reg(base), uint8_t(c)});
+    }
+  }
+  out = v;
+  return true;
+}
+
+void Lowerer::DeclareLocal(const ast::VarDecl& d) {
+  Type t = ResolveType(d.typeName, d.typeLoc, d.packRowMajor, d.mods);
+  if (t.IsError()) return;
+  if (d.arraySize >= 0) {
+    Type arr = Type::Make(Class::Array, t.base, 1, 1);
+    arr.arrayLen = d.arraySize;
+    arr.elem = std::make_shared<Type>(t);
+    if (d.arraySize == 0) {
+      diags_.Error(d.loc, 3074, "implicit array missing initial value");
+      return;
+    }
+    t = arr;
+  }
+  if (scopes_.back().count(d.name)) {
+    diags_.Error(d.loc, 3003, fmt::format("redefinition of '{}'", d.name));
+    return;
+  }
+  Var var;
+  var.type = t;
+  var.isConst = d.mods & ast::kConst;
+  if (d.init) {
+    Val init = InitializerFor(*d.init, t, d.loc);
+    if (init.IsError()) {
+      var.comps = Splat(ConstVal(0, d.loc), t).comps;
+    } else {
+      var.comps = init.comps;
+      var.object = init.object;
+    }
+  } else {
+    // Uninitialised locals read as 0 (fxc warns X4000 and uses an undefined value; 0 is deterministic).
+    var.comps = Splat(ConstVal(0, d.loc), t).comps;
+  }
+  scopes_.back()[d.name] = std::move(var);
+}
+
+std::vector<Comp> Lowerer::Flatten(const ast::Expr& e, bool& error) {
+  std::vector<Comp> out;
+  if (e.kind == ExprKind::InitList) {
+    for (const auto& a : e.args) {
+      auto part = Flatten(*a, error);
+      out.insert(out.end(), part.begin(), part.end());
+    }
+    return out;
+  }
+  Val v = Expr(e);
+  if (v.IsError()) error = true;
+  return v.comps;
+}
+
+Val Lowerer::InitializerFor(const ast::Expr& init, const Type& t, const SourceLoc& loc) {
+  if (init.kind == ExprKind::InitList) {
+    bool error = false;
+    std::vector<Comp> comps = Flatten(init, error);
+    if (error) return Error();
+    if (int(comps.size()) != t.Components()) {
+      diags_.Error(init.loc, 3017, fmt::format("initializer does not match type: '{}' needs {} values, {} given",
+                                               t.Name(), t.Components(), comps.size()));
+      return Error();
+    }
+    Val v;
+    v.type = t;
+    v.comps = std::move(comps);
+    return v;
+  }
+  Val v = Expr(init);
+  if (v.IsError()) return v;
+  return Convert(v, t, loc, false);
+}
+
+Val Lowerer::Convert(Val v, const Type& to, const SourceLoc& loc, bool explicitCast, const char* context) {
+  if (v.IsError() || to.IsError()) return Error();
+  const Type& from = v.type;
+  auto fail = [&] {
+    diags_.Error(loc, 3017, fmt::format("cannot {}convert from '{}' to '{}'", explicitCast ? "" : "implicitly ",
+                                        from.Name(), to.Name()));
+    return Error();
+  };
+  auto truncWarn = [&] {
+    if (!explicitCast)
+      diags_.Warning(loc, 3206, context ? fmt::format("'{}': implicit truncation of vector type", context)
+                                        : std::string("implicit truncation of vector type"));
+  };
+  if (to.cls == Class::Object || from.cls == Class::Object) {
+    if (to.cls == from.cls && to.base == from.base) {
+      Val r = v;
+      r.type = to;
+      return r;
+    }
+    return fail();
+  }
+  if (to.cls == Class::Void) return fail();
+  Val r;
+  r.type = to;
+  r.type.isConst = false;
+  if (from.cls == Class::Struct || to.cls == Class::Struct || from.cls == Class::Array || to.cls == Class::Array) {
+    if (from.SameAs(to)) {
+      r.comps = v.comps;
+      return r;
+    }
+    if (explicitCast && from.cls == Class::Scalar) return Splat(v, to);
+    if (explicitCast && int(v.comps.size()) == to.Components()) {
+      r.comps = v.comps;
+      return r;
+    }
+    return fail();
+  }
+  // numeric -> numeric
+  if (from.cls == Class::Scalar) return Splat(v, to);
+  if (to.cls == Class::Scalar) {
+    truncWarn();
+    r.comps = {v.comps[0]};
+    return r;
+  }
+  if (from.cls == Class::Vector && to.cls == Class::Vector) {
+    if (to.cols > from.cols) return fail();
+    if (to.cols < from.cols) truncWarn();
+    r.comps.assign(v.comps.begin(), v.comps.begin() + to.cols);
+    return r;
+  }
+  if (from.cls == Class::Matrix && to.cls == Class::Matrix) {
+    if (to.rows > from.rows || to.cols > from.cols) return fail();
+    if (to.rows < from.rows || to.cols < from.cols) truncWarn();
+    for (int i = 0; i < to.rows; ++i)
+      for (int j = 0; j < to.cols; ++j) r.comps.push_back(v.comps[size_t(i * from.cols + j)]);
+    return r;
+  }
+  // vector <-> matrix with the same number of components (float4 <-> float2x2), or 1xN / Nx1 matrices
+  if (int(v.comps.size()) == to.Components()) {
+    r.comps = v.comps;
+    return r;
+  }
+  if (int(v.comps.size()) > to.Components() && (from.rows == 1 || from.cols == 1 || to.rows == 1)) {
+    truncWarn();
+    r.comps.assign(v.comps.begin(), v.comps.begin() + to.Components());
+    return r;
+  }
+  return fail();
+}
+
+const ast::FuncDecl* Lowerer::FindFunction(const std::string& name, const std::vector<Val>& args, const SourceLoc& loc,
+                                           bool& found) {
+  found = false;
+  std::vector<const ast::FuncDecl*> cands;
+  for (const ast::FuncDecl& f : unit_.funcs)
+    if (f.name == name) {
+      found = true;
+      if (f.body) cands.push_back(&f);
+    }
+  if (!found) return nullptr;
+  const ast::FuncDecl* best = nullptr;
+  int bestScore = -1;
+  for (const ast::FuncDecl* f : cands) {
+    size_t required = 0;
+    for (const ast::Param& p : f->params)
+      if (!p.defaultValue) ++required;
+    if (args.size() < required || args.size() > f->params.size()) continue;
+    int score = 1;
+    for (size_t i = 0; i < args.size(); ++i) {
+      Type pt = BuiltinType(f->params[i].typeName);
+      if (!pt.IsError() && pt.SameAs(args[i].type)) score += 2;
+    }
+    if (score > bestScore) {
+      best = f;
+      bestScore = score;
+    }
+  }
+  if (!best) {
+    diags_.Error(loc, 3013, fmt::format("'{}': no matching {} parameter function", name, args.size()));
+    return nullptr;
+  }
+  return best;
+}
+
+Val Lowerer::InlineCall(const ast::FuncDecl& f, const ast::Expr& call) {
+  if (std::find(callStack_.begin(), callStack_.end(), &f) != callStack_.end()) {
+    diags_.Error(call.loc, 3500, fmt::format("'{}': recursive function calls are not allowed", f.name));
+    return Error();
+  }
+  std::vector<Val> args;
+  for (const auto& a : call.args) args.push_back(Expr(*a));
+  for (const Val& a : args)
+    if (a.IsError()) return Error();
+  std::map<std::string, Var> scope;
+  std::vector<std::pair<size_t, LValue>> writeBack;
+  for (size_t i = 0; i < f.params.size(); ++i) {
+    const ast::Param& p = f.params[i];
+    Type pt = ResolveType(p.typeName, p.typeLoc, p.packRowMajor, p.mods);
+    if (pt.IsError()) return Error();
+    Var var;
+    var.type = pt;
+    Val v;
+    if (i < args.size()) {
+      v = Convert(args[i], pt, call.args[i]->loc, false, f.name.c_str());
+    } else {
+      v = Convert(Expr(*p.defaultValue), pt, p.loc, false);
+    }
+    if (v.IsError()) return Error();
+    var.comps = v.comps;
+    var.object = v.object;
+    if ((p.mods & ast::kOut) && i < args.size()) {
+      auto lv = LExpr(*call.args[i]);
+      if (!lv) {
+        diags_.Error(call.args[i]->loc, 3025, "out parameters require l-value arguments");
+        return Error();
+      }
+      writeBack.push_back({i, *lv});
+      if (!(p.mods & ast::kIn)) var.comps = Splat(ConstVal(0, p.loc), pt).comps;
+    }
+    scope[p.name] = std::move(var);
+  }
+  callStack_.push_back(&f);
+  auto savedScopes = std::move(scopes_);
+  scopes_.clear();
+  scopes_.push_back(std::move(scope));
+  frames_.push_back({});
+  frames_.back().retType = ResolveType(f.retType, f.retLoc, false, 0);
+  size_t savedConds = conditions_.size();
+  std::vector<ir::ValueId> outerConds = conditions_;
+  conditions_.clear();
+  Statement(*f.body);
+  conditions_ = outerConds;
+  (void)savedConds;
+  Frame frame = frames_.back();
+  frames_.pop_back();
+  std::map<std::string, Var> calleeScope = scopes_.front();
+  scopes_ = std::move(savedScopes);
+  callStack_.pop_back();
+  for (auto& [i, lv] : writeBack) {
+    Val v;
+    v.type = calleeScope[f.params[i].name].type;
+    v.comps = calleeScope[f.params[i].name].comps;
+    Store(lv, Convert(v, lv.type, call.args[i]->loc, false), call.args[i]->loc);
+  }
+  if (frame.retType.cls == Class::Void) {
+    Val v;
+    v.type = Type::Void();
+    return v;
+  }
+  if (!frame.returned) {
+    diags_.Error(f.loc, 3080, fmt::format("'{}': function must return a value", f.name));
+    return Error();
+  }
+  return frame.ret;
+}
+
+void Lowerer::Statement(const ast::Stmt& s) {
+  if (diags_.TooMany()) return;
+  if (!frames_.empty() && frames_.back().returned) return;  // code after return is unreachable
+  switch (s.kind) {
+    case StmtKind::Empty:
+    case StmtKind::Continue: return;
+    case StmtKind::Block:
+      scopes_.emplace_back();
+      for (const auto& st : s.body) Statement(*st);
+      {
+        // Writes to outer variables survive the scope.
+        auto inner = std::move(scopes_.back());
+        scopes_.pop_back();
+      }
+      return;
+    case StmtKind::Decl:
+      for (const ast::VarDecl& d : s.decls) DeclareLocal(d);
+      return;
+    case StmtKind::Expr: Expr(*s.expr); return;
+    case StmtKind::Return: {
+      Frame& fr = frames_.back();
+      if (!conditions_.empty()) {
+        NotSupported(s.loc, "return inside a conditional branch (flattened if/else)");
+        return;
+      }
+      if (s.expr) {
+        Val v = Expr(*s.expr);
+        if (fr.retType.cls == Class::Void) {
+          diags_.Error(s.expr->loc, 3079, "void functions cannot return a value");
+          return;
+        }
+        fr.ret = Convert(v, fr.retType, s.expr->loc, false);
+      } else if (fr.retType.cls != Class::Void) {
+        diags_.Error(s.loc, 3080, "function must return a value");
+      }
+      fr.returned = true;
+      return;
+    }
+    case StmtKind::Discard: {
+      if (req_.stage != isa::ShaderType::Pixel) {
+        diags_.Error(s.loc, 3537, "discard is only valid in pixel shaders");
+        return;
+      }
+      ir::ValueId v;
+      if (conditions_.empty()) {
+        v = b_.Const({-1, 0, 0, 0}, 1, s.loc);
+      } else {
+        v = b_.Unary(ir::Op::Neg, conditions_.back(), 1, s.loc);
+      }
+      ir::Inst k;
+      k.op = ir::Op::Kill;
+      k.width = 1;
+      k.args = {v};
+      k.loc = s.loc;
+      func_.insts.push_back(k);
+      return;
+    }
+    case StmtKind::Break: NotSupported(s.loc, "break"); return;
+    case StmtKind::If: {
+      Val c = Expr(*s.expr);
+      if (c.IsError()) return;
+      if (!c.type.IsNumeric() || c.comps.size() != 1) {
+        if (c.type.IsNumeric()) {
+          diags_.Warning(s.expr->loc, 3206, "implicit truncation of vector type");
+          c.comps.resize(1);
+          c.type = Type::Scalar(c.type.base);
+        } else {
+          diags_.Error(s.expr->loc, 3020, "type mismatch: if condition must be a scalar");
+          return;
+        }
+      }
+      if (auto k = ConstScalar(c)) {
+        if (*k != 0) Statement(*s.body[0]);
+        else if (s.body.size() > 1) Statement(*s.body[1]);
+        return;
+      }
+      Val cond = Bool(c, s.expr->loc);
+      ir::ValueId cv = Materialize(cond, s.expr->loc);
+      if (!conditions_.empty()) cv = b_.Binary(ir::Op::Mul, conditions_.back(), cv, 1, s.expr->loc);
+      auto before = scopes_;
+      auto beforeStatics = statics_;
+      conditions_.push_back(cv);
+      Statement(*s.body[0]);
+      conditions_.pop_back();
+      auto thenScopes = scopes_;
+      auto thenStatics = statics_;
+      scopes_ = before;
+      statics_ = beforeStatics;
+      if (s.body.size() > 1) {
+        ir::ValueId notc = b_.Binary(ir::Op::Add, b_.Const({1, 0, 0, 0}, 1, s.loc),
+                                     b_.Unary(ir::Op::Neg, Materialize(cond, s.loc), 1, s.loc), 1, s.loc);
+        if (!conditions_.empty()) notc = b_.Binary(ir::Op::Mul, conditions_.back(), notc, 1, s.loc);
+        conditions_.push_back(notc);
+        Statement(*s.body[1]);
+        conditions_.pop_back();
+      }
+      // Merge: every variable whose components differ becomes lerp(cond, then, else).
+      ir::ValueId condScalar = Materialize(cond, s.expr->loc);
+      auto merge = [&](Var& elseVar, const Var& thenVar) {
+        if (thenVar.comps == elseVar.comps) return;
+        for (size_t k = 0; k < elseVar.comps.size(); ++k) {
+          if (thenVar.comps[k] == elseVar.comps[k]) continue;
+          ir::ValueId t = MaterializeComps({thenVar.comps[k]}, s.loc);
+          ir::ValueId e = MaterializeComps({elseVar.comps[k]}, s.loc);
+          ir::ValueId m = b_.Ternary(ir::Op::Lrp, condScalar, t, e, 1, s.loc);
+          elseVar.comps[k] = {m, 0};
+        }
+      };
+      for (size_t i = 0; i < scopes_.size() && i < thenScopes.size(); ++i)
+        for (auto& [name, var] : scopes_[i]) {
+          auto it = thenScopes[i].find(name);
+          if (it != thenScopes[i].end()) merge(var, it->second);
+        }
+      for (auto& [name, var] : statics_) merge(var, thenStatics[name]);
+      return;
+    }
+    case StmtKind::For:
+    case StmtKind::While:
+    case StmtKind::Do: {
+      scopes_.emplace_back();
+      if (s.init) Statement(*s.init);
+      constexpr int kMaxIterations = 1024;
+      int n = 0;
+      bool first = true;
+      for (; n <= kMaxIterations; ++n) {
+        if (!(s.kind == StmtKind::Do && first) && s.expr) {
+          Val c = Expr(*s.expr);
+          if (c.IsError()) break;
+          auto k = ConstScalar(c);
+          if (!k) {
+            NotSupported(s.expr->loc, "a loop whose trip count is not a compile-time constant");
+            break;
+          }
+          if (*k == 0) break;
+        }
+        first = false;
+        if (n == kMaxIterations) {
+          NotSupported(s.loc, fmt::format("a loop of more than {} iterations (it is unrolled)", kMaxIterations));
+          break;
+        }
+        Statement(*s.body[0]);
+        if (diags_.HasErrors()) break;
+        if (s.step) Expr(*s.step);
+      }
+      scopes_.pop_back();
+      return;
+    }
+  }
+}
+
+std::optional<ir::Function> LowerEntry(const ast::TranslationUnit& unit, const EntryRequest& request,
+                                       DiagEngine& diags) {
+  Lowerer l(unit, request, diags);
+  return l.Run();
+}
+
+}  // namespace hlslc::sema

@@ -1,0 +1,588 @@
+// Lowering, part 2: expressions, l-values and the value helpers.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "compiler/sema/lowerer.h"
+
+namespace hlslc::sema {
+
+using ast::ExprKind;
+
+// ---- value helpers ----
+
+ir::ValueId Lowerer::MaterializeComps(const std::vector<Comp>& comps, const SourceLoc& loc) {
+  // Group runs of components that come from the same value into one swizzle each.
+  std::vector<ir::ValueId> parts;
+  size_t i = 0;
+  bool allConst = true;
+  for (const Comp& c : comps) allConst = allConst && func_.insts[c.id].op == ir::Op::Const;
+  if (allConst && !comps.empty()) {
+    std::array<float, 4> v{};
+    for (size_t k = 0; k < comps.size() && k < 4; ++k) v[k] = func_.insts[comps[k].id].f[comps[k].c];
+    return b_.Const(v, int(comps.size()), loc);
+  }
+  while (i < comps.size()) {
+    size_t j = i;
+    std::vector<uint8_t> swz;
+    while (j < comps.size() && comps[j].id == comps[i].id) swz.push_back(comps[j++].c);
+    parts.push_back(b_.Swizzle(comps[i].id, swz, loc));
+    i = j;
+  }
+  return b_.Compose(parts, loc);
+}
+
+ir::ValueId Lowerer::Materialize(const Val& v, const SourceLoc& loc) { return MaterializeComps(v.comps, loc); }
+
+Val Lowerer::FromValue(ir::ValueId id, const Type& t) {
+  Val v;
+  v.type = t;
+  v.type.isConst = false;
+  int w = func_.insts[id].width;
+  for (int k = 0; k < t.Components(); ++k) v.comps.push_back({id, uint8_t(w == 1 ? 0 : k)});
+  return v;
+}
+
+Val Lowerer::Splat(const Val& scalar, const Type& t) {
+  Val v;
+  v.type = t;
+  v.type.isConst = false;
+  for (int k = 0; k < t.Components(); ++k) v.comps.push_back(scalar.comps.empty() ? Comp{0, 0} : scalar.comps[0]);
+  return v;
+}
+
+Val Lowerer::ConstVal(float f, const SourceLoc& loc, Base b) {
+  return FromValue(b_.Const({f, 0, 0, 0}, 1, loc), Type::Scalar(b));
+}
+
+Val Lowerer::ConstVec(const std::vector<float>& v, const SourceLoc& loc) {
+  std::array<float, 4> a{};
+  for (size_t k = 0; k < v.size() && k < 4; ++k) a[k] = v[k];
+  return FromValue(b_.Const(a, int(v.size()), loc), Type::Vector(Base::Float, int(v.size())));
+}
+
+std::optional<float> Lowerer::ConstScalar(const Val& v) {
+  if (v.comps.size() != 1) return std::nullopt;
+  const ir::Inst& in = func_.insts[v.comps[0].id];
+  if (in.op != ir::Op::Const) return std::nullopt;
+  return in.f[v.comps[0].c];
+}
+
+Val Lowerer::Map(ir::Op op, const Val& a, const SourceLoc& loc) {
+  ir::ValueId x = Materialize(a, loc);
+  return FromValue(b_.Unary(op, x, int(a.comps.size()), loc), a.type);
+}
+
+Val Lowerer::Map2(ir::Op op, const Val& a, const Val& b, const SourceLoc& loc) {
+  int w = int(std::max(a.comps.size(), b.comps.size()));
+  ir::ValueId x = Materialize(a, loc);
+  ir::ValueId y = Materialize(b, loc);
+  Type t = a.comps.size() >= b.comps.size() ? a.type : b.type;
+  return FromValue(b_.Binary(op, x, y, w, loc), t);
+}
+
+Val Lowerer::Map3(ir::Op op, const Val& a, const Val& b, const Val& c, const SourceLoc& loc) {
+  size_t w = std::max(a.comps.size(), std::max(b.comps.size(), c.comps.size()));
+  const Type& t = a.comps.size() == w ? a.type : b.comps.size() == w ? b.type : c.type;
+  return FromValue(b_.Ternary(op, Materialize(a, loc), Materialize(b, loc), Materialize(c, loc), int(w), loc), t);
+}
+
+Val Lowerer::PerScalar(ir::Op op, const Val& a, const SourceLoc& loc) {
+  Val r;
+  r.type = a.type;
+  r.type.isConst = false;
+  for (const Comp& c : a.comps) {
+    ir::ValueId s = MaterializeComps({c}, loc);
+    r.comps.push_back({b_.Unary(op, s, 1, loc), 0});
+  }
+  return r;
+}
+
+Val Lowerer::Bool(const Val& v, const SourceLoc& loc) {
+  if (v.type.base == Base::Bool) return v;
+  // x != 0  <=>  0 < |x|
+  Val absx = Map(ir::Op::Abs, v, loc);
+  Val zero = Splat(ConstVal(0, loc), v.type);
+  Val r = Map2(ir::Op::Slt, zero, absx, loc);
+  r.type.base = Base::Bool;
+  return r;
+}
+
+// ---- types of binary operations ----
+
+static int Rank(Base b) {
+  switch (b) {
+    case Base::Bool: return 0;
+    case Base::Int: return 1;
+    case Base::Uint: return 2;
+    case Base::Half: return 3;
+    case Base::Float: return 4;
+    case Base::Double: return 5;
+    default: return -1;
+  }
+}
+
+Type Lowerer::CommonType(const Type& a, const Type& b, const SourceLoc& loc, bool& ok) {
+  ok = true;
+  if (!a.IsNumeric() || !b.IsNumeric()) {
+    ok = false;
+    diags_.Error(loc, 3020, fmt::format("type mismatch between '{}' and '{}'", a.Name(), b.Name()));
+    return Type::Error();
+  }
+  Base base = Rank(a.base) >= Rank(b.base) ? a.base : b.base;
+  if (a.cls == Class::Scalar) return Type::Make(b.cls, base, b.rows, b.cols);
+  if (b.cls == Class::Scalar) return Type::Make(a.cls, base, a.rows, a.cols);
+  if (a.cls == Class::Vector && b.cls == Class::Vector) {
+    if (a.cols != b.cols) diags_.Warning(loc, 3206, "implicit truncation of vector type");
+    return Type::Vector(base, std::min(a.cols, b.cols));
+  }
+  if (a.cls == Class::Matrix && b.cls == Class::Matrix) {
+    if (a.rows != b.rows || a.cols != b.cols) diags_.Warning(loc, 3206, "implicit truncation of vector type");
+    return Type::Matrix(base, std::min(a.rows, b.rows), std::min(a.cols, b.cols));
+  }
+  if (a.Components() == b.Components()) return Type::Make(a.cls, base, a.rows, a.cols);
+  ok = false;
+  diags_.Error(loc, 3020, fmt::format("type mismatch between '{}' and '{}'", a.Name(), b.Name()));
+  return Type::Error();
+}
+
+Val Lowerer::Binary(const std::string& op, Val a, Val b, const SourceLoc& loc) {
+  if (a.IsError() || b.IsError()) return Error();
+  bool ok;
+  Type t = CommonType(a.type, b.type, loc, ok);
+  if (!ok) return Error();
+  Type at = t, bt = t;
+  a = Convert(a, t, loc, true);
+  b = Convert(b, t, loc, true);
+  (void)at;
+  (void)bt;
+  using ir::Op;
+  Val r;
+  if (op == "+") r = Map2(Op::Add, a, b, loc);
+  else if (op == "-") r = Map2(Op::Add, a, Map(Op::Neg, b, loc), loc);
+  else if (op == "*") r = Map2(Op::Mul, a, b, loc);
+  else if (op == "/") r = Map2(Op::Mul, a, PerScalar(Op::Rcp, b, loc), loc);
+  else if (op == "%") {
+    // fmod semantics: a - b * trunc(a / b); supported for constants only
+    Val q = Map2(Op::Mul, a, PerScalar(Op::Rcp, b, loc), loc);
+    bool allConst = true;
+    for (const Comp& c : q.comps) allConst = allConst && func_.insts[c.id].op == Op::Const;
+    if (!allConst) {
+      NotSupported(loc, "the '%' operator on non-constant values");
+      return Error();
+    }
+    std::vector<float> vals;
+    for (size_t k = 0; k < q.comps.size(); ++k) {
+      float fa = func_.insts[a.comps[k].id].f[a.comps[k].c];
+      float fb = func_.insts[b.comps[k].id].f[b.comps[k].c];
+      vals.push_back(std::fmod(fa, fb));
+    }
+    Val c = ConstVec(vals, loc);
+    c.type = t;
+    return c;
+  } else if (op == "<") r = Map2(Op::Slt, a, b, loc);
+  else if (op == ">") r = Map2(Op::Slt, b, a, loc);
+  else if (op == "<=") r = Map2(Op::Sge, b, a, loc);
+  else if (op == ">=") r = Map2(Op::Sge, a, b, loc);
+  else if (op == "==") r = Map2(Op::Mul, Map2(Op::Sge, a, b, loc), Map2(Op::Sge, b, a, loc), loc);
+  else if (op == "!=") r = Map2(Op::Add, Map2(Op::Slt, a, b, loc), Map2(Op::Slt, b, a, loc), loc);
+  else if (op == "&&") r = Map2(Op::Mul, Bool(a, loc), Bool(b, loc), loc);
+  else if (op == "||") r = Map(Op::Sat, Map2(Op::Add, Bool(a, loc), Bool(b, loc), loc), loc);
+  else {
+    NotSupported(loc, fmt::format("the '{}' operator (integer bit operations do not exist in shader model 1-3)", op));
+    return Error();
+  }
+  bool compare = op == "<" || op == ">" || op == "<=" || op == ">=" || op == "==" || op == "!=" || op == "&&" || op == "||";
+  r.type = t;
+  if (compare) r.type.base = Base::Bool;
+  return r;
+}
+
+// ---- member access: struct fields and swizzles ----
+
+Val Lowerer::Member(Val base, const std::string& name, const SourceLoc& loc, std::vector<int>* picked) {
+  if (base.IsError()) return Error();
+  const Type& t = base.type;
+  auto pick = [&](const std::vector<int>& idx, Type rt) {
+    Val r;
+    r.type = rt;
+    for (int i : idx) r.comps.push_back(base.comps[size_t(i)]);
+    if (picked) *picked = idx;
+    return r;
+  };
+  if (t.cls == Class::Struct) {
+    for (const Field& f : t.st->fields) {
+      if (f.name != name) continue;
+      std::vector<int> idx;
+      for (int k = 0; k < f.type.Components(); ++k) idx.push_back(f.offset + k);
+      return pick(idx, f.type);
+    }
+    diags_.Error(loc, 3018, fmt::format("invalid subscript '{}'", name));
+    return Error();
+  }
+  if (t.cls == Class::Scalar || t.cls == Class::Vector) {
+    int n = t.Components();
+    std::vector<int> idx;
+    int set = -1;
+    bool ok = !name.empty() && name.size() <= 4;
+    for (char ch : name) {
+      const char* xyzw = "xyzw";
+      const char* rgba = "rgba";
+      int comp = -1, s = -1;
+      for (int k = 0; k < 4; ++k) {
+        if (ch == xyzw[k]) comp = k, s = 0;
+        if (ch == rgba[k]) comp = k, s = 1;
+      }
+      if (comp < 0 || comp >= n || (set >= 0 && s != set)) ok = false;
+      set = s;
+      idx.push_back(comp);
+    }
+    if (!ok) {
+      diags_.Error(loc, 3018, fmt::format("invalid subscript '{}'", name));
+      return Error();
+    }
+    return pick(idx, Type::Vector(t.base, int(idx.size())));
+  }
+  if (t.cls == Class::Matrix) {
+    // _m00_m11 (zero-based) or _11_22 (one-based)
+    std::vector<int> idx;
+    size_t i = 0;
+    bool ok = !name.empty();
+    while (ok && i < name.size()) {
+      int r = -1, c = -1;
+      bool zeroBased = i + 1 < name.size() && name[i + 1] == 'm';
+      size_t digits = i + (zeroBased ? 2 : 1);
+      if (name[i] != '_' || digits + 1 >= name.size()) {
+        ok = false;
+        break;
+      }
+      r = name[digits] - (zeroBased ? '0' : '1');
+      c = name[digits + 1] - (zeroBased ? '0' : '1');
+      i = digits + 2;
+      if (r < 0 || r >= t.rows || c < 0 || c >= t.cols) ok = false;
+      else idx.push_back(r * t.cols + c);
+    }
+    if (!ok || idx.size() > 4) {
+      diags_.Error(loc, 3018, fmt::format("invalid subscript '{}'", name));
+      return Error();
+    }
+    return pick(idx, Type::Vector(t.base, int(idx.size())));
+  }
+  diags_.Error(loc, 3018, fmt::format("invalid subscript '{}'", name));
+  return Error();
+}
+
+// ---- expressions ----
+
+Val Lowerer::Expr(const ast::Expr& e) {
+  using ir::Op;
+  switch (e.kind) {
+    case ExprKind::IntLit: return ConstVal(float(e.ival), e.loc, Base::Int);
+    case ExprKind::FloatLit: return ConstVal(float(e.fval), e.loc, e.halfLit ? Base::Half : Base::Float);
+    case ExprKind::BoolLit: return ConstVal(e.ival ? 1.f : 0.f, e.loc, Base::Bool);
+    case ExprKind::StringLit: NotSupported(e.loc, "string values in shader code"); return Error();
+    case ExprKind::Ident: {
+      if (Var* v = Lookup(e.op)) {
+        Val r;
+        r.type = v->type;
+        r.comps = v->comps;
+        r.object = v->object;
+        return r;
+      }
+      Val g;
+      if (GlobalVal(e.op, e.loc, g)) return g;
+      diags_.Error(e.loc, 3004, fmt::format("undeclared identifier '{}'", e.op));
+      return Error();
+    }
+    case ExprKind::Unary: {
+      Val a = Expr(*e.args[0]);
+      if (a.IsError()) return a;
+      if (!a.type.IsNumeric()) {
+        diags_.Error(e.loc, 3020, fmt::format("type mismatch: unary '{}' on '{}'", e.op, a.type.Name()));
+        return Error();
+      }
+      if (e.op == "+") return a;
+      if (e.op == "-") return Map(Op::Neg, a, e.loc);
+      if (e.op == "!") {
+        Val absx = Map(Op::Abs, a, e.loc);
+        Val r = Map2(Op::Sge, Map(Op::Neg, absx, e.loc), Splat(ConstVal(0, e.loc), a.type), e.loc);
+        r.type.base = Base::Bool;
+        return r;
+      }
+      NotSupported(e.loc, "the '~' operator");
+      return Error();
+    }
+    case ExprKind::Binary: {
+      if (e.op == ",") {
+        Expr(*e.args[0]);
+        return Expr(*e.args[1]);
+      }
+      Val a = Expr(*e.args[0]);
+      Val b = Expr(*e.args[1]);
+      return Binary(e.op, a, b, e.loc);
+    }
+    case ExprKind::Assign: {
+      auto lv = LExpr(*e.args[0]);
+      Val rhs = Expr(*e.args[1]);
+      if (!lv || rhs.IsError()) return Error();
+      if (e.op != "=") {
+        Val cur;
+        cur.type = lv->type;
+        for (int i : lv->indices) cur.comps.push_back(lv->var->comps[size_t(i)]);
+        rhs = Binary(e.op.substr(0, e.op.size() - 1), cur, rhs, e.loc);
+        if (rhs.IsError()) return rhs;
+      }
+      Val v = Convert(rhs, lv->type, e.loc, false);
+      if (v.IsError()) return v;
+      Store(*lv, v, e.loc);
+      return v;
+    }
+    case ExprKind::PreIncDec:
+    case ExprKind::PostIncDec: {
+      auto lv = LExpr(*e.args[0]);
+      if (!lv) return Error();
+      Val cur;
+      cur.type = lv->type;
+      for (int i : lv->indices) cur.comps.push_back(lv->var->comps[size_t(i)]);
+      Val next = Binary(e.op == "++" ? "+" : "-", cur, ConstVal(1, e.loc), e.loc);
+      if (next.IsError()) return next;
+      next = Convert(next, lv->type, e.loc, true);
+      Store(*lv, next, e.loc);
+      return e.kind == ExprKind::PreIncDec ? next : cur;
+    }
+    case ExprKind::Ternary: {
+      Val c = Expr(*e.args[0]);
+      Val a = Expr(*e.args[1]);
+      Val b = Expr(*e.args[2]);
+      if (c.IsError() || a.IsError() || b.IsError()) return Error();
+      if (auto k = ConstScalar(c)) return *k != 0 ? a : b;
+      bool ok;
+      Type t = CommonType(a.type, b.type, e.loc, ok);
+      if (!ok) return Error();
+      a = Convert(a, t, e.loc, true);
+      b = Convert(b, t, e.loc, true);
+      Val cond = Bool(c, e.loc);
+      if (cond.comps.size() != 1 && int(cond.comps.size()) != t.Components()) {
+        diags_.Error(e.loc, 3020, "dimension of conditional does not match value");
+        return Error();
+      }
+      Val r = Map3(Op::Lrp, cond, a, b, e.loc);
+      r.type = t;
+      return r;
+    }
+    case ExprKind::Call: {
+      if (IsIntrinsic(e.op)) {
+        bool userDefined = false;
+        for (const ast::FuncDecl& f : unit_.funcs) userDefined = userDefined || f.name == e.op;
+        if (!userDefined) {
+          std::vector<Val> args;
+          for (const auto& a : e.args) args.push_back(Expr(*a));
+          for (const Val& a : args)
+            if (a.IsError()) return Error();
+          return Intrinsic(e.op, args, e);
+        }
+      }
+      std::vector<Val> probe;
+      probe.resize(e.args.size());
+      bool found;
+      const ast::FuncDecl* f = FindFunction(e.op, probe, e.loc, found);
+      if (!found) {
+        diags_.Error(e.loc, 3004, fmt::format("undeclared identifier '{}'", e.op));
+        return Error();
+      }
+      if (!f) return Error();
+      return InlineCall(*f, e);
+    }
+    case ExprKind::Construct: {
+      Type t = ResolveType(e.op, e.loc, false, 0);
+      if (t.IsError()) return Error();
+      if (!t.IsNumeric()) {
+        diags_.Error(e.loc, 3014, fmt::format("'{}' cannot be constructed", t.Name()));
+        return Error();
+      }
+      std::vector<Comp> comps;
+      for (const auto& a : e.args) {
+        Val v = Expr(*a);
+        if (v.IsError()) return Error();
+        if (!v.type.IsNumeric()) {
+          diags_.Error(a->loc, 3017, fmt::format("cannot convert from '{}' to '{}'", v.type.Name(), t.Name()));
+          return Error();
+        }
+        comps.insert(comps.end(), v.comps.begin(), v.comps.end());
+      }
+      Val r;
+      r.type = t;
+      if (comps.size() == 1 && t.Components() > 1) {
+        r.comps.assign(size_t(t.Components()), comps[0]);
+        return r;
+      }
+      if (int(comps.size()) != t.Components()) {
+        diags_.Error(e.loc, 3014, "incorrect number of arguments to numeric-type constructor");
+        return Error();
+      }
+      r.comps = std::move(comps);
+      return r;
+    }
+    case ExprKind::Cast: {
+      Type t = ResolveType(e.op, e.loc, false, 0);
+      Val v = Expr(*e.args[0]);
+      if (t.IsError() || v.IsError()) return Error();
+      return Convert(v, t, e.loc, true);
+    }
+    case ExprKind::Member: {
+      Val base = Expr(*e.args[0]);
+      return Member(base, e.op, e.loc, nullptr);
+    }
+    case ExprKind::Index: {
+      Val base = Expr(*e.args[0]);
+      Val idx = Expr(*e.args[1]);
+      if (base.IsError() || idx.IsError()) return Error();
+      auto k = ConstScalar(idx);
+      if (!k) {
+        NotSupported(e.args[1]->loc, "indexing with a non-constant index (relative addressing)");
+        return Error();
+      }
+      int i = int(*k);
+      const Type& t = base.type;
+      Val r;
+      if (t.cls == Class::Array) {
+        if (i < 0 || i >= t.arrayLen) {
+          diags_.Error(e.args[1]->loc, 3504, fmt::format("array index {} out of bounds", i));
+          return Error();
+        }
+        int n = t.elem->Components();
+        r.type = *t.elem;
+        r.comps.assign(base.comps.begin() + i * n, base.comps.begin() + (i + 1) * n);
+        return r;
+      }
+      if (t.cls == Class::Matrix || t.cls == Class::Vector) {
+        int rows = t.cls == Class::Matrix ? t.rows : t.cols;
+        if (i < 0 || i >= rows) {
+          diags_.Error(e.args[1]->loc, 3504, fmt::format("array index {} out of bounds", i));
+          return Error();
+        }
+        if (t.cls == Class::Vector) {
+          r.type = Type::Scalar(t.base);
+          r.comps = {base.comps[size_t(i)]};
+        } else {
+          r.type = Type::Vector(t.base, t.cols);
+          r.comps.assign(base.comps.begin() + i * t.cols, base.comps.begin() + (i + 1) * t.cols);
+        }
+        return r;
+      }
+      diags_.Error(e.loc, 3121, fmt::format("array, matrix, vector, or indexable object type expected in index expression"));
+      return Error();
+    }
+    case ExprKind::InitList: {
+      bool error = false;
+      std::vector<Comp> comps = Flatten(e, error);
+      if (error) return Error();
+      Val r;
+      r.type = Type::Vector(Base::Float, int(std::min<size_t>(comps.size(), 4)));
+      r.comps = comps;
+      if (comps.size() > 4) r.type = Type::Error();
+      return r;
+    }
+  }
+  return Error();
+}
+
+std::optional<LValue> Lowerer::LExpr(const ast::Expr& e) {
+  switch (e.kind) {
+    case ExprKind::Ident: {
+      Var* v = Lookup(e.op);
+      if (!v) {
+        if (globals_.count(e.op)) {
+          diags_.Error(e.loc, 3025, "global variables are implicitly constant, enable compatibility mode to allow modification");
+          return std::nullopt;
+        }
+        diags_.Error(e.loc, 3004, fmt::format("undeclared identifier '{}'", e.op));
+        return std::nullopt;
+      }
+      if (v->isConst) {
+        diags_.Error(e.loc, 3025, "l-value specifies const object");
+        return std::nullopt;
+      }
+      LValue lv;
+      lv.var = v;
+      lv.type = v->type;
+      for (int k = 0; k < v->type.Components(); ++k) lv.indices.push_back(k);
+      return lv;
+    }
+    case ExprKind::Member: {
+      auto base = LExpr(*e.args[0]);
+      if (!base) return std::nullopt;
+      Val bv;
+      bv.type = base->type;
+      for (int i : base->indices) bv.comps.push_back(base->var->comps[size_t(i)]);
+      std::vector<int> picked;
+      Val m = Member(bv, e.op, e.loc, &picked);
+      if (m.IsError()) return std::nullopt;
+      for (size_t a = 0; a < picked.size(); ++a)
+        for (size_t b = a + 1; b < picked.size(); ++b)
+          if (picked[a] == picked[b]) {
+            diags_.Error(e.loc, 3018, fmt::format("invalid subscript '{}': a component is written twice", e.op));
+            return std::nullopt;
+          }
+      LValue lv;
+      lv.var = base->var;
+      lv.type = m.type;
+      for (int p : picked) lv.indices.push_back(base->indices[size_t(p)]);
+      return lv;
+    }
+    case ExprKind::Index: {
+      auto base = LExpr(*e.args[0]);
+      if (!base) return std::nullopt;
+      Val idx = Expr(*e.args[1]);
+      auto k = ConstScalar(idx);
+      if (!k) {
+        NotSupported(e.args[1]->loc, "writing through a non-constant index");
+        return std::nullopt;
+      }
+      int i = int(*k);
+      const Type& t = base->type;
+      LValue lv;
+      lv.var = base->var;
+      int n, count;
+      if (t.cls == Class::Array) {
+        n = t.elem->Components();
+        count = t.arrayLen;
+        lv.type = *t.elem;
+      } else if (t.cls == Class::Matrix) {
+        n = t.cols;
+        count = t.rows;
+        lv.type = Type::Vector(t.base, t.cols);
+      } else if (t.cls == Class::Vector) {
+        n = 1;
+        count = t.cols;
+        lv.type = Type::Scalar(t.base);
+      } else {
+        diags_.Error(e.loc, 3121, "array, matrix, vector, or indexable object type expected in index expression");
+        return std::nullopt;
+      }
+      if (i < 0 || i >= count) {
+        diags_.Error(e.args[1]->loc, 3504, fmt::format("array index {} out of bounds", i));
+        return std::nullopt;
+      }
+      for (int c = 0; c < n; ++c) lv.indices.push_back(base->indices[size_t(i * n + c)]);
+      return lv;
+    }
+    default:
+      Expr(e);
+      diags_.Error(e.loc, 3025, "l-value specifies const object");
+      return std::nullopt;
+  }
+}
+
+void Lowerer::Store(const LValue& lv, const Val& v, const SourceLoc& loc) {
+  if (v.IsError()) return;
+  if (v.comps.size() != lv.indices.size()) {
+    diags_.Error(loc, 3017, fmt::format("cannot implicitly convert from '{}' to '{}'", v.type.Name(), lv.type.Name()));
+    return;
+  }
+  for (size_t k = 0; k < lv.indices.size(); ++k) lv.var->comps[size_t(lv.indices[k])] = v.comps[k];
+  if (v.object >= 0) lv.var->object = v.object;
+}
+
+}  // namespace hlslc::sema

@@ -1,0 +1,110 @@
+// Internal: the state of lowering one entry point. Split across lower.cpp (declarations, statements,
+// conversions), lower_expr.cpp (expressions) and intrinsics.cpp (intrinsic functions).
+#pragma once
+#include <deque>
+#include <map>
+
+#include "compiler/sema/sema.h"
+#include "compiler/sema/types.h"
+
+namespace hlslc::sema {
+
+struct Comp {
+  ir::ValueId id;
+  uint8_t c;
+  bool operator==(const Comp& o) const { return id == o.id && c == o.c; }
+};
+
+struct Val {
+  Type type;
+  std::vector<Comp> comps;  // flattened scalars (matrices row by row)
+  int object = -1;          // sampler: uniform index
+  bool IsError() const { return type.IsError(); }
+};
+
+struct Var {
+  Type type;
+  std::vector<Comp> comps;
+  bool isConst = false;
+  int object = -1;
+};
+
+struct LValue {
+  Var* var = nullptr;
+  std::vector<int> indices;  // components of var written
+  Type type;
+};
+
+class Lowerer {
+ public:
+  Lowerer(const ast::TranslationUnit& unit, const EntryRequest& req, DiagEngine& diags);
+  std::optional<ir::Function> Run();
+
+  // ---- lower.cpp ----
+  Type ResolveType(const std::string& name, const SourceLoc& loc, bool rowMajorDefault, uint32_t mods);
+  void DeclareLocal(const ast::VarDecl& d);
+  void Statement(const ast::Stmt& s);
+  Val Convert(Val v, const Type& to, const SourceLoc& loc, bool explicitCast, const char* context = nullptr);
+  Val InitializerFor(const ast::Expr& init, const Type& t, const SourceLoc& loc);
+  std::vector<Comp> Flatten(const ast::Expr& e, bool& error);
+  Val InlineCall(const ast::FuncDecl& f, const ast::Expr& call);
+  const ast::FuncDecl* FindFunction(const std::string& name, const std::vector<Val>& args, const SourceLoc& loc,
+                                    bool& found);
+  Var* Lookup(const std::string& name);
+  bool GlobalVal(const std::string& name, const SourceLoc& loc, Val& out);
+
+  // ---- lower_expr.cpp ----
+  Val Expr(const ast::Expr& e);
+  std::optional<LValue> LExpr(const ast::Expr& e);
+  void Store(const LValue& lv, const Val& v, const SourceLoc& loc);
+  Val Binary(const std::string& op, Val a, Val b, const SourceLoc& loc);
+  Val Member(Val base, const std::string& name, const SourceLoc& loc, std::vector<int>* picked);
+  Type CommonType(const Type& a, const Type& b, const SourceLoc& loc, bool& ok);
+
+  // ---- intrinsics.cpp ----
+  bool IsIntrinsic(const std::string& name) const;
+  Val Intrinsic(const std::string& name, std::vector<Val>& args, const ast::Expr& call);
+
+  // ---- value helpers ----
+  ir::ValueId Materialize(const Val& v, const SourceLoc& loc);
+  ir::ValueId MaterializeComps(const std::vector<Comp>& comps, const SourceLoc& loc);
+  Val FromValue(ir::ValueId id, const Type& t);
+  Val Splat(const Val& scalar, const Type& t);
+  Val ConstVal(float f, const SourceLoc& loc, Base b = Base::Float);
+  Val ConstVec(const std::vector<float>& v, const SourceLoc& loc);
+  std::optional<float> ConstScalar(const Val& v);
+  Val Map(ir::Op op, const Val& a, const SourceLoc& loc);  // component-wise unary
+  Val Map2(ir::Op op, const Val& a, const Val& b, const SourceLoc& loc);
+  Val Map3(ir::Op op, const Val& a, const Val& b, const Val& c, const SourceLoc& loc);
+  Val PerScalar(ir::Op op, const Val& a, const SourceLoc& loc);  // scalar op applied to each component
+  Val Bool(const Val& v, const SourceLoc& loc);                 // != 0 as 0/1
+  Val Error() { return Val{}; }
+  void NotSupported(const SourceLoc& loc, const std::string& what);
+
+  const ast::TranslationUnit& unit_;
+  EntryRequest req_;
+  DiagEngine& diags_;
+  ir::Function func_;
+  ir::Builder b_{func_};
+  std::deque<StructInfo> structs_;
+  std::map<std::string, const StructInfo*> structByName_;
+  std::map<std::string, const ast::VarDecl*> globals_;
+  std::map<std::string, int> uniformIndex_;
+  std::map<std::pair<int, int>, ir::ValueId> uniformRegs_;
+  std::map<std::string, Var> statics_;
+  std::vector<std::map<std::string, Var>> scopes_;
+  std::vector<const ast::FuncDecl*> callStack_;
+  // inlining state of the innermost function
+  struct Frame {
+    Val ret;
+    bool returned = false;
+    Type retType;
+  };
+  std::vector<Frame> frames_;
+  std::vector<ir::ValueId> conditions_;  // active if-conditions (0/1 scalars), innermost last
+  int loopDepth_ = 0;
+};
+
+int RegistersFor(const Type& t, bool rowMajor);
+
+}  // namespace hlslc::sema

@@ -1,0 +1,25 @@
+// Semantic analysis and lowering: resolves names and types with HLSL's rules, inlines user functions, unrolls
+// constant loops, flattens if/else into selects, and produces the IR of one entry point.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "compiler/ir/ir.h"
+#include "compiler/parse/ast.h"
+
+namespace hlslc::sema {
+
+struct EntryRequest {
+  std::string name;
+  isa::ShaderType stage = isa::ShaderType::Pixel;
+  std::string profile;       // for messages (invalid ps_2_0 output semantic ...)
+  int shaderMajor = 2;       // vs_3_0 / ps_3_0 use dcl'd o#/v# registers
+  SourceLoc requestLoc;      // where the entry was named (technique pass), for X3501
+  bool rowMajorDefault = false;  // /Zpr
+  const std::vector<ast::ExprPtr>* uniformArgs = nullptr;  // compile vs_2_0 VS(true, 2)
+};
+
+std::optional<ir::Function> LowerEntry(const ast::TranslationUnit& unit, const EntryRequest& request, DiagEngine& diags);
+
+}  // namespace hlslc::sema

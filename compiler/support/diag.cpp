@@ -1,0 +1,117 @@
+#include "compiler/support/diag.h"
+
+#include <fmt/format.h>
+
+namespace hlslc {
+
+uint32_t SourceManager::AddFile(std::string name, std::string text) {
+  names_.push_back(std::move(name));
+  texts_.push_back(std::move(text));
+  return uint32_t(names_.size() - 1);
+}
+
+uint32_t SourceManager::AddName(const std::string& name) {
+  for (uint32_t i = 0; i < names_.size(); ++i)
+    if (names_[i] == name) return i;
+  names_.push_back(name);
+  texts_.emplace_back();
+  return uint32_t(names_.size() - 1);
+}
+
+std::string SourceManager::LineText(uint32_t physFile, uint32_t line) const {
+  if (physFile >= texts_.size() || line == 0) return {};
+  const std::string& t = texts_[physFile];
+  size_t pos = 0;
+  for (uint32_t l = 1; l < line; ++l) {
+    pos = t.find('\n', pos);
+    if (pos == std::string::npos) return {};
+    ++pos;
+  }
+  size_t end = t.find('\n', pos);
+  std::string s = t.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+  if (!s.empty() && s.back() == '\r') s.pop_back();
+  return s;
+}
+
+void DiagEngine::Error(const SourceLoc& loc, int code, std::string message) {
+  // The same error at the same place is reported once (inlined functions would otherwise repeat it).
+  uint64_t key = (uint64_t(loc.file) << 48) ^ (uint64_t(loc.line) << 20) ^ loc.col;
+  if (!seen_.insert({key, code}).second) return;
+  diags_.push_back({Severity::Error, code, loc, std::move(message)});
+  ++errors_;
+}
+
+void DiagEngine::Warning(const SourceLoc& loc, int code, std::string message) {
+  if (disabled_.count(code)) return;
+  uint64_t key = (uint64_t(loc.file) << 48) ^ (uint64_t(loc.line) << 20) ^ loc.col;
+  if (!seen_.insert({key, code}).second) return;
+  if (werror_) {
+    diags_.push_back({Severity::Error, code, loc, std::move(message)});
+    ++errors_;
+    return;
+  }
+  diags_.push_back({Severity::Warning, code, loc, std::move(message)});
+}
+
+std::string JsonEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\u{:04x}", int(c));
+        else out += c;
+    }
+  }
+  return out;
+}
+
+std::string DiagEngine::Format(const Diagnostic& d, DiagFormat format, bool color) const {
+  const char* sev = d.severity == Severity::Error ? "error" : d.severity == Severity::Warning ? "warning" : "note";
+  std::string file = d.loc.Valid() ? sm_.Name(d.loc.file) : std::string();
+  if (format == DiagFormat::Json) {
+    return fmt::format(R"({{"file": "{}", "line": {}, "column": {}, "endColumn": {}, "severity": "{}", "code": "X{}", "message": "{}"}})",
+                       JsonEscape(file), d.loc.line, d.loc.col, d.loc.endCol ? d.loc.endCol : d.loc.col, sev, d.code,
+                       JsonEscape(d.message));
+  }
+  const char* on = "";
+  const char* off = "";
+  if (color) {
+    on = d.severity == Severity::Error ? "\x1b[1;31m" : "\x1b[1;35m";
+    off = "\x1b[0m";
+  }
+  std::string where;
+  if (format == DiagFormat::Clang) {
+    where = d.loc.Valid() ? fmt::format("{}:{}:{}: ", file, d.loc.line, d.loc.col) : std::string();
+    std::string s = fmt::format("{}{}{}{}: X{}: {}", where, on, sev, off, d.code, d.message);
+    if (d.loc.Valid()) {
+      std::string line = sm_.LineText(d.loc.physFile, d.loc.physLine);
+      if (!line.empty()) {
+        std::string caret;
+        for (uint32_t i = 1; i < d.loc.col && i <= line.size(); ++i) caret += line[i - 1] == '\t' ? '\t' : ' ';
+        caret += '^';
+        for (uint32_t i = d.loc.col; i < d.loc.endCol; ++i) caret += '~';
+        s += "\n" + line + "\n" + caret;
+      }
+    }
+    return s;
+  }
+  if (d.loc.Valid()) {
+    if (d.loc.endCol > d.loc.col)
+      where = fmt::format("{}({},{}-{}): ", file, d.loc.line, d.loc.col, d.loc.endCol);
+    else
+      where = fmt::format("{}({},{}): ", file, d.loc.line, d.loc.col);
+  }
+  return fmt::format("{}{}{}{} X{}: {}", where, on, sev, off, d.code, d.message);
+}
+
+std::string DiagEngine::FormatAll(DiagFormat format, bool color) const {
+  std::string out;
+  for (const Diagnostic& d : diags_) out += Format(d, format, color) + "\n";
+  return out;
+}
+
+}  // namespace hlslc

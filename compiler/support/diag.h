@@ -1,0 +1,70 @@
+// Source files, locations and diagnostics. One SourceManager and one DiagEngine per compilation: no global state.
+#pragma once
+#include <cstdint>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace hlslc {
+
+struct SourceLoc {
+  uint32_t file = 0;      // presumed file name (after #line), index into SourceManager::names
+  uint32_t line = 0;      // presumed line, 1-based; 0 = no location
+  uint32_t col = 0;       // 1-based
+  uint32_t endCol = 0;    // last column of the range on the same line (inclusive), 0 = unknown
+  uint32_t physFile = 0;  // physical file, for printing the source line
+  uint32_t physLine = 0;
+  bool Valid() const { return line != 0; }
+};
+
+class SourceManager {
+ public:
+  uint32_t AddFile(std::string name, std::string text);  // returns physical file id (also a name id)
+  uint32_t AddName(const std::string& name);              // presumed names from #line
+  const std::string& Name(uint32_t id) const { return names_[id]; }
+  const std::string& Text(uint32_t id) const { return texts_[id]; }
+  std::string LineText(uint32_t physFile, uint32_t line) const;
+
+ private:
+  std::vector<std::string> names_;
+  std::vector<std::string> texts_;
+};
+
+enum class Severity { Note, Warning, Error };
+enum class DiagFormat { Fxc, Clang, Json };
+
+struct Diagnostic {
+  Severity severity = Severity::Error;
+  int code = 0;  // fxc number: 3004 prints as X3004
+  SourceLoc loc;
+  std::string message;
+};
+
+class DiagEngine {
+ public:
+  explicit DiagEngine(const SourceManager& sm) : sm_(sm) {}
+  void Error(const SourceLoc& loc, int code, std::string message);
+  void Warning(const SourceLoc& loc, int code, std::string message);
+  void DisableWarning(int code) { disabled_.insert(code); }
+  void SetWarningsAsErrors(bool on) { werror_ = on; }
+  bool HasErrors() const { return errors_ > 0; }
+  int ErrorCount() const { return errors_; }
+  const std::vector<Diagnostic>& All() const { return diags_; }
+  // Stop reporting after this many errors (cascades help nobody).
+  bool TooMany() const { return errors_ >= 50; }
+
+  std::string Format(const Diagnostic& d, DiagFormat format, bool color) const;
+  std::string FormatAll(DiagFormat format, bool color) const;
+
+ private:
+  const SourceManager& sm_;
+  std::vector<Diagnostic> diags_;
+  std::set<std::pair<uint64_t, int>> seen_;
+  std::set<int> disabled_;
+  bool werror_ = false;
+  int errors_ = 0;
+};
+
+std::string JsonEscape(const std::string& s);
+
+}  // namespace hlslc

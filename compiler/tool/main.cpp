@@ -1,0 +1,178 @@
+// hlslc: the command-line tool. Thin: arguments -> driver -> diagnostics and output files.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "compiler/codegen/codegen.h"
+#include "compiler/driver/options.h"
+
+using namespace hlslc;
+
+namespace {
+
+std::optional<std::string> ReadFile(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) return std::nullopt;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Writes through a temporary file and renames it, so a failure never leaves a truncated output.
+bool WriteFileAtomic(const std::string& path, const std::string& data) {
+  std::string tmp = path + ".hlslc-tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return false;
+    out.write(data.data(), std::streamsize(data.size()));
+    if (!out) return false;
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    return false;
+  }
+  return true;
+}
+
+std::string Bytes(const std::vector<uint32_t>& tokens) {
+  std::string s(tokens.size() * 4, '\0');
+  std::memcpy(s.data(), tokens.data(), s.size());
+  return s;
+}
+
+int Disasm(const std::vector<std::string>& args) {
+  if (args.size() != 1) {
+    std::fprintf(stderr, "usage: hlslc disasm <file.bin>\n");
+    return 2;
+  }
+  auto data = ReadFile(args[0]);
+  if (!data) {
+    std::fprintf(stderr, "%s: error: cannot open file\n", args[0].c_str());
+    return 1;
+  }
+  if (data->size() % 4) {
+    std::fprintf(stderr, "%s: error: size %zu is not a multiple of 4 bytes\n", args[0].c_str(), data->size());
+    return 1;
+  }
+  std::vector<uint32_t> tokens(data->size() / 4);
+  std::memcpy(tokens.data(), data->data(), data->size());
+  isa::DecodeError err;
+  auto prog = isa::Decode(tokens, err);
+  if (!prog) {
+    std::fprintf(stderr, "%s: error: token %zu: %s\n", args[0].c_str(), err.tokenOffset, err.message.c_str());
+    return 1;
+  }
+  std::fputs(isa::Disassemble(*prog).c_str(), stdout);
+  isa::SlotCount s = isa::CountSlots(*prog);
+  std::printf("\n// approximately %d instruction slots used\n", s.Total());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args[0] == "disasm") return Disasm({args.begin() + 1, args.end()});
+  driver::CommandLine cl = driver::ParseCommandLine(args);
+  bool color = cl.color == "always" || (cl.color == "auto" && isatty(2) && !std::getenv("NO_COLOR"));
+  if (cl.color == "always" && std::getenv("NO_COLOR")) color = false;
+  if (cl.help) {
+    std::fputs(driver::HelpText(), stdout);
+    return 0;
+  }
+  if (cl.version) {
+    std::printf("hlslc 0.1.0 (Direct3D 9 HLSL compiler: vs_1_1-vs_3_0, ps_2_0-ps_3_0, fx_2_0)\n");
+    return 0;
+  }
+  for (const std::string& e : cl.errors) std::fprintf(stderr, "hlslc: error: %s\n", e.c_str());
+  if (!cl.errors.empty()) return 2;
+  if (cl.input.empty()) {
+    std::fprintf(stderr, "hlslc: error: no input file (see --help)\n");
+    return 2;
+  }
+  if (cl.compile.target.empty() && !cl.compile.preprocessOnly) {
+    std::fprintf(stderr, "hlslc: error: target profile argument is missing (/T)\n");
+    return 2;
+  }
+  auto source = ReadFile(cl.input);
+  if (!source) {
+    std::fprintf(stderr, "%s: error X1507: failed to open source file: '%s'\n", cl.input.c_str(), cl.input.c_str());
+    std::fprintf(stderr, "\ncompilation failed; no code produced\n");
+    return 1;
+  }
+  // The command line as typed, for the listing header.
+  std::string cmd = "hlslc";
+  for (const std::string& a : args) cmd += " " + a;
+  cl.compile.commandLine = cmd;
+  cl.compile.file = cl.input;
+  cl.compile.readFile = ReadFile;
+  SourceManager sm;
+  DiagEngine diags(sm);
+  driver::CompileResult r = driver::Compile(*source, cl.compile, sm, diags);
+  if (!r.irTrace.empty()) std::fputs(r.irTrace.c_str(), stderr);
+  std::string diagText = diags.FormatAll(cl.diagFormat, color);
+  if (cl.diagFormat == DiagFormat::Json) {
+    std::string j = "[";
+    bool first = true;
+    for (const Diagnostic& d : diags.All()) {
+      j += (first ? "\n  " : ",\n  ") + diags.Format(d, DiagFormat::Json, false);
+      first = false;
+    }
+    j += "\n]\n";
+    std::fputs(j.c_str(), stderr);
+  } else {
+    std::fputs(diagText.c_str(), stderr);
+  }
+  if (!r.ok) {
+    if (cl.diagFormat != DiagFormat::Json) std::fprintf(stderr, "\ncompilation failed; no code produced\n");
+    return 1;
+  }
+  if (cl.compile.preprocessOnly) {
+    if (!WriteFileAtomic(cl.preprocessFile, r.preprocessed)) {
+      std::fprintf(stderr, "hlslc: error: cannot write '%s'\n", cl.preprocessFile.c_str());
+      return 1;
+    }
+    return 0;
+  }
+  std::string listing;
+  std::vector<uint32_t> tokens;
+  for (const driver::ShaderResult& s : r.shaders) {
+    if (!s.label.empty()) listing += "// " + s.label + ": " + s.entry + " (" + s.profile + ")\n";
+    listing += s.listing;
+    if (r.shaders.size() > 1) listing += "\n";
+  }
+  bool isEffect = cl.compile.target.rfind("fx_", 0) == 0;
+  if (isEffect && (!cl.objectFile.empty() || !cl.headerFile.empty())) {
+    std::fprintf(stderr, "error X9001: not supported by hlslc: writing an fx_2_0 effect binary (/Fo, /Fh); use /Fc "
+                         "for the listings or /T with /E for one shader\n\ncompilation failed; no code produced\n");
+    return 1;
+  }
+  if (!r.shaders.empty()) tokens = r.shaders[0].tokens;
+  bool wrote = false;
+  bool ok = true;
+  if (!cl.objectFile.empty()) ok = ok && WriteFileAtomic(cl.objectFile, Bytes(tokens)), wrote = true;
+  if (!cl.listingFile.empty()) ok = ok && WriteFileAtomic(cl.listingFile, listing), wrote = true;
+  if (!cl.headerFile.empty()) {
+    codegen::Output o;
+    o.listing = listing;
+    o.tokens = tokens;
+    std::string name = cl.variableName.empty() ? "g_" + cl.compile.entry : cl.variableName;
+    ok = ok && WriteFileAtomic(cl.headerFile, codegen::HeaderFile(o, name));
+    wrote = true;
+  }
+  if (!ok) {
+    std::fprintf(stderr, "hlslc: error: cannot write an output file\n");
+    return 1;
+  }
+  if (!wrote) std::fputs(listing.c_str(), stdout);
+  return 0;
+}

@@ -126,6 +126,7 @@ class Selector {
   bool CheckExpressible() {
     bool ok = true;
     const char* stage = p_.IsPixel() ? "pixel" : "vertex";
+    std::vector<SourceLoc> bad;
     for (const ir::Inst& in : f_.insts) {
       isa::Opcode op = isa::Opcode::Nop;
       if (in.op == Op::Dot) op = Opcode(in.op, f_.insts[in.args[0]].width);
@@ -134,10 +135,15 @@ class Selector {
       bool missing = op != isa::Opcode::Nop && !Has(op);
       if (in.op == Op::Dot && f_.insts[in.args[0]].width == 2 && !Has(isa::Opcode::Dp3)) missing = true;
       if (in.op == Op::Tex && !p_.IsPixel() && p_.major < 3) missing = true;
-      if (missing) {
-        diags_.Error(in.loc, 4532, fmt::format("cannot map expression to {} shader instruction set", stage));
-        ok = false;
-      }
+      if (missing) bad.push_back(in.loc);
+    }
+    // Every expression the profile cannot express, in source order.
+    std::sort(bad.begin(), bad.end(), [](const SourceLoc& a, const SourceLoc& b) {
+      return std::tie(a.physFile, a.physLine, a.col) < std::tie(b.physFile, b.physLine, b.col);
+    });
+    for (const SourceLoc& loc : bad) {
+      diags_.Error(loc, 4532, fmt::format("cannot map expression to {} shader instruction set", stage));
+      ok = false;
     }
     if (ok && p_.IsPixel() && p_.major == 1) {
       diags_.Error(f_.insts.empty() ? SourceLoc{} : f_.insts.back().loc, 9001,

@@ -6,7 +6,9 @@
 
 namespace hlslc::opt {
 
-bool PowExpand(ir::Function& f, const PassContext&) {
+bool PowExpand(ir::Function& f, const PassContext& ctx) {
+  // ps_1_x has no pow; fxc rejects pow there (X4532) rather than expanding it, and so do we.
+  if (ctx.profile.IsPixel() && ctx.profile.major == 1) return false;
   bool changed = false;
   for (size_t i = 0; i < f.insts.size(); ++i) {
     if (f.insts[i].dead || f.insts[i].op != ir::Op::Pow) continue;

@@ -1,0 +1,6 @@
+// flags: /T ps_2_0 /E main
+float4 main() : COLOR
+{
+    float4 c = 1
+    return c;
+}

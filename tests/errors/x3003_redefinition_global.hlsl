@@ -1,0 +1,4 @@
+// flags: /T ps_2_0 /E main
+float4 k;
+float4 k;
+float4 main() : COLOR { return k; }

@@ -1,0 +1,2 @@
+// flags: /T ps_1_1 /E PS /I ../../samples
+#include "../../samples/phong.fx"

@@ -1,0 +1,78 @@
+// End to end through the driver: the article's shaders at fxc's slot counts.
+#include <catch2/catch.hpp>
+#include <fstream>
+#include <sstream>
+
+#include "helpers.h"
+
+static std::string Sample(const std::string& name) {
+  std::ifstream in(std::string(HLSLC_SOURCE_DIR) + "/samples/" + name);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+static int Slots(const std::string& file, const std::string& target, const std::string& entry) {
+  auto c = test::CompileText(Sample(file), target, entry);
+  INFO(c.diags);
+  REQUIRE(c.result.ok);
+  return c.result.shaders[0].slots.Total();
+}
+
+TEST_CASE("slot counts at fxc's level") {
+  CHECK(Slots("diffuse.fx", "vs_1_1", "VS") <= 12);
+  CHECK(Slots("diffuse.fx", "ps_2_0", "PS") <= 3);
+  CHECK(Slots("phong.fx", "vs_1_1", "VS") <= 16);
+  CHECK(Slots("phong.fx", "ps_2_0", "PS") <= 22);
+  CHECK(Slots("ambient.fx", "vs_1_1", "VS") <= 4);
+  CHECK(Slots("ambient.fx", "ps_2_0", "PS") <= 1);
+}
+
+TEST_CASE("Phong at ps_1_1 fails with X4532 at the normalize and pow expressions") {
+  auto c = test::CompileText(Sample("phong.fx"), "ps_1_1", "PS");
+  CHECK_FALSE(c.result.ok);
+  CHECK(c.diags.find("t.hlsl(33,21-35): error X4532: cannot map expression to pixel shader instruction set") != std::string::npos);
+  CHECK(c.diags.find("t.hlsl(40,23-61): error X4532") != std::string::npos);
+}
+
+TEST_CASE("the Phong sample has five X3206 warnings") {
+  auto vs = test::CompileText(Sample("phong.fx"), "vs_1_1", "VS");
+  auto ps = test::CompileText(Sample("phong.fx"), "ps_2_0", "PS");
+  auto count = [](const std::string& s) {
+    size_t n = 0, pos = 0;
+    while ((pos = s.find("warning X3206", pos)) != std::string::npos) ++n, ++pos;
+    return n;
+  };
+  CHECK(count(vs.diags) + count(ps.diags) == 5);
+}
+
+TEST_CASE("many compilations in one process give identical output") {
+  auto a = test::CompileText(Sample("phong.fx"), "ps_2_0", "PS");
+  auto b = test::CompileText(Sample("phong.fx"), "ps_2_0", "PS");
+  REQUIRE(a.result.ok);
+  CHECK(a.result.shaders[0].tokens == b.result.shaders[0].tokens);
+  CHECK(a.result.shaders[0].listing == b.result.shaders[0].listing);
+}
+
+TEST_CASE("row_major packing uses mul + mad") {
+  auto c = test::CompileText("row_major float4x4 m; float4 main(float4 p : POSITION) : POSITION { return mul(p, m); }",
+                             "vs_2_0", "main");
+  REQUIRE(c.result.ok);
+  const std::string& l = c.result.shaders[0].listing;
+  CHECK(l.find("mul r0, v0.x, c0") != std::string::npos);
+  CHECK(l.find("row_major float4x4 m;") != std::string::npos);
+}
+
+TEST_CASE("if/else flattens, constant loops unroll") {
+  auto c = test::CompileText(R"(
+    float4 k;
+    float4 main(float4 c : COLOR0) : COLOR {
+      float4 r = 0;
+      for (int i = 0; i < 3; i++) r += c * k;
+      if (c.x > 0.5) r = r * 2; else r = 0;
+      return r;
+    })", "ps_2_0", "main");
+  INFO(c.diags);
+  REQUIRE(c.result.ok);
+  CHECK(c.result.shaders[0].listing.find("cmp") != std::string::npos);
+}

@@ -15,7 +15,8 @@ option(HLSLC_TESTS "Build the tests" ON)
 # Portable baseline: never -march=native (machines differ between sessions).
 add_compile_options(-Wall -Wextra -Wpedantic -Werror -Wshadow -Wno-missing-field-initializers)
 if(HLSLC_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # gcc 12 reports false maybe-uninitialized warnings inside libstdc++ (std::regex) under ASan
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -8,3 +8,7 @@ target_compile_definitions(hlslc_unit_tests PRIVATE HLSLC_SOURCE_DIR="${PROJECT_
 add_test(NAME unit COMMAND hlslc_unit_tests)
 
 add_test(NAME golden COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/run.py --hlslc $<TARGET_FILE:hlslc>)
+
+add_executable(hlslc_compile_bench bench/compile_bench.cpp)
+target_link_libraries(hlslc_compile_bench PRIVATE hlslc_driver)
+target_compile_definitions(hlslc_compile_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

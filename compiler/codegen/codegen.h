@@ -87,8 +87,9 @@ struct Output {
 };
 
 // Builds the program, CTAB and listing. `commandLine` goes into the listing header.
+// partialPrecision (/Gpp) marks every pixel shader instruction _pp.
 Output Emit(const ir::Function& f, const Selection& sel, const profiles::Profile& profile,
-            const std::string& commandLine);
+            const std::string& commandLine, bool partialPrecision = false);
 std::string HeaderFile(const Output& out, const std::string& variableName);
 
 // Output register (type, index) for an ir output in this profile.

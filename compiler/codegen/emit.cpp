@@ -263,10 +263,14 @@ std::string TypeText(const ir::Uniform& u) {
 }  // namespace
 
 Output Emit(const ir::Function& f, const Selection& sel, const profiles::Profile& profile,
-            const std::string& commandLine) {
+            const std::string& commandLine, bool partialPrecision) {
   Emitter e{f, sel, profile, profile.Version()};
   Output out;
   out.program = e.Build();
+  if (partialPrecision && profile.IsPixel() && profile.major >= 2)
+    for (isa::Instruction& in : out.program.code)
+      if (in.hasDst && in.op != isa::Opcode::Def && in.op != isa::Opcode::Dcl && in.op != isa::Opcode::Texkill)
+        in.dst.pp = true;
   out.program.comments.push_back(ConstantTable(f, sel, profile));
   out.tokens = isa::Encode(out.program);
   out.slots = isa::CountSlots(out.program);

@@ -37,7 +37,7 @@ bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, cons
   if (!sel) return false;
   SourceLoc where = fn->insts.empty() ? requestLoc : fn->insts.back().loc;
   if (!codegen::AllocateRegisters(*sel, profile, diags, where)) return false;
-  codegen::Output o = codegen::Emit(*fn, *sel, profile, opt.commandLine);
+  codegen::Output o = codegen::Emit(*fn, *sel, profile, opt.commandLine, opt.partialPrecision);
   // Slot limits of the profile (the full per-profile checker reports every limit; this is the compiler's gate).
   if (profile.slots >= 0) {
     const isa::SlotCount& s = o.slots;

@@ -22,6 +22,7 @@ struct CompileOptions {
   bool warningsAsErrors = false;
   bool preprocessOnly = false;  // /P
   bool traceIr = false;         // --dump-ir
+  bool partialPrecision = false;  // /Gpp: _pp on every pixel shader instruction
   std::string commandLine;      // echoed in the listing header
   std::function<std::optional<std::string>(const std::string&)> readFile;
 };

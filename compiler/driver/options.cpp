@@ -21,7 +21,7 @@ Options (prefix '/' or '-'; values glued or separate: /Tps_2_0 or /T ps_2_0):
   /D <id>=<text>    define a macro
   /I <dir>          add an include directory
   /Zpr /Zpc         row- / column-major matrix packing (default column-major)
-  /Gpp              force partial precision (accepted; no effect yet)
+  /Gpp              force partial precision (_pp on every pixel shader instruction)
   /Od /O0../O3      disable optimisations / optimisation level (default /O1)
   /WX               treat warnings as errors
   /P <file>         preprocess to a file
@@ -125,6 +125,7 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
         else if (s[0] == 'O' && s.size() == 2) cl.compile.optLevel = s[1] - '0';
         else if (s == "WX") cl.compile.warningsAsErrors = true;
         else if (s == "nologo") cl.nologo = true;
+        else if (s == "Gpp") cl.compile.partialPrecision = true;
         else if (s == "?") cl.help = true;
       }
       for (const char* v : kValued) {

@@ -36,6 +36,69 @@ def body(listing):
     lines = [l for l in listing.splitlines() if l.startswith("    ")]
     return lines
 
+def cli_tests(hlslc, tmp, update, failures):
+    """The command line: prefixes, glued values, paths, response files, formats, output files."""
+    n = 0
+    def check(name, cond, detail=""):
+        nonlocal n
+        n += 1
+        if not cond:
+            failures.append(f"cli: {name} {detail}")
+    ref = run(hlslc, ["/T", "ps_2_0", "/E", "PS", "samples/phong.fx"], ROOT)
+    check("reference compile", ref[0] == 0, ref[2])
+    listing = lambda out: out.split("//\n", 3)[-1]  # drop the header that echoes the command line
+    for args in (["/Tps_2_0", "/EPS", "samples/phong.fx"], ["-T", "ps_2_0", "-E", "PS", "samples/phong.fx"],
+                 ["-Tps_2_0", "-EPS", "--", "samples/phong.fx"], ["/T:ps_2_0", "/E:PS", "samples/phong.fx"]):
+        r = run(hlslc, args, ROOT)
+        check(" ".join(args), r[0] == 0 and listing(r[1]) == listing(ref[1]), r[2])
+    absolute = str(ROOT / "samples/phong.fx")
+    out = tmp / "abs.bin"
+    r = run(hlslc, ["/T", "ps_2_0", "/E", "PS", absolute, "/Fo", str(out)], tmp)
+    check("absolute paths as file arguments", r[0] == 0 and out.exists() and out.stat().st_size > 0, r[2])
+    rsp = tmp / "args.rsp"
+    rsp.write_text(f'/T ps_2_0\n/E PS\n"{absolute}"\n')
+    r = run(hlslc, ["@" + str(rsp)], tmp)
+    check("@responsefile", r[0] == 0 and listing(r[1]) == listing(ref[1]), r[2])
+    r = run(hlslc, ["--version"], ROOT)
+    check("--version", r[0] == 0 and r[1].startswith("hlslc "))
+    r = run(hlslc, ["--help"], ROOT)
+    check("--help", r[0] == 0 and "/Fo" in r[1])
+    r = run(hlslc, ["/T", "ps_2_0", "--no-such-option", "samples/phong.fx"], ROOT)
+    check("unknown option exits 2", r[0] == 2 and "unknown option" in r[2])
+    r = run(hlslc, ["/E", "PS", "samples/phong.fx"], ROOT)
+    check("missing /T", r[0] == 2 and "target profile" in r[2])
+    r = run(hlslc, ["/T", "ps_2_0", "/E", "PS", "samples/nope.fx"], ROOT)
+    check("missing input file", r[0] == 1 and "X1507" in r[2])
+    # /WX turns the X3206 warnings into errors and writes nothing
+    out = tmp / "wx.asm"
+    r = run(hlslc, ["/T", "ps_2_0", "/E", "PS", "/WX", "samples/phong.fx", "/Fc", str(out)], ROOT)
+    check("/WX", r[0] == 1 and "error X3206" in r[2] and not out.exists(), r[2])
+    # colour never without a terminal, never with NO_COLOR even when forced
+    r = run(hlslc, ["/T", "ps_2_0", "/E", "PS", "--color=always", "samples/phong.fx"], ROOT)
+    check("NO_COLOR wins", "\x1b[" not in r[2])
+    # machine-readable diagnostics
+    r = run(hlslc, ["/T", "ps_1_1", "/E", "PS", "--diagnostics-format=json", "samples/phong.fx"], ROOT)
+    try:
+        import json
+        diags = json.loads(r[2])
+        check("json diagnostics", r[0] == 1 and any(d["code"] == "X4532" and d["line"] == 33 for d in diags))
+    except ValueError as e:
+        check("json diagnostics parse", False, str(e) + r[2])
+    r = run(hlslc, ["/T", "ps_1_1", "/E", "PS", "--diagnostics-format=clang", "samples/phong.fx"], ROOT)
+    n += 1
+    compare(ROOT / "tests/cli/phong_ps11.clang.diag", r[2], update, failures)
+    # /P preprocesses, /Fh writes a header named by /Vn, /Gpp marks _pp
+    r = run(hlslc, ["/P", str(tmp / "pp.fx"), "/D", "LIGHTS=2", "tests/cli/pp_input.fx"], ROOT)
+    check("/P", r[0] == 0, r[2])
+    n += 1
+    compare(ROOT / "tests/cli/pp_input.fx.expected.pp", (tmp / "pp.fx").read_text() if (tmp / "pp.fx").exists() else "", update, failures)
+    r = run(hlslc, ["/T", "ps_2_0", "/E", "PS", "/Gpp", "samples/diffuse.fx", "/Fh", str(tmp / "d.h"), "/Vn", "g_Diffuse"], ROOT)
+    check("/Fh /Vn /Gpp", r[0] == 0 and (tmp / "d.h").exists(), r[2])
+    if (tmp / "d.h").exists():
+        text = (tmp / "d.h").read_text()
+        check("/Fh content", "const BYTE g_Diffuse[] =" in text and "mad_pp" in text and text.startswith("#if 0"))
+    return n
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--hlslc", required=True)
@@ -78,6 +141,8 @@ def main():
             failures.append(f"{case.name}: failed but touched the existing output file")
         if not failing and rc != 0:
             failures.append(f"{case.name}: no error reported but exited {rc}")
+
+    count += cli_tests(hlslc, tmp, a.update, failures)
 
     for f in failures:
         print("FAIL:", f)

@@ -1,6 +1,8 @@
 // End to end through the driver: the article's shaders at fxc's slot counts.
 #include <catch2/catch.hpp>
+#include <cstring>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "helpers.h"
@@ -75,4 +77,39 @@ TEST_CASE("if/else flattens, constant loops unroll") {
   INFO(c.diags);
   REQUIRE(c.result.ok);
   CHECK(c.result.shaders[0].listing.find("cmp") != std::string::npos);
+}
+
+TEST_CASE("the CTAB constant table describes the uniforms (D3DXSHADER_CONSTANTTABLE layout)") {
+  auto c = test::CompileText(Sample("phong.fx"), "vs_1_1", "VS");
+  REQUIRE(c.result.ok);
+  const auto& t = c.result.shaders[0].tokens;
+  REQUIRE(t.size() > 3);
+  CHECK(t[0] == 0xFFFE0101u);
+  REQUIRE((t[1] & 0xFFFF) == 0xFFFE);
+  size_t words = (t[1] >> 16) & 0x7FFF;
+  REQUIRE(t[2] == 0x42415443u);  // 'CTAB'
+  const uint8_t* base = reinterpret_cast<const uint8_t*>(&t[3]);
+  size_t bytes = (words - 1) * 4;
+  auto u32 = [&](size_t at) { REQUIRE(at + 4 <= bytes); uint32_t v; std::memcpy(&v, base + at, 4); return v; };
+  auto u16 = [&](size_t at) { REQUIRE(at + 2 <= bytes); uint16_t v; std::memcpy(&v, base + at, 2); return v; };
+  auto str = [&](size_t at) { return std::string(reinterpret_cast<const char*>(base + at)); };
+  CHECK(u32(0) == 28);
+  CHECK(u32(8) == 0xFFFE0101u);
+  CHECK(str(u32(24)) == "vs_1_1");
+  CHECK(str(u32(4)).rfind("hlslc", 0) == 0);
+  REQUIRE(u32(12) == 4);
+  std::map<std::string, std::pair<int, int>> regs;
+  for (uint32_t i = 0; i < 4; ++i) {
+    size_t info = u32(16) + 20 * i;
+    CHECK(u16(info + 4) == 2);  // FLOAT4 register set
+    regs[str(u32(info))] = {u16(info + 6), u16(info + 8)};
+    size_t type = u32(info + 12);
+    bool matrix = str(u32(info)).rfind("mat", 0) == 0;
+    CHECK(u16(type) == (matrix ? 3 : 1));  // MATRIX_COLUMNS / VECTOR
+    CHECK(u16(type + 2) == 3);             // FLOAT
+  }
+  CHECK(regs["matWorldViewProj"] == std::make_pair(0, 4));
+  CHECK(regs["matWorld"] == std::make_pair(4, 4));
+  CHECK(regs["vecLightDir"] == std::make_pair(8, 1));
+  CHECK(regs["vecEye"] == std::make_pair(9, 1));
 }

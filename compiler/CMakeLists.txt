@@ -28,3 +28,12 @@ target_link_libraries(hlslc_driver PUBLIC hlslc_sema hlslc_opt hlslc_codegen)
 add_executable(hlslc tool/main.cpp)
 target_link_libraries(hlslc PRIVATE hlslc_driver)
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
+# Scenes for the virtual GPU: composes the compiler (for sources) with the VM (vm/ never includes compiler/).
+find_package(PNG REQUIRED)
+# toml++ is used header-only (without exceptions), so only its headers are needed.
+find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
+add_library(hlslc_render STATIC render/render.cpp render/math_mesh.cpp)
+target_include_directories(hlslc_render PRIVATE ${TOMLPP_INCLUDE_DIR})
+target_link_libraries(hlslc_render PUBLIC hlslc_driver hlslc_vm PRIVATE PNG::PNG)
+target_link_libraries(hlslc PRIVATE hlslc_render)

@@ -122,6 +122,9 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
             continue;
           }
           ShaderResult r;
+          r.technique = t.name;
+          r.pass = p.name;
+          r.state = s.name;
           r.label = fmt::format("technique {}, pass {}, {}", t.name.empty() ? "<unnamed>" : t.name,
                                 p.name.empty() ? "<unnamed>" : p.name, s.name);
           if (CompileOne(unit, s.func, *prof, s.funcLoc, &s.compileArgs, opt, diags, r, trace)) {

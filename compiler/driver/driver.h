@@ -29,6 +29,7 @@ struct CompileOptions {
 
 struct ShaderResult {
   std::string label;      // "technique Phong, pass P0, PixelShader" for effects; empty otherwise
+  std::string technique, pass, state;  // effects: where the shader was compiled from
   std::string profile;
   std::string entry;
   std::string listing;

@@ -1,0 +1,462 @@
+// The batch interpreter. Numeric policy (docs/vm.md): rcp(0) = rsq(0) = FLT_MAX (the documented pseudo-code),
+// rcp(1) = rsq(1) = 1 exactly, log(0) = -FLT_MAX, log and rsq of |x|, pow(x, y) = |x|^y, nrm of a zero vector = 0,
+// min/max with a NaN operand return src1, exp overflows to +inf, scalar instructions read the replicated
+// component (w when the swizzle is not a replicate, as vs_1_1 hardware does).
+#include <cfloat>
+#include <cmath>
+#include <cstring>
+
+#include "vm/exec/machine.h"
+
+namespace hlslc::vm {
+
+namespace {
+constexpr int kFileSizes[] = {32, 16, 8, 0, 0, 0, 0, 3, 2, 12, 4, 1, 1, 1, 1, 2, 0};
+constexpr uint32_t kAll = (1u << kLanes) - 1;
+
+float Rcp(float f) { return f == 0 ? FLT_MAX : (f == 1 ? 1 : 1 / f); }
+float Rsq(float f) {
+  f = std::fabs(f);
+  return f == 0 ? FLT_MAX : (f == 1 ? 1 : 1 / std::sqrt(f));
+}
+float Log2(float f) {
+  f = std::fabs(f);
+  return f == 0 ? -FLT_MAX : std::log2(f);
+}
+float Min(float a, float b) { return a < b ? a : b; }
+float Max(float a, float b) { return a >= b ? a : b; }
+bool Compare(uint8_t c, float a, float b) {
+  switch (c) {
+    case 1: return a > b;
+    case 2: return a == b;
+    case 3: return a >= b;
+    case 4: return a < b;
+    case 5: return a != b;
+    case 6: return a <= b;
+    default: return false;
+  }
+}
+}  // namespace
+
+Machine::Machine(const Program& p) : p_(p) {
+  int total = 0;
+  for (size_t f = 0; f < std::size(kFileSizes); ++f) {
+    base_[f] = total;
+    total += kFileSizes[f];
+  }
+  regs_.resize(size_t(total));
+  Reset();
+}
+
+void Machine::Reset() {
+  for (Vec& v : regs_)
+    for (Lanes& l : v) l.fill(0);
+  killed = 0;
+}
+
+Vec& Machine::Reg(File f, int index) { return regs_[size_t(base_[size_t(f)] + index)]; }
+
+Vec Machine::Fetch(const XSrc& s) {
+  Vec raw;
+  if (s.file == File::Const || s.file == File::ConstInt || s.file == File::ConstBool) {
+    for (int lane = 0; lane < kLanes; ++lane) {
+      int idx = s.index;
+      if (s.relative) idx += int(Reg(s.relFile, 0)[s.relComp][size_t(lane)]);
+      std::array<float, 4> v{0, 0, 0, 0};
+      if (constants_) {
+        if (s.file == File::Const && idx >= 0 && size_t(idx) < constants_->f.size()) v = constants_->f[size_t(idx)];
+        if (s.file == File::ConstInt && idx >= 0 && size_t(idx) < constants_->i.size())
+          for (int c = 0; c < 4; ++c) v[size_t(c)] = float(constants_->i[size_t(idx)][size_t(c)]);
+        if (s.file == File::ConstBool && idx >= 0 && size_t(idx) < constants_->b.size()) v.fill(constants_->b[size_t(idx)] ? 1.f : 0.f);
+      }
+      for (int c = 0; c < 4; ++c) raw[size_t(c)][size_t(lane)] = v[size_t(c)];
+    }
+  } else if (s.relative) {
+    int size = kFileSizes[size_t(s.file)];
+    for (int lane = 0; lane < kLanes; ++lane) {
+      int idx = s.index + int(Reg(s.relFile, 0)[s.relComp][size_t(lane)]);
+      for (int c = 0; c < 4; ++c) raw[size_t(c)][size_t(lane)] = (idx >= 0 && idx < size) ? Reg(s.file, idx)[size_t(c)][size_t(lane)] : 0.f;
+    }
+  } else {
+    raw = Reg(s.file, s.index);
+  }
+  Vec v;
+  for (int c = 0; c < 4; ++c) v[size_t(c)] = raw[s.swz[size_t(c)]];
+  using isa::SrcMod;
+  for (int c = 0; c < 4; ++c)
+    for (float& x : v[size_t(c)]) {
+      switch (s.mod) {
+        case SrcMod::None: break;
+        case SrcMod::Neg: x = -x; break;
+        case SrcMod::Bias: x = x - 0.5f; break;
+        case SrcMod::BiasNeg: x = -(x - 0.5f); break;
+        case SrcMod::Sign: x = 2 * x - 1; break;
+        case SrcMod::SignNeg: x = -(2 * x - 1); break;
+        case SrcMod::Comp: x = 1 - x; break;
+        case SrcMod::X2: x = 2 * x; break;
+        case SrcMod::X2Neg: x = -2 * x; break;
+        case SrcMod::Abs: x = std::fabs(x); break;
+        case SrcMod::AbsNeg: x = -std::fabs(x); break;
+        case SrcMod::Not: x = x != 0 ? 0.f : 1.f; break;
+        case SrcMod::Dz:
+        case SrcMod::Dw: break;  // applied by the texture instructions
+      }
+    }
+  if (s.mod == SrcMod::Dz || s.mod == SrcMod::Dw) {
+    int d = s.mod == SrcMod::Dz ? 2 : 3;
+    for (int lane = 0; lane < kLanes; ++lane) {
+      float w = v[size_t(d)][size_t(lane)];
+      for (int c = 0; c < 2; ++c) v[size_t(c)][size_t(lane)] = w != 0 ? v[size_t(c)][size_t(lane)] / w : 0;
+    }
+  }
+  return v;
+}
+
+// The one place registers are written: shift, _sat, write mask, execution mask (and later: precision models).
+void Machine::Write(const XDst& d, const Vec& v, uint32_t mask) {
+  Vec& r = Reg(d.file, d.index);
+  float scale = d.shift >= 0 ? float(1 << d.shift) : 1.f / float(1 << -d.shift);
+  for (int c = 0; c < 4; ++c) {
+    if (!(d.mask & (1 << c))) continue;
+    for (int lane = 0; lane < kLanes; ++lane) {
+      if (!(mask & (1u << lane))) continue;
+      float x = v[size_t(c)][size_t(lane)];
+      if (d.shift) x *= scale;
+      if (d.sat) x = x > 1 ? 1 : (x > 0 ? x : 0);  // NaN saturates to 0
+      r[size_t(c)][size_t(lane)] = x;
+    }
+  }
+}
+
+ExecStatus Machine::Run() {
+  struct Frame {
+    isa::Opcode kind;
+    uint32_t saved;
+    uint32_t cond;
+    int start;
+    int count;
+    int step;
+    float savedLoop;
+    uint32_t broken;
+  };
+  std::vector<Frame> frames;
+  std::vector<int> calls;
+  uint32_t m = kAll;
+  const auto& code = p_.code;
+  auto brokenMask = [&]() {
+    for (auto it = frames.rbegin(); it != frames.rend(); ++it)
+      if (it->kind == isa::Opcode::Loop || it->kind == isa::Opcode::Rep) return it->broken;
+    return 0u;
+  };
+  Vec d{};
+  for (int pc = 0; pc < int(code.size()); ++pc) {
+    const XInst& in = code[size_t(pc)];
+    if (++stats.instructions > stepLimit) return ExecStatus::StepLimit;
+    stats.laneInstructions += kLanes;
+    using isa::Opcode;
+    auto S = [&](int k) { return Fetch(in.src[size_t(k)]); };
+    auto each = [&](auto fn) {
+      for (int c = 0; c < 4; ++c)
+        for (int l = 0; l < kLanes; ++l) d[size_t(c)][size_t(l)] = fn(c, l);
+    };
+    const uint32_t wm = m;
+    bool write = in.op != Opcode::Texkill;
+    switch (in.op) {
+      case Opcode::Nop: write = false; break;
+      case Opcode::Mov: d = S(0); break;
+      case Opcode::Add: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] + b[c][l]; }); break; }
+      case Opcode::Sub: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] - b[c][l]; }); break; }
+      case Opcode::Mul: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] * b[c][l]; }); break; }
+      case Opcode::Mad: { Vec a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] * b[c][l] + e[c][l]; }); break; }
+      case Opcode::Min: { Vec a = S(0), b = S(1); each([&](int c, int l) { return Min(a[c][l], b[c][l]); }); break; }
+      case Opcode::Max: { Vec a = S(0), b = S(1); each([&](int c, int l) { return Max(a[c][l], b[c][l]); }); break; }
+      case Opcode::Slt: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] < b[c][l] ? 1.f : 0.f; }); break; }
+      case Opcode::Sge: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] >= b[c][l] ? 1.f : 0.f; }); break; }
+      case Opcode::Cmp: { Vec a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] >= 0 ? b[c][l] : e[c][l]; }); break; }
+      case Opcode::Cnd: { Vec a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] > 0.5f ? b[c][l] : e[c][l]; }); break; }
+      case Opcode::Lrp: { Vec a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] * (b[c][l] - e[c][l]) + e[c][l]; }); break; }
+      case Opcode::Frc: { Vec a = S(0); each([&](int c, int l) { return a[c][l] - std::floor(a[c][l]); }); break; }
+      case Opcode::Abs: { Vec a = S(0); each([&](int c, int l) { return std::fabs(a[c][l]); }); break; }
+      case Opcode::Sgn: { Vec a = S(0); each([&](int c, int l) { float x = a[c][l]; return x > 0 ? 1.f : (x < 0 ? -1.f : 0.f); }); break; }
+      case Opcode::Rcp: case Opcode::Rsq: case Opcode::Exp: case Opcode::Log: case Opcode::Expp: case Opcode::Logp: {
+        const XSrc& s = in.src[0];
+        bool replicate = s.swz[0] == s.swz[1] && s.swz[1] == s.swz[2] && s.swz[2] == s.swz[3];
+        Vec a = S(0);
+        int comp = replicate ? 0 : 3;
+        bool vs1 = !p_.version.IsPixel() && p_.version.major == 1;
+        for (int l = 0; l < kLanes; ++l) {
+          float x = a[size_t(comp)][size_t(l)], r = 0;
+          switch (in.op) {
+            case Opcode::Rcp: r = Rcp(x); break;
+            case Opcode::Rsq: r = Rsq(x); break;
+            case Opcode::Exp: case Opcode::Expp: r = std::exp2(x); break;
+            default: r = Log2(x); break;
+          }
+          for (int c = 0; c < 4; ++c) d[size_t(c)][size_t(l)] = r;
+          if (in.op == Opcode::Expp && vs1) {
+            float fl = std::floor(x);
+            d[0][size_t(l)] = std::exp2(fl);
+            d[1][size_t(l)] = x - fl;
+            d[2][size_t(l)] = std::exp2(x);
+            d[3][size_t(l)] = 1;
+          }
+        }
+        break;
+      }
+      case Opcode::Pow: {
+        Vec a = S(0), b = S(1);
+        for (int l = 0; l < kLanes; ++l) {
+          float r = std::pow(std::fabs(a[0][size_t(l)]), b[0][size_t(l)]);
+          for (int c = 0; c < 4; ++c) d[size_t(c)][size_t(l)] = r;
+        }
+        break;
+      }
+      case Opcode::Dp3: case Opcode::Dp4: {
+        Vec a = S(0), b = S(1);
+        int n = in.op == Opcode::Dp3 ? 3 : 4;
+        for (int l = 0; l < kLanes; ++l) {
+          float s = 0;
+          for (int c = 0; c < n; ++c) s += a[size_t(c)][size_t(l)] * b[size_t(c)][size_t(l)];
+          for (int c = 0; c < 4; ++c) d[size_t(c)][size_t(l)] = s;
+        }
+        break;
+      }
+      case Opcode::Dp2add: {
+        Vec a = S(0), b = S(1), e = S(2);
+        for (int l = 0; l < kLanes; ++l) {
+          float s = a[0][size_t(l)] * b[0][size_t(l)] + a[1][size_t(l)] * b[1][size_t(l)] + e[0][size_t(l)];
+          for (int c = 0; c < 4; ++c) d[size_t(c)][size_t(l)] = s;
+        }
+        break;
+      }
+      case Opcode::M4x4: case Opcode::M4x3: case Opcode::M3x4: case Opcode::M3x3: case Opcode::M3x2: {
+        int n = (in.op == Opcode::M4x4 || in.op == Opcode::M4x3) ? 4 : 3;
+        int rows = (in.op == Opcode::M4x4 || in.op == Opcode::M3x4) ? 4 : (in.op == Opcode::M3x2 ? 2 : 3);
+        Vec a = S(0);
+        for (int r = 0; r < rows; ++r) {
+          XSrc row = in.src[1];
+          row.index = uint16_t(row.index + r);
+          Vec b = Fetch(row);
+          for (int l = 0; l < kLanes; ++l) {
+            float s = 0;
+            for (int c = 0; c < n; ++c) s += a[size_t(c)][size_t(l)] * b[size_t(c)][size_t(l)];
+            d[size_t(r)][size_t(l)] = s;
+          }
+        }
+        break;
+      }
+      case Opcode::Nrm: {
+        Vec a = S(0);
+        for (int l = 0; l < kLanes; ++l) {
+          float f = a[0][size_t(l)] * a[0][size_t(l)] + a[1][size_t(l)] * a[1][size_t(l)] + a[2][size_t(l)] * a[2][size_t(l)];
+          float s = f == 0 ? 0 : 1 / std::sqrt(f);  // zero vector -> 0 (Wine test_nrm_instruction)
+          for (int c = 0; c < 4; ++c) d[size_t(c)][size_t(l)] = a[size_t(c)][size_t(l)] * s;
+        }
+        break;
+      }
+      case Opcode::Crs: {
+        Vec a = S(0), b = S(1);
+        for (int l = 0; l < kLanes; ++l) {
+          size_t L = size_t(l);
+          d[0][L] = a[1][L] * b[2][L] - a[2][L] * b[1][L];
+          d[1][L] = a[2][L] * b[0][L] - a[0][L] * b[2][L];
+          d[2][L] = a[0][L] * b[1][L] - a[1][L] * b[0][L];
+          d[3][L] = 0;
+        }
+        break;
+      }
+      case Opcode::Lit: {
+        Vec a = S(0);
+        for (int l = 0; l < kLanes; ++l) {
+          size_t L = size_t(l);
+          float nl = a[0][L], nh = a[1][L], pw = std::fmax(-127.9961f, std::fmin(127.9961f, a[3][L]));
+          d[0][L] = 1;
+          d[1][L] = nl > 0 ? nl : 0;
+          d[2][L] = (nl > 0 && nh > 0) ? std::pow(nh, pw) : 0;
+          d[3][L] = 1;
+        }
+        break;
+      }
+      case Opcode::Dst: {
+        Vec a = S(0), b = S(1);
+        each([&](int c, int l) { return c == 0 ? 1.f : c == 1 ? a[1][l] * b[1][l] : c == 2 ? a[2][l] : b[3][l]; });
+        break;
+      }
+      case Opcode::Sincos: {
+        Vec a = S(0);
+        each([&](int c, int l) { return c == 0 ? std::cos(a[0][l]) : c == 1 ? std::sin(a[0][l]) : 0.f; });
+        break;
+      }
+      case Opcode::Mova: {
+        Vec a = S(0);
+        each([&](int c, int l) { return std::nearbyint(a[c][l]); });
+        break;
+      }
+      case Opcode::Dsx: case Opcode::Dsy: {
+        Vec a = S(0);
+        bool x = in.op == Opcode::Dsx;
+        each([&](int c, int l) {
+          int q = l & ~3;
+          return x ? a[c][q + 1] - a[c][q] : a[c][q + 2] - a[c][q];
+        });
+        break;
+      }
+      case Opcode::Texkill: {
+        Vec& r = Reg(in.dst.file, in.dst.index);
+        int n = p_.version.major == 1 ? 3 : 4;
+        for (int l = 0; l < kLanes; ++l) {
+          if (!(m & (1u << l))) continue;
+          for (int c = 0; c < n; ++c)
+            if ((in.dst.mask & (1 << c)) && r[size_t(c)][size_t(l)] < 0) killed |= 1u << l;
+        }
+        break;
+      }
+      case Opcode::Tex: case Opcode::Texldl: case Opcode::Texldd: {
+        Vec coord = S(0);
+        int sampler = in.src[1].index;
+        int mode = in.op == Opcode::Texldl ? 3 : in.control;  // 0 plain, 1 projected, 2 biased, 3 explicit lod
+        if (in.op == Opcode::Texldd) {
+          Vec dx = S(2), dy = S(3);
+          Sample(in, coord, sampler, d, 4, &dx, &dy);
+        } else {
+          Sample(in, coord, sampler, d, mode, nullptr, nullptr);
+        }
+        break;
+      }
+      case Opcode::Setp: {
+        Vec a = S(0), b = S(1);
+        each([&](int c, int l) { return Compare(in.control, a[c][l], b[c][l]) ? 1.f : 0.f; });
+        break;
+      }
+      // ---- flow control ----
+      case Opcode::If: case Opcode::Ifc: {
+        write = false;
+        uint32_t cond = 0;
+        if (in.op == Opcode::If) {
+          Vec b = S(0);
+          for (int l = 0; l < kLanes; ++l) cond |= (b[0][size_t(l)] != 0 ? 1u : 0u) << l;
+        } else {
+          Vec a = S(0), b = S(1);
+          for (int l = 0; l < kLanes; ++l) cond |= (Compare(in.control, a[0][size_t(l)], b[0][size_t(l)]) ? 1u : 0u) << l;
+        }
+        frames.push_back({Opcode::If, m, cond, pc, 0, 0, 0, 0});
+        m &= cond;
+        if (!m) pc = in.target - 1;  // land on the else (which enables the other lanes) or the endif
+        break;
+      }
+      case Opcode::Else: {
+        write = false;
+        if (frames.empty()) return ExecStatus::BadProgram;
+        Frame& f = frames.back();
+        m = f.saved & ~f.cond & ~brokenMask();
+        if (!m) pc = in.target - 1;
+        break;
+      }
+      case Opcode::Endif: {
+        write = false;
+        if (frames.empty()) return ExecStatus::BadProgram;
+        uint32_t saved = frames.back().saved;
+        frames.pop_back();
+        m = saved & ~brokenMask();
+        break;
+      }
+      case Opcode::Rep: case Opcode::Loop: {
+        write = false;
+        const auto* ic = constants_ && in.src[in.op == Opcode::Loop ? 1 : 0].index < constants_->i.size()
+                             ? &constants_->i[in.src[in.op == Opcode::Loop ? 1 : 0].index]
+                             : nullptr;
+        int count = ic ? std::clamp((*ic)[0], 0, 255) : 0;
+        Frame f{in.op, m, 0, pc, count, ic ? (*ic)[2] : 0, 0, 0};
+        if (in.op == Opcode::Loop) {
+          Vec& aL = Reg(File::Loop, 0);
+          f.savedLoop = aL[0][0];
+          for (Lanes& c : aL) c.fill(float(ic ? (*ic)[1] : 0));
+        }
+        frames.push_back(f);
+        if (count == 0 || !m) {
+          pc = in.target;
+          m = frames.back().saved;
+          frames.pop_back();
+        }
+        break;
+      }
+      case Opcode::Endrep: case Opcode::Endloop: {
+        write = false;
+        if (frames.empty()) return ExecStatus::BadProgram;
+        Frame& f = frames.back();
+        if (--f.count > 0 && (m & ~f.broken)) {
+          if (f.kind == Opcode::Loop)
+            for (Lanes& c : Reg(File::Loop, 0))
+              for (float& x : c) x += float(f.step);
+          m = f.saved & ~f.broken;
+          pc = f.start;
+        } else {
+          if (f.kind == Opcode::Loop)
+            for (Lanes& c : Reg(File::Loop, 0)) c.fill(f.savedLoop);
+          m = f.saved;
+          frames.pop_back();
+          m &= ~brokenMask();
+        }
+        break;
+      }
+      case Opcode::Break: case Opcode::Breakc: case Opcode::Breakp: {
+        write = false;
+        uint32_t cond = 0;
+        if (in.op == Opcode::Break) cond = kAll;
+        else if (in.op == Opcode::Breakc) {
+          Vec a = S(0), b = S(1);
+          for (int l = 0; l < kLanes; ++l) cond |= (Compare(in.control, a[0][size_t(l)], b[0][size_t(l)]) ? 1u : 0u) << l;
+        } else {
+          Vec a = S(0);
+          for (int l = 0; l < kLanes; ++l) cond |= (a[0][size_t(l)] != 0 ? 1u : 0u) << l;
+        }
+        for (auto it = frames.rbegin(); it != frames.rend(); ++it)
+          if (it->kind == Opcode::Loop || it->kind == Opcode::Rep) {
+            it->broken |= m & cond;
+            break;
+          }
+        m &= ~cond;
+        break;
+      }
+      case Opcode::Call: case Opcode::Callnz: {
+        write = false;
+        bool go = true;
+        if (in.op == Opcode::Callnz) {
+          Vec b = S(1);
+          go = b[0][0] != 0;
+        }
+        if (go) {
+          if (calls.size() >= 16) return ExecStatus::CallDepth;
+          calls.push_back(pc);
+          pc = in.target;
+        }
+        break;
+      }
+      case Opcode::Ret: {
+        write = false;
+        if (calls.empty()) return ExecStatus::Ok;  // ret ends the main program
+        pc = calls.back();
+        calls.pop_back();
+        break;
+      }
+      case Opcode::Label: write = false; break;
+      default: return ExecStatus::BadProgram;  // ps_1_x texture-address ops: not executed yet
+    }
+    if (!write || !m) continue;
+    if (in.predicated) {
+      Vec pv = Fetch(in.pred);
+      for (int c = 0; c < 4; ++c) {
+        uint32_t pm = 0;
+        for (int l = 0; l < kLanes; ++l) pm |= (pv[size_t(c)][size_t(l)] != 0 ? 1u : 0u) << l;
+        XDst one = in.dst;
+        one.mask = uint8_t(in.dst.mask & (1 << c));
+        if (one.mask) Write(one, d, wm & pm);
+      }
+    } else {
+      Write(in.dst, d, wm);
+    }
+  }
+  return ExecStatus::Ok;
+}
+
+}  // namespace hlslc::vm

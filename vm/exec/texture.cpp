@@ -1,0 +1,152 @@
+// Texture sampling: 2D and cube maps, point/linear filtering, mip selection from 2x2-quad derivatives,
+// wrap/clamp/mirror addressing. Texel centres sit at (i + 0.5) / size.
+#include <algorithm>
+#include <cmath>
+
+#include "vm/exec/machine.h"
+
+namespace hlslc::vm {
+
+namespace {
+
+float AddressCoord(float t, Address a) {
+  switch (a) {
+    case Address::Wrap: return t - std::floor(t);
+    case Address::Clamp: return std::clamp(t, 0.f, 1.f);
+    case Address::Mirror: {
+      float f = t - 2 * std::floor(t / 2);
+      return f > 1 ? 2 - f : f;
+    }
+  }
+  return t;
+}
+
+int Texel(int i, int n, Address a) {
+  switch (a) {
+    case Address::Wrap: return ((i % n) + n) % n;
+    case Address::Clamp: return std::clamp(i, 0, n - 1);
+    case Address::Mirror: {
+      int p = ((i % (2 * n)) + 2 * n) % (2 * n);
+      return p < n ? p : 2 * n - 1 - p;
+    }
+  }
+  return 0;
+}
+
+std::array<float, 4> Fetch(const Texture& t, int level, int face, int x, int y) {
+  int w = std::max(1, t.width >> level), h = std::max(1, t.height >> level);
+  const std::vector<float>& m = t.mips[size_t(level)];
+  size_t at = (size_t(face) * size_t(w) * size_t(h) + size_t(y) * size_t(w) + size_t(x)) * 4;
+  return {m[at], m[at + 1], m[at + 2], m[at + 3]};
+}
+
+std::array<float, 4> Filtered(const Texture& t, const SamplerState& s, int level, int face, float u, float v, Filter f) {
+  int w = std::max(1, t.width >> level), h = std::max(1, t.height >> level);
+  u = AddressCoord(u, face ? Address::Clamp : s.u);
+  v = AddressCoord(v, face ? Address::Clamp : s.v);
+  Address au = t.faces > 1 ? Address::Clamp : s.u, av = t.faces > 1 ? Address::Clamp : s.v;
+  float x = u * float(w) - 0.5f, y = v * float(h) - 0.5f;
+  if (f != Filter::Linear) {
+    return Fetch(t, level, face, Texel(int(std::floor(x + 0.5f)), w, au), Texel(int(std::floor(y + 0.5f)), h, av));
+  }
+  int x0 = int(std::floor(x)), y0 = int(std::floor(y));
+  float fx = x - float(x0), fy = y - float(y0);
+  auto a = Fetch(t, level, face, Texel(x0, w, au), Texel(y0, h, av));
+  auto b = Fetch(t, level, face, Texel(x0 + 1, w, au), Texel(y0, h, av));
+  auto c = Fetch(t, level, face, Texel(x0, w, au), Texel(y0 + 1, h, av));
+  auto d = Fetch(t, level, face, Texel(x0 + 1, w, au), Texel(y0 + 1, h, av));
+  std::array<float, 4> r;
+  for (int k = 0; k < 4; ++k) {
+    size_t K = size_t(k);
+    r[K] = (a[K] * (1 - fx) + b[K] * fx) * (1 - fy) + (c[K] * (1 - fx) + d[K] * fx) * fy;
+  }
+  return r;
+}
+
+// Cube face selection (D3D order +X -X +Y -Y +Z -Z).
+int CubeFace(float x, float y, float z, float& s, float& t) {
+  float ax = std::fabs(x), ay = std::fabs(y), az = std::fabs(z);
+  float sc, tc, ma;
+  int face;
+  if (ax >= ay && ax >= az) {
+    face = x >= 0 ? 0 : 1;
+    sc = x >= 0 ? -z : z;
+    tc = -y;
+    ma = ax;
+  } else if (ay >= az) {
+    face = y >= 0 ? 2 : 3;
+    sc = x;
+    tc = y >= 0 ? z : -z;
+    ma = ay;
+  } else {
+    face = z >= 0 ? 4 : 5;
+    sc = z >= 0 ? x : -x;
+    tc = -y;
+    ma = az;
+  }
+  if (ma == 0) ma = 1;
+  s = (sc / ma + 1) / 2;
+  t = (tc / ma + 1) / 2;
+  return face;
+}
+
+}  // namespace
+
+void Machine::Sample(const XInst& in, const Vec& coordIn, int sampler, Vec& out, int mode, const Vec* ddx, const Vec* ddy) {
+  (void)in;
+  const SamplerState* s = samplers_ && sampler >= 0 && sampler < 16 ? &(*samplers_)[size_t(sampler)] : nullptr;
+  if (!s || !s->texture || s->texture->mips.empty()) {
+    for (int l = 0; l < kLanes; ++l) {
+      out[0][size_t(l)] = out[1][size_t(l)] = out[2][size_t(l)] = 0;
+      out[3][size_t(l)] = 1;
+    }
+    return;
+  }
+  const Texture& t = *s->texture;
+  Vec coord = coordIn;
+  if (mode == 1)
+    for (int l = 0; l < kLanes; ++l) {
+      float w = coord[3][size_t(l)];
+      for (int c = 0; c < 3; ++c) coord[size_t(c)][size_t(l)] = w != 0 ? coord[size_t(c)][size_t(l)] / w : 0;
+    }
+  const int levels = int(t.mips.size());
+  for (int l = 0; l < kLanes; ++l) {
+    size_t L = size_t(l);
+    int q = l & ~3;
+    float lod = 0;
+    if (mode == 3) {
+      lod = coord[3][L];
+    } else {
+      auto dd = [&](int c, bool x) {
+        if (ddx && x) return (*ddx)[size_t(c)][L];
+        if (ddy && !x) return (*ddy)[size_t(c)][L];
+        return coord[size_t(c)][size_t(q + (x ? 1 : 2))] - coord[size_t(c)][size_t(q)];
+      };
+      float dux = dd(0, true) * float(t.width), dvx = dd(1, true) * float(t.height);
+      float duy = dd(0, false) * float(t.width), dvy = dd(1, false) * float(t.height);
+      float rho = std::max(std::sqrt(dux * dux + dvx * dvx), std::sqrt(duy * duy + dvy * dvy));
+      lod = rho > 0 ? std::log2(rho) : -100.f;
+      if (mode == 2) lod += coord[3][L];
+    }
+    int face = 0;
+    float u = coord[0][L], v = coord[1][L];
+    if (t.faces == 6) face = CubeFace(coord[0][L], coord[1][L], coord[2][L], u, v);
+    std::array<float, 4> r;
+    if (lod <= 0 || s->mipFilter == Filter::None || levels == 1) {
+      r = Filtered(t, *s, 0, face, u, v, lod <= 0 ? s->magFilter : s->minFilter);
+    } else if (s->mipFilter == Filter::Point) {
+      int lv = std::min(levels - 1, int(std::floor(lod + 0.5f)));
+      r = Filtered(t, *s, lv, face, u, v, s->minFilter);
+    } else {
+      int l0 = std::min(levels - 1, int(std::floor(lod)));
+      int l1 = std::min(levels - 1, l0 + 1);
+      float f = std::min(1.f, lod - float(l0));
+      auto a = Filtered(t, *s, l0, face, u, v, s->minFilter);
+      auto b = Filtered(t, *s, l1, face, u, v, s->minFilter);
+      for (int k = 0; k < 4; ++k) r[size_t(k)] = a[size_t(k)] * (1 - f) + b[size_t(k)] * f;
+    }
+    for (int c = 0; c < 4; ++c) out[size_t(c)][L] = r[size_t(c)];
+  }
+}
+
+}  // namespace hlslc::vm

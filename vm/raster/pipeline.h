@@ -1,0 +1,48 @@
+// The part of the Direct3D 9 pipeline that scenes need: vertex fetch, the vertex shader per vertex (in
+// batches), near-plane clipping, perspective divide, the viewport (D3D9: pixel centres at integer
+// coordinates), back-face culling, top-left rasterisation, perspective-correct varyings, a z-buffer, the pixel
+// shader per 2x2 quad, texkill, and a float RGBA target. Anything a scene asks for beyond this is an error.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "vm/exec/machine.h"
+
+namespace hlslc::vm {
+
+struct Attribute {
+  isa::DclUsage usage;
+  int index;
+  std::vector<std::array<float, 4>> data;  // one per vertex
+};
+
+struct Mesh {
+  std::vector<Attribute> attributes;
+  std::vector<uint32_t> indices;  // triangle list
+  size_t VertexCount() const { return attributes.empty() ? 0 : attributes[0].data.size(); }
+};
+
+enum class Cull { None, CW, CCW };
+
+struct Target {
+  int width = 0, height = 0;
+  std::vector<float> rgba;   // width * height * 4
+  std::vector<float> depth;  // width * height
+  void Resize(int w, int h, std::array<float, 4> clear);
+};
+
+struct ShaderBinding {
+  const Program* program = nullptr;
+  Constants constants;
+  std::array<SamplerState, 16> samplers{};
+};
+
+struct DrawStats {
+  uint64_t vertices = 0, pixels = 0, quads = 0, instructions = 0, triangles = 0, culled = 0, clipped = 0;
+};
+
+// Draws; returns false with `error` when the shaders and the mesh do not fit together or execution fails.
+bool Draw(const Mesh& mesh, ShaderBinding& vs, ShaderBinding& ps, Cull cull, Target& target, DrawStats& stats,
+          std::string& error);
+
+}  // namespace hlslc::vm

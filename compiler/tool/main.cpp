@@ -11,6 +11,7 @@
 #include "compiler/codegen/codegen.h"
 #include "compiler/driver/options.h"
 #include "compiler/render/render.h"
+#include "vm/isa/assemble.h"
 
 using namespace hlslc;
 
@@ -75,6 +76,45 @@ int Disasm(const std::vector<std::string>& args) {
   std::fputs(isa::Disassemble(*prog).c_str(), stdout);
   isa::SlotCount s = isa::CountSlots(*prog);
   std::printf("\n// approximately %d instruction slots used\n", s.Total());
+  return 0;
+}
+
+// hlslc asm file.asm -o file.bin
+int Asm(const std::vector<std::string>& args) {
+  std::string in, out;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "-o" && i + 1 < args.size()) out = args[++i];
+    else if (in.empty()) in = args[i];
+    else {
+      std::fprintf(stderr, "usage: hlslc asm <file.asm> -o <file.bin>\n");
+      return 2;
+    }
+  }
+  if (in.empty() || out.empty()) {
+    std::fprintf(stderr, "usage: hlslc asm <file.asm> -o <file.bin>\n");
+    return 2;
+  }
+  auto text = ReadFile(in);
+  if (!text) {
+    std::fprintf(stderr, "%s: error: cannot open file\n", in.c_str());
+    return 1;
+  }
+  isa::AsmError err;
+  auto prog = isa::Assemble(*text, err);
+  if (!prog) {
+    std::fprintf(stderr, "%s(%d): error: %s\n", in.c_str(), err.line, err.message.c_str());
+    return 1;
+  }
+  std::vector<uint32_t> tokens = isa::Encode(*prog);
+  isa::DecodeError de;
+  if (!isa::Decode(tokens, de)) {
+    std::fprintf(stderr, "%s: error: %s\n", in.c_str(), de.message.c_str());
+    return 1;
+  }
+  if (!WriteFileAtomic(out, Bytes(tokens))) {
+    std::fprintf(stderr, "hlslc: error: cannot write '%s'\n", out.c_str());
+    return 1;
+  }
   return 0;
 }
 
@@ -207,6 +247,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (!args.empty() && args[0] == "disasm") return Disasm({args.begin() + 1, args.end()});
   if (!args.empty() && args[0] == "render") return Render({args.begin() + 1, args.end()});
+  if (!args.empty() && args[0] == "asm") return Asm({args.begin() + 1, args.end()});
   driver::CommandLine cl = driver::ParseCommandLine(args);
   bool color = cl.color == "always" || (cl.color == "auto" && isatty(2) && !std::getenv("NO_COLOR"));
   if (cl.color == "always" && std::getenv("NO_COLOR")) color = false;

@@ -125,6 +125,13 @@ def main():
             if rc2 or rc3 or body(dis) != body(out):
                 failures.append(f"{stem}: disasm of /Fo differs from the listing\n" + "\n".join(
                     difflib.unified_diff(body(out), body(dis), "listing", "disasm", lineterm="")) + err2 + err3)
+            # the listing assembles back to the same bytes, less the constant table
+            asm_in, asm_out = tmp / "l.asm", tmp / "l.bin"
+            asm_in.write_text(out)
+            rc4, _, err4 = run(hlslc, ["asm", str(asm_in), "-o", str(asm_out)], ROOT)
+            rc5, dis2, _ = run(hlslc, ["disasm", str(asm_out)], ROOT) if rc4 == 0 else (1, "", "")
+            if rc4 or rc5 or body(dis2) != body(out):
+                failures.append(f"{stem}: asm -> bin -> asm round trip differs\n{err4}")
 
     for case in sorted((ROOT / "tests/errors").glob("*.hlsl")):
         count += 1

@@ -49,7 +49,7 @@ bool RegTypeAllowed(RegType t, Version v, bool isDst) {
     case RegType::TempFloat16: return false;
     case RegType::MiscType: return !isDst && v.IsPixel() && v.major >= 3;
     case RegType::Label: return !isDst && v.major >= 2;
-    case RegType::Predicate: return v.major >= 2 && v.minor >= 1;
+    case RegType::Predicate: return v.major >= 3 || (v.major == 2 && v.minor >= 1);
   }
   return false;
 }

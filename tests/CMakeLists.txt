@@ -12,3 +12,4 @@ add_test(NAME golden COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/g
 add_executable(hlslc_compile_bench bench/compile_bench.cpp)
 target_link_libraries(hlslc_compile_bench PRIVATE hlslc_driver)
 target_compile_definitions(hlslc_compile_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME exec COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exec/run.py --hlslc $<TARGET_FILE:hlslc>)

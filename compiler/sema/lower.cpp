@@ -143,13 +143,14 @@ std::optional<ir::Function> Lowerer::Run() {
   // Static globals are variables of the shader, initialised once at the top.
   for (const ast::VarDecl& v : unit_.vars) {
     if (!(v.mods & ast::kStatic)) continue;
-    Type t = ResolveType(v.typeName, v.typeLoc, v.packRowMajor, v.mods);
+    Type t = DeclType(v);
+    if (t.IsError()) continue;
     Var var;
     var.type = t;
     var.isConst = v.mods & ast::kConst;
     if (v.init) {
       Val init = InitializerFor(*v.init, t, v.loc);
-      var.comps = init.comps;
+      var.comps = init.IsError() ? Splat(ConstVal(0, v.loc), t).comps : init.comps;
     } else {
       Val zero = Splat(ConstVal(0, v.loc), t);
       var.comps = zero.comps;
@@ -306,6 +307,15 @@ std::optional<ir::Function> Lowerer::Run() {
   return std::move(func_);
 }
 
+Type Lowerer::DeclType(const ast::VarDecl& d) {
+  Type t = ResolveType(d.typeName, d.typeLoc, d.packRowMajor, d.mods);
+  if (t.IsError() || d.arraySize <= 0) return t;
+  Type arr = Type::Make(Class::Array, t.base, 1, 1);
+  arr.arrayLen = d.arraySize;
+  arr.elem = std::make_shared<Type>(t);
+  return arr;
+}
+
 Var* Lowerer::Lookup(const std::string& name) {
   for (auto it = scopes_.rbegin(); it != scopes_.rend(); ++it) {
     auto f = it->find(name);
@@ -320,13 +330,7 @@ bool Lowerer::GlobalVal(const std::string& name, const SourceLoc& loc, Val& out)
   auto it = globals_.find(name);
   if (it == globals_.end()) return false;
   const ast::VarDecl& d = *it->second;
-  Type t = ResolveType(d.typeName, d.typeLoc, d.packRowMajor, d.mods);
-  if (d.arraySize > 0) {
-    Type arr = Type::Make(Class::Array, t.base, 1, 1);
-    arr.arrayLen = d.arraySize;
-    arr.elem = std::make_shared<Type>(t);
-    t = arr;
-  }
+  Type t = DeclType(d);
   if (t.IsError()) {
     out = Error();
     return true;
@@ -426,18 +430,12 @@ bool Lowerer::GlobalVal(const std::string& name, const SourceLoc& loc, Val& out)
 }
 
 void Lowerer::DeclareLocal(const ast::VarDecl& d) {
-  Type t = ResolveType(d.typeName, d.typeLoc, d.packRowMajor, d.mods);
-  if (t.IsError()) return;
-  if (d.arraySize >= 0) {
-    Type arr = Type::Make(Class::Array, t.base, 1, 1);
-    arr.arrayLen = d.arraySize;
-    arr.elem = std::make_shared<Type>(t);
-    if (d.arraySize == 0) {
-      diags_.Error(d.loc, 3074, "implicit array missing initial value");
-      return;
-    }
-    t = arr;
+  if (d.arraySize == 0) {
+    diags_.Error(d.loc, 3074, "implicit array missing initial value");
+    return;
   }
+  Type t = DeclType(d);
+  if (t.IsError()) return;
   if (scopes_.back().count(d.name)) {
     diags_.Error(d.loc, 3003, fmt::format("redefinition of '{}'", d.name));
     return;

@@ -446,6 +446,7 @@ Val Lowerer::Expr(const ast::Expr& e) {
       int i = int(*k);
       const Type& t = base.type;
       Val r;
+      if (int(base.comps.size()) != t.Components()) return Error();  // an earlier error left no value
       if (t.cls == Class::Array) {
         if (i < 0 || i >= t.arrayLen) {
           diags_.Error(e.args[1]->loc, 3504, fmt::format("array index {} out of bounds", i));

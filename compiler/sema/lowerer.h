@@ -42,6 +42,7 @@ class Lowerer {
 
   // ---- lower.cpp ----
   Type ResolveType(const std::string& name, const SourceLoc& loc, bool rowMajorDefault, uint32_t mods);
+  Type DeclType(const ast::VarDecl& d);  // resolved type including the array dimension
   void DeclareLocal(const ast::VarDecl& d);
   void Statement(const ast::Stmt& s);
   Val Convert(Val v, const Type& to, const SourceLoc& loc, bool explicitCast, const char* context = nullptr);

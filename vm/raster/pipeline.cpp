@@ -300,10 +300,11 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
       auto edge = [](const ScreenVertex* p, const ScreenVertex* q, double x, double y) {
         return double(q->x - p->x) * (y - p->y) - double(q->y - p->y) * (x - p->x);
       };
-      // top-left rule: a pixel exactly on an edge belongs to the triangle if the edge is a top or left edge
+      // Top-left rule: a pixel centre exactly on an edge belongs to the triangle when the edge is a top edge
+      // (horizontal, walked rightwards in this clockwise order) or a left edge (walked upwards; y points down).
       auto topLeft = [](const ScreenVertex* p, const ScreenVertex* q) {
         double dx = q->x - p->x, dy = q->y - p->y;
-        return (dy == 0 && dx < 0) || dy > 0;
+        return (dy == 0 && dx > 0) || dy < 0;
       };
       const ScreenVertex* e0[2] = {b, c};
       const ScreenVertex* e1[2] = {c, a};

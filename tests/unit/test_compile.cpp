@@ -113,3 +113,32 @@ TEST_CASE("the CTAB constant table describes the uniforms (D3DXSHADER_CONSTANTTA
   CHECK(regs["vecLightDir"] == std::make_pair(8, 1));
   CHECK(regs["vecEye"] == std::make_pair(9, 1));
 }
+
+TEST_CASE("mutated sources never crash or hang the compiler (run under the sanitizers in CI)") {
+  std::string base = Sample("phong.fx");
+  uint32_t x = 2026;
+  auto rnd = [&](uint32_t n) {
+    x = x * 1664525u + 1013904223u;
+    return n ? (x >> 8) % n : 0;
+  };
+  const char* junk[] = {"(", ")", "{", "}", ";", ",", "float4", "#define", "#if", "\n#endif\n", "mul(", ".xyzw",
+                        "[", "]", "struct", "return", "0.5", "=", "++", "#include \"x\"\n", "technique", "<", ">"};
+  int compiled = 0;
+  for (int n = 0; n < 300; ++n) {
+    std::string s = base;
+    for (int k = 0, edits = 1 + int(rnd(6)); k < edits; ++k) {
+      size_t at = rnd(uint32_t(s.size()));
+      switch (rnd(3)) {
+        case 0: s.erase(at, rnd(12)); break;
+        case 1: s.insert(at, junk[rnd(std::size(junk))]); break;
+        default: s[at] = char(32 + rnd(95)); break;
+      }
+    }
+    for (const char* target : {"ps_2_0", "vs_1_1", "fx_2_0"}) {
+      auto c = test::CompileText(s, target, target[0] == 'p' ? "PS" : "VS");
+      compiled += c.result.ok;
+      if (!c.result.ok) CHECK(c.diags.find("error X") != std::string::npos);
+    }
+  }
+  CHECK(compiled > 0);
+}

@@ -13,3 +13,5 @@ add_executable(hlslc_compile_bench bench/compile_bench.cpp)
 target_link_libraries(hlslc_compile_bench PRIVATE hlslc_driver)
 target_compile_definitions(hlslc_compile_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME exec COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exec/run.py --hlslc $<TARGET_FILE:hlslc>)
+add_test(NAME images COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/images/run.py --hlslc $<TARGET_FILE:hlslc>
+         --out ${CMAKE_CURRENT_BINARY_DIR}/images)

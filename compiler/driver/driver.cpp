@@ -99,6 +99,8 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
   if (diags.HasErrors()) return result;
   ast::TranslationUnit unit = Parse(tokens, diags);
   if (diags.HasErrors()) return result;
+  for (const ast::VarDecl& v : unit.vars)
+    if (!v.semantic.empty() && !(v.mods & ast::kStatic)) result.parameterSemantics.push_back({v.name, v.semantic});
   std::string* trace = opt.traceIr ? &result.irTrace : nullptr;
   SourceLoc none;
   if (opt.target.rfind("fx_", 0) == 0) {

@@ -43,6 +43,8 @@ struct CompileResult {
   std::vector<ShaderResult> shaders;
   std::string preprocessed;
   std::string irTrace;
+  // Global parameters that carry a semantic (float4x4 m : WORLDVIEWPROJECTION), for automatic binding.
+  std::vector<std::pair<std::string, std::string>> parameterSemantics;
 };
 
 // Compiles `source`. Diagnostics go to `diags` (whose SourceManager is `sm`).

@@ -1,6 +1,7 @@
 #include "compiler/render/render.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <png.h>
 
 // Header-only and without exceptions: no exception crosses into our code (the .so is built with them).
@@ -131,7 +132,8 @@ std::optional<std::vector<float>> SemanticValue(const std::string& semantic, con
   return v;
 }
 
-bool Bind(const Scene& sc, const Compiled& shader, const char* stage, vm::ShaderBinding& b, std::string& error) {
+bool Bind(const Scene& sc, const std::vector<Param>& params, const Compiled& shader, const char* stage,
+          vm::ShaderBinding& b, std::string& error) {
   b.program = &shader.program;
   isa::Program decoded;
   isa::DecodeError de;
@@ -144,7 +146,7 @@ bool Bind(const Scene& sc, const Compiled& shader, const char* stage, vm::Shader
     if (b.constants.f.size() <= size_t(reg)) b.constants.f.resize(size_t(reg) + 1);
     b.constants.f[size_t(reg)] = v;
   };
-  for (const Param& prm : sc.params) {
+  for (const Param& prm : params) {
     std::vector<float> values = prm.values;
     if (!prm.semantic.empty()) {
       auto v = SemanticValue(prm.semantic, sc);
@@ -326,8 +328,23 @@ bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
   return true;
 }
 
+bool IsRegisterName(const std::string& n) {
+  return n.size() > 1 && std::strchr("cib", n[0]) &&
+         std::all_of(n.begin() + 1, n.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); });
+}
+
+std::vector<std::string> TableNames(const Compiled& c) {
+  std::vector<std::string> names;
+  isa::DecodeError de;
+  if (auto p = isa::Decode(c.tokens, de))
+    if (auto t = isa::ReadConstantTable(*p))
+      for (const auto& ci : *t) names.push_back(ci.name);
+  return names;
+}
+
 bool Render(const Scene& sc, RenderResult& out, std::string& error) {
   Compiled vs, ps;
+  std::vector<Param> params = sc.params;
   if (!sc.effect.empty()) {
     auto src = ReadFile(sc.effect);
     if (!src) {
@@ -345,6 +362,12 @@ bool Render(const Scene& sc, RenderResult& out, std::string& error) {
     if (!r.ok) {
       error = fmt::format("cannot compile '{}'", sc.effect);
       return false;
+    }
+    // Parameters with a standard semantic bind themselves unless the scene names them.
+    for (const auto& [name, semantic] : r.parameterSemantics) {
+      bool named = false;
+      for (const Param& p : params) named = named || p.name == name;
+      if (!named && SemanticValue(semantic, sc)) params.push_back({name, {}, semantic});
     }
     bool haveVs = false, havePs = false, techniqueFound = false;
     for (const auto& s : r.shaders) {
@@ -381,8 +404,20 @@ bool Render(const Scene& sc, RenderResult& out, std::string& error) {
     error = "the vertex shader slot holds a pixel shader or the other way round";
     return false;
   }
+  // A parameter the scene names that neither shader has is an error (a typo would otherwise pass silently).
+  std::vector<std::string> known = TableNames(vs), pn = TableNames(ps);
+  known.insert(known.end(), pn.begin(), pn.end());
+  for (const Param& p : params)
+    if (!IsRegisterName(p.name) && std::find(known.begin(), known.end(), p.name) == known.end()) {
+      bool semanticOnly = false;
+      for (const Param& q : sc.params) semanticOnly = semanticOnly || q.name == p.name;
+      if (!semanticOnly) continue;  // automatic bindings of parameters the compiled code does not use
+      error = fmt::format("parameter '{}' is not a parameter of the shaders (they have: {})", p.name,
+                          known.empty() ? std::string("none") : fmt::format("{}", fmt::join(known, ", ")));
+      return false;
+    }
   vm::ShaderBinding vb, pb;
-  if (!Bind(sc, vs, "vertex", vb, error) || !Bind(sc, ps, "pixel", pb, error)) return false;
+  if (!Bind(sc, params, vs, "vertex", vb, error) || !Bind(sc, params, ps, "pixel", pb, error)) return false;
   vm::Mesh mesh;
   bool quad = sc.quad || (sc.effect.empty() && sc.vs.file.empty());
   if (quad || sc.meshKind == "quad") mesh = MakeQuad();
@@ -399,12 +434,14 @@ bool Render(const Scene& sc, RenderResult& out, std::string& error) {
 }
 
 bool WritePng(const std::string& path, const vm::Target& t, std::string& error) {
-  std::vector<uint8_t> px(size_t(t.width) * size_t(t.height) * 4);
-  for (size_t i = 0; i < px.size(); ++i) {
-    float f = t.rgba[i];
-    f = std::isnan(f) ? 0 : std::clamp(f, 0.f, 1.f);
-    px[i] = uint8_t(std::lround(f * 255));
-  }
+  // RGB, as a render target is shown on screen; the alpha channel stays available through --probe and .pfm.
+  std::vector<uint8_t> px(size_t(t.width) * size_t(t.height) * 3);
+  for (size_t i = 0; i < size_t(t.width) * size_t(t.height); ++i)
+    for (size_t c = 0; c < 3; ++c) {
+      float f = t.rgba[i * 4 + c];
+      f = std::isnan(f) ? 0 : std::clamp(f, 0.f, 1.f);
+      px[i * 3 + c] = uint8_t(std::lround(f * 255));
+    }
   std::string tmp = path + ".hlslc-tmp";
   FILE* fp = std::fopen(tmp.c_str(), "wb");
   if (!fp) {
@@ -421,10 +458,10 @@ bool WritePng(const std::string& path, const vm::Target& t, std::string& error) 
     return false;
   }
   png_init_io(png, fp);
-  png_set_IHDR(png, info, png_uint_32(t.width), png_uint_32(t.height), 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
+  png_set_IHDR(png, info, png_uint_32(t.width), png_uint_32(t.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
-  for (int y = 0; y < t.height; ++y) png_write_row(png, px.data() + size_t(y) * size_t(t.width) * 4);
+  for (int y = 0; y < t.height; ++y) png_write_row(png, px.data() + size_t(y) * size_t(t.width) * 3);
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
   std::fclose(fp);

@@ -99,8 +99,17 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
   if (diags.HasErrors()) return result;
   ast::TranslationUnit unit = Parse(tokens, diags);
   if (diags.HasErrors()) return result;
-  for (const ast::VarDecl& v : unit.vars)
+  for (const ast::VarDecl& v : unit.vars) {
     if (!v.semantic.empty() && !(v.mods & ast::kStatic)) result.parameterSemantics.push_back({v.name, v.semantic});
+    if (!v.samplerState) continue;
+    CompileResult::SamplerInfo s;
+    s.name = v.name;
+    for (const ast::StateAssign& st : v.states) {
+      if (st.isRef) s.texture = st.refName;
+      else if (st.value && st.value->kind == ast::ExprKind::Ident) s.states.push_back({st.name, st.value->op});
+    }
+    result.samplers.push_back(std::move(s));
+  }
   std::string* trace = opt.traceIr ? &result.irTrace : nullptr;
   SourceLoc none;
   if (opt.target.rfind("fx_", 0) == 0) {

@@ -45,6 +45,12 @@ struct CompileResult {
   std::string irTrace;
   // Global parameters that carry a semantic (float4x4 m : WORLDVIEWPROJECTION), for automatic binding.
   std::vector<std::pair<std::string, std::string>> parameterSemantics;
+  // sampler S = sampler_state { Texture = <T>; MinFilter = Linear; ... }: state names and values as written.
+  struct SamplerInfo {
+    std::string name, texture;
+    std::vector<std::pair<std::string, std::string>> states;
+  };
+  std::vector<SamplerInfo> samplers;
 };
 
 // Compiles `source`. Diagnostics go to `diags` (whose SourceManager is `sm`).

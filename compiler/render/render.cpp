@@ -10,6 +10,7 @@
 #include <toml++/toml.h>
 
 #include <cctype>
+#include <deque>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -180,7 +181,7 @@ bool Bind(const Scene& sc, const std::vector<Param>& params, const Compiled& sha
       if (c.name != prm.name) continue;
       bound[t] = true;
       if (c.registerSet == 3) {
-        error = fmt::format("parameter '{}' is a sampler: textures are not supported in scenes yet", prm.name);
+        error = fmt::format("parameter '{}' is a sampler: bind it with a [textures.{}] table", prm.name, prm.name);
         return false;
       }
       if (c.cls == 2 || c.cls == 3) {
@@ -206,7 +207,7 @@ bool Bind(const Scene& sc, const std::vector<Param>& params, const Compiled& sha
     }
   }
   for (size_t t = 0; t < table.size(); ++t)
-    if (!bound[t]) {
+    if (!bound[t] && table[t].registerSet != 3) {
       error = fmt::format("{} shader parameter '{}' has no binding in the scene", stage, table[t].name);
       return false;
     }
@@ -244,7 +245,7 @@ bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
     if (p.empty() || p[0] == '/') return p;
     return (std::filesystem::path(sc.baseDir) / p).lexically_normal().string();
   };
-  static const char* kKnown[] = {"effect", "technique", "vs", "ps", "size", "clear", "mesh", "camera", "params", "cull", "quad"};
+  static const char* kKnown[] = {"effect", "technique", "vs", "ps", "size", "clear", "mesh", "camera", "params", "cull", "quad", "textures"};
   for (auto&& [k, v] : t) {
     bool known = false;
     for (const char* n : kKnown) known = known || k.str() == n;
@@ -321,9 +322,104 @@ bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
       sc.params.push_back(p);
     }
   }
+  if (const toml::table* tx = t["textures"].as_table()) {
+    for (auto&& [k, v] : *tx) {
+      const toml::table* tt = v.as_table();
+      if (!tt) {
+        error = fmt::format("{}: [textures.{}] must be a table", path, k.str());
+        return false;
+      }
+      TextureDesc d;
+      d.name = std::string(k.str());
+      d.file = (*tt)["file"].value<std::string>().value_or("");
+      d.procedural = (*tt)["procedural"].value<std::string>().value_or(d.file.empty() ? "checker" : "");
+      if (const toml::array* s = (*tt)["size"].as_array(); s && s->size() == 2) {
+        d.width = int(s->get(0)->value<int64_t>().value_or(256));
+        d.height = int(s->get(1)->value<int64_t>().value_or(256));
+      }
+      d.squares = int((*tt)["squares"].value<int64_t>().value_or(8));
+      d.bumpiness = float((*tt)["bumpiness"].value<double>().value_or(0.5));
+      auto color = [&](const char* key, std::array<float, 4>& c) {
+        if (const toml::array* a = (*tt)[key].as_array())
+          for (size_t i = 0; i < 4 && i < a->size(); ++i) c[i] = float(a->get(i)->value<double>().value_or(c[i]));
+      };
+      color("color_a", d.colorA);
+      color("color_b", d.colorB);
+      d.minFilter = (*tt)["min_filter"].value<std::string>().value_or("");
+      d.magFilter = (*tt)["mag_filter"].value<std::string>().value_or("");
+      d.mipFilter = (*tt)["mip_filter"].value<std::string>().value_or("");
+      d.addressU = (*tt)["address_u"].value<std::string>().value_or("");
+      d.addressV = (*tt)["address_v"].value<std::string>().value_or("");
+      sc.textures.push_back(d);
+    }
+  }
   if (sc.effect.empty() && sc.ps.file.empty()) {
     error = fmt::format("{}: the scene names neither an effect nor a pixel shader", path);
     return false;
+  }
+  return true;
+}
+
+vm::Filter ParseFilter(const std::string& v, vm::Filter dflt) {
+  std::string u = Upper(v);
+  if (u == "POINT") return vm::Filter::Point;
+  if (u == "LINEAR" || u == "ANISOTROPIC" || u == "GAUSSIANQUAD" || u == "PYRAMIDALQUAD") return vm::Filter::Linear;
+  if (u == "NONE") return vm::Filter::None;
+  return dflt;
+}
+
+vm::Address ParseAddress(const std::string& v, vm::Address dflt) {
+  std::string u = Upper(v);
+  if (u == "WRAP") return vm::Address::Wrap;
+  if (u == "CLAMP" || u == "BORDER") return vm::Address::Clamp;
+  if (u == "MIRROR" || u == "MIRRORONCE") return vm::Address::Mirror;
+  return dflt;
+}
+
+// Samplers of one shader: the texture comes from the scene's [textures.<sampler>] or, for an effect sampler
+// with Texture = <T>, from [textures.<T>]; states from the effect's sampler_state, then the scene's overrides.
+bool BindSamplers(const Scene& sc, const std::vector<driver::CompileResult::SamplerInfo>& effectSamplers,
+                  const Compiled& shader, vm::ShaderBinding& b, std::deque<vm::Texture>& store, std::string& error) {
+  isa::DecodeError de;
+  auto p = isa::Decode(shader.tokens, de);
+  if (!p) return true;
+  auto table = isa::ReadConstantTable(*p);
+  if (!table) return true;
+  for (const isa::ConstantInfo& c : *table) {
+    if (c.registerSet != 3) continue;
+    const driver::CompileResult::SamplerInfo* es = nullptr;
+    for (const auto& s : effectSamplers)
+      if (s.name == c.name) es = &s;
+    const TextureDesc* td = nullptr;
+    for (const TextureDesc& t : sc.textures)
+      if (t.name == c.name || (es && !es->texture.empty() && t.name == es->texture)) td = &t;
+    if (!td) {
+      error = fmt::format("sampler '{}' has no texture: add [textures.{}] to the scene", c.name,
+                          es && !es->texture.empty() ? es->texture : c.name);
+      return false;
+    }
+    vm::Texture& tex = store.emplace_back();
+    if (!MakeTexture(*td, sc.baseDir, tex, error)) return false;
+    if (c.registerIndex < 0 || c.registerIndex >= 16) {
+      error = fmt::format("sampler '{}' is bound to s{}, outside s0-s15", c.name, c.registerIndex);
+      return false;
+    }
+    vm::SamplerState& st = b.samplers[size_t(c.registerIndex)];
+    st.texture = &tex;
+    if (es)
+      for (const auto& [name, value] : es->states) {
+        std::string n = Upper(name);
+        if (n == "MINFILTER") st.minFilter = ParseFilter(value, st.minFilter);
+        else if (n == "MAGFILTER") st.magFilter = ParseFilter(value, st.magFilter);
+        else if (n == "MIPFILTER") st.mipFilter = ParseFilter(value, st.mipFilter);
+        else if (n == "ADDRESSU") st.u = ParseAddress(value, st.u);
+        else if (n == "ADDRESSV") st.v = ParseAddress(value, st.v);
+      }
+    if (!td->minFilter.empty()) st.minFilter = ParseFilter(td->minFilter, st.minFilter);
+    if (!td->magFilter.empty()) st.magFilter = ParseFilter(td->magFilter, st.magFilter);
+    if (!td->mipFilter.empty()) st.mipFilter = ParseFilter(td->mipFilter, st.mipFilter);
+    if (!td->addressU.empty()) st.u = ParseAddress(td->addressU, st.u);
+    if (!td->addressV.empty()) st.v = ParseAddress(td->addressV, st.v);
   }
   return true;
 }
@@ -345,6 +441,8 @@ std::vector<std::string> TableNames(const Compiled& c) {
 bool Render(const Scene& sc, RenderResult& out, std::string& error) {
   Compiled vs, ps;
   std::vector<Param> params = sc.params;
+  std::vector<driver::CompileResult::SamplerInfo> effectSamplers;
+  std::deque<vm::Texture> textures;
   if (!sc.effect.empty()) {
     auto src = ReadFile(sc.effect);
     if (!src) {
@@ -363,6 +461,7 @@ bool Render(const Scene& sc, RenderResult& out, std::string& error) {
       error = fmt::format("cannot compile '{}'", sc.effect);
       return false;
     }
+    effectSamplers = r.samplers;
     // Parameters with a standard semantic bind themselves unless the scene names them.
     for (const auto& [name, semantic] : r.parameterSemantics) {
       bool named = false;
@@ -418,6 +517,8 @@ bool Render(const Scene& sc, RenderResult& out, std::string& error) {
     }
   vm::ShaderBinding vb, pb;
   if (!Bind(sc, params, vs, "vertex", vb, error) || !Bind(sc, params, ps, "pixel", pb, error)) return false;
+  if (!BindSamplers(sc, effectSamplers, vs, vb, textures, error) || !BindSamplers(sc, effectSamplers, ps, pb, textures, error))
+    return false;
   vm::Mesh mesh;
   bool quad = sc.quad || (sc.effect.empty() && sc.vs.file.empty());
   if (quad || sc.meshKind == "quad") mesh = MakeQuad();

@@ -37,6 +37,20 @@ struct Param {
   std::string semantic;
 };
 
+struct TextureDesc {
+  std::string name;        // a texture parameter (texture ColorMap) or a sampler (sampler2D s)
+  std::string file;        // PNG, relative to the scene
+  std::string procedural;  // checker | normalmap | cube | constant
+  int width = 256, height = 256;
+  int squares = 8;         // checker squares / bumps per side
+  float bumpiness = 0.5f;
+  std::array<float, 4> colorA{1, 1, 1, 1}, colorB{0.1f, 0.1f, 0.1f, 1};
+  // sampler state overrides (else the effect's sampler_state, else linear filtering with wrap)
+  std::string minFilter, magFilter, mipFilter, addressU, addressV;
+};
+
+bool MakeTexture(const TextureDesc& d, const std::string& baseDir, vm::Texture& t, std::string& error);
+
 struct Scene {
   std::string effect, technique;  // .fx and technique, or:
   ShaderSource vs, ps;
@@ -50,6 +64,7 @@ struct Scene {
   int width = 256, height = 256;
   vm::Cull cull = vm::Cull::CCW;
   std::vector<Param> params;
+  std::vector<TextureDesc> textures;
   std::string baseDir;  // paths in the scene are relative to the scene file
 };
 

@@ -1,0 +1,124 @@
+// Textures for scenes: PNG files (libpng), procedural checker boards, normal maps from a height function,
+// a direction-coloured cube map; box-filtered mip chains.
+#include <fmt/format.h>
+#include <png.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "compiler/render/render.h"
+
+namespace hlslc::render {
+
+namespace {
+
+void BuildMips(vm::Texture& t) {
+  int w = t.width, h = t.height;
+  while (w > 1 || h > 1) {
+    int nw = std::max(1, w / 2), nh = std::max(1, h / 2);
+    const std::vector<float>& src = t.mips.back();
+    std::vector<float> dst(size_t(t.faces) * size_t(nw) * size_t(nh) * 4);
+    for (int f = 0; f < t.faces; ++f)
+      for (int y = 0; y < nh; ++y)
+        for (int x = 0; x < nw; ++x)
+          for (int c = 0; c < 4; ++c) {
+            float s = 0;
+            int n = 0;
+            for (int dy = 0; dy < 2; ++dy)
+              for (int dx = 0; dx < 2; ++dx) {
+                int sx = std::min(w - 1, 2 * x + dx), sy = std::min(h - 1, 2 * y + dy);
+                s += src[((size_t(f) * size_t(h) + size_t(sy)) * size_t(w) + size_t(sx)) * 4 + size_t(c)];
+                ++n;
+              }
+            dst[((size_t(f) * size_t(nh) + size_t(y)) * size_t(nw) + size_t(x)) * 4 + size_t(c)] = s / float(n);
+          }
+    t.mips.push_back(std::move(dst));
+    w = nw;
+    h = nh;
+  }
+}
+
+}  // namespace
+
+bool MakeTexture(const TextureDesc& d, const std::string& baseDir, vm::Texture& t, std::string& error) {
+  if (!d.file.empty()) {
+    std::string path = d.file[0] == '/' ? d.file : baseDir + "/" + d.file;
+    png_image img;
+    std::memset(&img, 0, sizeof img);
+    img.version = PNG_IMAGE_VERSION;
+    if (!png_image_begin_read_from_file(&img, path.c_str())) {
+      error = fmt::format("cannot read texture '{}': {}", path, img.message);
+      return false;
+    }
+    img.format = PNG_FORMAT_RGBA;
+    if (img.width == 0 || img.height == 0 || img.width > 16384 || img.height > 16384) {
+      png_image_free(&img);
+      error = fmt::format("texture '{}' has an unsupported size", path);
+      return false;
+    }
+    std::vector<uint8_t> px(PNG_IMAGE_SIZE(img));
+    if (!png_image_finish_read(&img, nullptr, px.data(), 0, nullptr)) {
+      error = fmt::format("cannot read texture '{}': {}", path, img.message);
+      return false;
+    }
+    t.width = int(img.width);
+    t.height = int(img.height);
+    t.faces = 1;
+    std::vector<float> level(px.size());
+    for (size_t i = 0; i < px.size(); ++i) level[i] = float(px[i]) / 255.f;
+    t.mips = {std::move(level)};
+    BuildMips(t);
+    return true;
+  }
+  int w = d.width, h = d.height;
+  if (w <= 0 || h <= 0 || w > 4096 || h > 4096) {
+    error = "texture size must be between 1 and 4096";
+    return false;
+  }
+  t.width = w;
+  t.height = h;
+  t.faces = d.procedural == "cube" ? 6 : 1;
+  std::vector<float> level(size_t(t.faces) * size_t(w) * size_t(h) * 4);
+  for (int f = 0; f < t.faces; ++f)
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        float u = (float(x) + 0.5f) / float(w), v = (float(y) + 0.5f) / float(h);
+        std::array<float, 4> c{0, 0, 0, 1};
+        if (d.procedural == "checker") {
+          int cell = (int(u * float(d.squares)) + int(v * float(d.squares))) & 1;
+          c = cell ? d.colorB : d.colorA;
+        } else if (d.procedural == "normalmap") {
+          // height = 0.5 + 0.5 sin(2 pi f u) sin(2 pi f v); normal from its gradient, encoded n * 0.5 + 0.5
+          const float k = 2 * 3.14159265f * float(d.squares);
+          float dhu = 0.5f * k * std::cos(k * u) * std::sin(k * v) * d.bumpiness / float(d.squares);
+          float dhv = 0.5f * k * std::sin(k * u) * std::cos(k * v) * d.bumpiness / float(d.squares);
+          float nx = -dhu, ny = -dhv, nz = 1, l = std::sqrt(nx * nx + ny * ny + nz * nz);
+          c = {nx / l * 0.5f + 0.5f, ny / l * 0.5f + 0.5f, nz / l * 0.5f + 0.5f, 1};
+        } else if (d.procedural == "cube") {
+          // colour = |direction| of the texel: faces +X/-X red, +Y/-Y green, +Z/-Z blue dominate
+          float s = u * 2 - 1, tt = v * 2 - 1;
+          float dir[3];
+          switch (f) {
+            case 0: dir[0] = 1, dir[1] = -tt, dir[2] = -s; break;
+            case 1: dir[0] = -1, dir[1] = -tt, dir[2] = s; break;
+            case 2: dir[0] = s, dir[1] = 1, dir[2] = tt; break;
+            case 3: dir[0] = s, dir[1] = -1, dir[2] = -tt; break;
+            case 4: dir[0] = s, dir[1] = -tt, dir[2] = 1; break;
+            default: dir[0] = -s, dir[1] = -tt, dir[2] = -1; break;
+          }
+          float l = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+          c = {std::fabs(dir[0]) / l, std::fabs(dir[1]) / l, std::fabs(dir[2]) / l, 1};
+        } else if (d.procedural == "constant") {
+          c = d.colorA;
+        } else {
+          error = fmt::format("unknown procedural texture '{}' (checker, normalmap, cube, constant)", d.procedural);
+          return false;
+        }
+        for (int k = 0; k < 4; ++k) level[((size_t(f) * size_t(h) + size_t(y)) * size_t(w) + size_t(x)) * 4 + size_t(k)] = c[size_t(k)];
+      }
+  t.mips = {std::move(level)};
+  BuildMips(t);
+  return true;
+}
+
+}  // namespace hlslc::render

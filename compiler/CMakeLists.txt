@@ -33,7 +33,10 @@ set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY
 find_package(PNG REQUIRED)
 # toml++ is used header-only (without exceptions), so only its headers are needed.
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
-add_library(hlslc_render STATIC render/render.cpp render/math_mesh.cpp render/textures.cpp)
+add_library(hlslc_render STATIC render/render.cpp render/math_mesh.cpp render/textures.cpp render/obj.cpp)
 target_include_directories(hlslc_render PRIVATE ${TOMLPP_INCLUDE_DIR})
-target_link_libraries(hlslc_render PUBLIC hlslc_driver hlslc_vm PRIVATE PNG::PNG)
+find_path(TINYOBJ_INCLUDE_DIR tiny_obj_loader.h REQUIRED)
+find_library(TINYOBJ_LIBRARY tinyobjloader REQUIRED)
+target_include_directories(hlslc_render PRIVATE ${TINYOBJ_INCLUDE_DIR})
+target_link_libraries(hlslc_render PUBLIC hlslc_driver hlslc_vm PRIVATE PNG::PNG ${TINYOBJ_LIBRARY})
 target_link_libraries(hlslc PRIVATE hlslc_render)

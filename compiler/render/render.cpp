@@ -290,6 +290,7 @@ bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
     sc.radius = float((*m)["radius"].value<double>().value_or(1));
     sc.size = float((*m)["size"].value<double>().value_or(2));
     sc.minorRadius = float((*m)["minor_radius"].value<double>().value_or(0.35));
+    sc.meshFile = rel((*m)["file"].value<std::string>().value_or(""));
   }
   if (const toml::table* c = t["camera"].as_table()) {
     num3((*c)["eye"].node(), sc.eye);
@@ -526,8 +527,10 @@ bool Render(const Scene& sc, RenderResult& out, std::string& error) {
   else if (sc.meshKind == "plane") mesh = MakePlane(sc.size);
   else if (sc.meshKind == "cube") mesh = MakeCube(sc.size);
   else if (sc.meshKind == "torus") mesh = MakeTorus(sc.segments[0], sc.segments[1], sc.radius, sc.minorRadius);
-  else {
-    error = fmt::format("unknown mesh type '{}' (quad, sphere, plane, cube, torus)", sc.meshKind);
+  else if (sc.meshKind == "obj") {
+    if (!LoadObj(sc.meshFile, mesh, error)) return false;
+  } else {
+    error = fmt::format("unknown mesh type '{}' (quad, sphere, plane, cube, torus, obj)", sc.meshKind);
     return false;
   }
   out.target.Resize(sc.width, sc.height, sc.clear);

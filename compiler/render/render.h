@@ -23,6 +23,8 @@ vm::Mesh MakeSphere(int slices, int stacks, float radius);
 vm::Mesh MakePlane(float size);
 vm::Mesh MakeCube(float size);
 vm::Mesh MakeTorus(int slices, int rings, float major, float minor);
+// Wavefront OBJ (tinyobjloader): positions, normals (computed when absent), texture coordinates (v flipped).
+bool LoadObj(const std::string& path, vm::Mesh& mesh, std::string& error);
 
 struct ShaderSource {
   std::string file;     // .fx/.hlsl source or compiled bytecode (.bin/.fxo/.vso/.pso)
@@ -56,6 +58,7 @@ struct Scene {
   ShaderSource vs, ps;
   bool quad = false;              // full-screen quad with a pass-through vertex shader
   std::string meshKind = "sphere";
+  std::string meshFile;  // obj
   std::array<int, 2> segments{64, 32};
   float radius = 1, size = 2, minorRadius = 0.35f;
   std::array<float, 3> eye{0, 0, 2.6f}, target{0, 0, 0}, up{0, 1, 0};

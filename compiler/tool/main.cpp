@@ -128,7 +128,8 @@ std::vector<float> Numbers(const std::string& s) {
 
 // hlslc render scene.toml -o out.png
 // hlslc render --ps file[:entry] [-T ps_2_0] [--vs file[:entry]] [--vs-profile vs_2_0] [--quad] [--size WxH]
-//              [--const c0=1,2,3,4] [--const name=...] [--probe X,Y]... [--stats] -o out.png|out.pfm
+//              [--const c0=1,2,3,4] [--const name=...] [--texture name=checker] [--probe X,Y]... [--stats]
+//              -o out.png|out.pfm
 int Render(const std::vector<std::string>& args) {
   render::Scene sc;
   std::string scenePath, out;
@@ -179,6 +180,21 @@ int Render(const std::vector<std::string>& args) {
       if (!rhs.empty() && std::isalpha(static_cast<unsigned char>(rhs[0]))) p.semantic = rhs;
       else p.values = Numbers(rhs);
       consts.push_back(p);
+    } else if (a == "--texture") {
+      // --texture NAME=checker|normalmap|cube|constant|file.png
+      std::string v = value();
+      size_t eq = v.find('=');
+      if (eq == std::string::npos) {
+        std::fprintf(stderr, "hlslc render: --texture takes NAME=checker|normalmap|cube|constant|FILE.png\n");
+        return 2;
+      }
+      render::TextureDesc t;
+      t.name = v.substr(0, eq);
+      std::string kind = v.substr(eq + 1);
+      if (kind.size() > 4 && kind.compare(kind.size() - 4, 4, ".png") == 0) t.file = kind;
+      else t.procedural = kind;
+      t.width = t.height = 64;
+      sc.textures.push_back(t);
     } else if (a == "--probe") {
       int x, y;
       if (std::sscanf(value().c_str(), "%d,%d", &x, &y) != 2) {

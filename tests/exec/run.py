@@ -4,7 +4,9 @@
 File format (tests/exec/*.shader_test):
   [pixel shader ps_2_0]          HLSL source follows (entry point main); several profiles: [pixel shader ps_2_0 ps_3_0]
   [pixel shader fail X4532 ps_1_1]  the compile must fail with that code
-  [test]                         lines: size WxH (default 4x4), const name=v0,v1,.. , probe X,Y = r, g, b, a [~ tol]
+  [test]                         lines: size WxH (default 4x4), const name=v0,v1,.. , texture name=checker|cube|...,
+                                 probe X,Y = r, g, b, a [~ tol]
+  Procedural textures are 64x64: checker has 8x8 cells, white (1,1,1,1) and (0.1,0.1,0.1,1), starting white.
 Expected values are Python expressions, evaluated here (independently of hlslc) with math's names and
 u = X / W, v = Y / H: the quad's texture coordinate at that pixel (D3D9 samples pixel centres at integers).
 """
@@ -54,7 +56,7 @@ def main():
                 continue
             if b["kind"] != "test" or shader is None:
                 continue
-            w, h, consts, probes = 4, 4, [], []
+            w, h, consts, probes, textures = 4, 4, [], [], []
             for line in b["lines"]:
                 s = line.strip()
                 if not s or s.startswith("#"):
@@ -63,6 +65,8 @@ def main():
                     w, h = map(int, s.split()[1].split("x"))
                 elif s.startswith("const"):
                     consts.append(s.split(None, 1)[1].replace(" ", ""))
+                elif s.startswith("texture"):
+                    textures.append(s.split(None, 1)[1].replace(" ", ""))
                 elif s.startswith("probe"):
                     xy, rest = s[5:].split("=", 1)
                     x, y = map(int, xy.split(","))
@@ -75,6 +79,8 @@ def main():
                 cmd = [hlslc, "render", "--ps", f"{src}:main", "-T", prof, "--quad", "--size", f"{w}x{h}"]
                 for c in consts:
                     cmd += ["--const", c]
+                for t in textures:
+                    cmd += ["--texture", t]
                 for x, y, _, _, _ in probes:
                     cmd += ["--probe", f"{x},{y}"]
                 p = subprocess.run(cmd, capture_output=True, text=True, env=env)

@@ -250,11 +250,15 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
     return true;
   };
 
-  for (size_t t = 0; t + 2 < mesh.indices.size(); t += 3) {
+  const bool strip = mesh.topology == Topology::TriangleStrip;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += strip ? 1 : 3) {
     ++stats.triangles;
     std::vector<ClipVertex> poly;
     for (int k = 0; k < 3; ++k) {
-      uint32_t i = mesh.indices[t + size_t(k)];
+      // strips: triangle t is (t, t+1, t+2), odd ones as (t+1, t, t+2) to keep one winding
+      size_t at = t + size_t(k);
+      if (strip && (t & 1) && k < 2) at = t + size_t(1 - k);
+      uint32_t i = mesh.indices[at];
       if (i >= n) {
         error = fmt::format("index {} out of range ({} vertices)", i, n);
         return false;

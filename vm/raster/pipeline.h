@@ -16,9 +16,12 @@ struct Attribute {
   std::vector<std::array<float, 4>> data;  // one per vertex
 };
 
+enum class Topology { TriangleList, TriangleStrip };
+
 struct Mesh {
   std::vector<Attribute> attributes;
-  std::vector<uint32_t> indices;  // triangle list
+  std::vector<uint32_t> indices;  // triangle list, or strip (every other triangle has its winding reversed)
+  Topology topology = Topology::TriangleList;
   size_t VertexCount() const { return attributes.empty() ? 0 : attributes[0].data.size(); }
 };
 

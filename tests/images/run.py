@@ -86,6 +86,19 @@ def main():
             failures.append(f"{scene.name}: {bad} pixels differ (max {worst}/255); actual {actual}, diff {out / (scene.stem + '.diff.ppm')}")
         else:
             passed += 1
+    # The reference workload (shared/reference/performance-anchors.md): 1024x1024 Phong under 100 MB.
+    import resource
+    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
+    big = out / "phong1024.png"
+    p = subprocess.run([a.hlslc, "render", str(ROOT / "samples/phong.toml"), "--size", "1024x1024", "-o", str(big), "--stats"],
+                       capture_output=True, text=True)
+    peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
+    stats = p.stdout.strip().splitlines()[-1] if p.stdout.strip() else ""
+    if p.returncode != 0 or peak_mb >= 100 or before / 1024 >= 100:
+        failures.append(f"1024x1024 Phong: rc={p.returncode}, peak {peak_mb:.1f} MB (limit 100) {p.stderr}")
+    else:
+        passed += 1
+        print(f"1024x1024 Phong: peak {peak_mb:.1f} MB, {stats}")
     for f in failures:
         print("FAIL:", f)
     print(f"{passed} passed, {len(failures)} failed")

@@ -86,15 +86,16 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
   p.version = decoded->version;
   const Limits lim = LimitsFor(p.version);
   std::vector<int> labels(2048, -1);
-  auto regOk = [&](isa::RegType t, int index, File& f, int& idx, size_t at) {
+  auto regOk = [&](isa::RegType t, int index, File& f, int& idx, size_t instIndex) {
+    size_t at = decoded->code[instIndex].tokenOffset;
     int offset;
     if (!MapFile(t, p.version, f, offset)) {
-      error = fmt::format("instruction {}: register type {} is not supported", at, int(t));
+      error = fmt::format("token {}: register type {} is not supported", at, int(t));
       return false;
     }
     idx = index + offset;
     if (idx >= FileSize(f, lim)) {
-      error = fmt::format("instruction {}: register {} is out of range for {}", at,
+      error = fmt::format("token {}: register {} is out of range for {}", at,
                           isa::FormatRegister(t, uint16_t(index), p.version), p.version.Name());
       return false;
     }
@@ -132,13 +133,13 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
     if (in.hasDst) {
       if (!regOk(in.dst.type, in.dst.index, f, idx, at)) return std::nullopt;
       if (f == File::Const || f == File::ConstInt || f == File::ConstBool || f == File::Sampler) {
-        error = fmt::format("instruction {}: '{}' writes a read-only register", at, isa::FormatInstruction(in, p.version));
+        error = fmt::format("token {}: '{}' writes a read-only register", in.tokenOffset, isa::FormatInstruction(in, p.version));
         return std::nullopt;
       }
       x.dst = {f, uint16_t(idx), in.dst.mask, in.dst.sat, in.dst.pp, in.dst.shift};
     }
     if (in.srcs.size() > 4) {
-      error = fmt::format("instruction {}: too many operands", at);
+      error = fmt::format("token {}: too many operands", in.tokenOffset);
       return std::nullopt;
     }
     auto src = [&](const isa::Src& s, XSrc& out) {
@@ -177,7 +178,7 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
       case isa::Opcode::Rep: stack.push_back(pc); break;
       case isa::Opcode::Else:
         if (stack.empty() || (p.code[size_t(stack.back())].op != isa::Opcode::If && p.code[size_t(stack.back())].op != isa::Opcode::Ifc)) {
-          error = fmt::format("instruction {}: else without if", at);
+          error = fmt::format("token {}: else without if", in.tokenOffset);
           return std::nullopt;
         }
         p.code[size_t(stack.back())].target = pc;
@@ -187,7 +188,7 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
       case isa::Opcode::Endloop:
       case isa::Opcode::Endrep: {
         if (stack.empty()) {
-          error = fmt::format("instruction {}: unbalanced flow control", at);
+          error = fmt::format("token {}: unbalanced flow control", in.tokenOffset);
           return std::nullopt;
         }
         isa::Opcode open = p.code[size_t(stack.back())].op;
@@ -195,7 +196,7 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
                   (in.op == isa::Opcode::Endloop && open == isa::Opcode::Loop) ||
                   (in.op == isa::Opcode::Endrep && open == isa::Opcode::Rep);
         if (!ok) {
-          error = fmt::format("instruction {}: '{}' does not close the open block", at, isa::FindOp(uint16_t(in.op))->mnemonic);
+          error = fmt::format("token {}: '{}' does not close the open block", in.tokenOffset, isa::FindOp(uint16_t(in.op))->mnemonic);
           return std::nullopt;
         }
         p.code[size_t(stack.back())].target = pc;
@@ -209,7 +210,7 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
         bool inLoop = false;
         for (int s : stack) inLoop = inLoop || p.code[size_t(s)].op == isa::Opcode::Loop || p.code[size_t(s)].op == isa::Opcode::Rep;
         if (!inLoop) {
-          error = fmt::format("instruction {}: break outside a loop", at);
+          error = fmt::format("token {}: break outside a loop", in.tokenOffset);
           return std::nullopt;
         }
         break;

@@ -167,6 +167,7 @@ std::optional<Program> Decode(std::span<const uint32_t> tokens, DecodeError& err
       limit = r.pos + len;
     }
     Instruction inst;
+    inst.tokenOffset = uint32_t(at);
     inst.op = info->op;
     inst.control = uint8_t((tok >> 16) & 0xFF);
     inst.predicated = tok & 0x10000000u;

@@ -109,6 +109,7 @@ struct Instruction {
   SamplerType samplerType = SamplerType::Unknown;
   // def / defi / defb: raw bits
   std::array<uint32_t, 4> values{};
+  uint32_t tokenOffset = 0;  // where the decoder found it (for error messages)
 };
 
 struct Program {

@@ -1,22 +1,93 @@
 #include "profiles/profiles.h"
 
+#include <algorithm>
+#include <cstring>
+
 namespace hlslc::profiles {
 
 namespace {
-constexpr Profile kProfiles[] = {
-#define PROFILE(n, st, ma, mi, tmi, sl, ar, tx, te, fc, ic, bc, in, tc, sa, cp, vp, sw, pr, fl, gr) \
-  {#n, isa::ShaderType::st, ma, mi, tmi, sl, ar, tx, te, fc, ic, bc, in, tc, sa, cp, vp, sw != 0, pr != 0, fl, gr != 0},
-#include "profiles/profiles.def"
-#undef PROFILE
+
+struct Entry {
+  const char* profile;
+  const char* field;
+  int value;
+  const char* source;
 };
+
+constexpr Entry kEntries[] = {
+#define P(prof, field, value, source) {#prof, #field, value, source},
+#include "profiles/profiles.def"
+#undef P
+};
+
+bool Set(Profile& p, std::string_view f, int v) {
+  struct Field {
+    const char* name;
+    int Profile::*member;
+  };
+  static constexpr Field kInts[] = {
+      {"major", &Profile::major}, {"minor", &Profile::minor}, {"tokenMinor", &Profile::tokenMinor},
+      {"slots", &Profile::slots}, {"arithSlots", &Profile::arithSlots}, {"texSlots", &Profile::texSlots},
+      {"phases", &Profile::phases}, {"temps", &Profile::temps}, {"floatConsts", &Profile::floatConsts},
+      {"intConsts", &Profile::intConsts}, {"boolConsts", &Profile::boolConsts}, {"inputs", &Profile::inputs},
+      {"texcoords", &Profile::texcoords}, {"samplers", &Profile::samplers}, {"colorOutputs", &Profile::colorOutputs},
+      {"outputs", &Profile::outputs}, {"constReadPorts", &Profile::constReadPorts},
+      {"inputReadPorts", &Profile::inputReadPorts}, {"tempReadPorts", &Profile::tempReadPorts},
+      {"texReadPorts", &Profile::texReadPorts}, {"flow", &Profile::flow}, {"staticFlowDepth", &Profile::staticFlowDepth},
+      {"dynamicFlowDepth", &Profile::dynamicFlowDepth}, {"dependentReadOrder", &Profile::dependentReadOrder},
+      {"tempRange", &Profile::tempRange}, {"constRange", &Profile::constRange}};
+  for (const Field& x : kInts)
+    if (f == x.name) {
+      p.*x.member = v;
+      return true;
+    }
+  if (f == "stage") p.stage = v ? isa::ShaderType::Pixel : isa::ShaderType::Vertex;
+  else if (f == "arbitrarySwizzle") p.arbitrarySwizzle = v != 0;
+  else if (f == "predication") p.predication = v != 0;
+  else if (f == "gradients") p.gradients = v != 0;
+  else return false;
+  return true;
+}
+
+// Built once from the table; immutable afterwards (no mutable global state).
+const std::vector<Profile>& Registry() {
+  static const std::vector<Profile> kProfiles = [] {
+    std::vector<Profile> out;
+    for (const Entry& e : kEntries) {
+      auto it = std::find_if(out.begin(), out.end(), [&](const Profile& p) { return p.name == e.profile; });
+      if (it == out.end()) {
+        out.push_back({});
+        out.back().name = e.profile;
+        it = out.end() - 1;
+      }
+      Set(*it, e.field, e.value);
+    }
+    return out;
+  }();
+  return kProfiles;
+}
+
 }  // namespace
 
-std::span<const Profile> AllProfiles() { return kProfiles; }
+std::span<const Profile> AllProfiles() { return Registry(); }
 
 const Profile* FindProfile(std::string_view name) {
-  for (const Profile& p : kProfiles)
+  for (const Profile& p : Registry())
     if (name == p.name) return &p;
   return nullptr;
+}
+
+std::string_view Source(std::string_view profile, std::string_view field) {
+  for (const Entry& e : kEntries)
+    if (profile == e.profile && field == e.field) return e.source;
+  return {};
+}
+
+std::vector<std::pair<std::string, int>> Fields(const Profile& p) {
+  std::vector<std::pair<std::string, int>> out;
+  for (const Entry& e : kEntries)
+    if (p.name == e.profile) out.push_back({e.field, e.value});
+  return out;
 }
 
 }  // namespace hlslc::profiles

@@ -1,23 +1,29 @@
-// Shader profiles (vs_1_1 ... ps_3_sw) as data, from profiles.def.
+// Shader profiles (vs_1_1 ... ps_3_sw) as data: profiles.def has one line per value with its source; device caps
+// files (profiles/caps/*.toml) override the caps-dependent values. Adding a profile or a card is a data change.
 #pragma once
+#include <optional>
 #include <span>
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "vm/isa/isa.h"
 
 namespace hlslc::profiles {
 
 struct Profile {
-  const char* name;
-  isa::ShaderType stage;
-  int major, minor, tokenMinor;
-  int slots, arithSlots, texSlots;  // -1 = unlimited; 0 split = not split
-  int temps, floatConsts, intConsts, boolConsts;
-  int inputs, texcoords, samplers;
-  int constReadPorts, inputReadPorts;
-  bool arbitrarySwizzle, predication;
-  int flow;  // 0 none, 1 static, 2 dynamic
-  bool gradients;
+  std::string name;
+  isa::ShaderType stage = isa::ShaderType::Vertex;
+  int major = 0, minor = 0, tokenMinor = 0;
+  int slots = 0, arithSlots = 0, texSlots = 0, phases = 1;  // slots -1 = unlimited; split 0 = not split
+  int temps = 0, floatConsts = 0, intConsts = 0, boolConsts = 0;
+  int inputs = 0, texcoords = 0, samplers = 0, colorOutputs = 0, outputs = 0;
+  int constReadPorts = 0, inputReadPorts = 0, tempReadPorts = 0, texReadPorts = 0;  // 0 = no limit
+  bool arbitrarySwizzle = false, predication = false, gradients = false;
+  int flow = 0, staticFlowDepth = 0, dynamicFlowDepth = 0;
+  int dependentReadOrder = -1;  // -1 = no limit
+  int tempRange = 0, constRange = 0;  // ps_1_x fixed point ranges; 0 = floating point
+  std::string card;  // set when caps were applied
 
   isa::Version Version() const { return {stage, uint8_t(major), uint8_t(tokenMinor)}; }
   bool IsPixel() const { return stage == isa::ShaderType::Pixel; }
@@ -25,5 +31,24 @@ struct Profile {
 
 std::span<const Profile> AllProfiles();
 const Profile* FindProfile(std::string_view name);
+// The source noted for a value ("" when the field is unknown).
+std::string_view Source(std::string_view profile, std::string_view field);
+// Field names and values of one profile, in file order (for reports).
+std::vector<std::pair<std::string, int>> Fields(const Profile& p);
+
+// A device caps file (TOML): name, source, and the D3DCAPS9 values it reports.
+struct Caps {
+  std::string name, source;
+  int vertexShaderVersion = 0, pixelShaderVersion = 0;  // 0xMm, e.g. 0x30
+  int maxVertexShaderConst = -1;
+  int vsNumTemps = -1, vsDynamicFlowDepth = -1, vsStaticFlowDepth = -1;
+  bool vsPredication = false;
+  int psNumTemps = -1, psNumInstructionSlots = -1, psDynamicFlowDepth = -1, psStaticFlowDepth = -1;
+  bool psArbitrarySwizzle = false, psPredication = false, psGradients = false, psNoDependentReadLimit = false;
+  int maxVertexShader30InstructionSlots = -1, maxPixelShader30InstructionSlots = -1;
+};
+std::optional<Caps> LoadCaps(const std::string& path, std::string& error);
+// The profile as this device runs it; nullopt when the device does not support the profile's version.
+std::optional<Profile> ApplyCaps(const Profile& p, const Caps& caps);
 
 }  // namespace hlslc::profiles

@@ -81,6 +81,7 @@ bool AllocateRegisters(Selection& sel, const profiles::Profile& profile, DiagEng
 
 struct Output {
   isa::Program program;
+  std::vector<SourceLoc> locs;  // per program instruction: the HLSL expression it came from (dcl/def: none)
   std::string listing;     // /Fc text
   std::vector<uint32_t> tokens;
   isa::SlotCount slots;

@@ -267,6 +267,9 @@ Output Emit(const ir::Function& f, const Selection& sel, const profiles::Profile
   Emitter e{f, sel, profile, profile.Version()};
   Output out;
   out.program = e.Build();
+  // Build() emits defs and dcls, then one instruction per MInst, in order.
+  out.locs.assign(out.program.code.size() - sel.code.size(), SourceLoc{});
+  for (const MInst& m : sel.code) out.locs.push_back(m.loc);
   if (partialPrecision && profile.IsPixel() && profile.major >= 2)
     for (isa::Instruction& in : out.program.code)
       if (in.hasDst && in.op != isa::Opcode::Def && in.op != isa::Opcode::Dcl && in.op != isa::Opcode::Texkill)

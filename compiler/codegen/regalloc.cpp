@@ -64,12 +64,10 @@ bool AllocateRegisters(Selection& sel, const profiles::Profile& profile, DiagEng
       break;
     }
   }
-  sel.tempsUsed = maxReg + 1;
-  if (sel.tempsUsed > profile.temps) {
-    diags.Error(loc, 4560, fmt::format("compiled shader code uses too many temporary registers ({}). Max. allowed by "
-                                       "the target ({}) is {}.", sel.tempsUsed, profile.name, profile.temps));
-    return false;
-  }
+  sel.tempsUsed = maxReg + 1;  // the profile checker reports X4560 when this exceeds the profile
+  (void)profile;
+  (void)diags;
+  (void)loc;
   return true;
 }
 

@@ -9,6 +9,7 @@
 #include "compiler/parse/parser.h"
 #include "compiler/pp/preprocessor.h"
 #include "compiler/sema/sema.h"
+#include "profiles/check.h"
 
 namespace hlslc::driver {
 
@@ -38,40 +39,23 @@ bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, cons
   SourceLoc where = fn->insts.empty() ? requestLoc : fn->insts.back().loc;
   if (!codegen::AllocateRegisters(*sel, profile, diags, where)) return false;
   codegen::Output o = codegen::Emit(*fn, *sel, profile, opt.commandLine, opt.partialPrecision);
-  // Slot limits of the profile (the full per-profile checker reports every limit; this is the compiler's gate).
-  if (profile.slots >= 0) {
-    const isa::SlotCount& s = o.slots;
-    bool split = profile.arithSlots > 0;
-    if (split && s.arithmetic + s.flow > profile.arithSlots)
-      diags.Error(where, 5608, fmt::format("Compiled shader code uses too many arithmetic instruction slots ({}). "
-                                           "Max. allowed by the target ({}) is {}.", s.arithmetic + s.flow,
-                                           profile.name, profile.arithSlots));
-    if (split && s.texture > profile.texSlots)
-      diags.Error(where, 5609, fmt::format("Compiled shader code uses too many texture instruction slots ({}). "
-                                           "Max. allowed by the target ({}) is {}.", s.texture, profile.name,
-                                           profile.texSlots));
-    if (!split && s.Total() > profile.slots)
-      diags.Error(where, 5608, fmt::format("Compiled shader code uses too many instruction slots ({}). "
-                                           "Max. allowed by the target ({}) is {}.", s.Total(), profile.name,
-                                           profile.slots));
-    if (diags.HasErrors()) return false;
+  // The profile checker on the code before it is written: every violation, at the HLSL expression responsible.
+  profiles::CheckResult check = profiles::Check(o.program, profile);
+  for (const profiles::Violation& v : check.violations) {
+    SourceLoc loc = v.instruction >= 0 && size_t(v.instruction) < o.locs.size() && o.locs[size_t(v.instruction)].Valid()
+                        ? o.locs[size_t(v.instruction)]
+                        : where;
+    diags.Error(loc, v.code, v.message);
   }
-  int maxConst = -1;
-  for (const auto& b : sel->bindings)
-    if (b.set == 'c') maxConst = std::max(maxConst, b.reg + b.count - 1);
-  for (const auto& d : sel->defs) maxConst = std::max(maxConst, d.reg);
-  if (maxConst >= profile.floatConsts) {
-    diags.Error(where, 4559, fmt::format("compiled shader code uses too many constant registers ({}). Max. allowed by "
-                                         "the target ({}) is {}.", maxConst + 1, profile.name, profile.floatConsts));
-    return false;
-  }
+  out.usage = check.usage;
+  out.fits = check.Fits();
   out.profile = profile.name;
   out.entry = entry;
   out.listing = std::move(o.listing);
   out.tokens = std::move(o.tokens);
   out.slots = o.slots;
   out.temps = sel->tempsUsed;
-  return true;
+  return out.fits;
 }
 
 bool IEquals(const std::string& a, const char* b) {
@@ -122,7 +106,7 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
       for (const ast::Pass& p : t.passes)
         for (const ast::StateAssign& s : p.states) {
           if (!s.isCompile) continue;
-          const profiles::Profile* prof = profiles::FindProfile(s.profile);
+          const profiles::Profile* prof = opt.profileFor ? opt.profileFor(s.profile) : profiles::FindProfile(s.profile);
           bool vs = IEquals(s.name, "vertexshader"), ps = IEquals(s.name, "pixelshader");
           if (!prof) {
             diags.Error(s.profileLoc, 3000, fmt::format("syntax error: unexpected token '{}': not a shader profile", s.profile));
@@ -138,23 +122,24 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
           r.state = s.name;
           r.label = fmt::format("technique {}, pass {}, {}", t.name.empty() ? "<unnamed>" : t.name,
                                 p.name.empty() ? "<unnamed>" : p.name, s.name);
-          if (CompileOne(unit, s.func, *prof, s.funcLoc, &s.compileArgs, opt, diags, r, trace)) {
-            result.shaders.push_back(std::move(r));
-            any = true;
-          }
+          bool ok = CompileOne(unit, s.func, *prof, s.funcLoc, &s.compileArgs, opt, diags, r, trace);
+          if (ok || !r.listing.empty()) result.shaders.push_back(std::move(r));
+          any = any || ok;
         }
     if (!any && !diags.HasErrors())
       diags.Error(none, 9002, "the effect has no technique with a compiled shader (VertexShader = compile ...)");
     result.ok = !diags.HasErrors();
     return result;
   }
-  const profiles::Profile* prof = profiles::FindProfile(opt.target);
+  const profiles::Profile* prof = opt.profileFor ? opt.profileFor(opt.target) : profiles::FindProfile(opt.target);
   if (!prof) {
     diags.Error(none, 9003, fmt::format("unknown target profile '{}'", opt.target));
     return result;
   }
   ShaderResult r;
-  if (CompileOne(unit, opt.entry, *prof, none, nullptr, opt, diags, r, trace)) result.shaders.push_back(std::move(r));
+  bool ok = CompileOne(unit, opt.entry, *prof, none, nullptr, opt, diags, r, trace);
+  // A shader that compiled but does not fit its profile is kept (the fit report shows its counts).
+  if (ok || !r.listing.empty()) result.shaders.push_back(std::move(r));
   result.ok = !diags.HasErrors();
   return result;
 }

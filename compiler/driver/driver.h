@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "compiler/support/diag.h"
+#include "profiles/check.h"
 #include "vm/isa/isa.h"
 
 namespace hlslc::driver {
@@ -25,6 +26,8 @@ struct CompileOptions {
   bool partialPrecision = false;  // /Gpp: _pp on every pixel shader instruction
   std::string commandLine;      // echoed in the listing header
   std::function<std::optional<std::string>(const std::string&)> readFile;
+  // Profile lookup (fit --caps passes the device's view of each profile); default profiles::FindProfile.
+  std::function<const profiles::Profile*(const std::string&)> profileFor;
 };
 
 struct ShaderResult {
@@ -36,6 +39,8 @@ struct ShaderResult {
   std::vector<uint32_t> tokens;
   isa::SlotCount slots;
   int temps = 0;
+  profiles::Usage usage;  // the checker's counts
+  bool fits = false;
 };
 
 struct CompileResult {

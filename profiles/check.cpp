@@ -1,0 +1,277 @@
+// Slot accounting and limits. Costs come from the opcode table (vm/isa/opcodes.def); the exceptions the
+// documentation lists are here: ps_1_2/1_3 count cmp and dp4 as two slots ("Counting Instructions"), ps_3_0
+// texture instructions cost more on cube maps and with bias/projection (MSDocs ps_3_0 instruction table), and a
+// co-issued ps_1_x instruction shares its partner's slot.
+#include "profiles/check.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <map>
+#include <set>
+
+namespace hlslc::profiles {
+
+namespace {
+
+bool IsCube(const isa::Program& prog, int sampler) {
+  for (const isa::Instruction& in : prog.code)
+    if (in.op == isa::Opcode::Dcl && in.dst.type == isa::RegType::Sampler && in.dst.index == sampler)
+      return in.samplerType == isa::SamplerType::Cube;
+  return false;
+}
+
+bool LegalPs2Swizzle(const std::array<int, 4>& want) {
+  static constexpr int kLegal[][4] = {{0, 1, 2, 3}, {0, 0, 0, 0}, {1, 1, 1, 1}, {2, 2, 2, 2}, {3, 3, 3, 3},
+                                      {1, 2, 0, 3}, {2, 0, 1, 3}, {3, 2, 1, 0}};
+  for (const auto& s : kLegal) {
+    bool ok = true;
+    for (int l = 0; l < 4; ++l) ok = ok && (want[size_t(l)] < 0 || want[size_t(l)] == s[l]);
+    if (ok) return true;
+  }
+  return false;
+}
+
+const char* StageWord(const Profile& p) { return p.IsPixel() ? "pixel" : "vertex"; }
+
+}  // namespace
+
+int SlotCost(const isa::Instruction& in, const isa::Program& prog, const Profile& p) {
+  const isa::OpInfo* info = isa::FindOp(uint16_t(in.op));
+  if (!info || in.op == isa::Opcode::Phase) return 0;
+  if (in.coissue) return 0;
+  int cost = isa::BaseSlotCost(*info, prog.version);
+  if (p.IsPixel() && p.major == 1 && (p.minor == 2 || p.minor == 3) && (in.op == isa::Opcode::Cmp || in.op == isa::Opcode::Dp4))
+    return 2;
+  if (p.IsPixel() && p.major == 3 && !in.srcs.empty()) {
+    bool cube = in.srcs.size() > 1 && in.srcs[1].type == isa::RegType::Sampler && IsCube(prog, in.srcs[1].index);
+    if (in.op == isa::Opcode::Tex) {
+      if (in.control == 1) return cube ? 4 : 3;  // texldp
+      if (in.control == 2) return 6;             // texldb
+      return cube ? 4 : 1;
+    }
+    if (in.op == isa::Opcode::Texldl) return cube ? 5 : 2;
+  }
+  return cost;
+}
+
+CheckResult Check(const isa::Program& prog, const Profile& p) {
+  CheckResult r;
+  Usage& u = r.usage;
+  const isa::Version v = prog.version;
+  auto add = [&](int code, int inst, std::string msg) { r.violations.push_back({code, std::move(msg), inst}); };
+  if (v.IsPixel() != p.IsPixel() || v.major != p.major || (v.major == 1 && v.minor != p.minor) ||
+      (v.major == 2 && v.minor != p.tokenMinor)) {
+    add(4532, -1, fmt::format("the bytecode is {} but the target is {}", v.Name(), p.name));
+    return r;
+  }
+  int phase = 0;
+  std::map<int, int> texOrder;  // temp register -> order of the texture result it depends on (-1 none)
+  std::set<int> written;
+  std::vector<isa::Opcode> stack;
+  int maxR = -1, maxC = -1, maxI = -1, maxB = -1, maxV = -1, maxT = -1, maxS = -1;
+  for (size_t k = 0; k < prog.code.size(); ++k) {
+    const isa::Instruction& in = prog.code[k];
+    const int at = int(k);
+    if (in.op == isa::Opcode::Phase) {
+      phase = 1;
+      continue;
+    }
+    const isa::OpInfo* info = isa::FindOp(uint16_t(in.op));
+    if (!info) continue;
+    // ---- availability, including the profile's capability bits ----
+    bool available = isa::Available(*info, v);
+    std::string why;
+    using isa::Opcode;
+    bool predicationOp = in.op == Opcode::Setp || in.op == Opcode::Breakp || in.predicated;
+    bool gradientOp = in.op == Opcode::Dsx || in.op == Opcode::Dsy || in.op == Opcode::Texldd;
+    bool staticFlow = in.op == Opcode::If || in.op == Opcode::Rep || in.op == Opcode::Loop || in.op == Opcode::Call ||
+                      in.op == Opcode::Callnz || in.op == Opcode::Label || in.op == Opcode::Ret;
+    bool dynamicFlow = in.op == Opcode::Ifc || in.op == Opcode::Breakc || in.op == Opcode::Break;
+    if (available && predicationOp && !p.predication) available = false, why = "predication";
+    if (available && gradientOp && !p.gradients) available = false, why = "gradient instructions";
+    if (available && staticFlow && p.flow < 1) available = false, why = "flow control";
+    if (available && dynamicFlow && p.flow < 2) available = false, why = "dynamic flow control";
+    if (!available) {
+      add(4532, at, fmt::format("cannot map expression to {} shader instruction set: '{}' is not available in {}{}",
+                                StageWord(p), isa::FormatInstruction(in, v), p.name,
+                                why.empty() ? "" : fmt::format(" (no {})", why)));
+    }
+    // ---- slots ----
+    int cost = SlotCost(in, prog, p);
+    switch (info->kind) {
+      case isa::OpKind::Arith: u.arithmetic += cost; u.phaseArithmetic[size_t(phase)] += cost; break;
+      case isa::OpKind::Texture: u.texture += cost; u.phaseTexture[size_t(phase)] += cost; break;
+      case isa::OpKind::Flow: u.flow += cost; break;
+      case isa::OpKind::Decl: break;
+    }
+    // ---- registers ----
+    auto note = [&](isa::RegType t, int index) {
+      switch (t) {
+        case isa::RegType::Temp: maxR = std::max(maxR, index); break;
+        case isa::RegType::Const: maxC = std::max(maxC, index); break;
+        case isa::RegType::Const2: maxC = std::max(maxC, index + 2048); break;
+        case isa::RegType::ConstInt: maxI = std::max(maxI, index); break;
+        case isa::RegType::ConstBool: maxB = std::max(maxB, index); break;
+        case isa::RegType::Input: maxV = std::max(maxV, index); break;
+        case isa::RegType::Texture:  // a0 in vertex shaders
+          if (p.IsPixel()) maxT = std::max(maxT, index);
+          break;
+        case isa::RegType::Sampler: maxS = std::max(maxS, index); break;
+        default: break;
+      }
+    };
+    if (in.hasDst) note(in.dst.type, in.dst.index);
+    for (const isa::Src& s : in.srcs) note(s.type, s.index);
+    if (in.op == Opcode::Dcl || in.op == Opcode::Def || in.op == Opcode::Defi || in.op == Opcode::Defb) continue;
+    // ---- read ports ----
+    struct Port {
+      isa::RegType type;
+      int limit;
+      const char* what;
+    };
+    const Port ports[] = {{isa::RegType::Const, p.constReadPorts, "constant"},
+                          {isa::RegType::Input, p.inputReadPorts, "input"},
+                          {isa::RegType::Temp, p.tempReadPorts, "temporary"},
+                          {isa::RegType::Texture, p.IsPixel() ? p.texReadPorts : 0, "texture coordinate"}};
+    for (const Port& port : ports) {
+      if (port.limit <= 0) continue;
+      std::set<int> distinct;
+      for (const isa::Src& s : in.srcs)
+        if (s.type == port.type) distinct.insert(s.index);
+      if (int(distinct.size()) > port.limit)
+        add(4562, at, fmt::format("'{}' reads {} different {} registers ({}). Max. allowed by the target ({}) is {}.",
+                                  isa::FormatInstruction(in, v), distinct.size(), port.what, distinct.size(), p.name, port.limit));
+    }
+    // ---- swizzles and modifiers ----
+    bool componentWise = info->kind == isa::OpKind::Arith && in.op != Opcode::Dp3 && in.op != Opcode::Dp4 &&
+                         in.op != Opcode::Dp2add && in.op != Opcode::Nrm && in.op != Opcode::Crs;
+    if (p.IsPixel() && !p.arbitrarySwizzle && p.major >= 2) {
+      for (const isa::Src& s : in.srcs) {
+        if (s.type == isa::RegType::Sampler) continue;
+        std::array<int, 4> want{};
+        for (int l = 0; l < 4; ++l) {
+          bool used = componentWise ? (in.dst.mask & (1 << l)) != 0 : (in.op != Opcode::Dp3 && in.op != Opcode::Nrm && in.op != Opcode::Crs) || l < 3;
+          want[size_t(l)] = used ? isa::SwizzleComp(s.swizzle, l) : -1;
+        }
+        if (!LegalPs2Swizzle(want))
+          add(4565, at, fmt::format("'{}' uses a swizzle {} does not have (no arbitrary swizzle)", isa::FormatInstruction(in, v), p.name));
+      }
+    }
+    if (p.IsPixel() && p.major == 1)
+      for (const isa::Src& s : in.srcs) {
+        int c0 = isa::SwizzleComp(s.swizzle, 0);
+        bool replicate = true;
+        for (int l = 1; l < 4; ++l) replicate = replicate && isa::SwizzleComp(s.swizzle, l) == c0;
+        if (s.swizzle != isa::kSwizzleIdentity && !replicate)
+          add(4565, at, fmt::format("'{}' uses a swizzle {} does not have (identity or replicate only)", isa::FormatInstruction(in, v), p.name));
+      }
+    if (in.hasDst) {
+      const isa::Dst& d = in.dst;
+      if (d.shift && !(p.IsPixel() && p.major == 1))
+        add(4566, at, fmt::format("'{}': result shift modifiers exist only in ps_1_x", isa::FormatInstruction(in, v)));
+      if ((d.shift == 3 || d.shift < -1) && !(p.IsPixel() && p.major == 1 && p.minor == 4))
+        add(4566, at, fmt::format("'{}': _x8, _d4 and _d8 exist only in ps_1_4", isa::FormatInstruction(in, v)));
+      if (d.pp && !p.IsPixel()) add(4566, at, fmt::format("'{}': _pp exists only in pixel shaders", isa::FormatInstruction(in, v)));
+      if (d.sat && (in.op == Opcode::Frc || in.op == Opcode::Sincos || info->kind == isa::OpKind::Texture) && p.major >= 2)
+        add(4566, at, fmt::format("'{}': _sat is not allowed on {}", isa::FormatInstruction(in, v), info->mnemonic));
+      if (d.sat && p.IsPixel() && p.major == 2 && (d.type == isa::RegType::ColorOut || d.type == isa::RegType::DepthOut))
+        add(4566, at, fmt::format("'{}': {} does not allow _sat on writes to oC#/oDepth", isa::FormatInstruction(in, v), p.name));
+    }
+    for (const isa::Src& s : in.srcs) {
+      using isa::SrcMod;
+      bool ps1 = p.IsPixel() && p.major == 1;
+      bool ps1Only = s.mod == SrcMod::Bias || s.mod == SrcMod::BiasNeg || s.mod == SrcMod::Sign || s.mod == SrcMod::SignNeg ||
+                     s.mod == SrcMod::Comp || s.mod == SrcMod::X2 || s.mod == SrcMod::X2Neg;
+      if (ps1Only && !ps1)
+        add(4566, at, fmt::format("'{}': bias, _bx2, 1-x and _x2 source modifiers exist only in ps_1_x", isa::FormatInstruction(in, v)));
+      if ((s.mod == SrcMod::Abs || s.mod == SrcMod::AbsNeg) && p.major < 3)
+        add(4566, at, fmt::format("'{}': the _abs source modifier needs shader model 3", isa::FormatInstruction(in, v)));
+    }
+    // ---- dependent texture reads (ps_2_0: at most third order) ----
+    if (p.IsPixel() && p.major >= 2) {
+      auto orderOf = [&](const isa::Src& s) {
+        if (s.type != isa::RegType::Temp) return -1;
+        auto it = texOrder.find(s.index);
+        return it == texOrder.end() ? -1 : it->second;
+      };
+      if (info->kind == isa::OpKind::Texture && in.op != Opcode::Texkill && !in.srcs.empty()) {
+        int order = 0;
+        const isa::Src& c = in.srcs[0];
+        if (c.type == isa::RegType::Temp) order = std::max(1, orderOf(c) + 1);
+        if (written.count(in.dst.index)) {
+          auto it = texOrder.find(in.dst.index);
+          order = std::max(order, it == texOrder.end() ? 1 : it->second + 1);
+        }
+        u.dependentReadOrder = std::max(u.dependentReadOrder, order);
+        if (p.dependentReadOrder >= 0 && order > p.dependentReadOrder)
+          add(4563, at, fmt::format("'{}' is a dependent texture read of order {}. Max. allowed by the target ({}) is {}.",
+                                    isa::FormatInstruction(in, v), order, p.name, p.dependentReadOrder));
+        texOrder[in.dst.index] = order;
+      } else if (in.hasDst && in.dst.type == isa::RegType::Temp) {
+        int o = -1;
+        for (const isa::Src& s : in.srcs) o = std::max(o, orderOf(s));
+        if (o >= 0) texOrder[in.dst.index] = std::max(o, texOrder.count(in.dst.index) ? texOrder[in.dst.index] : -1);
+      }
+      if (in.hasDst && in.dst.type == isa::RegType::Temp) written.insert(in.dst.index);
+    }
+    // ---- flow-control nesting ----
+    if (in.op == Opcode::Rep || in.op == Opcode::Loop || in.op == Opcode::If || in.op == Opcode::Ifc) {
+      stack.push_back(in.op);
+      int s = 0, d = 0;
+      for (auto op : stack) (op == Opcode::Ifc ? d : s) += 1;
+      u.staticDepth = std::max(u.staticDepth, s);
+      u.dynamicDepth = std::max(u.dynamicDepth, d);
+      if (in.op != Opcode::If && in.op != Opcode::Ifc && s > p.staticFlowDepth && p.flow > 0)
+        add(4564, at, fmt::format("loops nested {} deep. Max. allowed by the target ({}) is {}.", s, p.name, p.staticFlowDepth));
+      if (in.op == Opcode::Ifc && d > p.dynamicFlowDepth && p.flow > 1)
+        add(4564, at, fmt::format("dynamic flow control nested {} deep. Max. allowed by the target ({}) is {}.", d, p.name, p.dynamicFlowDepth));
+    } else if ((in.op == Opcode::Endrep || in.op == Opcode::Endloop || in.op == Opcode::Endif) && !stack.empty()) {
+      stack.pop_back();
+    }
+  }
+  u.temps = maxR + 1;
+  u.floatConsts = maxC + 1;
+  u.intConsts = maxI + 1;
+  u.boolConsts = maxB + 1;
+  u.inputs = maxV + 1;
+  u.texcoords = maxT + 1;
+  u.samplers = maxS + 1;
+  auto limit = [&](int used, int max, int code, const char* what) {
+    if (used > max)
+      add(code, -1, fmt::format("Compiled shader code uses too many {} ({}). Max. allowed by the target ({}) is {}.", what,
+                                used, p.name, max));
+  };
+  limit(u.temps, p.temps, 4560, "temporary registers");
+  limit(u.floatConsts, p.floatConsts, 4559, "constant registers");
+  limit(u.intConsts, p.intConsts, 4559, "integer constant registers");
+  limit(u.boolConsts, p.boolConsts, 4559, "boolean constant registers");
+  limit(u.inputs, p.IsPixel() ? p.inputs : p.inputs, 4561, "input registers");
+  if (p.IsPixel()) limit(u.texcoords, p.texcoords, 4561, "texture coordinate registers");
+  limit(u.samplers, p.samplers, 4561, "samplers");
+  if (p.slots >= 0) {
+    if (p.phases == 2) {
+      for (int ph = 0; ph < 2; ++ph) {
+        if (u.phaseArithmetic[size_t(ph)] > p.arithSlots)
+          add(5608, -1, fmt::format("Compiled shader code uses too many arithmetic instruction slots in phase {} ({}). Max. allowed by the target ({}) is {}.",
+                                    ph + 1, u.phaseArithmetic[size_t(ph)], p.name, p.arithSlots));
+        if (u.phaseTexture[size_t(ph)] > p.texSlots)
+          add(5609, -1, fmt::format("Compiled shader code uses too many texture instruction slots in phase {} ({}). Max. allowed by the target ({}) is {}.",
+                                    ph + 1, u.phaseTexture[size_t(ph)], p.name, p.texSlots));
+      }
+    } else if (p.arithSlots > 0) {
+      if (u.arithmetic + u.flow > p.arithSlots)
+        add(5608, -1, fmt::format("Compiled shader code uses too many arithmetic instruction slots ({}). Max. allowed by the target ({}) is {}.",
+                                  u.arithmetic + u.flow, p.name, p.arithSlots));
+      if (u.texture > p.texSlots)
+        add(5609, -1, fmt::format("Compiled shader code uses too many texture instruction slots ({}). Max. allowed by the target ({}) is {}.",
+                                  u.texture, p.name, p.texSlots));
+    } else if (u.Total() > p.slots) {
+      add(5608, -1, fmt::format("Compiled shader code uses too many instruction slots ({}). Max. allowed by the target ({}) is {}.",
+                                u.Total(), p.name, p.slots));
+    }
+  }
+  return r;
+}
+
+}  // namespace hlslc::profiles

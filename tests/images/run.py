@@ -50,6 +50,7 @@ def main():
     ap.add_argument("--hlslc", required=True)
     ap.add_argument("--update", action="store_true")
     ap.add_argument("--out", default=None)
+    ap.add_argument("--no-memory-check", action="store_true", help="sanitizer builds: their shadow memory is not the renderer's")
     a = ap.parse_args()
     out = pathlib.Path(a.out or tempfile.mkdtemp(prefix="hlslc-images-"))
     out.mkdir(parents=True, exist_ok=True)
@@ -88,6 +89,11 @@ def main():
             passed += 1
     # The reference workload (shared/reference/performance-anchors.md): 1024x1024 Phong under 100 MB.
     import resource
+    if a.no_memory_check:
+        for f in failures:
+            print("FAIL:", f)
+        print(f"{passed} passed, {len(failures)} failed")
+        return 1 if failures else 0
     before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
     big = out / "phong1024.png"
     p = subprocess.run([a.hlslc, "render", str(ROOT / "samples/phong.toml"), "--size", "1024x1024", "-o", str(big), "--stats"],

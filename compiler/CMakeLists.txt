@@ -22,7 +22,7 @@ target_link_libraries(hlslc_opt PUBLIC hlslc_ir hlslc_profiles)
 add_library(hlslc_codegen STATIC codegen/select.cpp codegen/regalloc.cpp codegen/emit.cpp)
 target_link_libraries(hlslc_codegen PUBLIC hlslc_ir hlslc_profiles)
 
-add_library(hlslc_driver STATIC driver/driver.cpp driver/options.cpp)
+add_library(hlslc_driver STATIC driver/driver.cpp driver/options.cpp driver/fit.cpp)
 target_link_libraries(hlslc_driver PUBLIC hlslc_sema hlslc_opt hlslc_codegen)
 
 add_executable(hlslc tool/main.cpp)

@@ -149,6 +149,31 @@ def main():
         if not failing and rc != 0:
             failures.append(f"{case.name}: no error reported but exited {rc}")
 
+    # fit reports: every sample, the 65-slot boundary shader, and one device
+    fits = [(["fit", str(f.relative_to(ROOT))], f.with_suffix(f.suffix + ".fit")) for f in sorted((ROOT / "samples").glob("*.fx"))]
+    fits.append((["fit", "tests/fit/slots65.hlsl", "-E", "main", "--stage", "ps"], ROOT / "tests/fit/slots65.hlsl.fit"))
+    fits.append((["fit", "samples/phong.fx", "--caps", "profiles/caps/ati_radeon_9700.toml"], ROOT / "tests/fit/phong.radeon9700.fit"))
+    fits.append((["fit", "--profiles"], ROOT / "tests/fit/profiles.txt"))
+    for args, golden in fits:
+        count += 1
+        rc, out, err = run(hlslc, args, ROOT)
+        if rc != 0:
+            failures.append(f"{' '.join(args)}: exit {rc}\n{err}")
+        compare(golden, out, a.update, failures)
+    rc, out, err = run(hlslc, ["fit", "samples/phong.fx", "--json"], ROOT)
+    count += 1
+    try:
+        import json as _json
+        doc = _json.loads(out)
+        ps = [e for e in doc if e["stage"] == "pixel"][0]
+        rows = {r["profile"]: r for r in ps["profiles"]}
+        ok = (ps["lowest"] == "ps_2_0" and rows["ps_2_0"]["fits"] and rows["ps_2_0"]["slots"] == 22 and
+              all(not rows[p]["fits"] and "X4532" in rows[p]["reason"] for p in ("ps_1_1", "ps_1_2", "ps_1_3", "ps_1_4")))
+        if not ok:
+            failures.append("fit --json: unexpected content\n" + out)
+    except Exception as e:  # noqa: BLE001 - report any parse problem as a failure
+        failures.append(f"fit --json: {e}\n{out}")
+
     count += cli_tests(hlslc, tmp, a.update, failures)
 
     for f in failures:

@@ -1,0 +1,262 @@
+#include "compiler/driver/fit.h"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <cctype>
+#include <deque>
+
+#include "compiler/parse/parser.h"
+#include "compiler/pp/preprocessor.h"
+
+namespace hlslc::driver {
+
+namespace {
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+struct Target {
+  std::string label, entry;
+  isa::ShaderType stage;
+};
+
+// The shaders an effect compiles (technique/pass order, each entry and stage once).
+std::vector<Target> EffectTargets(const std::string& source, const CompileOptions& opt) {
+  SourceManager sm;
+  DiagEngine diags(sm);
+  PreprocessOptions ppo{opt.includeDirs, opt.defines, opt.readFile};
+  Preprocessor pp(sm, diags, ppo);
+  auto tokens = pp.Run(opt.file, source);
+  ast::TranslationUnit unit = Parse(tokens, diags);
+  std::vector<Target> out;
+  for (const ast::Technique& t : unit.techniques)
+    for (const ast::Pass& p : t.passes)
+      for (const ast::StateAssign& s : p.states) {
+        if (!s.isCompile) continue;
+        std::string n = Lower(s.name);
+        if (n != "vertexshader" && n != "pixelshader") continue;
+        isa::ShaderType stage = n == "vertexshader" ? isa::ShaderType::Vertex : isa::ShaderType::Pixel;
+        bool seen = false;
+        for (const Target& x : out) seen = seen || (x.entry == s.func && x.stage == stage);
+        if (seen) continue;
+        out.push_back({fmt::format("technique {}, pass {}, {}", t.name.empty() ? "<unnamed>" : t.name,
+                                   p.name.empty() ? "<unnamed>" : p.name, s.name),
+                       s.func, stage});
+      }
+  return out;
+}
+
+bool SemanticsFit(const std::string& source, CompileOptions opt, const std::string& profile) {
+  opt.target = profile;
+  SourceManager sm;
+  DiagEngine diags(sm);
+  Compile(source, opt, sm, diags);
+  for (const Diagnostic& d : diags.All())
+    if (d.severity == Severity::Error && (d.code == 4502 || d.code == 3502 || d.code == 3503)) return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<FitEntry> Fit(const std::string& source, const FitOptions& fo, std::string& error) {
+  std::vector<Target> targets;
+  if (fo.entry.empty()) {
+    targets = EffectTargets(source, fo.compile);
+    if (targets.empty()) {
+      error = "the file has no technique with a compiled shader; name the entry point with -E";
+      return {};
+    }
+  } else {
+    std::vector<isa::ShaderType> stages;
+    if (fo.stage) {
+      stages.push_back(*fo.stage);
+    } else {
+      CompileOptions o = fo.compile;
+      o.entry = fo.entry;
+      if (SemanticsFit(source, o, "vs_3_0")) stages.push_back(isa::ShaderType::Vertex);
+      if (SemanticsFit(source, o, "ps_3_0")) stages.push_back(isa::ShaderType::Pixel);
+      if (stages.empty()) {
+        stages.push_back(isa::ShaderType::Vertex);
+        stages.push_back(isa::ShaderType::Pixel);
+      }
+    }
+    for (auto st : stages) targets.push_back({fo.entry, fo.entry, st});
+  }
+  // Profiles as the device sees them (caps), kept alive for the rows.
+  std::deque<profiles::Profile> view;
+  for (const profiles::Profile& p : profiles::AllProfiles()) {
+    if (fo.caps) {
+      auto applied = profiles::ApplyCaps(p, *fo.caps);
+      if (applied) {
+        view.push_back(*applied);
+        continue;
+      }
+      profiles::Profile unsupported = p;
+      unsupported.slots = -2;  // marker: the card does not run it
+      view.push_back(unsupported);
+      continue;
+    }
+    view.push_back(p);
+  }
+  std::vector<FitEntry> out;
+  for (const Target& t : targets) {
+    FitEntry e;
+    e.label = t.label;
+    e.entry = t.entry;
+    e.stage = t.stage;
+    for (const profiles::Profile& p : view) {
+      if (p.stage != t.stage) continue;
+      FitRow row;
+      row.profile = p.name;
+      row.limits = p;
+      if (p.slots == -2) {
+        row.supported = false;
+        row.reason = fmt::format("{} does not support {}", fo.caps ? fo.caps->name : "the device", p.name);
+        e.rows.push_back(row);
+        continue;
+      }
+      CompileOptions o = fo.compile;
+      o.target = p.name;
+      o.entry = t.entry;
+      o.profileFor = [&view](const std::string& name) -> const profiles::Profile* {
+        for (const profiles::Profile& q : view)
+          if (q.name == name) return &q;
+        return nullptr;
+      };
+      SourceManager sm;
+      DiagEngine diags(sm);
+      CompileResult r = Compile(source, o, sm, diags);
+      row.fits = r.ok;
+      row.compiled = !r.shaders.empty();
+      if (row.compiled) row.usage = r.shaders[0].usage;
+      for (const Diagnostic& d : diags.All()) {
+        if (d.severity != Severity::Error) continue;
+        ++row.errors;
+        if (row.reason.empty()) {
+          row.reason = diags.Format(d, DiagFormat::Fxc, false);
+          row.reasonCode = d.code;
+        }
+      }
+      e.rows.push_back(row);
+      if (row.fits && e.lowest.empty() && p.slots >= 0) e.lowest = p.name;
+    }
+    out.push_back(std::move(e));
+  }
+  return out;
+}
+
+namespace {
+
+std::string Limit(int v) { return v < 0 ? "unlimited" : std::to_string(v); }
+
+}  // namespace
+
+std::string FormatFit(const std::string& file, const std::vector<FitEntry>& entries, const profiles::Caps* caps, bool json) {
+  if (json) {
+    std::string s = "[";
+    for (size_t i = 0; i < entries.size(); ++i) {
+      const FitEntry& e = entries[i];
+      s += fmt::format("{}\n  {{\"file\": \"{}\", \"shader\": \"{}\", \"entry\": \"{}\", \"stage\": \"{}\", \"lowest\": {}, \"profiles\": [",
+                       i ? "," : "", JsonEscape(file), JsonEscape(e.label), JsonEscape(e.entry),
+                       e.stage == isa::ShaderType::Pixel ? "pixel" : "vertex",
+                       e.lowest.empty() ? "null" : "\"" + e.lowest + "\"");
+      for (size_t k = 0; k < e.rows.size(); ++k) {
+        const FitRow& r = e.rows[k];
+        const profiles::Profile& p = r.limits;
+        s += fmt::format(
+            "{}\n    {{\"profile\": \"{}\", \"supported\": {}, \"fits\": {}, \"slots\": {}, \"slotLimit\": {}, \"arithmetic\": {}, "
+            "\"arithmeticLimit\": {}, \"texture\": {}, \"textureLimit\": {}, \"temps\": {}, \"tempLimit\": {}, \"constants\": {}, "
+            "\"constantLimit\": {}, \"errors\": {}, \"reason\": {}}}",
+            k ? "," : "", r.profile, r.supported ? "true" : "false", r.fits ? "true" : "false",
+            r.compiled ? std::to_string(r.usage.Total()) : "null", p.slots, r.compiled ? std::to_string(r.usage.arithmetic + r.usage.flow) : "null",
+            p.arithSlots, r.compiled ? std::to_string(r.usage.texture) : "null", p.texSlots,
+            r.compiled ? std::to_string(r.usage.temps) : "null", p.temps, r.compiled ? std::to_string(r.usage.floatConsts) : "null",
+            p.floatConsts, r.errors, r.reason.empty() ? "null" : "\"" + JsonEscape(r.reason) + "\"");
+      }
+      s += "\n  ]}";
+    }
+    return s + "\n]\n";
+  }
+  std::string s;
+  for (const FitEntry& e : entries) {
+    s += fmt::format("{}: {}{}{}\n", file, e.label, e.label == e.entry ? "" : ": " + e.entry,
+                     caps ? fmt::format(" (on {})", caps->name) : "");
+    s += fmt::format("  {:<8} {:<4} {:<14} {:<12} {:<10} {:<7} {:<9} {}\n", "profile", "fits", "slots", "arithmetic",
+                     "texture", "temps", "constants", "first reason");
+    for (const FitRow& r : e.rows) {
+      const profiles::Profile& p = r.limits;
+      auto used = [&](int v) { return r.compiled ? std::to_string(v) : std::string("-"); };
+      std::string slots = fmt::format("{}/{}", used(r.usage.Total()), Limit(p.slots));
+      std::string arith = p.arithSlots > 0 ? fmt::format("{}/{}", used(r.usage.arithmetic + r.usage.flow), p.arithSlots) : "";
+      std::string tex = p.texSlots > 0 ? fmt::format("{}/{}", used(r.usage.texture), p.texSlots) : "";
+      if (p.phases == 2) arith += "/phase";
+      std::string reason = r.reason;
+      if (r.errors > 1) reason += fmt::format(" (+{} more)", r.errors - 1);
+      s += fmt::format("  {:<8} {:<4} {:<14} {:<12} {:<10} {:<7} {:<9} {}\n", r.profile,
+                       !r.supported ? "n/a" : r.fits ? "yes" : "no", r.supported ? slots : "",
+                       r.supported ? arith : "", r.supported ? tex : "", r.supported ? fmt::format("{}/{}", used(r.usage.temps), p.temps) : "",
+                       r.supported ? fmt::format("{}/{}", used(r.usage.floatConsts), p.floatConsts) : "", reason);
+    }
+    s += fmt::format("  lowest profile that fits: {}\n\n", e.lowest.empty() ? "none" : e.lowest);
+  }
+  return s;
+}
+
+std::string FormatProfiles(const profiles::Caps* caps, bool json, bool sources) {
+  std::string s;
+  if (json) s = "[";
+  bool first = true;
+  if (!json) {
+    if (caps) s += fmt::format("Profiles on {} ({})\n\n", caps->name, caps->source);
+    s += fmt::format("{:<8} {:<30} {:<10} {:<6} {:<8} {}\n", "Version", "Inst. Slots", "Constants", "Temps", "Samplers", "Notes");
+    s += fmt::format("{:<8} {:<30} {:<10} {:<6} {:<8} {}\n", "=======", "===========", "=========", "=====", "========", "=====");
+  }
+  for (const profiles::Profile& base : profiles::AllProfiles()) {
+    profiles::Profile p = base;
+    bool supported = true;
+    if (caps) {
+      auto a = profiles::ApplyCaps(base, *caps);
+      supported = a.has_value();
+      if (a) p = *a;
+    }
+    std::string slots = p.slots < 0 ? "unlimited"
+                        : p.phases == 2 ? fmt::format("{} ({}+{} per phase, 2 phases)", p.slots, p.arithSlots, p.texSlots)
+                        : p.arithSlots > 0 ? fmt::format("{} ({} arith + {} tex)", p.slots, p.arithSlots, p.texSlots)
+                                           : std::to_string(p.slots);
+    std::vector<std::string> noteList;
+    if (p.arbitrarySwizzle && p.IsPixel()) noteList.push_back("arbitrary swizzle");
+    if (p.predication) noteList.push_back("predication");
+    if (p.flow == 1) noteList.push_back("static flow control");
+    if (p.flow == 2) noteList.push_back("dynamic flow control");
+    if (p.gradients) noteList.push_back("gradients");
+    if (p.tempRange) noteList.push_back(fmt::format("fixed point (r# +-{}, c# +-{})", p.tempRange, p.constRange));
+    if (!supported) noteList = {"not supported by the device"};
+    std::string notes = fmt::format("{}", fmt::join(noteList, ", "));
+    if (json) {
+      s += fmt::format("{}\n  {{\"profile\": \"{}\", \"supported\": {}", first ? "" : ",", p.name, supported ? "true" : "false");
+      for (auto& [field, value] : profiles::Fields(base)) {
+        int v = value;
+        // report the device's values for the fields caps change
+        if (field == "slots") v = p.slots;
+        else if (field == "temps") v = p.temps;
+        else if (field == "floatConsts") v = p.floatConsts;
+        s += fmt::format(", \"{}\": {}", field, v);
+      }
+      s += "}";
+      first = false;
+      continue;
+    }
+    s += fmt::format("{:<8} {:<30} {:<10} {:<6} {:<8} {}\n", p.name, slots, p.floatConsts, p.temps, p.samplers, notes);
+    if (sources)
+      for (auto& [field, value] : profiles::Fields(base))
+        s += fmt::format("           {:<20} {:<6} {}\n", field, value, profiles::Source(base.name, field));
+  }
+  if (json) s += "\n]\n";
+  return s;
+}
+
+}  // namespace hlslc::driver

@@ -28,6 +28,8 @@ struct Dest {
   bool isOutput = false;
   uint32_t id = 0;     // vreg or output index
   uint8_t mask = 0;    // logical components written (vreg) / components of the output register
+  bool isFixed = false;  // a fixed register (ps_1_x: texcoord t0 / tex t0)
+  isa::RegType fixedType = isa::RegType::Texture;
 };
 
 struct MInst {
@@ -45,6 +47,7 @@ struct VReg {
   uint8_t width = 1;   // logical components
   bool vector = false; // identity placement
   int fixedOutput = -1;
+  int fixedReg = -1;   // must live in r<fixedReg> (ps_1_x: the colour in r0, texld r<stage>)
   // after allocation
   int reg = -1;
   int comp = 0;  // scalars: the physical component

@@ -108,6 +108,13 @@ struct Emitter {
 
   isa::Dst Dst(const MInst& m) const {
     isa::Dst d;
+    if (m.dst.isFixed) {
+      d.type = m.dst.fixedType;
+      d.index = uint16_t(m.dst.id);
+      d.mask = m.dst.mask;
+      d.sat = m.sat;
+      return d;
+    }
     if (m.dst.isOutput) {
       auto [type, reg] = OutputRegister(f.outputs[m.dst.id], p, sel.outputReg[m.dst.id]);
       d.type = type;
@@ -137,7 +144,8 @@ struct Emitter {
       prog.code.push_back(in);
     }
     const bool ps2 = p.IsPixel() && p.major < 3;
-    for (size_t i = 0; i < f.inputs.size(); ++i) {
+    const bool ps1 = p.IsPixel() && p.major == 1;  // ps_1_x declares nothing
+    for (size_t i = 0; i < f.inputs.size() && !ps1; ++i) {
       if (sel.inputReg[i] < 0) continue;
       isa::Instruction in;
       in.op = isa::Opcode::Dcl;
@@ -163,7 +171,7 @@ struct Emitter {
         prog.code.push_back(in);
       }
     for (const RegisterBinding& b : sel.bindings) {
-      if (b.set != 's') continue;
+      if (b.set != 's' || ps1) continue;
       isa::Instruction in;
       in.op = isa::Opcode::Dcl;
       in.hasDst = true;
@@ -176,6 +184,10 @@ struct Emitter {
     for (const MInst& m : sel.code) {
       isa::Instruction in;
       in.op = m.op;
+      if (m.op == isa::Opcode::Phase) {
+        prog.code.push_back(in);
+        continue;
+      }
       if (m.op == isa::Opcode::Texkill) {
         in.hasDst = true;
         in.dst = Dst(m);

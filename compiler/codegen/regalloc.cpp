@@ -31,6 +31,19 @@ bool AllocateRegisters(Selection& sel, const profiles::Profile& profile, DiagEng
     int def = -1, end = -1;
   };
   std::vector<std::array<Slot, 4>> regs;
+  // Registers some values must live in (ps_1_x: r0 holds the colour, texld r<stage>): others keep out of the way.
+  struct Fixed {
+    int reg, start, end;
+  };
+  std::vector<Fixed> fixed;
+  for (uint32_t v : order)
+    if (sel.vregs[v].fixedReg >= 0) fixed.push_back({sel.vregs[v].fixedReg, start[v], end[v]});
+  auto clashesWithFixed = [&](int r, int s, int e, uint32_t self) {
+    for (const Fixed& f : fixed)
+      if (f.reg == r && !(e < f.start || (e == f.start && s < f.start) || f.end < s || (f.end == s && f.start < s)))
+        return sel.vregs[self].fixedReg != r;
+    return false;
+  };
   auto free = [&](int r, int c, int s) {
     if (size_t(r) >= regs.size()) return true;
     const Slot& slot = regs[size_t(r)][size_t(c)];
@@ -40,7 +53,17 @@ bool AllocateRegisters(Selection& sel, const profiles::Profile& profile, DiagEng
   for (uint32_t v : order) {
     VReg& vr = sel.vregs[v];
     int s = start[v];
+    if (vr.fixedReg >= 0) {
+      int r = vr.fixedReg;
+      if (size_t(r) >= regs.size()) regs.resize(size_t(r) + 1);
+      for (int c = 0; c < 4; ++c) regs[size_t(r)][size_t(c)] = {s, end[v]};
+      vr.reg = r;
+      vr.comp = 0;
+      maxReg = std::max(maxReg, r);
+      continue;
+    }
     for (int r = 0;; ++r) {
+      if (clashesWithFixed(r, s, end[v], v)) continue;
       int comp = -1;
       if (vr.vector) {
         bool ok = true;

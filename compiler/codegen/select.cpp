@@ -111,6 +111,7 @@ class Selector {
     BindRegisters();
     if (!CheckExpressible()) return std::nullopt;
     Decide();
+    if (ps1_) Ps1Prologue();
     for (size_t i = 0; i < f_.insts.size(); ++i) EmitInst(ir::ValueId(i));
     if (diags_.HasErrors()) return std::nullopt;
     return std::move(sel_);
@@ -145,13 +146,32 @@ class Selector {
       diags_.Error(loc, 4532, fmt::format("cannot map expression to {} shader instruction set", stage));
       ok = false;
     }
-    if (ok && p_.IsPixel() && p_.major == 1) {
-      diags_.Error(f_.insts.empty() ? SourceLoc{} : f_.insts.back().loc, 9001,
-                   fmt::format("not supported by hlslc: code generation for {} (the expression itself fits; "
-                               "ps_1_x code generation is not implemented yet)", p_.name));
-      ok = false;
+    if (ok && ps1_) ok = CheckPs1();
+    return ok;
+  }
+
+  // ps_1_x: texture reads sample a stage with an interpolated coordinate (no dependent reads by hlslc); in
+  // ps_1_1-1_3 the stage is the coordinate's t# (tex t0), so a texture coordinate is either sampled or read.
+  bool CheckPs1() {
+    bool ok = true;
+    for (const ir::Inst& in : f_.insts) {
+      if (in.op != Op::Tex) continue;
+      ir::ValueId c = in.args[0];
+      while (f_.insts[c].op == Op::Swizzle) c = f_.insts[c].args[0];
+      if (f_.insts[c].op != Op::Input || f_.inputs[size_t(f_.insts[c].param)].semantic != "TEXCOORD") {
+        diags_.Error(in.loc, 9001, fmt::format("not supported by hlslc: a texture read in {} whose coordinate is computed "
+                                               "(dependent read); sample with an interpolated TEXCOORD", p_.name));
+        ok = false;
+      }
     }
     return ok;
+  }
+
+  // The input an ps_1_x texture read samples with.
+  int TexInput(const ir::Inst& tex) const {
+    ir::ValueId c = tex.args[0];
+    while (f_.insts[c].op == Op::Swizzle) c = f_.insts[c].args[0];
+    return f_.insts[c].param;
   }
 
   void BindRegisters() {
@@ -201,6 +221,21 @@ class Selector {
         uniformReg_[size_t(u)] = reg;
         sel_.bindings.push_back({u, reg, un.regCount, set});
       }
+    if (ps1_ && p_.minor < 4) {
+      // tex t<n> samples stage n with texture coordinate n: the sampler register is the coordinate's index
+      for (const ir::Inst& in : f_.insts) {
+        if (in.op != Op::Tex) continue;
+        int stage = f_.inputs[size_t(TexInput(in))].index;
+        for (RegisterBinding& b : sel_.bindings)
+          if (b.uniform == in.param) {
+            if (f_.uniforms[size_t(b.uniform)].explicitReg >= 0 && f_.uniforms[size_t(b.uniform)].explicitReg != stage)
+              diags_.Error(in.loc, 4532, fmt::format("cannot map expression to pixel shader instruction set: in {} a "
+                                                     "texture read with TEXCOORD{} must use sampler s{}", p_.name, stage, stage));
+            b.reg = stage;
+            uniformReg_[size_t(b.uniform)] = stage;
+          }
+      }
+    }
     std::sort(sel_.bindings.begin(), sel_.bindings.end(),
               [](const RegisterBinding& a, const RegisterBinding& b) { return std::tie(a.set, a.reg) < std::tie(b.set, b.reg); });
     nextConst_ = int(taken['c'].size());
@@ -237,8 +272,28 @@ class Selector {
   void Decide() {
     place_.assign(f_.insts.size(), {});
     satFolded_.assign(f_.insts.size(), false);
+    if (ps1_) {
+      colorVreg_ = NewVReg(4, true);
+      sel_.vregs[colorVreg_].fixedReg = 0;
+    }
     for (size_t i = f_.insts.size(); i-- > 0;) {
       const ir::Inst& in = f_.insts[i];
+      if (ps1_ && in.op == Op::Output) {
+        // ps_1_x has no oC0: the colour is what r0 holds at the end
+        ir::ValueId x = in.args[0];
+        if (Computed(f_.insts[x].op) && f_.insts[x].op != Op::Tex && f_.insts[x].op != Op::Compose && uses_[x] == 1 &&
+            place_[x].kind == Place::None)
+          place_[x] = {Place::InVReg, colorVreg_, 0};
+        continue;
+      }
+      if (ps1_ && in.op == Op::Tex) {
+        if (p_.minor == 4) {  // texld r<stage>, t<n>
+          uint32_t r = NewVReg(4, true);
+          sel_.vregs[r].fixedReg = uniformReg_[size_t(in.param)];
+          place_[i] = {Place::InVReg, r, 0};
+        }
+        continue;  // ps_1_1-1_3: the sample lands in t<n> (tex t<n>)
+      }
       if (in.op == Op::Output) {
         ir::ValueId x = in.args[0];
         if (Computed(f_.insts[x].op) && uses_[x] == 1 && place_[x].kind == Place::None && CanWriteOutput(f_.insts[x].op) &&
@@ -249,9 +304,10 @@ class Selector {
       if (!Computed(in.op)) continue;
       if (place_[i].kind == Place::None) {
         bool vector = in.width > 1 || in.op == Op::Nrm || in.op == Op::Cross || in.op == Op::Tex;
-        place_[i] = {Place::InVReg, NewVReg(in.width, vector), 0};
+        // ps_1_x: every value takes a whole register; a scalar is replicated into all four channels
+        place_[i] = ps1_ ? Place{Place::InVReg, NewVReg(4, true), 0} : Place{Place::InVReg, NewVReg(in.width, vector), 0};
       }
-      if (in.op == Op::Compose) {
+      if (in.op == Op::Compose && !ps1_) {
         int offset = 0;
         for (ir::ValueId part : in.args) {
           const ir::Inst& p = f_.insts[part];
@@ -273,6 +329,76 @@ class Selector {
     }
   }
 
+  // ps_1_x prologue: the texture-address instructions come first. ps_1_1-1_3: texcoord t<n> for a coordinate read
+  // as a value, tex t<n> for a sample; ps_1_4: texcrd r#, t<n> and texld r<stage>, t<n>, then phase when the
+  // colour inputs v# are read (they exist in the second phase only).
+  void Ps1Prologue() {
+    inputVreg_.assign(f_.inputs.size(), -1);
+    std::vector<bool> sampled(f_.inputs.size(), false), read(f_.inputs.size(), false);
+    for (size_t i = 0; i < f_.insts.size(); ++i) {
+      const ir::Inst& in = f_.insts[i];
+      if (in.op == Op::Tex) sampled[size_t(TexInput(in))] = true;
+      if (in.op == Op::Tex || in.op == Op::Swizzle || in.op == Op::Neg) continue;  // views count where they are used
+      for (ir::ValueId a : in.args) {
+        ir::ValueId b = a;
+        while (f_.insts[b].op == Op::Swizzle || f_.insts[b].op == Op::Neg) b = f_.insts[b].args[0];
+        if (f_.insts[b].op == Op::Input && in.op != Op::Tex) read[size_t(f_.insts[b].param)] = true;
+      }
+    }
+    bool colors = false;
+    for (size_t k = 0; k < f_.inputs.size(); ++k) {
+      const ir::Signature& s = f_.inputs[k];
+      if (s.semantic == "COLOR") {
+        colors = colors || read[k];
+        continue;
+      }
+      if (p_.minor < 4 && sampled[k] && read[k]) {
+        diags_.Error(s.loc, 4532, fmt::format("cannot map expression to pixel shader instruction set: in {} TEXCOORD{} "
+                                              "cannot be both sampled and read", p_.name, s.index));
+        continue;
+      }
+      if (read[k] && p_.minor < 4)
+        diags_.Warning(s.loc, 4570, fmt::format("{} reads TEXCOORD{} through texcoord, which clamps it to 0..1: a signed "
+                                                "vector loses its negative part (ps_1_4's texcrd keeps -8..8)", p_.name, s.index));
+      if (read[k]) {
+        MInst m;
+        m.op = isa::Opcode::Texcoord;
+        m.loc = s.loc;
+        if (p_.minor < 4) {
+          m.dst = {false, uint32_t(sel_.inputReg[k]), 0xF, true, isa::RegType::Texture};
+        } else {
+          uint32_t r = NewVReg(4, true);
+          inputVreg_[k] = int(r);
+          m.dst = {false, r, uint8_t((1 << std::min<int>(3, s.width)) - 1)};
+          Operand o{OperandKind::Input, uint32_t(k), {0, 1, 2, 3}, false};
+          m.srcs = {o};
+        }
+        Push(m, true);
+      }
+    }
+    for (size_t i = 0; i < f_.insts.size(); ++i) {
+      const ir::Inst& in = f_.insts[i];
+      if (in.op != Op::Tex) continue;
+      int k = TexInput(in);
+      MInst m;
+      m.op = isa::Opcode::Tex;
+      m.loc = in.loc;
+      if (p_.minor < 4) {
+        m.dst = {false, uint32_t(sel_.inputReg[size_t(k)]), 0xF, true, isa::RegType::Texture};
+      } else {
+        m.dst = {false, place_[i].id, 0xF};
+        m.srcs = {Operand{OperandKind::Input, uint32_t(k), {0, 1, 2, 3}, false}};
+      }
+      Push(m, true);
+    }
+    if (colors && p_.minor == 4) {
+      MInst ph;
+      ph.op = isa::Opcode::Phase;
+      ph.hasDst = false;
+      Push(ph, true);
+    }
+  }
+
   // ---- operands ----
   struct Base {
     OperandKind kind;
@@ -280,6 +406,7 @@ class Selector {
     std::array<int8_t, 4> map;  // logical component of the value -> logical component of the base
     bool neg;
     bool scalarBase;            // base holds one component (replicate-friendly)
+    bool replicated = false;    // ps_1_x: a scalar held in all four channels
   };
 
   int ConstComponent(float v, int reg) {
@@ -299,6 +426,25 @@ class Selector {
 
   Base ConstBase(const ir::Inst& c) {
     Base b{OperandKind::ConstReg, 0, {0, 1, 2, 3}, false, false};
+    if (ps1_) {
+      // ps_1_x constants hold -1..+1 (fixed point); a scalar is replicated so it reads without a swizzle
+      for (int k = 0; k < c.width; ++k)
+        if (c.f[size_t(k)] < -1 || c.f[size_t(k)] > 1)
+          diags_.Error(c.loc, 4532, fmt::format("cannot map expression to pixel shader instruction set: the constant {} is "
+                                                "outside {}'s constant range -1..1", isa::FormatFloat(c.f[size_t(k)]), p_.name));
+      std::array<float, 4> v{};
+      for (int k = 0; k < 4; ++k) v[size_t(k)] = c.width == 1 ? c.f[0] : (k < c.width ? c.f[size_t(k)] : 0.f);
+      for (ConstDef& d : sel_.defs)
+        if (std::memcmp(d.v.data(), v.data(), sizeof v) == 0) {
+          b.id = uint32_t(d.reg);
+          b.replicated = c.width == 1;
+          return b;
+        }
+      sel_.defs.push_back({nextConst_++, v, 0xF});
+      b.id = uint32_t(sel_.defs.back().reg);
+      b.replicated = c.width == 1;
+      return b;
+    }
     auto same = [](float a, float x) { return std::memcmp(&a, &x, sizeof a) == 0; };
     if (c.width == 1) {
       for (ConstDef& d : sel_.defs)
@@ -363,15 +509,20 @@ class Selector {
         return b;
       }
       case Op::Input:
+        if (ps1_ && !inputVreg_.empty() && inputVreg_[size_t(in.param)] >= 0)  // ps_1_4: texcrd copied it
+          return {OperandKind::VReg, uint32_t(inputVreg_[size_t(in.param)]), {0, 1, 2, 3}, false, false};
         return {OperandKind::Input, uint32_t(in.param), {0, 1, 2, 3}, false, false};
       case Op::Uniform:
         return {OperandKind::ConstReg, uint32_t(uniformReg_[size_t(in.param)] + in.param2), {0, 1, 2, 3}, false, false};
       case Op::Const: return ConstBase(in);
       default: {
+        if (in.op == Op::Tex && ps1_ && p_.minor < 4)  // tex t<n>: the sample replaced the coordinate in t<n>
+          return {OperandKind::Input, uint32_t(TexInput(in)), {0, 1, 2, 3}, false, false};
         const Place& pl = place_[v];
         Base b{OperandKind::VReg, pl.id, {-1, -1, -1, -1}, false, false};
         for (int k = 0; k < in.width; ++k) b.map[size_t(k)] = int8_t(pl.offset + k);
         b.scalarBase = !sel_.vregs[pl.id].vector;
+        b.replicated = ps1_ && in.width == 1;
         return b;
       }
     }
@@ -385,6 +536,25 @@ class Selector {
     o.id = b.id;
     o.neg = b.neg;
     for (int l = 0; l < 4; ++l) o.lane[size_t(l)] = comps[size_t(l)] < 0 ? -1 : b.map[size_t(comps[size_t(l)])];
+    if (ps1_) {
+      if (b.replicated)  // every channel holds the scalar: read each lane straight
+        for (int l = 0; l < 4; ++l) o.lane[size_t(l)] = comps[size_t(l)] < 0 ? -1 : int8_t(l);
+      // ps_1_4: identity or a replicate; ps_1_1-1_3: identity or the .z/.w replicates
+      int first = -1;
+      bool identity = true, replicate = true;
+      for (int l = 0; l < 4; ++l) {
+        int c = o.lane[size_t(l)];
+        if (c < 0) continue;
+        identity = identity && c == l;
+        if (first < 0) first = c;
+        replicate = replicate && c == first;
+      }
+      bool ok = identity || (replicate && (p_.minor == 4 || first >= 2));
+      if (!ok)
+        diags_.Error(loc, 4532, fmt::format("cannot map expression to pixel shader instruction set: {} cannot swizzle "
+                                            "this way (identity or replicate only)", p_.name));
+      return o;
+    }
     bool legal = p_.arbitrarySwizzle || b.scalarBase || LegalSwizzle(o.lane);
     if (legal && (allowModifiers || !o.neg)) return o;
     // Copy the needed components into a temporary, one replicate-swizzled mov each (always legal).
@@ -457,6 +627,7 @@ class Selector {
     d.isOutput = pl.kind == Place::InOutput;
     d.id = pl.id;
     for (int k = 0; k < width; ++k) d.mask |= uint8_t(1 << (pl.offset + k));
+    if (ps1_ && (width == 1 || width == 4 || pl.id == colorVreg_)) d.mask = 0xF;  // scalars replicate
     return d;
   }
 
@@ -470,8 +641,25 @@ class Selector {
       std::array<int8_t, 4> c{-1, -1, -1, -1};
       int w = f_.insts[a].width;
       for (int k = 0; k < in.width; ++k) c[size_t(pl.offset + k)] = int8_t(w == 1 ? 0 : k);
+      if (ps1_ && in.width == 1)
+        for (int k = 0; k < 4; ++k) c[size_t(k)] = 0;  // a replicated scalar result
       return c;
     };
+    if (ps1_ && in.op == Op::Tex) return;  // in the prologue
+    if (ps1_ && in.op == Op::Output) {
+      ir::ValueId x = in.args[0];
+      if (place_[x].kind == Place::InVReg && place_[x].id == colorVreg_) return;
+      MInst m;
+      m.op = isa::Opcode::Mov;
+      m.dst = {false, colorVreg_, 0xF};
+      std::array<int8_t, 4> c{0, 1, 2, 3};
+      int w = f_.insts[x].width;
+      for (int k = 0; k < 4; ++k) c[size_t(k)] = int8_t(w == 1 ? 0 : std::min(k, w - 1));
+      m.srcs = {MakeOperand(x, c, in.loc)};
+      m.loc = in.loc;
+      Push(m, true);
+      return;
+    }
     if (in.op == Op::Output) {
       ir::ValueId x = in.args[0];
       if (place_[x].kind == Place::InOutput && place_[x].id == uint32_t(in.param)) return;
@@ -618,6 +806,9 @@ class Selector {
   std::vector<bool> satFolded_;
   std::vector<ir::ValueId> satOn_;
   int nextConst_ = 0;
+  const bool ps1_ = p_.IsPixel() && p_.major == 1;
+  std::vector<int> inputVreg_;  // ps_1_4: the register texcrd copied an input into
+  uint32_t colorVreg_ = UINT32_MAX;  // ps_1_x: r0, the output colour
 };
 
 }  // namespace

@@ -226,6 +226,26 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
     error = "unbalanced flow control: a block is not closed";
     return std::nullopt;
   }
+  // ps_1_x declares nothing: its inputs are the t# the texture-address instructions use and the v# it reads.
+  if (p.version.IsPixel() && p.version.major == 1) {
+    std::vector<bool> t(8, false), v(2, false), s(8, false);
+    for (const XInst& x : p.code) {
+      bool texAddr = x.op == isa::Opcode::Texcoord || x.op == isa::Opcode::Tex || x.op == isa::Opcode::Texkill ||
+                     (x.op >= isa::Opcode::Texbem && x.op <= isa::Opcode::Texm3x3vspec);
+      if (texAddr && x.dst.file == File::Texture) t[x.dst.index] = true;
+      if (x.op == isa::Opcode::Tex) s[x.dst.index] = true;
+      for (int k = 0; k < x.nsrc; ++k) {
+        if (x.src[size_t(k)].file == File::Texture) t[x.src[size_t(k)].index] = true;
+        if (x.src[size_t(k)].file == File::Input) v[x.src[size_t(k)].index] = true;
+      }
+    }
+    for (int n = 0; n < 8; ++n)
+      if (t[size_t(n)]) p.decls.push_back({File::Texture, n, isa::DclUsage::TexCoord, n, 0xF, isa::SamplerType::Unknown});
+    for (int n = 0; n < 2; ++n)
+      if (v[size_t(n)]) p.decls.push_back({File::Input, n, isa::DclUsage::Color, n, 0xF, isa::SamplerType::Unknown});
+    for (int n = 0; n < 8; ++n)
+      if (s[size_t(n)]) p.decls.push_back({File::Sampler, n, isa::DclUsage::Position, 0, 0xF, isa::SamplerType::Tex2D});
+  }
   for (XInst& x : p.code)
     if (x.op == isa::Opcode::Call || x.op == isa::Opcode::Callnz) {
       int l = labels[x.src[0].index];

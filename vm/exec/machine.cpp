@@ -39,6 +39,8 @@ bool Compare(uint8_t c, float a, float b) {
 }  // namespace
 
 Machine::Machine(const Program& p) : p_(p) {
+  // ps_1_x registers are fixed point: ps_1_1-1_3 hold -1..1 (PixelShader1xMaxValue minimum), ps_1_4 -8..8
+  if (p.version.IsPixel() && p.version.major == 1) fixedRange_ = p.version.minor == 4 ? 8.f : 1.f;
   int total = 0;
   for (size_t f = 0; f < std::size(kFileSizes); ++f) {
     base_[f] = total;
@@ -69,7 +71,7 @@ Vec Machine::Fetch(const XSrc& s) {
           for (int c = 0; c < 4; ++c) v[size_t(c)] = float(constants_->i[size_t(idx)][size_t(c)]);
         if (s.file == File::ConstBool && idx >= 0 && size_t(idx) < constants_->b.size()) v.fill(constants_->b[size_t(idx)] ? 1.f : 0.f);
       }
-      for (int c = 0; c < 4; ++c) raw[size_t(c)][size_t(lane)] = v[size_t(c)];
+      for (int c = 0; c < 4; ++c) raw[size_t(c)][size_t(lane)] = fixedRange_ > 0 ? std::clamp(v[size_t(c)], -1.f, 1.f) : v[size_t(c)];
     }
   } else if (s.relative) {
     int size = kFileSizes[size_t(s.file)];
@@ -123,6 +125,11 @@ void Machine::Write(const XDst& d, const Vec& v, uint32_t mask) {
       float x = v[size_t(c)][size_t(lane)];
       if (d.shift) x *= scale;
       if (d.sat) x = x > 1 ? 1 : (x > 0 ? x : 0);  // NaN saturates to 0
+      if (fixedRange_ > 0 && (d.file == File::Temp || d.file == File::Texture)) {
+        // ps_1_x fixed point: -range..+range with 8 fractional bits (docs/vm.md)
+        x = std::isnan(x) ? 0.f : std::clamp(x, -fixedRange_, fixedRange_);
+        x = std::nearbyint(x * 256.f) / 256.f;
+      }
       r[size_t(c)][size_t(lane)] = x;
     }
   }
@@ -311,7 +318,22 @@ ExecStatus Machine::Run() {
         }
         break;
       }
+      case Opcode::Texcoord: {
+        if (in.nsrc == 0) {  // ps_1_1-1_3 texcoord t#: the interpolated coordinate, clamped to 0..1, w = 1
+          const Vec& t = Reg(in.dst.file, in.dst.index);
+          each([&](int c, int l) { return c == 3 ? 1.f : std::clamp(t[c][l], 0.f, 1.f); });
+        } else {  // ps_1_4 texcrd r#, t#
+          d = S(0);
+        }
+        break;
+      }
       case Opcode::Tex: case Opcode::Texldl: case Opcode::Texldd: {
+        if (p_.version.IsPixel() && p_.version.major == 1) {
+          // tex t<n> (coordinate t<n>) / ps_1_4 texld r<n>, t#|r#: sample stage n
+          Vec coord = in.nsrc == 0 ? Reg(in.dst.file, in.dst.index) : S(0);
+          Sample(in, coord, in.dst.index, d, 0, nullptr, nullptr);
+          break;
+        }
         Vec coord = S(0);
         int sampler = in.src[1].index;
         int mode = in.op == Opcode::Texldl ? 3 : in.control;  // 0 plain, 1 projected, 2 biased, 3 explicit lod

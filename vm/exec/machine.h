@@ -128,6 +128,7 @@ class Machine {
   const std::array<SamplerState, 16>* samplers_ = nullptr;
   std::vector<Vec> regs_;
   std::array<int, 20> base_{};
+  float fixedRange_ = 0;  // ps_1_x fixed-point range (0 = floating point)
 };
 
 }  // namespace hlslc::vm

@@ -241,7 +241,9 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
         float z = pq.z[size_t(p)];
         if (!(z < target.depth[at])) continue;
         target.depth[at] = z;
-        for (int c = 0; c < 4; ++c) target.rgba[at * 4 + size_t(c)] = pvm.Reg(File::ColorOut, 0)[size_t(c)][size_t(lane)];
+        // ps_1_x: the colour is r0
+        File colorFile = ps.version.major == 1 ? File::Temp : File::ColorOut;
+        for (int c = 0; c < 4; ++c) target.rgba[at * 4 + size_t(c)] = pvm.Reg(colorFile, 0)[size_t(c)][size_t(lane)];
         ++stats.pixels;
       }
     }

@@ -166,6 +166,9 @@ CheckResult Check(const isa::Program& prog, const Profile& p) {
         if (s.swizzle != isa::kSwizzleIdentity && !replicate)
           add(4565, at, fmt::format("'{}' uses a swizzle {} does not have (identity or replicate only)", isa::FormatInstruction(in, v), p.name));
       }
+    if (in.hasDst && p.IsPixel() && p.major == 1 && p.minor < 4 && info->kind == isa::OpKind::Arith &&
+        in.dst.mask != 0xF && in.dst.mask != 0x7 && in.dst.mask != 0x8)
+      add(4565, at, fmt::format("'{}' uses a write mask {} does not have (.rgba, .rgb or .a only)", isa::FormatInstruction(in, v), p.name));
     if (in.hasDst) {
       const isa::Dst& d = in.dst;
       if (d.shift && !(p.IsPixel() && p.major == 1))

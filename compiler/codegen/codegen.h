@@ -22,6 +22,7 @@ struct Operand {
   uint32_t id = 0;                 // vreg, input index, constant register number, sampler register
   std::array<int8_t, 4> lane{-1, -1, -1, -1};  // per instruction lane: logical component of the base read there
   bool neg = false;
+  isa::SrcMod mod = isa::SrcMod::None;  // ps_1_x: 1-x, _bias, _bx2 (neg is applied on top)
 };
 
 struct Dest {
@@ -37,6 +38,7 @@ struct MInst {
   Dest dst;
   bool hasDst = true;
   bool sat = false;
+  int8_t shift = 0;        // ps_1_x result modifier: 1 _x2, 2 _x4, -1 _d2
   bool dstNotSrc = false;  // nrm/pow: destination must differ from the sources
   bool componentWise = true;  // operand lanes are indexed by destination component (else by position: dp3/dp4)
   std::vector<Operand> srcs;

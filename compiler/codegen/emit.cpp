@@ -103,6 +103,10 @@ struct Emitter {
     }
     s.swizzle = Swizzle(phys);
     s.mod = o.neg ? isa::SrcMod::Neg : isa::SrcMod::None;
+    using isa::SrcMod;
+    if (o.mod == SrcMod::Bias) s.mod = o.neg ? SrcMod::BiasNeg : SrcMod::Bias;
+    if (o.mod == SrcMod::Sign) s.mod = o.neg ? SrcMod::SignNeg : SrcMod::Sign;
+    if (o.mod == SrcMod::Comp) s.mod = SrcMod::Comp;
     return s;
   }
 
@@ -126,8 +130,8 @@ struct Emitter {
       d.index = uint16_t(r.reg);
       d.mask = r.vector ? m.dst.mask : uint8_t(1 << r.comp);
     }
-    // A write of all four components of a vector shorter than 4 still prints as the declared mask.
     d.sat = m.sat;
+    d.shift = m.shift;
     return d;
   }
 
@@ -199,7 +203,31 @@ struct Emitter {
       for (const Operand& o : m.srcs) in.srcs.push_back(Src(m, o));
       prog.code.push_back(in);
     }
+    if (p.IsPixel() && p.major == 1) CoIssue(prog);
     return prog;
+  }
+
+  // ps_1_x co-issue: an instruction writing only .rgb next to one writing only .a run in one slot ('+'), when the
+  // second does not read what the first writes.
+  static void CoIssue(isa::Program& prog) {
+    auto pairable = [](const isa::Instruction& in) {
+      const isa::OpInfo* info = isa::FindOp(uint16_t(in.op));
+      return info && info->kind == isa::OpKind::Arith && in.hasDst && in.op != isa::Opcode::Dp4 &&
+             in.op != isa::Opcode::Bem && in.op != isa::Opcode::Cmp && !in.coissue;
+    };
+    for (size_t k = 1; k < prog.code.size(); ++k) {
+      isa::Instruction& a = prog.code[k - 1];
+      isa::Instruction& b = prog.code[k];
+      if (!pairable(a) || !pairable(b) || a.coissue) continue;
+      bool split = (a.dst.mask == 0x7 && b.dst.mask == 0x8 && b.op != isa::Opcode::Dp3) ||
+                   (a.dst.mask == 0x8 && b.dst.mask == 0x7 && a.op != isa::Opcode::Dp3);
+      if (!split) continue;
+      bool reads = false;
+      for (const isa::Src& s : b.srcs) reads = reads || (s.type == a.dst.type && s.index == a.dst.index);
+      if (reads) continue;
+      b.coissue = true;
+      ++k;  // a pair is complete
+    }
   }
 };
 

@@ -167,6 +167,34 @@ class Selector {
     return ok;
   }
 
+  bool IsSplat(ir::ValueId v, float value) const {
+    const ir::Inst& c = f_.insts[v];
+    if (c.op != Op::Const) return false;
+    for (int k = 0; k < c.width; ++k)
+      if (c.f[size_t(k)] != value) return false;
+    return true;
+  }
+
+  // ps_1_x source modifiers: 1 - y (complement), y - 0.5 (_bias) and 2 (y - 0.5) (_bx2) are read as y with a
+  // modifier instead of being computed. Returns the modifier and y, or None.
+  std::pair<isa::SrcMod, ir::ValueId> Ps1Modifier(ir::ValueId v) const {
+    const ir::Inst& in = f_.insts[v];
+    if (!ps1_ || in.op != Op::Add) return {isa::SrcMod::None, 0};
+    ir::ValueId a = in.args[0], b = in.args[1];
+    if (a == b && f_.insts[a].op == Op::Add) {
+      auto [m, y] = Ps1Modifier(a);
+      if (m == isa::SrcMod::Bias) return {isa::SrcMod::Sign, y};
+    }
+    for (int k = 0; k < 2; ++k) {
+      ir::ValueId c = k ? a : b, y = k ? b : a;
+      if (f_.insts[y].width != in.width) continue;
+      if (IsSplat(c, -0.5f) && f_.insts[c].width == in.width) return {isa::SrcMod::Bias, y};
+      if (IsSplat(c, 1.0f) && f_.insts[y].op == Op::Neg) return {isa::SrcMod::Comp, f_.insts[y].args[0]};
+    }
+    return {isa::SrcMod::None, 0};
+  }
+  bool IsPs1View(ir::ValueId v) const { return Ps1Modifier(v).first != isa::SrcMod::None; }
+
   // The input an ps_1_x texture read samples with.
   int TexInput(const ir::Inst& tex) const {
     ir::ValueId c = tex.args[0];
@@ -272,6 +300,8 @@ class Selector {
   void Decide() {
     place_.assign(f_.insts.size(), {});
     satFolded_.assign(f_.insts.size(), false);
+    shiftFolded_.assign(f_.insts.size(), false);
+    shiftOn_.assign(f_.insts.size(), 0);
     if (ps1_) {
       colorVreg_ = NewVReg(4, true);
       sel_.vregs[colorVreg_].fixedReg = 0;
@@ -281,11 +311,12 @@ class Selector {
       if (ps1_ && in.op == Op::Output) {
         // ps_1_x has no oC0: the colour is what r0 holds at the end
         ir::ValueId x = in.args[0];
-        if (Computed(f_.insts[x].op) && f_.insts[x].op != Op::Tex && f_.insts[x].op != Op::Compose && uses_[x] == 1 &&
+        if (Computed(f_.insts[x].op) && f_.insts[x].op != Op::Tex && uses_[x] == 1 && !IsPs1View(x) &&
             place_[x].kind == Place::None)
           place_[x] = {Place::InVReg, colorVreg_, 0};
         continue;
       }
+      if (IsPs1View(ir::ValueId(i))) continue;  // read through a source modifier, never computed
       if (ps1_ && in.op == Op::Tex) {
         if (p_.minor == 4) {  // texld r<stage>, t<n>
           uint32_t r = NewVReg(4, true);
@@ -307,7 +338,17 @@ class Selector {
         // ps_1_x: every value takes a whole register; a scalar is replicated into all four channels
         place_[i] = ps1_ ? Place{Place::InVReg, NewVReg(4, true), 0} : Place{Place::InVReg, NewVReg(in.width, vector), 0};
       }
-      if (in.op == Op::Compose && !ps1_) {
+      if (in.op == Op::Compose && ps1_) {
+        // float4(rgb, a): the parts write .rgb and .a of one register (and may co-issue)
+        if (in.args.size() == 2 && f_.insts[in.args[0]].width == 3 && f_.insts[in.args[1]].width == 1)
+          for (int k = 0; k < 2; ++k) {
+            ir::ValueId part = in.args[size_t(k)];
+            const ir::Inst& p = f_.insts[part];
+            bool ok = Computed(p.op) && p.op != Op::Tex && p.op != Op::Compose && !IsPs1View(part) && uses_[part] == 1 &&
+                      place_[part].kind == Place::None && (k == 0 || p.op != Op::Dot);
+            if (ok) place_[part] = {Place::InVReg, place_[i].id, k ? 3 : 0};
+          }
+      } else if (in.op == Op::Compose) {
         int offset = 0;
         for (ir::ValueId part : in.args) {
           const ir::Inst& p = f_.insts[part];
@@ -317,10 +358,26 @@ class Selector {
             place_[part] = {place_[i].kind, place_[i].id, place_[i].offset + offset};
           offset += p.width;
         }
+      } else if (ps1_ && (in.op == Op::Add || in.op == Op::Mul)) {
+        // ps_1_x result modifiers: x + x -> _x2, x * 4 -> _x4, x * 0.5 -> _d2 on the instruction computing x
+        ir::ValueId x = in.args[0];
+        int shift = 0;
+        if (in.op == Op::Add && in.args[1] == x) shift = 1;
+        if (in.op == Op::Mul && IsSplat(in.args[1], 4.f)) shift = 2;
+        if (in.op == Op::Mul && IsSplat(in.args[1], 0.5f)) shift = -1;
+        const ir::Inst& xi = f_.insts[x];
+        bool foldable = shift && Computed(xi.op) && xi.op != Op::Tex && xi.op != Op::Compose && !IsPs1View(x) &&
+                        place_[x].kind == Place::None && xi.width == in.width && (in.op == Op::Mul || uses_[x] == 2);
+        if (foldable) {
+          place_[x] = place_[i];
+          shiftFolded_[i] = true;
+          shiftOn_[x] = int8_t(shift);
+          if (std::find(satOn_.begin(), satOn_.end(), ir::ValueId(i)) != satOn_.end()) satOn_.push_back(x);
+        }
       } else if (in.op == Op::Sat) {
         ir::ValueId x = in.args[0];
         if (Computed(f_.insts[x].op) && uses_[x] == 1 && place_[x].kind == Place::None && CanSat(f_.insts[x].op) &&
-            f_.insts[x].width == in.width) {
+            !IsPs1View(x) && f_.insts[x].width == in.width) {
           place_[x] = place_[i];
           satFolded_[i] = true;
           satOn_.push_back(x);
@@ -407,6 +464,7 @@ class Selector {
     bool neg;
     bool scalarBase;            // base holds one component (replicate-friendly)
     bool replicated = false;    // ps_1_x: a scalar held in all four channels
+    isa::SrcMod mod = isa::SrcMod::None;
   };
 
   int ConstComponent(float v, int reg) {
@@ -515,6 +573,18 @@ class Selector {
       case Op::Uniform:
         return {OperandKind::ConstReg, uint32_t(uniformReg_[size_t(in.param)] + in.param2), {0, 1, 2, 3}, false, false};
       case Op::Const: return ConstBase(in);
+      case Op::Add:
+        if (auto [mod, y] = Ps1Modifier(v); mod != isa::SrcMod::None) {
+          Base b = Resolve(y);
+          if (b.neg || b.mod != isa::SrcMod::None) {
+            diags_.Error(in.loc, 4532, fmt::format("cannot map expression to pixel shader instruction set: {} cannot apply "
+                                                   "two source modifiers", p_.name));
+            return b;
+          }
+          b.mod = mod;
+          return b;
+        }
+        [[fallthrough]];
       default: {
         if (in.op == Op::Tex && ps1_ && p_.minor < 4)  // tex t<n>: the sample replaced the coordinate in t<n>
           return {OperandKind::Input, uint32_t(TexInput(in)), {0, 1, 2, 3}, false, false};
@@ -535,6 +605,7 @@ class Selector {
     o.kind = b.kind;
     o.id = b.id;
     o.neg = b.neg;
+    o.mod = b.mod;
     for (int l = 0; l < 4; ++l) o.lane[size_t(l)] = comps[size_t(l)] < 0 ? -1 : b.map[size_t(comps[size_t(l)])];
     if (ps1_) {
       if (b.replicated)  // every channel holds the scalar: read each lane straight
@@ -627,7 +698,7 @@ class Selector {
     d.isOutput = pl.kind == Place::InOutput;
     d.id = pl.id;
     for (int k = 0; k < width; ++k) d.mask |= uint8_t(1 << (pl.offset + k));
-    if (ps1_ && (width == 1 || width == 4 || pl.id == colorVreg_)) d.mask = 0xF;  // scalars replicate
+    if (ps1_ && pl.offset == 0 && (width == 1 || width == 4)) d.mask = 0xF;  // scalars replicate
     return d;
   }
 
@@ -635,6 +706,7 @@ class Selector {
     const ir::Inst& in = f_.insts[v];
     if (!Computed(in.op) && in.op != Op::Output && in.op != Op::Kill) return;
     if (in.op == Op::Sat && satFolded_[v]) return;
+    if (shiftFolded_[v] || IsPs1View(v)) return;
     const Place& pl = place_[v];
     auto cwComps = [&](ir::ValueId a) {
       // component-wise: instruction lane = destination component (pl.offset + k) reads component k of a
@@ -717,6 +789,7 @@ class Selector {
     m.loc = in.loc;
     m.dst = DestFor(v, in.width);
     m.sat = std::find(satOn_.begin(), satOn_.end(), v) != satOn_.end();
+    m.shift = shiftOn_[v];
     m.op = Opcode(in.op, in.args.empty() ? 0 : f_.insts[in.args[0]].width);
     bool cw = ComponentWise(in.op);
     if (cw) {
@@ -804,6 +877,8 @@ class Selector {
   std::vector<int> uniformReg_;
   std::vector<Place> place_;
   std::vector<bool> satFolded_;
+  std::vector<bool> shiftFolded_;   // ps_1_x: x + x folded into x's _x2
+  std::vector<int8_t> shiftOn_;
   std::vector<ir::ValueId> satOn_;
   int nextConst_ = 0;
   const bool ps1_ = p_.IsPixel() && p_.major == 1;

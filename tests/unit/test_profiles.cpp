@@ -181,3 +181,11 @@ TEST_CASE("caps files describe real cards and change the limits") {
   CHECK(profiles::ApplyCaps(*profiles::FindProfile("vs_3_0"), *nv40)->slots == 512);
   CHECK_FALSE(profiles::LoadCaps("/nonexistent.toml", err));
 }
+
+TEST_CASE("ps_1_1-1_3 write masks and co-issued pairs") {
+  const auto& p = *profiles::FindProfile("ps_1_1");
+  CHECK(CheckAsm("ps_1_1\nmov r0.xyz, c0\n+mov r0.w, c1\n", p).Fits());
+  CHECK(CheckAsm("ps_1_1\nmov r0.xyz, c0\n+mov r0.w, c1\n", p).usage.arithmetic == 1);
+  CHECK(Has(CheckAsm("ps_1_1\nmov r0.xy, c0\n", p), 4565, "write mask"));
+  CHECK(CheckAsm("ps_1_4\nmov r0.xy, c0\n", *profiles::FindProfile("ps_1_4")).Fits());
+}

@@ -331,6 +331,20 @@ int Render(const std::vector<std::string>& args) {
       std::fprintf(stderr, "error: %s\n", error.c_str());
       return 1;
     }
+    // oC1..oC3: out.oC1.png, ...
+    for (int rt = 1; rt <= 3; ++rt) {
+      if (r.target.extra[size_t(rt - 1)].empty()) continue;
+      vm::Target t = r.target;
+      t.rgba = r.target.extra[size_t(rt - 1)];
+      size_t dot = out.rfind('.');
+      if (dot == std::string::npos || dot < out.rfind('/') + 1) dot = out.size();
+      std::string name = out.substr(0, dot) + fmt::format(".oC{}", rt) + out.substr(dot);
+      if (!(pfm ? render::WritePfm(name, t, error) : render::WritePng(name, t, error))) {
+        std::fprintf(stderr, "error: %s\n", error.c_str());
+        return 1;
+      }
+      std::fprintf(stderr, "%s: render target oC%d\n", name.c_str(), rt);
+    }
   }
   return 0;
 }

@@ -9,7 +9,7 @@
 
   run.py --hlslc build/bin/hlslc [--update]     (--update rewrites the expectations; review them with git diff)
 """
-import argparse, difflib, os, pathlib, shlex, subprocess, sys, tempfile
+import argparse, difflib, json, os, pathlib, shlex, subprocess, sys, tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 
@@ -97,6 +97,41 @@ def cli_tests(hlslc, tmp, update, failures):
     if (tmp / "d.h").exists():
         text = (tmp / "d.h").read_text()
         check("/Fh content", "const BYTE g_Diffuse[] =" in text and "mad_pp" in text and text.startswith("#if 0"))
+    # rendering from the command line
+    png = tmp / "a.png"
+    r = run(hlslc, ["render", "samples/phong.toml", "-o", str(png)], ROOT)
+    r2 = run(hlslc, ["render", "samples/phong.toml", "-o", str(tmp / "b.png")], ROOT)
+    check("render is deterministic", r[0] == 0 and r2[0] == 0 and png.read_bytes() == (tmp / "b.png").read_bytes(), r[2])
+    shader = tmp / "tex.hlsl"
+    shader.write_text("sampler2D s;\nfloat4 main(float2 uv : TEXCOORD0) : COLOR { return tex2D(s, uv); }\n")
+    r = run(hlslc, ["render", "--ps", f"{shader}:main", "--quad", "--size", "256x256", "--texture", f"s={png}", "--probe", "128,128"], ROOT)
+    ref = run(hlslc, ["render", "samples/phong.toml", "--probe", "128,128"], ROOT)
+    try:
+        got = json.loads(r[1].splitlines()[0])["rgba"]
+        want = json.loads(ref[1].splitlines()[0])["rgba"]
+        check("a PNG file as a texture", all(abs(g - min(1.0, max(0.0, w))) < 0.01 for g, w in zip(got[:3], want[:3])), f"{got} vs {want}")
+    except (IndexError, ValueError) as e:
+        check("a PNG file as a texture", False, f"{e} {r[2]}")
+    mrt = tmp / "mrt.hlsl"
+    mrt.write_text("struct O { float4 c0 : COLOR0; float4 c1 : COLOR1; };\n"
+                   "O main(float2 uv : TEXCOORD0) { O o; o.c0 = float4(uv, 0, 1); o.c1 = float4(1, 0, uv.x, 1); return o; }\n")
+    r = run(hlslc, ["render", "--ps", f"{mrt}:main", "--quad", "--size", "8x8", "-o", str(tmp / "mrt.png")], ROOT)
+    check("oC1 goes to out.oC1.png", r[0] == 0 and (tmp / "mrt.oC1.png").exists(), r[2])
+    obj = tmp / "ps.bin"
+    r = run(hlslc, ["/T", "ps_2_0", "/E", "main", str(shader), "/Fo", str(obj)], ROOT)
+    r = run(hlslc, ["render", "--ps", str(obj), "--quad", "--texture", "s=constant", "--probe", "0,0"], ROOT)
+    check("compiled bytecode as --ps", r[0] == 0 and '"rgba": [1, 1, 1, 1]' in r[1], r[1] + r[2])
+    r = run(hlslc, ["render", "samples/phong.toml", "--const", "vecLightDri=1,0,0,0"], ROOT)
+    check("unknown parameter names itself", r[0] == 1 and "vecLightDri" in r[2], r[2])
+    scene = tmp / "missing.toml"
+    scene.write_text((ROOT / "samples/phong.toml").read_text().replace('vecEye = "VIEWPOSITION"\n', "").replace(
+        'effect = "phong.fx"', f'effect = "{ROOT / "samples/phong.fx"}"'))
+    r = run(hlslc, ["render", str(scene)], ROOT)
+    check("a missing binding names the parameter", r[0] == 1 and "vecEye" in r[2] and "no binding" in r[2], r[2])
+    bad = tmp / "bad.bin"
+    bad.write_bytes(b"\x00\x02\xff\xff\x01\x00\x00\x02")
+    r = run(hlslc, ["render", "--ps", str(bad), "--quad"], ROOT)
+    check("malformed bytecode is rejected with its token offset", r[0] == 1 and "token" in r[2], r[2])
     return n
 
 def main():

@@ -194,6 +194,13 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   stats.instructions += vm.stats.instructions;
 
   // ---- primitives ----
+  // Multiple render targets, where cheap: oC1..oC3 go to extra buffers the size of the target.
+  std::array<bool, 4> writesColor{true, false, false, false};
+  for (const XInst& x : ps.code)
+    if (x.dst.file == File::ColorOut && x.dst.index < 4) writesColor[x.dst.index] = true;
+  for (int rt = 1; rt <= 3; ++rt)
+    if (writesColor[size_t(rt)] && target.extra[size_t(rt - 1)].empty())
+      target.extra[size_t(rt - 1)].assign(target.rgba.size(), 0.f);
   Machine pvm(ps);
   pvm.SetConstants(&psc);
   pvm.SetSamplers(&psb.samplers);
@@ -244,6 +251,11 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
         // ps_1_x: the colour is r0
         File colorFile = ps.version.major == 1 ? File::Temp : File::ColorOut;
         for (int c = 0; c < 4; ++c) target.rgba[at * 4 + size_t(c)] = pvm.Reg(colorFile, 0)[size_t(c)][size_t(lane)];
+        for (int rt = 1; rt <= 3; ++rt) {
+          std::vector<float>& buf = target.extra[size_t(rt - 1)];
+          if (!writesColor[size_t(rt)]) continue;
+          for (int c = 0; c < 4; ++c) buf[at * 4 + size_t(c)] = pvm.Reg(File::ColorOut, rt)[size_t(c)][size_t(lane)];
+        }
         ++stats.pixels;
       }
     }

@@ -29,7 +29,8 @@ enum class Cull { None, CW, CCW };
 
 struct Target {
   int width = 0, height = 0;
-  std::vector<float> rgba;   // width * height * 4
+  std::vector<float> rgba;   // width * height * 4 (oC0)
+  std::array<std::vector<float>, 3> extra;  // oC1..oC3, allocated when the pixel shader writes them
   std::vector<float> depth;  // width * height
   void Resize(int w, int h, std::array<float, 4> clear);
 };

@@ -81,8 +81,8 @@ struct Selection {
 
 // Selects instructions; reports X4532 for operations the profile cannot express. nullopt on error.
 std::optional<Selection> Select(const ir::Function& f, const profiles::Profile& profile, DiagEngine& diags);
-// Assigns r# registers. False (with a diagnostic) when the profile's temporaries run out.
-bool AllocateRegisters(Selection& sel, const profiles::Profile& profile, DiagEngine& diags, const SourceLoc& loc);
+// Assigns r# registers (the profile checker reports X4560 when more are used than the profile has).
+void AllocateRegisters(Selection& sel);
 
 struct Output {
   isa::Program program;

@@ -357,11 +357,12 @@ std::string HeaderFile(const Output& out, const std::string& name) {
   std::string h = "#if 0\n" + out.listing + "#endif\n\nconst BYTE " + name + "[] =\n{\n";
   std::vector<uint8_t> bytes(out.tokens.size() * 4);
   std::memcpy(bytes.data(), out.tokens.data(), bytes.size());
+  // fxc's layout: six bytes a line, "    " + "{:>3}, " each, the last without a comma
   for (size_t i = 0; i < bytes.size(); ++i) {
-    if (i % 16 == 0) h += "    ";
-    h += fmt::format("{:3}", bytes[i]);
-    if (i + 1 < bytes.size()) h += ",";
-    h += (i % 16 == 15 || i + 1 == bytes.size()) ? "\n" : " ";
+    if (i % 6 == 0) h += "    ";
+    h += fmt::format("{:>3}", bytes[i]);
+    if (i + 1 < bytes.size()) h += ", ";
+    if (i % 6 == 5 || i + 1 == bytes.size()) h += "\n";
   }
   h += "};\n";
   return h;

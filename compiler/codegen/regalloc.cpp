@@ -9,7 +9,7 @@
 
 namespace hlslc::codegen {
 
-bool AllocateRegisters(Selection& sel, const profiles::Profile& profile, DiagEngine& diags, const SourceLoc& loc) {
+void AllocateRegisters(Selection& sel) {
   const size_t n = sel.vregs.size();
   std::vector<int> start(n, -1), end(n, -1);
   for (size_t i = 0; i < sel.code.size(); ++i) {
@@ -87,11 +87,7 @@ bool AllocateRegisters(Selection& sel, const profiles::Profile& profile, DiagEng
       break;
     }
   }
-  sel.tempsUsed = maxReg + 1;  // the profile checker reports X4560 when this exceeds the profile
-  (void)profile;
-  (void)diags;
-  (void)loc;
-  return true;
+  sel.tempsUsed = maxReg + 1;
 }
 
 }  // namespace hlslc::codegen

@@ -37,7 +37,7 @@ bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, cons
   auto sel = codegen::Select(*fn, profile, diags);
   if (!sel) return false;
   SourceLoc where = fn->insts.empty() ? requestLoc : fn->insts.back().loc;
-  if (!codegen::AllocateRegisters(*sel, profile, diags, where)) return false;
+  codegen::AllocateRegisters(*sel);
   codegen::Output o = codegen::Emit(*fn, *sel, profile, opt.commandLine, opt.partialPrecision);
   // The profile checker on the code before it is written: every violation, at the HLSL expression responsible.
   profiles::CheckResult check = profiles::Check(o.program, profile);

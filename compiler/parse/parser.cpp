@@ -377,9 +377,9 @@ class Parser {
         // "Passes ignore all but the last assignment" to one state.
         bool replaced = false;
         for (auto& old : p.states)
-          if (IEquals(old.name, "") || (old.index == s.index && old.name.size() == s.name.size() &&
-                                        std::equal(old.name.begin(), old.name.end(), s.name.begin(),
-                                                   [](char a, char b) { return std::tolower(a) == std::tolower(b); }))) {
+          if (old.index == s.index && old.name.size() == s.name.size() &&
+              std::equal(old.name.begin(), old.name.end(), s.name.begin(),
+                         [](char a, char b) { return std::tolower(a) == std::tolower(b); })) {
             old = std::move(s);
             replaced = true;
             break;

@@ -158,7 +158,6 @@ std::optional<ir::Function> Lowerer::Run() {
     statics_[v.name] = var;
   }
 
-  const bool pixel = req_.stage == isa::ShaderType::Pixel;
   auto addSignature = [&](bool input, const std::string& semantic, const SourceLoc& semLoc, const Type& t,
                           const SourceLoc& loc, const std::string& owner) -> int {
     if (semantic.empty()) {
@@ -185,7 +184,6 @@ std::optional<ir::Function> Lowerer::Run() {
     list.push_back({name, index, uint8_t(t.Components()), semLoc});
     return int(list.size() - 1);
   };
-  (void)pixel;
 
   struct OutBinding {
     std::string param;
@@ -639,12 +637,10 @@ Val Lowerer::InlineCall(const ast::FuncDecl& f, const ast::Expr& call) {
   scopes_.push_back(std::move(scope));
   frames_.push_back({});
   frames_.back().retType = ResolveType(f.retType, f.retLoc, false, 0);
-  size_t savedConds = conditions_.size();
   std::vector<ir::ValueId> outerConds = conditions_;
   conditions_.clear();
   Statement(*f.body);
   conditions_ = outerConds;
-  (void)savedConds;
   Frame frame = frames_.back();
   frames_.pop_back();
   std::map<std::string, Var> calleeScope = scopes_.front();

@@ -1,5 +1,5 @@
 # One library per stage; the links below are the layering.
-add_library(hlslc_support STATIC support/diag.cpp)
+add_library(hlslc_support STATIC support/diag.cpp support/files.cpp)
 target_include_directories(hlslc_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hlslc_support PUBLIC fmt::fmt)
 

@@ -21,17 +21,6 @@ bool IsCube(const isa::Program& prog, int sampler) {
   return false;
 }
 
-bool LegalPs2Swizzle(const std::array<int, 4>& want) {
-  static constexpr int kLegal[][4] = {{0, 1, 2, 3}, {0, 0, 0, 0}, {1, 1, 1, 1}, {2, 2, 2, 2}, {3, 3, 3, 3},
-                                      {1, 2, 0, 3}, {2, 0, 1, 3}, {3, 2, 1, 0}};
-  for (const auto& s : kLegal) {
-    bool ok = true;
-    for (int l = 0; l < 4; ++l) ok = ok && (want[size_t(l)] < 0 || want[size_t(l)] == s[l]);
-    if (ok) return true;
-  }
-  return false;
-}
-
 const char* StageWord(const Profile& p) { return p.IsPixel() ? "pixel" : "vertex"; }
 
 }  // namespace
@@ -154,7 +143,7 @@ CheckResult Check(const isa::Program& prog, const Profile& p) {
           bool used = componentWise ? (in.dst.mask & (1 << l)) != 0 : (in.op != Opcode::Dp3 && in.op != Opcode::Nrm && in.op != Opcode::Crs) || l < 3;
           want[size_t(l)] = used ? isa::SwizzleComp(s.swizzle, l) : -1;
         }
-        if (!LegalPs2Swizzle(want))
+        if (!isa::IsPs20Swizzle(want))
           add(4565, at, fmt::format("'{}' uses a swizzle {} does not have (no arbitrary swizzle)", isa::FormatInstruction(in, v), p.name));
       }
     }

@@ -83,16 +83,8 @@ isa::Opcode Opcode(Op op, int argWidth) {
   }
 }
 
-// ps_2_0-class swizzles: .xyzw, replicates, .yzxw, .zxyw, .wzyx. `want` holds -1 for lanes nobody reads.
 bool LegalSwizzle(const std::array<int8_t, 4>& want) {
-  static constexpr uint8_t kLegal[][4] = {{0, 1, 2, 3}, {0, 0, 0, 0}, {1, 1, 1, 1}, {2, 2, 2, 2}, {3, 3, 3, 3},
-                                          {1, 2, 0, 3}, {2, 0, 1, 3}, {3, 2, 1, 0}};
-  for (const auto& s : kLegal) {
-    bool ok = true;
-    for (int l = 0; l < 4; ++l) ok = ok && (want[size_t(l)] < 0 || want[size_t(l)] == s[l]);
-    if (ok) return true;
-  }
-  return false;
+  return isa::IsPs20Swizzle({want[0], want[1], want[2], want[3]});
 }
 
 struct Place {

@@ -18,21 +18,12 @@
 #include <sstream>
 
 #include "compiler/driver/driver.h"
+#include "compiler/support/files.h"
 #include "vm/isa/ctab.h"
 
 namespace hlslc::render {
 
 namespace {
-
-std::optional<std::string> ReadFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return std::nullopt;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 std::string Upper(std::string s) {
   for (char& c : s) c = char(std::toupper(static_cast<unsigned char>(c)));
@@ -568,10 +559,8 @@ bool WritePng(const std::string& path, const vm::Target& t, std::string& error) 
   for (int y = 0; y < t.height; ++y) png_write_row(png, px.data() + size_t(y) * size_t(t.width) * 3);
   png_write_end(png, nullptr);
   png_destroy_write_struct(&png, &info);
-  std::fclose(fp);
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
+  bool flushed = std::fclose(fp) == 0;
+  if (!flushed || !CommitFile(tmp, path)) {
     error = fmt::format("cannot write '{}'", path);
     return false;
   }
@@ -589,18 +578,7 @@ bool WritePfm(const std::string& path, const vm::Target& t, std::string& error) 
         std::memcpy(b, &f, 4);
         data.append(b, 4);
       }
-  std::string tmp = path + ".hlslc-tmp";
-  {
-    std::ofstream o(tmp, std::ios::binary);
-    o.write(data.data(), std::streamsize(data.size()));
-    if (!o) {
-      error = fmt::format("cannot write '{}'", path);
-      return false;
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
+  if (!WriteFileAtomic(path, data)) {
     error = fmt::format("cannot write '{}'", path);
     return false;
   }

@@ -12,39 +12,12 @@
 #include "compiler/driver/fit.h"
 #include "compiler/driver/options.h"
 #include "compiler/render/render.h"
+#include "compiler/support/files.h"
 #include "vm/isa/assemble.h"
 
 using namespace hlslc;
 
 namespace {
-
-std::optional<std::string> ReadFile(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return std::nullopt;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Writes through a temporary file and renames it, so a failure never leaves a truncated output.
-bool WriteFileAtomic(const std::string& path, const std::string& data) {
-  std::string tmp = path + ".hlslc-tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return false;
-    out.write(data.data(), std::streamsize(data.size()));
-    if (!out) return false;
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return false;
-  }
-  return true;
-}
 
 std::string Bytes(const std::vector<uint32_t>& tokens) {
   std::string s(tokens.size() * 4, '\0');

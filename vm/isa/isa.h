@@ -74,6 +74,9 @@ enum class SamplerType : uint8_t { Unknown = 0, Tex2D = 2, Cube = 3, Volume = 4 
 constexpr uint8_t kSwizzleIdentity = 0xE4;  // .xyzw: 2 bits per component
 constexpr uint8_t MakeSwizzle(int x, int y, int z, int w) { return uint8_t(x | (y << 2) | (z << 4) | (w << 6)); }
 constexpr int SwizzleComp(uint8_t swz, int i) { return (swz >> (2 * i)) & 3; }
+// ps_2_0's swizzles (no arbitrary swizzle): .xyzw, the replicates, .yzxw, .zxyw, .wzyx. `lanes` holds the
+// component each lane reads, -1 for lanes nobody reads.
+bool IsPs20Swizzle(const std::array<int, 4>& lanes);
 
 struct Dst {
   RegType type = RegType::Temp;

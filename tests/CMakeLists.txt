@@ -19,3 +19,6 @@ if(HLSLC_SANITIZE)
 endif()
 add_test(NAME images COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/images/run.py --hlslc $<TARGET_FILE:hlslc>
          --out ${CMAKE_CURRENT_BINARY_DIR}/images ${HLSLC_IMAGE_FLAGS})
+add_executable(hlslc_render_bench bench/render_bench.cpp)
+target_link_libraries(hlslc_render_bench PRIVATE hlslc_render)
+target_compile_definitions(hlslc_render_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,170 @@
+// Texture sampling modes, derivatives and the pipeline's primitive handling, against values computed by hand.
+#include <catch2/catch.hpp>
+
+#include "vm/isa/assemble.h"
+#include "vm/raster/pipeline.h"
+
+using namespace hlslc;
+
+namespace {
+
+vm::Program Load(const std::string& text) {
+  isa::AsmError ae;
+  auto prog = isa::Assemble(text, ae);
+  INFO(ae.message << " line " << ae.line);
+  REQUIRE(prog);
+  auto tokens = isa::Encode(*prog);
+  std::string err;
+  auto p = vm::Load(tokens, err);
+  INFO(err);
+  REQUIRE(p);
+  return *p;
+}
+
+// A 2x2 texture with four distinct texels and its 1x1 mip (their average).
+vm::Texture Quad2x2() {
+  vm::Texture t;
+  t.width = t.height = 2;
+  t.mips.push_back({0, 0, 0, 1, 1, 0, 0, 1, 0, 1, 0, 1, 0, 0, 1, 1});
+  t.mips.push_back({0.25f, 0.25f, 0.25f, 1});
+  return t;
+}
+
+// Runs a ps_3_0 body with c0 = coord, one sampler, and returns oC0 of lane 0.
+std::array<float, 4> Sample(const std::string& body, std::array<float, 4> coord, const vm::SamplerState& s) {
+  vm::Program p = Load("ps_3_0\ndcl_2d s0\n" + body);
+  vm::Constants k;
+  k.f = {coord};
+  for (auto& [r, v] : p.defs) {
+    if (k.f.size() <= size_t(r)) k.f.resize(size_t(r) + 1);
+    k.f[size_t(r)] = v;
+  }
+  std::array<vm::SamplerState, 16> samplers{};
+  samplers[0] = s;
+  vm::Machine m(p);
+  m.SetConstants(&k);
+  m.SetSamplers(&samplers);
+  REQUIRE(m.Run() == vm::ExecStatus::Ok);
+  std::array<float, 4> r;
+  for (int c = 0; c < 4; ++c) r[size_t(c)] = m.Reg(vm::File::ColorOut, 0)[size_t(c)][0];
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("point sampling with wrap, clamp and mirror addressing") {
+  vm::Texture t = Quad2x2();
+  vm::SamplerState s;
+  s.texture = &t;
+  s.minFilter = s.magFilter = vm::Filter::Point;
+  auto at = [&](float u, float v, vm::Address a) {
+    s.u = s.v = a;
+    return Sample("texldl r0, c0, s0\nmov oC0, r0", {u, v, 0, 0}, s);
+  };
+  CHECK(at(0.25f, 0.25f, vm::Address::Wrap) == std::array<float, 4>{0, 0, 0, 1});
+  CHECK(at(0.75f, 0.25f, vm::Address::Wrap) == std::array<float, 4>{1, 0, 0, 1});
+  CHECK(at(1.75f, 0.25f, vm::Address::Wrap) == std::array<float, 4>{1, 0, 0, 1});    // wraps to 0.75
+  CHECK(at(1.75f, 0.25f, vm::Address::Clamp) == std::array<float, 4>{1, 0, 0, 1});   // clamps to the edge texel
+  CHECK(at(1.25f, 0.25f, vm::Address::Mirror) == std::array<float, 4>{1, 0, 0, 1});  // mirrors to 0.75
+  CHECK(at(-0.25f, 0.25f, vm::Address::Mirror) == std::array<float, 4>{0, 0, 0, 1}); // mirrors to 0.25
+  CHECK(at(0.25f, 0.75f, vm::Address::Wrap) == std::array<float, 4>{0, 1, 0, 1});
+}
+
+TEST_CASE("bilinear filtering, explicit LOD, bias and projection") {
+  vm::Texture t = Quad2x2();
+  vm::SamplerState s;
+  s.texture = &t;
+  s.u = s.v = vm::Address::Clamp;
+  // the centre of the 2x2 texture is the average of all four texels
+  auto centre = Sample("texldl r0, c0, s0\nmov oC0, r0", {0.5f, 0.5f, 0, 0}, s);
+  for (int c = 0; c < 3; ++c) CHECK(centre[size_t(c)] == Approx(0.25f));
+  // halfway between texel (0,0) and (1,0): red 0.5
+  auto half = Sample("texldl r0, c0, s0\nmov oC0, r0", {0.5f, 0.25f, 0, 0}, s);
+  CHECK(half[0] == Approx(0.5f));
+  CHECK(half[1] == Approx(0.0f));
+  // texldl with lod 1 reads the 1x1 mip
+  s.mipFilter = vm::Filter::Point;
+  auto mip = Sample("texldl r0, c0, s0\nmov oC0, r0", {0.25f, 0.25f, 0, 1}, s);
+  CHECK(mip[0] == Approx(0.25f));
+  // texldp divides by w: (0.5, 0.5) / 2 = texel (0,0) centre
+  s.minFilter = s.magFilter = vm::Filter::Point;
+  s.mipFilter = vm::Filter::None;
+  auto proj = Sample("texldp r0, c0, s0\nmov oC0, r0", {0.5f, 0.5f, 0, 2}, s);
+  CHECK(proj == std::array<float, 4>{0, 0, 0, 1});
+  // texldb: the bias adds to the LOD from the quad's derivatives; constant coordinates have none (LOD -inf), so
+  // even a bias of 8 stays on the base level
+  s.mipFilter = vm::Filter::Point;
+  auto bias = Sample("texldb r0, c0, s0\nmov oC0, r0", {0.75f, 0.25f, 0, 8}, s);
+  CHECK(bias[0] == Approx(1.0f));
+  // texldd with explicit gradients of a whole texture per pixel: lod 1
+  auto grad = Sample("def c1, 1, 0, 0, 0\ndef c2, 0, 1, 0, 0\ntexldd r0, c0, s0, c1, c2\nmov oC0, r0", {0.75f, 0.25f, 0, 0}, s);
+  CHECK(grad[0] == Approx(0.25f));
+}
+
+TEST_CASE("dsx and dsy read the 2x2 quad") {
+  vm::Program p = Load("ps_3_0\ndcl_texcoord v0\ndsx r0, v0\ndsy r1, v0\nadd oC0, r0, r1");
+  vm::Machine m(p);
+  vm::Constants k;
+  m.SetConstants(&k);
+  // lanes 0..3 are the quad (x, y), (x+1, y), (x, y+1), (x+1, y+1): v0.x = 3x + 10y
+  for (int l = 0; l < vm::kLanes; ++l) {
+    int q = l & 3;
+    m.Reg(vm::File::Input, 0)[0][size_t(l)] = float(3 * (q & 1) + 10 * (q >> 1));
+  }
+  REQUIRE(m.Run() == vm::ExecStatus::Ok);
+  CHECK(m.Reg(vm::File::ColorOut, 0)[0][0] == 13.f);  // d/dx 3 + d/dy 10
+  CHECK(m.Reg(vm::File::ColorOut, 0)[0][5] == 13.f);
+}
+
+TEST_CASE("triangle strips, culling and the top-left rule on a 4x4 target") {
+  vm::Program vs = Load("vs_2_0\ndcl_position v0\nmov oPos, v0");
+  vm::Program ps = Load("ps_2_0\ndef c0, 1, 0.5, 0.25, 1\nmov oC0, c0");
+  vm::Mesh mesh;
+  vm::Attribute pos{isa::DclUsage::Position, 0, {}};
+  // a strip covering the screen: (-1,1) (1,1) (-1,-1) (1,-1); the first triangle is clockwise on screen
+  pos.data = {{-1, 1, 0.5f, 1}, {1, 1, 0.5f, 1}, {-1, -1, 0.5f, 1}, {1, -1, 0.5f, 1}};
+  mesh.attributes = {pos};
+  mesh.indices = {0, 1, 2, 3};
+  mesh.topology = vm::Topology::TriangleStrip;
+  vm::ShaderBinding vb, pb;
+  vb.program = &vs;
+  pb.program = &ps;
+  vm::Target target;
+  target.Resize(4, 4, {0, 0, 0, 0});
+  vm::DrawStats stats;
+  std::string error;
+  REQUIRE(vm::Draw(mesh, vb, pb, vm::Cull::CCW, target, stats, error));
+  CHECK(stats.triangles == 2);
+  CHECK(stats.culled == 0);
+  CHECK(stats.pixels == 16);  // every pixel exactly once: shared edges are not drawn twice
+  CHECK(target.rgba[0] == 1.f);
+  CHECK(target.depth[5] == Approx(0.5f));
+  // the same strip culled as clockwise
+  vm::Target t2;
+  t2.Resize(4, 4, {0, 0, 0, 0});
+  vm::DrawStats s2;
+  REQUIRE(vm::Draw(mesh, vb, pb, vm::Cull::CW, t2, s2, error));
+  CHECK(s2.culled == 2);
+  CHECK(s2.pixels == 0);
+}
+
+TEST_CASE("near-plane clipping keeps what is in front of the camera") {
+  vm::Program vs = Load("vs_2_0\ndcl_position v0\nmov oPos, v0");
+  vm::Program ps = Load("ps_2_0\ndef c0, 1, 1, 1, 1\nmov oC0, c0");
+  vm::Mesh mesh;
+  vm::Attribute pos{isa::DclUsage::Position, 0, {}};
+  // one vertex behind the near plane (z < 0): the triangle is clipped, not dropped, and nothing crashes at w -> 0
+  pos.data = {{-1, 1, 0.5f, 1}, {1, 1, -0.5f, 1e-9f}, {-1, -1, 0.5f, 1}};
+  mesh.attributes = {pos};
+  mesh.indices = {0, 1, 2};
+  vm::ShaderBinding vb, pb;
+  vb.program = &vs;
+  pb.program = &ps;
+  vm::Target target;
+  target.Resize(8, 8, {0, 0, 0, 0});
+  vm::DrawStats stats;
+  std::string error;
+  REQUIRE(vm::Draw(mesh, vb, pb, vm::Cull::None, target, stats, error));
+  CHECK(stats.clipped == 1);
+  CHECK(stats.pixels > 0);
+}

@@ -39,6 +39,7 @@ struct MInst {
   bool hasDst = true;
   bool sat = false;
   int8_t shift = 0;        // ps_1_x result modifier: 1 _x2, 2 _x4, -1 _d2
+  bool pp = false;         // partial precision (half arithmetic in ps_2_0+)
   bool dstNotSrc = false;  // nrm/pow: destination must differ from the sources
   bool componentWise = true;  // operand lanes are indexed by destination component (else by position: dp3/dp4)
   std::vector<Operand> srcs;

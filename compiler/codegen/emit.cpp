@@ -132,6 +132,7 @@ struct Emitter {
     }
     d.sat = m.sat;
     d.shift = m.shift;
+    d.pp = m.pp;
     return d;
   }
 

@@ -729,6 +729,7 @@ class Selector {
       if (place_[x].kind == Place::InOutput && place_[x].id == uint32_t(in.param)) return;
       MInst m;
       m.op = isa::Opcode::Mov;
+      m.pp = f_.insts[x].partial && p_.IsPixel() && p_.major >= 2;
       m.dst = {true, uint32_t(in.param), uint8_t((1 << in.width) - 1)};
       std::array<int8_t, 4> c{-1, -1, -1, -1};
       int w = f_.insts[x].width;
@@ -782,6 +783,7 @@ class Selector {
     m.dst = DestFor(v, in.width);
     m.sat = std::find(satOn_.begin(), satOn_.end(), v) != satOn_.end();
     m.shift = shiftOn_[v];
+    m.pp = in.partial && p_.IsPixel() && p_.major >= 2;
     m.op = Opcode(in.op, in.args.empty() ? 0 : f_.insts[in.args[0]].width);
     bool cw = ComponentWise(in.op);
     if (cw) {

@@ -33,6 +33,7 @@ struct Inst {
   std::array<uint8_t, 4> swz{};   // Swizzle
   int param = 0, param2 = 0;
   bool dead = false;
+  bool partial = false;  // computed in half precision (HLSL half): pixel shaders mark it _pp
   SourceLoc loc;
 };
 

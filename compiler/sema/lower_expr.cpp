@@ -39,6 +39,10 @@ Val Lowerer::FromValue(ir::ValueId id, const Type& t) {
   Val v;
   v.type = t;
   v.type.isConst = false;
+  // A half result may be computed at partial precision (_pp in ps_2_0+); constants and shader inputs are not.
+  ir::Inst& in = func_.insts[id];
+  if (t.base == Base::Half && in.op != ir::Op::Const && in.op != ir::Op::Input && in.op != ir::Op::Uniform)
+    in.partial = true;
   int w = func_.insts[id].width;
   for (int k = 0; k < t.Components(); ++k) v.comps.push_back({id, uint8_t(w == 1 ? 0 : k)});
   return v;

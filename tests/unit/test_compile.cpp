@@ -142,3 +142,22 @@ TEST_CASE("mutated sources never crash or hang the compiler (run under the sanit
   }
   CHECK(compiled > 0);
 }
+
+TEST_CASE("half arithmetic is _pp in pixel shaders, float is not, vertex shaders never") {
+  const char* src = R"(
+    float4 main(half3 n : TEXCOORD0, float3 f : TEXCOORD1) : COLOR {
+      half3 a = normalize(n);
+      float3 b = normalize(f);
+      return float4(a + b, 1);
+    })";
+  auto ps = test::CompileText(src, "ps_2_0", "main");
+  REQUIRE(ps.result.ok);
+  const std::string& l = ps.result.shaders[0].listing;
+  CHECK(l.find("nrm_pp") != std::string::npos);
+  size_t first = l.find("nrm_pp"), full = l.find("nrm r");
+  CHECK(first != std::string::npos);
+  CHECK(full != std::string::npos);
+  auto vs = test::CompileText("float4 main(half4 p : POSITION) : POSITION { half4 q = p * p; return q; }", "vs_2_0", "main");
+  REQUIRE(vs.result.ok);
+  CHECK(vs.result.shaders[0].listing.find("_pp") == std::string::npos);
+}

@@ -8,11 +8,18 @@
 namespace hlslc::driver {
 
 const char* HelpText() {
-  return R"(usage: hlslc [options] <file>
+  return R"(usage: hlslc [options] <file>                      compile (fxc command line)
+       hlslc fit <file.fx> [-E entry] [--stage vs|ps] [--caps card.toml] [--json]
+       hlslc fit --profiles [--caps card.toml] [--json] [--sources]
+       hlslc render <scene.toml> -o out.png|out.pfm [--probe X,Y] [--stats] [--size WxH]
+       hlslc render --ps file[:entry] [-T ps_2_0] [--vs file[:entry]] [--quad] [--const name=v,...]
+                    [--texture name=checker|normalmap|cube|constant|file.png] -o out.png
+       hlslc asm <file.asm> -o <file.bin>
        hlslc disasm <file.bin>
 
 Options (prefix '/' or '-'; values glued or separate: /Tps_2_0 or /T ps_2_0):
-  /T <profile>      target: vs_1_1 vs_2_0 vs_2_a vs_2_x vs_2_sw vs_3_0 ps_2_0 ps_2_a ps_2_b ps_3_0 fx_2_0 ...
+  /T <profile>      target: vs_1_1 vs_2_0 vs_2_a vs_2_x vs_2_sw vs_3_0 vs_3_sw ps_1_1 ps_1_2 ps_1_3 ps_1_4
+                    ps_2_0 ps_2_a ps_2_b ps_2_x ps_2_sw ps_3_0 ps_3_sw fx_2_0
   /E <name>         entry point (default main)
   /Fo <file>        write the object (bytecode)
   /Fc <file>        write the assembly listing

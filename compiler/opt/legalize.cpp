@@ -22,12 +22,7 @@ struct Rewriter {
   ir::Function& f;
   SourceLoc loc;
   ir::ValueId Make(ir::Op op, int width, std::vector<ir::ValueId> args) {
-    ir::Inst in;
-    in.op = op;
-    in.width = uint8_t(width);
-    in.args = std::move(args);
-    in.loc = loc;
-    return Append(f, in);
+    return AppendOp(f, op, width, std::move(args), loc);
   }
   ir::ValueId Const(float v, int width) {
     ir::Inst in;

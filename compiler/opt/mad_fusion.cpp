@@ -21,12 +21,7 @@ bool MadFusion(ir::Function& f, const PassContext&) {
       if (mul.op != ir::Op::Mul || uses[m] != 1 || mul.width != in.width) continue;
       ir::ValueId a = mul.args[0], b = mul.args[1];
       if (negated) {
-        ir::Inst neg;
-        neg.op = ir::Op::Neg;
-        neg.width = f.insts[a].width;
-        neg.args = {a};
-        neg.loc = mul.loc;
-        a = Append(f, neg);
+        a = AppendOp(f, ir::Op::Neg, f.insts[a].width, {a}, mul.loc);
       }
       ir::Inst& add = f.insts[i];  // Append may have reallocated
       if (negated) f.insts[add.args[size_t(k)]].dead = true;

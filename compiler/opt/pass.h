@@ -36,6 +36,8 @@ inline int ReplaceUses(ir::Function& f, ir::ValueId from, ir::ValueId to) {
 // Appends an instruction and returns its id. New instructions go at the end of the list; passes that insert
 // call ir::Compact-based reordering through Reorder() below.
 ir::ValueId Append(ir::Function& f, ir::Inst inst);
+// Appends `op(args)` of the given width at `loc`.
+ir::ValueId AppendOp(ir::Function& f, ir::Op op, int width, std::vector<ir::ValueId> args, const SourceLoc& loc);
 // Restores definition-before-use order after Append (a stable topological sort).
 void Reorder(ir::Function& f);
 

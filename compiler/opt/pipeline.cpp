@@ -13,6 +13,15 @@ ir::ValueId Append(ir::Function& f, ir::Inst inst) {
   return ir::ValueId(f.insts.size() - 1);
 }
 
+ir::ValueId AppendOp(ir::Function& f, ir::Op op, int width, std::vector<ir::ValueId> args, const SourceLoc& loc) {
+  ir::Inst in;
+  in.op = op;
+  in.width = uint8_t(width);
+  in.args = std::move(args);
+  in.loc = loc;
+  return Append(f, std::move(in));
+}
+
 void Reorder(ir::Function& f) {
   // Stable topological order: each instruction after its arguments, side effects in their original order.
   std::vector<int> state(f.insts.size(), 0);  // 0 new, 1 visiting, 2 placed

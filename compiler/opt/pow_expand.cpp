@@ -18,14 +18,7 @@ bool PowExpand(ir::Function& f, const PassContext& ctx) {
     if (n != std::floor(n) || n < 1 || n > 16) continue;
     ir::ValueId x = f.insts[i].args[0];
     SourceLoc loc = f.insts[i].loc;
-    auto mul = [&](ir::ValueId a, ir::ValueId b) {
-      ir::Inst m;
-      m.op = ir::Op::Mul;
-      m.width = 1;
-      m.args = {a, b};
-      m.loc = loc;
-      return Append(f, m);
-    };
+    auto mul = [&](ir::ValueId a, ir::ValueId b) { return AppendOp(f, ir::Op::Mul, 1, {a, b}, loc); };
     int k = int(n);
     ir::ValueId result = 0, square = x;
     bool have = false;

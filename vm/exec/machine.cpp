@@ -85,6 +85,7 @@ Vec Machine::Fetch(const XSrc& s) {
   Vec v;
   for (int c = 0; c < 4; ++c) v[size_t(c)] = raw[s.swz[size_t(c)]];
   using isa::SrcMod;
+  if (s.mod == SrcMod::None) return v;  // the common case: no per-element work
   for (int c = 0; c < 4; ++c)
     for (float& x : v[size_t(c)]) {
       switch (s.mod) {

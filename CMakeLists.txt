@@ -11,9 +11,30 @@ endif()
 
 option(HLSLC_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HLSLC_TESTS "Build the tests" ON)
+# Warnings are errors for us (scripts/setup.sh and CI turn this on), never for users: a plain
+# `cmake -DCMAKE_BUILD_TYPE=Release` must build with any supported compiler, whatever it warns about.
+option(HLSLC_WERROR "Treat compiler warnings as errors (developers and CI)" OFF)
 
 # Portable baseline: never -march=native (machines differ between sessions).
-add_compile_options(-Wall -Wextra -Wpedantic -Werror -Wshadow -Wno-missing-field-initializers)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initializers)
+if(HLSLC_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# Each library sees only the headers of the libraries it links: its own folder is staged (as a symbolic link)
+# under build/include/<target>/ and that root is its PUBLIC include directory, so the include paths follow the
+# target_link_libraries graph. `#include "compiler/ir/ir.h"` from a target that does not link hlslc_ir fails.
+function(hlslc_headers target)
+  set(root ${PROJECT_BINARY_DIR}/include/${target})
+  foreach(dir ${ARGN})
+    get_filename_component(parent ${root}/${dir} DIRECTORY)
+    file(MAKE_DIRECTORY ${parent})
+    if(NOT EXISTS ${root}/${dir})
+      file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${dir} ${root}/${dir} SYMBOLIC)
+    endif()
+  endforeach()
+  target_include_directories(${target} PUBLIC ${root})
+endfunction()
 if(HLSLC_SANITIZE)
   # gcc 12 reports false maybe-uninitialized warnings inside libstdc++ (std::regex) under ASan
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all -Wno-maybe-uninitialized)

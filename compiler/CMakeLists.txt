@@ -1,42 +1,53 @@
 # One library per stage; the links below are the layering.
 add_library(hlslc_support STATIC support/diag.cpp support/files.cpp)
-target_include_directories(hlslc_support PUBLIC ${PROJECT_SOURCE_DIR})
+hlslc_headers(hlslc_support compiler/support)
 target_link_libraries(hlslc_support PUBLIC fmt::fmt)
 
 add_library(hlslc_pp STATIC pp/lexer.cpp pp/preprocessor.cpp)
+hlslc_headers(hlslc_pp compiler/pp)
 target_link_libraries(hlslc_pp PUBLIC hlslc_support)
 
 add_library(hlslc_parse STATIC parse/parser.cpp)
+hlslc_headers(hlslc_parse compiler/parse)
 target_link_libraries(hlslc_parse PUBLIC hlslc_pp)
 
 add_library(hlslc_ir STATIC ir/ir.cpp)
+hlslc_headers(hlslc_ir compiler/ir)
 target_link_libraries(hlslc_ir PUBLIC hlslc_support hlslc_isa)
 
 add_library(hlslc_sema STATIC sema/types.cpp sema/lower.cpp sema/lower_expr.cpp sema/intrinsics.cpp)
+hlslc_headers(hlslc_sema compiler/sema)
 target_link_libraries(hlslc_sema PUBLIC hlslc_parse hlslc_ir)
 
 add_library(hlslc_opt STATIC opt/const_fold.cpp opt/copy_prop.cpp opt/swizzle_fold.cpp opt/cse.cpp opt/dce.cpp
             opt/mad_fusion.cpp opt/pow_expand.cpp opt/legalize.cpp opt/pipeline.cpp)
+hlslc_headers(hlslc_opt compiler/opt)
 target_link_libraries(hlslc_opt PUBLIC hlslc_ir hlslc_profiles)
 
 add_library(hlslc_codegen STATIC codegen/select.cpp codegen/regalloc.cpp codegen/emit.cpp)
+hlslc_headers(hlslc_codegen compiler/codegen)
 target_link_libraries(hlslc_codegen PUBLIC hlslc_ir hlslc_profiles)
 
 add_library(hlslc_driver STATIC driver/driver.cpp driver/options.cpp driver/fit.cpp)
+hlslc_headers(hlslc_driver compiler/driver)
 target_link_libraries(hlslc_driver PUBLIC hlslc_sema hlslc_opt hlslc_codegen)
 
-add_executable(hlslc tool/main.cpp)
-target_link_libraries(hlslc PRIVATE hlslc_driver)
-set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
-
-# Scenes for the virtual GPU: composes the compiler (for sources) with the VM (vm/ never includes compiler/).
+# The scene layer (compiler/scene): above both the compiler driver (it compiles .fx sources) and the VM (it
+# draws with vm/raster). Nothing below it includes it; only the tool and the tests link it. vm/ never includes
+# compiler/.
 find_package(PNG REQUIRED)
 # toml++ is used header-only (without exceptions), so only its headers are needed.
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
-add_library(hlslc_render STATIC render/render.cpp render/math_mesh.cpp render/textures.cpp render/obj.cpp)
-target_include_directories(hlslc_render PRIVATE ${TOMLPP_INCLUDE_DIR})
+add_library(hlslc_scene STATIC scene/scene.cpp scene/math_mesh.cpp scene/textures.cpp scene/obj.cpp)
+hlslc_headers(hlslc_scene compiler/scene)
+target_include_directories(hlslc_scene PRIVATE ${TOMLPP_INCLUDE_DIR})
 find_path(TINYOBJ_INCLUDE_DIR tiny_obj_loader.h REQUIRED)
 find_library(TINYOBJ_LIBRARY tinyobjloader REQUIRED)
-target_include_directories(hlslc_render PRIVATE ${TINYOBJ_INCLUDE_DIR})
-target_link_libraries(hlslc_render PUBLIC hlslc_driver hlslc_vm PRIVATE PNG::PNG ${TINYOBJ_LIBRARY})
-target_link_libraries(hlslc PRIVATE hlslc_render)
+target_include_directories(hlslc_scene PRIVATE ${TINYOBJ_INCLUDE_DIR})
+target_link_libraries(hlslc_scene PUBLIC hlslc_driver hlslc_vm PRIVATE PNG::PNG ${TINYOBJ_LIBRARY})
+
+# The tool: the top layer. main.cpp compiles; cmd_*.cpp are the subcommands.
+add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp)
+hlslc_headers(hlslc compiler/tool)
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene)
+set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -15,5 +15,5 @@ if [ -n "$missing" ]; then
   fi
 fi
 BUILD=${BUILD_DIR:-build}
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo ${CMAKE_ARGS:-} >/dev/null
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHLSLC_WERROR=ON ${CMAKE_ARGS:-} >/dev/null
 ninja -C "$BUILD"

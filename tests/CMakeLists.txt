@@ -3,7 +3,7 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_executable(hlslc_unit_tests unit/main.cpp unit/test_pp.cpp unit/test_parse.cpp unit/test_passes.cpp
                unit/test_isa.cpp unit/test_compile.cpp unit/test_vm.cpp unit/test_profiles.cpp unit/test_raster.cpp)
-target_link_libraries(hlslc_unit_tests PRIVATE hlslc_driver hlslc_render Catch2::Catch2)
+target_link_libraries(hlslc_unit_tests PRIVATE hlslc_driver hlslc_scene Catch2::Catch2)
 target_compile_definitions(hlslc_unit_tests PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME unit COMMAND hlslc_unit_tests)
 
@@ -19,6 +19,6 @@ if(HLSLC_SANITIZE)
 endif()
 add_test(NAME images COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/images/run.py --hlslc $<TARGET_FILE:hlslc>
          --out ${CMAKE_CURRENT_BINARY_DIR}/images ${HLSLC_IMAGE_FLAGS})
-add_executable(hlslc_render_bench bench/render_bench.cpp)
-target_link_libraries(hlslc_render_bench PRIVATE hlslc_render)
-target_compile_definitions(hlslc_render_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(hlslc_scene_bench bench/render_bench.cpp)
+target_link_libraries(hlslc_scene_bench PRIVATE hlslc_scene)
+target_compile_definitions(hlslc_scene_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "compiler/render/render.h"
+#include "compiler/scene/scene.h"
 
 using namespace hlslc;
 using Clock = std::chrono::steady_clock;
@@ -39,19 +39,19 @@ static double PhongNative(size_t fragments) {
 
 int main(int argc, char** argv) {
   int frames = argc > 1 ? std::atoi(argv[1]) : 3;
-  render::Scene sc;
+  scene::Scene sc;
   std::string error;
-  if (!render::LoadScene(std::string(HLSLC_SOURCE_DIR) + "/samples/phong.toml", sc, error)) {
+  if (!scene::LoadScene(std::string(HLSLC_SOURCE_DIR) + "/samples/phong.toml", sc, error)) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }
   sc.width = sc.height = 1024;
   double best = 1e30;
-  render::RenderResult r;
+  scene::RenderResult r;
   for (int f = 0; f < frames; ++f) {
-    render::RenderResult rr;
+    scene::RenderResult rr;
     auto t0 = Clock::now();
-    if (!render::Render(sc, rr, error)) {
+    if (!scene::Render(sc, rr, error)) {
       std::fprintf(stderr, "%s\n", error.c_str());
       return 1;
     }

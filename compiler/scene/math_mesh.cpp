@@ -2,9 +2,9 @@
 // default culling removes counter-clockwise triangles).
 #include <cmath>
 
-#include "compiler/render/render.h"
+#include "compiler/scene/scene.h"
 
-namespace hlslc::render {
+namespace hlslc::scene {
 
 Mat4 Identity() {
   Mat4 m{};
@@ -187,4 +187,4 @@ vm::Mesh MakeTorus(int slices, int rings, float R, float r) {
   return b.Done();
 }
 
-}  // namespace hlslc::render
+}  // namespace hlslc::scene

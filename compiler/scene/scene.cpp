@@ -1,4 +1,4 @@
-#include "compiler/render/render.h"
+#include "compiler/scene/scene.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -21,7 +21,7 @@
 #include "compiler/support/files.h"
 #include "vm/isa/ctab.h"
 
-namespace hlslc::render {
+namespace hlslc::scene {
 
 namespace {
 
@@ -585,4 +585,4 @@ bool WritePfm(const std::string& path, const vm::Target& t, std::string& error) 
   return true;
 }
 
-}  // namespace hlslc::render
+}  // namespace hlslc::scene

@@ -8,7 +8,7 @@
 
 #include "vm/raster/pipeline.h"
 
-namespace hlslc::render {
+namespace hlslc::scene {
 
 using Mat4 = std::array<std::array<float, 4>, 4>;  // row-vector convention: v' = v * M (D3D)
 Mat4 Identity();
@@ -84,4 +84,4 @@ bool Render(const Scene& scene, RenderResult& out, std::string& error);
 bool WritePng(const std::string& path, const vm::Target& t, std::string& error);
 bool WritePfm(const std::string& path, const vm::Target& t, std::string& error);
 
-}  // namespace hlslc::render
+}  // namespace hlslc::scene

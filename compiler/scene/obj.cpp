@@ -6,9 +6,9 @@
 #include <map>
 #include <tuple>
 
-#include "compiler/render/render.h"
+#include "compiler/scene/scene.h"
 
-namespace hlslc::render {
+namespace hlslc::scene {
 
 bool LoadObj(const std::string& path, vm::Mesh& mesh, std::string& error) {
   tinyobj::attrib_t attrib;
@@ -87,4 +87,4 @@ bool LoadObj(const std::string& path, vm::Mesh& mesh, std::string& error) {
   return true;
 }
 
-}  // namespace hlslc::render
+}  // namespace hlslc::scene

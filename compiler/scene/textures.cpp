@@ -6,9 +6,9 @@
 #include <cmath>
 #include <cstring>
 
-#include "compiler/render/render.h"
+#include "compiler/scene/scene.h"
 
-namespace hlslc::render {
+namespace hlslc::scene {
 
 namespace {
 
@@ -121,4 +121,4 @@ bool MakeTexture(const TextureDesc& d, const std::string& baseDir, vm::Texture& 
   return true;
 }
 
-}  // namespace hlslc::render
+}  // namespace hlslc::scene

@@ -1,0 +1,88 @@
+// hlslc asm and hlslc disasm: assembly text <-> bytecode.
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <cstring>
+#include <sstream>
+
+#include "compiler/support/files.h"
+#include "compiler/tool/commands.h"
+#include "vm/isa/assemble.h"
+#include "vm/isa/isa.h"
+
+namespace hlslc::tool {
+
+std::string Bytes(const std::vector<uint32_t>& tokens) {
+  std::string s(tokens.size() * 4, '\0');
+  std::memcpy(s.data(), tokens.data(), s.size());
+  return s;
+}
+
+int Disasm(const std::vector<std::string>& args) {
+  if (args.size() != 1) {
+    std::fprintf(stderr, "usage: hlslc disasm <file.bin>\n");
+    return 2;
+  }
+  auto data = ReadFile(args[0]);
+  if (!data) {
+    std::fprintf(stderr, "%s: error: cannot open file\n", args[0].c_str());
+    return 1;
+  }
+  if (data->size() % 4) {
+    std::fprintf(stderr, "%s: error: size %zu is not a multiple of 4 bytes\n", args[0].c_str(), data->size());
+    return 1;
+  }
+  std::vector<uint32_t> tokens(data->size() / 4);
+  std::memcpy(tokens.data(), data->data(), data->size());
+  isa::DecodeError err;
+  auto prog = isa::Decode(tokens, err);
+  if (!prog) {
+    std::fprintf(stderr, "%s: error: token %zu: %s\n", args[0].c_str(), err.tokenOffset, err.message.c_str());
+    return 1;
+  }
+  std::fputs(isa::Disassemble(*prog).c_str(), stdout);
+  isa::SlotCount s = isa::CountSlots(*prog);
+  std::printf("\n// approximately %d instruction slots used\n", s.Total());
+  return 0;
+}
+
+// hlslc asm file.asm -o file.bin
+int Asm(const std::vector<std::string>& args) {
+  std::string in, out;
+  for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "-o" && i + 1 < args.size()) out = args[++i];
+    else if (in.empty()) in = args[i];
+    else {
+      std::fprintf(stderr, "usage: hlslc asm <file.asm> -o <file.bin>\n");
+      return 2;
+    }
+  }
+  if (in.empty() || out.empty()) {
+    std::fprintf(stderr, "usage: hlslc asm <file.asm> -o <file.bin>\n");
+    return 2;
+  }
+  auto text = ReadFile(in);
+  if (!text) {
+    std::fprintf(stderr, "%s: error: cannot open file\n", in.c_str());
+    return 1;
+  }
+  isa::AsmError err;
+  auto prog = isa::Assemble(*text, err);
+  if (!prog) {
+    std::fprintf(stderr, "%s(%d): error: %s\n", in.c_str(), err.line, err.message.c_str());
+    return 1;
+  }
+  std::vector<uint32_t> tokens = isa::Encode(*prog);
+  isa::DecodeError de;
+  if (!isa::Decode(tokens, de)) {
+    std::fprintf(stderr, "%s: error: %s\n", in.c_str(), de.message.c_str());
+    return 1;
+  }
+  if (!WriteFileAtomic(out, Bytes(tokens))) {
+    std::fprintf(stderr, "hlslc: error: cannot write '%s'\n", out.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace hlslc::tool

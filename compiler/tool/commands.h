@@ -1,0 +1,16 @@
+// The hlslc subcommands other than compiling: each takes the arguments after its name and returns the exit code.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hlslc::tool {
+
+int Disasm(const std::vector<std::string>& args);  // cmd_asm.cpp
+int Asm(const std::vector<std::string>& args);     // cmd_asm.cpp
+int Fit(const std::vector<std::string>& args);     // cmd_fit.cpp
+int Render(const std::vector<std::string>& args);  // cmd_render.cpp
+
+std::string Bytes(const std::vector<uint32_t>& tokens);  // tokens as little-endian bytes
+
+}  // namespace hlslc::tool

@@ -22,3 +22,5 @@ add_test(NAME images COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/i
 add_executable(hlslc_scene_bench bench/render_bench.cpp)
 target_link_libraries(hlslc_scene_bench PRIVATE hlslc_scene)
 target_compile_definitions(hlslc_scene_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(hlslc_scaling_bench bench/scaling_bench.cpp)
+target_link_libraries(hlslc_scaling_bench PRIVATE hlslc_driver)

@@ -4,6 +4,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <queue>
+#include <set>
+#include <tuple>
 
 #include "compiler/codegen/codegen.h"
 
@@ -44,48 +47,88 @@ void AllocateRegisters(Selection& sel) {
         return sel.vregs[self].fixedReg != r;
     return false;
   };
-  auto free = [&](int r, int c, int s) {
-    if (size_t(r) >= regs.size()) return true;
-    const Slot& slot = regs[size_t(r)][size_t(c)];
-    return slot.end < s || (slot.end == s && slot.def < s);
+  // A component is free for a value starting at s when its occupant ends before s (or at s, defined earlier).
+  // Values are placed in order of start, so a component that is free stays free until it is taken again: the
+  // occupied components wait in a heap ordered by (end, def) and are released as s passes them, and the
+  // registers are indexed by what they can take (any free component; components 0..w-1 free), so first-fit is
+  // a lookup instead of a scan over every register.
+  struct Busy {
+    int end, def, reg, comp;
+    bool operator>(const Busy& o) const { return std::tie(end, def, reg, comp) > std::tie(o.end, o.def, o.reg, o.comp); }
+  };
+  std::priority_queue<Busy, std::vector<Busy>, std::greater<Busy>> busy;
+  std::vector<uint8_t> freeMask;             // per register: components free
+  std::set<int> anyFree, prefixFree[5];      // prefixFree[w]: components 0..w-1 free
+  auto index = [&](int r, bool insert) {
+    uint8_t m = freeMask[size_t(r)];
+    auto apply = [&](std::set<int>& set, bool in) {
+      if (insert && in) set.insert(r);
+      else if (!insert) set.erase(r);
+    };
+    apply(anyFree, m != 0);
+    for (int w = 1; w <= 4; ++w) apply(prefixFree[w], (m & ((1 << w) - 1)) == (1 << w) - 1);
+  };
+  auto ensure = [&](int r) {
+    while (regs.size() <= size_t(r)) {
+      regs.emplace_back();
+      freeMask.push_back(0xF);
+      index(int(regs.size() - 1), true);
+    }
+  };
+  auto occupy = [&](int r, int c, int s, int e) {
+    ensure(r);
+    index(r, false);
+    regs[size_t(r)][size_t(c)] = {s, e};
+    freeMask[size_t(r)] = uint8_t(freeMask[size_t(r)] & ~(1 << c));
+    index(r, true);
+    busy.push({e, s, r, c});
+  };
+  auto release = [&](int s) {
+    while (!busy.empty() && (busy.top().end < s || (busy.top().end == s && busy.top().def < s))) {
+      Busy b = busy.top();
+      busy.pop();
+      const Slot& slot = regs[size_t(b.reg)][size_t(b.comp)];
+      if (slot.def != b.def || slot.end != b.end) continue;  // taken again since (a fixed register)
+      index(b.reg, false);
+      freeMask[size_t(b.reg)] = uint8_t(freeMask[size_t(b.reg)] | (1 << b.comp));
+      index(b.reg, true);
+    }
   };
   int maxReg = -1;
   for (uint32_t v : order) {
     VReg& vr = sel.vregs[v];
     int s = start[v];
+    release(s);
     if (vr.fixedReg >= 0) {
       int r = vr.fixedReg;
-      if (size_t(r) >= regs.size()) regs.resize(size_t(r) + 1);
-      for (int c = 0; c < 4; ++c) regs[size_t(r)][size_t(c)] = {s, end[v]};
+      for (int c = 0; c < 4; ++c) occupy(r, c, s, end[v]);
       vr.reg = r;
       vr.comp = 0;
       maxReg = std::max(maxReg, r);
       continue;
     }
-    for (int r = 0;; ++r) {
-      if (clashesWithFixed(r, s, end[v], v)) continue;
-      int comp = -1;
-      if (vr.vector) {
-        bool ok = true;
-        for (int c = 0; c < vr.width; ++c) ok = ok && free(r, c, s);
-        if (!ok) continue;
-      } else {
-        for (int c = 3; c >= 0 && comp < 0; --c)
-          if (free(r, c, s)) comp = c;
-        if (comp < 0) continue;
+    const std::set<int>& candidates = vr.vector ? prefixFree[std::clamp<int>(vr.width, 1, 4)] : anyFree;
+    int r = -1;
+    for (int c : candidates)
+      if (!clashesWithFixed(c, s, end[v], v)) {
+        r = c;
+        break;
       }
-      if (size_t(r) >= regs.size()) regs.resize(size_t(r) + 1);
-      if (vr.vector) {
-        for (int c = 0; c < vr.width; ++c) regs[size_t(r)][size_t(c)] = {s, end[v]};
-        vr.comp = 0;
-      } else {
-        regs[size_t(r)][size_t(comp)] = {s, end[v]};
-        vr.comp = comp;
+    if (r < 0)
+      for (r = int(regs.size()); clashesWithFixed(r, s, end[v], v); ++r) {
       }
-      vr.reg = r;
-      maxReg = std::max(maxReg, r);
-      break;
+    ensure(r);
+    if (vr.vector) {
+      for (int c = 0; c < vr.width; ++c) occupy(r, c, s, end[v]);
+      vr.comp = 0;
+    } else {
+      int comp = 3;
+      while (!(freeMask[size_t(r)] & (1 << comp))) --comp;
+      occupy(r, comp, s, end[v]);
+      vr.comp = comp;
     }
+    vr.reg = r;
+    maxReg = std::max(maxReg, r);
   }
   sel.tempsUsed = maxReg + 1;
 }

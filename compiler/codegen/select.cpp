@@ -8,6 +8,9 @@
 #include <algorithm>
 #include <cstring>
 #include <map>
+#include <set>
+#include <tuple>
+#include <unordered_map>
 
 #include "compiler/codegen/codegen.h"
 
@@ -292,6 +295,7 @@ class Selector {
   void Decide() {
     place_.assign(f_.insts.size(), {});
     satFolded_.assign(f_.insts.size(), false);
+    satOn_.assign(f_.insts.size(), false);
     shiftFolded_.assign(f_.insts.size(), false);
     shiftOn_.assign(f_.insts.size(), 0);
     if (ps1_) {
@@ -364,7 +368,7 @@ class Selector {
           place_[x] = place_[i];
           shiftFolded_[i] = true;
           shiftOn_[x] = int8_t(shift);
-          if (std::find(satOn_.begin(), satOn_.end(), ir::ValueId(i)) != satOn_.end()) satOn_.push_back(x);
+          if (satOn_[i]) satOn_[x] = true;
         }
       } else if (in.op == Op::Sat) {
         ir::ValueId x = in.args[0];
@@ -372,7 +376,7 @@ class Selector {
             !IsPs1View(x) && f_.insts[x].width == in.width) {
           place_[x] = place_[i];
           satFolded_[i] = true;
-          satOn_.push_back(x);
+          satOn_[x] = true;
         }
       }
     }
@@ -459,19 +463,28 @@ class Selector {
     isa::SrcMod mod = isa::SrcMod::None;
   };
 
-  int ConstComponent(float v, int reg) {
-    for (ConstDef& d : sel_.defs)
-      if (d.reg == reg) {
-        for (int c = 0; c < 4; ++c)
-          if ((d.used & (1 << c)) && std::memcmp(&d.v[size_t(c)], &v, sizeof v) == 0) return c;
-        for (int c = 0; c < 4; ++c)
-          if (!(d.used & (1 << c))) {
-            d.v[size_t(c)] = v;
-            d.used |= uint8_t(1 << c);
-            return c;
-          }
-      }
-    return -1;
+  // Literal constants are packed into def registers: a scalar reuses any def component holding its bits, else
+  // takes the first free component of any def; a vector keeps its components in place in the first def whose
+  // components match (or are free). Indexed by bit pattern, so a shader with thousands of literals packs them
+  // without scanning every def per literal.
+  static uint32_t Bits(float v) {
+    uint32_t b;
+    std::memcpy(&b, &v, sizeof b);
+    return b;
+  }
+  void UseComponent(size_t di, int k, float v) {
+    ConstDef& d = sel_.defs[di];
+    d.v[size_t(k)] = v;
+    d.used |= uint8_t(1 << k);
+    auto [it, inserted] = constAt_.emplace(Bits(v), std::make_pair(di, k));
+    if (!inserted && std::make_pair(di, k) < it->second) it->second = {di, k};
+    if (k == 0) firstComp_[Bits(v)].push_back(di);
+    if (d.used == 0xF) defsWithFree_.erase(di);
+  }
+  size_t NewDef() {
+    sel_.defs.push_back({nextConst_++, {0, 0, 0, 0}, 0});
+    defsWithFree_.insert(sel_.defs.size() - 1);
+    return sel_.defs.size() - 1;
   }
 
   Base ConstBase(const ir::Inst& c) {
@@ -484,62 +497,49 @@ class Selector {
                                                 "outside {}'s constant range -1..1", isa::FormatFloat(c.f[size_t(k)]), p_.name));
       std::array<float, 4> v{};
       for (int k = 0; k < 4; ++k) v[size_t(k)] = c.width == 1 ? c.f[0] : (k < c.width ? c.f[size_t(k)] : 0.f);
-      for (ConstDef& d : sel_.defs)
-        if (std::memcmp(d.v.data(), v.data(), sizeof v) == 0) {
-          b.id = uint32_t(d.reg);
-          b.replicated = c.width == 1;
-          return b;
-        }
-      sel_.defs.push_back({nextConst_++, v, 0xF});
-      b.id = uint32_t(sel_.defs.back().reg);
+      std::array<uint32_t, 4> key;
+      std::memcpy(key.data(), v.data(), sizeof key);
+      auto [it, inserted] = ps1Defs_.emplace(key, sel_.defs.size());
+      if (inserted) sel_.defs.push_back({nextConst_++, v, 0xF});
+      b.id = uint32_t(sel_.defs[it->second].reg);
       b.replicated = c.width == 1;
       return b;
     }
-    auto same = [](float a, float x) { return std::memcmp(&a, &x, sizeof a) == 0; };
     if (c.width == 1) {
-      for (ConstDef& d : sel_.defs)
-        for (int k = 0; k < 4; ++k)
-          if ((d.used & (1 << k)) && same(d.v[size_t(k)], c.f[0])) {
-            b.id = uint32_t(d.reg);
-            b.map = {int8_t(k), int8_t(k), int8_t(k), int8_t(k)};
-            b.scalarBase = true;
-            return b;
-          }
-      for (ConstDef& d : sel_.defs) {
-        int k = ConstComponent(c.f[0], d.reg);
-        if (k >= 0) {
-          b.id = uint32_t(d.reg);
-          b.map = {int8_t(k), int8_t(k), int8_t(k), int8_t(k)};
-          b.scalarBase = true;
-          return b;
-        }
+      size_t di;
+      int k;
+      if (auto it = constAt_.find(Bits(c.f[0])); it != constAt_.end()) {
+        std::tie(di, k) = it->second;
+      } else {
+        di = defsWithFree_.empty() ? NewDef() : *defsWithFree_.begin();
+        k = 0;
+        while (sel_.defs[di].used & (1 << k)) ++k;
+        UseComponent(di, k, c.f[0]);
       }
-      sel_.defs.push_back({nextConst_++, {c.f[0], 0, 0, 0}, 1});
-      b.id = uint32_t(sel_.defs.back().reg);
-      b.map = {0, 0, 0, 0};
+      b.id = uint32_t(sel_.defs[di].reg);
+      b.map = {int8_t(k), int8_t(k), int8_t(k), int8_t(k)};
       b.scalarBase = true;
       return b;
     }
-    // Vectors keep their components in place: reuse a def whose components match (or are free).
-    for (ConstDef& d : sel_.defs) {
-      bool ok = true;
+    // Vectors keep their components in place: reuse a def whose components match (or are free). Every def
+    // holds a value in .x (defs are created by a literal's first component), so the candidates are the defs
+    // whose .x holds this vector's first component.
+    auto fitsIn = [&](const ConstDef& d) {
       for (int k = 0; k < c.width; ++k)
-        ok = ok && (!(d.used & (1 << k)) || same(d.v[size_t(k)], c.f[size_t(k)]));
-      if (!ok) continue;
-      for (int k = 0; k < c.width; ++k) {
-        d.v[size_t(k)] = c.f[size_t(k)];
-        d.used |= uint8_t(1 << k);
-      }
-      b.id = uint32_t(d.reg);
-      return b;
-    }
-    ConstDef d{nextConst_++, {0, 0, 0, 0}, 0};
-    for (int k = 0; k < c.width; ++k) {
-      d.v[size_t(k)] = c.f[size_t(k)];
-      d.used |= uint8_t(1 << k);
-    }
-    sel_.defs.push_back(d);
-    b.id = uint32_t(d.reg);
+        if ((d.used & (1 << k)) && Bits(d.v[size_t(k)]) != Bits(c.f[size_t(k)])) return false;
+      return true;
+    };
+    size_t di = SIZE_MAX;
+    if (auto it = firstComp_.find(Bits(c.f[0])); it != firstComp_.end())
+      for (size_t cand : it->second)
+        if (fitsIn(sel_.defs[cand])) {
+          di = cand;
+          break;
+        }
+    if (di == SIZE_MAX) di = NewDef();
+    for (int k = 0; k < c.width; ++k)
+      if (!(sel_.defs[di].used & (1 << k))) UseComponent(di, k, c.f[size_t(k)]);
+    b.id = uint32_t(sel_.defs[di].reg);
     return b;
   }
 
@@ -781,7 +781,7 @@ class Selector {
     MInst m;
     m.loc = in.loc;
     m.dst = DestFor(v, in.width);
-    m.sat = std::find(satOn_.begin(), satOn_.end(), v) != satOn_.end();
+    m.sat = satOn_[v];
     m.shift = shiftOn_[v];
     m.pp = in.partial && p_.IsPixel() && p_.major >= 2;
     m.op = Opcode(in.op, in.args.empty() ? 0 : f_.insts[in.args[0]].width);
@@ -873,8 +873,12 @@ class Selector {
   std::vector<bool> satFolded_;
   std::vector<bool> shiftFolded_;   // ps_1_x: x + x folded into x's _x2
   std::vector<int8_t> shiftOn_;
-  std::vector<ir::ValueId> satOn_;
+  std::vector<bool> satOn_;         // _sat on the instruction computing the value (a saturate folded into it)
   int nextConst_ = 0;
+  std::unordered_map<uint32_t, std::pair<size_t, int>> constAt_;   // literal bits -> first (def, component) holding them
+  std::unordered_map<uint32_t, std::vector<size_t>> firstComp_;   // bits of a def's .x -> defs, in order
+  std::set<size_t> defsWithFree_;                                 // defs with a free component
+  std::map<std::array<uint32_t, 4>, size_t> ps1Defs_;             // ps_1_x: def bits -> def
   const bool ps1_ = p_.IsPixel() && p_.major == 1;
   std::vector<int> inputVreg_;  // ps_1_4: the register texcrd copied an input into
   uint32_t colorVreg_ = UINT32_MAX;  // ps_1_x: r0, the output colour

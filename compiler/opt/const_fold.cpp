@@ -16,9 +16,11 @@ bool IsSplat(const ir::Function& f, ir::ValueId v, float value) {
 
 bool ConstFold(ir::Function& f, const PassContext&) {
   bool changed = false;
+  Forwarder fwd(f.insts.size());
   for (size_t i = 0; i < f.insts.size(); ++i) {
     ir::Inst& in = f.insts[i];
     if (in.dead || in.op == ir::Op::Const) continue;
+    fwd.Resolve(in);
     if (auto v = ir::Evaluate(f, in)) {
       in.op = ir::Op::Const;
       in.f = *v;
@@ -28,7 +30,7 @@ bool ConstFold(ir::Function& f, const PassContext&) {
     }
     auto replaceBy = [&](ir::ValueId to) {
       if (f.insts[to].width != in.width) return false;
-      ReplaceUses(f, ir::ValueId(i), to);
+      fwd.Replace(ir::ValueId(i), to);
       in.dead = true;
       return true;
     };
@@ -53,6 +55,7 @@ bool ConstFold(ir::Function& f, const PassContext&) {
       if (replaceBy(in.args[0])) changed = true;
     }
   }
+  fwd.Finish(f);
   return changed;
 }
 

@@ -5,9 +5,11 @@ namespace hlslc::opt {
 
 bool CopyProp(ir::Function& f, const PassContext&) {
   bool changed = false;
+  Forwarder fwd(f.insts.size());
   for (size_t i = 0; i < f.insts.size(); ++i) {
     ir::Inst& in = f.insts[i];
     if (in.dead) continue;
+    fwd.Resolve(in);
     ir::ValueId src = 0;
     bool copy = false;
     if (in.op == ir::Op::Swizzle && f.insts[in.args[0]].width == in.width) {
@@ -19,10 +21,11 @@ bool CopyProp(ir::Function& f, const PassContext&) {
       src = in.args[0];
     }
     if (!copy) continue;
-    ReplaceUses(f, ir::ValueId(i), src);
+    fwd.Replace(ir::ValueId(i), src);
     in.dead = true;
     changed = true;
   }
+  fwd.Finish(f);
   return changed;
 }
 

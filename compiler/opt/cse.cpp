@@ -1,33 +1,72 @@
-// Common subexpression elimination over the straight-line SSA list (values are pure).
-#include <map>
-#include <tuple>
+// Common subexpression elimination over the straight-line SSA list (values are pure). One hash-table lookup
+// per instruction; constants compare by bit pattern (so -0 and +0, or two NaNs, are distinct values).
+#include <cstring>
+#include <unordered_map>
 
 #include "compiler/opt/pass.h"
 
 namespace hlslc::opt {
 
+namespace {
+
+struct Key {
+  uint8_t op = 0, width = 0;
+  std::array<uint32_t, 4> bits{};  // Const: the value's bits
+  std::array<uint8_t, 4> swz{};    // Swizzle
+  int param = 0, param2 = 0;
+  std::vector<ir::ValueId> args;
+  bool operator==(const Key& o) const {
+    return op == o.op && width == o.width && bits == o.bits && swz == o.swz && param == o.param && param2 == o.param2 &&
+           args == o.args;
+  }
+};
+
+struct KeyHash {
+  size_t operator()(const Key& k) const {
+    uint64_t h = 0x9E3779B97F4A7C15ull ^ (uint64_t(k.op) << 8 | k.width);
+    auto mix = [&h](uint64_t v) {
+      h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+      h *= 0xFF51AFD7ED558CCDull;
+    };
+    for (uint32_t b : k.bits) mix(b);
+    mix(uint64_t(k.swz[0]) | uint64_t(k.swz[1]) << 8 | uint64_t(k.swz[2]) << 16 | uint64_t(k.swz[3]) << 24);
+    mix(uint64_t(uint32_t(k.param)) << 32 | uint32_t(k.param2));
+    for (ir::ValueId a : k.args) mix(a);
+    return size_t(h ^ (h >> 29));
+  }
+};
+
+}  // namespace
+
 bool Cse(ir::Function& f, const PassContext&) {
-  using Key = std::tuple<int, int, std::vector<ir::ValueId>, std::array<float, 4>, std::array<uint8_t, 4>, int, int>;
-  std::map<Key, ir::ValueId> seen;
+  std::unordered_map<Key, ir::ValueId, KeyHash> seen;
+  seen.reserve(f.insts.size());
+  Forwarder fwd(f.insts.size());
   bool changed = false;
   for (size_t i = 0; i < f.insts.size(); ++i) {
     ir::Inst& in = f.insts[i];
-    if (in.dead || !ir::HasValue(in.op)) continue;
-    std::vector<ir::ValueId> args = in.args;
-    // add/mul/min/max/dot are commutative
-    if ((in.op == ir::Op::Add || in.op == ir::Op::Mul || in.op == ir::Op::Min || in.op == ir::Op::Max ||
-         in.op == ir::Op::Dot) &&
-        args.size() == 2 && args[0] > args[1])
-      std::swap(args[0], args[1]);
-    std::array<float, 4> fv = in.op == ir::Op::Const ? in.f : std::array<float, 4>{};
-    std::array<uint8_t, 4> sv = in.op == ir::Op::Swizzle ? in.swz : std::array<uint8_t, 4>{};
-    Key key{int(in.op), in.width, args, fv, sv, in.param, in.param2};
-    auto [it, inserted] = seen.emplace(key, ir::ValueId(i));
+    if (in.dead) continue;
+    fwd.Resolve(in);
+    if (!ir::HasValue(in.op)) continue;
+    Key key;
+    key.op = uint8_t(in.op);
+    key.width = in.width;
+    key.args = in.args;
+    // add/mul/dot are commutative (min/max are not: min(-0, +0) is +0 but min(+0, -0) is -0, and a NaN
+    // operand returns the other one only in the second position)
+    if ((in.op == ir::Op::Add || in.op == ir::Op::Mul || in.op == ir::Op::Dot) && key.args.size() == 2 && key.args[0] > key.args[1])
+      std::swap(key.args[0], key.args[1]);
+    if (in.op == ir::Op::Const) std::memcpy(key.bits.data(), in.f.data(), sizeof key.bits);
+    if (in.op == ir::Op::Swizzle) key.swz = in.swz;
+    key.param = in.param;
+    key.param2 = in.param2;
+    auto [it, inserted] = seen.emplace(std::move(key), ir::ValueId(i));
     if (inserted) continue;
-    ReplaceUses(f, ir::ValueId(i), it->second);
+    fwd.Replace(ir::ValueId(i), it->second);
     in.dead = true;
     changed = true;
   }
+  fwd.Finish(f);
   return changed;
 }
 

@@ -48,8 +48,10 @@ struct Rewriter {
 bool Legalize(ir::Function& f, const PassContext& ctx) {
   bool changed = false;
   size_t n = f.insts.size();
+  Forwarder fwd(n);
   for (size_t i = 0; i < n; ++i) {
     if (f.insts[i].dead) continue;
+    fwd.Resolve(f.insts[i]);
     const ir::Inst in = f.insts[i];
     Rewriter r{f, in.loc};
     const int w = in.width;
@@ -124,10 +126,11 @@ bool Legalize(ir::Function& f, const PassContext& ctx) {
       default: rewrite = false; break;
     }
     if (!rewrite) continue;
-    ReplaceUses(f, ir::ValueId(i), result);
+    fwd.Replace(ir::ValueId(i), result);
     f.insts[i].dead = true;
     changed = true;
   }
+  fwd.Finish(f);
   if (changed) Reorder(f);
   return changed;
 }

@@ -1,6 +1,9 @@
 // IR passes. Each pass is a free function in its own file that returns true when it changed the function.
 // pipeline.cpp runs them in order and verifies the IR after every pass.
 #pragma once
+#include <algorithm>
+#include <vector>
+
 #include "compiler/ir/ir.h"
 #include "profiles/profiles.h"
 
@@ -20,18 +23,48 @@ bool MadFusion(ir::Function& f, const PassContext& ctx);    // a * b + c -> mad
 bool PowExpand(ir::Function& f, const PassContext& ctx);    // pow(x, small integer) -> multiplications
 bool Legalize(ir::Function& f, const PassContext& ctx);     // expand what the profile lacks (lrp, slt, nrm, ...)
 
-// Replaces every use of `from` by `to` (same width), returns the number of uses replaced.
-inline int ReplaceUses(ir::Function& f, ir::ValueId from, ir::ValueId to) {
-  int n = 0;
-  for (ir::Inst& in : f.insts)
-    if (!in.dead)
-      for (ir::ValueId& a : in.args)
-        if (a == from) {
-          a = to;
-          ++n;
-        }
-  return n;
-}
+// Use replacement in O(1): a pass that walks the list forwards records "value `from` is now `to`" and calls
+// Resolve(inst) on each instruction before it looks at it (SSA: every use of a value comes after it, so the
+// uses are rewritten when the walk reaches them); Finish() rewrites whatever the walk did not visit (values
+// appended at the end). Replacing every use eagerly would scan the whole list per replacement (quadratic).
+class Forwarder {
+ public:
+  explicit Forwarder(size_t n) : to_(n) {
+    for (size_t i = 0; i < n; ++i) to_[i] = ir::ValueId(i);
+  }
+  void Replace(ir::ValueId from, ir::ValueId to) {
+    Grow(std::max(from, to));
+    to_[from] = Find(to);
+    any_ = true;
+  }
+  ir::ValueId Find(ir::ValueId v) {
+    if (v >= to_.size()) return v;
+    ir::ValueId root = v;
+    while (to_[root] != root) root = to_[root];
+    while (to_[v] != root) {  // path compression
+      ir::ValueId next = to_[v];
+      to_[v] = root;
+      v = next;
+    }
+    return root;
+  }
+  void Resolve(ir::Inst& in) {
+    if (!any_) return;
+    for (ir::ValueId& a : in.args) a = Find(a);
+  }
+  void Finish(ir::Function& f) {
+    if (!any_) return;
+    for (ir::Inst& in : f.insts)
+      if (!in.dead) Resolve(in);
+  }
+
+ private:
+  void Grow(ir::ValueId v) {
+    for (size_t i = to_.size(); i <= v; ++i) to_.push_back(ir::ValueId(i));
+  }
+  std::vector<ir::ValueId> to_;
+  bool any_ = false;
+};
 
 // Appends an instruction and returns its id. New instructions go at the end of the list; passes that insert
 // call ir::Compact-based reordering through Reorder() below.

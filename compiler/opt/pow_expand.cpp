@@ -10,8 +10,11 @@ bool PowExpand(ir::Function& f, const PassContext& ctx) {
   // ps_1_x has no pow; fxc rejects pow there (X4532) rather than expanding it, and so do we.
   if (ctx.profile.IsPixel() && ctx.profile.major == 1) return false;
   bool changed = false;
+  Forwarder fwd(f.insts.size());
   for (size_t i = 0; i < f.insts.size(); ++i) {
-    if (f.insts[i].dead || f.insts[i].op != ir::Op::Pow) continue;
+    if (f.insts[i].dead) continue;
+    fwd.Resolve(f.insts[i]);
+    if (f.insts[i].op != ir::Op::Pow) continue;
     const ir::Inst& e = f.insts[f.insts[i].args[1]];
     if (e.op != ir::Op::Const) continue;
     float n = e.f[0];
@@ -30,10 +33,11 @@ bool PowExpand(ir::Function& f, const PassContext& ctx) {
       k >>= 1;
       if (k) square = mul(square, square);
     }
-    ReplaceUses(f, ir::ValueId(i), result);
+    fwd.Replace(ir::ValueId(i), result);
     f.insts[i].dead = true;
     changed = true;
   }
+  fwd.Finish(f);
   if (changed) Reorder(f);
   return changed;
 }

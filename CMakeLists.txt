@@ -41,6 +41,18 @@ if(HLSLC_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets (tests/fuzz, docs/fuzzing.md): clang only; every library is instrumented for coverage and
+# built with ASan + UBSan, the targets link libFuzzer's main. Configure with CC=clang-19 CXX=clang++-19.
+option(HLSLC_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; instruments the whole build)" OFF)
+if(HLSLC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "HLSLC_FUZZ needs clang (CC=clang-19 CXX=clang++-19)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(tests/fuzz)
+endif()
+
 find_package(fmt REQUIRED)
 
 # Layering (each arrow is an explicit target_link_libraries):

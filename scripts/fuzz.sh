@@ -1,0 +1,150 @@
+#!/usr/bin/env bash
+# libFuzzer targets of hlslc (tests/fuzz, docs/fuzzing.md).
+#
+#   scripts/fuzz.sh build                    configure + build build-fuzz (clang-19, HLSLC_FUZZ=ON)
+#   scripts/fuzz.sh seed                     generate seed corpora in build-fuzz/seeds/<target>/ from the tests
+#   scripts/fuzz.sh regress [target...]      run each target once over tests/fuzz/corpus/<target>/ (must not crash)
+#   scripts/fuzz.sh run <target> <seconds>   fuzz (nice 19, one process); new inputs in build-fuzz/corpus/<target>/,
+#                                            crashes in build-fuzz/artifacts/<target>/
+#   scripts/fuzz.sh minimize <target> <crash-file>   shrink a crashing input (-minimize_crash)
+#   scripts/fuzz.sh ci [seconds]             build, seed, regress, then run every target for `seconds` (default 20)
+#
+# Targets: fuzz_compile (HLSL/.fx at every profile + fit), fuzz_asm (assembler round trip), fuzz_vm (bytecode
+# loader, interpreter, a tiny draw), fuzz_scene (TOML scenes rendered at most 16x16).
+# Environment: BUILD_DIR (default build-fuzz), FUZZ_JOBS (ninja -j, default 1), FUZZ_FLAGS (extra libFuzzer flags).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+B=${BUILD_DIR:-build-fuzz}
+TARGETS="fuzz_compile fuzz_asm fuzz_vm fuzz_scene"
+COMMON_FLAGS="-rss_limit_mb=2048 -timeout=10 -print_final_stats=1"
+
+max_len() {
+  case "$1" in
+    fuzz_compile) echo 4096 ;;   # deep nesting beyond that overflows the parser's stack (being fixed)
+    fuzz_asm) echo 8192 ;;
+    fuzz_vm) echo 8192 ;;
+    fuzz_scene) echo 4096 ;;
+    *) echo "unknown target '$1' (one of: $TARGETS)" >&2; exit 2 ;;
+  esac
+}
+
+lock() {
+  # Builds share the machine: one at a time (see README); no lock tool, no lock.
+  if command -v flock >/dev/null; then flock /tmp/hlslc-build.lock "$@"; else "$@"; fi
+}
+
+build() {
+  lock sh -c "CC=clang-19 CXX=clang++-19 cmake -S . -B '$B' -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHLSLC_FUZZ=ON \
+              -DHLSLC_TESTS=OFF >/dev/null && ninja -j${FUZZ_JOBS:-1} -C '$B' fuzz hlslc"
+}
+
+seed() {
+  local S=$B/seeds hlslc=${HLSLC:-$B/bin/hlslc}
+  [ -x "$hlslc" ] || build
+  rm -rf "$S"
+  mkdir -p "$S"/fuzz_compile "$S"/fuzz_asm "$S"/fuzz_vm "$S"/fuzz_scene
+  # HLSL: the samples, the error cases, the cli inputs and every shader section of the execution tests.
+  cp samples/*.fx tests/errors/*.hlsl tests/cli/*.fx "$S"/fuzz_compile/
+  # The runaway-macro case expands 10^7 tokens before X1510: half a second per compilation, a timeout under the
+  # sanitizers at the ~15 compilations the target runs per input.
+  rm -f "$S"/fuzz_compile/x1510_runaway_macro.hlsl
+  python3 - "$S"/fuzz_compile tests/exec/*.shader_test <<'PY'
+import pathlib, sys
+out = pathlib.Path(sys.argv[1])
+for f in sys.argv[2:]:
+    cur, n = None, 0
+    for line in pathlib.Path(f).read_text().splitlines() + ["[end]"]:
+        s = line.strip()
+        if s.startswith("[") and s.endswith("]"):
+            if cur is not None and cur.strip():
+                (out / f"{pathlib.Path(f).stem}_{n:03d}.hlsl").write_text(cur)
+                n += 1
+            cur = "" if s.startswith("[pixel shader") or s.startswith("[vertex shader") else None
+        elif cur is not None:
+            cur += line + "\n"
+PY
+  # Assembly: every golden listing.
+  for f in $(find samples tests -name '*.asm'); do cp "$f" "$S/fuzz_asm/$(echo "$f" | tr / _)"; done
+  # Bytecode: the listings assembled, and every sample entry point compiled at its golden profile.
+  for f in "$S"/fuzz_asm/*.asm; do
+    "$hlslc" asm "$f" -o "$S/fuzz_vm/$(basename "$f" .asm).bin" >/dev/null 2>&1 || true
+  done
+  for f in samples/*.fx; do
+    for p in vs_1_1 vs_2_0 vs_3_0; do "$hlslc" /nologo /T $p /E VS "$f" /Fo "$S/fuzz_vm/$(basename "$f").VS.$p.bin" >/dev/null 2>&1 || true; done
+    for p in ps_1_1 ps_1_4 ps_2_0 ps_3_0; do "$hlslc" /nologo /T $p /E PS "$f" /Fo "$S/fuzz_vm/$(basename "$f").PS.$p.bin" >/dev/null 2>&1 || true; done
+  done
+  for f in "$S"/fuzz_compile/*.hlsl; do
+    for p in ps_2_0 ps_3_0; do "$hlslc" /nologo /T $p /E main "$f" /Fo "$S/fuzz_vm/$(basename "$f" .hlsl).$p.bin" >/dev/null 2>&1 || true; done
+  done
+  # Scenes: the samples' scenes (the harness's work directory holds copies of their effects).
+  cp samples/*.toml "$S"/fuzz_scene/
+  for t in $TARGETS; do echo "$t: $(ls "$S/$t" | wc -l) seeds in $S/$t"; done
+}
+
+regress() {
+  local t fail=0
+  for t in ${@:-$TARGETS}; do
+    [ -x "$B/fuzz/$t" ] || build
+    local files=(tests/fuzz/corpus/$t/*)
+    [ -e "${files[0]}" ] || continue
+    echo "== $t: ${#files[@]} regression inputs"
+    if ! "$B/fuzz/$t" $COMMON_FLAGS -max_len=1000000 "${files[@]}" >"$B/regress-$t.log" 2>&1; then
+      tail -60 "$B/regress-$t.log"
+      echo "FAIL: $t crashes on its regression corpus (log: $B/regress-$t.log)" >&2
+      fail=1
+    fi
+  done
+  return $fail
+}
+
+run() {
+  local t=$1 secs=${2:-60}
+  max_len "$t" >/dev/null
+  [ -x "$B/fuzz/$t" ] || build
+  mkdir -p "$B/corpus/$t" "$B/artifacts/$t" "$B/seeds/$t"
+  local dirs=("$B/corpus/$t" "$B/seeds/$t")
+  [ -d "tests/fuzz/corpus/$t" ] && dirs+=("tests/fuzz/corpus/$t")
+  local dict=()
+  [ -f "tests/fuzz/$t.dict" ] && dict=(-dict="tests/fuzz/$t.dict")
+  echo "== $t for ${secs}s (corpus $B/corpus/$t, crashes in $B/artifacts/$t/)"
+  nice -n 19 "$B/fuzz/$t" $COMMON_FLAGS -max_len="$(max_len "$t")" -max_total_time="$secs" \
+    -artifact_prefix="$B/artifacts/$t/" "${dict[@]}" ${FUZZ_FLAGS:-} "${dirs[@]}"
+}
+
+minimize() {
+  local t=$1 crash=$2
+  mkdir -p "$B/artifacts/$t"
+  nice -n 19 "$B/fuzz/$t" -minimize_crash=1 -runs=20000 -timeout=10 -rss_limit_mb=2048 \
+    -exact_artifact_path="$B/artifacts/$t/minimized-$(basename "$crash")" "$crash" || true
+  echo "minimized: $B/artifacts/$t/minimized-$(basename "$crash")"
+}
+
+ci() {
+  local secs=${1:-20} t fail=0
+  build
+  seed >/dev/null
+  regress || fail=1
+  for t in $TARGETS; do
+    if ! run "$t" "$secs" >"$B/ci-$t.log" 2>&1; then
+      tail -60 "$B/ci-$t.log"
+      echo "FAIL: $t found a crash in ${secs}s: $(ls "$B/artifacts/$t/" | tr '\n' ' ')" >&2
+      fail=1
+    else
+      grep -E '^stat::number_of_executed_units|^Done' "$B/ci-$t.log" | tr '\n' ' '; echo "($t)"
+    fi
+  done
+  return $fail
+}
+
+cmd=${1:-}
+shift || true
+case "$cmd" in
+  build) build ;;
+  seed) seed ;;
+  regress) regress "$@" ;;
+  run) [ $# -ge 1 ] || { echo "usage: scripts/fuzz.sh run <target> <seconds>" >&2; exit 2; }; run "$@" ;;
+  minimize) [ $# -eq 2 ] || { echo "usage: scripts/fuzz.sh minimize <target> <crash-file>" >&2; exit 2; }; minimize "$@" ;;
+  ci) ci "$@" ;;
+  *) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
+esac

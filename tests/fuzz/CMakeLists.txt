@@ -1,0 +1,15 @@
+# libFuzzer targets (docs/fuzzing.md). Only with -DHLSLC_FUZZ=ON and clang: the top-level CMakeLists.txt then
+# compiles every library with -fsanitize=fuzzer-no-link,address,undefined; the targets link with -fsanitize=fuzzer.
+set(HLSLC_FUZZ_TARGETS fuzz_compile fuzz_asm fuzz_vm fuzz_scene)
+foreach(t ${HLSLC_FUZZ_TARGETS})
+  add_executable(${t} ${t}.cpp)
+  target_compile_options(${t} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${t} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${t} PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${t} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
+endforeach()
+target_link_libraries(fuzz_compile PRIVATE hlslc_driver hlslc_vm)
+target_link_libraries(fuzz_asm PRIVATE hlslc_vm hlslc_isa)
+target_link_libraries(fuzz_vm PRIVATE hlslc_vm hlslc_isa)
+target_link_libraries(fuzz_scene PRIVATE hlslc_scene)
+add_custom_target(fuzz DEPENDS ${HLSLC_FUZZ_TARGETS})

@@ -1,0 +1,3 @@
+samplerCUBE e;
+float4 k;
+float4 main() : COLOR { return texCUBE(e, k.xyz); }

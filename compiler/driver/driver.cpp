@@ -58,6 +58,12 @@ bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, cons
   return out.fits;
 }
 
+// The profile a target name compiles for: /Gec upgrades ps_1_x to ps_2_0 as fxc's backwards-compatibility mode does.
+const profiles::Profile* FindTarget(const CompileOptions& opt, const std::string& name) {
+  std::string n = opt.upgradePs1x && name.rfind("ps_1_", 0) == 0 ? std::string("ps_2_0") : name;
+  return opt.profileFor ? opt.profileFor(n) : profiles::FindProfile(n);
+}
+
 bool IEquals(const std::string& a, const char* b) {
   std::string x;
   for (char c : a) x += char(std::tolower(static_cast<unsigned char>(c)));
@@ -73,10 +79,11 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
   ppo.includeDirs = opt.includeDirs;
   ppo.defines = opt.defines;
   ppo.readFile = opt.readFile;
+  if (opt.traceIncludes) ppo.includeTrace = &result.includeTrace;
   Preprocessor pp(sm, diags, ppo);
   std::vector<Token> tokens = pp.Run(opt.file, source);
   if (opt.preprocessOnly) {
-    result.preprocessed = Preprocessor::ToText(tokens);
+    result.preprocessed = Preprocessor::ToText(tokens, sm);
     result.ok = !diags.HasErrors();
     return result;
   }
@@ -106,7 +113,7 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
       for (const ast::Pass& p : t.passes)
         for (const ast::StateAssign& s : p.states) {
           if (!s.isCompile) continue;
-          const profiles::Profile* prof = opt.profileFor ? opt.profileFor(s.profile) : profiles::FindProfile(s.profile);
+          const profiles::Profile* prof = FindTarget(opt, s.profile);
           bool vs = IEquals(s.name, "vertexshader"), ps = IEquals(s.name, "pixelshader");
           if (!prof) {
             diags.Error(s.profileLoc, 3000, fmt::format("syntax error: unexpected token '{}': not a shader profile", s.profile));
@@ -131,7 +138,7 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
     result.ok = !diags.HasErrors();
     return result;
   }
-  const profiles::Profile* prof = opt.profileFor ? opt.profileFor(opt.target) : profiles::FindProfile(opt.target);
+  const profiles::Profile* prof = FindTarget(opt, opt.target);
   if (!prof) {
     diags.Error(none, 9003, fmt::format("unknown target profile '{}'", opt.target));
     return result;

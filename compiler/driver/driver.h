@@ -24,6 +24,9 @@ struct CompileOptions {
   bool preprocessOnly = false;  // /P
   bool traceIr = false;         // --dump-ir
   bool partialPrecision = false;  // /Gpp: _pp on every pixel shader instruction
+  bool stripReflection = false;   // /Qstrip_reflect: no constant table (CTAB) in the bytecode
+  bool upgradePs1x = false;       // /Gec: ps_1_x targets compile as ps_2_0 (fxc's backwards-compatibility mode)
+  bool traceIncludes = false;     // /Vi: CompileResult::includeTrace lists every #include
   std::string commandLine;      // echoed in the listing header
   std::function<std::optional<std::string>(const std::string&)> readFile;
   // Profile lookup (fit --caps passes the device's view of each profile); default profiles::FindProfile.
@@ -48,6 +51,7 @@ struct CompileResult {
   std::vector<ShaderResult> shaders;
   std::string preprocessed;
   std::string irTrace;
+  std::string includeTrace;  // /Vi
   // Global parameters that carry a semantic (float4x4 m : WORLDVIEWPROJECTION), for automatic binding.
   std::vector<std::pair<std::string, std::string>> parameterSemantics;
   // sampler S = sampler_state { Texture = <T>; MinFilter = Linear; ... }: state names and values as written.

@@ -24,14 +24,17 @@ struct Target {
   isa::ShaderType stage;
 };
 
-// The shaders an effect compiles (technique/pass order, each entry and stage once).
-std::vector<Target> EffectTargets(const std::string& source, const CompileOptions& opt) {
+// The shaders an effect compiles (technique/pass order, each entry and stage once); `functions` gets the names
+// of the functions the file defines.
+std::vector<Target> EffectTargets(const std::string& source, const CompileOptions& opt,
+                                  std::vector<std::string>& functions) {
   SourceManager sm;
   DiagEngine diags(sm);
   PreprocessOptions ppo{opt.includeDirs, opt.defines, opt.readFile};
   Preprocessor pp(sm, diags, ppo);
   auto tokens = pp.Run(opt.file, source);
   ast::TranslationUnit unit = Parse(tokens, diags);
+  for (const ast::FuncDecl& f : unit.funcs) functions.push_back(f.name);
   std::vector<Target> out;
   for (const ast::Technique& t : unit.techniques)
     for (const ast::Pass& p : t.passes)
@@ -54,9 +57,20 @@ bool SemanticsFit(const std::string& source, CompileOptions opt, const std::stri
   opt.target = profile;
   SourceManager sm;
   DiagEngine diags(sm);
-  Compile(source, opt, sm, diags);
+  CompileResult r = Compile(source, opt, sm, diags);
   for (const Diagnostic& d : diags.All())
     if (d.severity == Severity::Error && (d.code == 4502 || d.code == 3502 || d.code == 3503)) return false;
+  // A vertex shader writes a position: an entry whose semantics fit vs_3_0 but that outputs no POSITION is a
+  // pixel shader (float4 main(float2 uv : TEXCOORD0) : COLOR reads well as either).
+  if (profile.rfind("vs_", 0) == 0 && !r.shaders.empty()) {
+    isa::DecodeError de;
+    auto prog = isa::Decode(r.shaders[0].tokens, de);
+    if (!prog) return true;
+    for (const isa::Instruction& in : prog->code)
+      if (in.op == isa::Opcode::Dcl && in.dst.type == isa::RegType::Output && in.usage == isa::DclUsage::Position)
+        return true;
+    return false;
+  }
   return true;
 }
 
@@ -64,10 +78,22 @@ bool SemanticsFit(const std::string& source, CompileOptions opt, const std::stri
 
 std::vector<FitEntry> Fit(const std::string& source, const FitOptions& fo, std::string& error) {
   std::vector<Target> targets;
-  if (fo.entry.empty()) {
-    targets = EffectTargets(source, fo.compile);
+  std::vector<std::string> functions;
+  std::vector<Target> effect = EffectTargets(source, fo.compile, functions);
+  auto defined = [&](const std::string& name) {
+    return std::find(functions.begin(), functions.end(), name) != functions.end();
+  };
+  std::string entry = fo.entry;
+  // A plain HLSL file without techniques: its `main`, as for compiling.
+  if (entry.empty() && effect.empty() && defined("main")) entry = "main";
+  if (!entry.empty() && !defined(entry)) {
+    error = fmt::format("error X3501: '{}': entrypoint not found", entry);
+    return {};
+  }
+  if (entry.empty()) {
+    targets = effect;
     if (targets.empty()) {
-      error = "the file has no technique with a compiled shader; name the entry point with -E";
+      error = "error X3501: the file has no technique with a compiled shader and no 'main'; name the entry point with -E";
       return {};
     }
   } else {
@@ -76,7 +102,7 @@ std::vector<FitEntry> Fit(const std::string& source, const FitOptions& fo, std::
       stages.push_back(*fo.stage);
     } else {
       CompileOptions o = fo.compile;
-      o.entry = fo.entry;
+      o.entry = entry;
       if (SemanticsFit(source, o, "vs_3_0")) stages.push_back(isa::ShaderType::Vertex);
       if (SemanticsFit(source, o, "ps_3_0")) stages.push_back(isa::ShaderType::Pixel);
       if (stages.empty()) {
@@ -84,7 +110,8 @@ std::vector<FitEntry> Fit(const std::string& source, const FitOptions& fo, std::
         stages.push_back(isa::ShaderType::Pixel);
       }
     }
-    for (auto st : stages) targets.push_back({fo.entry, fo.entry, st});
+    for (auto st : stages)
+      targets.push_back({st == isa::ShaderType::Vertex ? "vertex shader" : "pixel shader", entry, st});
   }
   // Profiles as the device sees them (caps), kept alive for the rows.
   std::deque<profiles::Profile> view;

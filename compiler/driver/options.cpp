@@ -92,8 +92,10 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
   std::vector<std::string> args = ExpandResponseFiles(rawArgs, cl.errors);
   // Options with a value; the value may be glued (/Tps_2_0) or follow as the next argument.
   static const char* kValued[] = {"Fo", "Fc", "Fh", "Vn", "Fe", "P", "T", "E", "D", "I"};
-  static const char* kFlags[] = {"Zpr", "Zpc", "Gpp", "Od", "O0", "O1", "O2", "O3", "WX", "nologo", "Zi", "Vd",
-                                 "Gfa", "Gfp", "Gec", "Ges", "Gis", "Op", "Ni", "No", "Cc", "LD", "?"};
+  static const char* kFlags[] = {"Zpr", "Zpc", "Gpp", "Od", "O0", "O1", "O2", "O3", "WX", "nologo", "Ni", "Gec",
+                                 "Gfa", "Gfp", "Vi", "Qstrip_reflect", "Qstrip_debug", "?",
+                                 // accepted for fxc compatibility, without effect (a warning says so)
+                                 "Zi", "Vd", "Ges", "Gis", "Op", "No", "Cc", "LD", "Qstrip_priv"};
   bool endOfOptions = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -134,6 +136,30 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
         else if (s == "nologo") cl.nologo = true;
         else if (s == "Gpp") cl.compile.partialPrecision = true;
         else if (s == "?") cl.help = true;
+        else if (s == "Ni") cl.numberInstructions = true;
+        else if (s == "Gec") cl.compile.upgradePs1x = true;
+        else if (s == "Vi") cl.compile.traceIncludes = true;
+        else if (s == "Qstrip_reflect") cl.compile.stripReflection = true;
+        else if (s == "Qstrip_debug") {
+          // hlslc writes no debug information, so there is nothing to strip
+        } else if (s == "Gfa" || s == "Gfp") {
+          // hlslc flattens and unrolls all flow control today: /Gfa is its behaviour, /Gfp cannot be honoured
+          if (s == "Gfp")
+            cl.warnings.push_back("option '/Gfp' (prefer flow control) has no effect: hlslc flattens all flow control");
+        } else {
+          static const std::pair<const char*, const char*> kWhy[] = {
+              {"Zi", "hlslc writes no debug information"},
+              {"Vd", "hlslc always validates its output"},
+              {"Ges", "hlslc has no separate strict mode"},
+              {"Gis", "hlslc has no separate IEEE strictness mode"},
+              {"Op", "hlslc generates no preshaders"},
+              {"No", "instruction byte offsets are not printed"},
+              {"Cc", "the listing is plain text"},
+              {"LD", "there is no D3DX DLL to choose"},
+              {"Qstrip_priv", "hlslc writes no private data"}};
+          for (auto& [o, why] : kWhy)
+            if (s == o) cl.warnings.push_back(fmt::format("option '{}' has no effect: {}", a, why));
+        }
       }
       for (const char* v : kValued) {
         if (matched) break;
@@ -156,6 +182,7 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
         }
         matched = true;
         if (name == "Fo") cl.objectFile = value;
+        else if (name == "Fe") cl.errorFile = value;
         else if (name == "Fc") cl.listingFile = value;
         else if (name == "Fh") cl.headerFile = value;
         else if (name == "Vn") cl.variableName = value;
@@ -173,11 +200,13 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
         break;
       }
       if (matched) continue;
-      if (a[0] == '-') {
+      // '/' + unknown: a path when it has more than one component or names an existing file (/x.fx), else an
+      // unknown option (/Qfoo, /Fx), which is an error rather than a second input file.
+      bool path = a[0] == '/' && (body.find('/') != std::string::npos || std::ifstream(a).good());
+      if (!path) {
         cl.errors.push_back(fmt::format("unknown option '{}'", a));
         continue;
       }
-      // '/' + unknown: a path
     }
     if (!cl.input.empty()) {
       cl.errors.push_back(fmt::format("more than one input file ('{}' and '{}')", cl.input, a));

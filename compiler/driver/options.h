@@ -13,6 +13,9 @@ struct CommandLine {
   CompileOptions compile;
   std::string input;
   std::string objectFile, listingFile, headerFile, variableName, preprocessFile;
+  std::string errorFile;           // /Fe: the diagnostics are also written here
+  bool numberInstructions = false; // /Ni: instruction numbers in the listing
+  std::vector<std::string> warnings;  // fxc options that hlslc accepts without effect, one line each
   bool nologo = false, help = false, version = false;
   DiagFormat diagFormat = DiagFormat::Fxc;
   std::string color = "auto";  // auto, always, never

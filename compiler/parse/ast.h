@@ -29,6 +29,7 @@ struct Expr {
   double fval = 0;   // FloatLit
   long long ival = 0;  // IntLit, BoolLit
   bool halfLit = false;
+  uint32_t height = 1;        // levels in this subtree (the parser bounds it: kMaxExprHeight)
   std::vector<ExprPtr> args;  // operands / call arguments / list elements
 };
 

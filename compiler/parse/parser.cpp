@@ -11,6 +11,7 @@
 
 #include <cctype>
 #include <map>
+#include <optional>
 #include <set>
 
 namespace hlslc {
@@ -47,6 +48,12 @@ bool IEquals(const std::string& a, const char* b) {
 
 struct ParseError {};
 
+// Limits that keep every later stage's recursion bounded (and the stack safe): fxc has limits of its own; these
+// are hlslc's, reported as X3095 at the construct that crosses them.
+constexpr int kMaxNesting = 256;          // parentheses, unary operators, calls, casts, initializer lists
+constexpr int kMaxStmtNesting = 256;      // blocks and if/for/while/do bodies, else-if chains
+constexpr uint32_t kMaxExprHeight = 1024;  // levels of one expression tree (a chain a+b+c+... of N terms is N)
+
 class Parser {
  public:
   Parser(const std::vector<Token>& toks, DiagEngine& diags) : t_(toks), diags_(diags) {}
@@ -62,6 +69,29 @@ class Parser {
   }
 
  private:
+  // ---- limits ----
+  // Past a limit the parser reports X3095 once and stops: the rest of the input is skipped (pos_ = end), so
+  // every caller unwinds at once and nothing deeper is ever built.
+  void TooDeep(const SourceLoc& loc, const char* what, int limit) {
+    if (!stopped_) diags_.Error(loc, 3095, fmt::format("{} nested too deeply (more than {} levels)", what, limit));
+    stopped_ = true;
+    pos_ = t_.size() - 1;
+  }
+  struct Nest {
+    Parser& p;
+    int& depth;
+    bool ok;
+    Nest(Parser& parser, int& d, int limit, const char* what) : p(parser), depth(d), ok(++d <= limit) {
+      if (!ok) p.TooDeep(p.Peek().loc, what, limit);
+    }
+    ~Nest() { --depth; }
+  };
+  void Add(Expr& parent, ExprPtr child) {
+    if (child->height + 1 > parent.height) parent.height = child->height + 1;
+    if (parent.height > kMaxExprHeight) TooDeep(parent.loc, "expression", int(kMaxExprHeight));
+    parent.args.push_back(std::move(child));
+  }
+
   // ---- token helpers ----
   const Token& Peek(size_t k = 0) const { return t_[std::min(pos_ + k, t_.size() - 1)]; }
   bool AtEnd() const { return Peek().kind == TokenKind::End; }
@@ -80,7 +110,7 @@ class Parser {
   }
   bool Unexpected() {
     const Token& tok = Peek();
-    if (!reported_) {
+    if (!reported_ && !stopped_) {
       if (tok.kind == TokenKind::End)
         diags_.Error(tok.loc, 3000, "syntax error: unexpected end of file");
       else
@@ -545,6 +575,8 @@ class Parser {
   }
 
   StmtPtr Statement() {
+    Nest nest(*this, stmtDepth_, kMaxStmtNesting, "statements");
+    if (!nest.ok) return nullptr;
     HandlePragmas();
     auto s = std::make_unique<Stmt>();
     s->loc = Peek().loc;
@@ -670,12 +702,14 @@ class Parser {
     return a;
   }
   ExprPtr InitList() {
+    Nest nest(*this, exprDepth_, kMaxNesting, "initializer list");
+    if (!nest.ok) return nullptr;
     auto e = Make(ExprKind::InitList, Peek().loc);
     Expect("{");
     while (!Is("}") && !AtEnd()) {
       auto el = Is("{") ? InitList() : Assignment();
       if (!el) return nullptr;
-      e->args.push_back(std::move(el));
+      Add(*e, std::move(el));
       if (!Accept(",")) break;
     }
     e->loc = Span(e->loc, Peek().loc);
@@ -689,13 +723,15 @@ class Parser {
       auto rhs = Assignment();
       if (!rhs) return nullptr;
       auto c = Make(ExprKind::Binary, loc, ",");
-      c->args.push_back(std::move(e));
-      c->args.push_back(std::move(rhs));
+      Add(*c, std::move(e));
+      Add(*c, std::move(rhs));
       e = std::move(c);
     }
     return e;
   }
   ExprPtr Assignment() {
+    Nest nest(*this, exprDepth_, kMaxNesting, "expression");
+    if (!nest.ok) return nullptr;
     auto lhs = Conditional();
     if (!lhs) return nullptr;
     static const char* kOps[] = {"=", "+=", "-=", "*=", "/=", "%=", "&=", "|=", "^=", "<<=", ">>="};
@@ -706,8 +742,8 @@ class Parser {
         if (!rhs) return nullptr;
         auto e = Make(ExprKind::Assign, Span(lhs->loc, rhs->loc), op);
         (void)loc;
-        e->args.push_back(std::move(lhs));
-        e->args.push_back(std::move(rhs));
+        Add(*e, std::move(lhs));
+        Add(*e, std::move(rhs));
         return e;
       }
     }
@@ -723,9 +759,9 @@ class Parser {
     if (!b) return nullptr;
     auto e = Make(ExprKind::Ternary, Span(c->loc, b->loc));
     (void)loc;
-    e->args.push_back(std::move(c));
-    e->args.push_back(std::move(a));
-    e->args.push_back(std::move(b));
+    Add(*e, std::move(c));
+    Add(*e, std::move(a));
+    Add(*e, std::move(b));
     return e;
   }
   static int Prec(const Token& tok) {
@@ -747,20 +783,26 @@ class Parser {
       auto rhs = Binary(p + 1);
       if (!rhs) return nullptr;
       auto e = Make(ExprKind::Binary, Span(lhs->loc, rhs->loc), op.text);
-      e->args.push_back(std::move(lhs));
-      e->args.push_back(std::move(rhs));
+      Add(*e, std::move(lhs));
+      Add(*e, std::move(rhs));
       lhs = std::move(e);
     }
     return lhs;
   }
   ExprPtr Unary() {
     const Token& tok = Peek();
+    // Prefix operators and casts recurse here (parentheses are counted in Assignment).
+    std::optional<Nest> nest;
+    if (tok.Is("-") || tok.Is("+") || tok.Is("!") || tok.Is("~") || tok.Is("++") || tok.Is("--")) {
+      nest.emplace(*this, exprDepth_, kMaxNesting, "expression");
+      if (!nest->ok) return nullptr;
+    }
     if (tok.Is("-") || tok.Is("+") || tok.Is("!") || tok.Is("~")) {
       SourceLoc loc = Advance().loc;
       auto operand = Unary();
       if (!operand) return nullptr;
       auto e = Make(ExprKind::Unary, Span(loc, operand->loc), tok.text);
-      e->args.push_back(std::move(operand));
+      Add(*e, std::move(operand));
       return e;
     }
     if (tok.Is("++") || tok.Is("--")) {
@@ -769,7 +811,7 @@ class Parser {
       auto operand = Unary();
       if (!operand) return nullptr;
       auto e = Make(ExprKind::PreIncDec, Span(loc, operand->loc), op);
-      e->args.push_back(std::move(operand));
+      Add(*e, std::move(operand));
       return e;
     }
     // cast: '(' type ')' unary
@@ -777,6 +819,8 @@ class Parser {
       size_t k = 1;
       while (IsModifier(Peek(k))) ++k;
       if (IsTypeName(Peek(k)) && (Peek(k + 1).Is(")") || Peek(k + 1).Is("<") || Peek(k + 1).Is("["))) {
+        nest.emplace(*this, exprDepth_, kMaxNesting, "expression");
+        if (!nest->ok) return nullptr;
         SourceLoc loc = Advance().loc;
         Modifiers();
         std::string typeName;
@@ -789,7 +833,7 @@ class Parser {
         auto operand = Unary();
         if (!operand) return nullptr;
         auto e = Make(ExprKind::Cast, Span(loc, operand->loc), typeName);
-        e->args.push_back(std::move(operand));
+        Add(*e, std::move(operand));
         return e;
       }
     }
@@ -803,7 +847,7 @@ class Parser {
         if (Peek().kind != TokenKind::Identifier) return Unexpected(), nullptr;
         const Token& m = Advance();
         auto x = Make(ExprKind::Member, Span(e->loc, m.loc), m.text);
-        x->args.push_back(std::move(e));
+        Add(*x, std::move(e));
         e = std::move(x);
       } else if (Is("[")) {
         Advance();
@@ -812,13 +856,13 @@ class Parser {
         SourceLoc close = Peek().loc;
         if (!Expect("]")) return nullptr;
         auto x = Make(ExprKind::Index, Span(e->loc, close));
-        x->args.push_back(std::move(e));
-        x->args.push_back(std::move(idx));
+        Add(*x, std::move(e));
+        Add(*x, std::move(idx));
         e = std::move(x);
       } else if (Is("++") || Is("--")) {
         const Token& op = Advance();
         auto x = Make(ExprKind::PostIncDec, Span(e->loc, op.loc), op.text);
-        x->args.push_back(std::move(e));
+        Add(*x, std::move(e));
         e = std::move(x);
       } else {
         break;
@@ -832,7 +876,7 @@ class Parser {
       do {
         auto a = Assignment();
         if (!a) return false;
-        call.args.push_back(std::move(a));
+        Add(call, std::move(a));
       } while (Accept(","));
     }
     call.loc = Span(call.loc, Peek().loc);
@@ -901,6 +945,8 @@ class Parser {
   DiagEngine& diags_;
   size_t pos_ = 0;
   bool reported_ = false;
+  bool stopped_ = false;  // a limit was crossed: no more diagnostics, no more parsing
+  int exprDepth_ = 0, stmtDepth_ = 0;
   bool rowMajor_ = false;
   std::set<std::string> structs_;
   std::map<std::string, std::string> typedefs_;

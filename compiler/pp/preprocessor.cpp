@@ -212,6 +212,10 @@ void Preprocessor::Directive(std::vector<Token>& line, const std::string& path, 
     for (const std::string& cand : candidates) {
       if (!options_.readFile) break;
       auto text = options_.readFile(cand);
+      if (options_.includeTrace)
+        *options_.includeTrace += fmt::format("{}({}): #include {}{}{} -> {}{}\n", sm_.Name(loc.file), loc.line,
+                                              angled ? '<' : '"', file, angled ? '>' : '"', cand,
+                                              text ? "" : " (not found)");
       if (!text) continue;
       if (std::find(includeStack_.begin(), includeStack_.end(), cand) != includeStack_.end()) {
         diags_.Error(loc, 1508, fmt::format("recursive #include of '{}'", file));
@@ -233,8 +237,15 @@ void Preprocessor::Directive(std::vector<Token>& line, const std::string& path, 
     int n = std::atoi(arg[0].text.c_str());
     // The line after the directive gets number n.
     lineDelta_ = n - int(loc.physLine) - 1;
-    if (arg.size() > 1 && arg[1].kind == TokenKind::String && arg[1].text.size() >= 2)
-      presumedFile_ = sm_.AddName(arg[1].text.substr(1, arg[1].text.size() - 2));
+    if (arg.size() > 1 && arg[1].kind == TokenKind::String && arg[1].text.size() >= 2) {
+      // The name is a string literal: \\ and \" are escapes (as ToText writes them).
+      std::string body = arg[1].text.substr(1, arg[1].text.size() - 2), fileName;
+      for (size_t k = 0; k < body.size(); ++k) {
+        if (body[k] == '\\' && k + 1 < body.size() && (body[k + 1] == '\\' || body[k + 1] == '"')) ++k;
+        fileName += body[k];
+      }
+      presumedFile_ = sm_.AddName(fileName);
+    }
     return;
   }
   if (name == "error") {
@@ -396,10 +407,24 @@ std::vector<Token> Preprocessor::Expand(const std::vector<Token>& in, std::vecto
 namespace {
 
 struct CondParser {
+  static constexpr int kMaxDepth = 256;  // parentheses, unary operators and ?: in one #if (X1511 past it)
   const std::vector<Token>& t;
   size_t i = 0;
   bool error = false;
+  bool tooDeep = false;
+  int depth = 0;
   std::string message;
+
+  struct Level {
+    CondParser& p;
+    explicit Level(CondParser& parser) : p(parser) {
+      if (++p.depth > kMaxDepth && !p.error) {
+        p.error = p.tooDeep = true;
+        p.message = fmt::format("#if expression nested too deeply (more than {} levels)", kMaxDepth);
+      }
+    }
+    ~Level() { --p.depth; }
+  };
 
   const Token* Peek() { return i < t.size() ? &t[i] : nullptr; }
   bool Accept(const char* p) {
@@ -410,6 +435,8 @@ struct CondParser {
     return false;
   }
   long long Primary() {
+    Level level(*this);
+    if (error) return 0;
     const Token* k = Peek();
     if (!k) {
       error = true;
@@ -418,7 +445,7 @@ struct CondParser {
     }
     if (Accept("(")) {
       long long v = Expr(0);
-      if (!Accept(")")) {
+      if (!error && !Accept(")")) {
         error = true;
         message = "missing ')' in #if expression";
       }
@@ -445,6 +472,8 @@ struct CondParser {
     return -1;
   }
   long long Expr(int minPrec) {
+    Level level(*this);
+    if (error) return 0;
     long long lhs = Primary();
     while (!error) {
       const Token* k = Peek();
@@ -533,14 +562,22 @@ bool Preprocessor::EvalCondition(std::vector<Token> line, const SourceLoc& loc) 
     p.message = fmt::format("unexpected token '{}' in #if expression", expanded[p.i].text);
   }
   if (p.error) {
-    diags_.Error(loc, 1009, p.message);
+    diags_.Error(loc, p.tooDeep ? 1511 : 1009, p.message);
     return false;
   }
   return v != 0;
 }
 
-std::string Preprocessor::ToText(const std::vector<Token>& tokens) {
+std::string Preprocessor::ToText(const std::vector<Token>& tokens, const SourceManager& sm) {
   std::string out;
+  auto quoted = [&](uint32_t file) {
+    std::string q = "\"";
+    for (char c : sm.Name(file)) {
+      if (c == '"' || c == '\\') q += '\\';
+      q += c;
+    }
+    return q + "\"";
+  };
   uint32_t line = 0, file = UINT32_MAX;
   for (const Token& t : tokens) {
     if (t.kind == TokenKind::End) break;
@@ -550,7 +587,8 @@ std::string Preprocessor::ToText(const std::vector<Token>& tokens) {
     }
     if (t.loc.file != file || t.loc.line != line) {
       if (!out.empty()) out += "\n";
-      if (t.loc.file != file || t.loc.line < line || t.loc.line > line + 8) out += fmt::format("#line {}\n", t.loc.line);
+      if (t.loc.file != file) out += fmt::format("#line {} {}\n", t.loc.line, quoted(t.loc.file));
+      else if (t.loc.line < line || t.loc.line > line + 8) out += fmt::format("#line {}\n", t.loc.line);
       else
         for (uint32_t l = line + 1; l < t.loc.line; ++l) out += "\n";
       file = t.loc.file;

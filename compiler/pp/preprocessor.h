@@ -16,6 +16,8 @@ struct PreprocessOptions {
   std::vector<std::pair<std::string, std::string>> defines;  // /D name=value
   // Reads a file; returns nullopt when it cannot be opened. Injected so tests need no file system.
   std::function<std::optional<std::string>(const std::string&)> readFile;
+  // /Vi: every #include as it is resolved, one line each ("file(line): #include "x.fxh" -> dir/x.fxh").
+  std::string* includeTrace = nullptr;
 };
 
 class Preprocessor {
@@ -24,8 +26,8 @@ class Preprocessor {
   // Preprocesses the main file (already read). Pragmas that matter to the parser (pack_matrix) stay in the
   // stream as TokenKind::Pragma tokens.
   std::vector<Token> Run(const std::string& path, const std::string& text);
-  // Text form for /P.
-  static std::string ToText(const std::vector<Token>& tokens);
+  // /P output: the tokens as text, with `#line N "file"` where the file changes and `#line N` where lines jump.
+  static std::string ToText(const std::vector<Token>& tokens, const SourceManager& sm);
 
  private:
   struct Macro {

@@ -33,38 +33,97 @@ std::string SourceManager::LineText(uint32_t physFile, uint32_t line) const {
   return s;
 }
 
-void DiagEngine::Error(const SourceLoc& loc, int code, std::string message) {
-  // The same error at the same place is reported once (inlined functions would otherwise repeat it).
+void DiagEngine::Add(Severity sev, const SourceLoc& loc, int code, std::string message) {
+  if (stopped_) {
+    if (sev == Severity::Error) ++errors_;
+    return;
+  }
+  // The same diagnostic at the same place is reported once (inlined functions would otherwise repeat it).
   uint64_t key = (uint64_t(loc.file) << 48) ^ (uint64_t(loc.line) << 20) ^ loc.col;
   if (!seen_.insert({key, code}).second) return;
-  diags_.push_back({Severity::Error, code, loc, std::move(message)});
-  ++errors_;
+  if (sev == Severity::Warning && ++warnings_ > kMaxWarnings) return;  // the rest of the warnings are dropped
+  diags_.push_back({sev, code, loc, Printable(message)});
+  if (sev == Severity::Error && ++errors_ >= kMaxErrors) {
+    diags_.push_back({Severity::Error, 9004, loc,
+                      fmt::format("too many errors ({}); compilation stopped", kMaxErrors)});
+    stopped_ = true;
+  }
+}
+
+void DiagEngine::Error(const SourceLoc& loc, int code, std::string message) {
+  Add(Severity::Error, loc, code, std::move(message));
 }
 
 void DiagEngine::Warning(const SourceLoc& loc, int code, std::string message) {
   if (disabled_.count(code)) return;
-  uint64_t key = (uint64_t(loc.file) << 48) ^ (uint64_t(loc.line) << 20) ^ loc.col;
-  if (!seen_.insert({key, code}).second) return;
-  if (werror_) {
-    diags_.push_back({Severity::Error, code, loc, std::move(message)});
-    ++errors_;
-    return;
-  }
-  diags_.push_back({Severity::Warning, code, loc, std::move(message)});
+  Add(werror_ ? Severity::Error : Severity::Warning, loc, code, std::move(message));
 }
+
+std::string Printable(const std::string& s) {
+  std::string out;
+  out.reserve(s.size());
+  for (char c : s) {
+    unsigned char u = static_cast<unsigned char>(c);
+    if ((u < 0x20 && c != '\t') || u == 0x7f) out += fmt::format("\\x{:02x}", int(u));
+    else out += c;
+  }
+  return out;
+}
+
+namespace {
+
+// Length of the well-formed UTF-8 sequence at s[i] (RFC 3629: no overlongs, no surrogates, <= U+10FFFF), or 0.
+size_t Utf8Length(const std::string& s, size_t i) {
+  auto b = [&](size_t k) { return k < s.size() ? static_cast<unsigned char>(s[k]) : 0u; };
+  unsigned c = b(i);
+  auto cont = [&](size_t k) { return (b(k) & 0xC0u) == 0x80u; };
+  if (c < 0x80) return 1;
+  if (c >= 0xC2 && c <= 0xDF) return cont(i + 1) ? 2 : 0;
+  if (c >= 0xE0 && c <= 0xEF) {
+    unsigned c1 = b(i + 1);
+    if (c == 0xE0 && c1 < 0xA0) return 0;
+    if (c == 0xED && c1 > 0x9F) return 0;
+    return cont(i + 1) && cont(i + 2) ? 3 : 0;
+  }
+  if (c >= 0xF0 && c <= 0xF4) {
+    unsigned c1 = b(i + 1);
+    if (c == 0xF0 && c1 < 0x90) return 0;
+    if (c == 0xF4 && c1 > 0x8F) return 0;
+    return cont(i + 1) && cont(i + 2) && cont(i + 3) ? 4 : 0;
+  }
+  return 0;
+}
+
+}  // namespace
 
 std::string JsonEscape(const std::string& s) {
   std::string out;
-  for (char c : s) {
+  out.reserve(s.size() + 2);
+  for (size_t i = 0; i < s.size();) {
+    char c = s[i];
+    unsigned char u = static_cast<unsigned char>(c);
+    if (u >= 0x80) {
+      size_t n = Utf8Length(s, i);
+      if (n == 0) {
+        out += "\\ufffd";
+        ++i;
+      } else {
+        out.append(s, i, n);
+        i += n;
+      }
+      continue;
+    }
     switch (c) {
       case '"': out += "\\\""; break;
       case '\\': out += "\\\\"; break;
       case '\n': out += "\\n"; break;
       case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
       default:
-        if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\u{:04x}", int(c));
+        if (u < 0x20 || u == 0x7f) out += fmt::format("\\u{:04x}", int(u));
         else out += c;
     }
+    ++i;
   }
   return out;
 }

@@ -50,8 +50,11 @@ class DiagEngine {
   bool HasErrors() const { return errors_ > 0; }
   int ErrorCount() const { return errors_; }
   const std::vector<Diagnostic>& All() const { return diags_; }
-  // Stop reporting after this many errors (cascades help nobody).
-  bool TooMany() const { return errors_ >= 50; }
+  // Stop reporting after this many errors (cascades help nobody): the parser stops, and any later error or
+  // warning is counted but not kept; one X9004 "too many errors" closes the list. Warnings are capped the same way.
+  static constexpr int kMaxErrors = 50;
+  static constexpr int kMaxWarnings = 100;
+  bool TooMany() const { return errors_ >= kMaxErrors; }
 
   std::string Format(const Diagnostic& d, DiagFormat format, bool color) const;
   std::string FormatAll(DiagFormat format, bool color) const;
@@ -63,8 +66,14 @@ class DiagEngine {
   std::set<int> disabled_;
   bool werror_ = false;
   int errors_ = 0;
+  int warnings_ = 0;
+  bool stopped_ = false;
+  void Add(Severity sev, const SourceLoc& loc, int code, std::string message);
 };
 
+// A JSON string body: quotes, backslashes and control bytes escaped, invalid UTF-8 replaced by U+FFFD.
 std::string JsonEscape(const std::string& s);
+// Control bytes (other than tab) as \xNN, so a diagnostic never prints raw NUL or escape sequences.
+std::string Printable(const std::string& s);
 
 }  // namespace hlslc

@@ -7,6 +7,7 @@
 
 #include "compiler/support/files.h"
 #include "compiler/tool/commands.h"
+#include "profiles/check.h"
 #include "vm/isa/assemble.h"
 #include "vm/isa/isa.h"
 
@@ -19,6 +20,10 @@ std::string Bytes(const std::vector<uint32_t>& tokens) {
 }
 
 int Disasm(const std::vector<std::string>& args) {
+  if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
+    std::printf("usage: hlslc disasm <file.bin>\n  prints the assembly of Direct3D 9 shader bytecode (the /Fc format)\n");
+    return 0;
+  }
   if (args.size() != 1) {
     std::fprintf(stderr, "usage: hlslc disasm <file.bin>\n");
     return 2;
@@ -50,6 +55,12 @@ int Disasm(const std::vector<std::string>& args) {
 int Asm(const std::vector<std::string>& args) {
   std::string in, out;
   for (size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--help" || args[i] == "-h") {
+      std::printf("usage: hlslc asm <file.asm> -o <file.bin>\n"
+                  "  assembles Microsoft shader assembly (vs_1_1 ... ps_3_0) to bytecode; the program must fit the\n"
+                  "  profile its version line names (registers, slots, instruction set), as the profile checker says\n");
+      return 0;
+    }
     if (args[i] == "-o" && i + 1 < args.size()) out = args[++i];
     else if (in.empty()) in = args[i];
     else {
@@ -72,14 +83,26 @@ int Asm(const std::vector<std::string>& args) {
     std::fprintf(stderr, "%s(%d): error: %s\n", in.c_str(), err.line, err.message.c_str());
     return 1;
   }
+  // The program must fit the profile its version token names (fxc's assembler rejects r40 in ps_2_0 too).
+  if (const profiles::Profile* profile = profiles::FindProfile(prog->version.Name())) {
+    profiles::CheckResult check = profiles::Check(*prog, *profile);
+    for (const profiles::Violation& v : check.violations) {
+      if (v.instruction >= 0)
+        std::fprintf(stderr, "%s: error X%d: instruction %d: %s\n", in.c_str(), v.code, v.instruction + 1, v.message.c_str());
+      else
+        std::fprintf(stderr, "%s: error X%d: %s\n", in.c_str(), v.code, v.message.c_str());
+    }
+    if (!check.Fits()) return 1;
+  }
   std::vector<uint32_t> tokens = isa::Encode(*prog);
   isa::DecodeError de;
   if (!isa::Decode(tokens, de)) {
     std::fprintf(stderr, "%s: error: %s\n", in.c_str(), de.message.c_str());
     return 1;
   }
-  if (!WriteFileAtomic(out, Bytes(tokens))) {
-    std::fprintf(stderr, "hlslc: error: cannot write '%s'\n", out.c_str());
+  std::string error;
+  if (!WriteFileAtomic(out, Bytes(tokens), error)) {
+    std::fprintf(stderr, "hlslc: error: %s\n", error.c_str());
     return 1;
   }
   return 0;

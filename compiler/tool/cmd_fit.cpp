@@ -26,6 +26,13 @@ int Fit(const std::vector<std::string>& args) {
       }
       return args[++i];
     };
+    if (a == "--help" || a == "-h") {
+      std::printf("usage: hlslc fit <file.fx|file.hlsl> [-E entry] [--stage vs|ps] [--caps card.toml] [--json] [/I dir] [/D name=value]\n"
+                  "       hlslc fit --profiles [--caps card.toml] [--json] [--sources]\n"
+                  "  for each shader of the effect (or the entry point; default main), every profile of its stage: whether\n"
+                  "  it fits, its slots, registers and constants against the limits, and the first reason it does not fit\n");
+      return 0;
+    }
     if (a == "--json") json = true;
     else if (a == "--profiles") list = true;
     else if (a == "--sources") sources = true;
@@ -81,7 +88,7 @@ int Fit(const std::vector<std::string>& args) {
   std::string error;
   auto entries = driver::Fit(*source, fo, error);
   if (entries.empty()) {
-    std::fprintf(stderr, "%s: error: %s\n", file.c_str(), error.c_str());
+    std::fprintf(stderr, "%s: %s\n", file.c_str(), error.rfind("error", 0) == 0 ? error.c_str() : ("error: " + error).c_str());
     return 1;
   }
   std::fputs(driver::FormatFit(file, entries, fo.caps, json).c_str(), stdout);

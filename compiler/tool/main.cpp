@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -15,6 +16,51 @@
 
 using namespace hlslc;
 using hlslc::tool::Bytes;
+
+namespace {
+
+// /Qstrip_reflect: the bytecode without its constant table (the 'CTAB' comment block after the version token).
+std::vector<uint32_t> StripReflection(const std::vector<uint32_t>& t) {
+  std::vector<uint32_t> out;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (i > 0 && (t[i] & 0xFFFFu) == 0xFFFEu) {
+      size_t n = (t[i] >> 16) & 0x7FFFu;
+      if (n >= 1 && i + n < t.size() && t[i + 1] == 0x42415443u /* 'CTAB' */) {
+        i += n;
+        continue;
+      }
+    }
+    out.push_back(t[i]);
+  }
+  return out;
+}
+
+// /Ni: each instruction line of the listing gets its instruction number as a trailing comment (declarations
+// and the version line are not instructions), so the listing still assembles.
+std::string NumberInstructions(const std::string& listing) {
+  std::string out;
+  int n = 0;
+  bool code = false;
+  size_t pos = 0;
+  while (pos < listing.size()) {
+    size_t end = listing.find('\n', pos);
+    if (end == std::string::npos) end = listing.size();
+    std::string line = listing.substr(pos, end - pos);
+    size_t first = line.find_first_not_of(' ');
+    std::string word = first == std::string::npos ? "" : line.substr(first, line.find(' ', first) - first);
+    bool version = word.size() > 3 && (word.rfind("vs_", 0) == 0 || word.rfind("ps_", 0) == 0) && std::isdigit(static_cast<unsigned char>(word[3]));
+    if (version) code = true;
+    else if (code && first != std::string::npos && line.compare(first, 2, "//") != 0 && word.rfind("dcl", 0) != 0 &&
+             word.rfind("def", 0) != 0)
+      line += fmt::format(" // {}", n++);
+    out += line;
+    if (end < listing.size()) out += '\n';
+    pos = end + 1;
+  }
+  return out;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
@@ -35,6 +81,7 @@ int main(int argc, char** argv) {
   }
   for (const std::string& e : cl.errors) std::fprintf(stderr, "hlslc: error: %s\n", e.c_str());
   if (!cl.errors.empty()) return 2;
+  for (const std::string& w : cl.warnings) std::fprintf(stderr, "hlslc: warning: %s\n", w.c_str());
   if (cl.input.empty()) {
     std::fprintf(stderr, "hlslc: error: no input file (see --help)\n");
     return 2;
@@ -59,26 +106,37 @@ int main(int argc, char** argv) {
   DiagEngine diags(sm);
   driver::CompileResult r = driver::Compile(*source, cl.compile, sm, diags);
   if (!r.irTrace.empty()) std::fputs(r.irTrace.c_str(), stderr);
-  std::string diagText = diags.FormatAll(cl.diagFormat, color);
+  if (!r.includeTrace.empty()) std::fputs(r.includeTrace.c_str(), stderr);
+  std::string diagText;
   if (cl.diagFormat == DiagFormat::Json) {
-    std::string j = "[";
+    diagText = "[";
     bool first = true;
     for (const Diagnostic& d : diags.All()) {
-      j += (first ? "\n  " : ",\n  ") + diags.Format(d, DiagFormat::Json, false);
+      diagText += (first ? "\n  " : ",\n  ") + diags.Format(d, DiagFormat::Json, false);
       first = false;
     }
-    j += "\n]\n";
-    std::fputs(j.c_str(), stderr);
+    diagText += "\n]\n";
   } else {
-    std::fputs(diagText.c_str(), stderr);
+    diagText = diags.FormatAll(cl.diagFormat, false);
+  }
+  std::fputs(color && cl.diagFormat != DiagFormat::Json ? diags.FormatAll(cl.diagFormat, true).c_str() : diagText.c_str(),
+             stderr);
+  // /Fe: the same diagnostics to a file (written on failure too: that is when it matters).
+  if (!cl.errorFile.empty()) {
+    std::string error;
+    if (!WriteFileAtomic(cl.errorFile, diagText, error)) {
+      std::fprintf(stderr, "hlslc: error: %s\n", error.c_str());
+      return 1;
+    }
   }
   if (!r.ok) {
     if (cl.diagFormat != DiagFormat::Json) std::fprintf(stderr, "\ncompilation failed; no code produced\n");
     return 1;
   }
   if (cl.compile.preprocessOnly) {
-    if (!WriteFileAtomic(cl.preprocessFile, r.preprocessed)) {
-      std::fprintf(stderr, "hlslc: error: cannot write '%s'\n", cl.preprocessFile.c_str());
+    std::string error;
+    if (!WriteFileAtomic(cl.preprocessFile, r.preprocessed, error)) {
+      std::fprintf(stderr, "hlslc: error: %s\n", error.c_str());
       return 1;
     }
     return 0;
@@ -87,7 +145,7 @@ int main(int argc, char** argv) {
   std::vector<uint32_t> tokens;
   for (const driver::ShaderResult& s : r.shaders) {
     if (!s.label.empty()) listing += "// " + s.label + ": " + s.entry + " (" + s.profile + ")\n";
-    listing += s.listing;
+    listing += cl.numberInstructions ? NumberInstructions(s.listing) : s.listing;
     if (r.shaders.size() > 1) listing += "\n";
   }
   bool isEffect = cl.compile.target.rfind("fx_", 0) == 0;
@@ -97,22 +155,23 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (!r.shaders.empty()) tokens = r.shaders[0].tokens;
-  bool wrote = false;
-  bool ok = true;
-  if (!cl.objectFile.empty()) ok = ok && WriteFileAtomic(cl.objectFile, Bytes(tokens)), wrote = true;
-  if (!cl.listingFile.empty()) ok = ok && WriteFileAtomic(cl.listingFile, listing), wrote = true;
+  if (cl.compile.stripReflection) tokens = StripReflection(tokens);
+  // Every output or none (written to temporaries, then renamed into place together).
+  std::vector<std::pair<std::string, std::string>> outputs;
+  if (!cl.objectFile.empty()) outputs.push_back({cl.objectFile, Bytes(tokens)});
+  if (!cl.listingFile.empty()) outputs.push_back({cl.listingFile, listing});
   if (!cl.headerFile.empty()) {
     codegen::Output o;
     o.listing = listing;
     o.tokens = tokens;
     std::string name = cl.variableName.empty() ? "g_" + cl.compile.entry : cl.variableName;
-    ok = ok && WriteFileAtomic(cl.headerFile, codegen::HeaderFile(o, name));
-    wrote = true;
+    outputs.push_back({cl.headerFile, codegen::HeaderFile(o, name)});
   }
-  if (!ok) {
-    std::fprintf(stderr, "hlslc: error: cannot write an output file\n");
+  std::string error;
+  if (!WriteFilesAtomic(outputs, error)) {
+    std::fprintf(stderr, "hlslc: error: %s\n\ncompilation failed; no code produced\n", error.c_str());
     return 1;
   }
-  if (!wrote) std::fputs(listing.c_str(), stdout);
+  if (outputs.empty()) std::fputs(listing.c_str(), stdout);
   return 0;
 }

@@ -1,4 +1,4 @@
-#line 4
+#line 4 "tests/cli/pp_input.fx"
 float4 twoLights;
 
 

@@ -157,9 +157,11 @@ ExecStatus Machine::Run() {
     return 0u;
   };
   Vec d{};
+  uint64_t steps = 0;  // the step limit is per Run: per invocation (vertex or pixel), not per draw
   for (int pc = 0; pc < int(code.size()); ++pc) {
     const XInst& in = code[size_t(pc)];
-    if (++stats.instructions > stepLimit) return ExecStatus::StepLimit;
+    ++stats.instructions;
+    if (++steps > stepLimit) return ExecStatus::StepLimit;
     stats.laneInstructions += kLanes;
     using isa::Opcode;
     auto S = [&](int k) { return Fetch(in.src[size_t(k)]); };

@@ -113,7 +113,7 @@ class Machine {
   // Lanes that hold real work (the rest are helpers: executed for derivatives, never written out).
   uint32_t liveMask = 0xFFFF;
   uint32_t killed = 0;  // lanes discarded by texkill
-  uint64_t stepLimit = 1u << 22;
+  uint64_t stepLimit = 1u << 22;  // instructions per Run (one batch: per vertex / per pixel invocation)
   Stats stats;
   ExecStatus Run();
   void Reset();

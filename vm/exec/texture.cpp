@@ -42,6 +42,10 @@ std::array<float, 4> Fetch(const Texture& t, int level, int face, int x, int y) 
 
 std::array<float, 4> Filtered(const Texture& t, const SamplerState& s, int level, int face, float u, float v, Filter f) {
   int w = std::max(1, t.width >> level), h = std::max(1, t.height >> level);
+  // A NaN or infinite coordinate reads texel (0, 0) of the level, unfiltered (docs/vm.md, "Texture sampling of
+  // NaN/inf"). Finite coordinates, however large, are addressed into [0, 1] below, so the texel arithmetic
+  // never leaves the int range.
+  if (!std::isfinite(u) || !std::isfinite(v)) return Fetch(t, level, face, 0, 0);
   u = AddressCoord(u, face ? Address::Clamp : s.u);
   v = AddressCoord(v, face ? Address::Clamp : s.v);
   Address au = t.faces > 1 ? Address::Clamp : s.u, av = t.faces > 1 ? Address::Clamp : s.v;
@@ -128,6 +132,10 @@ void Machine::Sample(const XInst& in, const Vec& coordIn, int sampler, Vec& out,
       lod = rho > 0 ? std::log2(rho) : -100.f;
       if (mode == 2) lod += coord[3][L];
     }
+    // NaN LOD (from a NaN bias, texldl w or derivative) selects level 0; +-inf and huge values clamp to the
+    // chain, so the level index is always in range.
+    if (std::isnan(lod)) lod = 0;
+    lod = std::clamp(lod, -100.f, float(levels));
     int face = 0;
     float u = coord[0][L], v = coord[1][L];
     if (t.faces == 6) face = CubeFace(coord[0][L], coord[1][L], coord[2][L], u, v);

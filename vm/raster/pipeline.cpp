@@ -175,7 +175,9 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
     }
     ExecStatus st = vm.Run();
     if (st != ExecStatus::Ok) {
-      error = st == ExecStatus::StepLimit ? "vertex shader exceeded the step limit" : "vertex shader execution failed";
+      error = st == ExecStatus::StepLimit
+                  ? fmt::format("vertex shader exceeded the step limit ({} instructions per vertex)", vm.stepLimit)
+                  : "vertex shader execution failed";
       return false;
     }
     for (int l = 0; l < kLanes && base + size_t(l) < n; ++l) {
@@ -235,7 +237,9 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
     pvm.liveMask = live;
     ExecStatus st = pvm.Run();
     if (st != ExecStatus::Ok) {
-      error = st == ExecStatus::StepLimit ? "pixel shader exceeded the step limit" : "pixel shader execution failed";
+      error = st == ExecStatus::StepLimit
+                  ? fmt::format("pixel shader exceeded the step limit ({} instructions per pixel)", pvm.stepLimit)
+                  : "pixel shader execution failed";
       return false;
     }
     for (size_t q = 0; q < batch.size(); ++q) {

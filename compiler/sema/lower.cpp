@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <climits>
+#include <tuple>
 
 #include "compiler/sema/lowerer.h"
 
@@ -125,14 +127,17 @@ std::optional<ir::Function> Lowerer::Run() {
     }
     structByName_[sd.name] = &info;
   }
+  globals_.reserve(unit_.vars.size());
   for (const ast::VarDecl& v : unit_.vars) {
     auto [it, inserted] = globals_.emplace(v.name, &v);
     if (!inserted) diags_.Error(v.loc, 3003, fmt::format("redefinition of '{}'", v.name));
   }
+  for (const ast::FuncDecl& f : unit_.funcs) funcsByName_[f.name].push_back(&f);
   // Entry point: the last definition with a body.
   const ast::FuncDecl* entry = nullptr;
-  for (const ast::FuncDecl& f : unit_.funcs)
-    if (f.name == req_.name && f.body) entry = &f;
+  if (auto it = funcsByName_.find(req_.name); it != funcsByName_.end())
+    for (const ast::FuncDecl* f : it->second)
+      if (f->body) entry = f;
   if (!entry) {
     diags_.Error(req_.requestLoc, 3501, fmt::format("'{}': entrypoint not found", req_.name));
     return std::nullopt;
@@ -155,6 +160,7 @@ std::optional<ir::Function> Lowerer::Run() {
       Val zero = Splat(ConstVal(0, v.loc), t);
       var.comps = zero.comps;
     }
+    Declared(var, v.name, INT_MAX);
     statics_[v.name] = var;
   }
 
@@ -207,6 +213,7 @@ std::optional<ir::Function> Lowerer::Run() {
       } else {
         NotSupported(p.loc, fmt::format("uniform entry-point parameter '{}' without a value from compile", p.name));
       }
+      Declared(var, p.name, 0);
       scopes_.back()[p.name] = var;
       continue;
     }
@@ -247,6 +254,7 @@ std::optional<ir::Function> Lowerer::Run() {
     } else {
       bind(p.semantic, p.semLoc.Valid() ? p.semLoc : p.loc, t, 0, p.name);
     }
+    Declared(var, p.name, 0);
     scopes_.back()[p.name] = var;
     if (isOut) outParams.push_back(std::move(ob));
   }
@@ -453,6 +461,7 @@ void Lowerer::DeclareLocal(const ast::VarDecl& d) {
     // Uninitialised locals read as 0 (fxc warns X4000 and uses an undefined value; 0 is deterministic).
     var.comps = Splat(ConstVal(0, d.loc), t).comps;
   }
+  Declared(var, d.name, int(scopes_.size()) - 1);
   scopes_.back()[d.name] = std::move(var);
 }
 
@@ -564,10 +573,10 @@ const ast::FuncDecl* Lowerer::FindFunction(const std::string& name, const std::v
                                            bool& found) {
   found = false;
   std::vector<const ast::FuncDecl*> cands;
-  for (const ast::FuncDecl& f : unit_.funcs)
-    if (f.name == name) {
+  if (auto it = funcsByName_.find(name); it != funcsByName_.end())
+    for (const ast::FuncDecl* f : it->second) {
       found = true;
-      if (f.body) cands.push_back(&f);
+      if (f->body) cands.push_back(f);
     }
   if (!found) return nullptr;
   const ast::FuncDecl* best = nullptr;
@@ -629,6 +638,7 @@ Val Lowerer::InlineCall(const ast::FuncDecl& f, const ast::Expr& call) {
       writeBack.push_back({i, *lv});
       if (!(p.mods & ast::kIn)) var.comps = Splat(ConstVal(0, p.loc), pt).comps;
     }
+    Declared(var, p.name, 0);
     scope[p.name] = std::move(var);
   }
   callStack_.push_back(&f);
@@ -743,41 +753,56 @@ void Lowerer::Statement(const ast::Stmt& s) {
       Val cond = Bool(c, s.expr->loc);
       ir::ValueId cv = Materialize(cond, s.expr->loc);
       if (!conditions_.empty()) cv = b_.Binary(ir::Op::Mul, conditions_.back(), cv, 1, s.expr->loc);
-      auto before = scopes_;
-      auto beforeStatics = statics_;
+      // Both branches run on the variables in place; the journal keeps the value each written variable had
+      // before the branch, so only what a branch writes is saved, restored and merged (copying every scope per
+      // if/else would be quadratic). Each branch body is its own scope.
+      journals_.emplace_back();
       conditions_.push_back(cv);
+      scopes_.emplace_back();
       Statement(*s.body[0]);
+      scopes_.pop_back();
       conditions_.pop_back();
-      auto thenScopes = scopes_;
-      auto thenStatics = statics_;
-      scopes_ = before;
-      statics_ = beforeStatics;
+      std::vector<std::vector<Comp>> thenComps;
+      size_t thenWritten = journals_.back().saved.size();
+      for (auto& [var, old] : journals_.back().saved) {
+        thenComps.push_back(var->comps);
+        var->comps = old.first;
+        var->object = old.second;
+      }
       if (s.body.size() > 1) {
         ir::ValueId notc = b_.Binary(ir::Op::Add, b_.Const({1, 0, 0, 0}, 1, s.loc),
                                      b_.Unary(ir::Op::Neg, Materialize(cond, s.loc), 1, s.loc), 1, s.loc);
         if (!conditions_.empty()) notc = b_.Binary(ir::Op::Mul, conditions_.back(), notc, 1, s.loc);
         conditions_.push_back(notc);
+        scopes_.emplace_back();
         Statement(*s.body[1]);
+        scopes_.pop_back();
         conditions_.pop_back();
       }
-      // Merge: every variable whose components differ becomes lerp(cond, then, else).
+      Journal journal = std::move(journals_.back());
+      journals_.pop_back();
+      // Merge: every variable whose components differ becomes lerp(cond, then, else), in scope order (statics
+      // last), by name within a scope.
       ir::ValueId condScalar = Materialize(cond, s.expr->loc);
-      auto merge = [&](Var& elseVar, const Var& thenVar) {
-        if (thenVar.comps == elseVar.comps) return;
-        for (size_t k = 0; k < elseVar.comps.size(); ++k) {
-          if (thenVar.comps[k] == elseVar.comps[k]) continue;
-          ir::ValueId t = MaterializeComps({thenVar.comps[k]}, s.loc);
-          ir::ValueId e = MaterializeComps({elseVar.comps[k]}, s.loc);
+      std::vector<size_t> order(journal.saved.size());
+      for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+      std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+        const Var& x = *journal.saved[a].first;
+        const Var& y = *journal.saved[b].first;
+        return std::tie(x.level, x.name) < std::tie(y.level, y.name);
+      });
+      for (size_t k : order) {
+        Var& elseVar = *journal.saved[k].first;
+        const std::vector<Comp>& thenVar = k < thenWritten ? thenComps[k] : journal.saved[k].second.first;
+        if (thenVar == elseVar.comps) continue;
+        for (size_t q = 0; q < elseVar.comps.size(); ++q) {
+          if (thenVar[q] == elseVar.comps[q]) continue;
+          ir::ValueId t = MaterializeComps({thenVar[q]}, s.loc);
+          ir::ValueId e = MaterializeComps({elseVar.comps[q]}, s.loc);
           ir::ValueId m = b_.Ternary(ir::Op::Lrp, condScalar, t, e, 1, s.loc);
-          elseVar.comps[k] = {m, 0};
+          elseVar.comps[q] = {m, 0};
         }
-      };
-      for (size_t i = 0; i < scopes_.size() && i < thenScopes.size(); ++i)
-        for (auto& [name, var] : scopes_[i]) {
-          auto it = thenScopes[i].find(name);
-          if (it != thenScopes[i].end()) merge(var, it->second);
-        }
-      for (auto& [name, var] : statics_) merge(var, thenStatics[name]);
+      }
       return;
     }
     case StmtKind::For:

@@ -377,9 +377,7 @@ Val Lowerer::Expr(const ast::Expr& e) {
     }
     case ExprKind::Call: {
       if (IsIntrinsic(e.op)) {
-        bool userDefined = false;
-        for (const ast::FuncDecl& f : unit_.funcs) userDefined = userDefined || f.name == e.op;
-        if (!userDefined) {
+        if (!funcsByName_.count(e.op)) {  // a user function of the same name wins
           std::vector<Val> args;
           for (const auto& a : e.args) args.push_back(Expr(*a));
           for (const Val& a : args)
@@ -585,6 +583,11 @@ void Lowerer::Store(const LValue& lv, const Val& v, const SourceLoc& loc) {
   if (v.comps.size() != lv.indices.size()) {
     diags_.Error(loc, 3017, fmt::format("cannot implicitly convert from '{}' to '{}'", v.type.Name(), lv.type.Name()));
     return;
+  }
+  // Inside flattened branches: remember the value before the first write (the merge needs both sides).
+  for (size_t j = size_t(std::max(lv.var->born, 0)); j < journals_.size(); ++j) {
+    Journal& jr = journals_[j];
+    if (jr.seen.emplace(lv.var, jr.saved.size()).second) jr.saved.push_back({lv.var, {lv.var->comps, lv.var->object}});
   }
   for (size_t k = 0; k < lv.indices.size(); ++k) lv.var->comps[size_t(lv.indices[k])] = v.comps[k];
   if (v.object >= 0) lv.var->object = v.object;

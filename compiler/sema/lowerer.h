@@ -3,6 +3,7 @@
 #pragma once
 #include <deque>
 #include <map>
+#include <unordered_map>
 
 #include "compiler/sema/sema.h"
 #include "compiler/sema/types.h"
@@ -27,6 +28,18 @@ struct Var {
   std::vector<Comp> comps;
   bool isConst = false;
   int object = -1;
+  // Where the variable lives, for flattened if/else: `born` is the number of branch journals open when it was
+  // declared (journals opened later record its writes), `level` its scope (statics last) and `name` order the
+  // merges as the scopes list them.
+  int born = 0;
+  int level = 0;
+  std::string name;
+};
+
+// The values of the variables a flattened branch writes, as they were before the branch (first write only).
+struct Journal {
+  std::vector<std::pair<Var*, std::pair<std::vector<Comp>, int>>> saved;  // var -> (comps, object) before
+  std::unordered_map<const Var*, size_t> seen;
 };
 
 struct LValue {
@@ -89,7 +102,8 @@ class Lowerer {
   ir::Builder b_{func_};
   std::deque<StructInfo> structs_;
   std::map<std::string, const StructInfo*> structByName_;
-  std::map<std::string, const ast::VarDecl*> globals_;
+  std::unordered_map<std::string, const ast::VarDecl*> globals_;
+  std::unordered_map<std::string, std::vector<const ast::FuncDecl*>> funcsByName_;  // declaration order
   std::map<std::string, int> uniformIndex_;
   std::map<std::pair<int, int>, ir::ValueId> uniformRegs_;
   std::map<std::string, Var> statics_;
@@ -101,8 +115,14 @@ class Lowerer {
     bool returned = false;
     Type retType;
   };
-  std::vector<Frame> frames_;
+  std::deque<Frame> frames_;  // a deque: references to a frame stay valid while calls push more frames
   std::vector<ir::ValueId> conditions_;  // active if-conditions (0/1 scalars), innermost last
+  std::vector<Journal> journals_;        // open flattened branches, innermost last
+  void Declared(Var& v, const std::string& name, int level) {
+    v.born = int(journals_.size());
+    v.level = level;
+    v.name = name;
+  }
   int loopDepth_ = 0;
 };
 

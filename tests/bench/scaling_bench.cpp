@@ -78,6 +78,17 @@ std::string LongExpressions(int n) {
   return s + "  return r;\n}\n";
 }
 
+// n variables, each conditionally updated by a flattened if.
+std::string Branches(int n) {
+  std::string s = "float4 c;\nfloat4 main(float4 t : TEXCOORD0) : COLOR {\n";
+  for (int i = 0; i < n; ++i) s += "  float v" + std::to_string(i) + " = t.x * " + std::to_string(i % 50) + ".5;\n";
+  for (int i = 0; i < n; ++i)
+    s += "  if (t.y > " + std::to_string(i % 7) + ".0) v" + std::to_string(i) + " = v" + std::to_string(i) + " + c.x;\n";
+  s += "  float r = 0;\n";
+  for (int i = 0; i < n; ++i) s += "  r += v" + std::to_string(i) + ";\n";
+  return s + "  return r;\n}\n";
+}
+
 // Many distinct literal constants (def registers).
 std::string Literals(int n) {
   std::string s = "float4 main(float4 t : TEXCOORD0) : COLOR {\n  float r = t.x;\n";
@@ -174,6 +185,7 @@ int main(int argc, char** argv) {
        }, "vs_3_sw", false, statements, quickStatements},
       {"functions_ps30", Functions, "ps_3_0", false, statements, quickStatements},
       {"long_expressions_ps30", LongExpressions, "ps_3_0", false, statements, quickStatements},
+      {"branches_ps30", Branches, "ps_3_0", false, statements, quickStatements},
       {"literals_ps30", Literals, "ps_3_0", false, statements, quickStatements},
       {"fit_globals", Globals, "", true, {10000, 25000, 50000, 100000, 200000}, {5000, 10000, 20000, 40000}},
   };

@@ -11,12 +11,14 @@
 #
 # Targets: fuzz_compile (HLSL/.fx at every profile + fit), fuzz_asm (assembler round trip), fuzz_vm (bytecode
 # loader, interpreter, a tiny draw), fuzz_scene (TOML scenes rendered at most 16x16).
-# Environment: BUILD_DIR (default build-fuzz), FUZZ_JOBS (ninja -j, default 1), FUZZ_FLAGS (extra libFuzzer flags).
+# Environment: BUILD_DIR (default build-fuzz), FUZZ_JOBS (ninja -j, default 1), FUZZ_FLAGS (extra libFuzzer flags),
+# HLSLC (the hlslc that compiles seed bytecode; default the instrumented one in build-fuzz).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 B=${BUILD_DIR:-build-fuzz}
 TARGETS="fuzz_compile fuzz_asm fuzz_vm fuzz_scene"
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 COMMON_FLAGS="-rss_limit_mb=2048 -timeout=10 -print_final_stats=1"
 
 max_len() {
@@ -35,13 +37,17 @@ lock() {
 }
 
 build() {
+  # The seeds need an hlslc to compile bytecode: the instrumented one unless HLSLC names another.
+  local tool=hlslc
+  [ -n "${HLSLC:-}" ] && tool=
   lock sh -c "CC=clang-19 CXX=clang++-19 cmake -S . -B '$B' -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHLSLC_FUZZ=ON \
-              -DHLSLC_TESTS=OFF >/dev/null && ninja -j${FUZZ_JOBS:-1} -C '$B' fuzz hlslc"
+              -DHLSLC_TESTS=OFF >/dev/null && ninja -j${FUZZ_JOBS:-1} -C '$B' fuzz $tool"
 }
 
 seed() {
   local S=$B/seeds hlslc=${HLSLC:-$B/bin/hlslc}
   [ -x "$hlslc" ] || build
+  [ -x "$hlslc" ] || { echo "no hlslc at $hlslc" >&2; exit 1; }
   rm -rf "$S"
   mkdir -p "$S"/fuzz_compile "$S"/fuzz_asm "$S"/fuzz_vm "$S"/fuzz_scene
   # HLSL: the samples, the error cases, the cli inputs and every shader section of the execution tests.
@@ -146,5 +152,5 @@ case "$cmd" in
   run) [ $# -ge 1 ] || { echo "usage: scripts/fuzz.sh run <target> <seconds>" >&2; exit 2; }; run "$@" ;;
   minimize) [ $# -eq 2 ] || { echo "usage: scripts/fuzz.sh minimize <target> <crash-file>" >&2; exit 2; }; minimize "$@" ;;
   ci) ci "$@" ;;
-  *) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
+  *) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 2 ;;
 esac

@@ -15,7 +15,7 @@ where the two sides run different instruction sequences that round differently (
 
 Expected failures: a mismatch counts as XFAIL (not a failure) only when every differing component is explained
 by one of the KNOWN bugs below (each checks the values, not only the kind of case); anything else fails.
-An XFAIL case that agrees prints as XPASS: the bug is fixed and its entry can go.
+Once a bug is fixed its cases simply pass (the XFAIL count drops to 0): then remove its entry.
 
   python3 tests/diff/run.py --hlslc build/bin/hlslc [--only fold,opt] [--seed 9] [--cases 1.0] [-v]
 """
@@ -259,7 +259,7 @@ class Report:
     def __init__(self, verbose):
         self.verbose = verbose
         self.counts = {}
-        self.failures, self.xfails, self.xpasses, self.skips = [], [], [], []
+        self.failures, self.xfails, self.skips = [], [], []
 
     def count(self, part, what):
         self.counts.setdefault(part, {}).setdefault(what, 0)
@@ -277,7 +277,6 @@ def compare(part, case, ra, rb, label_a, label_b, report, detail, tol=0, xfail_o
                 explained.update(why)
             else:
                 unexplained.append((p, k, va[k], vb[k]))
-    xfail_expected = bool(case.get("xfail"))
     if not unexplained and not explained:
         report.count(part, "pass")
         return "pass"

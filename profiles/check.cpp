@@ -14,18 +14,20 @@ namespace hlslc::profiles {
 
 namespace {
 
-bool IsCube(const isa::Program& prog, int sampler) {
+// Samplers declared as cube maps (the first dcl of each sampler decides), found once per program.
+std::vector<bool> CubeSamplers(const isa::Program& prog) {
+  std::vector<bool> cube, seen;
   for (const isa::Instruction& in : prog.code)
-    if (in.op == isa::Opcode::Dcl && in.dst.type == isa::RegType::Sampler && in.dst.index == sampler)
-      return in.samplerType == isa::SamplerType::Cube;
-  return false;
+    if (in.op == isa::Opcode::Dcl && in.dst.type == isa::RegType::Sampler) {
+      size_t s = in.dst.index;
+      if (s >= seen.size()) cube.resize(s + 1, false), seen.resize(s + 1, false);
+      if (!seen[s]) cube[s] = in.samplerType == isa::SamplerType::Cube;
+      seen[s] = true;
+    }
+  return cube;
 }
 
-const char* StageWord(const Profile& p) { return p.IsPixel() ? "pixel" : "vertex"; }
-
-}  // namespace
-
-int SlotCost(const isa::Instruction& in, const isa::Program& prog, const Profile& p) {
+int Cost(const isa::Instruction& in, const isa::Program& prog, const Profile& p, const std::vector<bool>& cubes) {
   const isa::OpInfo* info = isa::FindOp(uint16_t(in.op));
   if (!info || in.op == isa::Opcode::Phase) return 0;
   if (in.coissue) return 0;
@@ -33,7 +35,8 @@ int SlotCost(const isa::Instruction& in, const isa::Program& prog, const Profile
   if (p.IsPixel() && p.major == 1 && (p.minor == 2 || p.minor == 3) && (in.op == isa::Opcode::Cmp || in.op == isa::Opcode::Dp4))
     return 2;
   if (p.IsPixel() && p.major == 3 && !in.srcs.empty()) {
-    bool cube = in.srcs.size() > 1 && in.srcs[1].type == isa::RegType::Sampler && IsCube(prog, in.srcs[1].index);
+    bool cube = in.srcs.size() > 1 && in.srcs[1].type == isa::RegType::Sampler && in.srcs[1].index < cubes.size() &&
+                cubes[in.srcs[1].index];
     if (in.op == isa::Opcode::Tex) {
       if (in.control == 1) return cube ? 4 : 3;  // texldp
       if (in.control == 2) return 6;             // texldb
@@ -42,6 +45,14 @@ int SlotCost(const isa::Instruction& in, const isa::Program& prog, const Profile
     if (in.op == isa::Opcode::Texldl) return cube ? 5 : 2;
   }
   return cost;
+}
+
+const char* StageWord(const Profile& p) { return p.IsPixel() ? "pixel" : "vertex"; }
+
+}  // namespace
+
+int SlotCost(const isa::Instruction& in, const isa::Program& prog, const Profile& p) {
+  return Cost(in, prog, p, CubeSamplers(prog));
 }
 
 CheckResult Check(const isa::Program& prog, const Profile& p) {
@@ -58,6 +69,7 @@ CheckResult Check(const isa::Program& prog, const Profile& p) {
   std::map<int, int> texOrder;  // temp register -> order of the texture result it depends on (-1 none)
   std::set<int> written;
   std::vector<isa::Opcode> stack;
+  const std::vector<bool> cubes = CubeSamplers(prog);
   int maxR = -1, maxC = -1, maxI = -1, maxB = -1, maxV = -1, maxT = -1, maxS = -1;
   for (size_t k = 0; k < prog.code.size(); ++k) {
     const isa::Instruction& in = prog.code[k];
@@ -87,7 +99,7 @@ CheckResult Check(const isa::Program& prog, const Profile& p) {
                                 why.empty() ? "" : fmt::format(" (no {})", why)));
     }
     // ---- slots ----
-    int cost = SlotCost(in, prog, p);
+    int cost = Cost(in, prog, p, cubes);
     switch (info->kind) {
       case isa::OpKind::Arith: u.arithmetic += cost; u.phaseArithmetic[size_t(phase)] += cost; break;
       case isa::OpKind::Texture: u.texture += cost; u.phaseTexture[size_t(phase)] += cost; break;

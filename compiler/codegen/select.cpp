@@ -225,10 +225,15 @@ class Selector {
         if (size_t(r) < t.size() && t[size_t(r)]) return false;
       return true;
     };
+    // Every register below firstFree[set] is taken, so the first-fit search starts there (a scan from 0 per
+    // uniform would be quadratic in the number of used uniforms).
+    std::map<char, int> firstFree;
     auto take = [&](char set, int reg, int count) {
       auto& t = taken[set];
       if (t.size() < size_t(reg + count)) t.resize(size_t(reg + count), false);
       for (int r = reg; r < reg + count; ++r) t[size_t(r)] = true;
+      int& ff = firstFree[set];
+      while (size_t(ff) < t.size() && t[size_t(ff)]) ++ff;
     };
     uniformReg_.assign(f_.uniforms.size(), -1);
     for (int pass = 0; pass < 2; ++pass)
@@ -238,7 +243,7 @@ class Selector {
         char set = setOf(un);
         int reg = un.explicitReg;
         if (reg < 0)
-          for (reg = 0; !fits(set, reg, un.regCount); ++reg) {
+          for (reg = firstFree[set]; !fits(set, reg, un.regCount); ++reg) {
           }
         take(set, reg, un.regCount);
         uniformReg_[size_t(u)] = reg;

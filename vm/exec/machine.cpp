@@ -4,6 +4,7 @@
 // component (w when the swizzle is not a replicate, as vs_1_1 hardware does).
 #include <cfloat>
 #include <cmath>
+#include <limits>
 #include <cstring>
 
 #include "vm/exec/machine.h"
@@ -56,6 +57,45 @@ void Machine::Reset() {
   killed = 0;
 }
 
+namespace {
+
+// frc: x - floor(x), which rounds up to 1.0 for tiny negative x (-1e-9); the result stays below 1 as the
+// instruction requires (docs/vm.md). NaN and infinities give NaN.
+float Fraction(float x) {
+  float r = x - std::floor(x);
+  return r >= 1.0f ? 0x1.fffffep-1f : r;
+}
+
+// nrm: v * 1/sqrt(x*x + y*y + z*z). Where the sum overflows or leaves the normal range, the vector is scaled by a
+// power of two first (exact), so the length stays right across the whole float range; elsewhere the result is
+// the plain formula's, bit for bit. The zero vector gives 0 (Wine test_nrm_instruction); NaN stays NaN.
+void Normalize(float x, float y, float z, float w, float& ox, float& oy, float& oz, float& ow) {
+  float f = x * x + y * y + z * z;
+  if (f == 0 || !(f >= std::numeric_limits<float>::min()) || std::isinf(f)) {
+    float m = std::fmax(std::fabs(x), std::fmax(std::fabs(y), std::fabs(z)));
+    if (m == 0 || std::isnan(f) || std::isinf(m)) {
+      float s = f == 0 ? 0 : 1 / std::sqrt(f);
+      ox = x * s, oy = y * s, oz = z * s, ow = w * s;
+      return;
+    }
+    int e;
+    std::frexp(m, &e);
+    x = std::ldexp(x, -e), y = std::ldexp(y, -e), z = std::ldexp(z, -e);
+    float s = 1 / std::sqrt(x * x + y * y + z * z);
+    ox = x * s, oy = y * s, oz = z * s;
+    ow = std::ldexp(w, -e) * s;
+    return;
+  }
+  float s = 1 / std::sqrt(f);
+  ox = x * s, oy = y * s, oz = z * s, ow = w * s;
+}
+
+// An address-register value (a0, aL) as a register offset: out-of-range values (huge, infinite, NaN) give an
+// offset that is out of every register file, so the read returns 0 instead of converting out of int range.
+int AddressIndex(float v) { return v > -1e6f && v < 1e6f ? int(v) : (1 << 24); }
+
+}  // namespace
+
 Vec& Machine::Reg(File f, int index) { return regs_[size_t(base_[size_t(f)] + index)]; }
 
 Vec Machine::Fetch(const XSrc& s) {
@@ -63,7 +103,7 @@ Vec Machine::Fetch(const XSrc& s) {
   if (s.file == File::Const || s.file == File::ConstInt || s.file == File::ConstBool) {
     for (int lane = 0; lane < kLanes; ++lane) {
       int idx = s.index;
-      if (s.relative) idx += int(Reg(s.relFile, 0)[s.relComp][size_t(lane)]);
+      if (s.relative) idx += AddressIndex(Reg(s.relFile, 0)[s.relComp][size_t(lane)]);
       std::array<float, 4> v{0, 0, 0, 0};
       if (constants_) {
         if (s.file == File::Const && idx >= 0 && size_t(idx) < constants_->f.size()) v = constants_->f[size_t(idx)];
@@ -76,7 +116,7 @@ Vec Machine::Fetch(const XSrc& s) {
   } else if (s.relative) {
     int size = kFileSizes[size_t(s.file)];
     for (int lane = 0; lane < kLanes; ++lane) {
-      int idx = s.index + int(Reg(s.relFile, 0)[s.relComp][size_t(lane)]);
+      int idx = s.index + AddressIndex(Reg(s.relFile, 0)[s.relComp][size_t(lane)]);
       for (int c = 0; c < 4; ++c) raw[size_t(c)][size_t(lane)] = (idx >= 0 && idx < size) ? Reg(s.file, idx)[size_t(c)][size_t(lane)] : 0.f;
     }
   } else {
@@ -173,7 +213,12 @@ ExecStatus Machine::Run() {
     bool write = in.op != Opcode::Texkill;
     switch (in.op) {
       case Opcode::Nop: write = false; break;
-      case Opcode::Mov: d = S(0); break;
+      case Opcode::Mov:
+        d = S(0);
+        // vs_1_1 writes a0 with mov: "converted from floating point using rounding to nearest" (MSDocs mov - vs),
+        // as mova does; ties go to even (docs/vm.md).
+        if (in.dst.file == File::Addr) each([&](int c, int l) { return std::nearbyint(d[c][l]); });
+        break;
       case Opcode::Add: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] + b[c][l]; }); break; }
       case Opcode::Sub: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] - b[c][l]; }); break; }
       case Opcode::Mul: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] * b[c][l]; }); break; }
@@ -185,7 +230,7 @@ ExecStatus Machine::Run() {
       case Opcode::Cmp: { Vec a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] >= 0 ? b[c][l] : e[c][l]; }); break; }
       case Opcode::Cnd: { Vec a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] > 0.5f ? b[c][l] : e[c][l]; }); break; }
       case Opcode::Lrp: { Vec a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] * (b[c][l] - e[c][l]) + e[c][l]; }); break; }
-      case Opcode::Frc: { Vec a = S(0); each([&](int c, int l) { return a[c][l] - std::floor(a[c][l]); }); break; }
+      case Opcode::Frc: { Vec a = S(0); each([&](int c, int l) { return Fraction(a[c][l]); }); break; }
       case Opcode::Abs: { Vec a = S(0); each([&](int c, int l) { return std::fabs(a[c][l]); }); break; }
       case Opcode::Sgn: { Vec a = S(0); each([&](int c, int l) { float x = a[c][l]; return x > 0 ? 1.f : (x < 0 ? -1.f : 0.f); }); break; }
       case Opcode::Rcp: case Opcode::Rsq: case Opcode::Exp: case Opcode::Log: case Opcode::Expp: case Opcode::Logp: {
@@ -258,9 +303,8 @@ ExecStatus Machine::Run() {
       case Opcode::Nrm: {
         Vec a = S(0);
         for (int l = 0; l < kLanes; ++l) {
-          float f = a[0][size_t(l)] * a[0][size_t(l)] + a[1][size_t(l)] * a[1][size_t(l)] + a[2][size_t(l)] * a[2][size_t(l)];
-          float s = f == 0 ? 0 : 1 / std::sqrt(f);  // zero vector -> 0 (Wine test_nrm_instruction)
-          for (int c = 0; c < 4; ++c) d[size_t(c)][size_t(l)] = a[size_t(c)][size_t(l)] * s;
+          Normalize(a[0][size_t(l)], a[1][size_t(l)], a[2][size_t(l)], a[3][size_t(l)], d[0][size_t(l)], d[1][size_t(l)],
+                    d[2][size_t(l)], d[3][size_t(l)]);
         }
         break;
       }

@@ -8,6 +8,7 @@ target_link_libraries(hlslc_unit_tests PRIVATE hlslc_driver hlslc_scene Catch2::
 target_compile_definitions(hlslc_unit_tests PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME unit COMMAND hlslc_unit_tests)
 
+add_test(NAME cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/run.py --hlslc $<TARGET_FILE:hlslc>)
 add_test(NAME golden COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/run.py --hlslc $<TARGET_FILE:hlslc>)
 
 add_executable(hlslc_compile_bench bench/compile_bench.cpp)

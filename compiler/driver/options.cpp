@@ -31,7 +31,15 @@ Options (prefix '/' or '-'; values glued or separate: /Tps_2_0 or /T ps_2_0):
   /Gpp              force partial precision (_pp on every pixel shader instruction)
   /Od /O0../O3      disable optimisations / optimisation level (default /O1)
   /WX               treat warnings as errors
-  /P <file>         preprocess to a file
+  /P <file>         preprocess to a file (#line directives name the files)
+  /Fe <file>        also write the diagnostics to a file (on failure too)
+  /Ni               number the instructions in the listing (as trailing comments)
+  /Vi               print every #include as it is resolved (to stderr)
+  /Gec              backwards compatibility: ps_1_x targets compile as ps_2_0 (as fxc)
+  /Qstrip_reflect   no constant table (CTAB) in the bytecode
+  /Qstrip_debug /Gfa  accepted: hlslc writes no debug data and flattens all flow control
+  /Zi /Vd /Op /Ges /Gis /No /Cc /LD /Gfp /Qstrip_priv
+                    accepted for fxc compatibility, without effect (a warning says so)
   /nologo           no banner
   @<file>           read more arguments from a response file
   --diagnostics-format=fxc|clang|json
@@ -131,7 +139,7 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
         if (s == "Zpr") cl.compile.rowMajor = true;
         else if (s == "Zpc") cl.compile.rowMajor = false;
         else if (s == "Od" || s == "O0") cl.compile.optLevel = 0;
-        else if (s[0] == 'O' && s.size() == 2) cl.compile.optLevel = s[1] - '0';
+        else if (s[0] == 'O' && s.size() == 2 && s[1] >= '0' && s[1] <= '3') cl.compile.optLevel = s[1] - '0';
         else if (s == "WX") cl.compile.warningsAsErrors = true;
         else if (s == "nologo") cl.nologo = true;
         else if (s == "Gpp") cl.compile.partialPrecision = true;

@@ -1,0 +1,175 @@
+#!/usr/bin/env python3
+"""Command-line behaviour of hlslc that is not a listing: options fxc users pass, output files (all or none),
+error paths, the subcommands' --help, fit's entry handling, asm's profile check, diagnostics limits.
+
+  run.py --hlslc build/bin/hlslc
+
+Every case asserts an exit status, a message and which files exist afterwards. The shaders are written here.
+"""
+import argparse, json, os, pathlib, subprocess, sys, tempfile
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+
+PS = """float4 tint;
+float4 main(float2 uv : TEXCOORD0) : COLOR { return tint * uv.x; }
+"""
+WARN = """float3 f(float4 v) { float3 r = v; return r; }
+float4 main(float4 c : COLOR0) : COLOR {
+  float2 t = c;
+  return float4(f(c) + f(c.yxzw), t.x);
+}
+"""
+
+
+def run(hlslc, args, cwd, timeout=60):
+    env = dict(os.environ, NO_COLOR="1")
+    p = subprocess.run([hlslc] + args, cwd=cwd, capture_output=True, env=env, timeout=timeout)
+    return p.returncode, p.stdout.decode("utf-8", "replace"), p.stderr.decode("utf-8", "replace"), p.stderr
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--hlslc", required=True)
+    args = ap.parse_args()
+    hlslc = str(pathlib.Path(args.hlslc).resolve())
+    failures = []
+    count = 0
+
+    def check(name, cond, detail=""):
+        nonlocal count
+        count += 1
+        if not cond:
+            failures.append(f"{name}: {detail}")
+
+    with tempfile.TemporaryDirectory() as d:
+        tmp = pathlib.Path(d)
+        (tmp / "ps.hlsl").write_text(PS)
+        (tmp / "warn.hlsl").write_text(WARN)
+
+        # Unknown options are errors that name them, not a second input file.
+        for opt in ("/Qfoo", "/Fx", "-Zz", "/Qstrip_everything"):
+            r = run(hlslc, ["/T", "ps_2_0", opt, "ps.hlsl"], tmp)
+            check(f"unknown option {opt}", r[0] == 2 and f"unknown option '{opt}'" in r[2] and "more than one" not in r[2], r[2])
+        r = run(hlslc, ["/TT", "ps.hlsl"], tmp)
+        check("/TT names the bad profile", r[0] != 0 and "unknown target profile 'T'" in r[2], r[2])
+        # A '/' path with more than one component is a file, as before.
+        r = run(hlslc, ["/T", "ps_2_0", str(tmp / "ps.hlsl")], tmp)
+        check("absolute path input", r[0] == 0, r[2])
+
+        # fxc options without an effect in hlslc warn, and the compile still succeeds.
+        for opt in ("/Zi", "/Vd", "/Op", "/Ges", "/Gis", "/No", "/Cc", "/Gfp"):
+            r = run(hlslc, ["/T", "ps_2_0", opt, "ps.hlsl"], tmp)
+            check(f"{opt} warns", r[0] == 0 and "warning" in r[2] and opt in r[2] and "has no effect" in r[2], r[2])
+        for opt in ("/Gfa", "/Qstrip_debug"):
+            r = run(hlslc, ["/T", "ps_2_0", opt, "ps.hlsl"], tmp)
+            check(f"{opt} accepted silently", r[0] == 0 and r[2] == "", r[2])
+
+        # /Ni numbers the instructions (not the declarations); the listing still assembles.
+        r = run(hlslc, ["/T", "ps_2_0", "/Ni", "ps.hlsl", "/Fc", "ni.asm"], tmp)
+        ni = (tmp / "ni.asm").read_text() if (tmp / "ni.asm").exists() else ""
+        code = [l for l in ni.splitlines() if l.startswith("    ") and not l.strip().startswith("//")]
+        check("/Ni numbers", r[0] == 0 and any(l.endswith("// 0") for l in code) and any(l.endswith("// 1") for l in code)
+              and not any("dcl" in l and "//" in l for l in code), ni)
+        r = run(hlslc, ["asm", "ni.asm", "-o", "ni.bin"], tmp)
+        check("/Ni listing assembles", r[0] == 0 and (tmp / "ni.bin").exists(), r[2])
+
+        # /Fe writes the diagnostics to a file, on failure too.
+        (tmp / "bad.hlsl").write_text("float4 main() : COLOR { return undeclared; }\n")
+        r = run(hlslc, ["/T", "ps_2_0", "/Fe", "errs.txt", "bad.hlsl"], tmp)
+        errs = (tmp / "errs.txt").read_text() if (tmp / "errs.txt").exists() else ""
+        check("/Fe on failure", r[0] == 1 and "X3004" in errs and "bad.hlsl(1," in errs, errs + r[2])
+        r = run(hlslc, ["/T", "ps_2_0", "/Fe", "warns.txt", "warn.hlsl"], tmp)
+        warns = (tmp / "warns.txt").read_text() if (tmp / "warns.txt").exists() else ""
+        check("/Fe with warnings", r[0] == 0 and warns.count("X3206") == 2, warns)
+
+        # /Vi traces includes.
+        (tmp / "inc").mkdir()
+        (tmp / "inc" / "common.fxh").write_text("float4 tint;\n")
+        (tmp / "vi.hlsl").write_text('#include "common.fxh"\nfloat4 main() : COLOR { return tint; }\n')
+        r = run(hlslc, ["/T", "ps_2_0", "/Vi", "/I", "inc", "vi.hlsl"], tmp)
+        check("/Vi", r[0] == 0 and 'vi.hlsl(1): #include "common.fxh" -> inc/common.fxh' in r[2], r[2])
+
+        # /Gec compiles ps_1_x as ps_2_0, as fxc's backwards-compatibility mode does.
+        r = run(hlslc, ["/T", "ps_1_1", "/Gec", "ps.hlsl"], tmp)
+        check("/Gec upgrades ps_1_1", r[0] == 0 and "\n    ps_2_0\n" in r[1], r[1] + r[2])
+
+        # /Qstrip_reflect: the bytecode has no CTAB and is smaller.
+        r1 = run(hlslc, ["/T", "ps_2_0", "ps.hlsl", "/Fo", "full.bin"], tmp)
+        r2 = run(hlslc, ["/T", "ps_2_0", "/Qstrip_reflect", "ps.hlsl", "/Fo", "strip.bin"], tmp)
+        full = (tmp / "full.bin").read_bytes() if (tmp / "full.bin").exists() else b""
+        strip = (tmp / "strip.bin").read_bytes() if (tmp / "strip.bin").exists() else b""
+        check("/Qstrip_reflect", r1[0] == 0 and r2[0] == 0 and b"CTAB" in full and b"CTAB" not in strip
+              and 0 < len(strip) < len(full), r2[2])
+        r = run(hlslc, ["disasm", "strip.bin"], tmp)
+        check("stripped bytecode disassembles", r[0] == 0 and "mul" in r[1], r[2])
+
+        # Output files: a directory is an error naming it; one failing output means none is written.
+        r = run(hlslc, ["/T", "ps_2_0", "ps.hlsl", "/Fo", str(tmp)], tmp)
+        check("/Fo directory", r[0] == 1 and f"cannot write '{tmp}'" in r[2] and "directory" in r[2], r[2])
+        (tmp / "keep.bin").write_bytes(b"old")
+        r = run(hlslc, ["/T", "ps_2_0", "ps.hlsl", "/Fo", "keep.bin", "/Fc", "no/such/dir/x.asm"], tmp)
+        check("all outputs or none", r[0] == 1 and (tmp / "keep.bin").read_bytes() == b"old"
+              and "no/such/dir/x.asm" in r[2] and "No such file or directory" in r[2]
+              and not list(tmp.glob("*.hlslc-tmp")), r[2])
+        r = run(hlslc, ["/T", "ps_2_0", "/P", str(tmp), "ps.hlsl"], tmp)
+        check("/P directory", r[0] == 1 and "directory" in r[2], r[2])
+
+        # /P names the file in #line.
+        r = run(hlslc, ["/T", "ps_2_0", "/P", "pp.txt", "vi.hlsl", "/I", "inc"], tmp)
+        pp = (tmp / "pp.txt").read_text() if (tmp / "pp.txt").exists() else ""
+        check("/P #line names files", '#line 1 "inc/common.fxh"' in pp and '"vi.hlsl"' in pp, pp)
+
+        # /WX: each warning once, as an error.
+        r = run(hlslc, ["/T", "ps_2_0", "/WX", "warn.hlsl"], tmp)
+        check("/WX prints each problem once", r[0] == 1 and r[2].count("X3206") == 2 and "warning" not in r[2], r[2])
+
+        # Diagnostics: a flood stops (X9004); the JSON form is valid JSON even for NUL and invalid UTF-8.
+        junk = bytes((i * 37 + 11) % 256 for i in range(100_000))
+        (tmp / "junk.hlsl").write_bytes(junk)
+        r = run(hlslc, ["/T", "ps_2_0", "junk.hlsl"], tmp)
+        check("garbage stops after the error limit", r[0] == 1 and len(r[2].splitlines()) < 60 and "X9004" in r[2],
+              f"{len(r[2].splitlines())} lines")
+        check("no raw control bytes", not any(b < 0x20 and b not in (9, 10) for b in r[3]), repr(r[3][:200]))
+        r = run(hlslc, ["/T", "ps_2_0", "--diagnostics-format=json", "junk.hlsl"], tmp)
+        try:
+            diags = json.loads(r[3].decode("utf-8"))
+            check("json diagnostics parse", r[0] == 1 and len(diags) <= 51 and diags[-1]["code"] == "X9004", str(diags[-1]))
+        except (ValueError, UnicodeDecodeError) as e:
+            check("json diagnostics parse", False, f"{e}: {r[3][:300]!r}")
+
+        # Deep nesting: a located error, no crash.
+        (tmp / "deep.hlsl").write_text("float4 main(float4 c : COLOR0) : COLOR { return " + "(" * 10000 + "c"
+                                       + ")" * 10000 + "; }\n")
+        r = run(hlslc, ["/T", "ps_2_0", "deep.hlsl"], tmp)
+        check("deep nesting", r[0] == 1 and "deep.hlsl(1," in r[2] and "X3095" in r[2], r[2])
+
+        # Subcommands: --help prints usage and exits 0.
+        for sub in ("fit", "asm", "disasm"):
+            r = run(hlslc, [sub, "--help"], tmp)
+            check(f"{sub} --help", r[0] == 0 and "usage: hlslc " + sub in r[1], r[1] + r[2])
+
+        # fit: a missing entry is X3501 and a failure; a plain file fits main; the stage is named.
+        r = run(hlslc, ["fit", "-E", "NOPE", str(ROOT / "samples/phong.fx")], tmp)
+        check("fit -E NOPE", r[0] == 1 and "X3501" in r[2] and "'NOPE'" in r[2], r[1] + r[2])
+        r = run(hlslc, ["fit", "ps.hlsl"], tmp)
+        check("fit plain HLSL", r[0] == 0 and r[1].startswith("ps.hlsl: pixel shader: main\n") and "vs_1_1" not in r[1],
+              r[1] + r[2])
+        r = run(hlslc, ["fit", "-E", "VS", str(ROOT / "samples/phong.fx")], tmp)
+        check("fit -E VS", r[0] == 0 and ": vertex shader: VS" in r[1] and "ps_2_0" not in r[1], r[1] + r[2])
+
+        # asm: the program must fit the profile of its version line.
+        (tmp / "r40.asm").write_text("ps_2_0\nmov r40, c0\nmov oC0, r40\n")
+        r = run(hlslc, ["asm", "r40.asm", "-o", "r40.bin"], tmp)
+        check("asm r40 at ps_2_0", r[0] == 1 and "X4560" in r[2] and not (tmp / "r40.bin").exists(), r[2])
+        (tmp / "r11.asm").write_text("ps_2_0\nmov r11, c0\nmov oC0, r11\n")
+        r = run(hlslc, ["asm", "r11.asm", "-o", "r11.bin"], tmp)
+        check("asm r11 at ps_2_0", r[0] == 0 and (tmp / "r11.bin").exists(), r[2])
+
+    for f in failures:
+        print("FAIL:", f)
+    print(f"{count - len(failures)} passed, {len(failures)} failed")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace hlslc::ir {
@@ -106,18 +107,64 @@ ValueId Builder::Compose(const std::vector<ValueId>& parts, const SourceLoc& loc
 
 namespace {
 float Comp(const Inst& c, int k) { return c.width == 1 ? c.f[0] : c.f[size_t(k)]; }
-}  // namespace
 
-std::optional<std::array<float, 4>> Evaluate(const Function& f, const Inst& inst) {
-  if (!HasValue(inst.op) || inst.op == Op::Input || inst.op == Op::Uniform || inst.op == Op::Tex ||
-      inst.op == Op::Const)
-    return std::nullopt;
-  for (ValueId a : inst.args)
-    if (a >= f.insts.size() || f.insts[a].op != Op::Const) return std::nullopt;
+constexpr float kMax = std::numeric_limits<float>::max();
+
+// The VM's instruction rules (vm/exec/machine.cpp; docs/vm.md), each in float.
+float Rcp(float a) { return a == 0 ? kMax : (a == 1 ? 1 : 1 / a); }
+float Rsq(float a) {
+  a = std::fabs(a);
+  return a == 0 ? kMax : (a == 1 ? 1 : 1 / std::sqrt(a));
+}
+float Log2(float a) {
+  a = std::fabs(a);
+  return a == 0 ? -kMax : std::log2(a);
+}
+float Fraction(float a) {  // frc stays below 1 (x - floor(x) rounds to 1 for tiny negative x)
+  float r = a - std::floor(a);
+  return r >= 1.0f ? 0x1.fffffep-1f : r;
+}
+float Min(float a, float b) { return a < b ? a : b; }
+float Max(float a, float b) { return a >= b ? a : b; }
+
+// nrm: v / |v| with power-of-two scaling where the squared length leaves the normal range (VM Normalize).
+void Normalize(const std::array<float, 4>& v, std::array<float, 4>& r) {
+  float x = v[0], y = v[1], z = v[2];
+  float f = x * x + y * y + z * z;
+  if (f == 0 || !(f >= std::numeric_limits<float>::min()) || std::isinf(f)) {
+    float m = std::fmax(std::fabs(x), std::fmax(std::fabs(y), std::fabs(z)));
+    if (m == 0 || std::isnan(f) || std::isinf(m)) {
+      float s = f == 0 ? 0 : 1 / std::sqrt(f);
+      r = {x * s, y * s, z * s, 0};
+      return;
+    }
+    int e;
+    std::frexp(m, &e);
+    x = std::ldexp(x, -e), y = std::ldexp(y, -e), z = std::ldexp(z, -e);
+    float s = 1 / std::sqrt(x * x + y * y + z * z);
+    r = {x * s, y * s, z * s, 0};
+    return;
+  }
+  float s = 1 / std::sqrt(f);
+  r = {x * s, y * s, z * s, 0};
+}
+
+// abs where the instruction is missing: max(x, -x) (so abs(-0) is -0 there).
+float AbsOn(float a, const EvalTarget& t) { return t.abs ? std::fabs(a) : Max(a, -a); }
+
+// pow(a, b) = |a|^b as the target computes it: pow-expand's multiplications of |a| (the base as it is when the
+// exponent is even, or the base is not negative), the pow instruction, or exp2(b * log2(a)) where pow is missing.
+float PowOn(float a, float b, const EvalTarget& t) {
+  if (t.powExpand)
+    if (int k = PowExpandExponent(b)) return PowChain((k & 1) && std::signbit(a) ? AbsOn(a, t) : a, k);
+  if (t.pow) return std::pow(std::fabs(a), b);
+  return std::exp2(b * Log2(a));
+}
+
+std::optional<std::array<float, 4>> EvaluateOn(const Function& f, const Inst& inst, const EvalTarget& t) {
   auto arg = [&](size_t n) -> const Inst& { return f.insts[inst.args[n]]; };
   std::array<float, 4> r{};
   const int w = inst.width;
-  constexpr float kMax = std::numeric_limits<float>::max();
   switch (inst.op) {
     case Op::Swizzle:
       for (int k = 0; k < w; ++k) r[size_t(k)] = arg(0).f[inst.swz[size_t(k)]];
@@ -129,8 +176,14 @@ std::optional<std::array<float, 4>> Evaluate(const Function& f, const Inst& inst
       return r;
     }
     case Op::Dot: {
-      float s = 0;
-      for (int k = 0; k < arg(0).width; ++k) s += arg(0).f[size_t(k)] * arg(1).f[size_t(k)];
+      const auto& a = arg(0).f;
+      const auto& b = arg(1).f;
+      if (arg(0).width == 2) {  // code generation: mul + add
+        r[0] = a[0] * b[0] + a[1] * b[1];
+        return r;
+      }
+      float s = 0;  // dp3/dp4 sum from 0 (so a sum of -0 products is +0)
+      for (int k = 0; k < arg(0).width; ++k) s += a[size_t(k)] * b[size_t(k)];
       r[0] = s;
       return r;
     }
@@ -141,10 +194,16 @@ std::optional<std::array<float, 4>> Evaluate(const Function& f, const Inst& inst
       return r;
     }
     case Op::Nrm: {
-      auto& a = arg(0).f;
-      float l = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
-      float s = l == 0 ? 0 : 1 / std::sqrt(l);  // nrm of a zero vector is 0 (docs/numeric-policy.md)
-      for (int k = 0; k < w; ++k) r[size_t(k)] = a[size_t(k)] * s;
+      const auto& a = arg(0).f;
+      if (t.nrm) {
+        Normalize(a, r);
+      } else {  // legalize: v * rsq(dot(v, v))
+        float d = 0;
+        for (int k = 0; k < 3; ++k) d += a[size_t(k)] * a[size_t(k)];
+        float s = Rsq(d);
+        for (int k = 0; k < 3; ++k) r[size_t(k)] = a[size_t(k)] * s;
+      }
+      r[3] = 0;
       return r;
     }
     default: break;
@@ -156,28 +215,98 @@ std::optional<std::array<float, 4>> Evaluate(const Function& f, const Inst& inst
     float v = 0;
     switch (inst.op) {
       case Op::Neg: v = -a; break;
-      case Op::Abs: v = std::fabs(a); break;
+      case Op::Abs: v = AbsOn(a, t); break;
       case Op::Sat: v = a > 1 ? 1 : (a > 0 ? a : 0); break;
-      case Op::Rcp: v = a == 0 ? kMax : (a == 1 ? 1 : 1 / a); break;
-      case Op::Rsq: v = a == 0 ? kMax : 1 / std::sqrt(std::fabs(a)); break;
+      case Op::Rcp: v = Rcp(a); break;
+      case Op::Rsq: v = Rsq(a); break;
       case Op::Exp2: v = std::exp2(a); break;
-      case Op::Log2: v = a == 0 ? -kMax : std::log2(std::fabs(a)); break;
-      case Op::Frc: v = a - std::floor(a); break;
+      case Op::Log2: v = Log2(a); break;
+      case Op::Frc: v = Fraction(a); break;
       case Op::Add: v = a + b; break;
       case Op::Mul: v = a * b; break;
-      case Op::Min: v = a < b ? a : b; break;
-      case Op::Max: v = a >= b ? a : b; break;
-      case Op::Pow: v = std::pow(std::fabs(a), b); break;
-      case Op::Slt: v = a < b ? 1.f : 0.f; break;
-      case Op::Sge: v = a >= b ? 1.f : 0.f; break;
+      case Op::Min: v = Min(a, b); break;
+      case Op::Max: v = Max(a, b); break;
+      case Op::Pow: v = PowOn(a, b, t); break;
+      case Op::Slt:  // where slt is missing: cmp(a - b, 0, 1)
+        v = t.slt ? (a < b ? 1.f : 0.f) : (a + -b >= 0 ? 0.f : 1.f);
+        break;
+      case Op::Sge:
+        v = t.slt ? (a >= b ? 1.f : 0.f) : (a + -b >= 0 ? 1.f : 0.f);
+        break;
       case Op::Mad: v = a * b + c; break;
-      case Op::Lrp: v = a * (b - c) + c; break;
-      case Op::Cmp: v = a >= 0 ? b : c; break;
+      case Op::Lrp: v = a * (b - c) + c; break;  // lrp, or legalize's mad(a, b - c, c): the same operations
+      case Op::Cmp:  // where cmp is missing: lrp(sge(a, 0), b, c)
+        if (t.cmp) {
+          v = a >= 0 ? b : c;
+        } else {
+          float s = a >= 0 ? 1.f : 0.f;
+          v = s * (b - c) + c;
+        }
+        break;
       default: return std::nullopt;
     }
     r[size_t(k)] = v;
   }
   return r;
+}
+
+bool SameBits(const std::array<float, 4>& a, const std::array<float, 4>& b, int width) {
+  return std::memcmp(a.data(), b.data(), sizeof(float) * size_t(width)) == 0;
+}
+}  // namespace
+
+int PowExpandExponent(float n) { return n == std::floor(n) && n >= 1 && n <= 16 ? int(n) : 0; }
+
+float PowChain(float x, int k) {
+  float result = 0, square = x;
+  bool have = false;
+  while (k) {
+    if (k & 1) {
+      result = have ? result * square : square;
+      have = true;
+    }
+    k >>= 1;
+    if (k) square = square * square;
+  }
+  return result;
+}
+
+std::optional<std::array<float, 4>> Evaluate(const Function& f, const Inst& inst, const EvalTarget* target) {
+  if (!HasValue(inst.op) || inst.op == Op::Input || inst.op == Op::Uniform || inst.op == Op::Tex ||
+      inst.op == Op::Const)
+    return std::nullopt;
+  for (ValueId a : inst.args)
+    if (a >= f.insts.size() || f.insts[a].op != Op::Const) return std::nullopt;
+  if (target) return EvaluateOn(f, inst, *target);
+  // Profile unknown: every way a profile computes the operation must give the same bits.
+  std::vector<EvalTarget> variants(1);
+  auto split = [&](bool EvalTarget::*flag) {
+    size_t n = variants.size();
+    for (size_t i = 0; i < n; ++i) {
+      EvalTarget v = variants[i];
+      v.*flag = false;
+      variants.push_back(v);
+    }
+  };
+  switch (inst.op) {
+    case Op::Slt: case Op::Sge: split(&EvalTarget::slt); break;
+    case Op::Cmp: split(&EvalTarget::cmp); break;
+    case Op::Nrm: split(&EvalTarget::nrm); break;
+    case Op::Abs: split(&EvalTarget::abs); break;
+    case Op::Pow:
+      split(&EvalTarget::pow);
+      split(&EvalTarget::abs);
+      split(&EvalTarget::powExpand);
+      break;
+    default: break;
+  }
+  auto first = EvaluateOn(f, inst, variants[0]);
+  if (!first) return std::nullopt;
+  for (size_t i = 1; i < variants.size(); ++i) {
+    auto other = EvaluateOn(f, inst, variants[i]);
+    if (!other || !SameBits(*first, *other, inst.width)) return std::nullopt;
+  }
+  return first;
 }
 
 std::string Print(const Function& f) {

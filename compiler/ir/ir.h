@@ -83,9 +83,24 @@ class Builder {
   Function& f_;
 };
 
+// How the target computes the operations whose instruction sequence depends on the profile: legalize rewrites
+// slt/sge, cmp, nrm, pow and abs where the instruction is missing, and pow-expand turns pow(x, 1..16) into
+// multiplications. A folded value must be the bits the emitted code would compute at run time.
+struct EvalTarget {
+  bool slt = true, cmp = true, nrm = true, pow = true, abs = true;  // the instruction exists
+  bool powExpand = true;                                            // pow-expand runs (not ps_1_x, not /Od)
+};
+
 // Evaluates an operation whose arguments are all constants (the constant-folding rules, shared by the builder
-// and the ConstFold pass). Returns nullopt when an argument is not constant or the op has no value.
-std::optional<std::array<float, 4>> Evaluate(const Function& f, const Inst& inst);
+// and the ConstFold pass), in float with the VM's rules for each instruction (vm/exec/machine.cpp), so a folded
+// literal expression has the bits the same expression computes at run time. `target` null (the front end, which
+// does not know the profile): an operation whose code differs between profiles folds only where every profile
+// computes the same bits. Returns nullopt when an argument is not constant or the op has no value.
+std::optional<std::array<float, 4>> Evaluate(const Function& f, const Inst& inst, const EvalTarget* target = nullptr);
+// pow-expand: the exponent k when n is an integer 1..16 (pow(x, n) becomes multiplications), else 0.
+int PowExpandExponent(float n);
+// pow-expand's multiplications for x^k (binary exponentiation, in the order pow-expand emits them).
+float PowChain(float x, int k);
 
 std::string Print(const Function& f);
 bool Verify(const Function& f, std::string& error);

@@ -1,27 +1,34 @@
-// Constant folding: operations on constants become constants (ir::Evaluate holds the rules), plus the
-// algebraic identities fxc applies: x*1, x+0, x*0, -(-x), sat(sat(x)), and x*2 -> x+x (no constant register).
+// Constant folding: operations on constants become constants (ir::Evaluate holds the rules, computed the way
+// this target's code computes them), plus the algebraic identities that hold bit for bit for every input:
+// x*1 -> x, x + (-0) -> x, -(-x) -> x, sat(sat(x)) -> sat(x), and x*2 -> x+x (no constant register).
+// Not folded, because they are not exact: x*0 -> 0 (inf*0 and NaN*0 are NaN, a negative x gives -0) and
+// x + (+0) -> x (-0 + +0 is +0).
+#include <cmath>
+
 #include "compiler/opt/pass.h"
 
 namespace hlslc::opt {
 
 namespace {
+// A constant whose every component is exactly `value`, sign of zero included.
 bool IsSplat(const ir::Function& f, ir::ValueId v, float value) {
   const ir::Inst& c = f.insts[v];
   if (c.op != ir::Op::Const) return false;
   for (int k = 0; k < c.width; ++k)
-    if (c.f[size_t(k)] != value) return false;
+    if (c.f[size_t(k)] != value || std::signbit(c.f[size_t(k)]) != std::signbit(value)) return false;
   return true;
 }
 }  // namespace
 
-bool ConstFold(ir::Function& f, const PassContext&) {
+bool ConstFold(ir::Function& f, const PassContext& ctx) {
   bool changed = false;
+  const ir::EvalTarget target = EvalTargetOf(ctx);
   Forwarder fwd(f.insts.size());
   for (size_t i = 0; i < f.insts.size(); ++i) {
     ir::Inst& in = f.insts[i];
     if (in.dead || in.op == ir::Op::Const) continue;
     fwd.Resolve(in);
-    if (auto v = ir::Evaluate(f, in)) {
+    if (auto v = ir::Evaluate(f, in, &target)) {
       in.op = ir::Op::Const;
       in.f = *v;
       in.args.clear();
@@ -38,7 +45,6 @@ bool ConstFold(ir::Function& f, const PassContext&) {
       for (int k = 0; k < 2 && !in.dead; ++k) {
         ir::ValueId x = in.args[size_t(k)], y = in.args[size_t(1 - k)];
         if (IsSplat(f, y, 1.0f) && replaceBy(x)) changed = true;
-        else if (IsSplat(f, y, 0.0f) && f.insts[y].width == in.width && replaceBy(y)) changed = true;
         else if (IsSplat(f, y, 2.0f) && f.insts[x].width == in.width) {
           in.op = ir::Op::Add;
           in.args = {x, x};
@@ -48,7 +54,7 @@ bool ConstFold(ir::Function& f, const PassContext&) {
       }
     } else if (in.op == ir::Op::Add) {
       for (int k = 0; k < 2 && !in.dead; ++k)
-        if (IsSplat(f, in.args[size_t(1 - k)], 0.0f) && replaceBy(in.args[size_t(k)])) changed = true;
+        if (IsSplat(f, in.args[size_t(1 - k)], -0.0f) && replaceBy(in.args[size_t(k)])) changed = true;
     } else if (in.op == ir::Op::Neg && f.insts[in.args[0]].op == ir::Op::Neg) {
       if (replaceBy(f.insts[in.args[0]].args[0])) changed = true;
     } else if (in.op == ir::Op::Sat && f.insts[in.args[0]].op == ir::Op::Sat) {

@@ -74,6 +74,10 @@ ir::ValueId AppendOp(ir::Function& f, ir::Op op, int width, std::vector<ir::Valu
 // Restores definition-before-use order after Append (a stable topological sort).
 void Reorder(ir::Function& f);
 
+// How this target computes the profile-dependent operations (what legalize and pow-expand will emit), for
+// ir::Evaluate: folded constants are the bits the emitted code computes.
+ir::EvalTarget EvalTargetOf(const PassContext& ctx);
+
 bool RunPipeline(ir::Function& f, const PassContext& ctx, int optLevel, std::string* trace, std::string& error);
 
 }  // namespace hlslc::opt

@@ -22,6 +22,21 @@ ir::ValueId AppendOp(ir::Function& f, ir::Op op, int width, std::vector<ir::Valu
   return Append(f, std::move(in));
 }
 
+ir::EvalTarget EvalTargetOf(const PassContext& ctx) {
+  auto has = [&](isa::Opcode op) {
+    const isa::OpInfo* info = isa::FindOp(uint16_t(op));
+    return info && isa::Available(*info, ctx.version);
+  };
+  ir::EvalTarget t;
+  t.slt = has(isa::Opcode::Slt);
+  t.cmp = has(isa::Opcode::Cmp);
+  t.nrm = has(isa::Opcode::Nrm);
+  t.pow = has(isa::Opcode::Pow);
+  t.abs = has(isa::Opcode::Abs);
+  t.powExpand = !(ctx.profile.IsPixel() && ctx.profile.major == 1);  // as PowExpand
+  return t;
+}
+
 void Reorder(ir::Function& f) {
   // Stable topological order: each instruction after its arguments, side effects in their original order.
   std::vector<int> state(f.insts.size(), 0);  // 0 new, 1 visiting, 2 placed

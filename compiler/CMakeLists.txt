@@ -38,7 +38,8 @@ target_link_libraries(hlslc_driver PUBLIC hlslc_sema hlslc_opt hlslc_codegen)
 find_package(PNG REQUIRED)
 # toml++ is used header-only (without exceptions), so only its headers are needed.
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
-add_library(hlslc_scene STATIC scene/scene.cpp scene/math_mesh.cpp scene/textures.cpp scene/obj.cpp)
+add_library(hlslc_scene STATIC scene/scene.cpp scene/scene_load.cpp scene/scene_write.cpp scene/math_mesh.cpp
+            scene/textures.cpp scene/obj.cpp)
 hlslc_headers(hlslc_scene compiler/scene)
 target_include_directories(hlslc_scene PRIVATE ${TOMLPP_INCLUDE_DIR})
 find_path(TINYOBJ_INCLUDE_DIR tiny_obj_loader.h REQUIRED)

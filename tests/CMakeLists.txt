@@ -15,6 +15,7 @@ add_executable(hlslc_compile_bench bench/compile_bench.cpp)
 target_link_libraries(hlslc_compile_bench PRIVATE hlslc_driver)
 target_compile_definitions(hlslc_compile_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME exec COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exec/run.py --hlslc $<TARGET_FILE:hlslc>)
+add_test(NAME scene COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scene/run.py --hlslc $<TARGET_FILE:hlslc>)
 # Differential checks (no expected values): folding vs the VM, ps_2_0 vs ps_3_0, /Od vs /O3, asm round trip.
 add_test(NAME diff COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/diff/run.py --hlslc $<TARGET_FILE:hlslc>)
 set(HLSLC_IMAGE_FLAGS "")

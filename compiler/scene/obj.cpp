@@ -3,6 +3,7 @@
 #include <tiny_obj_loader.h>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <tuple>
 
@@ -15,6 +16,16 @@ bool LoadObj(const std::string& path, vm::Mesh& mesh, std::string& error) {
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
   std::string warn, err;
+  std::error_code ec;
+  uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (ec) {
+    error = fmt::format("cannot load '{}': {}", path, ec.message());
+    return false;
+  }
+  if (bytes > kMaxObjBytes) {
+    error = fmt::format("'{}' is {} bytes: over the limit of {} MB for OBJ files", path, bytes, kMaxObjBytes >> 20);
+    return false;
+  }
   if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, path.c_str(), nullptr, true)) {
     error = fmt::format("cannot load '{}': {}", path, err.empty() ? warn : err);
     return false;
@@ -62,6 +73,12 @@ bool LoadObj(const std::string& path, vm::Mesh& mesh, std::string& error) {
       // OBJ faces are counter-clockwise (right-handed); D3D's front faces are clockwise.
       mesh.indices.insert(mesh.indices.end(), {tri[0], tri[2], tri[1]});
     }
+  }
+  if (int64_t(pos.data.size()) > kMaxMeshVertices || int64_t(mesh.indices.size() / 3) > kMaxMeshTriangles) {
+    error = fmt::format("'{}' has {} vertices and {} triangles: over the limit of {} vertices and {} triangles", path,
+                        pos.data.size(), mesh.indices.size() / 3, kMaxMeshVertices, kMaxMeshTriangles);
+    mesh.indices.clear();
+    return false;
   }
   if (mesh.indices.empty()) {
     error = fmt::format("'{}' has no triangles", path);

@@ -1,23 +1,21 @@
+// Rendering a scene: compiling or loading the shaders, binding parameters (by name, register, standard semantic
+// or the source's default value), textures and samplers, the mesh, and the draw on the virtual GPU.
 #include "compiler/scene/scene.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <png.h>
 
-// Header-only and without exceptions: no exception crosses into our code (the .so is built with them).
-#define TOML_HEADER_ONLY 1
-#define TOML_EXCEPTIONS 0
-#include <toml++/toml.h>
-
+#include <algorithm>
 #include <cctype>
-#include <deque>
 #include <cmath>
 #include <cstring>
+#include <deque>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <map>
 
 #include "compiler/driver/driver.h"
+#include "compiler/parse/parser.h"
+#include "compiler/pp/preprocessor.h"
 #include "compiler/support/files.h"
 #include "vm/isa/ctab.h"
 
@@ -37,9 +35,64 @@ bool IsBytecode(const std::string& path) {
 }
 
 struct Compiled {
+  std::string file;  // for messages
   std::vector<uint32_t> tokens;
   vm::Program program;
+  bool hasTable = false;  // bytecode may come without a constant table
+  std::vector<isa::ConstantInfo> table;
 };
+
+void ReadTable(Compiled& c) {
+  isa::DecodeError de;
+  if (auto p = isa::Decode(c.tokens, de))
+    if (auto t = isa::ReadConstantTable(*p)) {
+      c.hasTable = true;
+      c.table = *t;
+    }
+}
+
+// Default values of global parameters (float3 Atten = {1, 0, 0};), from the source: literal numbers, initializer
+// lists and constructors of them. The constant table carries no defaults, so the source is parsed for them.
+using Defaults = std::map<std::string, std::vector<float>>;
+
+bool Flatten(const ast::Expr& e, std::vector<float>& out) {
+  switch (e.kind) {
+    case ast::ExprKind::IntLit: out.push_back(float(e.ival)); return true;
+    case ast::ExprKind::BoolLit: out.push_back(e.ival ? 1.f : 0.f); return true;
+    case ast::ExprKind::FloatLit: out.push_back(float(e.fval)); return true;
+    case ast::ExprKind::Unary: {
+      if (e.args.size() != 1 || (e.op != "-" && e.op != "+")) return false;
+      size_t at = out.size();
+      if (!Flatten(*e.args[0], out)) return false;
+      if (e.op == "-")
+        for (size_t i = at; i < out.size(); ++i) out[i] = -out[i];
+      return true;
+    }
+    case ast::ExprKind::InitList:
+    case ast::ExprKind::Construct:
+      for (const auto& a : e.args)
+        if (!a || !Flatten(*a, out)) return false;
+      return true;
+    default: return false;
+  }
+}
+
+void CollectDefaults(const std::string& file, const std::string& source, Defaults& out) {
+  SourceManager sm;
+  DiagEngine diags(sm);
+  PreprocessOptions ppo;
+  ppo.readFile = ReadFile;
+  Preprocessor pp(sm, diags, ppo);
+  std::vector<Token> tokens = pp.Run(file, source);
+  if (diags.HasErrors()) return;
+  ast::TranslationUnit unit = Parse(tokens, diags);
+  if (diags.HasErrors()) return;
+  for (const ast::VarDecl& v : unit.vars) {
+    if (!v.init || (v.mods & ast::kStatic) || v.samplerState) continue;
+    std::vector<float> values;
+    if (Flatten(*v.init, values) && !values.empty()) out[v.name] = values;
+  }
+}
 
 bool Compile(const std::string& file, const std::string& source, const std::string& profile, const std::string& entry,
              Compiled& out, std::string& diagnostics, std::string& error) {
@@ -56,19 +109,25 @@ bool Compile(const std::string& file, const std::string& source, const std::stri
     error = fmt::format("cannot compile {} ({} {})", file, profile, entry);
     return false;
   }
+  out.file = file;
   out.tokens = r.shaders[0].tokens;
   auto p = vm::Load(out.tokens, error);
-  if (!p) return false;
+  if (!p) {
+    error = fmt::format("{}: {}", file, error);
+    return false;
+  }
   out.program = std::move(*p);
+  ReadTable(out);
   return true;
 }
 
-bool LoadShader(const ShaderSource& s, Compiled& out, std::string& diagnostics, std::string& error) {
+bool LoadShader(const ShaderSource& s, Compiled& out, Defaults& defaults, std::string& diagnostics, std::string& error) {
   auto data = ReadFile(s.file);
   if (!data) {
-    error = fmt::format("cannot open '{}'", s.file);
+    error = fmt::format("cannot open '{}': {}", s.file, std::strerror(errno));
     return false;
   }
+  out.file = s.file;
   if (IsBytecode(s.file)) {
     if (data->size() % 4) {
       error = fmt::format("'{}': size is not a multiple of 4 bytes", s.file);
@@ -82,8 +141,10 @@ bool LoadShader(const ShaderSource& s, Compiled& out, std::string& diagnostics, 
       return false;
     }
     out.program = std::move(*p);
+    ReadTable(out);
     return true;
   }
+  CollectDefaults(s.file, *data, defaults);
   return Compile(s.file, *data, s.profile, s.entry, out, diagnostics, error);
 }
 
@@ -124,47 +185,103 @@ std::optional<std::vector<float>> SemanticValue(const std::string& semantic, con
   return v;
 }
 
-bool Bind(const Scene& sc, const std::vector<Param>& params, const Compiled& shader, const char* stage,
-          vm::ShaderBinding& b, std::string& error) {
-  b.program = &shader.program;
-  isa::Program decoded;
-  isa::DecodeError de;
-  auto p = isa::Decode(shader.tokens, de);
-  std::vector<isa::ConstantInfo> table;
-  if (p)
-    if (auto t = isa::ReadConstantTable(*p)) table = *t;
-  std::vector<bool> bound(table.size(), false);
-  auto setF = [&](int reg, std::array<float, 4> v) {
+bool IsRegisterName(const std::string& n, const char* files = "cib") {
+  return n.size() > 1 && std::strchr(files, n[0]) &&
+         std::all_of(n.begin() + 1, n.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); });
+}
+
+// "scene.toml(12): error: msg" when the binding came from a scene file (Render adds "error: " to the others).
+std::string Located(const std::string& where, const std::string& msg) {
+  return where.empty() ? msg : where + ": error: " + msg;
+}
+
+std::string TypeText(const isa::ConstantInfo& c) {
+  std::string t = c.type == 1 ? "bool" : c.type == 2 ? "int" : "float";
+  if (c.cls == 1) t += std::to_string(c.columns);
+  if (c.cls == 2 || c.cls == 3) t += fmt::format("{}x{}", c.rows, c.columns);
+  if (c.elements > 1) t += fmt::format("[{}]", c.elements);
+  return t;
+}
+
+void Put(vm::ShaderBinding& b, int set, int reg, const std::array<float, 4>& v) {
+  if (set == 0) {
+    if (b.constants.b.size() <= size_t(reg)) b.constants.b.resize(size_t(reg) + 1);
+    b.constants.b[size_t(reg)] = v[0] != 0;
+  } else if (set == 1) {
+    if (b.constants.i.size() <= size_t(reg)) b.constants.i.resize(size_t(reg) + 1);
+    for (size_t j = 0; j < 4; ++j) b.constants.i[size_t(reg)][j] = int32_t(v[j]);
+  } else {
     if (b.constants.f.size() <= size_t(reg)) b.constants.f.resize(size_t(reg) + 1);
     b.constants.f[size_t(reg)] = v;
-  };
+  }
+}
+
+// Uploads `values` for one constant-table parameter. Values come element by element, each row by row
+// (rows x columns); a row may also be padded to 4 values (matrices: 16 per element, as the standard semantics
+// give them). Each array element starts a new register: float3 LightPos[4] takes 12 values in 4 registers.
+bool Upload(const isa::ConstantInfo& c, std::vector<float> values, const std::string& where, vm::ShaderBinding& b,
+            std::string& error) {
+  const size_t E = size_t(std::max(1, c.elements)), R = size_t(std::max(1, c.rows)), C = size_t(std::max(1, c.columns));
+  const bool matrix = c.cls == 2 || c.cls == 3;
+  const size_t per = R * C;
+  size_t perElem = 0;
+  if (values.size() == per * E) perElem = per;
+  else if (values.size() == 4 * R * E) perElem = 4 * R;  // rows padded to 4 (a 4x4 semantic for a float4x3)
+  else if (matrix && values.size() == 16 * E) perElem = 16;
+  if (!perElem) {
+    error = Located(where, fmt::format("parameter '{}' ({}) takes {} values, got {}", c.name, TypeText(c), per * E, values.size()));
+    return false;
+  }
+  const size_t stride = perElem == per ? C : 4;  // values per row
+  const int regsPerElem = c.cls == 3 ? int(C) : int(R);
+  for (size_t e = 0; e < E; ++e)
+    for (int r = 0; r < regsPerElem; ++r) {
+      int reg = int(e) * regsPerElem + r;
+      if (reg >= c.registerCount) return true;  // the compiler allocates only the part the code reads
+      std::array<float, 4> v{0, 0, 0, 0};
+      for (size_t k = 0; k < 4; ++k) {
+        size_t i = c.cls == 3 ? k : size_t(r), j = c.cls == 3 ? size_t(r) : k;
+        if (i < R && j < C) v[k] = values[e * perElem + i * stride + j];
+      }
+      Put(b, c.registerSet, c.registerIndex + reg, v);
+    }
+  return true;
+}
+
+bool Bind(const Scene& sc, const std::vector<Param>& params, const Defaults& defaults, const Compiled& shader,
+          const char* stage, vm::ShaderBinding& b, std::string& error) {
+  b.program = &shader.program;
+  const std::vector<isa::ConstantInfo>& table = shader.table;
+  std::vector<bool> bound(table.size(), false);
   for (const Param& prm : params) {
     std::vector<float> values = prm.values;
     if (!prm.semantic.empty()) {
       auto v = SemanticValue(prm.semantic, sc);
       if (!v) {
-        error = fmt::format("parameter '{}': unknown semantic '{}'", prm.name, prm.semantic);
+        error = Located(prm.where, fmt::format("parameter '{}': unknown semantic '{}'", prm.name, prm.semantic));
         return false;
       }
       values = *v;
     }
-    // register bindings: c#, i#, b#
-    if (prm.name.size() > 1 && std::strchr("cib", prm.name[0]) &&
-        std::all_of(prm.name.begin() + 1, prm.name.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); })) {
+    // Register bindings c#, i#, b#: 4 values a register. They satisfy the constant-table parameters that live
+    // in those registers.
+    if (IsRegisterName(prm.name)) {
+      int set = prm.name[0] == 'b' ? 0 : prm.name[0] == 'i' ? 1 : 2;
       int reg = std::atoi(prm.name.c_str() + 1);
-      for (size_t k = 0; k < values.size(); k += 4) {
-        std::array<float, 4> v{0, 0, 0, 0};
-        for (size_t j = 0; j < 4 && k + j < values.size(); ++j) v[j] = values[k + j];
-        int r = reg + int(k / 4);
-        if (prm.name[0] == 'c') setF(r, v);
-        else if (prm.name[0] == 'i') {
-          if (b.constants.i.size() <= size_t(r)) b.constants.i.resize(size_t(r) + 1);
-          for (int j = 0; j < 4; ++j) b.constants.i[size_t(r)][size_t(j)] = int32_t(v[size_t(j)]);
-        } else {
-          if (b.constants.b.size() <= size_t(r)) b.constants.b.resize(size_t(r) + 1);
-          b.constants.b[size_t(r)] = v[0] != 0;
-        }
+      int count = std::max(1, int((values.size() + 3) / 4));
+      if (reg + count > 8192) {
+        error = Located(prm.where, fmt::format("parameter '{}': register out of range", prm.name));
+        return false;
       }
+      for (int k = 0; k < count; ++k) {
+        std::array<float, 4> v{0, 0, 0, 0};
+        for (size_t j = 0; j < 4 && size_t(k) * 4 + j < values.size(); ++j) v[j] = values[size_t(k) * 4 + j];
+        Put(b, set, reg + k, v);
+      }
+      for (size_t t = 0; t < table.size(); ++t)
+        if (table[t].registerSet == set && table[t].registerIndex < reg + count &&
+            reg < table[t].registerIndex + std::max(1, table[t].registerCount))
+          bound[t] = true;
       continue;
     }
     for (size_t t = 0; t < table.size(); ++t) {
@@ -172,184 +289,49 @@ bool Bind(const Scene& sc, const std::vector<Param>& params, const Compiled& sha
       if (c.name != prm.name) continue;
       bound[t] = true;
       if (c.registerSet == 3) {
-        error = fmt::format("parameter '{}' is a sampler: bind it with a [textures.{}] table", prm.name, prm.name);
+        error = Located(prm.where, fmt::format("parameter '{}' is a sampler: bind it with a [textures.{}] table", prm.name, prm.name));
         return false;
       }
-      if (c.cls == 2 || c.cls == 3) {
-        // matrix: values are row-major rows x cols; registers hold rows (2) or columns (3)
-        int rows = c.rows, cols = c.columns;
-        size_t stride = values.size() >= 16 ? 4 : size_t(cols);
-        for (int r = 0; r < c.registerCount; ++r) {
-          std::array<float, 4> v{0, 0, 0, 0};
-          for (int k = 0; k < 4; ++k) {
-            int i = c.cls == 3 ? k : r, j = c.cls == 3 ? r : k;
-            if (i < rows && j < cols && size_t(i) * stride + size_t(j) < values.size()) v[size_t(k)] = values[size_t(i) * stride + size_t(j)];
-          }
-          setF(c.registerIndex + r, v);
-        }
-      } else {
-        for (int r = 0; r < c.registerCount; ++r) {
-          std::array<float, 4> v{0, 0, 0, 0};
-          for (int k = 0; k < 4; ++k)
-            if (size_t(r * 4 + k) < values.size()) v[size_t(k)] = values[size_t(r * 4 + k)];
-          setF(c.registerIndex + r, v);
-        }
-      }
+      if (!Upload(c, values, prm.where, b, error)) return false;
     }
   }
-  for (size_t t = 0; t < table.size(); ++t)
-    if (!bound[t] && table[t].registerSet != 3) {
-      error = fmt::format("{} shader parameter '{}' has no binding in the scene", stage, table[t].name);
+  for (size_t t = 0; t < table.size(); ++t) {
+    if (bound[t] || table[t].registerSet == 3) continue;
+    auto d = defaults.find(table[t].name);
+    if (d == defaults.end()) {
+      error = fmt::format("{} shader parameter '{}' has no binding in the scene (and no default value)", stage, table[t].name);
       return false;
     }
+    std::vector<float> values = d->second;
+    size_t n = size_t(std::max(1, table[t].elements)) * size_t(std::max(1, table[t].rows)) * size_t(std::max(1, table[t].columns));
+    if (values.size() == 1) values.assign(n, values[0]);  // float3 k = 0.5;
+    if (!Upload(table[t], values, "", b, error)) {
+      error = fmt::format("default value of {} shader parameter '{}': {}", stage, table[t].name, error);
+      return false;
+    }
+  }
   return true;
 }
 
+// The quad's vertex shader: position, and every pixel shader input (one output per semantic) gets the quad's
+// texture coordinate (u, v, 0, 1). vPos and vFace are not vertex shader outputs (the pipeline supplies them), and
+// a ps_3_0 input with the POSITION0 usage reads the position output.
 std::string PassThroughVS(const vm::Program& ps) {
-  // Every pixel shader input gets the quad's texture coordinate (u, v, 0, 1).
   std::string outs, body;
+  std::vector<std::string> seen{"POSITION0"};
   int k = 0;
   for (const auto& d : ps.decls) {
-    if (d.file == vm::File::Sampler) continue;
+    if (d.file == vm::File::Sampler || d.file == vm::File::Misc) continue;
     std::string sem = ps.version.major >= 3 ? fmt::format("{}{}", Upper(isa::UsageName(d.usage)), d.usageIndex)
                       : d.file == vm::File::Texture ? fmt::format("TEXCOORD{}", d.index)
                                                     : fmt::format("COLOR{}", d.index);
+    if (std::find(seen.begin(), seen.end(), sem) != seen.end()) continue;
+    seen.push_back(sem);
     outs += fmt::format("  float4 v{} : {};\n", k, sem);
     body += fmt::format("  o.v{} = float4(t, 0, 1);\n", k);
     ++k;
   }
   return "struct O {\n  float4 p : POSITION;\n" + outs + "};\nO main(float4 p : POSITION, float2 t : TEXCOORD0)\n{\n  O o;\n  o.p = p;\n" + body + "  return o;\n}\n";
-}
-
-}  // namespace
-
-bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
-  auto parsed = toml::parse_file(path);
-  if (!parsed) {
-    const auto& e = parsed.error();
-    error = fmt::format("{}({},{}): {}", path, e.source().begin.line, e.source().begin.column, e.description());
-    return false;
-  }
-  const toml::table& t = parsed.table();
-  sc.baseDir = std::filesystem::path(path).parent_path().string();
-  auto rel = [&](const std::string& p) {
-    if (p.empty() || p[0] == '/') return p;
-    return (std::filesystem::path(sc.baseDir) / p).lexically_normal().string();
-  };
-  static const char* kKnown[] = {"effect", "technique", "vs", "ps", "size", "clear", "mesh", "camera", "params", "cull", "quad", "textures"};
-  for (auto&& [k, v] : t) {
-    bool known = false;
-    for (const char* n : kKnown) known = known || k.str() == n;
-    if (!known) {
-      error = fmt::format("{}: unknown key '{}'", path, k.str());
-      return false;
-    }
-  }
-  auto num3 = [](const toml::node* n, std::array<float, 3>& out) {
-    if (!n || !n->is_array()) return;
-    const toml::array& a = *n->as_array();
-    for (size_t i = 0; i < 3 && i < a.size(); ++i) out[i] = float(a[i].value<double>().value_or(out[i]));
-  };
-  sc.effect = t["effect"].value<std::string>().value_or("");
-  if (!sc.effect.empty()) sc.effect = rel(sc.effect);
-  sc.technique = t["technique"].value<std::string>().value_or("");
-  sc.quad = t["quad"].value<bool>().value_or(false);
-  for (const char* stage : {"vs", "ps"}) {
-    if (const toml::table* st = t[stage].as_table()) {
-      ShaderSource& s = std::string(stage) == "vs" ? sc.vs : sc.ps;
-      s.file = rel((*st)["file"].value<std::string>().value_or(""));
-      s.entry = (*st)["entry"].value<std::string>().value_or("main");
-      s.profile = (*st)["profile"].value<std::string>().value_or(std::string(stage) == "vs" ? "vs_2_0" : "ps_2_0");
-    }
-  }
-  if (const toml::array* s = t["size"].as_array(); s && s->size() == 2) {
-    sc.width = int(s->get(0)->value<int64_t>().value_or(256));
-    sc.height = int(s->get(1)->value<int64_t>().value_or(256));
-  }
-  if (sc.width <= 0 || sc.height <= 0 || sc.width > 8192 || sc.height > 8192) {
-    error = fmt::format("{}: size must be between 1x1 and 8192x8192", path);
-    return false;
-  }
-  if (const toml::array* c = t["clear"].as_array())
-    for (size_t i = 0; i < 4 && i < c->size(); ++i) sc.clear[i] = float(c->get(i)->value<double>().value_or(0));
-  std::string cull = t["cull"].value<std::string>().value_or("ccw");
-  sc.cull = cull == "none" ? vm::Cull::None : cull == "cw" ? vm::Cull::CW : vm::Cull::CCW;
-  if (const toml::table* m = t["mesh"].as_table()) {
-    sc.meshKind = (*m)["type"].value<std::string>().value_or("sphere");
-    if (const toml::array* seg = (*m)["segments"].as_array(); seg && seg->size() == 2)
-      sc.segments = {int(seg->get(0)->value<int64_t>().value_or(64)), int(seg->get(1)->value<int64_t>().value_or(32))};
-    sc.radius = float((*m)["radius"].value<double>().value_or(1));
-    sc.size = float((*m)["size"].value<double>().value_or(2));
-    sc.minorRadius = float((*m)["minor_radius"].value<double>().value_or(0.35));
-    sc.meshFile = rel((*m)["file"].value<std::string>().value_or(""));
-  }
-  if (const toml::table* c = t["camera"].as_table()) {
-    num3((*c)["eye"].node(), sc.eye);
-    num3((*c)["target"].node(), sc.target);
-    num3((*c)["up"].node(), sc.up);
-    sc.fovDegrees = float((*c)["fov"].value<double>().value_or(50));
-    sc.zNear = float((*c)["near"].value<double>().value_or(0.1));
-    sc.zFar = float((*c)["far"].value<double>().value_or(100));
-  }
-  if (const toml::table* ps = t["params"].as_table()) {
-    for (auto&& [k, v] : *ps) {
-      Param p;
-      p.name = std::string(k.str());
-      if (auto s = v.value<std::string>()) {
-        p.semantic = *s;
-      } else if (const toml::array* a = v.as_array()) {
-        for (const auto& x : *a) {
-          if (const toml::array* inner = x.as_array()) {
-            for (const auto& y : *inner) p.values.push_back(float(y.value<double>().value_or(0)));
-          } else {
-            p.values.push_back(float(x.value<double>().value_or(0)));
-          }
-        }
-      } else if (auto d = v.value<double>()) {
-        p.values.push_back(float(*d));
-      } else {
-        error = fmt::format("{}: parameter '{}' must be a number, an array or a semantic name", path, p.name);
-        return false;
-      }
-      sc.params.push_back(p);
-    }
-  }
-  if (const toml::table* tx = t["textures"].as_table()) {
-    for (auto&& [k, v] : *tx) {
-      const toml::table* tt = v.as_table();
-      if (!tt) {
-        error = fmt::format("{}: [textures.{}] must be a table", path, k.str());
-        return false;
-      }
-      TextureDesc d;
-      d.name = std::string(k.str());
-      d.file = (*tt)["file"].value<std::string>().value_or("");
-      d.procedural = (*tt)["procedural"].value<std::string>().value_or(d.file.empty() ? "checker" : "");
-      if (const toml::array* s = (*tt)["size"].as_array(); s && s->size() == 2) {
-        d.width = int(s->get(0)->value<int64_t>().value_or(256));
-        d.height = int(s->get(1)->value<int64_t>().value_or(256));
-      }
-      d.squares = int((*tt)["squares"].value<int64_t>().value_or(8));
-      d.bumpiness = float((*tt)["bumpiness"].value<double>().value_or(0.5));
-      auto color = [&](const char* key, std::array<float, 4>& c) {
-        if (const toml::array* a = (*tt)[key].as_array())
-          for (size_t i = 0; i < 4 && i < a->size(); ++i) c[i] = float(a->get(i)->value<double>().value_or(c[i]));
-      };
-      color("color_a", d.colorA);
-      color("color_b", d.colorB);
-      d.minFilter = (*tt)["min_filter"].value<std::string>().value_or("");
-      d.magFilter = (*tt)["mag_filter"].value<std::string>().value_or("");
-      d.mipFilter = (*tt)["mip_filter"].value<std::string>().value_or("");
-      d.addressU = (*tt)["address_u"].value<std::string>().value_or("");
-      d.addressV = (*tt)["address_v"].value<std::string>().value_or("");
-      sc.textures.push_back(d);
-    }
-  }
-  if (sc.effect.empty() && sc.ps.file.empty()) {
-    error = fmt::format("{}: the scene names neither an effect nor a pixel shader", path);
-    return false;
-  }
-  return true;
 }
 
 vm::Filter ParseFilter(const std::string& v, vm::Filter dflt) {
@@ -368,77 +350,125 @@ vm::Address ParseAddress(const std::string& v, vm::Address dflt) {
   return dflt;
 }
 
-// Samplers of one shader: the texture comes from the scene's [textures.<sampler>] or, for an effect sampler
-// with Texture = <T>, from [textures.<T>]; states from the effect's sampler_state, then the scene's overrides.
-bool BindSamplers(const Scene& sc, const std::vector<driver::CompileResult::SamplerInfo>& effectSamplers,
-                  const Compiled& shader, vm::ShaderBinding& b, std::deque<vm::Texture>& store, std::string& error) {
-  isa::DecodeError de;
-  auto p = isa::Decode(shader.tokens, de);
-  if (!p) return true;
-  auto table = isa::ReadConstantTable(*p);
-  if (!table) return true;
-  for (const isa::ConstantInfo& c : *table) {
-    if (c.registerSet != 3) continue;
-    const driver::CompileResult::SamplerInfo* es = nullptr;
-    for (const auto& s : effectSamplers)
-      if (s.name == c.name) es = &s;
-    const TextureDesc* td = nullptr;
-    for (const TextureDesc& t : sc.textures)
-      if (t.name == c.name || (es && !es->texture.empty() && t.name == es->texture)) td = &t;
-    if (!td) {
-      error = fmt::format("sampler '{}' has no texture: add [textures.{}] to the scene", c.name,
-                          es && !es->texture.empty() ? es->texture : c.name);
-      return false;
+void ApplyStates(const driver::CompileResult::SamplerInfo* es, const TextureDesc& td, vm::SamplerState& st) {
+  if (es)
+    for (const auto& [name, value] : es->states) {
+      std::string n = Upper(name);
+      if (n == "MINFILTER") st.minFilter = ParseFilter(value, st.minFilter);
+      else if (n == "MAGFILTER") st.magFilter = ParseFilter(value, st.magFilter);
+      else if (n == "MIPFILTER") st.mipFilter = ParseFilter(value, st.mipFilter);
+      else if (n == "ADDRESSU") st.u = ParseAddress(value, st.u);
+      else if (n == "ADDRESSV") st.v = ParseAddress(value, st.v);
     }
-    vm::Texture& tex = store.emplace_back();
-    if (!MakeTexture(*td, sc.baseDir, tex, error)) return false;
+  if (!td.minFilter.empty()) st.minFilter = ParseFilter(td.minFilter, st.minFilter);
+  if (!td.magFilter.empty()) st.magFilter = ParseFilter(td.magFilter, st.magFilter);
+  if (!td.mipFilter.empty()) st.mipFilter = ParseFilter(td.mipFilter, st.mipFilter);
+  if (!td.addressU.empty()) st.u = ParseAddress(td.addressU, st.u);
+  if (!td.addressV.empty()) st.v = ParseAddress(td.addressV, st.v);
+}
+
+bool AttachTexture(const TextureDesc& td, const driver::CompileResult::SamplerInfo* es, vm::SamplerState& st,
+                   std::deque<vm::Texture>& store, std::string& error) {
+  vm::Texture& tex = store.emplace_back();
+  if (!MakeTexture(td, tex, error)) {
+    error = Located(td.where, error);
+    return false;
+  }
+  st.texture = &tex;
+  ApplyStates(es, td, st);
+  return true;
+}
+
+// Samplers of one shader: the texture comes from the scene's [textures.<sampler>] or, for an effect sampler
+// with Texture = <T>, from [textures.<T>], or by register ([textures.s0], --texture s0=checker: the sampler
+// the shader declares as s0, with or without a constant table); states from the effect's sampler_state, then
+// the scene's overrides. `used[i]`: sc.textures[i] was bound.
+bool BindSamplers(const Scene& sc, const std::vector<driver::CompileResult::SamplerInfo>& effectSamplers,
+                  const Compiled& shader, vm::ShaderBinding& b, std::deque<vm::Texture>& store, std::vector<bool>& used,
+                  std::string& error) {
+  std::array<bool, 16> byRegister{};
+  for (size_t i = 0; i < sc.textures.size(); ++i) {
+    const TextureDesc& td = sc.textures[i];
+    if (!IsRegisterName(td.name, "s")) continue;
+    int reg = std::atoi(td.name.c_str() + 1);
+    bool declared = false;
+    for (const auto& d : shader.program.decls) declared = declared || (d.file == vm::File::Sampler && d.index == reg);
+    if (!declared || reg >= 16) continue;
+    if (!AttachTexture(td, nullptr, b.samplers[size_t(reg)], store, error)) return false;
+    byRegister[size_t(reg)] = true;
+    used[i] = true;
+  }
+  for (const isa::ConstantInfo& c : shader.table) {
+    if (c.registerSet != 3) continue;
     if (c.registerIndex < 0 || c.registerIndex >= 16) {
       error = fmt::format("sampler '{}' is bound to s{}, outside s0-s15", c.name, c.registerIndex);
       return false;
     }
-    vm::SamplerState& st = b.samplers[size_t(c.registerIndex)];
-    st.texture = &tex;
-    if (es)
-      for (const auto& [name, value] : es->states) {
-        std::string n = Upper(name);
-        if (n == "MINFILTER") st.minFilter = ParseFilter(value, st.minFilter);
-        else if (n == "MAGFILTER") st.magFilter = ParseFilter(value, st.magFilter);
-        else if (n == "MIPFILTER") st.mipFilter = ParseFilter(value, st.mipFilter);
-        else if (n == "ADDRESSU") st.u = ParseAddress(value, st.u);
-        else if (n == "ADDRESSV") st.v = ParseAddress(value, st.v);
+    if (byRegister[size_t(c.registerIndex)]) continue;
+    const driver::CompileResult::SamplerInfo* es = nullptr;
+    for (const auto& s : effectSamplers)
+      if (s.name == c.name) es = &s;
+    const TextureDesc* td = nullptr;
+    for (size_t i = 0; i < sc.textures.size(); ++i) {
+      const TextureDesc& t = sc.textures[i];
+      if (t.name == c.name || (es && !es->texture.empty() && t.name == es->texture)) {
+        td = &t;
+        used[i] = true;
       }
-    if (!td->minFilter.empty()) st.minFilter = ParseFilter(td->minFilter, st.minFilter);
-    if (!td->magFilter.empty()) st.magFilter = ParseFilter(td->magFilter, st.magFilter);
-    if (!td->mipFilter.empty()) st.mipFilter = ParseFilter(td->mipFilter, st.mipFilter);
-    if (!td->addressU.empty()) st.u = ParseAddress(td->addressU, st.u);
-    if (!td->addressV.empty()) st.v = ParseAddress(td->addressV, st.v);
+    }
+    if (!td) {
+      error = fmt::format("sampler '{}' has no texture: add [textures.{}] to the scene (or --texture {}=...)", c.name,
+                          es && !es->texture.empty() ? es->texture : c.name, c.name);
+      return false;
+    }
+    if (!AttachTexture(*td, es, b.samplers[size_t(c.registerIndex)], store, error)) return false;
   }
   return true;
 }
 
-bool IsRegisterName(const std::string& n) {
-  return n.size() > 1 && std::strchr("cib", n[0]) &&
-         std::all_of(n.begin() + 1, n.end(), [](char ch) { return std::isdigit(static_cast<unsigned char>(ch)); });
-}
-
 std::vector<std::string> TableNames(const Compiled& c) {
   std::vector<std::string> names;
-  isa::DecodeError de;
-  if (auto p = isa::Decode(c.tokens, de))
-    if (auto t = isa::ReadConstantTable(*p))
-      for (const auto& ci : *t) names.push_back(ci.name);
+  for (const auto& ci : c.table) names.push_back(ci.name);
   return names;
 }
 
-bool Render(const Scene& sc, RenderResult& out, std::string& error) {
+// The limits of docs/scenes.md, checked before anything is allocated.
+bool CheckLimits(const Scene& sc, std::string& error) {
+  if (sc.width < 1 || sc.height < 1 || sc.width > kMaxImageSide || sc.height > kMaxImageSide) {
+    error = fmt::format("image size {}x{}: each side must be from 1 to {}", sc.width, sc.height, kMaxImageSide);
+    return false;
+  }
+  if (int64_t(sc.width) * sc.height > kMaxImagePixels) {
+    error = fmt::format("image size {}x{} is over the limit of {} pixels ({} Mpixel, e.g. 4096x4096)", sc.width, sc.height,
+                        kMaxImagePixels, kMaxImagePixels >> 20);
+    return false;
+  }
+  if (sc.meshKind == "sphere" || sc.meshKind == "torus") {
+    if (sc.segments[0] < 3 || sc.segments[1] < 3) {
+      error = fmt::format("mesh segments [{}, {}]: each must be at least 3", sc.segments[0], sc.segments[1]);
+      return false;
+    }
+    int64_t verts = int64_t(sc.segments[0] + 1) * int64_t(sc.segments[1] + 1);
+    if (verts > kMaxMeshVertices) {
+      error = fmt::format("mesh segments [{}, {}] make {} vertices, over the limit of {}", sc.segments[0], sc.segments[1],
+                          verts, kMaxMeshVertices);
+      return false;
+    }
+  }
+  return true;
+}
+
+bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
+  if (!CheckLimits(sc, error)) return false;
   Compiled vs, ps;
   std::vector<Param> params = sc.params;
   std::vector<driver::CompileResult::SamplerInfo> effectSamplers;
   std::deque<vm::Texture> textures;
+  Defaults defaults;
   if (!sc.effect.empty()) {
     auto src = ReadFile(sc.effect);
     if (!src) {
-      error = fmt::format("cannot open '{}'", sc.effect);
+      error = fmt::format("cannot open '{}': {}", sc.effect, std::strerror(errno));
       return false;
     }
     SourceManager sm;
@@ -453,12 +483,13 @@ bool Render(const Scene& sc, RenderResult& out, std::string& error) {
       error = fmt::format("cannot compile '{}'", sc.effect);
       return false;
     }
+    CollectDefaults(sc.effect, *src, defaults);
     effectSamplers = r.samplers;
     // Parameters with a standard semantic bind themselves unless the scene names them.
     for (const auto& [name, semantic] : r.parameterSemantics) {
       bool named = false;
       for (const Param& p : params) named = named || p.name == name;
-      if (!named && SemanticValue(semantic, sc)) params.push_back({name, {}, semantic});
+      if (!named && SemanticValue(semantic, sc)) params.push_back({name, {}, semantic, ""});
     }
     bool haveVs = false, havePs = false, techniqueFound = false;
     for (const auto& s : r.shaders) {
@@ -467,10 +498,12 @@ bool Render(const Scene& sc, RenderResult& out, std::string& error) {
       Compiled& c = Upper(s.state) == "VERTEXSHADER" ? vs : ps;
       bool& have = Upper(s.state) == "VERTEXSHADER" ? haveVs : havePs;
       if (have) continue;  // the first pass
+      c.file = sc.effect;
       c.tokens = s.tokens;
       auto p = vm::Load(c.tokens, error);
       if (!p) return false;
       c.program = std::move(*p);
+      ReadTable(c);
       have = true;
     }
     if (!techniqueFound) {
@@ -482,12 +515,12 @@ bool Render(const Scene& sc, RenderResult& out, std::string& error) {
       return false;
     }
   } else {
-    if (!LoadShader(sc.ps, ps, out.diagnostics, error)) return false;
-    if (sc.quad || sc.vs.file.empty()) {
+    if (!LoadShader(sc.ps, ps, defaults, out.diagnostics, error)) return false;
+    if (sc.vs.file.empty()) {
       std::string src = PassThroughVS(ps.program);
       std::string profile = ps.program.version.major >= 3 ? "vs_3_0" : "vs_2_0";
       if (!Compile("<pass-through vertex shader>", src, profile, "main", vs, out.diagnostics, error)) return false;
-    } else if (!LoadShader(sc.vs, vs, out.diagnostics, error)) {
+    } else if (!LoadShader(sc.vs, vs, defaults, out.diagnostics, error)) {
       return false;
     }
   }
@@ -503,14 +536,34 @@ bool Render(const Scene& sc, RenderResult& out, std::string& error) {
       bool semanticOnly = false;
       for (const Param& q : sc.params) semanticOnly = semanticOnly || q.name == p.name;
       if (!semanticOnly) continue;  // automatic bindings of parameters the compiled code does not use
-      error = fmt::format("parameter '{}' is not a parameter of the shaders (they have: {})", p.name,
-                          known.empty() ? std::string("none") : fmt::format("{}", fmt::join(known, ", ")));
+      error = Located(p.where, fmt::format("parameter '{}' is not a parameter of the shaders (they have: {})", p.name,
+                                           known.empty() ? std::string("none") : fmt::format("{}", fmt::join(known, ", "))));
       return false;
     }
   vm::ShaderBinding vb, pb;
-  if (!Bind(sc, params, vs, "vertex", vb, error) || !Bind(sc, params, ps, "pixel", pb, error)) return false;
-  if (!BindSamplers(sc, effectSamplers, vs, vb, textures, error) || !BindSamplers(sc, effectSamplers, ps, pb, textures, error))
+  if (!Bind(sc, params, defaults, vs, "vertex", vb, error) || !Bind(sc, params, defaults, ps, "pixel", pb, error)) return false;
+  std::vector<bool> used(sc.textures.size(), false);
+  if (!BindSamplers(sc, effectSamplers, vs, vb, textures, used, error) ||
+      !BindSamplers(sc, effectSamplers, ps, pb, textures, used, error))
     return false;
+  // A texture that binds to nothing is an error: a misspelt name, or bytecode without a constant table.
+  for (size_t i = 0; i < sc.textures.size(); ++i) {
+    if (used[i]) continue;
+    const TextureDesc& td = sc.textures[i];
+    bool effectName = false;
+    for (const auto& s : effectSamplers) effectName = effectName || s.name == td.name || s.texture == td.name;
+    if (effectName) continue;  // a sampler of the effect that the compiled code does not read
+    if (IsRegisterName(td.name, "s")) {
+      error = Located(td.where, fmt::format("texture '{}': neither shader declares sampler {}", td.name, td.name));
+    } else if (!ps.hasTable || !vs.hasTable) {
+      const Compiled& c = !ps.hasTable ? ps : vs;
+      error = Located(td.where, fmt::format("texture '{}': '{}' has no constant table, so textures cannot bind by name; "
+                                            "bind by sampler register instead (s0=...)", td.name, c.file));
+    } else {
+      error = Located(td.where, fmt::format("texture '{}' is not a sampler or texture of the shaders", td.name));
+    }
+    return false;
+  }
   vm::Mesh mesh;
   bool quad = sc.quad || (sc.effect.empty() && sc.vs.file.empty());
   if (quad || sc.meshKind == "quad") mesh = MakeQuad();
@@ -528,61 +581,12 @@ bool Render(const Scene& sc, RenderResult& out, std::string& error) {
   return vm::Draw(mesh, vb, pb, quad ? vm::Cull::None : sc.cull, out.target, out.stats, error);
 }
 
-bool WritePng(const std::string& path, const vm::Target& t, std::string& error) {
-  // RGB, as a render target is shown on screen; the alpha channel stays available through --probe and .pfm.
-  std::vector<uint8_t> px(size_t(t.width) * size_t(t.height) * 3);
-  for (size_t i = 0; i < size_t(t.width) * size_t(t.height); ++i)
-    for (size_t c = 0; c < 3; ++c) {
-      float f = t.rgba[i * 4 + c];
-      f = std::isnan(f) ? 0 : std::clamp(f, 0.f, 1.f);
-      px[i * 3 + c] = uint8_t(std::lround(f * 255));
-    }
-  std::string tmp = path + ".hlslc-tmp";
-  FILE* fp = std::fopen(tmp.c_str(), "wb");
-  if (!fp) {
-    error = fmt::format("cannot write '{}'", path);
-    return false;
-  }
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info || setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    std::fclose(fp);
-    std::remove(tmp.c_str());
-    error = "libpng failed";
-    return false;
-  }
-  png_init_io(png, fp);
-  png_set_IHDR(png, info, png_uint_32(t.width), png_uint_32(t.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  for (int y = 0; y < t.height; ++y) png_write_row(png, px.data() + size_t(y) * size_t(t.width) * 3);
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  bool flushed = std::fclose(fp) == 0;
-  if (!flushed || !CommitFile(tmp, path)) {
-    error = fmt::format("cannot write '{}'", path);
-    return false;
-  }
-  return true;
-}
+}  // namespace
 
-bool WritePfm(const std::string& path, const vm::Target& t, std::string& error) {
-  // PF: RGB floats, bottom row first, negative scale = little endian.
-  std::string data = fmt::format("PF\n{} {}\n-1.0\n", t.width, t.height);
-  for (int y = t.height - 1; y >= 0; --y)
-    for (int x = 0; x < t.width; ++x)
-      for (int c = 0; c < 3; ++c) {
-        float f = t.rgba[(size_t(y) * size_t(t.width) + size_t(x)) * 4 + size_t(c)];
-        char b[4];
-        std::memcpy(b, &f, 4);
-        data.append(b, 4);
-      }
-  if (!WriteFileAtomic(path, data)) {
-    error = fmt::format("cannot write '{}'", path);
-    return false;
-  }
-  return true;
+bool Render(const Scene& sc, RenderResult& out, std::string& error) {
+  if (RenderScene(sc, out, error)) return true;
+  if (error.find(": error: ") == std::string::npos) error = "error: " + error;
+  return false;
 }
 
 }  // namespace hlslc::scene

@@ -2,6 +2,7 @@
 // TOML scene files, and image output (8-bit PNG, float PFM). Composes the compiler (for .fx sources) and the VM.
 #pragma once
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -9,6 +10,17 @@
 #include "vm/raster/pipeline.h"
 
 namespace hlslc::scene {
+
+// Limits (docs/scenes.md): a scene beyond them is an error that names the limit, before anything is allocated.
+constexpr int kMaxImageSide = 8192;                  // width and height
+constexpr int64_t kMaxImagePixels = int64_t(1) << 24;  // 16 Mpixel (4096x4096): 20 bytes a pixel, 320 MB
+constexpr int64_t kMaxMeshVertices = 1000000;        // built-in meshes and OBJ files
+constexpr int64_t kMaxMeshTriangles = 2000000;
+constexpr int kMaxTextureSide = 4096;                // procedural and PNG textures
+constexpr uint64_t kMaxObjBytes = uint64_t(256) << 20;
+
+// `p` relative to `baseDir` (the scene's directory); unchanged when absolute or when baseDir is empty.
+std::string ResolvePath(const std::string& baseDir, const std::string& p);
 
 using Mat4 = std::array<std::array<float, 4>, 4>;  // row-vector convention: v' = v * M (D3D)
 Mat4 Identity();
@@ -37,11 +49,13 @@ struct Param {
   std::string name;  // constant-table name, or c#/i#/b# for a register
   std::vector<float> values;
   std::string semantic;
+  std::string where;  // "scene.toml(12)" for messages; empty on the command line
 };
 
 struct TextureDesc {
   std::string name;        // a texture parameter (texture ColorMap) or a sampler (sampler2D s)
-  std::string file;        // PNG, relative to the scene
+  std::string where;       // "scene.toml(12)" for messages; empty on the command line
+  std::string file;        // PNG (resolved against the scene's directory by LoadScene)
   std::string procedural;  // checker | normalmap | cube | constant
   int width = 256, height = 256;
   int squares = 8;         // checker squares / bumps per side
@@ -51,12 +65,12 @@ struct TextureDesc {
   std::string minFilter, magFilter, mipFilter, addressU, addressV;
 };
 
-bool MakeTexture(const TextureDesc& d, const std::string& baseDir, vm::Texture& t, std::string& error);
+bool MakeTexture(const TextureDesc& d, vm::Texture& t, std::string& error);
 
 struct Scene {
   std::string effect, technique;  // .fx and technique, or:
   ShaderSource vs, ps;
-  bool quad = false;              // full-screen quad with a pass-through vertex shader
+  bool quad = false;              // full-screen quad (with the given vertex shader, else a pass-through one)
   std::string meshKind = "sphere";
   std::string meshFile;  // obj
   std::array<int, 2> segments{64, 32};
@@ -68,9 +82,10 @@ struct Scene {
   vm::Cull cull = vm::Cull::CCW;
   std::vector<Param> params;
   std::vector<TextureDesc> textures;
-  std::string baseDir;  // paths in the scene are relative to the scene file
+  std::string baseDir;  // the scene file's directory ("" for "scene.toml": the working directory)
 };
 
+// Loads and checks a scene file. Errors are complete messages: "scene.toml(12): error: 'size' must be ...".
 bool LoadScene(const std::string& path, Scene& scene, std::string& error);
 
 struct RenderResult {
@@ -81,7 +96,11 @@ struct RenderResult {
 
 bool Render(const Scene& scene, RenderResult& out, std::string& error);
 
-bool WritePng(const std::string& path, const vm::Target& t, std::string& error);
-bool WritePfm(const std::string& path, const vm::Target& t, std::string& error);
+// The image files of a render: `path` (oC0) and, for each extra render target the pixel shader wrote,
+// path.oC1.png ... (same extension). PNG: 8-bit RGB; .pfm: float RGB.
+std::vector<std::pair<std::string, std::string>> EncodeImages(const std::string& path, const vm::Target& t, std::string& error);
+// All files or none: each is written to a temporary next to it, then all are renamed into place. Errors name
+// the path and the reason (strerror).
+bool WriteFiles(const std::vector<std::pair<std::string, std::string>>& files, std::string& error);
 
 }  // namespace hlslc::scene

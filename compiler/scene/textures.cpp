@@ -40,9 +40,9 @@ void BuildMips(vm::Texture& t) {
 
 }  // namespace
 
-bool MakeTexture(const TextureDesc& d, const std::string& baseDir, vm::Texture& t, std::string& error) {
+bool MakeTexture(const TextureDesc& d, vm::Texture& t, std::string& error) {
   if (!d.file.empty()) {
-    std::string path = d.file[0] == '/' ? d.file : baseDir + "/" + d.file;
+    const std::string& path = d.file;  // LoadScene resolved it against the scene's directory
     png_image img;
     std::memset(&img, 0, sizeof img);
     img.version = PNG_IMAGE_VERSION;
@@ -51,9 +51,10 @@ bool MakeTexture(const TextureDesc& d, const std::string& baseDir, vm::Texture& 
       return false;
     }
     img.format = PNG_FORMAT_RGBA;
-    if (img.width == 0 || img.height == 0 || img.width > 16384 || img.height > 16384) {
+    if (img.width == 0 || img.height == 0 || img.width > unsigned(kMaxTextureSide) || img.height > unsigned(kMaxTextureSide)) {
       png_image_free(&img);
-      error = fmt::format("texture '{}' has an unsupported size", path);
+      error = fmt::format("texture '{}' is {}x{}: over the limit of {}x{}", path, img.width, img.height, kMaxTextureSide,
+                          kMaxTextureSide);
       return false;
     }
     std::vector<uint8_t> px(PNG_IMAGE_SIZE(img));
@@ -71,8 +72,8 @@ bool MakeTexture(const TextureDesc& d, const std::string& baseDir, vm::Texture& 
     return true;
   }
   int w = d.width, h = d.height;
-  if (w <= 0 || h <= 0 || w > 4096 || h > 4096) {
-    error = "texture size must be between 1 and 4096";
+  if (w <= 0 || h <= 0 || w > kMaxTextureSide || h > kMaxTextureSide) {
+    error = fmt::format("texture '{}': size must be from 1x1 to {}x{}", d.name, kMaxTextureSide, kMaxTextureSide);
     return false;
   }
   t.width = w;

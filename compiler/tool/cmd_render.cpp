@@ -1,8 +1,14 @@
 // hlslc render: scenes and quick command-line renders on the virtual GPU.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 
 #include "compiler/scene/scene.h"
@@ -13,12 +19,49 @@ namespace hlslc::tool {
 
 namespace {
 
-std::vector<float> Numbers(const std::string& s) {
-  std::vector<float> v;
+constexpr const char* kUsage =
+    "usage: hlslc render scene.toml -o out.png|out.pfm [options]\n"
+    "       hlslc render --ps file[:entry] [-T ps_2_0] [--vs file[:entry] --vs-profile vs_2_0] [--quad] -o out.png [options]\n"
+    "\n"
+    "  -o FILE              the image: .png (8-bit RGB) or .pfm (float RGB); extra render targets go to\n"
+    "                       FILE.oC1.png ...; required unless --probe or --stats is given\n"
+    "  --ps FILE[:ENTRY]    pixel shader: HLSL source (entry default main) or bytecode (.bin .fxo .vso .pso .cso)\n"
+    "  -T PROFILE           the pixel shader's profile (default ps_2_0)\n"
+    "  --vs FILE[:ENTRY]    vertex shader (without it: a pass-through one for the quad)\n"
+    "  --vs-profile PROFILE the vertex shader's profile (default vs_2_0)\n"
+    "  --quad               draw a full-screen quad\n"
+    "  --size WxH           the image size (scenes: their size; else 256x256)\n"
+    "  --const NAME=V,...   bind a parameter by constant-table name, or by register (c0=1,2,3,4, i0=..., b0=1)\n"
+    "  --const NAME=SEM     bind a standard semantic (WORLDVIEWPROJECTION, VIEWPOSITION, ...)\n"
+    "  --texture NAME=KIND  a 64x64 checker|normalmap|cube|constant texture, or FILE.png, for a sampler or texture\n"
+    "                       parameter; NAME may be a sampler register (s0=checker) for bytecode without a constant table\n"
+    "  --probe X,Y          print the pixel as JSON: {\"x\": X, \"y\": Y, \"rgba\": [r, g, b, a]} (NaN and inf as \"nan\", \"inf\", \"-inf\")\n"
+    "  --stats              print draw statistics as JSON\n"
+    "  --help               this text\n"
+    "Scene files and limits: docs/scenes.md.\n";
+
+bool Numbers(const std::string& s, std::vector<float>& v) {
   std::stringstream ss(s);
   std::string item;
-  while (std::getline(ss, item, ',')) v.push_back(std::strtof(item.c_str(), nullptr));
-  return v;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    float f = std::strtof(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size()) return false;
+    v.push_back(f);
+  }
+  return !v.empty();
+}
+
+// JSON has no NaN or infinity: they print as the strings "nan", "inf" and "-inf".
+std::string JsonNumber(float f) {
+  if (std::isnan(f)) return "\"nan\"";
+  if (std::isinf(f)) return f > 0 ? "\"inf\"" : "\"-inf\"";
+  return fmt::format("{}", f);
+}
+
+bool EndsWith(const std::string& s, const char* suffix) {
+  size_t n = std::strlen(suffix);
+  return s.size() > n && s.compare(s.size() - n, n, suffix) == 0;
 }
 
 }  // namespace
@@ -41,6 +84,14 @@ int Render(const std::vector<std::string>& args) {
   sc.ps.profile = "ps_2_0";
   sc.vs.profile = "vs_2_0";
   std::vector<scene::Param> consts;
+  std::vector<scene::TextureDesc> textures;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--help" || a == "-h" || a == "/?") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+  }
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
@@ -59,48 +110,54 @@ int Render(const std::vector<std::string>& args) {
     else if (a == "--stats") stats = true;
     else if (a == "--size") {
       std::string v = value();
-      if (std::sscanf(v.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0 || w > 8192 || h > 8192) {
-        std::fprintf(stderr, "hlslc render: --size takes WxH (1..8192)\n");
+      char x = 0, rest = 0;
+      if (std::sscanf(v.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w <= 0 || h <= 0) {
+        std::fprintf(stderr, "hlslc render: --size takes WxH (positive integers, e.g. 640x480), not '%s'\n", v.c_str());
         return 2;
       }
       haveSize = true;
     } else if (a == "--const") {
       std::string v = value();
       size_t eq = v.find('=');
-      if (eq == std::string::npos) {
-        std::fprintf(stderr, "hlslc render: --const takes name=v0,v1,...\n");
+      scene::Param p;
+      std::string rhs = eq == std::string::npos ? "" : v.substr(eq + 1);
+      if (eq != std::string::npos) p.name = v.substr(0, eq);
+      // numbers (nan and inf included), else a semantic name
+      bool numbers = Numbers(rhs, p.values);
+      if (!numbers) p.values.clear();
+      if (!numbers && !rhs.empty() && std::isalpha(static_cast<unsigned char>(rhs[0])) &&
+          std::all_of(rhs.begin(), rhs.end(), [](char ch) { return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_'; }))
+        p.semantic = rhs;
+      if (p.name.empty() || (!numbers && p.semantic.empty())) {
+        std::fprintf(stderr, "hlslc render: --const takes NAME=v0,v1,... (numbers) or NAME=SEMANTIC, not '%s'\n", v.c_str());
         return 2;
       }
-      scene::Param p;
-      p.name = v.substr(0, eq);
-      std::string rhs = v.substr(eq + 1);
-      if (!rhs.empty() && std::isalpha(static_cast<unsigned char>(rhs[0]))) p.semantic = rhs;
-      else p.values = Numbers(rhs);
       consts.push_back(p);
     } else if (a == "--texture") {
       // --texture NAME=checker|normalmap|cube|constant|file.png
       std::string v = value();
       size_t eq = v.find('=');
-      if (eq == std::string::npos) {
+      if (eq == std::string::npos || eq == 0) {
         std::fprintf(stderr, "hlslc render: --texture takes NAME=checker|normalmap|cube|constant|FILE.png\n");
         return 2;
       }
       scene::TextureDesc t;
       t.name = v.substr(0, eq);
       std::string kind = v.substr(eq + 1);
-      if (kind.size() > 4 && kind.compare(kind.size() - 4, 4, ".png") == 0) t.file = kind;
+      if (EndsWith(kind, ".png")) t.file = kind;
       else t.procedural = kind;
       t.width = t.height = 64;
-      sc.textures.push_back(t);
+      textures.push_back(t);
     } else if (a == "--probe") {
       int x, y;
-      if (std::sscanf(value().c_str(), "%d,%d", &x, &y) != 2) {
+      char rest = 0;
+      if (std::sscanf(value().c_str(), "%d,%d%c", &x, &y, &rest) != 2) {
         std::fprintf(stderr, "hlslc render: --probe takes X,Y\n");
         return 2;
       }
       probes.push_back({x, y});
     } else if (!a.empty() && a[0] == '-') {
-      std::fprintf(stderr, "hlslc render: unknown option '%s'\n", a.c_str());
+      std::fprintf(stderr, "hlslc render: unknown option '%s' (hlslc render --help lists them)\n", a.c_str());
       return 2;
     } else if (scenePath.empty()) {
       scenePath = a;
@@ -109,62 +166,68 @@ int Render(const std::vector<std::string>& args) {
       return 2;
     }
   }
+  if (scenePath.empty() && sc.ps.file.empty()) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  std::error_code ec;
+  if (!out.empty() && std::filesystem::is_directory(out, ec)) {
+    std::fprintf(stderr, "error: cannot write '%s': %s\n", out.c_str(), std::strerror(EISDIR));
+    return 1;
+  }
+  if (!out.empty() && !EndsWith(out, ".png") && !EndsWith(out, ".pfm")) {
+    std::fprintf(stderr, "error: cannot write '%s': the image must be a .png or a .pfm file\n", out.c_str());
+    return 1;
+  }
   std::string error;
   if (!scenePath.empty()) {
     if (!scene::LoadScene(scenePath, sc, error)) {
-      std::fprintf(stderr, "error: %s\n", error.c_str());
+      std::fprintf(stderr, "%s\n", error.c_str());
       return 1;
     }
-  } else if (sc.ps.file.empty()) {
-    std::fprintf(stderr, "usage: hlslc render scene.toml -o out.png | hlslc render --ps file[:entry] -o out.png\n");
-    return 2;
   }
   if (haveSize) {
     sc.width = w;
     sc.height = h;
   }
   for (auto& c : consts) sc.params.push_back(c);
+  for (auto& t : textures) sc.textures.push_back(t);
   scene::RenderResult r;
   bool ok = scene::Render(sc, r, error);
   std::fputs(r.diagnostics.c_str(), stderr);
   if (!ok) {
-    std::fprintf(stderr, "error: %s\n", error.c_str());
+    std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }
-  for (auto [x, y] : probes) {
+  if (out.empty() && probes.empty() && !stats) {
+    std::fprintf(stderr, "error: no output: give -o out.png (or --probe X,Y / --stats)\n");
+    return 1;
+  }
+  for (auto [x, y] : probes)
     if (x < 0 || y < 0 || x >= r.target.width || y >= r.target.height) {
       std::fprintf(stderr, "error: probe %d,%d is outside the %dx%d target\n", x, y, r.target.width, r.target.height);
       return 1;
     }
+  std::vector<std::pair<std::string, std::string>> files;
+  if (!out.empty()) {
+    files = scene::EncodeImages(out, r.target, error);
+    if (files.empty() || !scene::WriteFiles(files, error)) {
+      std::fprintf(stderr, "error: %s\n", error.c_str());
+      return 1;
+    }
+  }
+  for (auto [x, y] : probes) {
     const float* p = &r.target.rgba[(size_t(y) * size_t(r.target.width) + size_t(x)) * 4];
-    std::printf("{\"x\": %d, \"y\": %d, \"rgba\": [%.9g, %.9g, %.9g, %.9g]}\n", x, y, p[0], p[1], p[2], p[3]);
+    std::printf("{\"x\": %d, \"y\": %d, \"rgba\": [%s, %s, %s, %s]}\n", x, y, JsonNumber(p[0]).c_str(), JsonNumber(p[1]).c_str(),
+                JsonNumber(p[2]).c_str(), JsonNumber(p[3]).c_str());
   }
   if (stats)
     std::printf("{\"vertices\": %llu, \"triangles\": %llu, \"culled\": %llu, \"pixels\": %llu, \"quads\": %llu, \"instructions\": %llu}\n",
                 (unsigned long long)r.stats.vertices, (unsigned long long)r.stats.triangles,
                 (unsigned long long)r.stats.culled, (unsigned long long)r.stats.pixels,
                 (unsigned long long)r.stats.quads, (unsigned long long)r.stats.instructions);
-  if (!out.empty()) {
-    bool pfm = out.size() > 4 && out.compare(out.size() - 4, 4, ".pfm") == 0;
-    if (!(pfm ? scene::WritePfm(out, r.target, error) : scene::WritePng(out, r.target, error))) {
-      std::fprintf(stderr, "error: %s\n", error.c_str());
-      return 1;
-    }
-    // oC1..oC3: out.oC1.png, ...
-    for (int rt = 1; rt <= 3; ++rt) {
-      if (r.target.extra[size_t(rt - 1)].empty()) continue;
-      vm::Target t = r.target;
-      t.rgba = r.target.extra[size_t(rt - 1)];
-      size_t dot = out.rfind('.');
-      if (dot == std::string::npos || dot < out.rfind('/') + 1) dot = out.size();
-      std::string name = out.substr(0, dot) + fmt::format(".oC{}", rt) + out.substr(dot);
-      if (!(pfm ? scene::WritePfm(name, t, error) : scene::WritePng(name, t, error))) {
-        std::fprintf(stderr, "error: %s\n", error.c_str());
-        return 1;
-      }
-      std::fprintf(stderr, "%s: render target oC%d\n", name.c_str(), rt);
-    }
-  }
+  for (size_t i = 1; i < files.size(); ++i) std::fprintf(stderr, "%s: an extra render target\n", files[i].first.c_str());
+  if (out.empty()) std::fprintf(stderr, "hlslc render: no -o given: no image written\n");
   return 0;
 }
 

@@ -55,7 +55,7 @@ bool LinkVaryings(const Program& vs, const Program& ps, std::vector<Varying>& ou
     return false;
   };
   for (const auto& d : ps.decls) {
-    if (d.file == File::Sampler) continue;
+    if (d.file == File::Sampler || d.file == File::Misc) continue;  // vPos and vFace come from the rasteriser
     isa::DclUsage usage = d.usage;
     int index = d.usageIndex;
     if (ps.version.major < 3) {
@@ -215,6 +215,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   };
   std::vector<PendingQuad> batch;
   const ScreenVertex* tri[3];
+  float face = 1;  // vFace: positive for front faces (clockwise on screen), negative for back faces
   auto flush = [&]() -> bool {
     if (batch.empty()) return true;
     pvm.Reset();
@@ -234,6 +235,16 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
         }
       }
     }
+    // vPos (misc 0): the pixel's integer coordinates (D3D9 samples pixel centres at integers); vFace (misc 1)
+    for (size_t q = 0; q < batch.size(); ++q)
+      for (int p = 0; p < 4; ++p) {
+        size_t lane = q * 4 + size_t(p);
+        Vec& vpos = pvm.Reg(File::Misc, 0);
+        vpos[0][lane] = float(batch[q].x + (p & 1));
+        vpos[1][lane] = float(batch[q].y + (p >> 1));
+        vpos[2][lane] = vpos[3][lane] = 0;
+        for (int c = 0; c < 4; ++c) pvm.Reg(File::Misc, 1)[size_t(c)][lane] = face;
+      }
     pvm.liveMask = live;
     ExecStatus st = pvm.Run();
     if (st != ExecStatus::Ok) {
@@ -315,6 +326,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
         ++stats.culled;
         continue;
       }
+      face = area > 0 ? 1.f : -1.f;
       if (area < 0) std::swap(b, c), area = -area;
       tri[0] = a;
       tri[1] = b;

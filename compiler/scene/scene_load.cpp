@@ -1,0 +1,320 @@
+// The TOML scene loader. Every key is checked: its table, its type, its range; an error names the key and its
+// line (`scene.toml(12): error: 'size' must be two positive integers [W, H]`).
+#include <fmt/format.h>
+
+// Header-only and without exceptions: no exception crosses into our code (the .so is built with them).
+#define TOML_HEADER_ONLY 1
+#define TOML_EXCEPTIONS 0
+#include <toml++/toml.h>
+
+#include <filesystem>
+#include <initializer_list>
+#include <span>
+
+#include "compiler/scene/scene.h"
+
+namespace hlslc::scene {
+
+namespace {
+
+std::string Quoted(std::initializer_list<const char*> names) {
+  std::string s;
+  for (const char* n : names) s += fmt::format("{}\"{}\"", s.empty() ? "" : ", ", n);
+  return s;
+}
+
+struct Loader {
+  const std::string& path;
+  std::string& error;
+
+  std::string Where(const toml::source_region& r) const { return fmt::format("{}({})", path, r.begin.line); }
+  bool Fail(const toml::source_region& r, const std::string& msg) {
+    error = fmt::format("{}: error: {}", Where(r), msg);
+    return false;
+  }
+
+  // Every key of `t` must be one of `known`.
+  bool Keys(const toml::table& t, const std::string& table, std::initializer_list<const char*> known) {
+    for (auto&& [k, v] : t) {
+      bool ok = false;
+      for (const char* n : known) ok = ok || k.str() == n;
+      if (!ok) {
+        std::string list;
+        for (const char* n : known) list += fmt::format("{}{}", list.empty() ? "" : ", ", n);
+        return Fail(k.source(), fmt::format("unknown key '{}'{} (known: {})", k.str(),
+                                            table.empty() ? std::string() : " in [" + table + "]", list));
+      }
+    }
+    return true;
+  }
+
+  bool String(const toml::table& t, const char* key, std::string& out) {
+    const toml::node* n = t.get(key);
+    if (!n) return true;
+    if (!n->is_string()) return Fail(n->source(), fmt::format("'{}' must be a string", key));
+    out = *n->value<std::string>();
+    return true;
+  }
+
+  bool Bool(const toml::table& t, const char* key, bool& out) {
+    const toml::node* n = t.get(key);
+    if (!n) return true;
+    if (!n->is_boolean()) return Fail(n->source(), fmt::format("'{}' must be true or false", key));
+    out = *n->value<bool>();
+    return true;
+  }
+
+  // A number (integer or float); `positive`: > 0.
+  bool Number(const toml::table& t, const char* key, float& out, bool positive) {
+    const toml::node* n = t.get(key);
+    if (!n) return true;
+    auto d = n->is_number() ? n->value<double>() : std::nullopt;
+    if (!d || !std::isfinite(*d) || (positive && !(*d > 0)))
+      return Fail(n->source(), fmt::format("'{}' must be a {}number", key, positive ? "positive " : ""));
+    out = float(*d);
+    return true;
+  }
+
+  // Exactly out.size() numbers.
+  bool Numbers(const toml::table& t, const char* key, std::span<float> out, const char* shape) {
+    const toml::node* n = t.get(key);
+    if (!n) return true;
+    const toml::array* a = n->as_array();
+    bool ok = a && a->size() == out.size();
+    for (size_t i = 0; ok && i < out.size(); ++i) {
+      auto d = a->get(i)->is_number() ? a->get(i)->value<double>() : std::nullopt;
+      ok = d && std::isfinite(*d);
+      if (ok) out[i] = float(*d);
+    }
+    if (!ok) return Fail(n->source(), fmt::format("'{}' must be {} numbers {}", key, out.size(), shape));
+    return true;
+  }
+
+  // Two integers in [lo, hi].
+  bool Ints2(const toml::table& t, const char* key, std::array<int, 2>& out, int64_t lo, int64_t hi, const std::string& msg) {
+    const toml::node* n = t.get(key);
+    if (!n) return true;
+    const toml::array* a = n->as_array();
+    bool ok = a && a->size() == 2;
+    std::array<int64_t, 2> v{};
+    for (size_t i = 0; ok && i < 2; ++i) {
+      ok = a->get(i)->is_integer();
+      if (ok) v[i] = *a->get(i)->value<int64_t>();
+      ok = ok && v[i] >= lo && v[i] <= hi;
+    }
+    if (!ok) return Fail(n->source(), fmt::format("'{}' must be {}", key, msg));
+    out = {int(v[0]), int(v[1])};
+    return true;
+  }
+
+  bool Int(const toml::table& t, const char* key, int& out, int64_t lo, int64_t hi) {
+    const toml::node* n = t.get(key);
+    if (!n) return true;
+    auto v = n->is_integer() ? n->value<int64_t>() : std::nullopt;
+    if (!v || *v < lo || *v > hi) return Fail(n->source(), fmt::format("'{}' must be an integer from {} to {}", key, lo, hi));
+    out = int(*v);
+    return true;
+  }
+
+  bool Enum(const toml::table& t, const char* key, std::string& out, std::initializer_list<const char*> values) {
+    const toml::node* n = t.get(key);
+    if (!n) return true;
+    std::string s;
+    if (n->is_string()) s = *n->value<std::string>();
+    bool ok = false;
+    for (const char* v : values) ok = ok || s == v;
+    if (!ok)
+      return Fail(n->source(), fmt::format("'{}' must be one of {}{}", key, Quoted(values),
+                                           n->is_string() ? fmt::format(" (got \"{}\")", s) : std::string()));
+    out = s;
+    return true;
+  }
+
+  const toml::table* Table(const toml::table& t, const char* key, bool& ok) {
+    const toml::node* n = t.get(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) {
+      ok = Fail(n->source(), fmt::format("'{}' must be a table ([{}])", key, key));
+      return nullptr;
+    }
+    return n->as_table();
+  }
+};
+
+// Parameter values: a number, a boolean, an array of numbers or of arrays of numbers (matrix rows), or a string
+// (a standard semantic).
+bool ParamValues(Loader& L, const toml::node& v, const std::string& name, Param& p) {
+  auto number = [&](const toml::node& x) {
+    if (x.is_boolean()) {
+      p.values.push_back(*x.value<bool>() ? 1.f : 0.f);
+      return true;
+    }
+    auto d = x.is_number() ? x.value<double>() : std::nullopt;
+    if (!d) return false;
+    p.values.push_back(float(*d));
+    return true;
+  };
+  if (auto s = v.value_exact<std::string>()) {
+    p.semantic = *s;
+    return true;
+  }
+  if (const toml::array* a = v.as_array()) {
+    for (const auto& x : *a) {
+      bool ok = true;
+      if (const toml::array* inner = x.as_array()) {
+        for (const auto& y : *inner) ok = ok && number(y);
+      } else {
+        ok = number(x);
+      }
+      if (!ok) return L.Fail(x.source(), fmt::format("parameter '{}': values must be numbers", name));
+    }
+    if (p.values.empty()) return L.Fail(v.source(), fmt::format("parameter '{}' has no values", name));
+    return true;
+  }
+  if (number(v)) return true;
+  return L.Fail(v.source(), fmt::format("parameter '{}' must be a number, an array of numbers or a semantic name", name));
+}
+
+bool LoadTexture(Loader& L, const std::string& name, const toml::node& v, const std::string& baseDir, TextureDesc& d) {
+  const toml::table* tt = v.as_table();
+  if (!tt) return L.Fail(v.source(), fmt::format("[textures.{}] must be a table", name));
+  const std::string table = "textures." + name;
+  if (!L.Keys(*tt, table, {"file", "procedural", "size", "squares", "bumpiness", "color_a", "color_b", "min_filter",
+                           "mag_filter", "mip_filter", "address_u", "address_v"}))
+    return false;
+  d.name = name;
+  d.where = L.Where(v.source());
+  if (!L.String(*tt, "file", d.file) ||
+      !L.Enum(*tt, "procedural", d.procedural, {"checker", "normalmap", "cube", "constant"}))
+    return false;
+  if (!d.file.empty() && !d.procedural.empty())
+    return L.Fail(v.source(), fmt::format("[{}] has both 'file' and 'procedural'", table));
+  if (d.file.empty() && d.procedural.empty()) d.procedural = "checker";
+  if (!d.file.empty()) d.file = ResolvePath(baseDir, d.file);
+  std::array<int, 2> size{d.width, d.height};
+  if (!L.Ints2(*tt, "size", size, 1, kMaxTextureSide, fmt::format("two integers [W, H] from 1 to {}", kMaxTextureSide)))
+    return false;
+  d.width = size[0];
+  d.height = size[1];
+  if (!L.Int(*tt, "squares", d.squares, 1, 4096) || !L.Number(*tt, "bumpiness", d.bumpiness, false) ||
+      !L.Numbers(*tt, "color_a", d.colorA, "[r, g, b, a]") || !L.Numbers(*tt, "color_b", d.colorB, "[r, g, b, a]"))
+    return false;
+  for (auto [key, out] : {std::pair{"min_filter", &d.minFilter}, {"mag_filter", &d.magFilter}})
+    if (!L.Enum(*tt, key, *out, {"point", "linear"})) return false;
+  if (!L.Enum(*tt, "mip_filter", d.mipFilter, {"point", "linear", "none"})) return false;
+  for (auto [key, out] : {std::pair{"address_u", &d.addressU}, {"address_v", &d.addressV}})
+    if (!L.Enum(*tt, key, *out, {"wrap", "clamp", "mirror"})) return false;
+  return true;
+}
+
+}  // namespace
+
+std::string ResolvePath(const std::string& baseDir, const std::string& p) {
+  if (p.empty() || baseDir.empty() || std::filesystem::path(p).is_absolute()) return p;
+  return (std::filesystem::path(baseDir) / p).lexically_normal().string();
+}
+
+bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
+  auto parsed = toml::parse_file(path);
+  if (!parsed) {
+    const auto& e = parsed.error();
+    if (e.source().begin.line == 0)
+      error = fmt::format("{}: error: {}", path, e.description());
+    else
+      error = fmt::format("{}({},{}): error: {}", path, e.source().begin.line, e.source().begin.column, e.description());
+    return false;
+  }
+  Loader L{path, error};
+  const toml::table& t = parsed.table();
+  // A scene path without a directory component ("toon.toml") leaves baseDir empty: paths stay relative to the
+  // working directory, never to "/".
+  sc.baseDir = std::filesystem::path(path).parent_path().string();
+  if (!L.Keys(t, "", {"effect", "technique", "vs", "ps", "size", "clear", "mesh", "camera", "params", "cull", "quad", "textures"}))
+    return false;
+  if (!L.String(t, "effect", sc.effect) || !L.String(t, "technique", sc.technique) || !L.Bool(t, "quad", sc.quad))
+    return false;
+  sc.effect = ResolvePath(sc.baseDir, sc.effect);
+  bool ok = true;
+  for (const char* stage : {"vs", "ps"}) {
+    const toml::table* st = L.Table(t, stage, ok);
+    if (!ok) return false;
+    if (!st) continue;
+    ShaderSource& s = std::string(stage) == "vs" ? sc.vs : sc.ps;
+    if (!L.Keys(*st, stage, {"file", "entry", "profile"}) || !L.String(*st, "file", s.file) ||
+        !L.String(*st, "entry", s.entry) || !L.String(*st, "profile", s.profile))
+      return false;
+    if (s.file.empty()) return L.Fail(t.get(stage)->source(), fmt::format("[{}] needs 'file'", stage));
+    s.file = ResolvePath(sc.baseDir, s.file);
+    if (s.entry.empty()) s.entry = "main";
+    if (s.profile.empty()) s.profile = std::string(stage) == "vs" ? "vs_2_0" : "ps_2_0";
+  }
+  std::array<int, 2> size{sc.width, sc.height};
+  if (!L.Ints2(t, "size", size, 1, kMaxImageSide,
+               fmt::format("two positive integers [W, H] (each at most {})", kMaxImageSide)))
+    return false;
+  if (int64_t(size[0]) * size[1] > kMaxImagePixels)
+    return L.Fail(t.get("size")->source(), fmt::format("'size' {}x{} is over the limit of {} pixels ({} Mpixel)", size[0],
+                                                       size[1], kMaxImagePixels, kMaxImagePixels >> 20));
+  sc.width = size[0];
+  sc.height = size[1];
+  if (!L.Numbers(t, "clear", sc.clear, "[r, g, b, a]")) return false;
+  std::string cull;
+  if (!L.Enum(t, "cull", cull, {"ccw", "cw", "none"})) return false;
+  sc.cull = cull == "none" ? vm::Cull::None : cull == "cw" ? vm::Cull::CW : vm::Cull::CCW;
+  if (const toml::table* m = L.Table(t, "mesh", ok)) {
+    if (!L.Keys(*m, "mesh", {"type", "segments", "radius", "size", "minor_radius", "file"}) ||
+        !L.Enum(*m, "type", sc.meshKind, {"quad", "sphere", "plane", "cube", "torus", "obj"}) ||
+        !L.Ints2(*m, "segments", sc.segments, 3, kMaxMeshVertices, "two integers [slices, stacks], each at least 3") ||
+        !L.Number(*m, "radius", sc.radius, true) || !L.Number(*m, "size", sc.size, true) ||
+        !L.Number(*m, "minor_radius", sc.minorRadius, true) || !L.String(*m, "file", sc.meshFile))
+      return false;
+    if (const toml::node* seg = m->get("segments")) {
+      int64_t verts = int64_t(sc.segments[0] + 1) * (sc.segments[1] + 1);
+      if (verts > kMaxMeshVertices)
+        return L.Fail(seg->source(), fmt::format("'segments' [{}, {}] makes {} vertices, over the limit of {}",
+                                                 sc.segments[0], sc.segments[1], verts, kMaxMeshVertices));
+    }
+    if (sc.meshKind == "obj" && sc.meshFile.empty()) return L.Fail(t.get("mesh")->source(), "mesh type \"obj\" needs 'file'");
+    sc.meshFile = ResolvePath(sc.baseDir, sc.meshFile);
+  }
+  if (!ok) return false;
+  if (const toml::table* c = L.Table(t, "camera", ok)) {
+    if (!L.Keys(*c, "camera", {"eye", "target", "up", "fov", "near", "far"}) ||
+        !L.Numbers(*c, "eye", sc.eye, "[x, y, z]") || !L.Numbers(*c, "target", sc.target, "[x, y, z]") ||
+        !L.Numbers(*c, "up", sc.up, "[x, y, z]") || !L.Number(*c, "fov", sc.fovDegrees, true) ||
+        !L.Number(*c, "near", sc.zNear, true) || !L.Number(*c, "far", sc.zFar, true))
+      return false;
+    if (sc.fovDegrees >= 180) return L.Fail(c->get("fov")->source(), "'fov' must be between 0 and 180 degrees");
+    if (!(sc.zNear < sc.zFar)) return L.Fail(t.get("camera")->source(), "'near' must be less than 'far'");
+  }
+  if (!ok) return false;
+  if (const toml::table* ps = L.Table(t, "params", ok)) {
+    for (auto&& [k, v] : *ps) {
+      Param p;
+      p.name = std::string(k.str());
+      p.where = L.Where(k.source());
+      if (!ParamValues(L, v, p.name, p)) return false;
+      sc.params.push_back(p);
+    }
+  }
+  if (!ok) return false;
+  if (const toml::table* tx = L.Table(t, "textures", ok)) {
+    for (auto&& [k, v] : *tx) {
+      TextureDesc d;
+      if (!LoadTexture(L, std::string(k.str()), v, sc.baseDir, d)) return false;
+      sc.textures.push_back(d);
+    }
+  }
+  if (!ok) return false;
+  if (sc.effect.empty() && sc.ps.file.empty()) {
+    error = fmt::format("{}: error: the scene names neither an effect nor a pixel shader ([ps] file = ...)", path);
+    return false;
+  }
+  if (!sc.effect.empty() && (!sc.ps.file.empty() || !sc.vs.file.empty())) {
+    error = fmt::format("{}: error: the scene names both an effect and [vs]/[ps] shaders", path);
+    return false;
+  }
+  return true;
+}
+
+}  // namespace hlslc::scene

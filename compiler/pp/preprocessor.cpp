@@ -48,6 +48,7 @@ void Preprocessor::Emit(Token t) { out_.push_back(std::move(t)); }
 void Preprocessor::ProcessFile(const std::string& path, const std::string& text, int depth) {
   uint32_t fileId = sm_.AddFile(path, text);
   std::vector<Token> toks = Lex(text, fileId, diags_);
+  out_.reserve(out_.size() + toks.size());  // one allocation, not a doubling copy of a large file's tokens
   uint32_t savedPresumed = presumedFile_;
   int savedDelta = lineDelta_;
   presumedFile_ = fileId;
@@ -56,6 +57,7 @@ void Preprocessor::ProcessFile(const std::string& path, const std::string& text,
   std::vector<Cond> conds;
   auto active = [&] { return conds.empty() || conds.back().active; };
   std::vector<Token> pending;  // text tokens awaiting expansion (kept per run so function-like calls span lines)
+  int parens = 0;              // parenthesis depth of `pending`
   auto flush = [&] {
     if (pending.empty()) return;
     std::vector<std::string> disabled;
@@ -66,6 +68,7 @@ void Preprocessor::ProcessFile(const std::string& path, const std::string& text,
   while (i < toks.size() && toks[i].kind != TokenKind::End) {
     if (toks[i].startOfLine && toks[i].Is("#")) {
       flush();
+      parens = 0;
       std::vector<Token> line;
       SourceLoc hashLoc = toks[i].loc;
       ++i;
@@ -83,11 +86,21 @@ void Preprocessor::ProcessFile(const std::string& path, const std::string& text,
       Directive(line, path, depth, conds);
       continue;
     }
-    Token t = toks[i++];
+    Token t = std::move(toks[i++]);
     if (!active()) continue;
     t.loc.file = presumedFile_;
     t.loc.line = uint32_t(int(t.loc.physLine) + lineDelta_);
+    if (t.Is("(")) ++parens;
+    else if (t.Is(")")) --parens;
+    bool boundary = parens <= 0 && t.kind != TokenKind::Identifier;
     pending.push_back(std::move(t));
+    // Expand in pieces, so memory stays one copy of the tokens: after a token that is not an identifier, outside
+    // parentheses, no macro invocation can still be open (a function-like macro's name must come right before
+    // its '(', and an object-like macro's expansion has already ended).
+    if (boundary && pending.size() >= 4096) {
+      flush();
+      parens = 0;
+    }
   }
   flush();
   if (!conds.empty()) diags_.Error(toks.back().loc, 1012, "unexpected end of file in conditional directive: missing #endif");

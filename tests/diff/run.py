@@ -27,39 +27,11 @@ ROOT = HERE.parent.parent
 # ---------------------------------------------------------------------------------------------- known defects
 # Each: (name, description, predicate(case, component, a, b)) where a is the reference side (literal folding in
 # `fold`, /Od in `opt`) and b the other. Keep this list short and exact; remove an entry when its bug is fixed.
-def _known_pow_odd_negative(case, k, a, b):
-    # pow(x, n), odd integer n, x < 0: the folder (and the pow instruction) compute |x|^n, pow-expand x*x*...*x.
-    n, base = case.get("pow_n"), case.get("pow_base")
-    if n is None or n % 2 == 0 or base is None or not (base[k] < 0):
-        return False
-    if math.isnan(a) or math.isnan(b) or (a < 0) == (b < 0):
-        return False
-    return (math.isinf(a) and a == -b) or ulps(abs(a), abs(b)) <= tolerance(case)
-
-def _known_mul_zero(case, k, a, b):
-    # x * 0 -> +0 at compile time, but inf * 0 (and NaN * 0) is NaN and a negative x * 0 is -0 at run time.
-    x = case.get("ident_x")
-    if case.get("ident") != "mul0" or x is None:
-        return False
-    plus_zero = lambda v: v == 0 and math.copysign(1, v) > 0
-    if not math.isfinite(x[k]):
-        return (math.isnan(a) and plus_zero(b)) or (math.isnan(b) and plus_zero(a))
-    if math.copysign(1, x[k]) < 0:
-        return {bits(a), bits(b)} == {bits(0.0), bits(-0.0)}
-    return False
-
-def _known_add_zero(case, k, a, b):
-    # x + 0 -> x at compile time, but -0 + 0 is +0 at run time.
-    x = case.get("ident_x")
-    return case.get("ident") == "add0" and x is not None and x[k] == 0 and a == 0 and b == 0 and \
-        math.copysign(1, a) != math.copysign(1, b)
-
-KNOWN = [
-    ("pow-odd-negative", "pow(x, n) with odd integer n and x < 0: folded (and /Od's pow instruction) |x|^n, "
-     "pow-expand at run time x*x*...*x (negative)", _known_pow_odd_negative),
-    ("mul-zero", "x * 0 folded to +0 although inf * 0 is NaN and (negative x) * 0 is -0", _known_mul_zero),
-    ("add-zero-negzero", "x + 0 folded to x although -0 + 0 = +0", _known_add_zero),
-]
+# Empty now. The first runs (before 45b2143) had three, all fixed there:
+#   pow(x, n), odd n, x < 0: folded |x|^n, run x*x*..*x     (case["pow_n"] odd, case["pow_base"][k] < 0, a == -b)
+#   x * 0 folded to +0 (inf * 0 is NaN, -2 * 0 is -0)       (case["ident"] == "mul0")
+#   x + 0 folded to x (-0 + 0 is +0)                          (case["ident"] == "add0")
+KNOWN = []
 
 # Where both sides legitimately run different instruction sequences, the results may differ by rounding. In
 # units in the last place of float32; 0 (bit for bit) everywhere else.
@@ -251,7 +223,8 @@ class Hlslc:
         for line in p.stdout.splitlines():
             m = re.search(r'"rgba": \[([^\]]*)\]', line)
             if m:
-                out.append([f32(float(t)) for t in m.group(1).split(",")])
+                # numbers, or the strings "nan", "inf", "-inf" (JSON has no literal for them)
+                out.append([f32(float(t.strip().strip('"'))) for t in m.group(1).split(",")])
         return out, p.stderr
 
 # ---------------------------------------------------------------------------------------------- comparing

@@ -35,10 +35,11 @@ KNOWN = []
 
 # Where both sides legitimately run different instruction sequences, the results may differ by rounding. In
 # units in the last place of float32; 0 (bit for bit) everywhere else.
-#   pow(x, n), integer n: |n| ulp. pow-expand computes x^n with up to |n|-1 multiplications (square and multiply,
-#   an rcp for negative n), each rounding, where the folder (and /Od's pow instruction) calls std::pow once.
-def tolerance(case):
-    if case.get("kind") == "pow_int":
+#   opt, pow(x, n) with integer n: |n| ulp. At /O3 pow-expand computes x^n with up to |n|-1 multiplications
+#   (square and multiply, an rcp for negative n), each rounding; at /Od the pow instruction rounds once.
+#   (The folder computes what pow-expand computes, so `fold` compares pow bit for bit.)
+def tolerance(case, part):
+    if part == "opt" and case.get("kind") == "pow_int":
         return max(1, abs(case["pow_n"]))
     return 0
 
@@ -280,7 +281,7 @@ def part_fold(h, rng, n, report, pool):
             report.skips.append("[fold] does not compile/render (%s): %s\n%s" % ("literal" if lit is None else "uniform", detail, err.strip()[:400]))
             report.count("fold", "skip")
             continue
-        compare("fold", case, lit, rt, "folded ", "run-time", report, detail, tolerance(case))
+        compare("fold", case, lit, rt, "folded ", "run-time", report, detail, tolerance(case, "fold"))
 
 def part_profile(h, rng, n, report, pool):
     probes = [(0, 0), (3, 1), (1, 2), (2, 3)]
@@ -311,7 +312,7 @@ def part_profile(h, rng, n, report, pool):
             report.skips.append("[profile] does not fit ps_2_0: %s\n%s" % (detail.splitlines()[0], e2.strip()[:300]))
             report.count("profile", "skip")
             continue
-        compare("profile", case, r2, r3, "ps_2_0", "ps_3_0", report, detail, tolerance(case),
+        compare("profile", case, r2, r3, "ps_2_0", "ps_3_0", report, detail, tolerance(case, "profile"),
                 xfail_ok=False)
 
 def part_opt(h, rng, n, report, pool):
@@ -349,7 +350,7 @@ def part_opt(h, rng, n, report, pool):
             report.skips.append("[opt] /Od does not fit %s: %s\n%s" % (profile, detail.splitlines()[0], eod.strip()[:300]))
             report.count("opt", "skip")
             continue
-        compare("opt", case, rod, ro3, "/Od", "/O3", report, detail, tolerance(case))
+        compare("opt", case, rod, ro3, "/Od", "/O3", report, detail, tolerance(case, "opt"))
 
 def asm_sections(text):
     """A listing's shaders: an effect listing (fx_2_0) holds one per pass, each from its version line on."""

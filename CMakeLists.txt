@@ -20,6 +20,11 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initial
 if(HLSLC_WERROR)
   add_compile_options(-Werror)
 endif()
+# GCC 12 reports false -Wrestrict warnings inside libstdc++'s std::string at -O3 (GCC bug 105329, fixed in 13):
+# not a defect of ours, and it would stop a Release build with HLSLC_WERROR.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 # Each library sees only the headers of the libraries it links: its own folder is staged (as a symbolic link)
 # under build/include/<target>/ and that root is its PUBLIC include directory, so the include paths follow the

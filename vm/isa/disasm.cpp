@@ -157,12 +157,18 @@ std::string FormatInstruction(const Instruction& inst, Version v) {
   if (inst.op == Opcode::Ifc || inst.op == Opcode::Breakc || inst.op == Opcode::Setp) name += CompareSuffix(inst.control);
   std::string text;
   if (inst.coissue) text += "+";
-  if (inst.predicated) text += "(" + FormatSrc(inst.predicate, v) + ") ";
+  // Appended piece by piece: GCC 12 reports a false -Wrestrict for `"(" + std::string + ") "` at -O3.
+  if (inst.predicated) {
+    text += '(';
+    text += FormatSrc(inst.predicate, v);
+    text += ") ";
+  }
   text += name;
   if (inst.hasDst) text += DstSuffix(inst.dst);
   bool first = true;
   if (inst.hasDst) {
-    text += " " + FormatDst(inst.dst, v);
+    text += ' ';
+    text += FormatDst(inst.dst, v);
     first = false;
   }
   for (const Src& s : inst.srcs) {

@@ -360,7 +360,16 @@ Val Lowerer::Expr(const ast::Expr& e) {
       Val a = Expr(*e.args[1]);
       Val b = Expr(*e.args[2]);
       if (c.IsError() || a.IsError() || b.IsError()) return Error();
-      if (auto k = ConstScalar(c)) return *k != 0 ? a : b;
+      // A constant condition selects an arm, unless both arms are constants too: then the value folds through
+      // the lrp a run-time condition computes (cond * (a - b) + b is not a select for inf, NaN or huge values),
+      // so a literal expression folds to the bits the same expression computes at run time.
+      auto allConst = [&](const Val& v) {
+        for (const Comp& q : v.comps)
+          if (func_.insts[q.id].op != Op::Const) return false;
+        return true;
+      };
+      auto k = ConstScalar(c);
+      if (k && !(allConst(a) && allConst(b) && a.type.IsNumeric() && b.type.IsNumeric())) return *k != 0 ? a : b;
       bool ok;
       Type t = CommonType(a.type, b.type, e.loc, ok);
       if (!ok) return Error();

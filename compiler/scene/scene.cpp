@@ -267,9 +267,10 @@ bool Bind(const Scene& sc, const std::vector<Param>& params, const Defaults& def
     // in those registers.
     if (IsRegisterName(prm.name)) {
       int set = prm.name[0] == 'b' ? 0 : prm.name[0] == 'i' ? 1 : 2;
-      int reg = std::atoi(prm.name.c_str() + 1);
+      long long r0 = prm.name.size() > 6 ? 1 << 20 : std::strtoll(prm.name.c_str() + 1, nullptr, 10);
       int count = std::max(1, int((values.size() + 3) / 4));
-      if (reg + count > 8192) {
+      int reg = int(std::min(r0, 1LL << 20));
+      if (int64_t(reg) + count > 8192) {
         error = Located(prm.where, fmt::format("parameter '{}': register out of range", prm.name));
         return false;
       }
@@ -321,7 +322,7 @@ std::string PassThroughVS(const vm::Program& ps) {
   std::vector<std::string> seen{"POSITION0"};
   int k = 0;
   for (const auto& d : ps.decls) {
-    if (d.file == vm::File::Sampler || d.file == vm::File::Misc) continue;
+    if (d.file != vm::File::Input && d.file != vm::File::Texture) continue;  // not samplers, vPos, vFace
     std::string sem = ps.version.major >= 3 ? fmt::format("{}{}", Upper(isa::UsageName(d.usage)), d.usageIndex)
                       : d.file == vm::File::Texture ? fmt::format("TEXCOORD{}", d.index)
                                                     : fmt::format("COLOR{}", d.index);
@@ -390,7 +391,7 @@ bool BindSamplers(const Scene& sc, const std::vector<driver::CompileResult::Samp
   for (size_t i = 0; i < sc.textures.size(); ++i) {
     const TextureDesc& td = sc.textures[i];
     if (!IsRegisterName(td.name, "s")) continue;
-    int reg = std::atoi(td.name.c_str() + 1);
+    int reg = td.name.size() > 3 ? 99 : std::atoi(td.name.c_str() + 1);
     bool declared = false;
     for (const auto& d : shader.program.decls) declared = declared || (d.file == vm::File::Sampler && d.index == reg);
     if (!declared || reg >= 16) continue;

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <limits>
 
+#include <unistd.h>
+
 #include "compiler/scene/scene.h"
 #include "vm/isa/assemble.h"
 #include "vm/raster/pipeline.h"
@@ -194,4 +196,105 @@ TEST_CASE("a single invocation over the step limit is an error that names the li
   std::string error;
   CHECK_FALSE(vm::Draw(mesh, vb, pb, vm::Cull::None, target, stats, error));
   CHECK(error == "pixel shader exceeded the step limit (4194304 instructions per pixel)");
+}
+
+namespace {
+
+// A scratch folder for scene files of one test case.
+struct Scratch {
+  std::filesystem::path dir;
+  explicit Scratch(const std::string& name) {
+    dir = std::filesystem::temp_directory_path() / ("hlslc-unit-scene-" + name + "-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+  std::string Write(const std::string& file, const std::string& text) const {
+    std::ofstream(dir / file) << text;
+    return (dir / file).string();
+  }
+};
+
+std::string LoadError(const std::string& text) {
+  Scratch s("load");
+  std::string path = s.Write("s.toml", text);
+  scene::Scene sc;
+  std::string error;
+  CHECK_FALSE(scene::LoadScene(path, sc, error));
+  return error.substr(error.find("s.toml"));  // without the folder
+}
+
+}  // namespace
+
+TEST_CASE("scene paths: a scene without a directory keeps paths relative") {
+  CHECK(scene::ResolvePath("", "ramp.png") == "ramp.png");
+  CHECK(scene::ResolvePath("samples", "ramp.png") == "samples/ramp.png");
+  CHECK(scene::ResolvePath("samples", "/abs/ramp.png") == "/abs/ramp.png");
+  CHECK(scene::ResolvePath("a/b", "../c.fx") == "a/c.fx");
+}
+
+TEST_CASE("scene loader: every key error names the key and its line") {
+  CHECK(LoadError("effect = \"x.fx\"\nsize = \"big\"\n") == "s.toml(2): error: 'size' must be two positive integers [W, H] (each at most 8192)");
+  CHECK(LoadError("effect = \"x.fx\"\n\n[mesh]\nsegment = [4, 4]\n") ==
+        "s.toml(4): error: unknown key 'segment' in [mesh] (known: type, segments, radius, size, minor_radius, file)");
+  CHECK(LoadError("effect = \"x.fx\"\ncull = \"sideways\"\n") ==
+        "s.toml(2): error: 'cull' must be one of \"ccw\", \"cw\", \"none\" (got \"sideways\")");
+  CHECK(LoadError("effect = \"x.fx\"\ntechnique = 7\n") == "s.toml(2): error: 'technique' must be a string");
+  CHECK(LoadError("effect = \"x.fx\"\n[camera]\neye = [0, 0]\n") == "s.toml(3): error: 'eye' must be 3 numbers [x, y, z]");
+  CHECK(LoadError("effect = \"x.fx\"\n[textures.T]\nmin_filter = \"anisotropic\"\n") ==
+        "s.toml(3): error: 'min_filter' must be one of \"point\", \"linear\" (got \"anisotropic\")");
+  CHECK(LoadError("effect = \"x.fx\"\n[mesh]\nsegments = [100000, 100000]\n") ==
+        "s.toml(3): error: 'segments' [100000, 100000] makes 10000200001 vertices, over the limit of 1000000");
+}
+
+TEST_CASE("render: limits are errors before anything is allocated") {
+  scene::Scene sc;
+  sc.ps.file = "unused.hlsl";
+  sc.width = sc.height = 8192;
+  scene::RenderResult r;
+  std::string error;
+  CHECK_FALSE(scene::Render(sc, r, error));
+  CHECK(error == "error: image size 8192x8192 is over the limit of 16777216 pixels (16 Mpixel, e.g. 4096x4096)");
+  CHECK(r.target.rgba.empty());
+  sc.width = sc.height = 64;
+  sc.segments = {100000, 100000};
+  CHECK_FALSE(scene::Render(sc, r, error));
+  CHECK(error == "error: mesh segments [100000, 100000] make 10000200001 vertices, over the limit of 1000000");
+}
+
+TEST_CASE("render: source defaults, arrays one register per element, register bindings") {
+  Scratch s("bind");
+  std::string fx = s.Write("a.fx",
+                           "float3 Atten = {0.25, 0.5, 0.75};\nfloat3 LightPos[4];\nfloat k = -0.5;\n"
+                           "float4 VS(float4 p : POSITION) : POSITION { return p; }\n"
+                           "float4 PS() : COLOR { return float4(Atten + LightPos[1] + LightPos[3], k); }\n"
+                           "technique T { pass P0 { VertexShader = compile vs_2_0 VS(); PixelShader = compile ps_2_0 PS(); } }\n");
+  scene::Scene sc;
+  sc.effect = fx;
+  sc.meshKind = "quad";
+  sc.width = sc.height = 2;
+  sc.params.push_back({"LightPos", {0, 0, 0, 0.5f, 0, 0, 0, 0, 0, 0, 0.125f, 0}, "", ""});
+  scene::RenderResult r;
+  std::string error;
+  REQUIRE(scene::Render(sc, r, error));
+  CHECK(r.target.rgba[0] == 0.75f);
+  CHECK(r.target.rgba[1] == 0.625f);
+  CHECK(r.target.rgba[2] == 0.75f);
+  CHECK(r.target.rgba[3] == -0.5f);
+  sc.params[0].values.pop_back();
+  CHECK_FALSE(scene::Render(sc, r, error));
+  CHECK(error == "error: parameter 'LightPos' (float3[4]) takes 12 values, got 11");
+
+  std::string ps = s.Write("p.hlsl", "float4 a;\nfloat4 main() : COLOR { return a; }\n");
+  scene::Scene q;
+  q.ps.file = ps;
+  q.ps.entry = "main";
+  q.ps.profile = "ps_2_0";
+  q.quad = true;
+  q.width = q.height = 2;
+  q.params.push_back({"c0", {1, 2, 3, 4}, "", ""});
+  REQUIRE(scene::Render(q, r, error));
+  CHECK(r.target.rgba[2] == 3.f);
 }

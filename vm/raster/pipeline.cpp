@@ -55,7 +55,9 @@ bool LinkVaryings(const Program& vs, const Program& ps, std::vector<Varying>& ou
     return false;
   };
   for (const auto& d : ps.decls) {
-    if (d.file == File::Sampler || d.file == File::Misc) continue;  // vPos and vFace come from the rasteriser
+    // Varyings are v# and t#; samplers are bound, vPos and vFace come from the rasteriser, and a dcl of any
+    // other file is not an input.
+    if (d.file != File::Input && d.file != File::Texture) continue;
     isa::DclUsage usage = d.usage;
     int index = d.usageIndex;
     if (ps.version.major < 3) {
@@ -344,8 +346,11 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
       const ScreenVertex* e1[2] = {c, a};
       const ScreenVertex* e2[2] = {a, b};
       bool tl0 = topLeft(e0[0], e0[1]), tl1 = topLeft(e1[0], e1[1]), tl2 = topLeft(e2[0], e2[1]);
-      float minx = std::min({a->x, b->x, c->x}), maxx = std::max({a->x, b->x, c->x});
-      float miny = std::min({a->y, b->y, c->y}), maxy = std::max({a->y, b->y, c->y});
+      // Bounds clamped to the viewport before the conversion to int: huge screen coordinates are finite floats
+      // far outside the int range.
+      auto clampTo = [](float v, int size) { return std::clamp(v, -2.f, float(size) + 2.f); };
+      float minx = clampTo(std::min({a->x, b->x, c->x}), W), maxx = clampTo(std::max({a->x, b->x, c->x}), W);
+      float miny = clampTo(std::min({a->y, b->y, c->y}), H), maxy = clampTo(std::max({a->y, b->y, c->y}), H);
       int x0 = std::max(0, int(std::floor(minx))) & ~1, x1 = std::min(W - 1, int(std::ceil(maxx)));
       int y0 = std::max(0, int(std::floor(miny))) & ~1, y1 = std::min(H - 1, int(std::ceil(maxy)));
       for (int qy = y0; qy <= y1; qy += 2)

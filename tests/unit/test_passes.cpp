@@ -42,6 +42,50 @@ TEST_CASE("const-fold: identities and x*2 -> x+x") {
   CHECK(ir::Print(t.f) == "%0:4 = input TEXCOORD0\n%1:4 = add %0, %0\noutput COLOR0, %1\n");
 }
 
+TEST_CASE("const-fold: only exact identities (x*1, x + -0; not x*0, x + 0)") {
+  Fixture t;
+  ir::ValueId x = t.In();
+  ir::ValueId one = t.b.Const({1, 1, 1, 1}, 4, {});
+  ir::ValueId zero = t.b.Const({0, 0, 0, 0}, 4, {});
+  ir::ValueId negZero = t.b.Const({-0.f, -0.f, -0.f, -0.f}, 4, {});
+  ir::ValueId a = t.b.Binary(ir::Op::Mul, x, one, 4, {});        // x
+  ir::ValueId b = t.b.Binary(ir::Op::Add, a, negZero, 4, {});    // x
+  ir::ValueId c = t.b.Binary(ir::Op::Mul, b, zero, 4, {});       // stays: inf * 0 is NaN, -1 * 0 is -0
+  t.Out(t.b.Binary(ir::Op::Add, c, zero, 4, {}));                // stays: -0 + 0 is +0
+  CHECK(opt::ConstFold(t.f, t.ctx));
+  ir::Compact(t.f);
+  opt::Dce(t.f, t.ctx);
+  ir::Compact(t.f);
+  CHECK(ir::Print(t.f) == "%0:4 = input TEXCOORD0\n%1:4 = const 0, 0, 0, 0\n%2:4 = mul %0, %1\n%3:4 = add %2, %1\noutput COLOR0, %3\n");
+}
+
+TEST_CASE("const-fold: a long chain of replaced values resolves in one pass") {
+  Fixture t;
+  ir::ValueId x = t.In();
+  ir::ValueId one = t.b.Const({1, 1, 1, 1}, 4, {});
+  ir::ValueId v = x;
+  for (int i = 0; i < 10000; ++i) v = t.b.Binary(ir::Op::Mul, v, one, 4, {});
+  t.Out(v);
+  CHECK(opt::ConstFold(t.f, t.ctx));
+  opt::Dce(t.f, t.ctx);
+  ir::Compact(t.f);
+  CHECK(ir::Print(t.f) == "%0:4 = input TEXCOORD0\noutput COLOR0, %0\n");
+}
+
+TEST_CASE("const-fold: pow of a literal folds as the emitted code computes it") {
+  // pow(-2, 3) is 8 everywhere (pow is |x|^y; pow-expand multiplies |x|); pow(1.7, 3) depends on the profile
+  Fixture t;
+  ir::ValueId p = t.b.Binary(ir::Op::Pow, t.b.Const({-2, 0, 0, 0}, 1, {}), t.b.Const({3, 0, 0, 0}, 1, {}), 1, {});
+  CHECK(t.f.insts[p].op == ir::Op::Const);  // every profile agrees: folded by the builder
+  CHECK(t.f.insts[p].f[0] == 8.0f);
+  ir::ValueId q = t.b.Binary(ir::Op::Pow, t.b.Const({1.7f, 0, 0, 0}, 1, {}), t.b.Const({3, 0, 0, 0}, 1, {}), 1, {});
+  CHECK(t.f.insts[q].op == ir::Op::Pow);  // x*x*x and powf(x, 3) round differently: left to the pass
+  t.Out(t.b.Swizzle(q, {0, 0, 0, 0}, {}));
+  CHECK(opt::ConstFold(t.f, t.ctx));
+  CHECK(t.f.insts[q].op == ir::Op::Const);
+  CHECK(t.f.insts[q].f[0] == ir::PowChain(1.7f, 3));  // 4.91300011, powf gives 4.91300058
+}
+
 TEST_CASE("mad-fusion: a*b + c") {
   Fixture t;
   ir::ValueId x = t.In();
@@ -68,6 +112,36 @@ TEST_CASE("pow-expand: x^8 is three multiplications") {
   CHECK(muls == 3);
   std::string err;
   CHECK(ir::Verify(t.f, err));
+}
+
+TEST_CASE("pow-expand: an odd power multiplies |x| unless x is not negative") {
+  Fixture t;
+  ir::ValueId x = t.b.Swizzle(t.In(), {0}, {});
+  ir::ValueId three = t.b.Const({3, 0, 0, 0}, 1, {});
+  ir::ValueId p = t.b.Binary(ir::Op::Pow, x, three, 1, {});
+  ir::ValueId q = t.b.Binary(ir::Op::Pow, t.b.Unary(ir::Op::Sat, x, 1, {}), three, 1, {});
+  t.Out(t.b.Compose({p, q, p, q}, {}));
+  CHECK(opt::PowExpand(t.f, t.ctx));
+  opt::Dce(t.f, t.ctx);
+  ir::Compact(t.f);
+  int abs = 0, muls = 0;
+  for (auto& in : t.f.insts) abs += in.op == ir::Op::Abs, muls += in.op == ir::Op::Mul;
+  CHECK(abs == 1);   // pow(x, 3) on |x|; pow(saturate(x), 3) needs none
+  CHECK(muls == 4);
+  std::string err;
+  CHECK(ir::Verify(t.f, err));
+}
+
+TEST_CASE("cse: constants by bits, min/max not commutative") {
+  Fixture t;
+  ir::ValueId x = t.In();
+  ir::ValueId pz = t.b.Const({0, 0, 0, 0}, 4, {});
+  ir::ValueId nz = t.b.Const({-0.f, -0.f, -0.f, -0.f}, 4, {});
+  ir::ValueId a = t.b.Binary(ir::Op::Min, x, pz, 4, {});
+  ir::ValueId b = t.b.Binary(ir::Op::Min, nz, x, 4, {});
+  ir::ValueId c = t.b.Binary(ir::Op::Min, pz, x, 4, {});  // min(+0, x) differs from min(x, +0) for x = -0 or NaN
+  t.Out(t.b.Ternary(ir::Op::Mad, a, b, c, 4, {}));
+  CHECK_FALSE(opt::Cse(t.f, t.ctx));
 }
 
 TEST_CASE("cse and dce") {

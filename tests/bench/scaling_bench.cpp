@@ -3,6 +3,13 @@
 // exponent of time against n is fitted by least squares on log-log axes (1 = linear, 2 = quadratic).
 //   build/tests/hlslc_scaling_bench [--quick] [--max N] [--only NAME]
 // Prints a table and one JSON line: {"bench": "scaling", "generators": [{"name": ..., "exponent": ...}, ...]}.
+//
+// Measured (2-core shared machine, RelWithDebInfo; exponents over n = 1k..8k, before -> after issue 9's fixes):
+//   dependent_ps30 1.84 -> 0.72 (8k: 3.3 s -> 0.20 s), dependent_vs30 2.03 -> 0.90, independent_ps30 2.17 -> 1.01
+//   (8k: 8.7 s -> 0.21 s), functions_ps30 1.86 -> 0.96, long_expressions_ps30 1.74 -> 0.96, literals_ps30
+//   2.48 -> 1.07 (8k: 5.2 s -> 0.14 s), branches_ps30 ~2.1 -> 1.10 (8k: 36 s -> 0.39 s), globals_used 1.27 ->
+//   1.12; 16k statements now compile in 0.3-0.8 s; 200k unused globals 0.66 s, fit of them 7.4 s (13 compiles,
+//   each dominated by preprocessing and parsing; exponent 1.1).
 #include <algorithm>
 #include <chrono>
 #include <cmath>

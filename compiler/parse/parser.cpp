@@ -51,7 +51,7 @@ struct ParseError {};
 // Limits that keep every later stage's recursion bounded (and the stack safe): fxc has limits of its own; these
 // are hlslc's, reported as X3095 at the construct that crosses them.
 constexpr int kMaxNesting = 256;          // parentheses, unary operators, calls, casts, initializer lists
-constexpr int kMaxStmtNesting = 256;      // blocks and if/for/while/do bodies, else-if chains
+constexpr int kMaxStmtNesting = 1024;     // blocks and if/for/while/do bodies, else-if chains
 constexpr uint32_t kMaxExprHeight = 1024;  // levels of one expression tree (a chain a+b+c+... of N terms is N)
 
 class Parser {

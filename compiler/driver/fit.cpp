@@ -53,11 +53,32 @@ std::vector<Target> EffectTargets(const std::string& source, const CompileOption
   return out;
 }
 
-bool SemanticsFit(const std::string& source, CompileOptions opt, const std::string& profile) {
+// A report row from one compile: fits, counts, the first error and how many there are.
+void FillRow(const CompileResult& r, const DiagEngine& diags, FitRow& row) {
+  row.fits = r.ok;
+  row.compiled = !r.shaders.empty();
+  if (row.compiled) row.usage = r.shaders[0].usage;
+  for (const Diagnostic& d : diags.All()) {
+    if (d.severity != Severity::Error) continue;
+    ++row.errors;
+    if (row.reason.empty()) {
+      row.reason = diags.Format(d, DiagFormat::Fxc, false);
+      row.reasonCode = d.code;
+    }
+  }
+}
+
+// `row` (when given) receives the compile as a report row: the row of that profile is the same compile, so
+// the file is not compiled twice for it (each compile preprocesses and parses the whole file again).
+bool SemanticsFit(const std::string& source, CompileOptions opt, const std::string& profile, FitRow* row) {
   opt.target = profile;
   SourceManager sm;
   DiagEngine diags(sm);
   CompileResult r = Compile(source, opt, sm, diags);
+  if (row) {
+    row->profile = profile;
+    FillRow(r, diags, *row);
+  }
   for (const Diagnostic& d : diags.All())
     if (d.severity == Severity::Error && (d.code == 4502 || d.code == 3502 || d.code == 3503)) return false;
   // A vertex shader writes a position: an entry whose semantics fit vs_3_0 but that outputs no POSITION is a
@@ -78,6 +99,7 @@ bool SemanticsFit(const std::string& source, CompileOptions opt, const std::stri
 
 std::vector<FitEntry> Fit(const std::string& source, const FitOptions& fo, std::string& error) {
   std::vector<Target> targets;
+  std::vector<FitRow> compiled;  // rows SemanticsFit already compiled (plain HLSL, no caps)
   std::vector<std::string> functions;
   std::vector<Target> effect = EffectTargets(source, fo.compile, functions);
   auto defined = [&](const std::string& name) {
@@ -103,8 +125,12 @@ std::vector<FitEntry> Fit(const std::string& source, const FitOptions& fo, std::
     } else {
       CompileOptions o = fo.compile;
       o.entry = entry;
-      if (SemanticsFit(source, o, "vs_3_0")) stages.push_back(isa::ShaderType::Vertex);
-      if (SemanticsFit(source, o, "ps_3_0")) stages.push_back(isa::ShaderType::Pixel);
+      // Without caps (and a caller's profile lookup) these compiles are exactly the vs_3_0 / ps_3_0 rows.
+      const bool reuse = !fo.caps && !fo.compile.profileFor;
+      FitRow vs, ps;
+      if (SemanticsFit(source, o, "vs_3_0", reuse ? &vs : nullptr)) stages.push_back(isa::ShaderType::Vertex);
+      if (SemanticsFit(source, o, "ps_3_0", reuse ? &ps : nullptr)) stages.push_back(isa::ShaderType::Pixel);
+      if (reuse) compiled = {vs, ps};
       if (stages.empty()) {
         stages.push_back(isa::ShaderType::Vertex);
         stages.push_back(isa::ShaderType::Pixel);
@@ -146,6 +172,14 @@ std::vector<FitEntry> Fit(const std::string& source, const FitOptions& fo, std::
         e.rows.push_back(row);
         continue;
       }
+      auto done = std::find_if(compiled.begin(), compiled.end(), [&](const FitRow& c) { return c.profile == p.name; });
+      if (done != compiled.end()) {
+        FitRow reused = *done;
+        reused.limits = p;
+        e.rows.push_back(reused);
+        if (reused.fits && e.lowest.empty() && p.slots >= 0) e.lowest = p.name;
+        continue;
+      }
       CompileOptions o = fo.compile;
       o.target = p.name;
       o.entry = t.entry;
@@ -157,17 +191,7 @@ std::vector<FitEntry> Fit(const std::string& source, const FitOptions& fo, std::
       SourceManager sm;
       DiagEngine diags(sm);
       CompileResult r = Compile(source, o, sm, diags);
-      row.fits = r.ok;
-      row.compiled = !r.shaders.empty();
-      if (row.compiled) row.usage = r.shaders[0].usage;
-      for (const Diagnostic& d : diags.All()) {
-        if (d.severity != Severity::Error) continue;
-        ++row.errors;
-        if (row.reason.empty()) {
-          row.reason = diags.Format(d, DiagFormat::Fxc, false);
-          row.reasonCode = d.code;
-        }
-      }
+      FillRow(r, diags, row);
       e.rows.push_back(row);
       if (row.fits && e.lowest.empty() && p.slots >= 0) e.lowest = p.name;
     }

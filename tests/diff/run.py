@@ -363,7 +363,9 @@ def asm_sections(text):
     return ["\n".join(lines[a:b]) + "\n" for a, b in zip(starts, starts[1:] + [len(lines)])]
 
 def part_asm(h, report):
-    listings = sorted(p for d in ("samples", "tests") for p in (ROOT / d).rglob("*.asm"))
+    # Golden listings only: tests/fuzz/corpus holds assembly that once broke the round trip on purpose.
+    listings = sorted(p for d in ("samples", "tests") for p in (ROOT / d).rglob("*.asm")
+                      if (ROOT / "tests" / "fuzz") not in p.parents)
     for f in listings:
         rel = f.relative_to(ROOT)
         sections = asm_sections(f.read_text())

@@ -12,6 +12,7 @@
 #include <span>
 
 #include "compiler/scene/scene.h"
+#include "compiler/support/files.h"
 
 namespace hlslc::scene {
 
@@ -207,6 +208,48 @@ bool LoadTexture(Loader& L, const std::string& name, const toml::node& v, const 
   return true;
 }
 
+// toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour) when it tests some non-ASCII code points (U+03EF
+// and others) for whitespace (marzer/tomlplusplus#295, found by tests/fuzz fuzz_scene). TOML 1.0 allows non-ASCII
+// text only inside strings and comments, so anything else is rejected here, with its line, before toml++ sees it.
+bool NonAsciiOutsideStrings(const std::string& text, const std::string& path, std::string& error) {
+  size_t line = 1;
+  for (size_t i = 0; i < text.size();) {
+    char c = text[i];
+    if (c == '\n') {
+      ++line;
+      ++i;
+    } else if (c == '#') {
+      while (i < text.size() && text[i] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      bool multi = text.compare(i, 3, std::string(3, c)) == 0;
+      size_t close = std::string::npos;
+      if (multi) {
+        close = text.find(std::string(3, c), i + 3);
+      } else {
+        for (size_t k = i + 1; k < text.size() && text[k] != '\n'; ++k) {
+          if (c == '"' && text[k] == '\\') {
+            ++k;
+            continue;
+          }
+          if (text[k] == c) {
+            close = k;
+            break;
+          }
+        }
+      }
+      size_t end = close == std::string::npos ? text.size() : close + (multi ? 3 : 1);
+      for (size_t k = i; k < end; ++k) line += text[k] == '\n';
+      i = end;  // an unterminated string is toml++'s error to report
+    } else if (static_cast<unsigned char>(c) >= 0x80) {
+      error = fmt::format("{}({}): error: a non-ASCII character outside a string or comment", path, line);
+      return true;
+    } else {
+      ++i;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 std::string ResolvePath(const std::string& baseDir, const std::string& p) {
@@ -215,7 +258,20 @@ std::string ResolvePath(const std::string& baseDir, const std::string& p) {
 }
 
 bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
-  auto parsed = toml::parse_file(path);
+  constexpr size_t kMaxSceneBytes = 16u << 20;
+  std::error_code ec;
+  auto bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxSceneBytes) {
+    error = fmt::format("{}: error: the scene file is larger than the limit of {} MB", path, kMaxSceneBytes >> 20);
+    return false;
+  }
+  auto text = ReadFile(path);
+  if (!text) {
+    error = fmt::format("{}: error: cannot read the scene file", path);
+    return false;
+  }
+  if (NonAsciiOutsideStrings(*text, path, error)) return false;
+  auto parsed = toml::parse(*text, path);
   if (!parsed) {
     const auto& e = parsed.error();
     if (e.source().begin.line == 0)

@@ -179,6 +179,9 @@ def scene_errors(r):
         ("mesh too large", base + "[mesh]\nsegments = [100000, 100000]\n", 3,
          ["'segments' [100000, 100000] makes 10000200001 vertices, over the limit of 1000000"]),
         ("TOML syntax", base + "size = [4, 4\n", None, ["s.toml(2,14): error: "]),
+        # toml++ 3.3.0 has undefined behaviour on some non-ASCII code points where it expects whitespace
+        # (marzer/tomlplusplus#295); outside strings and comments they are rejected first
+        ("non-ASCII outside strings", base + "size = [4, 4]\n\u03ef\n", 3, ["a non-ASCII character outside a string or comment"]),
         ("neither effect nor ps", "size = [4, 4]\n", None, ["the scene names neither an effect nor a pixel shader"]),
     ]
     for name, text, line, has in cases:

@@ -109,6 +109,12 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
     int idx;
     if (in.op == isa::Opcode::Dcl) {
       if (!regOk(in.dst.type, in.dst.index, f, idx, at)) return std::nullopt;
+      // Only inputs, outputs, samplers and vPos/vFace are declared (a dcl of c#, i# or l# would become a varying).
+      if (f != File::Input && f != File::Texture && f != File::Sampler && f != File::Output && f != File::Misc) {
+        error = fmt::format("token {}: '{}' declares a register that is not an input, an output or a sampler",
+                            in.tokenOffset, isa::FormatInstruction(in, p.version));
+        return std::nullopt;
+      }
       p.decls.push_back({f, idx, in.usage, in.usageIndex, in.dst.mask, in.samplerType});
       continue;
     }
@@ -132,7 +138,7 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
     x.control = in.control;
     if (in.hasDst) {
       if (!regOk(in.dst.type, in.dst.index, f, idx, at)) return std::nullopt;
-      if (f == File::Const || f == File::ConstInt || f == File::ConstBool || f == File::Sampler) {
+      if (f == File::Const || f == File::ConstInt || f == File::ConstBool || f == File::Sampler || f == File::Label) {
         error = fmt::format("token {}: '{}' writes a read-only register", in.tokenOffset, isa::FormatInstruction(in, p.version));
         return std::nullopt;
       }
@@ -142,8 +148,18 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
       error = fmt::format("token {}: too many operands", in.tokenOffset);
       return std::nullopt;
     }
-    auto src = [&](const isa::Src& s, XSrc& out) {
+    auto src = [&](const isa::Src& s, XSrc& out, size_t k) {
       if (!regOk(s.type, s.index, f, idx, at)) return false;
+      // A label is only the target of call/callnz, a sampler only the sampler operand of a texture read: as the
+      // source of arithmetic they name no register file the machine has.
+      bool call = (in.op == isa::Opcode::Call || in.op == isa::Opcode::Callnz) && k == 0;
+      bool sample = (in.op == isa::Opcode::Tex || in.op == isa::Opcode::Texldd || in.op == isa::Opcode::Texldl) && k == 1;
+      bool label = in.op == isa::Opcode::Label && k == 0;
+      if ((f == File::Label && !call && !label) || (f == File::Sampler && !sample) || ((call || label) && f != File::Label)) {
+        error = fmt::format("token {}: '{}' cannot read {} here", in.tokenOffset, isa::FormatInstruction(in, p.version),
+                            isa::FormatRegister(s.type, s.index, p.version));
+        return false;
+      }
       out.file = f;
       out.index = uint16_t(idx);
       for (int c = 0; c < 4; ++c) out.swz[size_t(c)] = uint8_t(isa::SwizzleComp(s.swizzle, c));
@@ -165,10 +181,10 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
     };
     x.nsrc = uint8_t(in.srcs.size());
     for (size_t k = 0; k < in.srcs.size(); ++k)
-      if (!src(in.srcs[k], x.src[k])) return std::nullopt;
+      if (!src(in.srcs[k], x.src[k], k)) return std::nullopt;
     if (in.predicated) {
       x.predicated = true;
-      if (!src(in.predicate, x.pred)) return std::nullopt;
+      if (!src(in.predicate, x.pred, 99)) return std::nullopt;
     }
     int pc = int(p.code.size());
     switch (in.op) {

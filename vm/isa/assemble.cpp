@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cstdlib>
 #include <cstring>
 #include <sstream>
 
@@ -46,7 +47,12 @@ struct Parser {
     std::string s = Lower(text);
     auto num = [&](size_t from, int add = 0) {
       if (from >= s.size() || !std::isdigit(static_cast<unsigned char>(s[from]))) return false;
-      index = uint16_t(std::atoi(s.c_str() + from) + add);
+      // Register numbers are 11 bits in the token (0..2047); anything longer is an error, not a wrap into the
+      // register-type bits.
+      if (s.size() - from > 4) return false;
+      long n = std::strtol(s.c_str() + from, nullptr, 10) + add;
+      if (n < 0 || n > 2047) return false;
+      index = uint16_t(n);
       return true;
     };
     if (s == "opos") return type = RegType::RastOut, index = 0, true;
@@ -259,6 +265,10 @@ std::optional<Program> Assemble(const std::string& text, AsmError& error) {
     }
     size_t sp = line.find_first_of(" \t");
     std::string op = Lower(line.substr(0, sp));
+    // Co-issue pairs exist only for ps_1_x arithmetic (the disassembler prints '+' only there).
+    if (coissue && (!(ps.v.type == ShaderType::Pixel && ps.v.major == 1) || op.rfind("dcl", 0) == 0 ||
+                    op.rfind("def", 0) == 0 || op.rfind("tex", 0) == 0 || op == "phase"))
+      return fail(fmt::format("'+' (co-issue) is only for ps_1_x arithmetic instructions, not '{}'", op));
     std::string rest = sp == std::string::npos ? "" : Trim(line.substr(sp));
     if (!haveVersion) {
       if (op.size() == 6 && (op.rfind("vs_", 0) == 0 || op.rfind("ps_", 0) == 0)) {

@@ -1,0 +1,53 @@
+// The loader and the assembler reject what the machine cannot run (found by tests/fuzz): registers used where
+// their file has no storage, declarations of non-input registers, register numbers beyond the token's 11 bits,
+// co-issue outside ps_1_x arithmetic.
+#include <catch2/catch.hpp>
+
+#include "vm/exec/machine.h"
+#include "vm/isa/assemble.h"
+
+using namespace hlslc;
+
+namespace {
+
+// Assembles and loads; returns the loader's error ("" when it loads).
+std::string LoadError(const std::string& text) {
+  isa::AsmError ae;
+  auto prog = isa::Assemble(text, ae);
+  INFO(ae.message << " at line " << ae.line);
+  REQUIRE(prog);
+  auto tokens = isa::Encode(*prog);
+  std::string err;
+  auto p = vm::Load(tokens, err);
+  return p ? std::string() : err;
+}
+
+std::string AsmError(const std::string& text) {
+  isa::AsmError ae;
+  auto prog = isa::Assemble(text, ae);
+  return prog ? std::string() : ae.message;
+}
+
+}  // namespace
+
+TEST_CASE("the loader rejects registers that have no storage as sources", "[vm][load]") {
+  CHECK(LoadError("ps_2_0\ndcl_2d s0\nadd r0, s0, c0\nmov oC0, r0\n").find("cannot read s0") != std::string::npos);
+  CHECK(LoadError("vs_2_0\nmov r0, l3\nmov oPos, r0\n").find("cannot read l3") != std::string::npos);
+  CHECK(LoadError("ps_2_0\ndcl t0\ndcl_2d s0\ntexld r0, t0, s0\nmov oC0, r0\n").empty());
+  CHECK(LoadError("vs_2_0\ncall l1\nmov oPos, c0\nret\nlabel l1\nret\n").empty());
+}
+
+TEST_CASE("the loader accepts dcl only for inputs, outputs, samplers and vPos/vFace", "[vm][load]") {
+  CHECK(LoadError("ps_3_0\ndcl_texcoord0 c247\nmov oC0, c0\n").find("declares a register") != std::string::npos);
+  CHECK(LoadError("ps_3_0\ndcl_texcoord0 v0\ndcl vPos.xy\nmov oC0, v0\n").empty());
+  CHECK(LoadError("vs_3_0\ndcl_position v0\ndcl_position o0\nmov o0, v0\n").empty());
+}
+
+TEST_CASE("the assembler rejects register numbers beyond 2047 and misplaced co-issue", "[isa][asm]") {
+  CHECK(!AsmError("vs_3_0\ndcl_position c2444444444444\n").empty());
+  CHECK(!AsmError("vs_2_0\nmov r0, c2048\nmov oPos, r0\n").empty());
+  CHECK(AsmError("vs_2_0\nmov r0, c255\nmov oPos, r0\n").empty());
+  CHECK(AsmError("ps_2_0\n+def c0, 1, 1, 1, 1\nmov oC0, c0\n").find("co-issue") != std::string::npos);
+  CHECK(AsmError("ps_2_0\nmov r0, c0\n+mov r0.w, c1\nmov oC0, r0\n").find("co-issue") != std::string::npos);
+  CHECK(AsmError("ps_1_1\nmov r0.rgb, v0\n+mov r0.a, v1\n").empty());
+}

@@ -190,10 +190,12 @@ class Selector {
   }
   bool IsPs1View(ir::ValueId v) const { return Ps1Modifier(v).first != isa::SrcMod::None; }
 
-  // The input an ps_1_x texture read samples with.
+  // The input a ps_1_x texture read samples with, or -1 when its coordinate is not an input (CheckPs1 reports
+  // that read; the passes before the check must not index the inputs with it).
   int TexInput(const ir::Inst& tex) const {
     ir::ValueId c = tex.args[0];
     while (f_.insts[c].op == Op::Swizzle) c = f_.insts[c].args[0];
+    if (f_.insts[c].op != Op::Input || f_.insts[c].param < 0 || size_t(f_.insts[c].param) >= f_.inputs.size()) return -1;
     return f_.insts[c].param;
   }
 
@@ -252,7 +254,7 @@ class Selector {
     if (ps1_ && p_.minor < 4) {
       // tex t<n> samples stage n with texture coordinate n: the sampler register is the coordinate's index
       for (const ir::Inst& in : f_.insts) {
-        if (in.op != Op::Tex) continue;
+        if (in.op != Op::Tex || TexInput(in) < 0) continue;
         int stage = f_.inputs[size_t(TexInput(in))].index;
         for (RegisterBinding& b : sel_.bindings)
           if (b.uniform == in.param) {
@@ -395,7 +397,7 @@ class Selector {
     std::vector<bool> sampled(f_.inputs.size(), false), read(f_.inputs.size(), false);
     for (size_t i = 0; i < f_.insts.size(); ++i) {
       const ir::Inst& in = f_.insts[i];
-      if (in.op == Op::Tex) sampled[size_t(TexInput(in))] = true;
+      if (in.op == Op::Tex && TexInput(in) >= 0) sampled[size_t(TexInput(in))] = true;
       if (in.op == Op::Tex || in.op == Op::Swizzle || in.op == Op::Neg) continue;  // views count where they are used
       for (ir::ValueId a : in.args) {
         ir::ValueId b = a;
@@ -436,7 +438,7 @@ class Selector {
     }
     for (size_t i = 0; i < f_.insts.size(); ++i) {
       const ir::Inst& in = f_.insts[i];
-      if (in.op != Op::Tex) continue;
+      if (in.op != Op::Tex || TexInput(in) < 0) continue;
       int k = TexInput(in);
       MInst m;
       m.op = isa::Opcode::Tex;
@@ -583,7 +585,7 @@ class Selector {
         }
         [[fallthrough]];
       default: {
-        if (in.op == Op::Tex && ps1_ && p_.minor < 4)  // tex t<n>: the sample replaced the coordinate in t<n>
+        if (in.op == Op::Tex && ps1_ && p_.minor < 4 && TexInput(in) >= 0)  // tex t<n>: the sample replaced t<n>
           return {OperandKind::Input, uint32_t(TexInput(in)), {0, 1, 2, 3}, false, false};
         const Place& pl = place_[v];
         Base b{OperandKind::VReg, pl.id, {-1, -1, -1, -1}, false, false};

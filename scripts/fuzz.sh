@@ -132,9 +132,11 @@ ci() {
   seed >/dev/null
   regress || fail=1
   for t in $TARGETS; do
+    mkdir -p "$B/artifacts/$t"
+    touch "$B/artifacts/.ci-start"
     if ! run "$t" "$secs" >"$B/ci-$t.log" 2>&1; then
       tail -60 "$B/ci-$t.log"
-      echo "FAIL: $t found a crash in ${secs}s: $(ls "$B/artifacts/$t/" | tr '\n' ' ')" >&2
+      echo "FAIL: $t found a crash in ${secs}s: $(find "$B/artifacts/$t" -type f -newer "$B/artifacts/.ci-start" | tr '\n' ' ')" >&2
       fail=1
     else
       grep -E '^stat::number_of_executed_units|^Done' "$B/ci-$t.log" | tr '\n' ' '; echo "($t)"

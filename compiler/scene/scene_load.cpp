@@ -208,41 +208,58 @@ bool LoadTexture(Loader& L, const std::string& name, const toml::node& v, const 
   return true;
 }
 
-// toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour) when it tests some non-ASCII code points (U+03EF
-// and others) for whitespace (marzer/tomlplusplus#295, found by tests/fuzz fuzz_scene). TOML 1.0 allows non-ASCII
-// text only inside strings and comments, so anything else is rejected here, with its line, before toml++ sees it.
-bool NonAsciiOutsideStrings(const std::string& text, const std::string& path, std::string& error) {
+// toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour) when it tests some non-ASCII code points (U+03EF,
+// U+FDBF and others) for whitespace (marzer/tomlplusplus#295 and #190, found by tests/fuzz fuzz_scene). It tests
+// them outside strings and, inside multi-line basic strings, after a backslash. TOML 1.0 allows non-ASCII text
+// only inside strings and comments, so a non-ASCII byte anywhere else, or right after a backslash (skipping the
+// whitespace of a line-ending backslash), is rejected here with its line before toml++ sees it.
+bool UnsafeNonAscii(const std::string& text, const std::string& path, std::string& error) {
+  const size_t n = text.size();
   size_t line = 1;
-  for (size_t i = 0; i < text.size();) {
+  auto high = [&](size_t k) { return k < n && static_cast<unsigned char>(text[k]) >= 0x80; };
+  auto fail = [&](const char* what) {
+    error = fmt::format("{}({}): error: a non-ASCII character {}", path, line, what);
+    return true;
+  };
+  for (size_t i = 0; i < n;) {
     char c = text[i];
     if (c == '\n') {
       ++line;
       ++i;
     } else if (c == '#') {
-      while (i < text.size() && text[i] != '\n') ++i;
+      while (i < n && text[i] != '\n') ++i;
     } else if (c == '"' || c == '\'') {
-      bool multi = text.compare(i, 3, std::string(3, c)) == 0;
-      size_t close = std::string::npos;
-      if (multi) {
-        close = text.find(std::string(3, c), i + 3);
-      } else {
-        for (size_t k = i + 1; k < text.size() && text[k] != '\n'; ++k) {
-          if (c == '"' && text[k] == '\\') {
-            ++k;
-            continue;
-          }
-          if (text[k] == c) {
-            close = k;
-            break;
-          }
+      const bool multi = text.compare(i, 3, std::string(3, c)) == 0, basic = c == '"';
+      size_t k = i + (multi ? 3 : 1);
+      while (k < n) {
+        char ch = text[k];
+        if (ch == '\n') {
+          ++line;
+          ++k;
+          if (!multi) break;  // an unterminated string: toml++ reports it
+          continue;
         }
+        if (basic && ch == '\\') {
+          if (high(k + 1)) return fail("after a backslash");
+          if (multi) {
+            size_t m = k + 1;
+            while (m < n && (text[m] == ' ' || text[m] == '\t' || text[m] == '\r' || text[m] == '\n')) ++m;
+            if (m > k + 1 && high(m)) return fail("after a line-ending backslash");
+          }
+          if (k + 1 < n && text[k + 1] == '\n') ++line;
+          k += 2;
+          continue;
+        }
+        if (multi ? text.compare(k, 3, std::string(3, c)) == 0 : ch == c) {
+          k += multi ? 3 : 1;
+          for (int extra = 0; multi && extra < 2 && k < n && text[k] == c; ++extra) ++k;  // """" ends with a quote
+          break;
+        }
+        ++k;
       }
-      size_t end = close == std::string::npos ? text.size() : close + (multi ? 3 : 1);
-      for (size_t k = i; k < end; ++k) line += text[k] == '\n';
-      i = end;  // an unterminated string is toml++'s error to report
-    } else if (static_cast<unsigned char>(c) >= 0x80) {
-      error = fmt::format("{}({}): error: a non-ASCII character outside a string or comment", path, line);
-      return true;
+      i = k;
+    } else if (high(i)) {
+      return fail("outside a string or comment");
     } else {
       ++i;
     }
@@ -270,7 +287,7 @@ bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
     error = fmt::format("{}: error: cannot read the scene file", path);
     return false;
   }
-  if (NonAsciiOutsideStrings(*text, path, error)) return false;
+  if (UnsafeNonAscii(*text, path, error)) return false;
   auto parsed = toml::parse(*text, path);
   if (!parsed) {
     const auto& e = parsed.error();

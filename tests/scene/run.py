@@ -182,6 +182,9 @@ def scene_errors(r):
         # toml++ 3.3.0 has undefined behaviour on some non-ASCII code points where it expects whitespace
         # (marzer/tomlplusplus#295); outside strings and comments they are rejected first
         ("non-ASCII outside strings", base + "size = [4, 4]\n\u03ef\n", 3, ["a non-ASCII character outside a string or comment"]),
+        ("non-ASCII after a backslash", base + 'technique = """\\\ufdbf"""\n', 2, ["a non-ASCII character after a backslash"]),
+        ("non-ASCII after a line-ending backslash", base + 'technique = """\\\n  \u00e9"""\n', 2,
+         ["a non-ASCII character after a line-ending backslash"]),
         ("neither effect nor ps", "size = [4, 4]\n", None, ["the scene names neither an effect nor a pixel shader"]),
     ]
     for name, text, line, has in cases:

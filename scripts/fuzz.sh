@@ -23,7 +23,7 @@ COMMON_FLAGS="-rss_limit_mb=2048 -timeout=10 -print_final_stats=1"
 
 max_len() {
   case "$1" in
-    fuzz_compile) echo 4096 ;;   # deep nesting beyond that overflows the parser's stack (being fixed)
+    fuzz_compile) echo 16384 ;;  # room for nesting past the parser's limits (X3095 at 256/1024 levels)
     fuzz_asm) echo 8192 ;;
     fuzz_vm) echo 8192 ;;
     fuzz_scene) echo 4096 ;;

@@ -208,61 +208,39 @@ bool LoadTexture(Loader& L, const std::string& name, const toml::node& v, const 
   return true;
 }
 
-// toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour) when it tests some non-ASCII code points (U+03EF,
-// U+FDBF and others) for whitespace (marzer/tomlplusplus#295 and #190, found by tests/fuzz fuzz_scene). It tests
-// them outside strings and, inside multi-line basic strings, after a backslash. TOML 1.0 allows non-ASCII text
-// only inside strings and comments, so a non-ASCII byte anywhere else, or right after a backslash (skipping the
-// whitespace of a line-ending backslash), is rejected here with its line before toml++ sees it.
-bool UnsafeNonAscii(const std::string& text, const std::string& path, std::string& error) {
-  const size_t n = text.size();
-  size_t line = 1;
-  auto high = [&](size_t k) { return k < n && static_cast<unsigned char>(text[k]) >= 0x80; };
-  auto fail = [&](const char* what) {
-    error = fmt::format("{}({}): error: a non-ASCII character {}", path, line, what);
-    return true;
+// toml++ 3.3.0 reaches TOML_UNREACHABLE (undefined behaviour) when it tests certain non-ASCII code points for
+// whitespace (marzer/tomlplusplus#295 and #190; found by tests/fuzz fuzz_scene): its generated
+// is_non_ascii_horizontal_whitespace() has no case for most code points of five of its 0x3FA-wide blocks. The
+// parser tests for whitespace in many places (after values, keys, line-ending backslashes), also on malformed
+// input, so the only safe rule is: none of those code points reach it, wherever they are. They are rejected with
+// their line; in a string they can be written as a \uXXXX escape, which toml++ decodes without the test.
+bool UnsafeForToml(const std::string& text, const std::string& path, std::string& error) {
+  auto affected = [](uint32_t c) {
+    if (c < 0xA1 || c > 0xFEFE) return false;
+    uint32_t block = (c - 0xA0) / 0x3FA;  // the generated function's child index
+    if (block != 0 && block != 5 && block != 7 && block != 11 && block != 63) return false;
+    bool space = c == 0x1680 || c == 0x180E || (c >= 0x2000 && c <= 0x200B) || (c >= 0x205F && c <= 0x2060) ||
+                 c == 0x202F || c == 0x3000;
+    return !space;
   };
-  for (size_t i = 0; i < n;) {
-    char c = text[i];
-    if (c == '\n') {
-      ++line;
+  size_t line = 1;
+  for (size_t i = 0; i < text.size();) {
+    unsigned char b0 = static_cast<unsigned char>(text[i]);
+    if (b0 == '\n') ++line;
+    if (b0 < 0x80) {
       ++i;
-    } else if (c == '#') {
-      while (i < n && text[i] != '\n') ++i;
-    } else if (c == '"' || c == '\'') {
-      const bool multi = text.compare(i, 3, std::string(3, c)) == 0, basic = c == '"';
-      size_t k = i + (multi ? 3 : 1);
-      while (k < n) {
-        char ch = text[k];
-        if (ch == '\n') {
-          ++line;
-          ++k;
-          if (!multi) break;  // an unterminated string: toml++ reports it
-          continue;
-        }
-        if (basic && ch == '\\') {
-          if (high(k + 1)) return fail("after a backslash");
-          if (multi) {
-            size_t m = k + 1;
-            while (m < n && (text[m] == ' ' || text[m] == '\t' || text[m] == '\r' || text[m] == '\n')) ++m;
-            if (m > k + 1 && high(m)) return fail("after a line-ending backslash");
-          }
-          if (k + 1 < n && text[k + 1] == '\n') ++line;
-          k += 2;
-          continue;
-        }
-        if (multi ? text.compare(k, 3, std::string(3, c)) == 0 : ch == c) {
-          k += multi ? 3 : 1;
-          for (int extra = 0; multi && extra < 2 && k < n && text[k] == c; ++extra) ++k;  // """" ends with a quote
-          break;
-        }
-        ++k;
-      }
-      i = k;
-    } else if (high(i)) {
-      return fail("outside a string or comment");
-    } else {
-      ++i;
+      continue;
     }
+    size_t len = b0 >= 0xF0 ? 4 : b0 >= 0xE0 ? 3 : b0 >= 0xC0 ? 2 : 1;
+    uint32_t c = len == 1 ? 0 : b0 & (0x7Fu >> len);
+    for (size_t k = 1; k < len; ++k)
+      c = (c << 6) | (i + k < text.size() ? static_cast<unsigned char>(text[i + k]) & 0x3Fu : 0u);
+    if (len > 1 && affected(c)) {
+      error = fmt::format("{}({}): error: U+{:04X} is a character the TOML library (toml++ 3.3.0) mishandles; in a "
+                          "string, write it as \\u{:04X}", path, line, c, c);
+      return true;
+    }
+    i += len;  // malformed UTF-8 is toml++'s to report
   }
   return false;
 }
@@ -287,7 +265,7 @@ bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
     error = fmt::format("{}: error: cannot read the scene file", path);
     return false;
   }
-  if (UnsafeNonAscii(*text, path, error)) return false;
+  if (UnsafeForToml(*text, path, error)) return false;
   auto parsed = toml::parse(*text, path);
   if (!parsed) {
     const auto& e = parsed.error();

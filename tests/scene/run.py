@@ -181,10 +181,11 @@ def scene_errors(r):
         ("TOML syntax", base + "size = [4, 4\n", None, ["s.toml(2,14): error: "]),
         # toml++ 3.3.0 has undefined behaviour on some non-ASCII code points where it expects whitespace
         # (marzer/tomlplusplus#295); outside strings and comments they are rejected first
-        ("non-ASCII outside strings", base + "size = [4, 4]\n\u03ef\n", 3, ["a non-ASCII character outside a string or comment"]),
-        ("non-ASCII after a backslash", base + 'technique = """\\\ufdbf"""\n', 2, ["a non-ASCII character after a backslash"]),
-        ("non-ASCII after a line-ending backslash", base + 'technique = """\\\n  \u00e9"""\n', 2,
-         ["a non-ASCII character after a line-ending backslash"]),
+        ("U+03EF outside strings", base + "size = [4, 4]\n\u03ef\n", 3, ["U+03EF is a character the TOML library"]),
+        ("U+FDBF after a backslash", base + 'technique = """\\\ufdbf"""\n', 2, ["U+FDBF is a character"]),
+        ("U+00E9 after a line-ending backslash", base + 'technique = """\\\n  \u00e9"""\n', 3,
+         ["U+00E9 is a character", "write it as \\u00E9"]),
+        ("U+FDBF after a number", base + 'size = [-0."\ufdbf]\n', 2, ["U+FDBF is a character"]),
         ("neither effect nor ps", "size = [4, 4]\n", None, ["the scene names neither an effect nor a pixel shader"]),
     ]
     for name, text, line, has in cases:

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 
 #include "compiler/sema/lowerer.h"
 
@@ -26,7 +27,7 @@ ir::ValueId Lowerer::MaterializeComps(const std::vector<Comp>& comps, const Sour
   while (i < comps.size()) {
     size_t j = i;
     std::vector<uint8_t> swz;
-    while (j < comps.size() && comps[j].id == comps[i].id) swz.push_back(comps[j++].c);
+    while (j < comps.size() && comps[j].id == comps[i].id && swz.size() < 4) swz.push_back(comps[j++].c);
     parts.push_back(b_.Swizzle(comps[i].id, swz, loc));
     i = j;
   }
@@ -73,22 +74,55 @@ std::optional<float> Lowerer::ConstScalar(const Val& v) {
   return in.f[v.comps[0].c];
 }
 
+// An IR value holds at most 4 components: wider values (matrices) are mapped 4 components at a time. `one` maps
+// operands of at most 4 components; an operand of one component broadcasts.
+template <class F>
+Val Lowerer::Chunked(std::initializer_list<const Val*> ops, const Type& t, F&& one) {
+  size_t w = 0;
+  for (const Val* v : ops) w = std::max(w, v->comps.size());
+  Val r;
+  r.type = t;
+  r.type.isConst = false;
+  for (size_t k = 0; k < w; k += 4) {
+    size_t n = std::min<size_t>(4, w - k);
+    std::vector<Val> parts;
+    for (const Val* v : ops) {
+      Val p;
+      if (v->comps.size() == 1) {
+        p = *v;
+      } else {
+        p.type = Type::Vector(t.base, int(n));
+        for (size_t i = 0; i < n; ++i) p.comps.push_back(v->comps[(k + i) % v->comps.size()]);
+      }
+      parts.push_back(std::move(p));
+    }
+    Val pr = one(parts);
+    r.comps.insert(r.comps.end(), pr.comps.begin(), pr.comps.end());
+  }
+  return r;
+}
+
 Val Lowerer::Map(ir::Op op, const Val& a, const SourceLoc& loc) {
+  if (a.comps.size() > 4)
+    return Chunked({&a}, a.type, [&](const std::vector<Val>& p) { return Map(op, p[0], loc); });
   ir::ValueId x = Materialize(a, loc);
   return FromValue(b_.Unary(op, x, int(a.comps.size()), loc), a.type);
 }
 
 Val Lowerer::Map2(ir::Op op, const Val& a, const Val& b, const SourceLoc& loc) {
   int w = int(std::max(a.comps.size(), b.comps.size()));
+  Type t = a.comps.size() >= b.comps.size() ? a.type : b.type;
+  if (w > 4) return Chunked({&a, &b}, t, [&](const std::vector<Val>& p) { return Map2(op, p[0], p[1], loc); });
   ir::ValueId x = Materialize(a, loc);
   ir::ValueId y = Materialize(b, loc);
-  Type t = a.comps.size() >= b.comps.size() ? a.type : b.type;
   return FromValue(b_.Binary(op, x, y, w, loc), t);
 }
 
 Val Lowerer::Map3(ir::Op op, const Val& a, const Val& b, const Val& c, const SourceLoc& loc) {
   size_t w = std::max(a.comps.size(), std::max(b.comps.size(), c.comps.size()));
   const Type& t = a.comps.size() == w ? a.type : b.comps.size() == w ? b.type : c.type;
+  if (w > 4)
+    return Chunked({&a, &b, &c}, t, [&](const std::vector<Val>& p) { return Map3(op, p[0], p[1], p[2], loc); });
   return FromValue(b_.Ternary(op, Materialize(a, loc), Materialize(b, loc), Materialize(c, loc), int(w), loc), t);
 }
 

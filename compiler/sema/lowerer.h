@@ -87,6 +87,8 @@ class Lowerer {
   Val ConstVal(float f, const SourceLoc& loc, Base b = Base::Float);
   Val ConstVec(const std::vector<float>& v, const SourceLoc& loc);
   std::optional<float> ConstScalar(const Val& v);
+  template <class F>
+  Val Chunked(std::initializer_list<const Val*> ops, const Type& t, F&& one);
   Val Map(ir::Op op, const Val& a, const SourceLoc& loc);  // component-wise unary
   Val Map2(ir::Op op, const Val& a, const Val& b, const SourceLoc& loc);
   Val Map3(ir::Op op, const Val& a, const Val& b, const Val& c, const SourceLoc& loc);

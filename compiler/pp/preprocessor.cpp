@@ -11,7 +11,7 @@ namespace hlslc {
 namespace {
 constexpr int kMaxIncludeDepth = 64;
 constexpr int kMaxExpansionDepth = 200;
-constexpr size_t kMaxExpansions = 1'000'000;
+constexpr size_t kMaxExpansions = 250'000;  // macro invocations per compilation (a large real shader uses thousands)
 
 std::string Dir(const std::string& path) {
   auto p = std::filesystem::path(path).parent_path().string();
@@ -320,7 +320,7 @@ std::vector<Token> Preprocessor::Expand(const std::vector<Token>& in, std::vecto
       expansionOverflow_ = true;
       return out;
     }
-    const Macro m = it->second;
+    const Macro& m = it->second;  // no #define can run during an expansion, so the reference stays valid
     std::vector<Token> body;
     if (!m.functionLike) {
       body = m.body;

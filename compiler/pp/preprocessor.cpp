@@ -11,6 +11,7 @@ namespace hlslc {
 namespace {
 constexpr int kMaxIncludeDepth = 64;
 constexpr int kMaxExpansionDepth = 200;
+constexpr size_t kMaxExpansionWork = 2'000'000;  // tokens rescanned inside expansions
 constexpr size_t kMaxExpansions = 250'000;  // macro invocations per compilation (a large real shader uses thousands)
 
 std::string Dir(const std::string& path) {
@@ -310,6 +311,13 @@ std::vector<Token> Preprocessor::Expand(const std::vector<Token>& in, std::vecto
   }
   for (size_t i = 0; i < in.size(); ++i) {
     const Token& t = in[i];
+    // Work inside expansions is bounded too: macros that multiply (A1 = A0 x10, A2 = A1 x10, ...) copy tokens
+    // at every level long before they reach the invocation limit.
+    if (depth > 0 && ++expansionWork_ > kMaxExpansionWork) {
+      if (!expansionOverflow_) diags_.Error(t.loc, 1510, "runaway macro expansion");
+      expansionOverflow_ = true;
+      return out;
+    }
     auto it = t.kind == TokenKind::Identifier ? macros_.find(t.text) : macros_.end();
     if (it == macros_.end() || std::find(disabled.begin(), disabled.end(), t.text) != disabled.end()) {
       out.push_back(t);

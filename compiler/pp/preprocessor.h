@@ -59,6 +59,7 @@ class Preprocessor {
   uint32_t presumedFile_ = 0;
   int lineDelta_ = 0;
   size_t expansions_ = 0;
+  size_t expansionWork_ = 0;
   bool expansionOverflow_ = false;
 };
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
@@ -324,7 +325,16 @@ std::optional<Program> Assemble(const std::string& text, AsmError& error) {
             found = true;
           }
         if (!found) return fail(fmt::format("unknown dcl usage '{}'", u));
-        inst.usageIndex = d == std::string::npos ? 0 : uint8_t(std::atoi(usage.c_str() + d));
+        // the usage index is 4 bits of the token
+        std::string digits = d == std::string::npos ? "" : usage.substr(d);
+        if (digits.size() > 2 || digits.find_first_not_of("0123456789") != std::string::npos ||
+            (!digits.empty() && std::atoi(digits.c_str()) > 15))
+          return fail(fmt::format("invalid dcl usage index '{}' (0..15)", usage.substr(d)));
+        inst.usageIndex = digits.empty() ? 0 : uint8_t(std::atoi(digits.c_str()));
+        // ps_1_x/ps_2_x declare colour and texture-coordinate inputs by register alone (dcl v0, dcl t0)
+        if (ps.v.type == ShaderType::Pixel && ps.v.major < 3 &&
+            (inst.dst.type == RegType::Input || inst.dst.type == RegType::Texture))
+          return fail(fmt::format("{} declares v# and t# without a usage (dcl v0, dcl t0)", ps.v.Name()));
       }
       prog.code.push_back(inst);
       continue;
@@ -339,9 +349,15 @@ std::optional<Program> Assemble(const std::string& text, AsmError& error) {
           float f = std::strtof(operands[k].c_str(), nullptr);
           std::memcpy(&inst.values[k - 1], &f, 4);
         } else if (op == "defi") {
-          inst.values[k - 1] = uint32_t(std::atoi(operands[k].c_str()));
+          char* end = nullptr;
+          long long n = std::strtoll(operands[k].c_str(), &end, 0);
+          if (end == operands[k].c_str() || *end || n < INT32_MIN || n > INT32_MAX)
+            return fail(fmt::format("defi takes 32-bit integers, not '{}'", operands[k]));
+          inst.values[k - 1] = uint32_t(int32_t(n));
         } else {
-          inst.values[0] = Lower(operands[k]) == "true" ? 1 : 0;
+          std::string b = Lower(operands[k]);
+          if (b != "true" && b != "false") return fail(fmt::format("defb takes true or false, not '{}'", operands[k]));
+          inst.values[0] = b == "true" ? 1 : 0;
         }
       }
       prog.code.push_back(inst);

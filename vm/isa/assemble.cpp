@@ -284,6 +284,7 @@ std::optional<Program> Assemble(const std::string& text, AsmError& error) {
       return fail("the program must start with a version (vs_2_0, ps_2_0, ...)");
     }
     if (op == "phase") {
+      if (!rest.empty()) return fail("phase takes no operands");
       inst.op = Opcode::Phase;
       prog.code.push_back(inst);
       continue;

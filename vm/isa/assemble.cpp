@@ -315,6 +315,9 @@ std::optional<Program> Assemble(const std::string& text, AsmError& error) {
       inst.dst.pp = pp;
       inst.dst.centroid = centroid;
       if (inst.dst.type == RegType::Sampler) {
+        // a sampler is declared with its texture type only (dcl_2d, dcl_cube, dcl_volume; plain dcl = 2d)
+        if ((!usage.empty() && usage != "2d" && usage != "cube" && usage != "volume") || pp || centroid)
+          return fail(fmt::format("a sampler is declared as dcl_2d, dcl_cube or dcl_volume, not '{}'", op));
         inst.samplerType = usage == "cube" ? SamplerType::Cube : usage == "volume" ? SamplerType::Volume : SamplerType::Tex2D;
       } else if (!usage.empty()) {
         size_t d = usage.find_first_of("0123456789");

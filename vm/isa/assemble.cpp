@@ -343,11 +343,16 @@ std::optional<Program> Assemble(const std::string& text, AsmError& error) {
       prog.code.push_back(inst);
       continue;
     }
-    if (op == "def" || op == "defi" || op == "defb") {
+    if (base == "def" || base == "defi" || base == "defb") {
+      if (!mods.empty()) return fail(fmt::format("'{}': {} takes no modifiers", op, base));
       inst.op = op == "def" ? Opcode::Def : op == "defi" ? Opcode::Defi : Opcode::Defb;
       inst.hasDst = true;
       size_t want = op == "defb" ? 2 : 5;
       if (operands.size() != want || !ps.ParseDst(operands[0], inst.dst)) return fail(fmt::format("{} takes a register and {} values", op, want - 1));
+      RegType want_type = op == "def" ? RegType::Const : op == "defi" ? RegType::ConstInt : RegType::ConstBool;
+      if (inst.dst.type != want_type || inst.dst.mask != 0xF)
+        return fail(fmt::format("{} defines {} registers, not '{}'", op, op == "def" ? "c#" : op == "defi" ? "i#" : "b#",
+                                operands[0]));
       for (size_t k = 1; k < operands.size(); ++k) {
         if (op == "def") {
           float f = std::strtof(operands[k].c_str(), nullptr);

@@ -4,6 +4,6 @@ hlslc_headers(hlslc_isa vm/isa)
 target_link_libraries(hlslc_isa PUBLIC fmt::fmt)
 
 # The shader core of the virtual GPU: validation, pre-decoding, the batch interpreter, texture sampling.
-add_library(hlslc_vm STATIC exec/load.cpp exec/machine.cpp exec/texture.cpp raster/pipeline.cpp)
+add_library(hlslc_vm STATIC exec/load.cpp exec/numerics.cpp exec/machine.cpp exec/texture.cpp raster/pipeline.cpp)
 hlslc_headers(hlslc_vm vm/exec vm/raster)
 target_link_libraries(hlslc_vm PUBLIC hlslc_isa)

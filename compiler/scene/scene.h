@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "vm/exec/numerics.h"
 #include "vm/raster/pipeline.h"
 
 namespace hlslc::scene {
@@ -82,6 +83,7 @@ struct Scene {
   vm::Cull cull = vm::Cull::CCW;
   std::vector<Param> params;
   std::vector<TextureDesc> textures;
+  vm::Numerics numerics;  // precision model and operation accuracy (keys `precision`, `math`)
   std::string baseDir;  // the scene file's directory ("" for "scene.toml": the working directory)
 };
 

@@ -47,8 +47,14 @@ find_library(TINYOBJ_LIBRARY tinyobjloader REQUIRED)
 target_include_directories(hlslc_scene PRIVATE ${TINYOBJ_INCLUDE_DIR})
 target_link_libraries(hlslc_scene PUBLIC hlslc_driver hlslc_vm PRIVATE PNG::PNG ${TINYOBJ_LIBRARY})
 
+# Reflection (compiler/reflect, docs/reflection.md): parameters, techniques and constant tables as data and JSON.
+find_package(nlohmann_json REQUIRED)
+add_library(hlslc_reflect STATIC reflect/source.cpp reflect/bytecode.cpp reflect/json.cpp)
+hlslc_headers(hlslc_reflect compiler/reflect)
+target_link_libraries(hlslc_reflect PUBLIC hlslc_driver hlslc_isa nlohmann_json::nlohmann_json)
+
 # The tool: the top layer. main.cpp compiles; cmd_*.cpp are the subcommands.
-add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp)
+add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp tool/cmd_reflect.cpp)
 hlslc_headers(hlslc compiler/tool)
-target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene)
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_reflect)
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -194,7 +194,9 @@ std::optional<Reflection> FromBytecode(std::span<const uint32_t> tokens, std::st
   Shader s = DescribeProgram(*prog, table);
   s.tokens.assign(tokens.begin(), tokens.end());
   if (!table)
-    r.notes.push_back("the bytecode has no constant table (stripped, e.g. /Qstrip_reflect): no constants are known");
+    r.notes.push_back(
+        "the bytecode has no constant table (hand-written assembly, or compiled with /Qstrip_reflect): no constants "
+        "are known");
   r.shaders.push_back(std::move(s));
   return r;
 }

@@ -2,6 +2,7 @@
 // constant tables, inputs and outputs from compiling them.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <map>
 
@@ -105,6 +106,12 @@ struct Context {
   bool rowMajorDefault;
   std::map<std::string, std::string> typedefs;
   std::map<std::string, const ast::StructDecl*> structs;
+  // Members described so far: a struct that contains itself (struct A { A x, y; };) would otherwise grow
+  // exponentially with the depth; past the budget members are left out (and a note says so).
+  mutable size_t members = 0;
+  static constexpr size_t kMaxMembers = 65536;
+  mutable std::vector<std::string> open;  // the structs being described (outermost first)
+  mutable bool selfContained = false;
 
   std::string Resolve(std::string name) const {
     for (int i = 0; i < 16; ++i) {
@@ -127,8 +134,14 @@ struct Context {
       t.cls = "struct";
       t.type = "void";
       t.columns = 0;
-      if (depth >= isa::kMaxTypeDepth) return t;
+      // A struct inside itself (invalid HLSL the parser accepts) is described without members.
+      if (depth >= isa::kMaxTypeDepth || std::find(open.begin(), open.end(), name) != open.end()) {
+        selfContained = true;
+        return t;
+      }
+      open.push_back(name);
       for (const ast::VarDecl& f : st->second->fields) {
+        if (++members > kMaxMembers) break;
         Member m;
         m.name = f.name;
         m.semantic = f.semantic;
@@ -136,6 +149,7 @@ struct Context {
         t.columns += (m.type.rows * m.type.columns) * std::max(1, m.type.elements);
         t.members.push_back(std::move(m));
       }
+      open.pop_back();
       return t;
     }
     sema::Type s = sema::BuiltinType(name);
@@ -358,6 +372,7 @@ std::optional<Reflection> FromSource(const std::string& source, const Options& o
       for (const Shader& s : p.shaders) all.push_back(&s);
   for (const Shader& s : r.shaders) all.push_back(&s);
 
+  bool truncatedNote = false, selfNote = false;
   for (const ast::VarDecl& v : unit.vars) {
     if (v.mods & ast::kStatic) continue;  // not a parameter: the application cannot set it
     Parameter prm;
@@ -385,6 +400,15 @@ std::optional<Reflection> FromSource(const std::string& source, const Options& o
     bool isSampler = v.samplerState || prm.type.type.rfind("sampler", 0) == 0;
     std::string samplerType = prm.type.type;
     r.parameters.push_back(std::move(prm));
+    if (cx.members > Context::kMaxMembers && !truncatedNote) {
+      r.notes.push_back(fmt::format("struct members beyond the first {} are left out", Context::kMaxMembers));
+      truncatedNote = true;
+    }
+    if (cx.selfContained && !selfNote) {
+      r.notes.push_back("a struct contains itself (or structs nest deeper than 16 levels): the inner one is "
+                        "described without members");
+      selfNote = true;
+    }
     if (isSampler) {
       Sampler smp;
       smp.name = v.name;

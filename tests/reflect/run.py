@@ -163,6 +163,10 @@ def errors(hlslc):
                                  ["malformed constant table: 1000 constants"], out)
         failures += expect_error(hlslc, "missing file", [os.path.join(tmp, "none.fx")], 1, ["error X1507"])
         failures += expect_error(hlslc, "bytecode with /T", [binary, "/T", "ps_2_0"], 2, ["this file is bytecode"])
+        h = run([hlslc, "reflect", "--help"])
+        helped = h.returncode == 0 and h.stdout.startswith("usage: hlslc reflect")
+        print("ok  " if helped else "FAIL", "reflect --help")
+        failures += 0 if helped else 1
         # -o writes the same JSON that stdout shows.
         good = os.path.join(tmp, "good.json")
         a = run([hlslc, "reflect", binary])

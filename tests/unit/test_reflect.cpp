@@ -295,3 +295,70 @@ TEST_CASE("reflection reports compile errors as diagnostics") {
   CHECK(!r);
   CHECK(diags.FormatAll(DiagFormat::Fxc, false).find("error X3004") != std::string::npos);
 }
+
+TEST_CASE("a constant table whose types fan out is bounded") {
+  // One constant of a struct type with 1000 members, each of a struct type with 1000 float members: a million
+  // type descriptions from a 16 KB table.
+  Blob b;
+  size_t header = b.Reserve(28), info = b.Reserve(20), outer = b.Reserve(16), inner = b.Reserve(16);
+  size_t scalar = b.Reserve(16), outerMembers = b.Reserve(8 * 1000), innerMembers = b.Reserve(8 * 1000);
+  uint32_t name = b.Str("m");
+  b.U32(header, 28);
+  b.U32(header + 12, 1);
+  b.U32(header + 16, uint32_t(info));
+  b.U32(info, name);
+  b.U32(info + 12, uint32_t(outer));
+  for (size_t t : {outer, inner}) {
+    b.U16(t, 5);
+    b.U16(t + 10, 1000);
+  }
+  b.U32(outer + 12, uint32_t(outerMembers));
+  b.U32(inner + 12, uint32_t(innerMembers));
+  b.U16(scalar + 2, 3);
+  for (size_t m = 0; m < 1000; ++m) {
+    b.U32(outerMembers + 8 * m, name);
+    b.U32(outerMembers + 8 * m + 4, uint32_t(inner));
+    b.U32(innerMembers + 8 * m, name);
+    b.U32(innerMembers + 8 * m + 4, uint32_t(scalar));
+  }
+  std::string error;
+  CHECK(!isa::ReadConstantTable(b.Program(), error));
+  CHECK(error.find("more than 65536 type descriptions") != std::string::npos);
+}
+
+TEST_CASE("a struct that contains itself is described up to a bound, with a note") {
+  SourceManager sm;
+  DiagEngine diags(sm);
+  reflect::Options o;
+  o.compile.file = "t.fxh";
+  auto r = reflect::FromSource("struct A { float x; A a, b; };\nA g;\nfloat4 after = 1;\n", o, sm, diags);
+  INFO(diags.FormatAll(DiagFormat::Fxc, false));
+  REQUIRE(r);
+  CHECK(r->kind == "source");
+  REQUIRE(r->parameters.size() == 2);
+  CHECK(r->parameters[0].type.cls == "struct");
+  REQUIRE(r->parameters[0].type.members.size() == 3);
+  CHECK(r->parameters[0].type.members[1].type.cls == "struct");
+  CHECK(r->parameters[0].type.members[1].type.members.empty());
+  CHECK(r->parameters[1].name == "after");
+  bool noted = false;
+  for (const std::string& n : r->notes) noted = noted || n.find("contains itself") != std::string::npos;
+  CHECK(noted);
+}
+
+TEST_CASE("structs of structs that fan out are described up to a bound, with a note") {
+  // Each level has four members of the level below: 4^12 members in all from a dozen lines of source.
+  std::string src = "struct S0 { float4 a, b, c, d; };\n";
+  for (int i = 1; i <= 12; ++i)
+    src += "struct S" + std::to_string(i) + " { S" + std::to_string(i - 1) + " a, b, c, d; };\n";
+  src += "S12 big;\n";
+  SourceManager sm;
+  DiagEngine diags(sm);
+  reflect::Options o;
+  o.compile.file = "t.fxh";
+  auto r = reflect::FromSource(src, o, sm, diags);
+  REQUIRE(r);
+  bool noted = false;
+  for (const std::string& n : r->notes) noted = noted || n.find("struct members beyond the first 65536") != std::string::npos;
+  CHECK(noted);
+}

@@ -15,6 +15,8 @@ struct Reader {
   const uint8_t* b;
   size_t size;
   std::string error;
+  size_t types = 0;  // type descriptions read so far: members may share types, so the tree can be far larger
+                     // than the table; kMaxTypes bounds the work
 
   bool Fail(std::string message) {
     if (error.empty()) error = std::move(message);
@@ -55,6 +57,7 @@ struct Reader {
   // D3DXSHADER_TYPEINFO at `at` into c (class, type, dimensions, struct members recursively).
   bool Type(size_t at, ConstantInfo& c, int depth) {
     if (depth > kMaxTypeDepth) return Fail(fmt::format("struct types nest deeper than {} levels", kMaxTypeDepth));
+    if (++types > kMaxTypes) return Fail(fmt::format("more than {} type descriptions", kMaxTypes));
     c.cls = U16(at);
     c.type = U16(at + 2);
     c.rows = U16(at + 4);

@@ -39,6 +39,8 @@ struct ConstantTable {
 // Struct types nest at most this deep in a table we read (deeper is reported as malformed: it bounds the work
 // on a table whose member types point back at themselves).
 constexpr int kMaxTypeDepth = 16;
+// At most this many type descriptions (constants and all their members) are read from one table.
+constexpr size_t kMaxTypes = 65536;
 
 // Parses the first CTAB comment of the program. nullopt with `error` empty when there is none; nullopt with
 // `error` set when it is malformed (every offset and count is bounds-checked; strings must end inside the table).

@@ -44,7 +44,12 @@ std::string StringValue(const std::string& tok) {
   return out;
 }
 
-std::string Number(double d) { return fmt::format("{}", d); }
+// A float literal in shortest form that still reads as a float (1.0 stays "1.0": "1 / 4" would be integer division).
+std::string FloatText(double d) {
+  std::string s = fmt::format("{}", d);
+  if (s.find_first_of(".eEin") == std::string::npos) s += ".0";
+  return s;
+}
 
 // An expression as text (normalised: single spaces around binary operators, numbers in shortest form).
 std::string ExprText(const ast::Expr& e, int depth = 0) {
@@ -57,7 +62,7 @@ std::string ExprText(const ast::Expr& e, int depth = 0) {
   };
   switch (e.kind) {
     case ast::ExprKind::IntLit: return fmt::format("{}", e.ival);
-    case ast::ExprKind::FloatLit: return Number(e.fval);
+    case ast::ExprKind::FloatLit: return FloatText(e.fval) + (e.halfLit ? "h" : "");
     case ast::ExprKind::BoolLit: return e.ival ? "true" : "false";
     case ast::ExprKind::StringLit: return e.op;
     case ast::ExprKind::Ident: return e.op;

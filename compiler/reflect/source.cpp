@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <climits>
+#include <cstdlib>
 #include <map>
 
 #include "compiler/parse/parser.h"
@@ -151,7 +153,9 @@ struct Context {
         m.name = f.name;
         m.semantic = f.semantic;
         m.type = Describe(f.typeName, f.mods, f.packRowMajor, f.arraySize, depth + 1);
-        t.columns += (m.type.rows * m.type.columns) * std::max(1, m.type.elements);
+        // Saturating: float4 a[2000000000] inside a struct must not overflow an int.
+        long long n = (long long)t.columns + (long long)m.type.rows * m.type.columns * std::max(1, m.type.elements);
+        t.columns = int(std::min<long long>(n, INT_MAX));
         t.members.push_back(std::move(m));
       }
       open.pop_back();
@@ -270,7 +274,7 @@ std::optional<RegisterRange> ExplicitRegister(const std::string& reg) {
     case 's': r.set = "sampler"; break;
     default: return std::nullopt;
   }
-  r.index = std::atoi(reg.c_str() + 1);
+  r.index = int(std::min(std::strtol(reg.c_str() + 1, nullptr, 10), 65535L));
   return r;
 }
 

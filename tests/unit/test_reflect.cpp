@@ -1,6 +1,7 @@
 // Reflection: the CTAB reader against the writer (compile, then read back), against hand-built tables (struct
 // members, default values, malformed offsets), and the library's view of an effect's annotations and defaults.
 #include <catch2/catch.hpp>
+#include <climits>
 #include <cstring>
 #include <map>
 
@@ -361,4 +362,21 @@ TEST_CASE("structs of structs that fan out are described up to a bound, with a n
   bool noted = false;
   for (const std::string& n : r->notes) noted = noted || n.find("struct members beyond the first 65536") != std::string::npos;
   CHECK(noted);
+}
+
+TEST_CASE("huge arrays and register numbers in a parameters-only source do not overflow") {
+  SourceManager sm;
+  DiagEngine diags(sm);
+  reflect::Options o;
+  o.compile.file = "t.fxh";
+  auto r = reflect::FromSource(
+      "struct S { float4 a[2000000000]; float4 b[2000000000]; };\nS s;\nfloat4 c : register(c99999999999999999999);\n", o, sm,
+      diags);
+  INFO(diags.FormatAll(DiagFormat::Fxc, false));
+  REQUIRE(r);
+  REQUIRE(r->parameters.size() == 2);
+  CHECK(r->parameters[0].type.members[0].type.elements == 2000000000);
+  CHECK(r->parameters[0].type.columns == INT_MAX);  // saturated
+  REQUIRE(r->parameters[1].reg);
+  CHECK(r->parameters[1].reg->index == 65535);
 }

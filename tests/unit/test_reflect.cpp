@@ -380,3 +380,64 @@ TEST_CASE("huge arrays and register numbers in a parameters-only source do not o
   REQUIRE(r->parameters[1].reg);
   CHECK(r->parameters[1].reg->index == 65535);
 }
+
+TEST_CASE("mutated bytecode is reflected or rejected, never read out of bounds") {
+  auto c = test::CompileText("float4x4 M; float4 T[3]; sampler2D S;\n"
+                             "float4 main(float2 uv : TEXCOORD0) : COLOR { return mul(T[1], M) + tex2D(S, uv) * T[2]; }\n",
+                             "ps_2_0", "main");
+  INFO(c.diags);
+  REQUIRE(c.result.ok);
+  const std::vector<uint32_t> base = c.result.shaders[0].tokens;
+  size_t ctabWords = (base[1] >> 16) & 0x7FFF;
+  REQUIRE(ctabWords > 8);
+  uint32_t state = 12345;
+  auto next = [&] { return state = state * 1103515245u + 12345u; };
+  int reflected = 0, rejected = 0;
+  for (int round = 0; round < 3000; ++round) {
+    std::vector<uint32_t> t = base;
+    int edits = 1 + int(next() >> 16) % 4;
+    for (int e = 0; e < edits; ++e) {
+      // Mostly inside the constant table (offsets, counts, strings), sometimes anywhere.
+      size_t at = (next() >> 8) % 4 ? 2 + (next() >> 8) % ctabWords : (next() >> 8) % t.size();
+      uint32_t v = next();
+      switch ((next() >> 12) % 4) {
+        case 0: t[at] = v; break;
+        case 1: t[at] ^= 1u << (v % 32); break;
+        case 2: t[at] = (t[at] & 0xFFFF0000u) | (v & 0xFFFF); break;
+        default: t[at] = v % 256; break;
+      }
+    }
+    if ((next() >> 8) % 8 == 0) t.resize(1 + (next() >> 8) % t.size());
+    std::string error;
+    auto r = reflect::FromBytecode(t, error);
+    if (r) {
+      ++reflected;
+      CHECK(!reflect::ToJson(*r).dump(-1, ' ', false, nlohmann::ordered_json::error_handler_t::replace).empty());
+    } else {
+      ++rejected;
+      CHECK(!error.empty());
+    }
+  }
+  CHECK(reflected > 0);
+  CHECK(rejected > 0);
+}
+
+TEST_CASE("many constants that share one long name are bounded") {
+  // 5000 constants whose names all point at one 100,000-byte string: 500 MB of names from a 200 KB table.
+  Blob b;
+  const size_t n = 5000;
+  size_t header = b.Reserve(28), info = b.Reserve(20 * n), type = b.Reserve(16);
+  uint32_t name = b.Str(std::string(100000, 'x'));
+  b.U32(header, 28);
+  b.U32(header + 12, uint32_t(n));
+  b.U32(header + 16, uint32_t(info));
+  b.U16(type, 1);
+  b.U16(type + 2, 3);
+  for (size_t i = 0; i < n; ++i) {
+    b.U32(info + 20 * i, name);
+    b.U32(info + 20 * i + 12, uint32_t(type));
+  }
+  std::string error;
+  CHECK(!isa::ReadConstantTable(b.Program(), error));
+  CHECK(error.find("longer than 1048576 bytes in all") != std::string::npos);
+}

@@ -17,6 +17,7 @@ struct Reader {
   std::string error;
   size_t types = 0;  // type descriptions read so far: members may share types, so the tree can be far larger
                      // than the table; kMaxTypes bounds the work
+  size_t stringBytes = 0;  // likewise for strings: many names may point at one long string
 
   bool Fail(std::string message) {
     if (error.empty()) error = std::move(message);
@@ -47,7 +48,14 @@ struct Reader {
       return s;
     }
     size_t end = at;
-    while (end < size && b[end]) ++end;
+    while (end < size && b[end] && stringBytes < kMaxStringBytes) {
+      ++end;
+      ++stringBytes;
+    }
+    if (stringBytes >= kMaxStringBytes) {
+      Fail(fmt::format("the strings of the table are longer than {} bytes in all", kMaxStringBytes));
+      return s;
+    }
     if (end >= size) {
       Fail(fmt::format("string at offset {} does not end inside the table", at));
       return s;

@@ -41,6 +41,8 @@ struct ConstantTable {
 constexpr int kMaxTypeDepth = 16;
 // At most this many type descriptions (constants and all their members) are read from one table.
 constexpr size_t kMaxTypes = 65536;
+// The strings read from one table (names, creator, target) are at most this long in all.
+constexpr size_t kMaxStringBytes = size_t(1) << 20;
 
 // Parses the first CTAB comment of the program. nullopt with `error` empty when there is none; nullopt with
 // `error` set when it is malformed (every offset and count is bounds-checked; strings must end inside the table).

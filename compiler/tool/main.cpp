@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   if (!args.empty() && args[0] == "render") return tool::Render({args.begin() + 1, args.end()});
   if (!args.empty() && args[0] == "asm") return tool::Asm({args.begin() + 1, args.end()});
   if (!args.empty() && args[0] == "fit") return tool::Fit({args.begin() + 1, args.end()});
+  if (!args.empty() && args[0] == "reflect") return tool::Reflect({args.begin() + 1, args.end()});
   driver::CommandLine cl = driver::ParseCommandLine(args);
   bool color = cl.color == "always" || (cl.color == "auto" && isatty(2) && !std::getenv("NO_COLOR"));
   if (cl.color == "always" && std::getenv("NO_COLOR")) color = false;
@@ -76,7 +77,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (cl.version) {
-    std::printf("hlslc 0.1.0 (Direct3D 9 HLSL: vs_1_1-vs_3_sw, ps_1_1-ps_3_sw, fx_2_0; fit, render, asm, disasm)\n");
+    std::printf("hlslc 0.1.0 (Direct3D 9 HLSL: vs_1_1-vs_3_sw, ps_1_1-ps_3_sw, fx_2_0; fit, render, asm, disasm, reflect)\n");
     return 0;
   }
   for (const std::string& e : cl.errors) std::fprintf(stderr, "hlslc: error: %s\n", e.c_str());

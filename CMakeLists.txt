@@ -65,6 +65,7 @@ find_package(fmt REQUIRED)
 add_subdirectory(vm)
 add_subdirectory(profiles)
 add_subdirectory(compiler)
+include(cmake/package.cmake)  # cmake --install: the hlslc executable and find_package(hlslc) (hlslc_add_shaders)
 
 if(HLSLC_TESTS)
   enable_testing()

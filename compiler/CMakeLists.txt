@@ -1,7 +1,9 @@
 # One library per stage; the links below are the layering.
-add_library(hlslc_support STATIC support/diag.cpp support/files.cpp)
+find_package(nlohmann_json REQUIRED)
+add_library(hlslc_support STATIC support/diag.cpp support/sarif.cpp support/files.cpp support/progress.cpp)
 hlslc_headers(hlslc_support compiler/support)
-target_link_libraries(hlslc_support PUBLIC fmt::fmt)
+target_link_libraries(hlslc_support PUBLIC fmt::fmt PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(hlslc_support PRIVATE HLSLC_VERSION="${PROJECT_VERSION}")
 
 add_library(hlslc_pp STATIC pp/lexer.cpp pp/preprocessor.cpp)
 hlslc_headers(hlslc_pp compiler/pp)
@@ -48,7 +50,9 @@ target_include_directories(hlslc_scene PRIVATE ${TINYOBJ_INCLUDE_DIR})
 target_link_libraries(hlslc_scene PUBLIC hlslc_driver hlslc_vm PRIVATE PNG::PNG ${TINYOBJ_LIBRARY})
 
 # The tool: the top layer. main.cpp compiles; cmd_*.cpp are the subcommands.
-add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp)
+add_executable(hlslc tool/main.cpp tool/compile_job.cpp tool/cmd_batch.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp
+               tool/cmd_render.cpp)
 hlslc_headers(hlslc compiler/tool)
-target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene)
+find_package(Threads REQUIRED)
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene Threads::Threads)
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

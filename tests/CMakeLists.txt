@@ -30,3 +30,13 @@ target_link_libraries(hlslc_scene_bench PRIVATE hlslc_scene)
 target_compile_definitions(hlslc_scene_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(hlslc_scaling_bench bench/scaling_bench.cpp)
 target_link_libraries(hlslc_scaling_bench PRIVATE hlslc_driver)
+# The install and the CMake package: a consumer project builds with find_package(hlslc) + hlslc_add_shaders.
+find_program(HLSLC_NINJA NAMES ninja ninja-build)
+if(HLSLC_NINJA)
+  add_test(NAME package COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package/run.py
+           --build ${PROJECT_BINARY_DIR} --cmake ${CMAKE_COMMAND} --ninja ${HLSLC_NINJA} --cxx ${CMAKE_CXX_COMPILER})
+endif()
+# Build integration on the command line: SARIF, depfiles, batch compiles and their progress line.
+add_test(NAME cli-build COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/build_integration.py
+         --hlslc $<TARGET_FILE:hlslc>)
+target_sources(hlslc_unit_tests PRIVATE unit/test_progress.cpp)

@@ -80,6 +80,7 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
   ppo.defines = opt.defines;
   ppo.readFile = opt.readFile;
   if (opt.traceIncludes) ppo.includeTrace = &result.includeTrace;
+  ppo.includedFiles = &result.includes;
   Preprocessor pp(sm, diags, ppo);
   std::vector<Token> tokens = pp.Run(opt.file, source);
   if (opt.preprocessOnly) {

@@ -52,6 +52,7 @@ struct CompileResult {
   std::string preprocessed;
   std::string irTrace;
   std::string includeTrace;  // /Vi
+  std::vector<std::string> includes;  // every file #included (resolved paths, first use order): for -MD depfiles
   // Global parameters that carry a semantic (float4x4 m : WORLDVIEWPROJECTION), for automatic binding.
   std::vector<std::pair<std::string, std::string>> parameterSemantics;
   // sampler S = sampler_state { Texture = <T>; MinFilter = Linear; ... }: state names and values as written.

@@ -16,6 +16,7 @@ const char* HelpText() {
                     [--texture name=checker|normalmap|cube|constant|file.png] -o out.png
        hlslc asm <file.asm> -o <file.bin>
        hlslc disasm <file.bin>
+       hlslc batch <jobs.txt> [-j N] [--keep-going]   many compiles in one process (one command line a line)
 
 Options (prefix '/' or '-'; values glued or separate: /Tps_2_0 or /T ps_2_0):
   /T <profile>      target: vs_1_1 vs_2_0 vs_2_a vs_2_x vs_2_sw vs_3_0 vs_3_sw ps_1_1 ps_1_2 ps_1_3 ps_1_4
@@ -33,6 +34,9 @@ Options (prefix '/' or '-'; values glued or separate: /Tps_2_0 or /T ps_2_0):
   /WX               treat warnings as errors
   /P <file>         preprocess to a file (#line directives name the files)
   /Fe <file>        also write the diagnostics to a file (on failure too)
+  -MD               also write a Make/Ninja depfile: the first output (/Fo, /Fh, /Fc, /P) depends on the
+                    source and every file it #includes; written with the outputs, only on success
+  -MF <file>        the depfile's name (default: that output's name + ".d")
   /Ni               number the instructions in the listing (as trailing comments)
   /Vi               print every #include as it is resolved (to stderr)
   /Gec              backwards compatibility: ps_1_x targets compile as ps_2_0 (as fxc)
@@ -42,7 +46,7 @@ Options (prefix '/' or '-'; values glued or separate: /Tps_2_0 or /T ps_2_0):
                     accepted for fxc compatibility, without effect (a warning says so)
   /nologo           no banner
   @<file>           read more arguments from a response file
-  --diagnostics-format=fxc|clang|json
+  --diagnostics-format=fxc|clang|json|sarif   (sarif: a SARIF 2.1.0 log; all of them on stderr and to /Fe)
   --color=auto|always|never (NO_COLOR in the environment turns colour off)
   --dump-ir         print the IR after every pass that changed it (to stderr)
   --help, --version
@@ -99,9 +103,9 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
   CommandLine cl;
   std::vector<std::string> args = ExpandResponseFiles(rawArgs, cl.errors);
   // Options with a value; the value may be glued (/Tps_2_0) or follow as the next argument.
-  static const char* kValued[] = {"Fo", "Fc", "Fh", "Vn", "Fe", "P", "T", "E", "D", "I"};
+  static const char* kValued[] = {"Fo", "Fc", "Fh", "Vn", "Fe", "MF", "P", "T", "E", "D", "I"};
   static const char* kFlags[] = {"Zpr", "Zpc", "Gpp", "Od", "O0", "O1", "O2", "O3", "WX", "nologo", "Ni", "Gec",
-                                 "Gfa", "Gfp", "Vi", "Qstrip_reflect", "Qstrip_debug", "?",
+                                 "Gfa", "Gfp", "Vi", "Qstrip_reflect", "Qstrip_debug", "?", "MD",
                                  // accepted for fxc compatibility, without effect (a warning says so)
                                  "Zi", "Vd", "Ges", "Gis", "Op", "No", "Cc", "LD", "Qstrip_priv"};
   bool endOfOptions = false;
@@ -120,6 +124,7 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
         if (f == "fxc" || f == "msvc") cl.diagFormat = DiagFormat::Fxc;
         else if (f == "clang") cl.diagFormat = DiagFormat::Clang;
         else if (f == "json") cl.diagFormat = DiagFormat::Json;
+        else if (f == "sarif") cl.diagFormat = DiagFormat::Sarif;
         else cl.errors.push_back(fmt::format("unknown diagnostics format '{}'", f));
       } else if (a.rfind("--color=", 0) == 0) {
         cl.color = a.substr(8);
@@ -147,6 +152,7 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
         else if (s == "Ni") cl.numberInstructions = true;
         else if (s == "Gec") cl.compile.upgradePs1x = true;
         else if (s == "Vi") cl.compile.traceIncludes = true;
+        else if (s == "MD") cl.depfile = true;
         else if (s == "Qstrip_reflect") cl.compile.stripReflection = true;
         else if (s == "Qstrip_debug") {
           // hlslc writes no debug information, so there is nothing to strip
@@ -191,6 +197,7 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
         matched = true;
         if (name == "Fo") cl.objectFile = value;
         else if (name == "Fe") cl.errorFile = value;
+        else if (name == "MF") cl.depFile = value;
         else if (name == "Fc") cl.listingFile = value;
         else if (name == "Fh") cl.headerFile = value;
         else if (name == "Vn") cl.variableName = value;
@@ -222,6 +229,8 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
     }
     cl.input = a;
   }
+  if (!cl.depFile.empty() && !cl.depfile)
+    cl.warnings.push_back("option '-MF' has no effect without -MD (as in gcc and clang)");
   return cl;
 }
 

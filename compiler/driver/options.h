@@ -15,6 +15,8 @@ struct CommandLine {
   std::string objectFile, listingFile, headerFile, variableName, preprocessFile;
   std::string errorFile;           // /Fe: the diagnostics are also written here
   bool numberInstructions = false; // /Ni: instruction numbers in the listing
+  bool depfile = false;            // -MD: write a Make/Ninja depfile with the outputs
+  std::string depFile;             // -MF: its name (default: the first output's name + ".d")
   std::vector<std::string> warnings;  // fxc options that hlslc accepts without effect, one line each
   bool nologo = false, help = false, version = false;
   DiagFormat diagFormat = DiagFormat::Fxc;

@@ -18,6 +18,8 @@ struct PreprocessOptions {
   std::function<std::optional<std::string>(const std::string&)> readFile;
   // /Vi: every #include as it is resolved, one line each ("file(line): #include "x.fxh" -> dir/x.fxh").
   std::string* includeTrace = nullptr;
+  // Every included file as it was opened (the resolved path), in order, each once: for depfiles (-MD).
+  std::vector<std::string>* includedFiles = nullptr;
 };
 
 class Preprocessor {

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
 namespace hlslc {
 
 uint32_t SourceManager::AddFile(std::string name, std::string text) {
@@ -131,10 +134,16 @@ std::string JsonEscape(const std::string& s) {
 std::string DiagEngine::Format(const Diagnostic& d, DiagFormat format, bool color) const {
   const char* sev = d.severity == Severity::Error ? "error" : d.severity == Severity::Warning ? "warning" : "note";
   std::string file = d.loc.Valid() ? sm_.Name(d.loc.file) : std::string();
-  if (format == DiagFormat::Json) {
-    return fmt::format(R"({{"file": "{}", "line": {}, "column": {}, "endColumn": {}, "severity": "{}", "code": "X{}", "message": "{}"}})",
-                       JsonEscape(file), d.loc.line, d.loc.col, d.loc.endCol ? d.loc.endCol : d.loc.col, sev, d.code,
-                       JsonEscape(d.message));
+  if (format == DiagFormat::Json || format == DiagFormat::Sarif) {
+    nlohmann::ordered_json j;
+    j["file"] = file;
+    j["line"] = d.loc.line;
+    j["column"] = d.loc.col;
+    j["endColumn"] = d.loc.endCol ? d.loc.endCol : d.loc.col;
+    j["severity"] = sev;
+    j["code"] = fmt::format("X{}", d.code);
+    j["message"] = d.message;
+    return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   }
   const char* on = "";
   const char* off = "";
@@ -168,6 +177,19 @@ std::string DiagEngine::Format(const Diagnostic& d, DiagFormat format, bool colo
 }
 
 std::string DiagEngine::FormatAll(DiagFormat format, bool color) const {
+  if (format == DiagFormat::Sarif) {
+    std::error_code ec;
+    std::filesystem::path cwd = std::filesystem::current_path(ec);
+    std::string base = ec ? std::string() : PathToUri(cwd.string());
+    if (!base.empty() && base.back() != '/') base += '/';
+    return SarifLog(*this, HLSLC_VERSION, base);
+  }
+  if (format == DiagFormat::Json) {
+    // One object a line, so the array reads (and greps) like the text form.
+    std::string out = "[";
+    for (size_t i = 0; i < diags_.size(); ++i) out += (i ? ",\n  " : "\n  ") + Format(diags_[i], format, false);
+    return out + (diags_.empty() ? "]\n" : "\n]\n");
+  }
   std::string out;
   for (const Diagnostic& d : diags_) out += Format(d, format, color) + "\n";
   return out;

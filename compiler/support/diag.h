@@ -31,7 +31,7 @@ class SourceManager {
 };
 
 enum class Severity { Note, Warning, Error };
-enum class DiagFormat { Fxc, Clang, Json };
+enum class DiagFormat { Fxc, Clang, Json, Sarif };
 
 struct Diagnostic {
   Severity severity = Severity::Error;
@@ -56,8 +56,13 @@ class DiagEngine {
   static constexpr int kMaxWarnings = 100;
   bool TooMany() const { return errors_ >= kMaxErrors; }
 
+  // One diagnostic as text (Fxc, Clang) or as one JSON object on one line (Json).
   std::string Format(const Diagnostic& d, DiagFormat format, bool color) const;
+  // Every diagnostic: text lines, or for Json the whole array (one object a line), or for Sarif a complete
+  // SARIF 2.1.0 log (compiler/support/sarif.cpp). JSON is written with nlohmann-json: always valid, invalid
+  // UTF-8 replaced by U+FFFD.
   std::string FormatAll(DiagFormat format, bool color) const;
+  const SourceManager& Sources() const { return sm_; }
 
  private:
   const SourceManager& sm_;
@@ -70,6 +75,15 @@ class DiagEngine {
   bool stopped_ = false;
   void Add(Severity sev, const SourceLoc& loc, int code, std::string message);
 };
+
+// The one-line summary of a diagnostic code (3004 -> "undeclared identifier"), for SARIF rule descriptions;
+// "hlslc diagnostic" for a code without one.
+const char* DiagCodeSummary(int code);
+// A SARIF 2.1.0 log of `diags` (sarif.cpp). Relative file names are relative to the %SRCROOT% base, which is
+// `baseUri` (a file:// URI ending in '/', normally the working directory; empty = no originalUriBaseIds).
+std::string SarifLog(const DiagEngine& diags, const std::string& toolVersion, const std::string& baseUri);
+// A path as a URI reference: relative paths stay relative (percent-encoded), absolute ones become file:// URIs.
+std::string PathToUri(const std::string& path);
 
 // A JSON string body: quotes, backslashes and control bytes escaped, invalid UTF-8 replaced by U+FFFD.
 std::string JsonEscape(const std::string& s);

@@ -1,0 +1,1 @@
+#define SCALE_FACTOR (SCALE * 0.5)

@@ -142,7 +142,8 @@ std::string SarifLog(const DiagEngine& diags, const std::string& toolVersion, co
   run["artifacts"] = std::move(artifacts);
   run["results"] = std::move(results);
   Json log;
-  log["$schema"] = "https://json.schemastore.org/sarif-2.1.0.json";
+  log["$schema"] = "https://docs.oasis-open.org/sarif/sarif/v2.1.0/errata01/os/schemas/"
+                   "sarif-schema-2.1.0.json";
   log["version"] = "2.1.0";
   log["runs"] = Json::array({std::move(run)});
   return log.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";

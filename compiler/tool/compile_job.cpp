@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <filesystem>
 
 #include "compiler/codegen/codegen.h"
 #include "compiler/driver/options.h"
@@ -55,9 +56,11 @@ std::string NumberInstructions(const std::string& listing) {
   return out;
 }
 
+// `path` relative to `base` (lexically normalised: "jobs/../x.hlsl" is "x.hlsl"); absolute paths stay.
 std::string Rebase(const std::string& base, const std::string& path) {
   if (base.empty() || path.empty() || path[0] == '/') return path;
-  return base.back() == '/' ? base + path : base + "/" + path;
+  std::string joined = (std::filesystem::path(base) / path).lexically_normal().string();
+  return joined.empty() ? "." : joined;
 }
 
 // A batch job's paths are relative to its job file: every path of the parsed command line is rebased.

@@ -78,7 +78,8 @@ def main():
         if log:
             fe = (tmp / "mixed.sarif").read_text() if (tmp / "mixed.sarif").exists() else ""
             check("sarif: /Fe has the same log", fe == r[2], fe[:200])
-            check("sarif: top level", log.get("version") == "2.1.0" and "sarif-2.1.0" in log.get("$schema", "")
+            check("sarif: top level", log.get("version") == "2.1.0"
+                  and log.get("$schema", "").endswith("/sarif-schema-2.1.0.json")
                   and len(log.get("runs", [])) == 1, str(log)[:300])
             run0 = log["runs"][0]
             drv = run0["tool"]["driver"]
@@ -206,8 +207,10 @@ def main():
                          "shaders/tint.hlsl"])
         jobs.insert(3, ["/T", "ps_2_0", "/Fh", "out/mixed.h", "/Vn", "g_mixed", "shaders/mixed.hlsl"])  # warnings
         jobs.insert(7, ["/T", "ps_2_0", "/D", "SCALE=nothing", "shaders/tint.hlsl"])  # fails: X3004
-        for j in jobs:
-            lines.append(" ".join(f'"{a}"' if a.startswith("SCALE=2") else a for a in j))  # some quoted words
+        jobs.append(["/T", "ps_2_0", "/D", "SCALE=5", "/Fo", "out/with space.cso", "shaders/tint.hlsl"])
+        def job_line(j):  # some quoted words
+            return " ".join(f'"{a}"' if a.startswith("SCALE=2") else f"'{a}'" if " " in a else a for a in j)
+        lines += [job_line(j) for j in jobs]
         lines.insert(5, "   ")
         (b / "jobs.txt").write_text("\n".join(lines) + "\n")
         # Reference: one hlslc process per job, in the job file's directory.
@@ -217,7 +220,7 @@ def main():
             ref_err.append(rr[2])
             ref_out += rr[1]
         ref_files = {p.name: p.read_bytes() for p in (b / "out").iterdir()}
-        check("batch reference outputs", len(ref_files) == 12 * 2 + 1, str(sorted(ref_files)))
+        check("batch reference outputs", len(ref_files) == 12 * 2 + 2 and "with space.cso" in ref_files, str(sorted(ref_files)))
         jobline = {}
         n = 0
         for k, l in enumerate(lines):
@@ -250,10 +253,12 @@ def main():
         shutil.rmtree(b / "out")
         (b / "out").mkdir()
         r = run(hlslc, ["batch", "-j1", "b/jobs.txt"], tmp)
-        ran = len([p for p in (b / "out").iterdir() if p.suffix == ".cso"])
-        check("batch: stops after a failure", r[0] == 1 and f"{len(jobs)} jobs: 7 succeeded, 1 failed, {len(jobs) - 8} not run" in r[2] and ran == 6, r[2][-300:])
+        ran = len([p for p in (b / "out").iterdir() if p.suffix == ".cso"])  # jobs 0-2 and 4-6 write a .cso
+        check("batch: stops after a failure", r[0] == 1 and ran == 6 and
+              f"{len(jobs)} jobs: 7 succeeded, 1 failed, {len(jobs) - 8} not run (a job failed; --keep-going runs "
+              "them all)" in r[2], r[2][-300:])
         # All good: status 0.
-        (b / "ok.txt").write_text("".join(" ".join(j) + "\n" for j in jobs if "SCALE=nothing" not in j))
+        (b / "ok.txt").write_text("".join(job_line(j) + "\n" for j in jobs if "SCALE=nothing" not in j))
         r = run(hlslc, ["batch", "b/ok.txt"], tmp)
         check("batch: all succeed", r[0] == 0 and r[2].endswith(f"{len(jobs) - 1} jobs: {len(jobs) - 1} succeeded, 0 failed\n"),
               r[2][-300:])
@@ -283,6 +288,12 @@ def main():
         r = run(hlslc, ["batch", "b/opt.txt"], tmp)
         check("batch: bad option in a job", r[0] == 1 and
               "b/opt.txt:1: /T ps_2_0 /Qfoo shaders/tint.hlsl\nhlslc: error: unknown option '/Qfoo'" in r[2], r[2])
+
+        # Paths relative to the job file are normalised: b/../tint.hlsl is tint.hlsl.
+        (b / "up.txt").write_text("/T ps_2_0 /D SCALE=nothing ../tint.hlsl\n")
+        r = run(hlslc, ["batch", "b/up.txt"], tmp)
+        check("batch: normalised paths", r[0] == 1 and
+              "\ntint.hlsl(2,67-71): error X3004: undeclared identifier 'nothing'\n" in r[2], r[2])
 
     for f in failures:
         print("FAIL:", f)

@@ -1,10 +1,13 @@
 #include "compiler/support/files.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 namespace hlslc {
 
@@ -71,7 +74,10 @@ bool WriteFilesAtomic(const std::vector<std::pair<std::string, std::string>>& fi
     for (const std::string& t : temps) std::filesystem::remove(t, ec);
   };
   for (const auto& [path, data] : files) {
-    std::string tmp = path + ".hlslc-tmp";
+    // Unique to the process and thread, so that concurrent writers of one path (two jobs of a batch, two
+    // hlslc processes in a parallel build) never share a temporary: the last rename wins, and no file is torn.
+    std::string tmp = path + ".hlslc-tmp-" + std::to_string(getpid()) + "-" +
+                      std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
     if (!WriteTemporary(path, tmp, data, error)) {
       discard();
       return false;

@@ -289,6 +289,16 @@ def main():
         check("batch: bad option in a job", r[0] == 1 and
               "b/opt.txt:1: /T ps_2_0 /Qfoo shaders/tint.hlsl\nhlslc: error: unknown option '/Qfoo'" in r[2], r[2])
 
+        # Two jobs writing one file at once: each write is whole (the last rename wins), no temporary is left.
+        (b / "same.txt").write_text("".join(f"/T ps_2_0 /D SCALE={k % 2 + 1} /Fo out/same.cso shaders/tint.hlsl\n"
+                                            for k in range(8)))
+        refs = set()
+        for k in (1, 2):
+            run(hlslc, ["/T", "ps_2_0", "/D", f"SCALE={k}", "/Fo", "out/same.cso", "shaders/tint.hlsl"], b)
+            refs.add((b / "out/same.cso").read_bytes())
+        r = run(hlslc, ["batch", "-j4", "b/same.txt"], tmp)
+        check("batch: concurrent writers of one file", r[0] == 0 and (b / "out/same.cso").read_bytes() in refs
+              and len(refs) == 2 and not list((b / "out").glob("*hlslc-tmp*")), r[2])
         # Paths relative to the job file are normalised: b/../tint.hlsl is tint.hlsl.
         (b / "up.txt").write_text("/T ps_2_0 /D SCALE=nothing ../tint.hlsl\n")
         r = run(hlslc, ["batch", "b/up.txt"], tmp)

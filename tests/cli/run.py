@@ -110,7 +110,7 @@ def main():
         r = run(hlslc, ["/T", "ps_2_0", "ps.hlsl", "/Fo", "keep.bin", "/Fc", "no/such/dir/x.asm"], tmp)
         check("all outputs or none", r[0] == 1 and (tmp / "keep.bin").read_bytes() == b"old"
               and "no/such/dir/x.asm" in r[2] and "No such file or directory" in r[2]
-              and not list(tmp.glob("*.hlslc-tmp")), r[2])
+              and not list(tmp.glob("*.hlslc-tmp*")), r[2])
         r = run(hlslc, ["/T", "ps_2_0", "/P", str(tmp), "ps.hlsl"], tmp)
         check("/P directory", r[0] == 1 and "directory" in r[2], r[2])
 

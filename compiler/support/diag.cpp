@@ -53,6 +53,11 @@ void DiagEngine::Add(Severity sev, const SourceLoc& loc, int code, std::string m
   }
 }
 
+void DiagEngine::AddUnlocated(Severity sev, int code, std::string message) {
+  diags_.push_back({sev, code, SourceLoc{}, Printable(message)});
+  if (sev == Severity::Error) ++errors_;
+}
+
 void DiagEngine::Error(const SourceLoc& loc, int code, std::string message) {
   Add(Severity::Error, loc, code, std::move(message));
 }

@@ -45,6 +45,9 @@ class DiagEngine {
   explicit DiagEngine(const SourceManager& sm) : sm_(sm) {}
   void Error(const SourceLoc& loc, int code, std::string message);
   void Warning(const SourceLoc& loc, int code, std::string message);
+  // A diagnostic without a location that is never merged with another (the option warnings in the JSON and
+  // SARIF forms, X9005): it bypasses the same-place deduplication and the limits.
+  void AddUnlocated(Severity sev, int code, std::string message);
   void DisableWarning(int code) { disabled_.insert(code); }
   void SetWarningsAsErrors(bool on) { werror_ = on; }
   bool HasErrors() const { return errors_ > 0; }

@@ -60,6 +60,7 @@ const char* DiagCodeSummary(int code) {
       {9002, "effect without compiled shaders"},
       {9003, "unknown profile"},
       {9004, "too many errors"},
+      {9005, "command-line option without effect"},
   };
   for (const auto& [c, text] : kCodes)
     if (c == code) return text;

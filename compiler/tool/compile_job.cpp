@@ -127,7 +127,10 @@ JobOutput CompileJob(const std::vector<std::string>& rawArgs, const JobEnv& env)
     o.status = 2;
     return o;
   }
-  for (const std::string& w : cl.warnings) o.err += fmt::format("hlslc: warning: {}\n", w);
+  // The option warnings: text lines, or in the JSON and SARIF forms X9005 diagnostics (nothing else may be
+  // mixed into machine-readable output).
+  if (!Machine(cl.diagFormat))
+    for (const std::string& w : cl.warnings) o.err += fmt::format("hlslc: warning: {}\n", w);
   auto usage = [&](const std::string& message) {
     o.err += "hlslc: error: " + message + "\n";
     o.status = 2;
@@ -144,6 +147,8 @@ JobOutput CompileJob(const std::vector<std::string>& rawArgs, const JobEnv& env)
   if (cl.depfile && cl.depFile.empty()) cl.depFile = depTarget + ".d";
   SourceManager sm;
   DiagEngine diags(sm);
+  if (Machine(cl.diagFormat))
+    for (const std::string& w : cl.warnings) diags.AddUnlocated(Severity::Warning, 9005, w);
   auto source = ReadFile(cl.input);
   if (!source) {
     if (Machine(cl.diagFormat)) {

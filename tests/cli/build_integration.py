@@ -151,6 +151,24 @@ def main():
             check("sarif: invalid UTF-8", r[0] == 1 and len(log["runs"][0]["results"]) >= 1, r[2])
         except (ValueError, UnicodeDecodeError) as e:
             check("sarif: invalid UTF-8", False, f"{e} {r[3][:300]!r}")
+        # Option warnings are X9005 diagnostics in the machine-readable forms, text lines otherwise.
+        r = run(hlslc, ["/T", "ps_2_0", "/D", "SCALE=1", "/Zi", "/Vd", "--diagnostics-format=json", "tint.hlsl"], tmp)
+        try:
+            diags = json.loads(r[2])
+            check("json: X9005 option warnings", r[0] == 0 and [(x["code"], x["severity"], x["line"]) for x in diags] ==
+                  [("X9005", "warning", 0)] * 2 and "'/Zi'" in diags[0]["message"] and "'/Vd'" in diags[1]["message"], r[2])
+        except ValueError as e:
+            check("json: X9005 option warnings", False, f"{e} {r[2]}")
+        r = run(hlslc, ["/T", "ps_2_0", "/D", "SCALE=1", "/Zi", "--diagnostics-format=sarif", "tint.hlsl"], tmp)
+        try:
+            run0 = json.loads(r[2])["runs"][0]
+            check("sarif: X9005", r[0] == 0 and [x["id"] for x in run0["tool"]["driver"]["rules"]] == ["X9005"] and
+                  run0["results"][0]["locations"] == [] and run0["results"][0]["level"] == "warning", r[2])
+        except (ValueError, KeyError, IndexError) as e:
+            check("sarif: X9005", False, f"{e} {r[2]}")
+        r = run(hlslc, ["/T", "ps_2_0", "/D", "SCALE=1", "/Zi", "tint.hlsl"], tmp)
+        check("fxc form: option warning text", r[0] == 0 and r[2].startswith("hlslc: warning: option '/Zi' has no effect")
+              and "X9005" not in r[2], r[2])
         r = run(hlslc, ["/T", "ps_2_0", "--diagnostics-format=sarif2", "tint.hlsl"], tmp)
         check("unknown diagnostics format", r[0] == 2 and "unknown diagnostics format 'sarif2'" in r[2], r[2])
 

@@ -29,7 +29,8 @@ input, as after `hlslc`; a leading `hlslc` is allowed); empty lines and lines st
 Words are separated by spaces; "..." or '...' quote a word (inside "...", \" and \\ are escapes).
 Relative paths in a job (input, outputs, /I, @files) are relative to the job file's directory.
   -j N          run N jobs at once (default: the number of hardware threads)
-  --keep-going  run every job even after one failed (default: start no new job after a failure)
+  --keep-going, -k
+                run every job even after one failed (default: start no new job after a failure)
 Each job's diagnostics are printed together, in job order, after a line naming the job (jobs.txt:LINE: ...).
 Exit status: 0 when every job succeeded, 1 when any failed or was not run, 2 for a bad job file or option.
 A progress line ([n/N] job) is drawn on stderr when it is a terminal.

@@ -235,9 +235,8 @@ void Preprocessor::Directive(std::vector<Token>& line, const std::string& path, 
         diags_.Error(loc, 1508, fmt::format("recursive #include of '{}'", file));
         return;
       }
-      if (options_.includedFiles &&
-          std::find(options_.includedFiles->begin(), options_.includedFiles->end(), cand) == options_.includedFiles->end())
-        options_.includedFiles->push_back(cand);
+      if (std::vector<std::string>* seen = options_.includedFiles)
+        if (std::find(seen->begin(), seen->end(), cand) == seen->end()) seen->push_back(cand);
       ProcessFile(cand, *text, depth + 1);
       return;
     }

@@ -222,7 +222,8 @@ int Batch(const std::vector<std::string>& args) {
     bool idle = false;
     {
       std::unique_lock<std::mutex> lock(mu);
-      cv.wait_for(lock, std::chrono::milliseconds(200), [&] { return (printed < n && results[printed]) || finished == n; });
+      cv.wait_for(lock, std::chrono::milliseconds(200),
+                  [&] { return (printed < n && results[printed]) || finished == n; });
       for (size_t i = printed; i < n && results[i]; ++i) {
         ready.push_back(std::move(*results[i]));
         results[i].reset();

@@ -44,7 +44,8 @@ std::string NumberInstructions(const std::string& listing) {
     std::string line = listing.substr(pos, end - pos);
     size_t first = line.find_first_not_of(' ');
     std::string word = first == std::string::npos ? "" : line.substr(first, line.find(' ', first) - first);
-    bool version = word.size() > 3 && (word.rfind("vs_", 0) == 0 || word.rfind("ps_", 0) == 0) && std::isdigit(static_cast<unsigned char>(word[3]));
+    bool version = word.size() > 3 && (word.rfind("vs_", 0) == 0 || word.rfind("ps_", 0) == 0) &&
+                   std::isdigit(static_cast<unsigned char>(word[3]));
     if (version) code = true;
     else if (code && first != std::string::npos && line.compare(first, 2, "//") != 0 && word.rfind("dcl", 0) != 0 &&
              word.rfind("def", 0) != 0)
@@ -143,7 +144,8 @@ JobOutput CompileJob(const std::vector<std::string>& rawArgs, const JobEnv& env)
                           : !cl.headerFile.empty() ? cl.headerFile
                           : !cl.listingFile.empty() ? cl.listingFile
                                                     : cl.compile.preprocessOnly ? cl.preprocessFile : std::string();
-  if (cl.depfile && depTarget.empty()) return usage("-MD needs an output file (/Fo, /Fh, /Fc or /P) to name as the target");
+  if (cl.depfile && depTarget.empty())
+    return usage("-MD needs an output file (/Fo, /Fh, /Fc or /P) to name as the target");
   if (cl.depfile && cl.depFile.empty()) cl.depFile = depTarget + ".d";
   SourceManager sm;
   DiagEngine diags(sm);

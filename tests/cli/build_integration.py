@@ -148,7 +148,9 @@ def main():
         r = run(hlslc, ["/T", "ps_2_0", "--diagnostics-format=sarif", "junk.hlsl"], tmp)
         try:
             log = json.loads(r[3].decode("utf-8"))
-            check("sarif: invalid UTF-8", r[0] == 1 and len(log["runs"][0]["results"]) >= 1, r[2])
+            texts = [x["message"]["text"] for x in log["runs"][0]["results"]]
+            check("sarif: invalid UTF-8", r[0] == 1 and "syntax error: unexpected character '\ufffd'" in texts
+                  and "syntax error: unexpected character '\\x01'" in texts, str(texts))
         except (ValueError, UnicodeDecodeError) as e:
             check("sarif: invalid UTF-8", False, f"{e} {r[3][:300]!r}")
         # Option warnings are X9005 diagnostics in the machine-readable forms, text lines otherwise.

@@ -5,7 +5,7 @@ edit of a nested include rebuilds exactly the shaders that include it, and a bui
 
   run.py --build <hlslc build dir> --cmake <cmake> --ninja <ninja> [--cxx <compiler>]
 """
-import argparse, os, pathlib, shutil, subprocess, sys, tempfile
+import argparse, os, pathlib, shutil, subprocess, sys, tempfile, time
 
 HERE = pathlib.Path(__file__).resolve().parent
 
@@ -71,6 +71,7 @@ def main():
         rc, out = planned()
         check("nothing to do after a build", rc == 0 and "ninja: no work to do." in out, out)
         # Touch the nested include: the two tint shaders rerun, plain does not.
+        time.sleep(0.05)  # file times come from a coarse clock: be sure the edit is newer than the outputs
         os.utime(src / "shaders/sub/b.fxh")
         rc, out = planned()
         steps = [l.split("] ", 1)[1] for l in out.splitlines() if l.startswith("[") and "] " in l]
@@ -82,6 +83,7 @@ def main():
         rc, out = planned()
         check("nothing to do after the rebuild", rc == 0 and "ninja: no work to do." in out, out)
         # Editing the plain shader reruns only it.
+        time.sleep(0.05)
         (src / "shaders/plain.hlsl").write_text((src / "shaders/plain.hlsl").read_text() + "// edited\n")
         rc, out = planned()
         steps = [l.split("] ", 1)[1] for l in out.splitlines() if l.startswith("[") and "] " in l]

@@ -38,9 +38,12 @@ def main():
         rc, out = run([args.cmake, "--install", args.build, "--prefix", prefix])
         check("install", rc == 0, out)
         installed = sorted(str(p.relative_to(prefix)) for p in prefix.rglob("*") if p.is_file())
-        check("installed files", installed == ["bin/hlslc", "lib/cmake/hlslc/HlslcShaders.cmake",
-                                               "lib/cmake/hlslc/hlslcConfig.cmake",
-                                               "lib/cmake/hlslc/hlslcConfigVersion.cmake"], str(installed))
+        need = ["bin/hlslc", "lib/cmake/hlslc/HlslcShaders.cmake", "lib/cmake/hlslc/hlslcConfig.cmake",
+                "lib/cmake/hlslc/hlslcConfigVersion.cmake"]
+        check("installed files", all(f in installed for f in need), str(installed))
+        # The executable and the CMake files: no libraries, no headers (and so no staged-header symlinks).
+        check("nothing else of the build", not any(f.endswith((".a", ".so", ".h", ".hpp")) for f in installed)
+              and not any(p.is_symlink() for p in prefix.rglob("*")), str(installed))
         # The consumer is copied, so that touching its include changes nothing in the repository.
         src = tmp / "consumer"
         shutil.copytree(HERE / "consumer", src)

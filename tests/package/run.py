@@ -98,6 +98,25 @@ def main():
         rc, out = run([ninja, "-C", build])
         check("a shader error fails the build", rc != 0 and "plain.hlsl(1,52): error X3004" in out, out)
         check("the old header stays", (build / "hlslc/consumer/plain.h").read_text() == before)
+        # Makefiles (CMake 3.20 and later read DEPFILE there too): an include edit reruns exactly its shaders.
+        make = shutil.which("make")
+        if make:
+            shutil.rmtree(src)
+            shutil.copytree(HERE / "consumer", src)
+            mbuild = tmp / "make"
+            cfg = [args.cmake, "-S", src, "-B", mbuild, "-G", "Unix Makefiles", f"-DCMAKE_PREFIX_PATH={prefix}",
+                   f"-DCMAKE_MAKE_PROGRAM={make}"] + ([f"-DCMAKE_CXX_COMPILER={args.cxx}"] if args.cxx else [])
+            rc, out = run(cfg)
+            rc2, out2 = run([make, "-C", mbuild]) if rc == 0 else (rc, "")
+            check("Makefiles: build", rc == 0 and rc2 == 0 and run([mbuild / "consumer"])[0] == 0, out + out2)
+            time.sleep(0.05)
+            os.utime(src / "shaders/sub/b.fxh")
+            rc, out = run([make, "-C", mbuild])
+            steps = sorted(l.split("] ", 1)[1] for l in out.splitlines() if "] hlslc " in l)
+            check("Makefiles: an include edit reruns exactly its shaders", rc == 0 and steps == [
+                "hlslc hlslc/consumer/tint.h (ps_2_0 main)", "hlslc hlslc/consumer/tint_ps30.cso (ps_3_0 main)"], out)
+            rc, out = run([make, "-C", mbuild])
+            check("Makefiles: nothing to do", rc == 0 and "] hlslc " not in out and "Building" not in out, out)
     return report(failures, count)
 
 

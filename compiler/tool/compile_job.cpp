@@ -147,6 +147,17 @@ JobOutput CompileJob(const std::vector<std::string>& rawArgs, const JobEnv& env)
   if (cl.depfile && depTarget.empty())
     return usage("-MD needs an output file (/Fo, /Fh, /Fc or /P) to name as the target");
   if (cl.depfile && cl.depFile.empty()) cl.depFile = depTarget + ".d";
+  // One file named by two outputs would be written twice (and no longer all or none): refuse it.
+  std::vector<std::pair<std::string, const char*>> named = {
+      {cl.objectFile, "/Fo"}, {cl.listingFile, "/Fc"}, {cl.headerFile, "/Fh"}, {cl.errorFile, "/Fe"}};
+  if (cl.compile.preprocessOnly) named.push_back({cl.preprocessFile, "/P"});
+  if (cl.depfile) named.push_back({cl.depFile, "-MF"});
+  for (size_t i = 0; i < named.size(); ++i)
+    for (size_t k = i + 1; k < named.size(); ++k)
+      if (!named[i].first.empty() && std::filesystem::path(named[i].first).lexically_normal() ==
+                                         std::filesystem::path(named[k].first).lexically_normal())
+        return usage(fmt::format("'{}' is named by two outputs ({} and {})", named[i].first, named[i].second,
+                                 named[k].second));
   SourceManager sm;
   DiagEngine diags(sm);
   if (Machine(cl.diagFormat))

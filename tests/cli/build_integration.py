@@ -208,6 +208,11 @@ def main():
         r = run(hlslc, ["/T", "ps_2_0", "-MD", "/Fo", "out/bad.cso", "bad.hlsl"], dep)
         check("-MD on failure", r[0] == 1 and (dep / "out/bad.cso.d").read_text() == "old\n"
               and not (dep / "out/bad.cso").exists(), r[2])
+        (dep / "out/twice.cso").write_bytes(b"old")
+        for extra, names in ((["-MD", "-MF", "out/twice.cso"], "(/Fo and -MF)"), (["/Fc", "out/./twice.cso"], "(/Fo and /Fc)")):
+            r = run(hlslc, ["/T", "ps_2_0", "/I", "inc", "/Fo", "out/twice.cso"] + extra + ["main.hlsl"], dep)
+            check(f"one file named by two outputs {names}", r[0] == 2 and f"'out/twice.cso' is named by two outputs {names}"
+                  in r[2] and (dep / "out/twice.cso").read_bytes() == b"old", r[2])
         r = run(hlslc, ["/T", "ps_2_0", "-MD", "main.hlsl", "/I", "inc"], dep)
         check("-MD without an output", r[0] == 2 and "-MD needs an output file" in r[2], r[2])
         r = run(hlslc, ["/T", "ps_2_0", "-MF", "x.d", "/I", "inc", "/Fo", "out/x.cso", "main.hlsl"], dep)

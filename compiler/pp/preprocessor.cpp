@@ -235,6 +235,8 @@ void Preprocessor::Directive(std::vector<Token>& line, const std::string& path, 
         diags_.Error(loc, 1508, fmt::format("recursive #include of '{}'", file));
         return;
       }
+      if (std::vector<std::string>* seen = options_.includedFiles)
+        if (std::find(seen->begin(), seen->end(), cand) == seen->end()) seen->push_back(cand);
       ProcessFile(cand, *text, depth + 1);
       return;
     }

@@ -11,6 +11,7 @@ int Asm(const std::vector<std::string>& args);     // cmd_asm.cpp
 int Fit(const std::vector<std::string>& args);     // cmd_fit.cpp
 int Render(const std::vector<std::string>& args);  // cmd_render.cpp
 int Reflect(const std::vector<std::string>& args);  // cmd_reflect.cpp
+int Batch(const std::vector<std::string>& args);   // cmd_batch.cpp
 
 std::string Bytes(const std::vector<uint32_t>& tokens);  // tokens as little-endian bytes
 

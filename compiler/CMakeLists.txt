@@ -32,7 +32,7 @@ target_link_libraries(hlslc_codegen PUBLIC hlslc_ir hlslc_profiles)
 
 add_library(hlslc_driver STATIC driver/driver.cpp driver/options.cpp driver/fit.cpp)
 hlslc_headers(hlslc_driver compiler/driver)
-target_link_libraries(hlslc_driver PUBLIC hlslc_sema hlslc_opt hlslc_codegen)
+target_link_libraries(hlslc_driver PUBLIC hlslc_sema hlslc_opt hlslc_codegen PRIVATE nlohmann_json::nlohmann_json)
 
 # The scene layer (compiler/scene): above both the compiler driver (it compiles .fx sources) and the VM (it
 # draws with vm/raster). Nothing below it includes it; only the tool and the tests link it. vm/ never includes

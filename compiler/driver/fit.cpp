@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -208,29 +209,41 @@ std::string Limit(int v) { return v < 0 ? "unlimited" : std::to_string(v); }
 
 std::string FormatFit(const std::string& file, const std::vector<FitEntry>& entries, const profiles::Caps* caps, bool json) {
   if (json) {
-    std::string s = "[";
-    for (size_t i = 0; i < entries.size(); ++i) {
-      const FitEntry& e = entries[i];
-      s += fmt::format("{}\n  {{\"file\": \"{}\", \"shader\": \"{}\", \"entry\": \"{}\", \"stage\": \"{}\", \"lowest\": {}, \"profiles\": [",
-                       i ? "," : "", JsonEscape(file), JsonEscape(e.label), JsonEscape(e.entry),
-                       e.stage == isa::ShaderType::Pixel ? "pixel" : "vertex",
-                       e.lowest.empty() ? "null" : "\"" + e.lowest + "\"");
-      for (size_t k = 0; k < e.rows.size(); ++k) {
-        const FitRow& r = e.rows[k];
+    // nlohmann-json (ordered: the keys keep this order); invalid UTF-8 in a name is replaced, never thrown.
+    nlohmann::ordered_json list = nlohmann::ordered_json::array();
+    for (const FitEntry& e : entries) {
+      nlohmann::ordered_json entry;
+      entry["file"] = file;
+      entry["shader"] = e.label;
+      entry["entry"] = e.entry;
+      entry["stage"] = e.stage == isa::ShaderType::Pixel ? "pixel" : "vertex";
+      entry["lowest"] = e.lowest.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(e.lowest);
+      nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+      for (const FitRow& r : e.rows) {
         const profiles::Profile& p = r.limits;
-        s += fmt::format(
-            "{}\n    {{\"profile\": \"{}\", \"supported\": {}, \"fits\": {}, \"slots\": {}, \"slotLimit\": {}, \"arithmetic\": {}, "
-            "\"arithmeticLimit\": {}, \"texture\": {}, \"textureLimit\": {}, \"temps\": {}, \"tempLimit\": {}, \"constants\": {}, "
-            "\"constantLimit\": {}, \"errors\": {}, \"reason\": {}}}",
-            k ? "," : "", r.profile, r.supported ? "true" : "false", r.fits ? "true" : "false",
-            r.compiled ? std::to_string(r.usage.Total()) : "null", p.slots, r.compiled ? std::to_string(r.usage.arithmetic + r.usage.flow) : "null",
-            p.arithSlots, r.compiled ? std::to_string(r.usage.texture) : "null", p.texSlots,
-            r.compiled ? std::to_string(r.usage.temps) : "null", p.temps, r.compiled ? std::to_string(r.usage.floatConsts) : "null",
-            p.floatConsts, r.errors, r.reason.empty() ? "null" : "\"" + JsonEscape(r.reason) + "\"");
+        auto used = [&](int v) { return r.compiled ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
+        nlohmann::ordered_json row;
+        row["profile"] = r.profile;
+        row["supported"] = r.supported;
+        row["fits"] = r.fits;
+        row["slots"] = used(r.usage.Total());
+        row["slotLimit"] = p.slots;
+        row["arithmetic"] = used(r.usage.arithmetic + r.usage.flow);
+        row["arithmeticLimit"] = p.arithSlots;
+        row["texture"] = used(r.usage.texture);
+        row["textureLimit"] = p.texSlots;
+        row["temps"] = used(r.usage.temps);
+        row["tempLimit"] = p.temps;
+        row["constants"] = used(r.usage.floatConsts);
+        row["constantLimit"] = p.floatConsts;
+        row["errors"] = r.errors;
+        row["reason"] = r.reason.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.reason);
+        rows.push_back(std::move(row));
       }
-      s += "\n  ]}";
+      entry["profiles"] = std::move(rows);
+      list.push_back(std::move(entry));
     }
-    return s + "\n]\n";
+    return list.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   }
   std::string s;
   for (const FitEntry& e : entries) {
@@ -259,8 +272,7 @@ std::string FormatFit(const std::string& file, const std::vector<FitEntry>& entr
 
 std::string FormatProfiles(const profiles::Caps* caps, bool json, bool sources) {
   std::string s;
-  if (json) s = "[";
-  bool first = true;
+  nlohmann::ordered_json list = nlohmann::ordered_json::array();
   if (!json) {
     if (caps) s += fmt::format("Profiles on {} ({})\n\n", caps->name, caps->source);
     s += fmt::format("{:<8} {:<30} {:<10} {:<6} {:<8} {}\n", "Version", "Inst. Slots", "Constants", "Temps", "Samplers", "Notes");
@@ -288,17 +300,18 @@ std::string FormatProfiles(const profiles::Caps* caps, bool json, bool sources) 
     if (!supported) noteList = {"not supported by the device"};
     std::string notes = fmt::format("{}", fmt::join(noteList, ", "));
     if (json) {
-      s += fmt::format("{}\n  {{\"profile\": \"{}\", \"supported\": {}", first ? "" : ",", p.name, supported ? "true" : "false");
+      nlohmann::ordered_json row;
+      row["profile"] = p.name;
+      row["supported"] = supported;
       for (auto& [field, value] : profiles::Fields(base)) {
         int v = value;
         // report the device's values for the fields caps change
         if (field == "slots") v = p.slots;
         else if (field == "temps") v = p.temps;
         else if (field == "floatConsts") v = p.floatConsts;
-        s += fmt::format(", \"{}\": {}", field, v);
+        row[std::string(field)] = v;
       }
-      s += "}";
-      first = false;
+      list.push_back(std::move(row));
       continue;
     }
     s += fmt::format("{:<8} {:<30} {:<10} {:<6} {:<8} {}\n", p.name, slots, p.floatConsts, p.temps, p.samplers, notes);
@@ -306,7 +319,7 @@ std::string FormatProfiles(const profiles::Caps* caps, bool json, bool sources) 
       for (auto& [field, value] : profiles::Fields(base))
         s += fmt::format("           {:<20} {:<6} {}\n", field, value, profiles::Source(base.name, field));
   }
-  if (json) s += "\n]\n";
+  if (json) return list.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   return s;
 }
 

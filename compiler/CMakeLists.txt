@@ -50,5 +50,6 @@ target_link_libraries(hlslc_scene PUBLIC hlslc_driver hlslc_vm PRIVATE PNG::PNG 
 # The tool: the top layer. main.cpp compiles; cmd_*.cpp are the subcommands.
 add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp)
 hlslc_headers(hlslc compiler/tool)
-target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene)
+find_package(nlohmann_json 3 REQUIRED)  # render --stats JSON
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene nlohmann_json::nlohmann_json)
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

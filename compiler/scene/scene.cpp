@@ -579,7 +579,7 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
     return false;
   }
   out.target.Resize(sc.width, sc.height, sc.clear);
-  return vm::Draw(mesh, vb, pb, quad ? vm::Cull::None : sc.cull, out.target, out.stats, error);
+  return vm::Draw(mesh, vb, pb, quad ? vm::Cull::None : sc.cull, out.target, out.stats, error, sc.numerics);
 }
 
 }  // namespace

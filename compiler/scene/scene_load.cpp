@@ -280,7 +280,8 @@ bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
   // A scene path without a directory component ("toon.toml") leaves baseDir empty: paths stay relative to the
   // working directory, never to "/".
   sc.baseDir = std::filesystem::path(path).parent_path().string();
-  if (!L.Keys(t, "", {"effect", "technique", "vs", "ps", "size", "clear", "mesh", "camera", "params", "cull", "quad", "textures"}))
+  if (!L.Keys(t, "", {"effect", "technique", "vs", "ps", "size", "clear", "mesh", "camera", "params", "cull", "quad", "textures",
+                     "precision", "math"}))
     return false;
   if (!L.String(t, "effect", sc.effect) || !L.String(t, "technique", sc.technique) || !L.Bool(t, "quad", sc.quad))
     return false;
@@ -312,6 +313,13 @@ bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
   std::string cull;
   if (!L.Enum(t, "cull", cull, {"ccw", "cw", "none"})) return false;
   sc.cull = cull == "none" ? vm::Cull::None : cull == "cw" ? vm::Cull::CW : vm::Cull::CCW;
+  // The numeric model (docs/vm.md "Precision models and numeric rules"); --precision/--math override it.
+  std::string precision(vm::PrecisionName(sc.numerics.precision)), math(vm::MathModeName(sc.numerics.math));
+  if (!L.Enum(t, "precision", precision, {"fp32", "fp24", "fp16", "pp", "ref"}) ||
+      !L.Enum(t, "math", math, {"exact", "d3d9"}))
+    return false;
+  sc.numerics.precision = *vm::ParsePrecision(precision);
+  sc.numerics.math = *vm::ParseMathMode(math);
   if (const toml::table* m = L.Table(t, "mesh", ok)) {
     if (!L.Keys(*m, "mesh", {"type", "segments", "radius", "size", "minor_radius", "file"}) ||
         !L.Enum(*m, "type", sc.meshKind, {"quad", "sphere", "plane", "cube", "torus", "obj"}) ||

@@ -9,7 +9,10 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "compiler/scene/scene.h"
 #include "compiler/support/files.h"
@@ -36,7 +39,10 @@ constexpr const char* kUsage =
     "  --texture NAME=KIND  a 64x64 checker|normalmap|cube|constant texture, or FILE.png, for a sampler or texture\n"
     "                       parameter; NAME may be a sampler register (s0=checker) for bytecode without a constant table\n"
     "  --probe X,Y          print the pixel as JSON: {\"x\": X, \"y\": Y, \"rgba\": [r, g, b, a]} (NaN and inf as \"nan\", \"inf\", \"-inf\")\n"
-    "  --stats              print draw statistics as JSON\n"
+    "  --stats              print draw statistics as JSON (\"modeled\": what the render simulated)\n"
+    "  --precision MODEL    the pixel shader's precision: fp32 (default) fp24 fp16 pp ref (docs/vm.md)\n"
+    "  --math MODE          operation accuracy: exact (default) or d3d9 (the least the D3D9 docs allow)\n"
+    "  --zero-times-inf R   0 * inf in mul/mad/dp/lrp: nan (IEEE, default) or zero (D3D9-era hardware)\n"
     "  --help               this text\n"
     "Scene files and limits: docs/scenes.md.\n";
 
@@ -57,6 +63,20 @@ std::string JsonNumber(float f) {
   if (std::isnan(f)) return "\"nan\"";
   if (std::isinf(f)) return f > 0 ? "\"inf\"" : "\"-inf\"";
   return fmt::format("{}", f);
+}
+
+// What the render simulated, for --stats: the precision of each stage, the math mode and the 0 * inf rule,
+// then only the pipeline features the draw used.
+nlohmann::ordered_json Modeled(const vm::Numerics& n, const vm::DrawStats& s) {
+  nlohmann::ordered_json m = nlohmann::ordered_json::array();
+  m.push_back(fmt::format("precision {} (pixel shader), {} (vertex shader)", vm::PrecisionName(s.psPrecision),
+                          vm::PrecisionName(s.vsPrecision)));
+  m.push_back(fmt::format("math {}", vm::MathModeName(n.math)));
+  m.push_back(fmt::format("0*inf {}", vm::ZeroTimesInfName(n.zeroTimesInf)));
+  if (s.depthTested) m.push_back("depth test (less)");
+  if (s.derivatives) m.push_back("derivatives (2x2 quads)");
+  if (s.filtered) m.push_back("texture filtering");
+  return m;
 }
 
 bool EndsWith(const std::string& s, const char* suffix) {
@@ -85,6 +105,9 @@ int Render(const std::vector<std::string>& args) {
   sc.vs.profile = "vs_2_0";
   std::vector<scene::Param> consts;
   std::vector<scene::TextureDesc> textures;
+  std::optional<vm::Precision> precision;
+  std::optional<vm::MathMode> math;
+  std::optional<vm::ZeroTimesInf> zeroInf;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--help" || a == "-h" || a == "/?") {
@@ -108,6 +131,25 @@ int Render(const std::vector<std::string>& args) {
     else if (a == "--vs-profile") sc.vs.profile = value();
     else if (a == "--quad") sc.quad = true;
     else if (a == "--stats") stats = true;
+    else if (a == "--precision") {
+      std::string v = value();
+      if (!(precision = vm::ParsePrecision(v))) {
+        std::fprintf(stderr, "hlslc render: --precision takes fp32, fp24, fp16, pp or ref, not '%s'\n", v.c_str());
+        return 2;
+      }
+    } else if (a == "--math") {
+      std::string v = value();
+      if (!(math = vm::ParseMathMode(v))) {
+        std::fprintf(stderr, "hlslc render: --math takes exact or d3d9, not '%s'\n", v.c_str());
+        return 2;
+      }
+    } else if (a == "--zero-times-inf") {
+      std::string v = value();
+      if (!(zeroInf = vm::ParseZeroTimesInf(v))) {
+        std::fprintf(stderr, "hlslc render: --zero-times-inf takes nan or zero, not '%s'\n", v.c_str());
+        return 2;
+      }
+    }
     else if (a == "--size") {
       std::string v = value();
       char x = 0, rest = 0;
@@ -190,6 +232,9 @@ int Render(const std::vector<std::string>& args) {
     sc.width = w;
     sc.height = h;
   }
+  if (precision) sc.numerics.precision = *precision;
+  if (math) sc.numerics.math = *math;
+  if (zeroInf) sc.numerics.zeroTimesInf = *zeroInf;
   for (auto& c : consts) sc.params.push_back(c);
   for (auto& t : textures) sc.textures.push_back(t);
   scene::RenderResult r;
@@ -221,11 +266,17 @@ int Render(const std::vector<std::string>& args) {
     std::printf("{\"x\": %d, \"y\": %d, \"rgba\": [%s, %s, %s, %s]}\n", x, y, JsonNumber(p[0]).c_str(), JsonNumber(p[1]).c_str(),
                 JsonNumber(p[2]).c_str(), JsonNumber(p[3]).c_str());
   }
-  if (stats)
-    std::printf("{\"vertices\": %llu, \"triangles\": %llu, \"culled\": %llu, \"pixels\": %llu, \"quads\": %llu, \"instructions\": %llu}\n",
-                (unsigned long long)r.stats.vertices, (unsigned long long)r.stats.triangles,
-                (unsigned long long)r.stats.culled, (unsigned long long)r.stats.pixels,
-                (unsigned long long)r.stats.quads, (unsigned long long)r.stats.instructions);
+  if (stats) {
+    nlohmann::ordered_json j;  // the keys in their documented order
+    j["vertices"] = r.stats.vertices;
+    j["triangles"] = r.stats.triangles;
+    j["culled"] = r.stats.culled;
+    j["pixels"] = r.stats.pixels;
+    j["quads"] = r.stats.quads;
+    j["instructions"] = r.stats.instructions;
+    j["modeled"] = Modeled(sc.numerics, r.stats);
+    std::printf("%s\n", j.dump().c_str());
+  }
   for (size_t i = 1; i < files.size(); ++i) std::fprintf(stderr, "%s: an extra render target\n", files[i].first.c_str());
   if (out.empty()) std::fprintf(stderr, "hlslc render: no -o given: no image written\n");
   return 0;

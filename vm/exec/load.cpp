@@ -115,7 +115,7 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
                             in.tokenOffset, isa::FormatInstruction(in, p.version));
         return std::nullopt;
       }
-      p.decls.push_back({f, idx, in.usage, in.usageIndex, in.dst.mask, in.samplerType});
+      p.decls.push_back({f, idx, in.usage, in.usageIndex, in.dst.mask, in.samplerType, in.dst.pp});
       continue;
     }
     if (in.op == isa::Opcode::Def || in.op == isa::Opcode::Defi || in.op == isa::Opcode::Defb) {

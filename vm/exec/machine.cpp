@@ -15,18 +15,35 @@ namespace {
 constexpr int kFileSizes[] = {32, 16, 8, 0, 0, 0, 0, 3, 2, 12, 4, 1, 1, 1, 1, 2, 0};
 constexpr uint32_t kAll = (1u << kLanes) - 1;
 
-float Rcp(float f) { return f == 0 ? FLT_MAX : (f == 1 ? 1 : 1 / f); }
-float Rsq(float f) {
+template <class T> T Rcp(T f) { return f == 0 ? T(FLT_MAX) : (f == 1 ? T(1) : 1 / f); }
+template <class T> T Rsq(T f) {
   f = std::fabs(f);
-  return f == 0 ? FLT_MAX : (f == 1 ? 1 : 1 / std::sqrt(f));
+  return f == 0 ? T(FLT_MAX) : (f == 1 ? T(1) : 1 / std::sqrt(f));
 }
-float Log2(float f) {
+template <class T> T Log2(T f) {
   f = std::fabs(f);
-  return f == 0 ? -FLT_MAX : std::log2(f);
+  return f == 0 ? T(-FLT_MAX) : std::log2(f);
 }
-float Min(float a, float b) { return a < b ? a : b; }
-float Max(float a, float b) { return a >= b ? a : b; }
-bool Compare(uint8_t c, float a, float b) {
+template <class T> T Min(T a, T b) { return a < b ? a : b; }
+template <class T> T Max(T a, T b) { return a >= b ? a : b; }
+// a * b, and under ZeroTimesInf::Zero (kZ) 0 times inf or NaN is +0 (docs/vm.md); every other product is IEEE's.
+template <bool kZ, class T> T Mul(T a, T b) {
+  if constexpr (kZ) {
+    if ((a == 0 && !std::isfinite(b)) || (b == 0 && !std::isfinite(a))) return T(0);
+  }
+  return a * b;
+}
+// The fraction bits math mode d3d9 keeps (docs/vm.md): MSDocs rcp/rsq (abs error 2^-22 on their range),
+// exp/log (21 bits), expp/logp (10 bits), pow (15 bits).
+int GuaranteedBits(isa::Opcode op) {
+  switch (op) {
+    case isa::Opcode::Rcp: case isa::Opcode::Rsq: case isa::Opcode::Exp: case isa::Opcode::Log: return 21;
+    case isa::Opcode::Expp: case isa::Opcode::Logp: return 10;
+    case isa::Opcode::Pow: return 15;
+    default: return 64;
+  }
+}
+template <class T> bool Compare(uint8_t c, T a, T b) {
   switch (c) {
     case 1: return a > b;
     case 2: return a == b;
@@ -39,7 +56,7 @@ bool Compare(uint8_t c, float a, float b) {
 }
 }  // namespace
 
-Machine::Machine(const Program& p) : p_(p) {
+Machine::Machine(const Program& p, Numerics n) : p_(p) {
   // ps_1_x registers are fixed point: ps_1_1-1_3 hold -1..1 (PixelShader1xMaxValue minimum), ps_1_4 -8..8
   if (p.version.IsPixel() && p.version.major == 1) fixedRange_ = p.version.minor == 4 ? 8.f : 1.f;
   int total = 0;
@@ -48,12 +65,28 @@ Machine::Machine(const Program& p) : p_(p) {
     total += kFileSizes[f];
   }
   regs_.resize(size_t(total));
+  SetNumerics(n);
+}
+
+void Machine::SetNumerics(Numerics n) {
+  numerics_ = n;
+  // The model applies to ps_2_0 and later; vertex shaders and ps_1_x (fixed point) run fp32, or double under ref.
+  bool floatPixel = p_.version.IsPixel() && p_.version.major >= 2;
+  effective_ = n.precision == Precision::Ref || floatPixel ? n.precision : Precision::Fp32;
+  rounding_ = effective_ == Precision::Fp24   ? Rounding::Fp24
+              : effective_ == Precision::Fp16 ? Rounding::Fp16
+              : effective_ == Precision::Pp   ? Rounding::Pp
+                                              : Rounding::None;
+  doubleEngine_ = effective_ == Precision::Fp24 || effective_ == Precision::Ref;
+  regsD_.assign(doubleEngine_ ? regs_.size() : 0, VecD{});
   Reset();
 }
 
 void Machine::Reset() {
   for (Vec& v : regs_)
     for (Lanes& l : v) l.fill(0);
+  for (VecD& v : regsD_)
+    for (auto& l : v) l.fill(0);
   killed = 0;
 }
 
@@ -61,49 +94,64 @@ namespace {
 
 // frc: x - floor(x), which rounds up to 1.0 for tiny negative x (-1e-9); the result stays below 1 as the
 // instruction requires (docs/vm.md). NaN and infinities give NaN.
-float Fraction(float x) {
-  float r = x - std::floor(x);
-  return r >= 1.0f ? 0x1.fffffep-1f : r;
+template <class T> T Fraction(T x) {
+  T r = x - std::floor(x);
+  return r >= 1 ? std::nextafter(T(1), T(0)) : r;
 }
 
 // nrm: v * 1/sqrt(x*x + y*y + z*z). Where the sum overflows or leaves the normal range, the vector is scaled by a
 // power of two first (exact), so the length stays right across the whole float range; elsewhere the result is
 // the plain formula's, bit for bit. The zero vector gives 0 (Wine test_nrm_instruction); NaN stays NaN.
-void Normalize(float x, float y, float z, float w, float& ox, float& oy, float& oz, float& ow) {
-  float f = x * x + y * y + z * z;
-  if (f == 0 || !(f >= std::numeric_limits<float>::min()) || std::isinf(f)) {
-    float m = std::fmax(std::fabs(x), std::fmax(std::fabs(y), std::fabs(z)));
+template <class T> void Normalize(T x, T y, T z, T w, T& ox, T& oy, T& oz, T& ow) {
+  T f = x * x + y * y + z * z;
+  if (f == 0 || !(f >= std::numeric_limits<T>::min()) || std::isinf(f)) {
+    T m = std::fmax(std::fabs(x), std::fmax(std::fabs(y), std::fabs(z)));
     if (m == 0 || std::isnan(f) || std::isinf(m)) {
-      float s = f == 0 ? 0 : 1 / std::sqrt(f);
+      T s = f == 0 ? 0 : 1 / std::sqrt(f);
       ox = x * s, oy = y * s, oz = z * s, ow = w * s;
       return;
     }
     int e;
     std::frexp(m, &e);
     x = std::ldexp(x, -e), y = std::ldexp(y, -e), z = std::ldexp(z, -e);
-    float s = 1 / std::sqrt(x * x + y * y + z * z);
+    T s = 1 / std::sqrt(x * x + y * y + z * z);
     ox = x * s, oy = y * s, oz = z * s;
     ow = std::ldexp(w, -e) * s;
     return;
   }
-  float s = 1 / std::sqrt(f);
+  T s = 1 / std::sqrt(f);
   ox = x * s, oy = y * s, oz = z * s, ow = w * s;
 }
 
 // An address-register value (a0, aL) as a register offset: out-of-range values (huge, infinite, NaN) give an
 // offset that is out of every register file, so the read returns 0 instead of converting out of int range.
-int AddressIndex(float v) { return v > -1e6f && v < 1e6f ? int(v) : (1 << 24); }
+template <class T> int AddressIndex(T v) { return v > -1e6f && v < 1e6f ? int(v) : (1 << 24); }
 
 }  // namespace
 
 Vec& Machine::Reg(File f, int index) { return regs_[size_t(base_[size_t(f)] + index)]; }
+VecD& Machine::RegD(File f, int index) {
+  if (regsD_.empty()) regsD_.assign(regs_.size(), VecD{});  // under the float engine: zeros, never read
+  return regsD_[size_t(base_[size_t(f)] + index)];
+}
+template <> VecT<float>& Machine::R<float>(File f, int index) { return regs_[size_t(base_[size_t(f)] + index)]; }
+template <> VecT<double>& Machine::R<double>(File f, int index) { return regsD_[size_t(base_[size_t(f)] + index)]; }
 
-Vec Machine::Fetch(const XSrc& s) {
-  Vec raw;
+namespace {
+// A value as the model stores it (fp24/fp16 models: every pixel shader value; pp: only _pp results and inputs).
+template <class T> T RoundAs(T x, bool fp24) {
+  if (fp24) return T(RoundFp24(double(x)));
+  return T(RoundFp16(double(x)));
+}
+}  // namespace
+
+template <class T> VecT<T> Machine::Fetch(const XSrc& s) {
+  using V = VecT<T>;
+  V raw;
   if (s.file == File::Const || s.file == File::ConstInt || s.file == File::ConstBool) {
     for (int lane = 0; lane < kLanes; ++lane) {
       int idx = s.index;
-      if (s.relative) idx += AddressIndex(Reg(s.relFile, 0)[s.relComp][size_t(lane)]);
+      if (s.relative) idx += AddressIndex(R<T>(s.relFile, 0)[s.relComp][size_t(lane)]);
       std::array<float, 4> v{0, 0, 0, 0};
       if (constants_) {
         if (s.file == File::Const && idx >= 0 && size_t(idx) < constants_->f.size()) v = constants_->f[size_t(idx)];
@@ -113,21 +161,25 @@ Vec Machine::Fetch(const XSrc& s) {
       }
       for (int c = 0; c < 4; ++c) raw[size_t(c)][size_t(lane)] = fixedRange_ > 0 ? std::clamp(v[size_t(c)], -1.f, 1.f) : v[size_t(c)];
     }
+    // fp24/fp16: constants are held in the model's format, rounded as they are read
+    if (rounding_ == Rounding::Fp24 || rounding_ == Rounding::Fp16)
+      for (auto& comp : raw)
+        for (T& x : comp) x = RoundAs(x, rounding_ == Rounding::Fp24);
   } else if (s.relative) {
     int size = kFileSizes[size_t(s.file)];
     for (int lane = 0; lane < kLanes; ++lane) {
-      int idx = s.index + AddressIndex(Reg(s.relFile, 0)[s.relComp][size_t(lane)]);
-      for (int c = 0; c < 4; ++c) raw[size_t(c)][size_t(lane)] = (idx >= 0 && idx < size) ? Reg(s.file, idx)[size_t(c)][size_t(lane)] : 0.f;
+      int idx = s.index + AddressIndex(R<T>(s.relFile, 0)[s.relComp][size_t(lane)]);
+      for (int c = 0; c < 4; ++c) raw[size_t(c)][size_t(lane)] = (idx >= 0 && idx < size) ? R<T>(s.file, idx)[size_t(c)][size_t(lane)] : T(0);
     }
   } else {
-    raw = Reg(s.file, s.index);
+    raw = R<T>(s.file, s.index);
   }
-  Vec v;
+  V v;
   for (int c = 0; c < 4; ++c) v[size_t(c)] = raw[s.swz[size_t(c)]];
   using isa::SrcMod;
   if (s.mod == SrcMod::None) return v;  // the common case: no per-element work
   for (int c = 0; c < 4; ++c)
-    for (float& x : v[size_t(c)]) {
+    for (T& x : v[size_t(c)]) {
       switch (s.mod) {
         case SrcMod::None: break;
         case SrcMod::Neg: x = -x; break;
@@ -148,35 +200,75 @@ Vec Machine::Fetch(const XSrc& s) {
   if (s.mod == SrcMod::Dz || s.mod == SrcMod::Dw) {
     int d = s.mod == SrcMod::Dz ? 2 : 3;
     for (int lane = 0; lane < kLanes; ++lane) {
-      float w = v[size_t(d)][size_t(lane)];
+      T w = v[size_t(d)][size_t(lane)];
       for (int c = 0; c < 2; ++c) v[size_t(c)][size_t(lane)] = w != 0 ? v[size_t(c)][size_t(lane)] / w : 0;
     }
   }
   return v;
 }
 
-// The one place registers are written: shift, _sat, write mask, execution mask (and later: precision models).
-void Machine::Write(const XDst& d, const Vec& v, uint32_t mask) {
-  Vec& r = Reg(d.file, d.index);
-  float scale = d.shift >= 0 ? float(1 << d.shift) : 1.f / float(1 << -d.shift);
+// The one place registers are written: shift, _sat, write mask, execution mask, then the precision model's
+// rounding (fp24, fp16, _pp under pp; ps_1_x fixed point).
+template <class T> void Machine::Write(const XDst& d, const VecT<T>& v, uint32_t mask) {
+  VecT<T>& r = R<T>(d.file, d.index);
+  T scale = d.shift >= 0 ? T(1 << d.shift) : T(1) / T(1 << -d.shift);
+  const bool round = rounding_ == Rounding::Fp24 || rounding_ == Rounding::Fp16 || (rounding_ == Rounding::Pp && d.pp);
   for (int c = 0; c < 4; ++c) {
     if (!(d.mask & (1 << c))) continue;
     for (int lane = 0; lane < kLanes; ++lane) {
       if (!(mask & (1u << lane))) continue;
-      float x = v[size_t(c)][size_t(lane)];
+      T x = v[size_t(c)][size_t(lane)];
       if (d.shift) x *= scale;
-      if (d.sat) x = x > 1 ? 1 : (x > 0 ? x : 0);  // NaN saturates to 0
+      if (d.sat) x = x > 1 ? T(1) : (x > 0 ? x : T(0));  // NaN saturates to 0
       if (fixedRange_ > 0 && (d.file == File::Temp || d.file == File::Texture)) {
         // ps_1_x fixed point: -range..+range with 8 fractional bits (docs/vm.md)
-        x = std::isnan(x) ? 0.f : std::clamp(x, -fixedRange_, fixedRange_);
-        x = std::nearbyint(x * 256.f) / 256.f;
+        x = std::isnan(x) ? T(0) : std::clamp(x, T(-fixedRange_), T(fixedRange_));
+        x = std::nearbyint(x * 256) / 256;
       }
       r[size_t(c)][size_t(lane)] = x;
     }
+    if (round)
+      for (int lane = 0; lane < kLanes; ++lane)
+        if (mask & (1u << lane)) r[size_t(c)][size_t(lane)] = RoundAs(r[size_t(c)][size_t(lane)], rounding_ == Rounding::Fp24);
   }
 }
 
+// Inputs enter in the model's format: fp24/fp16 every input (v#, t#, vPos, vFace), pp the dcl_pp inputs.
+template <class T> void Machine::RoundInputs() {
+  auto roundReg = [&](File f, int index) {
+    for (auto& comp : R<T>(f, index))
+      for (T& x : comp) x = RoundAs(x, rounding_ == Rounding::Fp24);
+  };
+  if (rounding_ == Rounding::Pp) {
+    for (const Program::Decl& d : p_.decls)
+      if (d.pp && (d.file == File::Input || d.file == File::Texture)) roundReg(d.file, d.index);
+    return;
+  }
+  for (File f : {File::Input, File::Texture, File::Misc})
+    for (int i = 0; i < kFileSizes[size_t(f)]; ++i) roundReg(f, i);
+}
+
 ExecStatus Machine::Run() {
+  const bool z = numerics_.zeroTimesInf == ZeroTimesInf::Zero;
+  if (!doubleEngine_) {
+    if (rounding_ != Rounding::None) RoundInputs<float>();
+    return z ? RunT<float, true>() : RunT<float, false>();
+  }
+  // The double engine: widen (exact), run, narrow (fp24 values are floats; ref rounds to nearest float).
+  for (size_t i = 0; i < regs_.size(); ++i)
+    for (int c = 0; c < 4; ++c)
+      for (int l = 0; l < kLanes; ++l) regsD_[i][size_t(c)][size_t(l)] = regs_[i][size_t(c)][size_t(l)];
+  if (rounding_ != Rounding::None) RoundInputs<double>();
+  ExecStatus st = z ? RunT<double, true>() : RunT<double, false>();
+  for (size_t i = 0; i < regs_.size(); ++i)
+    for (int c = 0; c < 4; ++c)
+      for (int l = 0; l < kLanes; ++l) regs_[i][size_t(c)][size_t(l)] = RoundFp32(regsD_[i][size_t(c)][size_t(l)]);
+  return st;
+}
+
+template <class T, bool kZ> ExecStatus Machine::RunT() {
+  using V = VecT<T>;
+  const bool d3d9 = numerics_.math == MathMode::D3D9;
   struct Frame {
     isa::Opcode kind;
     uint32_t saved;
@@ -184,7 +276,7 @@ ExecStatus Machine::Run() {
     int start;
     int count;
     int step;
-    float savedLoop;
+    double savedLoop;
     uint32_t broken;
   };
   std::vector<Frame> frames;
@@ -196,7 +288,7 @@ ExecStatus Machine::Run() {
       if (it->kind == isa::Opcode::Loop || it->kind == isa::Opcode::Rep) return it->broken;
     return 0u;
   };
-  Vec d{};
+  V d{};
   uint64_t steps = 0;  // the step limit is per Run: per invocation (vertex or pixel), not per draw
   for (int pc = 0; pc < int(code.size()); ++pc) {
     const XInst& in = code[size_t(pc)];
@@ -204,7 +296,7 @@ ExecStatus Machine::Run() {
     if (++steps > stepLimit) return ExecStatus::StepLimit;
     stats.laneInstructions += kLanes;
     using isa::Opcode;
-    auto S = [&](int k) { return Fetch(in.src[size_t(k)]); };
+    auto S = [&](int k) { return Fetch<T>(in.src[size_t(k)]); };
     auto each = [&](auto fn) {
       for (int c = 0; c < 4; ++c)
         for (int l = 0; l < kLanes; ++l) d[size_t(c)][size_t(l)] = fn(c, l);
@@ -219,67 +311,70 @@ ExecStatus Machine::Run() {
         // as mova does; ties go to even (docs/vm.md).
         if (in.dst.file == File::Addr) each([&](int c, int l) { return std::nearbyint(d[c][l]); });
         break;
-      case Opcode::Add: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] + b[c][l]; }); break; }
-      case Opcode::Sub: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] - b[c][l]; }); break; }
-      case Opcode::Mul: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] * b[c][l]; }); break; }
-      case Opcode::Mad: { Vec a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] * b[c][l] + e[c][l]; }); break; }
-      case Opcode::Min: { Vec a = S(0), b = S(1); each([&](int c, int l) { return Min(a[c][l], b[c][l]); }); break; }
-      case Opcode::Max: { Vec a = S(0), b = S(1); each([&](int c, int l) { return Max(a[c][l], b[c][l]); }); break; }
-      case Opcode::Slt: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] < b[c][l] ? 1.f : 0.f; }); break; }
-      case Opcode::Sge: { Vec a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] >= b[c][l] ? 1.f : 0.f; }); break; }
-      case Opcode::Cmp: { Vec a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] >= 0 ? b[c][l] : e[c][l]; }); break; }
-      case Opcode::Cnd: { Vec a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] > 0.5f ? b[c][l] : e[c][l]; }); break; }
-      case Opcode::Lrp: { Vec a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] * (b[c][l] - e[c][l]) + e[c][l]; }); break; }
-      case Opcode::Frc: { Vec a = S(0); each([&](int c, int l) { return Fraction(a[c][l]); }); break; }
-      case Opcode::Abs: { Vec a = S(0); each([&](int c, int l) { return std::fabs(a[c][l]); }); break; }
-      case Opcode::Sgn: { Vec a = S(0); each([&](int c, int l) { float x = a[c][l]; return x > 0 ? 1.f : (x < 0 ? -1.f : 0.f); }); break; }
+      case Opcode::Add: { V a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] + b[c][l]; }); break; }
+      case Opcode::Sub: { V a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] - b[c][l]; }); break; }
+      case Opcode::Mul: { V a = S(0), b = S(1); each([&](int c, int l) { return Mul<kZ>(a[c][l], b[c][l]); }); break; }
+      case Opcode::Mad: { V a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return Mul<kZ>(a[c][l], b[c][l]) + e[c][l]; }); break; }
+      case Opcode::Min: { V a = S(0), b = S(1); each([&](int c, int l) { return Min(a[c][l], b[c][l]); }); break; }
+      case Opcode::Max: { V a = S(0), b = S(1); each([&](int c, int l) { return Max(a[c][l], b[c][l]); }); break; }
+      case Opcode::Slt: { V a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] < b[c][l] ? T(1) : T(0); }); break; }
+      case Opcode::Sge: { V a = S(0), b = S(1); each([&](int c, int l) { return a[c][l] >= b[c][l] ? T(1) : T(0); }); break; }
+      case Opcode::Cmp: { V a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] >= 0 ? b[c][l] : e[c][l]; }); break; }
+      case Opcode::Cnd: { V a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] > T(0.5) ? b[c][l] : e[c][l]; }); break; }
+      case Opcode::Lrp: { V a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return Mul<kZ>(a[c][l], b[c][l] - e[c][l]) + e[c][l]; }); break; }
+      case Opcode::Frc: { V a = S(0); each([&](int c, int l) { return Fraction(a[c][l]); }); break; }
+      case Opcode::Abs: { V a = S(0); each([&](int c, int l) { return std::fabs(a[c][l]); }); break; }
+      case Opcode::Sgn: { V a = S(0); each([&](int c, int l) { T x = a[c][l]; return x > 0 ? T(1) : (x < 0 ? T(-1) : T(0)); }); break; }
       case Opcode::Rcp: case Opcode::Rsq: case Opcode::Exp: case Opcode::Log: case Opcode::Expp: case Opcode::Logp: {
         const XSrc& s = in.src[0];
         bool replicate = s.swz[0] == s.swz[1] && s.swz[1] == s.swz[2] && s.swz[2] == s.swz[3];
-        Vec a = S(0);
+        V a = S(0);
         int comp = replicate ? 0 : 3;
         bool vs1 = !p_.version.IsPixel() && p_.version.major == 1;
         for (int l = 0; l < kLanes; ++l) {
-          float x = a[size_t(comp)][size_t(l)], r = 0;
+          T x = a[size_t(comp)][size_t(l)], r = 0;
           switch (in.op) {
             case Opcode::Rcp: r = Rcp(x); break;
             case Opcode::Rsq: r = Rsq(x); break;
             case Opcode::Exp: case Opcode::Expp: r = std::exp2(x); break;
             default: r = Log2(x); break;
           }
+          // d3d9: cut to the documented bits; the exactly specified results (0 -> +-FLT_MAX) stay
+          if (d3d9 && x != 0) r = TruncateBits(r, GuaranteedBits(in.op));
           for (int c = 0; c < 4; ++c) d[size_t(c)][size_t(l)] = r;
           if (in.op == Opcode::Expp && vs1) {
-            float fl = std::floor(x);
+            T fl = std::floor(x);
             d[0][size_t(l)] = std::exp2(fl);
             d[1][size_t(l)] = x - fl;
-            d[2][size_t(l)] = std::exp2(x);
+            d[2][size_t(l)] = d3d9 ? TruncateBits(T(std::exp2(x)), 10) : std::exp2(x);
             d[3][size_t(l)] = 1;
           }
         }
         break;
       }
       case Opcode::Pow: {
-        Vec a = S(0), b = S(1);
+        V a = S(0), b = S(1);
         for (int l = 0; l < kLanes; ++l) {
-          float r = std::pow(std::fabs(a[0][size_t(l)]), b[0][size_t(l)]);
+          T r = std::pow(std::fabs(a[0][size_t(l)]), b[0][size_t(l)]);
+          if (d3d9) r = TruncateBits(r, 15);
           for (int c = 0; c < 4; ++c) d[size_t(c)][size_t(l)] = r;
         }
         break;
       }
       case Opcode::Dp3: case Opcode::Dp4: {
-        Vec a = S(0), b = S(1);
+        V a = S(0), b = S(1);
         int n = in.op == Opcode::Dp3 ? 3 : 4;
         for (int l = 0; l < kLanes; ++l) {
-          float s = 0;
-          for (int c = 0; c < n; ++c) s += a[size_t(c)][size_t(l)] * b[size_t(c)][size_t(l)];
+          T s = 0;
+          for (int c = 0; c < n; ++c) s += Mul<kZ>(a[size_t(c)][size_t(l)], b[size_t(c)][size_t(l)]);
           for (int c = 0; c < 4; ++c) d[size_t(c)][size_t(l)] = s;
         }
         break;
       }
       case Opcode::Dp2add: {
-        Vec a = S(0), b = S(1), e = S(2);
+        V a = S(0), b = S(1), e = S(2);
         for (int l = 0; l < kLanes; ++l) {
-          float s = a[0][size_t(l)] * b[0][size_t(l)] + a[1][size_t(l)] * b[1][size_t(l)] + e[0][size_t(l)];
+          T s = Mul<kZ>(a[0][size_t(l)], b[0][size_t(l)]) + Mul<kZ>(a[1][size_t(l)], b[1][size_t(l)]) + e[0][size_t(l)];
           for (int c = 0; c < 4; ++c) d[size_t(c)][size_t(l)] = s;
         }
         break;
@@ -287,21 +382,21 @@ ExecStatus Machine::Run() {
       case Opcode::M4x4: case Opcode::M4x3: case Opcode::M3x4: case Opcode::M3x3: case Opcode::M3x2: {
         int n = (in.op == Opcode::M4x4 || in.op == Opcode::M4x3) ? 4 : 3;
         int rows = (in.op == Opcode::M4x4 || in.op == Opcode::M3x4) ? 4 : (in.op == Opcode::M3x2 ? 2 : 3);
-        Vec a = S(0);
+        V a = S(0);
         for (int r = 0; r < rows; ++r) {
           XSrc row = in.src[1];
           row.index = uint16_t(row.index + r);
-          Vec b = Fetch(row);
+          V b = Fetch<T>(row);
           for (int l = 0; l < kLanes; ++l) {
-            float s = 0;
-            for (int c = 0; c < n; ++c) s += a[size_t(c)][size_t(l)] * b[size_t(c)][size_t(l)];
+            T s = 0;
+            for (int c = 0; c < n; ++c) s += Mul<kZ>(a[size_t(c)][size_t(l)], b[size_t(c)][size_t(l)]);
             d[size_t(r)][size_t(l)] = s;
           }
         }
         break;
       }
       case Opcode::Nrm: {
-        Vec a = S(0);
+        V a = S(0);
         for (int l = 0; l < kLanes; ++l) {
           Normalize(a[0][size_t(l)], a[1][size_t(l)], a[2][size_t(l)], a[3][size_t(l)], d[0][size_t(l)], d[1][size_t(l)],
                     d[2][size_t(l)], d[3][size_t(l)]);
@@ -309,7 +404,7 @@ ExecStatus Machine::Run() {
         break;
       }
       case Opcode::Crs: {
-        Vec a = S(0), b = S(1);
+        V a = S(0), b = S(1);
         for (int l = 0; l < kLanes; ++l) {
           size_t L = size_t(l);
           d[0][L] = a[1][L] * b[2][L] - a[2][L] * b[1][L];
@@ -320,10 +415,10 @@ ExecStatus Machine::Run() {
         break;
       }
       case Opcode::Lit: {
-        Vec a = S(0);
+        V a = S(0);
         for (int l = 0; l < kLanes; ++l) {
           size_t L = size_t(l);
-          float nl = a[0][L], nh = a[1][L], pw = std::fmax(-127.9961f, std::fmin(127.9961f, a[3][L]));
+          T nl = a[0][L], nh = a[1][L], pw = std::fmax(T(-127.9961f), std::fmin(T(127.9961f), a[3][L]));
           d[0][L] = 1;
           d[1][L] = nl > 0 ? nl : 0;
           d[2][L] = (nl > 0 && nh > 0) ? std::pow(nh, pw) : 0;
@@ -332,22 +427,22 @@ ExecStatus Machine::Run() {
         break;
       }
       case Opcode::Dst: {
-        Vec a = S(0), b = S(1);
-        each([&](int c, int l) { return c == 0 ? 1.f : c == 1 ? a[1][l] * b[1][l] : c == 2 ? a[2][l] : b[3][l]; });
+        V a = S(0), b = S(1);
+        each([&](int c, int l) { return c == 0 ? T(1) : c == 1 ? Mul<kZ>(a[1][l], b[1][l]) : c == 2 ? a[2][l] : b[3][l]; });
         break;
       }
       case Opcode::Sincos: {
-        Vec a = S(0);
-        each([&](int c, int l) { return c == 0 ? std::cos(a[0][l]) : c == 1 ? std::sin(a[0][l]) : 0.f; });
+        V a = S(0);
+        each([&](int c, int l) { return c == 0 ? std::cos(a[0][l]) : c == 1 ? std::sin(a[0][l]) : T(0); });
         break;
       }
       case Opcode::Mova: {
-        Vec a = S(0);
+        V a = S(0);
         each([&](int c, int l) { return std::nearbyint(a[c][l]); });
         break;
       }
       case Opcode::Dsx: case Opcode::Dsy: {
-        Vec a = S(0);
+        V a = S(0);
         bool x = in.op == Opcode::Dsx;
         each([&](int c, int l) {
           int q = l & ~3;
@@ -356,7 +451,7 @@ ExecStatus Machine::Run() {
         break;
       }
       case Opcode::Texkill: {
-        Vec& r = Reg(in.dst.file, in.dst.index);
+        V& r = R<T>(in.dst.file, in.dst.index);
         int n = p_.version.major == 1 ? 3 : 4;
         for (int l = 0; l < kLanes; ++l) {
           if (!(m & (1u << l))) continue;
@@ -367,8 +462,8 @@ ExecStatus Machine::Run() {
       }
       case Opcode::Texcoord: {
         if (in.nsrc == 0) {  // ps_1_1-1_3 texcoord t#: the interpolated coordinate, clamped to 0..1, w = 1
-          const Vec& t = Reg(in.dst.file, in.dst.index);
-          each([&](int c, int l) { return c == 3 ? 1.f : std::clamp(t[c][l], 0.f, 1.f); });
+          const V& t = R<T>(in.dst.file, in.dst.index);
+          each([&](int c, int l) { return c == 3 ? T(1) : std::clamp(t[c][l], T(0), T(1)); });
         } else {  // ps_1_4 texcrd r#, t#
           d = S(0);
         }
@@ -377,24 +472,24 @@ ExecStatus Machine::Run() {
       case Opcode::Tex: case Opcode::Texldl: case Opcode::Texldd: {
         if (p_.version.IsPixel() && p_.version.major == 1) {
           // tex t<n> (coordinate t<n>) / ps_1_4 texld r<n>, t#|r#: sample stage n
-          Vec coord = in.nsrc == 0 ? Reg(in.dst.file, in.dst.index) : S(0);
-          Sample(in, coord, in.dst.index, d, 0, nullptr, nullptr);
+          V coord = in.nsrc == 0 ? R<T>(in.dst.file, in.dst.index) : S(0);
+          Sample<T>(in, coord, in.dst.index, d, 0, nullptr, nullptr);
           break;
         }
-        Vec coord = S(0);
+        V coord = S(0);
         int sampler = in.src[1].index;
         int mode = in.op == Opcode::Texldl ? 3 : in.control;  // 0 plain, 1 projected, 2 biased, 3 explicit lod
         if (in.op == Opcode::Texldd) {
-          Vec dx = S(2), dy = S(3);
-          Sample(in, coord, sampler, d, 4, &dx, &dy);
+          V dx = S(2), dy = S(3);
+          Sample<T>(in, coord, sampler, d, 4, &dx, &dy);
         } else {
-          Sample(in, coord, sampler, d, mode, nullptr, nullptr);
+          Sample<T>(in, coord, sampler, d, mode, nullptr, nullptr);
         }
         break;
       }
       case Opcode::Setp: {
-        Vec a = S(0), b = S(1);
-        each([&](int c, int l) { return Compare(in.control, a[c][l], b[c][l]) ? 1.f : 0.f; });
+        V a = S(0), b = S(1);
+        each([&](int c, int l) { return Compare(in.control, a[c][l], b[c][l]) ? T(1) : T(0); });
         break;
       }
       // ---- flow control ----
@@ -402,10 +497,10 @@ ExecStatus Machine::Run() {
         write = false;
         uint32_t cond = 0;
         if (in.op == Opcode::If) {
-          Vec b = S(0);
+          V b = S(0);
           for (int l = 0; l < kLanes; ++l) cond |= (b[0][size_t(l)] != 0 ? 1u : 0u) << l;
         } else {
-          Vec a = S(0), b = S(1);
+          V a = S(0), b = S(1);
           for (int l = 0; l < kLanes; ++l) cond |= (Compare(in.control, a[0][size_t(l)], b[0][size_t(l)]) ? 1u : 0u) << l;
         }
         frames.push_back({Opcode::If, m, cond, pc, 0, 0, 0, 0});
@@ -437,9 +532,9 @@ ExecStatus Machine::Run() {
         int count = ic ? std::clamp((*ic)[0], 0, 255) : 0;
         Frame f{in.op, m, 0, pc, count, ic ? (*ic)[2] : 0, 0, 0};
         if (in.op == Opcode::Loop) {
-          Vec& aL = Reg(File::Loop, 0);
-          f.savedLoop = aL[0][0];
-          for (Lanes& c : aL) c.fill(float(ic ? (*ic)[1] : 0));
+          V& aL = R<T>(File::Loop, 0);
+          f.savedLoop = double(aL[0][0]);
+          for (auto& c : aL) c.fill(T(ic ? (*ic)[1] : 0));
         }
         frames.push_back(f);
         if (count == 0 || !m) {
@@ -455,13 +550,13 @@ ExecStatus Machine::Run() {
         Frame& f = frames.back();
         if (--f.count > 0 && (m & ~f.broken)) {
           if (f.kind == Opcode::Loop)
-            for (Lanes& c : Reg(File::Loop, 0))
-              for (float& x : c) x += float(f.step);
+            for (auto& c : R<T>(File::Loop, 0))
+              for (T& x : c) x += T(f.step);
           m = f.saved & ~f.broken;
           pc = f.start;
         } else {
           if (f.kind == Opcode::Loop)
-            for (Lanes& c : Reg(File::Loop, 0)) c.fill(f.savedLoop);
+            for (auto& c : R<T>(File::Loop, 0)) c.fill(T(f.savedLoop));
           m = f.saved;
           frames.pop_back();
           m &= ~brokenMask();
@@ -473,10 +568,10 @@ ExecStatus Machine::Run() {
         uint32_t cond = 0;
         if (in.op == Opcode::Break) cond = kAll;
         else if (in.op == Opcode::Breakc) {
-          Vec a = S(0), b = S(1);
+          V a = S(0), b = S(1);
           for (int l = 0; l < kLanes; ++l) cond |= (Compare(in.control, a[0][size_t(l)], b[0][size_t(l)]) ? 1u : 0u) << l;
         } else {
-          Vec a = S(0);
+          V a = S(0);
           for (int l = 0; l < kLanes; ++l) cond |= (a[0][size_t(l)] != 0 ? 1u : 0u) << l;
         }
         for (auto it = frames.rbegin(); it != frames.rend(); ++it)
@@ -491,7 +586,7 @@ ExecStatus Machine::Run() {
         write = false;
         bool go = true;
         if (in.op == Opcode::Callnz) {
-          Vec b = S(1);
+          V b = S(1);
           go = b[0][0] != 0;
         }
         if (go) {
@@ -513,7 +608,7 @@ ExecStatus Machine::Run() {
     }
     if (!write || !m) continue;
     if (in.predicated) {
-      Vec pv = Fetch(in.pred);
+      V pv = Fetch<T>(in.pred);
       for (int c = 0; c < 4; ++c) {
         uint32_t pm = 0;
         for (int l = 0; l < kLanes; ++l) pm |= (pv[size_t(c)][size_t(l)] != 0 ? 1u : 0u) << l;
@@ -527,5 +622,10 @@ ExecStatus Machine::Run() {
   }
   return ExecStatus::Ok;
 }
+
+template ExecStatus Machine::RunT<float, false>();
+template ExecStatus Machine::RunT<float, true>();
+template ExecStatus Machine::RunT<double, false>();
+template ExecStatus Machine::RunT<double, true>();
 
 }  // namespace hlslc::vm

@@ -5,7 +5,16 @@
 // flow-control targets matched). Run() executes each instruction over the whole batch under an execution mask;
 // the per-instruction dispatch cost is paid once per batch, not once per lane. Every register write goes
 // through Machine::Write (write mask, _sat, shift, execution mask), the single place where precision models
-// (fp24, fp16 for _pp, ps_1_x fixed point) round.
+// (fp24, fp16, fp16 for _pp, ps_1_x fixed point) round results; inputs round once at the start of Run and
+// constants as they are read.
+//
+// Numerics (vm/exec/numerics.h, docs/vm.md "Precision models and numeric rules"): the model is chosen per
+// Machine (constructor or SetNumerics) and applies to pixel shaders ps_2_0 and later. Vertex shaders and ps_1_x
+// (fixed point) run fp32 under fp24/fp16/pp and in double under ref. Execution has two engines, one source:
+// float (fp32, fp16, pp) and double (fp24, ref). The float engine is the default path and rounds nothing
+// unless the model asks. Under the double engine the registers live in double (RegD); Run widens the float
+// registers (Reg) into them first (exact) and narrows them back after, so callers that set inputs and read
+// results through Reg work under every model, and RegD gives ref's unrounded results.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -14,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "vm/exec/numerics.h"
 #include "vm/isa/isa.h"
 
 namespace hlslc::vm {
@@ -21,6 +31,9 @@ namespace hlslc::vm {
 constexpr int kLanes = 16;  // 4 quads
 using Lanes = std::array<float, kLanes>;
 using Vec = std::array<Lanes, 4>;
+template <class T>
+using VecT = std::array<std::array<T, kLanes>, 4>;
+using VecD = VecT<double>;
 
 // Register files of the batch, flattened into one array (see machine.cpp for the layout).
 enum class File : uint8_t { Temp, Input, Texture, Const, ConstInt, ConstBool, Sampler, RastOut, AttrOut, Output, ColorOut,
@@ -84,6 +97,7 @@ struct Program {
     int usageIndex;
     uint8_t mask;
     isa::SamplerType sampler;
+    bool pp = false;  // dcl_pp: the input may be partial precision (the pp model rounds it to s10e5)
   };
   std::vector<Decl> decls;
 };
@@ -105,9 +119,17 @@ struct Stats {
 
 class Machine {
  public:
-  explicit Machine(const Program& p);
+  explicit Machine(const Program& p, Numerics n = {});
+  // The model for the next Run (see the header comment for which shaders it applies to).
+  void SetNumerics(Numerics n);
+  const Numerics& numerics() const { return numerics_; }
+  // The precision this program actually runs at under the model: the model's for ps_2_0+, else fp32 (ref: ref).
+  Precision EffectivePrecision() const { return effective_; }
   // Per-lane registers of the current batch.
   Vec& Reg(File f, int index);
+  // The double registers of the double engine (fp24, ref): after Run, the results before narrowing to float.
+  // Under the float engine they are not used (all zero).
+  VecD& RegD(File f, int index);
   void SetConstants(const Constants* c) { constants_ = c; }
   void SetSamplers(const std::array<SamplerState, 16>* s) { samplers_ = s; }
   // Lanes that hold real work (the rest are helpers: executed for derivatives, never written out).
@@ -119,11 +141,21 @@ class Machine {
   void Reset();
 
  private:
-  Vec Fetch(const XSrc& s);
-  void Write(const XDst& d, const Vec& v, uint32_t mask);
-  void Sample(const XInst& in, const Vec& coord, int sampler, Vec& out, int mode, const Vec* ddx, const Vec* ddy);
+  enum class Rounding : uint8_t { None, Fp24, Fp16, Pp };
+  template <class T, bool kZ> ExecStatus RunT();
+  template <class T> VecT<T>& R(File f, int index);
+  template <class T> VecT<T> Fetch(const XSrc& s);
+  template <class T> void Write(const XDst& d, const VecT<T>& v, uint32_t mask);
+  template <class T> void RoundInputs();
+  template <class T>
+  void Sample(const XInst& in, const VecT<T>& coord, int sampler, VecT<T>& out, int mode, const VecT<T>* ddx, const VecT<T>* ddy);
 
   const Program& p_;
+  Numerics numerics_;
+  Precision effective_ = Precision::Fp32;
+  Rounding rounding_ = Rounding::None;
+  bool doubleEngine_ = false;
+  std::vector<VecD> regsD_;
   const Constants* constants_ = nullptr;
   const std::array<SamplerState, 16>* samplers_ = nullptr;
   std::vector<Vec> regs_;

@@ -1,10 +1,22 @@
 #include "vm/exec/numerics.h"
 
+#include <cmath>
+
 namespace hlslc::vm {
 
 namespace {
 constexpr std::string_view kPrecisionNames[] = {"fp32", "fp24", "fp16", "pp", "ref"};
 constexpr std::string_view kMathNames[] = {"exact", "d3d9"};
+constexpr std::string_view kZeroInfNames[] = {"nan", "zero"};
+
+// Rounds finite nonzero x to `frac` fraction bits at its own exponent, or at `minExp` below it (the subnormal
+// quantum). Both scalings are by powers of two and exact in double for the formats here; nearbyint rounds to
+// nearest even in the default rounding mode, which the VM never changes.
+double RoundTo(double x, int frac, int minExp) {
+  int e = std::ilogb(x);
+  int q = (e < minExp ? minExp : e) - frac;
+  return std::ldexp(std::nearbyint(std::ldexp(x, -q)), q);
+}
 }  // namespace
 
 std::optional<Precision> ParsePrecision(std::string_view name) {
@@ -22,5 +34,39 @@ std::optional<MathMode> ParseMathMode(std::string_view name) {
 }
 
 std::string_view MathModeName(MathMode m) { return kMathNames[size_t(m)]; }
+
+std::optional<ZeroTimesInf> ParseZeroTimesInf(std::string_view name) {
+  for (size_t i = 0; i < std::size(kZeroInfNames); ++i)
+    if (kZeroInfNames[i] == name) return ZeroTimesInf(i);
+  return std::nullopt;
+}
+
+std::string_view ZeroTimesInfName(ZeroTimesInf z) { return kZeroInfNames[size_t(z)]; }
+
+double RoundFp24(double x) {
+  if (!std::isfinite(x) || x == 0) return x;
+  constexpr double kMax = 0x1.fffep63;  // (2 - 2^-16) * 2^63
+  double r = RoundTo(x, 16, -1000);  // no subnormal quantum: rounded at its own exponent, then flushed
+  if (std::fabs(r) < 0x1p-62) return std::copysign(0.0, x);
+  if (std::fabs(r) > kMax) return std::copysign(kMax, x);
+  return r;
+}
+
+double RoundFp16(double x) {
+  if (!std::isfinite(x) || x == 0) return x;
+  double r = RoundTo(x, 10, -14);
+  if (std::fabs(r) > 65504.0) return std::copysign(HUGE_VAL, x);
+  return r;
+}
+
+float RoundFp16(float x) { return float(RoundFp16(double(x))); }
+
+double TruncateBits(double x, int bits) {
+  if (!std::isfinite(x) || x == 0) return x;
+  int q = std::ilogb(x) - bits;
+  return std::ldexp(std::trunc(std::ldexp(x, -q)), q);
+}
+
+float TruncateBits(float x, int bits) { return float(TruncateBits(double(x), bits)); }
 
 }  // namespace hlslc::vm

@@ -9,12 +9,12 @@ namespace hlslc::vm {
 
 namespace {
 
-float AddressCoord(float t, Address a) {
+template <class T> T AddressCoord(T t, Address a) {
   switch (a) {
     case Address::Wrap: return t - std::floor(t);
-    case Address::Clamp: return std::clamp(t, 0.f, 1.f);
+    case Address::Clamp: return std::clamp(t, T(0), T(1));
     case Address::Mirror: {
-      float f = t - 2 * std::floor(t / 2);
+      T f = t - 2 * std::floor(t / 2);
       return f > 1 ? 2 - f : f;
     }
   }
@@ -33,33 +33,35 @@ int Texel(int i, int n, Address a) {
   return 0;
 }
 
-std::array<float, 4> Fetch(const Texture& t, int level, int face, int x, int y) {
+template <class T> std::array<T, 4> Fetch(const Texture& t, int level, int face, int x, int y) {
   int w = std::max(1, t.width >> level), h = std::max(1, t.height >> level);
   const std::vector<float>& m = t.mips[size_t(level)];
   size_t at = (size_t(face) * size_t(w) * size_t(h) + size_t(y) * size_t(w) + size_t(x)) * 4;
-  return {m[at], m[at + 1], m[at + 2], m[at + 3]};
+  return {T(m[at]), T(m[at + 1]), T(m[at + 2]), T(m[at + 3])};
 }
 
-std::array<float, 4> Filtered(const Texture& t, const SamplerState& s, int level, int face, float u, float v, Filter f) {
+// Filtering runs in the engine's type T: float, or double under the double engine (fp24 and ref).
+template <class T>
+std::array<T, 4> Filtered(const Texture& t, const SamplerState& s, int level, int face, T u, T v, Filter f) {
   int w = std::max(1, t.width >> level), h = std::max(1, t.height >> level);
   // A NaN or infinite coordinate reads texel (0, 0) of the level, unfiltered (docs/vm.md, "Texture sampling of
   // NaN/inf"). Finite coordinates, however large, are addressed into [0, 1] below, so the texel arithmetic
   // never leaves the int range.
-  if (!std::isfinite(u) || !std::isfinite(v)) return Fetch(t, level, face, 0, 0);
+  if (!std::isfinite(u) || !std::isfinite(v)) return Fetch<T>(t, level, face, 0, 0);
   u = AddressCoord(u, face ? Address::Clamp : s.u);
   v = AddressCoord(v, face ? Address::Clamp : s.v);
   Address au = t.faces > 1 ? Address::Clamp : s.u, av = t.faces > 1 ? Address::Clamp : s.v;
-  float x = u * float(w) - 0.5f, y = v * float(h) - 0.5f;
+  T x = u * T(w) - T(0.5), y = v * T(h) - T(0.5);
   if (f != Filter::Linear) {
-    return Fetch(t, level, face, Texel(int(std::floor(x + 0.5f)), w, au), Texel(int(std::floor(y + 0.5f)), h, av));
+    return Fetch<T>(t, level, face, Texel(int(std::floor(x + T(0.5))), w, au), Texel(int(std::floor(y + T(0.5))), h, av));
   }
   int x0 = int(std::floor(x)), y0 = int(std::floor(y));
-  float fx = x - float(x0), fy = y - float(y0);
-  auto a = Fetch(t, level, face, Texel(x0, w, au), Texel(y0, h, av));
-  auto b = Fetch(t, level, face, Texel(x0 + 1, w, au), Texel(y0, h, av));
-  auto c = Fetch(t, level, face, Texel(x0, w, au), Texel(y0 + 1, h, av));
-  auto d = Fetch(t, level, face, Texel(x0 + 1, w, au), Texel(y0 + 1, h, av));
-  std::array<float, 4> r;
+  T fx = x - T(x0), fy = y - T(y0);
+  auto a = Fetch<T>(t, level, face, Texel(x0, w, au), Texel(y0, h, av));
+  auto b = Fetch<T>(t, level, face, Texel(x0 + 1, w, au), Texel(y0, h, av));
+  auto c = Fetch<T>(t, level, face, Texel(x0, w, au), Texel(y0 + 1, h, av));
+  auto d = Fetch<T>(t, level, face, Texel(x0 + 1, w, au), Texel(y0 + 1, h, av));
+  std::array<T, 4> r;
   for (int k = 0; k < 4; ++k) {
     size_t K = size_t(k);
     r[K] = (a[K] * (1 - fx) + b[K] * fx) * (1 - fy) + (c[K] * (1 - fx) + d[K] * fx) * fy;
@@ -68,9 +70,9 @@ std::array<float, 4> Filtered(const Texture& t, const SamplerState& s, int level
 }
 
 // Cube face selection (D3D order +X -X +Y -Y +Z -Z).
-int CubeFace(float x, float y, float z, float& s, float& t) {
-  float ax = std::fabs(x), ay = std::fabs(y), az = std::fabs(z);
-  float sc, tc, ma;
+template <class T> int CubeFace(T x, T y, T z, T& s, T& t) {
+  T ax = std::fabs(x), ay = std::fabs(y), az = std::fabs(z);
+  T sc, tc, ma;
   int face;
   if (ax >= ay && ax >= az) {
     face = x >= 0 ? 0 : 1;
@@ -96,7 +98,9 @@ int CubeFace(float x, float y, float z, float& s, float& t) {
 
 }  // namespace
 
-void Machine::Sample(const XInst& in, const Vec& coordIn, int sampler, Vec& out, int mode, const Vec* ddx, const Vec* ddy) {
+template <class T>
+void Machine::Sample(const XInst& in, const VecT<T>& coordIn, int sampler, VecT<T>& out, int mode, const VecT<T>* ddx,
+                     const VecT<T>* ddy) {
   (void)in;
   const SamplerState* s = samplers_ && sampler >= 0 && sampler < 16 ? &(*samplers_)[size_t(sampler)] : nullptr;
   if (!s || !s->texture || s->texture->mips.empty()) {
@@ -107,17 +111,17 @@ void Machine::Sample(const XInst& in, const Vec& coordIn, int sampler, Vec& out,
     return;
   }
   const Texture& t = *s->texture;
-  Vec coord = coordIn;
+  VecT<T> coord = coordIn;
   if (mode == 1)
     for (int l = 0; l < kLanes; ++l) {
-      float w = coord[3][size_t(l)];
+      T w = coord[3][size_t(l)];
       for (int c = 0; c < 3; ++c) coord[size_t(c)][size_t(l)] = w != 0 ? coord[size_t(c)][size_t(l)] / w : 0;
     }
   const int levels = int(t.mips.size());
   for (int l = 0; l < kLanes; ++l) {
     size_t L = size_t(l);
     int q = l & ~3;
-    float lod = 0;
+    T lod = 0;
     if (mode == 3) {
       lod = coord[3][L];
     } else {
@@ -126,29 +130,29 @@ void Machine::Sample(const XInst& in, const Vec& coordIn, int sampler, Vec& out,
         if (ddy && !x) return (*ddy)[size_t(c)][L];
         return coord[size_t(c)][size_t(q + (x ? 1 : 2))] - coord[size_t(c)][size_t(q)];
       };
-      float dux = dd(0, true) * float(t.width), dvx = dd(1, true) * float(t.height);
-      float duy = dd(0, false) * float(t.width), dvy = dd(1, false) * float(t.height);
-      float rho = std::max(std::sqrt(dux * dux + dvx * dvx), std::sqrt(duy * duy + dvy * dvy));
-      lod = rho > 0 ? std::log2(rho) : -100.f;
+      T dux = dd(0, true) * T(t.width), dvx = dd(1, true) * T(t.height);
+      T duy = dd(0, false) * T(t.width), dvy = dd(1, false) * T(t.height);
+      T rho = std::max(std::sqrt(dux * dux + dvx * dvx), std::sqrt(duy * duy + dvy * dvy));
+      lod = rho > 0 ? std::log2(rho) : T(-100);
       if (mode == 2) lod += coord[3][L];
     }
     // NaN LOD (from a NaN bias, texldl w or derivative) selects level 0; +-inf and huge values clamp to the
     // chain, so the level index is always in range.
     if (std::isnan(lod)) lod = 0;
-    lod = std::clamp(lod, -100.f, float(levels));
+    lod = std::clamp(lod, T(-100), T(levels));
     int face = 0;
-    float u = coord[0][L], v = coord[1][L];
+    T u = coord[0][L], v = coord[1][L];
     if (t.faces == 6) face = CubeFace(coord[0][L], coord[1][L], coord[2][L], u, v);
-    std::array<float, 4> r;
+    std::array<T, 4> r;
     if (lod <= 0 || s->mipFilter == Filter::None || levels == 1) {
       r = Filtered(t, *s, 0, face, u, v, lod <= 0 ? s->magFilter : s->minFilter);
     } else if (s->mipFilter == Filter::Point) {
-      int lv = std::min(levels - 1, int(std::floor(lod + 0.5f)));
+      int lv = std::min(levels - 1, int(std::floor(lod + T(0.5))));
       r = Filtered(t, *s, lv, face, u, v, s->minFilter);
     } else {
       int l0 = std::min(levels - 1, int(std::floor(lod)));
       int l1 = std::min(levels - 1, l0 + 1);
-      float f = std::min(1.f, lod - float(l0));
+      T f = std::min(T(1), lod - T(l0));
       auto a = Filtered(t, *s, l0, face, u, v, s->minFilter);
       auto b = Filtered(t, *s, l1, face, u, v, s->minFilter);
       for (int k = 0; k < 4; ++k) r[size_t(k)] = a[size_t(k)] * (1 - f) + b[size_t(k)] * f;
@@ -156,5 +160,10 @@ void Machine::Sample(const XInst& in, const Vec& coordIn, int sampler, Vec& out,
     for (int c = 0; c < 4; ++c) out[size_t(c)][L] = r[size_t(c)];
   }
 }
+
+template void Machine::Sample<float>(const XInst&, const VecT<float>&, int, VecT<float>&, int, const VecT<float>*,
+                                     const VecT<float>*);
+template void Machine::Sample<double>(const XInst&, const VecT<double>&, int, VecT<double>&, int, const VecT<double>*,
+                                      const VecT<double>*);
 
 }  // namespace hlslc::vm

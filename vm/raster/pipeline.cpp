@@ -118,7 +118,7 @@ struct ScreenVertex {
 }  // namespace
 
 bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, Target& target, DrawStats& stats,
-          std::string& error) {
+          std::string& error, const Numerics& numerics) {
   const Program& vs = *vsb.program;
   const Program& ps = *psb.program;
   std::vector<Varying> varyings;
@@ -163,7 +163,8 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   // ---- vertex shading, kLanes vertices at a time ----
   size_t n = mesh.VertexCount();
   std::vector<ClipVertex> verts(n);
-  Machine vm(vs);
+  Machine vm(vs, numerics);
+  stats.vsPrecision = vm.EffectivePrecision();
   vm.SetConstants(&vsc);
   vm.SetSamplers(&vsb.samplers);
   for (size_t base = 0; base < n; base += kLanes) {
@@ -205,7 +206,18 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   for (int rt = 1; rt <= 3; ++rt)
     if (writesColor[size_t(rt)] && target.extra[size_t(rt - 1)].empty())
       target.extra[size_t(rt - 1)].assign(target.rgba.size(), 0.f);
-  Machine pvm(ps);
+  Machine pvm(ps, numerics);
+  stats.psPrecision = pvm.EffectivePrecision();
+  for (const XInst& x : ps.code) {
+    bool tex = x.op == isa::Opcode::Tex || x.op == isa::Opcode::Texldl || x.op == isa::Opcode::Texldd;
+    // implicit LOD: tex/texldp/texldb (SM2+); ps_1_x texture reads take no LOD from the quad
+    if (x.op == isa::Opcode::Dsx || x.op == isa::Opcode::Dsy || (tex && x.op == isa::Opcode::Tex && ps.version.major >= 2))
+      stats.derivatives = true;
+    if (tex) {
+      int s = ps.version.major == 1 ? x.dst.index : x.src[1].index;
+      if (s >= 0 && s < 16 && psb.samplers[size_t(s)].texture) stats.filtered = true;
+    }
+  }
   pvm.SetConstants(&psc);
   pvm.SetSamplers(&psb.samplers);
   const int W = target.width, H = target.height;
@@ -263,6 +275,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
         int x = pq.x + (p & 1), y = pq.y + (p >> 1);
         size_t at = size_t(y) * size_t(W) + size_t(x);
         float z = pq.z[size_t(p)];
+        stats.depthTested = true;
         if (!(z < target.depth[at])) continue;
         target.depth[at] = z;
         // ps_1_x: the colour is r0

@@ -43,10 +43,17 @@ struct ShaderBinding {
 
 struct DrawStats {
   uint64_t vertices = 0, pixels = 0, quads = 0, instructions = 0, triangles = 0, culled = 0, clipped = 0;
+  // What the draw modelled (hlslc render --stats "modeled"): the precision each stage ran at, whether pixels
+  // went through the depth test, whether the pixel shader took derivatives (dsx/dsy or an implicit-LOD
+  // texture read) and whether it sampled a bound texture (filtering).
+  Precision vsPrecision = Precision::Fp32, psPrecision = Precision::Fp32;
+  bool depthTested = false, derivatives = false, filtered = false;
 };
 
 // Draws; returns false with `error` when the shaders and the mesh do not fit together or execution fails.
+// `numerics` is the model both shaders run under (vm::Machine applies it: the pixel shader gets the precision
+// model, the vertex shader fp32, or double under ref; docs/vm.md "Precision models and numeric rules").
 bool Draw(const Mesh& mesh, ShaderBinding& vs, ShaderBinding& ps, Cull cull, Target& target, DrawStats& stats,
-          std::string& error);
+          std::string& error, const Numerics& numerics = {});
 
 }  // namespace hlslc::vm

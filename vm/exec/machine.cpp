@@ -43,6 +43,16 @@ int GuaranteedBits(isa::Opcode op) {
     default: return 64;
   }
 }
+// rcp, rsq, exp(p), log(p) in double: the base math mode d3d9 truncates (so the bound holds whatever libm's
+// float error).
+double Transcendental(isa::Opcode op, double x) {
+  switch (op) {
+    case isa::Opcode::Rcp: return Rcp(x);
+    case isa::Opcode::Rsq: return Rsq(x);
+    case isa::Opcode::Exp: case isa::Opcode::Expp: return std::exp2(x);
+    default: return Log2(x);
+  }
+}
 template <class T> bool Compare(uint8_t c, T a, T b) {
   switch (c) {
     case 1: return a > b;
@@ -339,14 +349,14 @@ template <class T, bool kZ> ExecStatus Machine::RunT() {
             case Opcode::Exp: case Opcode::Expp: r = std::exp2(x); break;
             default: r = Log2(x); break;
           }
-          // d3d9: cut to the documented bits; the exactly specified results (0 -> +-FLT_MAX) stay
-          if (d3d9 && x != 0) r = TruncateBits(r, GuaranteedBits(in.op));
+          // d3d9: the result (in double) cut to the documented bits; the specified results (0 -> +-FLT_MAX) stay
+          if (d3d9 && x != 0) r = T(TruncateBits(Transcendental(in.op, double(x)), GuaranteedBits(in.op)));
           for (int c = 0; c < 4; ++c) d[size_t(c)][size_t(l)] = r;
           if (in.op == Opcode::Expp && vs1) {
             T fl = std::floor(x);
             d[0][size_t(l)] = std::exp2(fl);
             d[1][size_t(l)] = x - fl;
-            d[2][size_t(l)] = d3d9 ? TruncateBits(T(std::exp2(x)), 10) : std::exp2(x);
+            d[2][size_t(l)] = d3d9 ? T(TruncateBits(std::exp2(double(x)), 10)) : std::exp2(x);
             d[3][size_t(l)] = 1;
           }
         }
@@ -356,7 +366,7 @@ template <class T, bool kZ> ExecStatus Machine::RunT() {
         V a = S(0), b = S(1);
         for (int l = 0; l < kLanes; ++l) {
           T r = std::pow(std::fabs(a[0][size_t(l)]), b[0][size_t(l)]);
-          if (d3d9) r = TruncateBits(r, 15);
+          if (d3d9) r = T(TruncateBits(std::pow(std::fabs(double(a[0][size_t(l)])), double(b[0][size_t(l)])), 15));
           for (int c = 0; c < 4; ++c) d[size_t(c)][size_t(l)] = r;
         }
         break;

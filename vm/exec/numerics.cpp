@@ -45,7 +45,7 @@ std::string_view ZeroTimesInfName(ZeroTimesInf z) { return kZeroInfNames[size_t(
 
 double RoundFp24(double x) {
   if (!std::isfinite(x) || x == 0) return x;
-  constexpr double kMax = 0x1.fffep63;  // (2 - 2^-16) * 2^63
+  constexpr double kMax = 0x1.ffffp63;  // (2 - 2^-16) * 2^63
   double r = RoundTo(x, 16, -1000);  // no subnormal quantum: rounded at its own exponent, then flushed
   if (std::fabs(r) < 0x1p-62) return std::copysign(0.0, x);
   if (std::fabs(r) > kMax) return std::copysign(kMax, x);

@@ -112,7 +112,7 @@ template <class T> T Fraction(T x) {
 // nrm: v * 1/sqrt(x*x + y*y + z*z). Where the sum overflows or leaves the normal range, the vector is scaled by a
 // power of two first (exact), so the length stays right across the whole float range; elsewhere the result is
 // the plain formula's, bit for bit. The zero vector gives 0 (Wine test_nrm_instruction); NaN stays NaN.
-template <class T> void Normalize(T x, T y, T z, T w, T& ox, T& oy, T& oz, T& ow) {
+template <class T> [[gnu::always_inline]] inline void Normalize(T x, T y, T z, T w, T& ox, T& oy, T& oz, T& ow) {
   T f = x * x + y * y + z * z;
   if (f == 0 || !(f >= std::numeric_limits<T>::min()) || std::isinf(f)) {
     T m = std::fmax(std::fabs(x), std::fmax(std::fabs(y), std::fabs(z)));
@@ -219,10 +219,9 @@ template <class T> VecT<T> Machine::Fetch(const XSrc& s) {
 
 // The one place registers are written: shift, _sat, write mask, execution mask, then the precision model's
 // rounding (fp24, fp16, _pp under pp; ps_1_x fixed point).
-template <class T> void Machine::Write(const XDst& d, const VecT<T>& v, uint32_t mask) {
+template <class T, bool kRound> void Machine::Write(const XDst& d, const VecT<T>& v, uint32_t mask) {
   VecT<T>& r = R<T>(d.file, d.index);
   T scale = d.shift >= 0 ? T(1 << d.shift) : T(1) / T(1 << -d.shift);
-  const bool round = rounding_ == Rounding::Fp24 || rounding_ == Rounding::Fp16 || (rounding_ == Rounding::Pp && d.pp);
   for (int c = 0; c < 4; ++c) {
     if (!(d.mask & (1 << c))) continue;
     for (int lane = 0; lane < kLanes; ++lane) {
@@ -237,9 +236,17 @@ template <class T> void Machine::Write(const XDst& d, const VecT<T>& v, uint32_t
       }
       r[size_t(c)][size_t(lane)] = x;
     }
-    if (round)
-      for (int lane = 0; lane < kLanes; ++lane)
-        if (mask & (1u << lane)) r[size_t(c)][size_t(lane)] = RoundAs(r[size_t(c)][size_t(lane)], rounding_ == Rounding::Fp24);
+  }
+  // the model's rounding, out of the fp32 path's way
+  if constexpr (kRound)
+    if (rounding_ != Rounding::None && (rounding_ != Rounding::Pp || d.pp)) RoundWritten(r, d.mask, mask);
+}
+
+template <class T> void Machine::RoundWritten(VecT<T>& r, uint8_t writeMask, uint32_t mask) {
+  for (int c = 0; c < 4; ++c) {
+    if (!(writeMask & (1 << c))) continue;
+    for (int lane = 0; lane < kLanes; ++lane)
+      if (mask & (1u << lane)) r[size_t(c)][size_t(lane)] = RoundAs(r[size_t(c)][size_t(lane)], rounding_ == Rounding::Fp24);
   }
 }
 
@@ -262,21 +269,22 @@ ExecStatus Machine::Run() {
   const bool z = numerics_.zeroTimesInf == ZeroTimesInf::Zero;
   if (!doubleEngine_) {
     if (rounding_ != Rounding::None) RoundInputs<float>();
-    return z ? RunT<float, true>() : RunT<float, false>();
+    if (rounding_ == Rounding::None) return z ? RunT<float, true, false>() : RunT<float, false, false>();
+    return z ? RunT<float, true, true>() : RunT<float, false, true>();
   }
   // The double engine: widen (exact), run, narrow (fp24 values are floats; ref rounds to nearest float).
   for (size_t i = 0; i < regs_.size(); ++i)
     for (int c = 0; c < 4; ++c)
       for (int l = 0; l < kLanes; ++l) regsD_[i][size_t(c)][size_t(l)] = regs_[i][size_t(c)][size_t(l)];
   if (rounding_ != Rounding::None) RoundInputs<double>();
-  ExecStatus st = z ? RunT<double, true>() : RunT<double, false>();
+  ExecStatus st = z ? RunT<double, true, true>() : RunT<double, false, true>();
   for (size_t i = 0; i < regs_.size(); ++i)
     for (int c = 0; c < 4; ++c)
       for (int l = 0; l < kLanes; ++l) regs_[i][size_t(c)][size_t(l)] = RoundFp32(regsD_[i][size_t(c)][size_t(l)]);
   return st;
 }
 
-template <class T, bool kZ> ExecStatus Machine::RunT() {
+template <class T, bool kZ, bool kRound> ExecStatus Machine::RunT() {
   using V = VecT<T>;
   const bool d3d9 = numerics_.math == MathMode::D3D9;
   struct Frame {
@@ -624,18 +632,21 @@ template <class T, bool kZ> ExecStatus Machine::RunT() {
         for (int l = 0; l < kLanes; ++l) pm |= (pv[size_t(c)][size_t(l)] != 0 ? 1u : 0u) << l;
         XDst one = in.dst;
         one.mask = uint8_t(in.dst.mask & (1 << c));
-        if (one.mask) Write(one, d, wm & pm);
+        if (one.mask) Write<T, kRound>(one, d, wm & pm);
       }
     } else {
-      Write(in.dst, d, wm);
+      Write<T, kRound>(in.dst, d, wm);
     }
   }
   return ExecStatus::Ok;
 }
 
-template ExecStatus Machine::RunT<float, false>();
-template ExecStatus Machine::RunT<float, true>();
-template ExecStatus Machine::RunT<double, false>();
-template ExecStatus Machine::RunT<double, true>();
+// fp32 has its own instantiations without the rounding step (the default path stays as fast as before).
+template ExecStatus Machine::RunT<float, false, false>();
+template ExecStatus Machine::RunT<float, true, false>();
+template ExecStatus Machine::RunT<float, false, true>();
+template ExecStatus Machine::RunT<float, true, true>();
+template ExecStatus Machine::RunT<double, false, true>();
+template ExecStatus Machine::RunT<double, true, true>();
 
 }  // namespace hlslc::vm

@@ -142,11 +142,12 @@ class Machine {
 
  private:
   enum class Rounding : uint8_t { None, Fp24, Fp16, Pp };
-  template <class T, bool kZ> ExecStatus RunT();
+  template <class T, bool kZ, bool kRound> ExecStatus RunT();
   template <class T> VecT<T>& R(File f, int index);
   template <class T> VecT<T> Fetch(const XSrc& s);
-  template <class T> void Write(const XDst& d, const VecT<T>& v, uint32_t mask);
+  template <class T, bool kRound> void Write(const XDst& d, const VecT<T>& v, uint32_t mask);
   template <class T> void RoundInputs();
+  template <class T> [[gnu::noinline]] void RoundWritten(VecT<T>& r, uint8_t writeMask, uint32_t mask);
   template <class T>
   void Sample(const XInst& in, const VecT<T>& coord, int sampler, VecT<T>& out, int mode, const VecT<T>* ddx, const VecT<T>* ddy);
 

@@ -171,6 +171,10 @@ def scene_errors(r):
         ("color count", base + "[textures.ColorMap]\ncolor_b = [1, 0]\n", 3, ["'color_b' must be 4 numbers"]),
         ("texture file and procedural", base + '[textures.ColorMap]\nfile = "x.png"\nprocedural = "cube"\n', 2,
          ["has both 'file' and 'procedural'"]),
+        ("precision", base + 'precision = "fp8"\n', 2,
+         ["'precision' must be one of \"fp32\", \"fp24\", \"fp16\", \"pp\", \"ref\" (got \"fp8\")"]),
+        ("precision number", base + "precision = 24\n", 2, ["'precision' must be one of \"fp32\""]),
+        ("math", base + 'math = "fast"\n', 2, ["'math' must be one of \"exact\", \"d3d9\" (got \"fast\")"]),
         ("param string array", base + '[params]\nvec = [1, "x", 0, 0]\n', 3, ["parameter 'vec': values must be numbers"]),
         ("param table", base + "[params]\nvec = { x = 1 }\n", 3, ["parameter 'vec' must be a number, an array"]),
         ("vs key", '[ps]\nfile = "p.hlsl"\nentyr = "main"\n', 3, ["unknown key 'entyr' in [ps]"]),
@@ -194,6 +198,70 @@ def scene_errors(r):
         (d / "s.fx").write_text(SPHERE_FX)
         want = list(has) + ([f"s.toml({line}): error: "] if line else ["error: "])
         r.expect_error("scene error: " + name, d, ["render", "s.toml", "-o", "out.png"], want, out="out.png")
+
+DIV_PS = "float4 c;\nfloat4 main() : COLOR { return c.x / c.y; }\n"
+DIV_PP_ASM = "ps_2_0\nrcp_pp r0, c0.y\nrcp r1, c0.y\nmov r0.y, r1.x\nmov oC0, r0\n"
+
+def precision_cases(r):
+    """Issue 10: the precision models and math modes through the compiler and the VM; the expected values are
+    1/3 rounded to 24, 17 and 11 significant bits (worked out with exact fractions)."""
+    # probes print the shortest decimal that reads back as the float: within 1.5e-8 (half an ulp at 1/3) of it,
+    # while the neighbouring floats are 3e-8 away
+    tol = 1.5e-8
+    third = {"fp32": 0.3333333432674408, "fp24": 0.333332061767578125, "fp16": 0.333251953125,
+             "pp": 0.3333333432674408, "ref": 0.3333333432674408}
+    d = r.case("precision")
+    (d / "p.hlsl").write_text(DIV_PS)
+    quad = ["render", "--ps", "p.hlsl", "--quad", "--size", "2x2", "--const", "c=1,3,0,0", "--probe", "0,0"]
+    for model, v in third.items():
+        r.expect_ok(f"--precision {model}: 1/3", d, quad + ["--precision", model], [[v, v, v, v]], tol=tol)
+    pp = r.asm(d, "pp", DIV_PP_ASM)
+    r.expect_ok("--precision pp: rcp_pp at s10e5, rcp at fp32", d,
+                ["render", "--ps", pp, "--quad", "--size", "2x2", "--const", "c0=1,3,0,0", "--probe", "0,0", "--precision", "pp"],
+                [[0.333251953125, 0.3333333432674408, 0.333251953125, 0.333251953125]], tol=tol)
+    # scene keys, and the flags override them
+    (d / "s.toml").write_text('precision = "fp16"\nmath = "d3d9"\nquad = true\nsize = [2, 2]\n[ps]\nfile = "p.hlsl"\n'
+                              '[params]\nc = [1, 3, 0, 0]\n')
+    r.expect_ok("scene precision = \"fp16\"", d, ["render", "s.toml", "--probe", "0,0"], [[0.333251953125] * 4], tol=tol)
+    r.expect_ok("--precision overrides the scene's", d, ["render", "s.toml", "--probe", "0,0", "--precision", "fp24"],
+                [[0.333332061767578125] * 4], tol=tol)
+    # math d3d9: rcp(3) cut to 21 fraction bits toward zero; 1/3 = 1.0101...b * 2^-2, so in steps of 2^-23
+    d3d9 = (2 ** 23 // 3) / 2.0 ** 23
+    r.expect_ok("--math d3d9: rcp at 21 bits", d, quad + ["--math", "d3d9"], [[d3d9] * 4], tol=tol)
+    r.expect_ok("--math exact", d, quad + ["--math", "exact"], [[third["fp32"]] * 4], tol=tol)
+    # 0 * inf
+    (d / "z.hlsl").write_text("float4 c;\nfloat4 main() : COLOR { return c.x * c.y; }\n")
+    zq = ["render", "--ps", "z.hlsl", "--quad", "--size", "2x2", "--const", "c=0,inf,0,0", "--probe", "0,0"]
+    r.expect_ok("0 * inf is NaN by default", d, zq, [["nan"] * 4])
+    r.expect_ok("--zero-times-inf zero", d, zq + ["--zero-times-inf", "zero"], [[0, 0, 0, 0]])
+    # --stats "modeled"
+    p = r.run(d, ["render", "--ps", "p.hlsl", "--quad", "--size", "2x2", "--const", "c=1,3,0,0", "--stats", "--precision", "fp24"])
+    try:
+        j = strict_json(p.stdout.splitlines()[0])
+        m = j["modeled"]
+        ok = (m[0] == "precision fp24 (pixel shader), fp32 (vertex shader)" and "math exact" in m and
+              "depth test (less)" in m and not any("texture" in x or "derivatives" in x for x in m) and j["pixels"] == 4 and
+              list(j)[:6] == ["vertices", "triangles", "culled", "pixels", "quads", "instructions"])
+    except (ValueError, IndexError, KeyError) as e:
+        ok, m = False, str(e)
+    r.check("--stats modeled: the precision, no texture filtering or derivatives", ok, f"{p.stdout} {p.stderr}")
+    (d / "t.hlsl").write_text("sampler2D s;\nfloat4 main(float2 uv : TEXCOORD0) : COLOR { return tex2D(s, uv); }\n")
+    p = r.run(d, ["render", "--ps", "t.hlsl", "--quad", "--size", "2x2", "--texture", "s=checker", "--stats", "--precision", "ref"])
+    try:
+        m = strict_json(p.stdout.splitlines()[0])["modeled"]
+        ok = m[0] == "precision ref (pixel shader), ref (vertex shader)" and "texture filtering" in m and "derivatives (2x2 quads)" in m
+    except (ValueError, IndexError, KeyError) as e:
+        ok, m = False, str(e)
+    r.check("--stats modeled: texture filtering and derivatives when sampled", ok, f"{p.stdout} {p.stderr}")
+    # the flags' diagnostics
+    r.expect_error("--precision fp8", d, quad + ["--precision", "fp8", "-o", "o.png"],
+                   ["--precision takes fp32, fp24, fp16, pp or ref, not 'fp8'"], out="o.png", rc=2)
+    r.expect_error("--math fast", d, quad + ["--math", "fast", "-o", "o.png"], ["--math takes exact or d3d9, not 'fast'"],
+                   out="o.png", rc=2)
+    r.expect_error("--zero-times-inf one", d, quad + ["--zero-times-inf", "one", "-o", "o.png"],
+                   ["--zero-times-inf takes nan or zero, not 'one'"], out="o.png", rc=2)
+    r.expect_error("--precision without a value", d, ["render", "--ps", "p.hlsl", "--quad", "--precision"],
+                   ["'--precision' needs a value"], rc=2)
 
 def main():
     ap = argparse.ArgumentParser()
@@ -362,6 +430,8 @@ def main():
     r.expect_error("--texture with a misspelt sampler name", d,
                    ["render", "--ps", "p.hlsl", "--quad", "--size", "4x4", "--texture", "s=constant", "--texture", "ss=checker", "-o", "o.png"],
                    ["texture 'ss' is not a sampler or texture of the shaders"], out="o.png")
+
+    precision_cases(r)
 
     # 13. --help
     d = r.case("help")

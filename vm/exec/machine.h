@@ -152,16 +152,16 @@ class Machine {
   void Sample(const XInst& in, const VecT<T>& coord, int sampler, VecT<T>& out, int mode, const VecT<T>* ddx, const VecT<T>* ddy);
 
   const Program& p_;
-  Numerics numerics_;
-  Precision effective_ = Precision::Fp32;
-  Rounding rounding_ = Rounding::None;
-  bool doubleEngine_ = false;
-  std::vector<VecD> regsD_;
   const Constants* constants_ = nullptr;
   const std::array<SamplerState, 16>* samplers_ = nullptr;
   std::vector<Vec> regs_;
   std::array<int, 20> base_{};
   float fixedRange_ = 0;  // ps_1_x fixed-point range (0 = floating point)
+  Numerics numerics_;
+  Precision effective_ = Precision::Fp32;
+  Rounding rounding_ = Rounding::None;
+  bool doubleEngine_ = false;
+  std::vector<VecD> regsD_;
 };
 
 }  // namespace hlslc::vm

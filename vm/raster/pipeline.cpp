@@ -275,7 +275,6 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
         int x = pq.x + (p & 1), y = pq.y + (p >> 1);
         size_t at = size_t(y) * size_t(W) + size_t(x);
         float z = pq.z[size_t(p)];
-        stats.depthTested = true;
         if (!(z < target.depth[at])) continue;
         target.depth[at] = z;
         // ps_1_x: the colour is r0
@@ -289,6 +288,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
         ++stats.pixels;
       }
     }
+    stats.depthTested = stats.depthTested || live != 0;  // every live pixel goes through the z test
     stats.quads += batch.size();
     batch.clear();
     return true;

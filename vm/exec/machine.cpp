@@ -221,6 +221,31 @@ template <class T> VecT<T> Machine::Fetch(const XSrc& s) {
 // rounding (fp24, fp16, _pp under pp; ps_1_x fixed point).
 template <class T, bool kRound> void Machine::Write(const XDst& d, const VecT<T>& v, uint32_t mask) {
   VecT<T>& r = R<T>(d.file, d.index);
+  if (mask == kAll && !d.shift && fixedRange_ == 0) {
+    // the common case, all lanes live and no shift or fixed point: whole components, which the compiler
+    // vectorises (the same results as the lane loop below)
+    for (int c = 0; c < 4; ++c) {
+      if (!(d.mask & (1 << c))) continue;
+      auto& out = r[size_t(c)];
+      const auto& in = v[size_t(c)];
+      if (d.sat) {
+        for (int lane = 0; lane < kLanes; ++lane) {
+          T x = in[size_t(lane)];
+          out[size_t(lane)] = x > 1 ? T(1) : (x > 0 ? x : T(0));  // NaN saturates to 0
+        }
+      } else {
+        out = in;
+      }
+    }
+  } else {
+    WriteLanes(d, v, mask, r);
+  }
+  // the model's rounding, out of the fp32 path's way
+  if constexpr (kRound)
+    if (rounding_ != Rounding::None && (rounding_ != Rounding::Pp || d.pp)) RoundWritten(r, d.mask, mask);
+}
+
+template <class T> void Machine::WriteLanes(const XDst& d, const VecT<T>& v, uint32_t mask, VecT<T>& r) {
   T scale = d.shift >= 0 ? T(1 << d.shift) : T(1) / T(1 << -d.shift);
   for (int c = 0; c < 4; ++c) {
     if (!(d.mask & (1 << c))) continue;
@@ -237,9 +262,6 @@ template <class T, bool kRound> void Machine::Write(const XDst& d, const VecT<T>
       r[size_t(c)][size_t(lane)] = x;
     }
   }
-  // the model's rounding, out of the fp32 path's way
-  if constexpr (kRound)
-    if (rounding_ != Rounding::None && (rounding_ != Rounding::Pp || d.pp)) RoundWritten(r, d.mask, mask);
 }
 
 template <class T> void Machine::RoundWritten(VecT<T>& r, uint8_t writeMask, uint32_t mask) {

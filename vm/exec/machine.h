@@ -147,6 +147,7 @@ class Machine {
   template <class T> VecT<T> Fetch(const XSrc& s);
   template <class T, bool kRound> void Write(const XDst& d, const VecT<T>& v, uint32_t mask);
   template <class T> void RoundInputs();
+  template <class T> void WriteLanes(const XDst& d, const VecT<T>& v, uint32_t mask, VecT<T>& r);
   template <class T> [[gnu::noinline]] void RoundWritten(VecT<T>& r, uint8_t writeMask, uint32_t mask);
   template <class T>
   void Sample(const XInst& in, const VecT<T>& coord, int sampler, VecT<T>& out, int mode, const VecT<T>* ddx, const VecT<T>* ddy);

@@ -325,3 +325,30 @@ TEST_CASE("numeric rules hold under every model", "[precision][numeric]") {
     CHECK(Run(vs, c, Model(vm::Precision::Fp32))[0] == want);
   }
 }
+
+TEST_CASE("the bit-pattern rounding agrees with a scaled nearbyint over many floats", "[precision]") {
+  // An independent formulation: scale the significand to an integer, round half to even with nearbyint, scale back.
+  auto reference = [](double x, int frac, int minExp, bool flush) {
+    int e = std::ilogb(x);
+    if (flush) e = std::max(e, -2000);
+    int q = (flush ? e : std::max(e, minExp)) - frac;
+    double r = std::ldexp(std::nearbyint(std::ldexp(x, -q)), q);
+    return r;
+  };
+  uint32_t state = 12345;
+  for (int i = 0; i < 100000; ++i) {
+    state = state * 1664525u + 1013904223u;  // LCG: a fixed sequence of float bit patterns
+    float f = FromBits(state);
+    if (!std::isfinite(f) || f == 0) continue;
+    double x = double(f);
+    double r24 = reference(x, 16, -62, true);
+    if (std::fabs(r24) < 0x1p-62) r24 = std::copysign(0.0, x);
+    if (std::fabs(r24) > 0x1.ffffp63) r24 = std::copysign(0x1.ffffp63, x);
+    double r16 = reference(x, 10, -14, false);
+    if (std::fabs(r16) > 65504.0) r16 = std::copysign(HUGE_VAL, x);
+    INFO("bits 0x" << std::hex << state);
+    REQUIRE(vm::RoundFp24(x) == r24);
+    REQUIRE(std::signbit(vm::RoundFp24(x)) == std::signbit(r24));
+    REQUIRE(vm::RoundFp16(x) == r16);
+  }
+}

@@ -1,6 +1,8 @@
 #include "vm/exec/numerics.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 namespace hlslc::vm {
 
@@ -43,10 +45,23 @@ std::optional<ZeroTimesInf> ParseZeroTimesInf(std::string_view name) {
 
 std::string_view ZeroTimesInfName(ZeroTimesInf z) { return kZeroInfNames[size_t(z)]; }
 
+// Rounds a normal double to `frac` fraction bits by its bit pattern: adding half an ulp of the target minus one,
+// plus the lowest kept bit, then clearing the dropped bits, is round to nearest even; a carry out of the
+// significand bumps the exponent, which is the right result. Only for finite x (the callers check).
+double RoundBits(double x, int frac) {
+  uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  const int drop = 52 - frac;
+  b += (uint64_t(1) << (drop - 1)) - 1 + ((b >> drop) & 1);
+  b &= ~((uint64_t(1) << drop) - 1);
+  std::memcpy(&x, &b, sizeof x);
+  return x;
+}
+
 double RoundFp24(double x) {
-  if (!std::isfinite(x) || x == 0) return x;
+  if (!std::isfinite(x)) return x;
   constexpr double kMax = 0x1.ffffp63;  // (2 - 2^-16) * 2^63
-  double r = RoundTo(x, 16, -1000);  // no subnormal quantum: rounded at its own exponent, then flushed
+  double r = RoundBits(x, 16);  // at its own exponent (double subnormals are far below 2^-62: flushed below)
   if (std::fabs(r) < 0x1p-62) return std::copysign(0.0, x);
   if (std::fabs(r) > kMax) return std::copysign(kMax, x);
   return r;
@@ -54,7 +69,7 @@ double RoundFp24(double x) {
 
 double RoundFp16(double x) {
   if (!std::isfinite(x) || x == 0) return x;
-  double r = RoundTo(x, 10, -14);
+  double r = std::fabs(x) >= 0x1p-14 ? RoundBits(x, 10) : RoundTo(x, 10, -14);  // subnormals: the 2^-24 grid
   if (std::fabs(r) > 65504.0) return std::copysign(HUGE_VAL, x);
   return r;
 }

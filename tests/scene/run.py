@@ -229,6 +229,10 @@ def precision_cases(r):
     d3d9 = (2 ** 23 // 3) / 2.0 ** 23
     r.expect_ok("--math d3d9: rcp at 21 bits", d, quad + ["--math", "d3d9"], [[d3d9] * 4], tol=tol)
     r.expect_ok("--math exact", d, quad + ["--math", "exact"], [[third["fp32"]] * 4], tol=tol)
+    (d / "m.toml").write_text('math = "d3d9"\nquad = true\nsize = [2, 2]\n[ps]\nfile = "p.hlsl"\n[params]\nc = [1, 3, 0, 0]\n')
+    r.expect_ok("scene math = \"d3d9\"", d, ["render", "m.toml", "--probe", "0,0"], [[d3d9] * 4], tol=tol)
+    r.expect_ok("--math exact overrides the scene's", d, ["render", "m.toml", "--probe", "0,0", "--math", "exact"],
+                [[third["fp32"]] * 4], tol=tol)
     # 0 * inf
     (d / "z.hlsl").write_text("float4 c;\nfloat4 main() : COLOR { return c.x * c.y; }\n")
     zq = ["render", "--ps", "z.hlsl", "--quad", "--size", "2x2", "--const", "c=0,inf,0,0", "--probe", "0,0"]

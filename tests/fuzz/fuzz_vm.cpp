@@ -125,6 +125,22 @@ void RunBatches(const vm::Program& p) {
     m.liveMask = mask;
     (void)m.Run();
   }
+  // the other numeric models (docs/vm.md "Precision models and numeric rules"): the rounding paths, the double
+  // engine and math mode d3d9, each once with every lane live
+  for (vm::Numerics n : {vm::Numerics{vm::Precision::Fp24, vm::MathMode::D3D9, vm::ZeroTimesInf::Zero},
+                         vm::Numerics{vm::Precision::Fp16, vm::MathMode::Exact, vm::ZeroTimesInf::Nan},
+                         vm::Numerics{vm::Precision::Pp, vm::MathMode::D3D9, vm::ZeroTimesInf::Nan},
+                         vm::Numerics{vm::Precision::Ref, vm::MathMode::Exact, vm::ZeroTimesInf::Zero}}) {
+    m.SetNumerics(n);
+    for (const auto& d : p.decls) {
+      if (d.file != vm::File::Input && d.file != vm::File::Texture) continue;
+      vm::Vec& r = m.Reg(d.file, d.index);
+      for (int k = 0; k < 4; ++k)
+        for (int l = 0; l < vm::kLanes; ++l) r[size_t(k)][size_t(l)] = kValues[size_t(l + k) % 16] * float(l + 1) / 8.f;
+    }
+    m.liveMask = 0xFFFFu;
+    (void)m.Run();
+  }
 }
 
 void TinyDraw(const vm::Program& p) {

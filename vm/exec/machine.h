@@ -127,7 +127,8 @@ class Machine {
   Precision EffectivePrecision() const { return effective_; }
   // Per-lane registers of the current batch.
   Vec& Reg(File f, int index);
-  // The double registers of the double engine (fp24, ref): after Run, the results before narrowing to float.
+  // The double registers of the double engine (fp24, ref): after Run, the results before narrowing to float
+  // (ref: unrounded). Read-only in effect: Run starts by widening Reg into them, so set inputs through Reg.
   // Under the float engine they are not used (all zero).
   VecD& RegD(File f, int index);
   void SetConstants(const Constants* c) { constants_ = c; }

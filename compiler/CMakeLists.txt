@@ -60,5 +60,5 @@ add_executable(hlslc tool/main.cpp tool/compile_job.cpp tool/cmd_batch.cpp tool/
                tool/cmd_render.cpp tool/cmd_reflect.cpp)
 hlslc_headers(hlslc compiler/tool)
 find_package(Threads REQUIRED)
-target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_reflect Threads::Threads)
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_reflect Threads::Threads nlohmann_json::nlohmann_json)
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,4 +1,4 @@
-#include <cctype>
+#include <algorithm>
 #include <cstring>
 
 #include "compiler/pp/token.h"
@@ -7,19 +7,50 @@ namespace hlslc {
 
 namespace {
 
-bool IdentStart(char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; }
-bool IdentChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+// ASCII classes (the "C" locale's isalpha/isalnum/isdigit/isxdigit, which is the only locale hlslc runs in), as
+// inline tests rather than a libc call per character.
+bool IsDigit(char c) { return c >= '0' && c <= '9'; }
+bool IsAlpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
+bool IsXDigit(char c) { return IsDigit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'); }
+bool IdentStart(char c) { return IsAlpha(c) || c == '_'; }
+bool IdentChar(char c) { return IsAlpha(c) || IsDigit(c) || c == '_'; }
 
-constexpr const char* kPuncts[] = {"<<=", ">>=", "...", "##", "<<", ">>", "<=", ">=", "==", "!=", "&&", "||", "++",
-                                   "--", "+=", "-=", "*=", "/=", "%=", "&=", "|=", "^=", "::", "->"};
+// Length of the longest multi-character punctuator at text[i] (1 if none): "<<=", ">>=", "...", "##", "<<", ">>",
+// "<=", ">=", "==", "!=", "&&", "||", "++", "--", "+=", "-=", "*=", "/=", "%=", "&=", "|=", "^=", "::", "->".
+size_t PunctLen(const std::string& text, size_t i) {
+  char c = text[i];
+  char d = i + 1 < text.size() ? text[i + 1] : '\0';
+  char e = i + 2 < text.size() ? text[i + 2] : '\0';
+  switch (c) {
+    case '<':
+    case '>':
+      if (d == c) return e == '=' ? 3 : 2;
+      return d == '=' ? 2 : 1;
+    case '.': return d == '.' && e == '.' ? 3 : 1;
+    case '#': return d == '#' ? 2 : 1;
+    case ':': return d == ':' ? 2 : 1;
+    case '&':
+    case '|':
+    case '+': return d == c || d == '=' ? 2 : 1;
+    case '-': return d == '-' || d == '=' || d == '>' ? 2 : 1;
+    case '=':
+    case '!':
+    case '*':
+    case '/':
+    case '%':
+    case '^': return d == '=' ? 2 : 1;
+    default: return 1;
+  }
+}
 
 }  // namespace
 
 std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diags) {
   // Remove backslash-newline first, remembering where physical lines start so locations stay physical.
-  std::string text;
-  std::vector<uint32_t> lineOf, colOf;
-  text.reserve(src.size());
+  // One pass, writing into buffers sized once (the text can only shrink).
+  std::string text(src.size(), '\0');
+  std::vector<uint32_t> lineOf(src.size() + 1), colOf(src.size() + 1);
+  size_t n = 0;
   uint32_t line = 1, col = 1;
   for (size_t i = 0; i < src.size(); ++i) {
     if (src[i] == '\\' && (i + 1 < src.size()) && (src[i + 1] == '\n' || (src[i + 1] == '\r' && i + 2 < src.size() && src[i + 2] == '\n'))) {
@@ -28,9 +59,10 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
       col = 1;
       continue;
     }
-    text.push_back(src[i]);
-    lineOf.push_back(line);
-    colOf.push_back(col);
+    text[n] = src[i];
+    lineOf[n] = line;
+    colOf[n] = col;
+    ++n;
     if (src[i] == '\n') {
       ++line;
       col = 1;
@@ -38,10 +70,15 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
       ++col;
     }
   }
-  lineOf.push_back(line);
-  colOf.push_back(col);
+  text.resize(n);
+  lineOf[n] = line;
+  colOf[n] = col;
+  lineOf.resize(n + 1);
+  colOf.resize(n + 1);
 
   std::vector<Token> out;
+  // About one token per 4-8 bytes of shader text: usually no regrowth (capped: a file of comments reserves little).
+  out.reserve(std::min<size_t>(text.size() / 4 + 16, 65536));
   bool sol = true, space = false;
   size_t i = 0;
   auto locAt = [&](size_t a, size_t b) {
@@ -91,26 +128,25 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
     if (IdentStart(c)) {
       while (i < text.size() && IdentChar(text[i])) ++i;
       t.kind = TokenKind::Identifier;
-    } else if (std::isdigit(static_cast<unsigned char>(c)) ||
-               (c == '.' && i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i + 1])))) {
+    } else if (IsDigit(c) || (c == '.' && i + 1 < text.size() && IsDigit(text[i + 1]))) {
       bool isFloat = false;
       if (c == '0' && i + 1 < text.size() && (text[i + 1] == 'x' || text[i + 1] == 'X')) {
         i += 2;
-        while (i < text.size() && std::isxdigit(static_cast<unsigned char>(text[i]))) ++i;
+        while (i < text.size() && IsXDigit(text[i])) ++i;
       } else {
-        while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+        while (i < text.size() && IsDigit(text[i])) ++i;
         if (i < text.size() && text[i] == '.') {
           isFloat = true;
           ++i;
-          while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+          while (i < text.size() && IsDigit(text[i])) ++i;
         }
         if (i < text.size() && (text[i] == 'e' || text[i] == 'E')) {
           size_t j = i + 1;
           if (j < text.size() && (text[j] == '+' || text[j] == '-')) ++j;
-          if (j < text.size() && std::isdigit(static_cast<unsigned char>(text[j]))) {
+          if (j < text.size() && IsDigit(text[j])) {
             isFloat = true;
             i = j;
-            while (i < text.size() && std::isdigit(static_cast<unsigned char>(text[i]))) ++i;
+            while (i < text.size() && IsDigit(text[i])) ++i;
           }
         }
       }
@@ -135,14 +171,7 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
       t.kind = TokenKind::String;
     } else {
       t.kind = TokenKind::Punct;
-      size_t len = 1;
-      for (const char* p : kPuncts) {
-        size_t n = std::strlen(p);
-        if (text.compare(i, n, p) == 0) {
-          len = n;
-          break;
-        }
-      }
+      size_t len = PunctLen(text, i);
       if (len == 1 && !std::strchr("+-*/%<>=!&|^~?:;,.()[]{}#@", c)) {
         diags.Error(locAt(i, i + 1), 3000, std::string("syntax error: unexpected character '") + c + "'");
         ++i;
@@ -150,7 +179,7 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
       }
       i += len;
     }
-    t.text = text.substr(start, i - start);
+    t.text.assign(text, start, i - start);
     t.loc = locAt(start, i);
     out.push_back(std::move(t));
   }

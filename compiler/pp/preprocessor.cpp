@@ -61,6 +61,12 @@ void Preprocessor::ProcessFile(const std::string& path, const std::string& text,
   int parens = 0;              // parenthesis depth of `pending`
   auto flush = [&] {
     if (pending.empty()) return;
+    if (macros_.empty() && !expansionOverflow_) {
+      // Nothing can expand (Expand would copy every token unchanged): move the run straight to the output.
+      for (Token& t : pending) Emit(std::move(t));
+      pending.clear();
+      return;
+    }
     std::vector<std::string> disabled;
     for (Token& t : Expand(pending, disabled, 0)) Emit(std::move(t));
     pending.clear();

@@ -14,7 +14,14 @@ struct Token {
   SourceLoc loc;
   bool startOfLine = false;
   bool spaceBefore = false;
-  bool Is(const char* p) const { return (kind == TokenKind::Punct || kind == TokenKind::Identifier) && text == p; }
+  // text == p, without strlen: the parser asks this of nearly every token.
+  bool Is(const char* p) const {
+    if (kind != TokenKind::Punct && kind != TokenKind::Identifier) return false;
+    size_t n = text.size();
+    for (size_t i = 0; i < n; ++i)
+      if (p[i] == '\0' || p[i] != text[i]) return false;
+    return p[n] == '\0';
+  }
 };
 
 // Splits one file into tokens. Comments and backslash-newlines are removed; a lone invalid character is reported.

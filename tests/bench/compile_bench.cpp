@@ -1,9 +1,11 @@
 // Benchmark (not a test): microseconds per in-process compile of each sample entry point, with the
 // preprocess-only time of the same file measured in the same run as the baseline.
-//   build/tests/hlslc_compile_bench [iterations]
+//   build/tests/hlslc_compile_bench [iterations] [filter]
+// With a filter ("phong.fx:PS", "phong", "PS") only the matching cases run: for callgrind, one shader at a time.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -34,7 +36,10 @@ int main(int argc, char** argv) {
                             {"phong.fx", "VS", "vs_1_1"},   {"phong.fx", "PS", "ps_2_0"},
                             {"selfshadow.fx", "PS", "ps_2_0"}};
   std::printf("%-16s %-3s %-7s %12s %14s %8s\n", "sample", "ep", "profile", "us/compile", "us/preprocess", "ratio");
+  const char* filter = argc > 2 ? argv[2] : nullptr;
   for (auto& c : cases) {
+    std::string name = std::string(c[0]) + ":" + c[1];
+    if (filter && name.find(filter) == std::string::npos) continue;
     std::ifstream in(std::string(HLSLC_SOURCE_DIR) + "/samples/" + c[0]);
     std::stringstream ss;
     ss << in.rdbuf();

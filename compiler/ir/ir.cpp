@@ -401,6 +401,10 @@ bool Verify(const Function& f, std::string& error) {
 }
 
 void Compact(Function& f) {
+  // Nothing dead: the list is already compact (the pipeline calls this after every pass, most change nothing).
+  bool anyDead = false;
+  for (const Inst& in : f.insts) anyDead = anyDead || in.dead;
+  if (!anyDead) return;
   std::vector<ValueId> remap(f.insts.size(), 0);
   std::vector<Inst> out;
   out.reserve(f.insts.size());

@@ -771,7 +771,7 @@ class Parser {
                                                          {">=", 7}, {"<<", 8}, {">>", 8}, {"+", 9},  {"-", 9},
                                                          {"*", 10}, {"/", 10}, {"%", 10}};
     for (auto& [o, p] : kTable)
-      if (tok.text == o) return p;
+      if (tok.Is(o)) return p;
     return -1;
   }
   ExprPtr Binary(int minPrec) {
@@ -779,7 +779,7 @@ class Parser {
     while (lhs) {
       int p = Prec(Peek());
       if (p < 0 || p < minPrec) break;
-      Token op = Advance();
+      const Token& op = Advance();  // the token list outlives the parse: no copy
       auto rhs = Binary(p + 1);
       if (!rhs) return nullptr;
       auto e = Make(ExprKind::Binary, Span(lhs->loc, rhs->loc), op.text);

@@ -1,8 +1,8 @@
 // Common subexpression elimination over the straight-line SSA list (values are pure). One hash-table lookup
 // per instruction; constants compare by bit pattern (so -0 and +0, or two NaNs, are distinct values).
-#include <algorithm>
+// The table is open addressing over instruction ids (the key is read from the instruction itself, which the loop
+// does not change once it is in the table): no allocation per instruction.
 #include <cstring>
-#include <unordered_map>
 
 #include "compiler/opt/pass.h"
 
@@ -10,46 +10,52 @@ namespace hlslc::opt {
 
 namespace {
 
-struct Key {
-  uint8_t op = 0, width = 0;
-  std::array<uint32_t, 4> bits{};  // Const: the value's bits
-  std::array<uint8_t, 4> swz{};    // Swizzle
-  int param = 0, param2 = 0;
-  // The arguments: up to 4 inline (every op but a wide compose), more in `more` (no allocation per key).
-  uint32_t nargs = 0;
-  std::array<ir::ValueId, 4> small{};
-  std::vector<ir::ValueId> more;
-  ir::ValueId Arg(size_t n) const { return nargs <= 4 ? small[n] : more[n]; }
-  bool operator==(const Key& o) const {
-    if (!(op == o.op && width == o.width && bits == o.bits && swz == o.swz && param == o.param && param2 == o.param2 &&
-          nargs == o.nargs))
-      return false;
-    for (size_t n = 0; n < nargs; ++n)
-      if (Arg(n) != o.Arg(n)) return false;
-    return true;
-  }
-};
+// add/mul/dot are commutative (min/max are not: min(-0, +0) is +0 but min(+0, -0) is -0, and a NaN
+// operand returns the other one only in the second position)
+bool Commutes(const ir::Inst& in) {
+  return (in.op == ir::Op::Add || in.op == ir::Op::Mul || in.op == ir::Op::Dot) && in.args.size() == 2 &&
+         in.args[0] > in.args[1];
+}
+ir::ValueId ArgOf(const ir::Inst& in, size_t n) { return Commutes(in) ? in.args[1 - n] : in.args[n]; }
 
-struct KeyHash {
-  size_t operator()(const Key& k) const {
-    uint64_t h = 0x9E3779B97F4A7C15ull ^ (uint64_t(k.op) << 8 | k.width);
-    auto mix = [&h](uint64_t v) {
-      h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-      h *= 0xFF51AFD7ED558CCDull;
-    };
-    for (uint32_t b : k.bits) mix(b);
-    mix(uint64_t(k.swz[0]) | uint64_t(k.swz[1]) << 8 | uint64_t(k.swz[2]) << 16 | uint64_t(k.swz[3]) << 24);
-    mix(uint64_t(uint32_t(k.param)) << 32 | uint32_t(k.param2));
-    for (size_t n = 0; n < k.nargs; ++n) mix(k.Arg(n));
-    return size_t(h ^ (h >> 29));
-  }
-};
+std::array<uint32_t, 4> BitsOf(const ir::Inst& in) {
+  std::array<uint32_t, 4> b{};
+  if (in.op == ir::Op::Const) std::memcpy(b.data(), in.f.data(), sizeof b);
+  return b;
+}
+std::array<uint8_t, 4> SwzOf(const ir::Inst& in) {
+  return in.op == ir::Op::Swizzle ? in.swz : std::array<uint8_t, 4>{};
+}
+
+uint64_t Hash(const ir::Inst& in) {
+  uint64_t h = 0x9E3779B97F4A7C15ull ^ (uint64_t(uint8_t(in.op)) << 8 | in.width);
+  auto mix = [&h](uint64_t v) {
+    h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+    h *= 0xFF51AFD7ED558CCDull;
+  };
+  for (uint32_t b : BitsOf(in)) mix(b);
+  std::array<uint8_t, 4> swz = SwzOf(in);
+  mix(uint64_t(swz[0]) | uint64_t(swz[1]) << 8 | uint64_t(swz[2]) << 16 | uint64_t(swz[3]) << 24);
+  mix(uint64_t(uint32_t(in.param)) << 32 | uint32_t(in.param2));
+  for (size_t n = 0; n < in.args.size(); ++n) mix(ArgOf(in, n));
+  return h ^ (h >> 29);
+}
+
+bool Same(const ir::Inst& a, const ir::Inst& b) {
+  if (!(a.op == b.op && a.width == b.width && a.param == b.param && a.param2 == b.param2 &&
+        a.args.size() == b.args.size() && BitsOf(a) == BitsOf(b) && SwzOf(a) == SwzOf(b)))
+    return false;
+  for (size_t n = 0; n < a.args.size(); ++n)
+    if (ArgOf(a, n) != ArgOf(b, n)) return false;
+  return true;
+}
 
 }  // namespace
 
 bool Cse(ir::Function& f, const PassContext&) {
-  std::unordered_map<Key, ir::ValueId, KeyHash> seen;
-  seen.reserve(f.insts.size());
+  size_t cap = 16;
+  while (cap < 2 * f.insts.size()) cap *= 2;
+  std::vector<uint32_t> table(cap, 0);  // instruction id + 1, 0 = empty
   Forwarder fwd(f.insts.size());
   bool changed = false;
   for (size_t i = 0; i < f.insts.size(); ++i) {
@@ -57,23 +63,13 @@ bool Cse(ir::Function& f, const PassContext&) {
     if (in.dead) continue;
     fwd.Resolve(in);
     if (!ir::HasValue(in.op)) continue;
-    Key key;
-    key.op = uint8_t(in.op);
-    key.width = in.width;
-    key.nargs = uint32_t(in.args.size());
-    if (key.nargs <= 4) std::copy(in.args.begin(), in.args.end(), key.small.begin());
-    else key.more = in.args;
-    // add/mul/dot are commutative (min/max are not: min(-0, +0) is +0 but min(+0, -0) is -0, and a NaN
-    // operand returns the other one only in the second position)
-    if ((in.op == ir::Op::Add || in.op == ir::Op::Mul || in.op == ir::Op::Dot) && key.nargs == 2 && key.small[0] > key.small[1])
-      std::swap(key.small[0], key.small[1]);
-    if (in.op == ir::Op::Const) std::memcpy(key.bits.data(), in.f.data(), sizeof key.bits);
-    if (in.op == ir::Op::Swizzle) key.swz = in.swz;
-    key.param = in.param;
-    key.param2 = in.param2;
-    auto [it, inserted] = seen.emplace(std::move(key), ir::ValueId(i));
-    if (inserted) continue;
-    fwd.Replace(ir::ValueId(i), it->second);
+    size_t slot = size_t(Hash(in)) & (cap - 1);
+    while (table[slot] != 0 && !Same(f.insts[table[slot] - 1], in)) slot = (slot + 1) & (cap - 1);
+    if (table[slot] == 0) {
+      table[slot] = uint32_t(i + 1);
+      continue;
+    }
+    fwd.Replace(ir::ValueId(i), ir::ValueId(table[slot] - 1));
     in.dead = true;
     changed = true;
   }

@@ -97,6 +97,12 @@ void Preprocessor::ProcessFile(const std::string& path, const std::string& text,
     if (!active()) continue;
     t.loc.file = presumedFile_;
     t.loc.line = uint32_t(int(t.loc.physLine) + lineDelta_);
+    if (pending.empty() && macros_.empty() && !expansionOverflow_) {
+      // As flush() would do with it: nothing can expand, and the macros change only at a directive (which
+      // flushes first, and resets `parens`).
+      Emit(std::move(t));
+      continue;
+    }
     if (t.Is("(")) ++parens;
     else if (t.Is(")")) --parens;
     bool boundary = parens <= 0 && t.kind != TokenKind::Identifier;

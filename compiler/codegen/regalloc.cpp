@@ -4,13 +4,59 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <queue>
-#include <set>
 #include <tuple>
 
 #include "compiler/codegen/codegen.h"
 
 namespace hlslc::codegen {
+
+namespace {
+
+// A set of register numbers with std::set's ascending order, as bits: insert and erase are O(1), and finding the
+// next member scans a summary word per 4096 registers, then one word (a std::set allocated a node per insert).
+class RegSet {
+ public:
+  void Insert(int r) {
+    size_t w = size_t(r) >> 6;
+    if (w >= words_.size()) {
+      words_.resize(w + 1, 0);
+      summary_.resize((words_.size() + 63) >> 6, 0);
+    }
+    words_[w] |= uint64_t(1) << (r & 63);
+    summary_[w >> 6] |= uint64_t(1) << (w & 63);
+  }
+  void Erase(int r) {
+    size_t w = size_t(r) >> 6;
+    if (w >= words_.size()) return;
+    words_[w] &= ~(uint64_t(1) << (r & 63));
+    if (!words_[w]) summary_[w >> 6] &= ~(uint64_t(1) << (w & 63));
+  }
+  // The smallest member >= from, or -1.
+  int Next(int from) const {
+    size_t w = size_t(from) >> 6;
+    if (w >= words_.size()) return -1;
+    uint64_t bits = words_[w] & (~uint64_t(0) << (from & 63));
+    if (bits) return int(w * 64 + size_t(std::countr_zero(bits)));
+    // the next non-empty word after w, through the summary
+    size_t s = (w + 1) >> 6;
+    if (s >= summary_.size()) return -1;
+    uint64_t sum = (w + 1) & 63 ? summary_[s] & (~uint64_t(0) << ((w + 1) & 63)) : summary_[s];
+    while (!sum) {
+      if (++s >= summary_.size()) return -1;
+      sum = summary_[s];
+    }
+    size_t nw = s * 64 + size_t(std::countr_zero(sum));
+    return int(nw * 64 + size_t(std::countr_zero(words_[nw])));
+  }
+
+ private:
+  std::vector<uint64_t> words_, summary_;
+};
+
+}  // namespace
 
 void AllocateRegisters(Selection& sel) {
   const size_t n = sel.vregs.size();
@@ -58,12 +104,12 @@ void AllocateRegisters(Selection& sel) {
   };
   std::priority_queue<Busy, std::vector<Busy>, std::greater<Busy>> busy;
   std::vector<uint8_t> freeMask;             // per register: components free
-  std::set<int> anyFree, prefixFree[5];      // prefixFree[w]: components 0..w-1 free
+  RegSet anyFree, prefixFree[5];             // prefixFree[w]: components 0..w-1 free
   auto index = [&](int r, bool insert) {
     uint8_t m = freeMask[size_t(r)];
-    auto apply = [&](std::set<int>& set, bool in) {
-      if (insert && in) set.insert(r);
-      else if (!insert) set.erase(r);
+    auto apply = [&](RegSet& set, bool in) {
+      if (insert && in) set.Insert(r);
+      else if (!insert) set.Erase(r);
     };
     apply(anyFree, m != 0);
     for (int w = 1; w <= 4; ++w) apply(prefixFree[w], (m & ((1 << w) - 1)) == (1 << w) - 1);
@@ -107,9 +153,9 @@ void AllocateRegisters(Selection& sel) {
       maxReg = std::max(maxReg, r);
       continue;
     }
-    const std::set<int>& candidates = vr.vector ? prefixFree[std::clamp<int>(vr.width, 1, 4)] : anyFree;
+    const RegSet& candidates = vr.vector ? prefixFree[std::clamp<int>(vr.width, 1, 4)] : anyFree;
     int r = -1;
-    for (int c : candidates)
+    for (int c = candidates.Next(0); c >= 0; c = candidates.Next(c + 1))
       if (!clashesWithFixed(c, s, end[v], v)) {
         r = c;
         break;

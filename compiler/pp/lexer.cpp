@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cstring>
+#include <numeric>
 
 #include "compiler/pp/token.h"
 
@@ -48,11 +49,32 @@ size_t PunctLen(const std::string& text, size_t i) {
 std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diags) {
   // Remove backslash-newline first, remembering where physical lines start so locations stay physical.
   // One pass, writing into buffers sized once (the text can only shrink).
-  std::string text(src.size(), '\0');
+  std::string text;
   std::vector<uint32_t> lineOf(src.size() + 1), colOf(src.size() + 1);
   size_t n = 0;
   uint32_t line = 1, col = 1;
-  for (size_t i = 0; i < src.size(); ++i) {
+  const bool anySplice = std::memchr(src.data(), '\\', src.size()) != nullptr;
+  if (!anySplice) {
+    // No backslash, so no line splice: the text is the source, and the positions are filled a line at a time.
+    text = src;
+    n = src.size();
+    size_t pos = 0;
+    while (pos < n) {
+      const void* nl = std::memchr(src.data() + pos, '\n', n - pos);
+      size_t end = nl ? size_t(static_cast<const char*>(nl) - src.data()) + 1 : n;  // the '\n' is on its line
+      std::fill(lineOf.begin() + long(pos), lineOf.begin() + long(end), line);
+      std::iota(colOf.begin() + long(pos), colOf.begin() + long(end), 1u);
+      if (nl) {
+        ++line;
+        col = 1;
+      } else {
+        col = uint32_t(end - pos) + 1;
+      }
+      pos = end;
+    }
+  }
+  if (anySplice) text.assign(src.size(), '\0');
+  for (size_t i = 0; anySplice && i < src.size(); ++i) {
     if (src[i] == '\\' && (i + 1 < src.size()) && (src[i + 1] == '\n' || (src[i + 1] == '\r' && i + 2 < src.size() && src[i + 2] == '\n'))) {
       i += src[i + 1] == '\r' ? 2 : 1;
       ++line;

@@ -61,6 +61,12 @@ void Preprocessor::ProcessFile(const std::string& path, const std::string& text,
   int parens = 0;              // parenthesis depth of `pending`
   auto flush = [&] {
     if (pending.empty()) return;
+    if (macros_.empty() && !expansionOverflow_) {
+      // Nothing can expand (Expand would copy every token unchanged): move the run straight to the output.
+      for (Token& t : pending) Emit(std::move(t));
+      pending.clear();
+      return;
+    }
     std::vector<std::string> disabled;
     for (Token& t : Expand(pending, disabled, 0)) Emit(std::move(t));
     pending.clear();
@@ -91,6 +97,12 @@ void Preprocessor::ProcessFile(const std::string& path, const std::string& text,
     if (!active()) continue;
     t.loc.file = presumedFile_;
     t.loc.line = uint32_t(int(t.loc.physLine) + lineDelta_);
+    if (pending.empty() && macros_.empty() && !expansionOverflow_) {
+      // As flush() would do with it: nothing can expand, and the macros change only at a directive (which
+      // flushes first, and resets `parens`).
+      Emit(std::move(t));
+      continue;
+    }
     if (t.Is("(")) ++parens;
     else if (t.Is(")")) --parens;
     bool boundary = parens <= 0 && t.kind != TokenKind::Identifier;

@@ -38,7 +38,7 @@ constexpr const char* kUsage =
     "  --const NAME=SEM     bind a standard semantic (WORLDVIEWPROJECTION, VIEWPOSITION, ...)\n"
     "  --texture NAME=KIND  a 64x64 checker|normalmap|cube|constant texture, or FILE.png, for a sampler or texture\n"
     "                       parameter; NAME may be a sampler register (s0=checker) for bytecode without a constant table\n"
-    "  --probe X,Y          print the pixel as JSON: {\"x\": X, \"y\": Y, \"rgba\": [r, g, b, a]} (NaN and inf as \"nan\", \"inf\", \"-inf\")\n"
+    "  --probe X,Y          print the pixel as JSON: {\"x\":X,\"y\":Y,\"rgba\":[r,g,b,a]} (NaN and inf as \"nan\", \"inf\", \"-inf\")\n"
     "  --stats              print draw statistics as JSON (\"modeled\": what the render simulated)\n"
     "  --precision MODEL    the pixel shader's precision: fp32 (default) fp24 fp16 pp ref (docs/vm.md)\n"
     "  --math MODE          operation accuracy: exact (default) or d3d9 (the least the D3D9 docs allow)\n"
@@ -58,11 +58,13 @@ bool Numbers(const std::string& s, std::vector<float>& v) {
   return !v.empty();
 }
 
-// JSON has no NaN or infinity: they print as the strings "nan", "inf" and "-inf".
-std::string JsonNumber(float f) {
-  if (std::isnan(f)) return "\"nan\"";
-  if (std::isinf(f)) return f > 0 ? "\"inf\"" : "\"-inf\"";
-  return fmt::format("{}", f);
+// A probe's JSON (nlohmann-json with float numbers, so a value prints as the shortest text that reads back as
+// the same float). JSON has no NaN or infinity: they print as the strings "nan", "inf" and "-inf".
+using FloatJson = nlohmann::basic_json<nlohmann::ordered_map, std::vector, std::string, bool, std::int64_t, std::uint64_t, float>;
+FloatJson JsonNumber(float f) {
+  if (std::isnan(f)) return "nan";
+  if (std::isinf(f)) return f > 0 ? "inf" : "-inf";
+  return f;
 }
 
 // What the render simulated, for --stats: the precision of each stage, the math mode and the 0 * inf rule,
@@ -263,8 +265,11 @@ int Render(const std::vector<std::string>& args) {
   }
   for (auto [x, y] : probes) {
     const float* p = &r.target.rgba[(size_t(y) * size_t(r.target.width) + size_t(x)) * 4];
-    std::printf("{\"x\": %d, \"y\": %d, \"rgba\": [%s, %s, %s, %s]}\n", x, y, JsonNumber(p[0]).c_str(), JsonNumber(p[1]).c_str(),
-                JsonNumber(p[2]).c_str(), JsonNumber(p[3]).c_str());
+    FloatJson j;
+    j["x"] = x;
+    j["y"] = y;
+    j["rgba"] = {JsonNumber(p[0]), JsonNumber(p[1]), JsonNumber(p[2]), JsonNumber(p[3])};
+    std::printf("%s\n", j.dump().c_str());
   }
   if (stats) {
     nlohmann::ordered_json j;  // the keys in their documented order

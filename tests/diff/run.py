@@ -19,7 +19,7 @@ Once a bug is fixed its cases simply pass (the XFAIL count drops to 0): then rem
 
   python3 tests/diff/run.py --hlslc build/bin/hlslc [--only fold,opt] [--seed 9] [--cases 1.0] [-v]
 """
-import argparse, concurrent.futures, itertools, math, os, pathlib, random, re, struct, subprocess, sys, tempfile
+import json, argparse, concurrent.futures, itertools, math, os, pathlib, random, re, struct, subprocess, sys, tempfile
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parent.parent
@@ -222,10 +222,9 @@ class Hlslc:
             return None, p.stderr
         out = []
         for line in p.stdout.splitlines():
-            m = re.search(r'"rgba": \[([^\]]*)\]', line)
-            if m:
+            if line.startswith("{"):
                 # numbers, or the strings "nan", "inf", "-inf" (JSON has no literal for them)
-                out.append([f32(float(t.strip().strip('"'))) for t in m.group(1).split(",")])
+                out.append([f32(float(t)) for t in json.loads(line)["rgba"]])
         return out, p.stderr
 
 # ---------------------------------------------------------------------------------------------- comparing

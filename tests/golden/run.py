@@ -120,7 +120,7 @@ def cli_tests(hlslc, tmp, update, failures):
     obj = tmp / "ps.bin"
     r = run(hlslc, ["/T", "ps_2_0", "/E", "main", str(shader), "/Fo", str(obj)], ROOT)
     r = run(hlslc, ["render", "--ps", str(obj), "--quad", "--texture", "s=constant", "--probe", "0,0"], ROOT)
-    check("compiled bytecode as --ps", r[0] == 0 and '"rgba": [1, 1, 1, 1]' in r[1], r[1] + r[2])
+    check("compiled bytecode as --ps", r[0] == 0 and json.loads(r[1].splitlines()[0])["rgba"] == [1, 1, 1, 1], r[1] + r[2])
     r = run(hlslc, ["render", "samples/phong.toml", "--const", "vecLightDri=1,0,0,0"], ROOT)
     check("unknown parameter names itself", r[0] == 1 and "vecLightDri" in r[2], r[2])
     scene = tmp / "missing.toml"

@@ -47,8 +47,15 @@ find_library(TINYOBJ_LIBRARY tinyobjloader REQUIRED)
 target_include_directories(hlslc_scene PRIVATE ${TINYOBJ_INCLUDE_DIR})
 target_link_libraries(hlslc_scene PUBLIC hlslc_driver hlslc_vm PRIVATE PNG::PNG ${TINYOBJ_LIBRARY})
 
+# hlslc trade (compiler/trade): variants of a scene, their cost and their error against a reference render;
+# above the scene layer. The tool and a playground server link it.
+find_package(nlohmann_json REQUIRED)
+add_library(hlslc_trade STATIC trade/trade.cpp trade/plot.cpp trade/sweep.cpp)
+hlslc_headers(hlslc_trade compiler/trade)
+target_link_libraries(hlslc_trade PUBLIC hlslc_scene nlohmann_json::nlohmann_json)
+
 # The tool: the top layer. main.cpp compiles; cmd_*.cpp are the subcommands.
-add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp)
+add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp tool/cmd_trade.cpp)
 hlslc_headers(hlslc compiler/tool)
-target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene)
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_trade)
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

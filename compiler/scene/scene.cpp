@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <deque>
@@ -55,6 +56,8 @@ void ReadTable(Compiled& c) {
 // lists and constructors of them. The constant table carries no defaults, so the source is parsed for them.
 using Defaults = std::map<std::string, std::vector<float>>;
 
+using Defines = std::vector<std::pair<std::string, std::string>>;
+
 bool Flatten(const ast::Expr& e, std::vector<float>& out) {
   switch (e.kind) {
     case ast::ExprKind::IntLit: out.push_back(float(e.ival)); return true;
@@ -95,13 +98,14 @@ void CollectDefaults(const std::string& file, const std::string& source, Default
 }
 
 bool Compile(const std::string& file, const std::string& source, const std::string& profile, const std::string& entry,
-             Compiled& out, std::string& diagnostics, std::string& error) {
+             Compiled& out, std::string& diagnostics, std::string& error, const Defines& defines = {}) {
   SourceManager sm;
   DiagEngine diags(sm);
   driver::CompileOptions o;
   o.file = file;
   o.target = profile;
   o.entry = entry;
+  o.defines = defines;
   o.readFile = ReadFile;
   driver::CompileResult r = driver::Compile(source, o, sm, diags);
   diagnostics += diags.FormatAll(DiagFormat::Fxc, false);
@@ -121,7 +125,8 @@ bool Compile(const std::string& file, const std::string& source, const std::stri
   return true;
 }
 
-bool LoadShader(const ShaderSource& s, Compiled& out, Defaults& defaults, std::string& diagnostics, std::string& error) {
+bool LoadShader(const ShaderSource& s, Compiled& out, Defaults& defaults, std::string& diagnostics, std::string& error,
+                const Defines& defines) {
   auto data = ReadFile(s.file);
   if (!data) {
     error = fmt::format("cannot open '{}': {}", s.file, std::strerror(errno));
@@ -145,7 +150,7 @@ bool LoadShader(const ShaderSource& s, Compiled& out, Defaults& defaults, std::s
     return true;
   }
   CollectDefaults(s.file, *data, defaults);
-  return Compile(s.file, *data, s.profile, s.entry, out, diagnostics, error);
+  return Compile(s.file, *data, s.profile, s.entry, out, diagnostics, error, defines);
 }
 
 // Values of the standard semantics (FX Composer / DXSAS names).
@@ -478,6 +483,7 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
     o.file = sc.effect;
     o.target = "fx_2_0";
     o.readFile = ReadFile;
+    o.defines = sc.defines;
     driver::CompileResult r = driver::Compile(*src, o, sm, diags);
     out.diagnostics += diags.FormatAll(DiagFormat::Fxc, false);
     if (!r.ok) {
@@ -516,12 +522,12 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
       return false;
     }
   } else {
-    if (!LoadShader(sc.ps, ps, defaults, out.diagnostics, error)) return false;
+    if (!LoadShader(sc.ps, ps, defaults, out.diagnostics, error, sc.defines)) return false;
     if (sc.vs.file.empty()) {
       std::string src = PassThroughVS(ps.program);
       std::string profile = ps.program.version.major >= 3 ? "vs_3_0" : "vs_2_0";
       if (!Compile("<pass-through vertex shader>", src, profile, "main", vs, out.diagnostics, error)) return false;
-    } else if (!LoadShader(sc.vs, vs, defaults, out.diagnostics, error)) {
+    } else if (!LoadShader(sc.vs, vs, defaults, out.diagnostics, error, sc.defines)) {
       return false;
     }
   }
@@ -578,11 +584,41 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
     error = fmt::format("unknown mesh type '{}' (quad, sphere, plane, cube, torus, obj)", sc.meshKind);
     return false;
   }
+  out.vsTokens = vs.tokens;
+  out.psTokens = ps.tokens;
+  // The draw's wall time (hlslc trade): taken when RenderScene returns, that is after the draw.
+  struct DrawTimer {
+    double& seconds;
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    ~DrawTimer() { seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
+  } timer{out.drawSeconds};
   out.target.Resize(sc.width, sc.height, sc.clear);
   return vm::Draw(mesh, vb, pb, quad ? vm::Cull::None : sc.cull, out.target, out.stats, error);
 }
 
 }  // namespace
+
+Scene WithVariant(const Scene& sc, const Variant& v) {
+  Scene s = sc;
+  if (!v.ps.file.empty()) {
+    s.effect.clear();
+    s.technique.clear();
+    s.vs = v.vs;
+    s.ps = v.ps;
+  } else if (!v.effect.empty()) {
+    s.effect = v.effect;
+    s.technique = v.technique;
+    s.vs = s.ps = {};
+  } else if (!v.technique.empty()) {
+    s.technique = v.technique;
+  }
+  s.defines.insert(s.defines.end(), v.defines.begin(), v.defines.end());
+  if (v.precision) s.numerics.precision = *v.precision;
+  if (v.math) s.numerics.math = *v.math;
+  s.variants.clear();
+  s.reference.clear();
+  return s;
+}
 
 bool Render(const Scene& sc, RenderResult& out, std::string& error) {
   if (RenderScene(sc, out, error)) return true;

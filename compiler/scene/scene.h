@@ -57,16 +57,30 @@ struct TextureDesc {
   std::string name;        // a texture parameter (texture ColorMap) or a sampler (sampler2D s)
   std::string where;       // "scene.toml(12)" for messages; empty on the command line
   std::string file;        // PNG (resolved against the scene's directory by LoadScene)
-  std::string procedural;  // checker | normalmap | cube | constant
+  std::string procedural;  // checker | normalmap | cube | constant | normalize_cube | pow_lut
   int width = 256, height = 256;
   int squares = 8;         // checker squares / bumps per side
   float bumpiness = 0.5f;
+  float exponent = 16;     // pow_lut: texel (u, v) = u^exponent
   std::array<float, 4> colorA{1, 1, 1, 1}, colorB{0.1f, 0.1f, 0.1f, 1};
   // sampler state overrides (else the effect's sampler_state, else linear filtering with wrap)
   std::string minFilter, magFilter, mipFilter, addressU, addressV;
 };
 
 bool MakeTexture(const TextureDesc& d, vm::Texture& t, std::string& error);
+
+// One variant of a scene for `hlslc trade` ([[variants]] tables): what it changes of the scene's shaders and
+// numeric model. Unset fields keep the scene's.
+struct Variant {
+  std::string name;
+  std::string where;        // "scene.toml(12)" for messages
+  std::string effect;       // another .fx (resolved against the scene's directory), else the scene's
+  std::string technique;    // a technique of the effect
+  ShaderSource vs, ps;      // [variants.vs] / [variants.ps]: shaders instead of the effect
+  std::vector<std::pair<std::string, std::string>> defines;  // /D NAME=VALUE for every compile of the variant
+  std::optional<vm::Precision> precision;
+  std::optional<vm::MathMode> math;
+};
 
 struct Scene {
   std::string effect, technique;  // .fx and technique, or:
@@ -85,6 +99,9 @@ struct Scene {
   std::vector<TextureDesc> textures;
   vm::Numerics numerics;  // precision model and operation accuracy (keys `precision`, `math`)
   std::string baseDir;  // the scene file's directory ("" for "scene.toml": the working directory)
+  std::vector<std::pair<std::string, std::string>> defines;  // /D for every compile (a variant's defines)
+  std::vector<Variant> variants;  // [[variants]] (hlslc trade)
+  std::string reference;          // the variant errors are measured against (`reference = "name"`; else the first)
 };
 
 // Loads and checks a scene file. Errors are complete messages: "scene.toml(12): error: 'size' must be ...".
@@ -94,9 +111,14 @@ struct RenderResult {
   vm::Target target;
   vm::DrawStats stats;
   std::string diagnostics;  // compiler output (warnings)
+  std::vector<uint32_t> vsTokens, psTokens;  // the bytecode that was drawn (slot counts for hlslc trade)
+  double drawSeconds = 0;   // wall time of the draw alone (no compile, no texture set-up)
 };
 
 bool Render(const Scene& scene, RenderResult& out, std::string& error);
+
+// The scene with `v` applied: its effect/technique or shaders, defines, precision and math.
+Scene WithVariant(const Scene& scene, const Variant& v);
 
 // The image files of a render: `path` (oC0) and, for each extra render target the pixel shader wrote,
 // path.oC1.png ... (same extension). PNG: 8-bit RGB; .pfm: float RGB.

@@ -7,6 +7,8 @@
 #define TOML_EXCEPTIONS 0
 #include <toml++/toml.h>
 
+#include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <initializer_list>
 #include <span>
@@ -181,12 +183,12 @@ bool LoadTexture(Loader& L, const std::string& name, const toml::node& v, const 
   if (!tt) return L.Fail(v.source(), fmt::format("[textures.{}] must be a table", name));
   const std::string table = "textures." + name;
   if (!L.Keys(*tt, table, {"file", "procedural", "size", "squares", "bumpiness", "color_a", "color_b", "min_filter",
-                           "mag_filter", "mip_filter", "address_u", "address_v"}))
+                           "mag_filter", "mip_filter", "address_u", "address_v", "exponent"}))
     return false;
   d.name = name;
   d.where = L.Where(v.source());
   if (!L.String(*tt, "file", d.file) ||
-      !L.Enum(*tt, "procedural", d.procedural, {"checker", "normalmap", "cube", "constant"}))
+      !L.Enum(*tt, "procedural", d.procedural, {"checker", "normalmap", "cube", "constant", "normalize_cube", "pow_lut"}))
     return false;
   if (!d.file.empty() && !d.procedural.empty())
     return L.Fail(v.source(), fmt::format("[{}] has both 'file' and 'procedural'", table));
@@ -198,13 +200,95 @@ bool LoadTexture(Loader& L, const std::string& name, const toml::node& v, const 
   d.width = size[0];
   d.height = size[1];
   if (!L.Int(*tt, "squares", d.squares, 1, 4096) || !L.Number(*tt, "bumpiness", d.bumpiness, false) ||
-      !L.Numbers(*tt, "color_a", d.colorA, "[r, g, b, a]") || !L.Numbers(*tt, "color_b", d.colorB, "[r, g, b, a]"))
+      !L.Numbers(*tt, "color_a", d.colorA, "[r, g, b, a]") || !L.Numbers(*tt, "color_b", d.colorB, "[r, g, b, a]") ||
+      !L.Number(*tt, "exponent", d.exponent, false))
     return false;
+  if (tt->get("exponent") && (d.procedural != "pow_lut" || d.exponent < 0 || d.exponent > 4096))
+    return L.Fail(tt->get("exponent")->source(), d.procedural != "pow_lut"
+                                                     ? std::string("'exponent' is a key of procedural = \"pow_lut\" only")
+                                                     : std::string("'exponent' must be a number from 0 to 4096"));
   for (auto [key, out] : {std::pair{"min_filter", &d.minFilter}, {"mag_filter", &d.magFilter}})
     if (!L.Enum(*tt, key, *out, {"point", "linear"})) return false;
   if (!L.Enum(*tt, "mip_filter", d.mipFilter, {"point", "linear", "none"})) return false;
   for (auto [key, out] : {std::pair{"address_u", &d.addressU}, {"address_v", &d.addressV}})
     if (!L.Enum(*tt, key, *out, {"wrap", "clamp", "mirror"})) return false;
+  return true;
+}
+
+// A [[variants]] table of hlslc trade: name, effect, technique, [vs]/[ps], defines, precision, math.
+bool LoadVariant(Loader& L, const toml::node& v, const std::string& baseDir, Variant& out) {
+  const toml::table* vt = v.as_table();
+  if (!vt) return L.Fail(v.source(), "'variants' must be an array of tables ([[variants]])");
+  if (!L.Keys(*vt, "[variants]", {"name", "effect", "technique", "vs", "ps", "defines", "precision", "math"})) return false;
+  out.where = L.Where(v.source());
+  if (!L.String(*vt, "name", out.name) || !L.String(*vt, "effect", out.effect) || !L.String(*vt, "technique", out.technique))
+    return false;
+  if (out.name.empty()) return L.Fail(v.source(), "a [[variants]] table needs a 'name'");
+  if (!out.effect.empty()) out.effect = ResolvePath(baseDir, out.effect);
+  bool ok = true;
+  for (const char* stage : {"vs", "ps"}) {
+    const toml::table* st = L.Table(*vt, stage, ok);
+    if (!ok) return false;
+    if (!st) continue;
+    ShaderSource& s = std::string(stage) == "vs" ? out.vs : out.ps;
+    if (!L.Keys(*st, fmt::format("variants.{}", stage), {"file", "entry", "profile"}) || !L.String(*st, "file", s.file) ||
+        !L.String(*st, "entry", s.entry) || !L.String(*st, "profile", s.profile))
+      return false;
+    if (s.file.empty()) return L.Fail(vt->get(stage)->source(), fmt::format("[variants.{}] needs 'file'", stage));
+    s.file = ResolvePath(baseDir, s.file);
+    if (s.entry.empty()) s.entry = "main";
+    if (s.profile.empty()) s.profile = std::string(stage) == "vs" ? "vs_2_0" : "ps_2_0";
+  }
+  if (!out.vs.file.empty() && out.ps.file.empty())
+    return L.Fail(vt->get("vs")->source(), fmt::format("variant '{}' has a [vs] but no [ps]", out.name));
+  if (!out.ps.file.empty() && (!out.effect.empty() || !out.technique.empty()))
+    return L.Fail(vt->get("ps")->source(), fmt::format("variant '{}' names both an effect/technique and [vs]/[ps] shaders", out.name));
+  if (const toml::table* dt = L.Table(*vt, "defines", ok)) {
+    for (auto&& [k, d] : *dt) {
+      std::string name(k.str()), value;
+      bool identifier = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0]));
+      for (char c : name) identifier = identifier && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+      if (!identifier) return L.Fail(k.source(), fmt::format("define '{}' is not an identifier", name));
+      if (auto str = d.value_exact<std::string>()) value = *str;
+      else if (auto i = d.value_exact<int64_t>()) value = std::to_string(*i);
+      else if (auto f = d.value_exact<double>(); f && std::isfinite(*f)) value = fmt::format("{}", *f);
+      else if (auto b = d.value_exact<bool>()) value = *b ? "1" : "0";
+      else return L.Fail(d.source(), fmt::format("define '{}' must be a string, a number or a boolean", name));
+      out.defines.push_back({name, value});
+    }
+  }
+  if (!ok) return false;
+  std::string text;
+  if (!L.String(*vt, "precision", text)) return false;
+  if (vt->get("precision") && !(out.precision = vm::ParsePrecision(text)))
+    return L.Fail(vt->get("precision")->source(),
+                  fmt::format("'precision' must be one of \"fp32\", \"fp24\", \"fp16\", \"pp\", \"ref\" (got \"{}\")", text));
+  text.clear();
+  if (!L.String(*vt, "math", text)) return false;
+  if (vt->get("math") && !(out.math = vm::ParseMathMode(text)))
+    return L.Fail(vt->get("math")->source(), fmt::format("'math' must be one of \"exact\", \"d3d9\" (got \"{}\")", text));
+  return true;
+}
+
+bool LoadVariants(Loader& L, const toml::table& t, Scene& sc) {
+  if (const toml::node* n = t.get("variants")) {
+    const toml::array* a = n->as_array();
+    if (!a) return L.Fail(n->source(), "'variants' must be an array of tables ([[variants]])");
+    for (const toml::node& v : *a) {
+      Variant var;
+      if (!LoadVariant(L, v, sc.baseDir, var)) return false;
+      for (const Variant& other : sc.variants)
+        if (other.name == var.name)
+          return L.Fail(v.source(), fmt::format("variant name '{}' is used twice (first at {})", var.name, other.where));
+      sc.variants.push_back(var);
+    }
+  }
+  if (!L.String(t, "reference", sc.reference)) return false;
+  if (!sc.reference.empty()) {
+    bool found = false;
+    for (const Variant& v : sc.variants) found = found || v.name == sc.reference;
+    if (!found) return L.Fail(t.get("reference")->source(), fmt::format("'reference' names no variant ('{}')", sc.reference));
+  }
   return true;
 }
 
@@ -280,7 +364,8 @@ bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
   // A scene path without a directory component ("toon.toml") leaves baseDir empty: paths stay relative to the
   // working directory, never to "/".
   sc.baseDir = std::filesystem::path(path).parent_path().string();
-  if (!L.Keys(t, "", {"effect", "technique", "vs", "ps", "size", "clear", "mesh", "camera", "params", "cull", "quad", "textures"}))
+  if (!L.Keys(t, "", {"effect", "technique", "vs", "ps", "size", "clear", "mesh", "camera", "params", "cull", "quad", "textures",
+                  "variants", "reference"}))
     return false;
   if (!L.String(t, "effect", sc.effect) || !L.String(t, "technique", sc.technique) || !L.Bool(t, "quad", sc.quad))
     return false;
@@ -357,6 +442,7 @@ bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
     }
   }
   if (!ok) return false;
+  if (!LoadVariants(L, t, sc)) return false;
   if (sc.effect.empty() && sc.ps.file.empty()) {
     error = fmt::format("{}: error: the scene names neither an effect nor a pixel shader ([ps] file = ...)", path);
     return false;

@@ -1,5 +1,5 @@
 // Textures for scenes: PNG files (libpng), procedural checker boards, normal maps from a height function,
-// a direction-coloured cube map; box-filtered mip chains.
+// a direction-coloured cube map, a normalisation cube map, a pow lookup; box-filtered mip chains.
 #include <fmt/format.h>
 #include <png.h>
 
@@ -78,7 +78,7 @@ bool MakeTexture(const TextureDesc& d, vm::Texture& t, std::string& error) {
   }
   t.width = w;
   t.height = h;
-  t.faces = d.procedural == "cube" ? 6 : 1;
+  t.faces = d.procedural == "cube" || d.procedural == "normalize_cube" ? 6 : 1;
   std::vector<float> level(size_t(t.faces) * size_t(w) * size_t(h) * 4);
   for (int f = 0; f < t.faces; ++f)
     for (int y = 0; y < h; ++y)
@@ -95,7 +95,7 @@ bool MakeTexture(const TextureDesc& d, vm::Texture& t, std::string& error) {
           float dhv = 0.5f * k * std::sin(k * u) * std::cos(k * v) * d.bumpiness / float(d.squares);
           float nx = -dhu, ny = -dhv, nz = 1, l = std::sqrt(nx * nx + ny * ny + nz * nz);
           c = {nx / l * 0.5f + 0.5f, ny / l * 0.5f + 0.5f, nz / l * 0.5f + 0.5f, 1};
-        } else if (d.procedural == "cube") {
+        } else if (d.procedural == "cube" || d.procedural == "normalize_cube") {
           // colour = |direction| of the texel: faces +X/-X red, +Y/-Y green, +Z/-Z blue dominate
           float s = u * 2 - 1, tt = v * 2 - 1;
           float dir[3];
@@ -108,11 +108,19 @@ bool MakeTexture(const TextureDesc& d, vm::Texture& t, std::string& error) {
             default: dir[0] = -s, dir[1] = -tt, dir[2] = -1; break;
           }
           float l = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
-          c = {std::fabs(dir[0]) / l, std::fabs(dir[1]) / l, std::fabs(dir[2]) / l, 1};
+          if (d.procedural == "cube")
+            c = {std::fabs(dir[0]) / l, std::fabs(dir[1]) / l, std::fabs(dir[2]) / l, 1};
+          else  // the unit vector of the texel's direction, encoded n * 0.5 + 0.5 (the DX7/DX8 normalisation cube map)
+            c = {dir[0] / l * 0.5f + 0.5f, dir[1] / l * 0.5f + 0.5f, dir[2] / l * 0.5f + 0.5f, 1};
+        } else if (d.procedural == "pow_lut") {
+          // a specular lookup: u^exponent in every channel, for the u of the texel centre (v is ignored)
+          float p = std::pow(u, d.exponent);
+          c = {p, p, p, 1};
         } else if (d.procedural == "constant") {
           c = d.colorA;
         } else {
-          error = fmt::format("unknown procedural texture '{}' (checker, normalmap, cube, constant)", d.procedural);
+          error = fmt::format("unknown procedural texture '{}' (checker, normalmap, cube, constant, normalize_cube, pow_lut)",
+                              d.procedural);
           return false;
         }
         for (int k = 0; k < 4; ++k) level[((size_t(f) * size_t(h) + size_t(y)) * size_t(w) + size_t(x)) * 4 + size_t(k)] = c[size_t(k)];

@@ -215,6 +215,26 @@ bool LoadTexture(Loader& L, const std::string& name, const toml::node& v, const 
   return true;
 }
 
+// `defines` (top level and in [[variants]]): NAME = "value" | number | boolean, as /D NAME=value.
+bool LoadDefines(Loader& L, const toml::table& t, std::vector<std::pair<std::string, std::string>>& out) {
+  bool ok = true;
+  if (const toml::table* dt = L.Table(t, "defines", ok)) {
+    for (auto&& [k, d] : *dt) {
+      std::string name(k.str()), value;
+      bool identifier = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0]));
+      for (char c : name) identifier = identifier && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+      if (!identifier) return L.Fail(k.source(), fmt::format("define '{}' is not an identifier", name));
+      if (auto str = d.value_exact<std::string>()) value = *str;
+      else if (auto i = d.value_exact<int64_t>()) value = std::to_string(*i);
+      else if (auto f = d.value_exact<double>(); f && std::isfinite(*f)) value = fmt::format("{}", *f);
+      else if (auto b = d.value_exact<bool>()) value = *b ? "1" : "0";
+      else return L.Fail(d.source(), fmt::format("define '{}' must be a string, a number or a boolean", name));
+      out.push_back({name, value});
+    }
+  }
+  return ok;
+}
+
 // A [[variants]] table of hlslc trade: name, effect, technique, [vs]/[ps], defines, precision, math.
 bool LoadVariant(Loader& L, const toml::node& v, const std::string& baseDir, Variant& out) {
   const toml::table* vt = v.as_table();
@@ -243,21 +263,7 @@ bool LoadVariant(Loader& L, const toml::node& v, const std::string& baseDir, Var
     return L.Fail(vt->get("vs")->source(), fmt::format("variant '{}' has a [vs] but no [ps]", out.name));
   if (!out.ps.file.empty() && (!out.effect.empty() || !out.technique.empty()))
     return L.Fail(vt->get("ps")->source(), fmt::format("variant '{}' names both an effect/technique and [vs]/[ps] shaders", out.name));
-  if (const toml::table* dt = L.Table(*vt, "defines", ok)) {
-    for (auto&& [k, d] : *dt) {
-      std::string name(k.str()), value;
-      bool identifier = !name.empty() && !std::isdigit(static_cast<unsigned char>(name[0]));
-      for (char c : name) identifier = identifier && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
-      if (!identifier) return L.Fail(k.source(), fmt::format("define '{}' is not an identifier", name));
-      if (auto str = d.value_exact<std::string>()) value = *str;
-      else if (auto i = d.value_exact<int64_t>()) value = std::to_string(*i);
-      else if (auto f = d.value_exact<double>(); f && std::isfinite(*f)) value = fmt::format("{}", *f);
-      else if (auto b = d.value_exact<bool>()) value = *b ? "1" : "0";
-      else return L.Fail(d.source(), fmt::format("define '{}' must be a string, a number or a boolean", name));
-      out.defines.push_back({name, value});
-    }
-  }
-  if (!ok) return false;
+  if (!LoadDefines(L, *vt, out.defines)) return false;
   std::string text;
   if (!L.String(*vt, "precision", text)) return false;
   if (vt->get("precision") && !(out.precision = vm::ParsePrecision(text)))
@@ -283,7 +289,7 @@ bool LoadVariants(Loader& L, const toml::table& t, Scene& sc) {
       sc.variants.push_back(var);
     }
   }
-  if (!L.String(t, "reference", sc.reference)) return false;
+  if (!L.String(t, "reference", sc.reference) || !LoadDefines(L, t, sc.defines)) return false;
   if (!sc.reference.empty()) {
     bool found = false;
     for (const Variant& v : sc.variants) found = found || v.name == sc.reference;
@@ -365,7 +371,7 @@ bool LoadScene(const std::string& path, Scene& sc, std::string& error) {
   // working directory, never to "/".
   sc.baseDir = std::filesystem::path(path).parent_path().string();
   if (!L.Keys(t, "", {"effect", "technique", "vs", "ps", "size", "clear", "mesh", "camera", "params", "cull", "quad", "textures",
-                  "variants", "reference"}))
+                  "variants", "reference", "defines"}))
     return false;
   if (!L.String(t, "effect", sc.effect) || !L.String(t, "technique", sc.technique) || !L.Bool(t, "quad", sc.quad))
     return false;

@@ -71,8 +71,8 @@ struct Axis {
 void LogRange(double mn, double mx, Axis& a) {
   if (!(mn > 0)) mn = 1e-9;
   if (!(mx >= mn)) mx = mn;
-  a.lo = std::pow(10, std::floor(std::log10(mn) * 10 - 0.5) / 10);
-  a.hi = std::pow(10, std::ceil(std::log10(mx) * 10 + 0.5) / 10);
+  a.lo = std::pow(10, std::floor(std::log10(mn) * 10 - 1.5) / 10);
+  a.hi = std::pow(10, std::ceil(std::log10(mx) * 10 + 1.5) / 10);
   if (a.hi / a.lo < 2) {
     a.lo /= 1.25;
     a.hi *= 1.25;
@@ -162,13 +162,31 @@ std::string PlotSvg(const Report& report) {
     }
   s += fmt::format("<polyline points=\"{}\" fill=\"none\" stroke=\"#d62728\" stroke-width=\"1.5\" stroke-dasharray=\"5,3\"/>\n",
                    points);
-  for (size_t k = 0; k < order.size(); ++k) {
-    const VariantResult& v = report.variants[order[k]];
-    double px = x.Map(v.timeRatio), py = yOf(v.error.meanAbs);
-    s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"{}\" stroke=\"#1f77b4\" stroke-width=\"1.5\"/>\n",
-                     px, py, front[order[k]] ? "#1f77b4" : "white");
-    s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\">{}</text>\n", px + 6, py + (k % 2 ? 12 : -5),
-                     Escape(v.name));
+  // Marks: the front last (filled, on top); variants at nearly the same spot (labels that would overlap) share one label, a
+  // name per line.
+  struct Spot {
+    double x, y;
+    std::vector<std::string> names;
+  };
+  std::vector<Spot> spots;
+  for (int pass = 0; pass < 2; ++pass)
+    for (size_t i : order) {
+      if (front[i] != (pass == 1)) continue;
+      const VariantResult& v = report.variants[i];
+      double px = x.Map(v.timeRatio), py = yOf(v.error.meanAbs);
+      s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"{}\" stroke=\"#1f77b4\" stroke-width=\"1.5\"/>\n",
+                       px, py, front[i] ? "#1f77b4" : "white");
+      auto near = std::find_if(spots.begin(), spots.end(),
+                               [&](const Spot& sp) { return std::fabs(sp.x - px) < 40 && std::fabs(sp.y - py) < 9; });
+      if (near == spots.end()) spots.push_back({px, py, {v.name}});
+      else near->names.push_back(v.name);
+    }
+  for (const Spot& sp : spots) {
+    double top = sp.y - 4 - 11.0 * double(sp.names.size() - 1) / 2;
+    top = std::clamp(top, double(kTop) + 8, double(kH - kBottom) - 11.0 * double(sp.names.size()));
+    for (size_t k = 0; k < sp.names.size(); ++k)
+      s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\">{}</text>\n", sp.x + 7, top + 11.0 * double(k) + 4,
+                       Escape(sp.names[k]));
   }
   s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\">filled: the Pareto front</text>\n", kW - kRight + 10, kTop + 10);
   s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\">(no variant is both</text>\n", kW - kRight + 10, kTop + 26);

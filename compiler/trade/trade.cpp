@@ -309,8 +309,8 @@ std::string FormatTable(const Report& report) {
     nameW = std::max(nameW, v.name.size());
     profW = std::max(profW, v.vsProfile.size() + 1 + v.psProfile.size());
   }
-  std::string s = fmt::format("{}: {} variants at {}x{}; reference: {} at precision ref; frame time: median of {} draws\n",
-                              report.scene, report.variants.size(), report.width, report.height, report.reference,
+  std::string s = fmt::format("{}: {} variant{} at {}x{}; reference: {} at precision ref; frame time: median of {} draws\n",
+                              report.scene, report.variants.size(), report.variants.size() == 1 ? "" : "s", report.width, report.height, report.reference,
                               report.repeats);
   s += fmt::format("{:<{}}  {:<{}}  {:>5} {:>3} {:>3} {:>3}  {:>8} {:>6}  {:>9} {:>9} {:>7} {:>10}\n", "variant", nameW,
                    "profiles", profW, "slots", "vs", "ps", "tex", "frame_ms", "ratio", "max_err", "mean_err", "psnr_db",

@@ -57,5 +57,6 @@ target_link_libraries(hlslc_trade PUBLIC hlslc_scene nlohmann_json::nlohmann_jso
 # The tool: the top layer. main.cpp compiles; cmd_*.cpp are the subcommands.
 add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp tool/cmd_trade.cpp)
 hlslc_headers(hlslc compiler/tool)
-target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_trade)
+find_package(nlohmann_json 3 REQUIRED)  # render --stats JSON
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_trade nlohmann_json::nlohmann_json)
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

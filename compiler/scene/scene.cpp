@@ -593,7 +593,7 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
     ~DrawTimer() { seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
   } timer{out.drawSeconds};
   out.target.Resize(sc.width, sc.height, sc.clear);
-  return vm::Draw(mesh, vb, pb, quad ? vm::Cull::None : sc.cull, out.target, out.stats, error);
+  return vm::Draw(mesh, vb, pb, quad ? vm::Cull::None : sc.cull, out.target, out.stats, error, sc.numerics);
 }
 
 }  // namespace

@@ -30,3 +30,10 @@ target_link_libraries(hlslc_scene_bench PRIVATE hlslc_scene)
 target_compile_definitions(hlslc_scene_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(hlslc_scaling_bench bench/scaling_bench.cpp)
 target_link_libraries(hlslc_scaling_bench PRIVATE hlslc_driver)
+
+# hlslc trade (compiler/trade): metrics, variants, output forms, and the stability cases at the extremes.
+add_executable(hlslc_trade_tests unit/main.cpp trade/test_trade.cpp trade/test_stability.cpp)
+target_link_libraries(hlslc_trade_tests PRIVATE hlslc_trade Catch2::Catch2)
+target_compile_definitions(hlslc_trade_tests PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME trade COMMAND hlslc_trade_tests)
+add_test(NAME trade_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trade/run.py --hlslc $<TARGET_FILE:hlslc>)

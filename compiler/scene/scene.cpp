@@ -157,6 +157,7 @@ bool LoadShader(const ShaderSource& s, Compiled& out, Defaults& defaults, std::s
 std::optional<std::vector<float>> SemanticValue(const std::string& semantic, const Scene& sc) {
   std::string s = Upper(semantic);
   Mat4 world = Identity();
+  for (size_t k = 0; k < 3; ++k) world[3][k] = sc.worldOffset[k];  // row-vector convention: translation in row 3
   Mat4 view = LookAtRH(sc.eye, sc.target, sc.up);
   Mat4 proj = PerspectiveFovRH(sc.fovDegrees * 3.14159265f / 180, float(sc.width) / float(sc.height), sc.zNear, sc.zFar);
   if (s == "VIEWPOSITION" || s == "CAMERAPOSITION") return std::vector<float>{sc.eye[0], sc.eye[1], sc.eye[2], 1};

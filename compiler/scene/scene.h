@@ -101,6 +101,7 @@ struct Scene {
   std::string baseDir;  // the scene file's directory ("" for "scene.toml": the working directory)
   std::vector<std::pair<std::string, std::string>> defines;  // /D for every compile (a variant's defines)
   std::vector<Variant> variants;  // [[variants]] (hlslc trade)
+  std::array<float, 3> worldOffset{0, 0, 0};  // the WORLD semantic translates by this (hlslc trade's world_offset)
   std::string reference;          // the variant errors are measured against (`reference = "name"`; else the first)
 };
 

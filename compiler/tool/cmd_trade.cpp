@@ -31,11 +31,12 @@ constexpr const char* kUsage =
     "  --precisions LIST    run every variant without a precision of its own at each of fp32,fp24,fp16,pp,ref\n"
     "  --variant NAME       only this variant (repeatable); with --sweep: the variant swept (default the reference)\n"
     "  --size WxH           the image size (default the scene's)\n"
-    "  --sweep NAME=LO..HI[:log]  vary one knob: world_scale, camera_distance, light_angle (degrees), or a\n"
-    "                       parameter name (e.g. SpecularPower=1..1000:log); each precision against ref per step\n"
+    "  --sweep NAME=LO..HI[:log]  vary one knob: world_scale, world_offset, camera_distance, light_angle\n"
+    "                       (degrees), or a parameter name (SpecularPower=1..1000:log); each precision\n"
+    "                       against ref at every step (table, JSON, --plot)\n"
     "  --steps N            sweep steps (default 9)\n"
     "  --light NAME         the parameter light_angle turns (default vecLightDir)\n"
-    "  --threshold X        the sweep's 'error grows' level (default 1/255)\n"
+    "  --threshold X        the sweep's 'error grows' level (default 2/255: more than one 8-bit step)\n"
     "  --help               this text\n"
     "Keys, metrics and the colour scale: docs/accuracy.md (Trade-offs).\n";
 

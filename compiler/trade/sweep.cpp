@@ -71,6 +71,19 @@ bool ApplyKnob(scene::Scene& sc, const std::string& name, double value, const st
     sc.zFar *= v;
     return true;
   }
+  if (name == "world_offset") {
+    // The object and the camera moved together to (d, d, d): the picture stays, world coordinates grow.
+    if (!std::isfinite(v)) {
+      error = fmt::format("world_offset must be finite (got {})", value);
+      return false;
+    }
+    for (size_t k = 0; k < 3; ++k) {
+      sc.worldOffset[k] += v;
+      sc.eye[k] += v;
+      sc.target[k] += v;
+    }
+    return true;
+  }
   if (name == "camera_distance") {
     V3 d = Sub(sc.eye, sc.target);
     double len = Length(d);
@@ -101,7 +114,7 @@ bool ApplyKnob(scene::Scene& sc, const std::string& name, double value, const st
   }
   // A scene parameter: every value set (added when the scene does not bind it, e.g. one with a default value).
   if (name.empty() || !(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) {
-    error = fmt::format("unknown sweep knob '{}' (world_scale, camera_distance, light_angle, or a parameter name)", name);
+    error = fmt::format("unknown sweep knob '{}' (world_scale, world_offset, camera_distance, light_angle, or a parameter name)", name);
     return false;
   }
   auto it = std::find_if(sc.params.begin(), sc.params.end(), [&](const scene::Param& p) { return p.name == name; });
@@ -195,16 +208,23 @@ bool Sweep(const SweepRequest& req, SweepReport& report, std::string& error) {
       if (req.progress) req.progress(++done, total);
     }
   }
+  bool any = false;
+  for (const auto& row : report.cells)
+    for (const SweepCell& c : row) any = any || c.ok;
+  if (!any) {  // nothing rendered: a scene or knob error rather than an extreme
+    error = report.cells[0][0].failure;
+    return false;
+  }
   for (size_t p = 0; p < report.precisions.size(); ++p) {
-    std::optional<double> over, nonfinite;
+    std::vector<double> over, nonfinite;
     for (size_t i = 0; i < report.values.size(); ++i) {
       const SweepCell& c = report.cells[i][p];
       if (!c.ok) continue;
-      if (!over && c.error.maxAbs >= req.threshold) over = report.values[i];
-      if (!nonfinite && c.error.nonfinitePixels > 0) nonfinite = report.values[i];
+      if (c.error.maxAbs >= req.threshold) over.push_back(report.values[i]);
+      if (c.error.nonfinitePixels > 0) nonfinite.push_back(report.values[i]);
     }
-    report.firstOver.push_back(over);
-    report.firstNonfinite.push_back(nonfinite);
+    report.over.push_back(over);
+    report.nonfinite.push_back(nonfinite);
   }
   return true;
 }
@@ -241,8 +261,8 @@ nlohmann::json ToJson(const SweepReport& r) {
   nlohmann::json summary;
   for (size_t p = 0; p < r.precisions.size(); ++p) {
     nlohmann::json s;
-    s["error_reaches_threshold_at"] = r.firstOver[p] ? nlohmann::json(*r.firstOver[p]) : nlohmann::json(nullptr);
-    s["nonfinite_at"] = r.firstNonfinite[p] ? nlohmann::json(*r.firstNonfinite[p]) : nlohmann::json(nullptr);
+    s["error_over_threshold_at"] = r.over[p];
+    s["nonfinite_at"] = r.nonfinite[p];
     summary[std::string(vm::PrecisionName(r.precisions[p]))] = s;
   }
   o["summary"] = summary;
@@ -266,9 +286,14 @@ std::string FormatTable(const SweepReport& r) {
   }
   for (size_t p = 0; p < r.precisions.size(); ++p) {
     s += fmt::format("{}: ", vm::PrecisionName(r.precisions[p]));
-    s += r.firstOver[p] ? fmt::format("error reaches {:.4g} at {} = {:.4g}", r.threshold, r.name, *r.firstOver[p])
-                        : fmt::format("error stays under {:.4g}", r.threshold);
-    s += r.firstNonfinite[p] ? fmt::format("; NaN/inf from {} = {:.4g}", r.name, *r.firstNonfinite[p]) : "; no NaN/inf";
+    auto list = [](const std::vector<double>& v) {
+      std::string t;
+      for (double x : v) t += fmt::format("{}{:.4g}", t.empty() ? "" : ", ", x);
+      return t;
+    };
+    s += r.over[p].empty() ? fmt::format("error under {:.4g} at every step", r.threshold)
+                           : fmt::format("error at or over {:.4g} at {} = {}", r.threshold, r.name, list(r.over[p]));
+    s += r.nonfinite[p].empty() ? "; no NaN/inf" : fmt::format("; NaN/inf at {} = {}", r.name, list(r.nonfinite[p]));
     s += "\n";
   }
   for (size_t i = 0; i < r.values.size(); ++i)

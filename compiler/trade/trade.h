@@ -82,7 +82,9 @@ bool Heatmaps(const Report& report, const std::string& dir, std::vector<std::pai
 std::array<float, 3> HeatColour(float error);
 
 // --sweep NAME=LO..HI[:log]: one scene knob over a range, each precision model against ref at every step.
-// Knobs: world_scale (the whole scene scaled: mesh, camera, near/far), camera_distance (eye distance from the
+// Knobs: world_scale (the whole scene scaled: mesh, camera, near/far), world_offset (the object, through the
+// WORLD semantic, and the camera moved together to (d, d, d): the same picture at large world coordinates),
+// camera_distance (eye distance from the
 // target), light_angle (degrees between the light and the direction to the camera, turned about the camera's up
 // axis; 90 is grazing at the centre of the view; the light parameter is Sweep::light), or the name of a scene
 // parameter ([params]) whose every value is set.
@@ -95,7 +97,8 @@ struct SweepRequest {
   std::string variant;                    // default: the scene's reference variant
   std::string light = "vecLightDir";      // the parameter light_angle sets
   std::vector<vm::Precision> precisions;  // default fp32, fp24, fp16, pp
-  double threshold = 1.0 / 255;           // "the error grows": max abs error at or over this
+  double threshold = 2.0 / 255;           // "the error grows": max abs error at or over this (the golden-image
+                                          // tolerance: more than one 8-bit step)
   std::optional<std::array<int, 2>> size;
   Progress progress;
 };
@@ -113,8 +116,8 @@ struct SweepReport {
   std::vector<double> values;
   std::vector<vm::Precision> precisions;
   std::vector<std::vector<SweepCell>> cells;  // [value][precision]
-  // Per precision: the first value where the max error reaches the threshold / where NaN or inf appear.
-  std::vector<std::optional<double>> firstOver, firstNonfinite;
+  // Per precision: the values where the max error reaches the threshold / where NaN or inf appear.
+  std::vector<std::vector<double>> over, nonfinite;
 };
 
 bool ParseSweep(const std::string& spec, SweepRequest& req, std::string& error);  // NAME=LO..HI[:log]

@@ -142,25 +142,26 @@ class Machine {
 
  private:
   enum class Rounding : uint8_t { None, Fp24, Fp16, Pp };
-  template <class T, bool kZ> ExecStatus RunT();
+  template <class T, bool kZ, bool kRound> ExecStatus RunT();
   template <class T> VecT<T>& R(File f, int index);
   template <class T> VecT<T> Fetch(const XSrc& s);
-  template <class T> void Write(const XDst& d, const VecT<T>& v, uint32_t mask);
+  template <class T, bool kRound> void Write(const XDst& d, const VecT<T>& v, uint32_t mask);
   template <class T> void RoundInputs();
+  template <class T> [[gnu::noinline]] void RoundWritten(VecT<T>& r, uint8_t writeMask, uint32_t mask);
   template <class T>
   void Sample(const XInst& in, const VecT<T>& coord, int sampler, VecT<T>& out, int mode, const VecT<T>* ddx, const VecT<T>* ddy);
 
   const Program& p_;
-  Numerics numerics_;
-  Precision effective_ = Precision::Fp32;
-  Rounding rounding_ = Rounding::None;
-  bool doubleEngine_ = false;
-  std::vector<VecD> regsD_;
   const Constants* constants_ = nullptr;
   const std::array<SamplerState, 16>* samplers_ = nullptr;
   std::vector<Vec> regs_;
   std::array<int, 20> base_{};
   float fixedRange_ = 0;  // ps_1_x fixed-point range (0 = floating point)
+  Numerics numerics_;
+  Precision effective_ = Precision::Fp32;
+  Rounding rounding_ = Rounding::None;
+  bool doubleEngine_ = false;
+  std::vector<VecD> regsD_;
 };
 
 }  // namespace hlslc::vm

@@ -184,9 +184,13 @@ std::string PlotSvg(const Report& report) {
   for (const Spot& sp : spots) {
     double top = sp.y - 4 - 11.0 * double(sp.names.size() - 1) / 2;
     top = std::clamp(top, double(kTop) + 8, double(kH - kBottom) - 11.0 * double(sp.names.size()));
+    size_t longest = 0;
+    for (const std::string& n : sp.names) longest = std::max(longest, n.size());
+    // A label that would run past the plot's right edge goes on the left of its mark (about 5.5 px a character).
+    const bool left = sp.x + 7 + 5.5 * double(longest) > double(kW - kRight);
     for (size_t k = 0; k < sp.names.size(); ++k)
-      s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\">{}</text>\n", sp.x + 7, top + 11.0 * double(k) + 4,
-                       Escape(sp.names[k]));
+      s += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\"{}>{}</text>\n", left ? sp.x - 7 : sp.x + 7,
+                       top + 11.0 * double(k) + 4, left ? " text-anchor=\"end\"" : "", Escape(sp.names[k]));
   }
   s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\">filled: the Pareto front</text>\n", kW - kRight + 10, kTop + 10);
   s += fmt::format("<text x=\"{}\" y=\"{}\" font-size=\"11\">(no variant is both</text>\n", kW - kRight + 10, kTop + 26);

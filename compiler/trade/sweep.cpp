@@ -146,11 +146,15 @@ bool Sweep(const SweepRequest& req, SweepReport& report, std::string& error) {
   if (!sc.variants.empty()) variant = sc.variants.front();
   if (!want.empty()) {
     auto it = std::find_if(sc.variants.begin(), sc.variants.end(), [&](const scene::Variant& v) { return v.name == want; });
-    if (it == sc.variants.end()) {
+    if (it != sc.variants.end()) {
+      variant = *it;
+    } else if (!sc.effect.empty() && !req.variant.empty()) {  // a technique of the effect
+      variant = {};
+      variant.name = variant.technique = want;
+    } else {
       error = fmt::format("error: the scene has no variant '{}'", want);
       return false;
     }
-    variant = *it;
   }
   report = {};
   report.scene = req.scenePath;
@@ -272,11 +276,12 @@ nlohmann::json ToJson(const SweepReport& r) {
 std::string FormatTable(const SweepReport& r) {
   std::string s = fmt::format("{}: {} sweep of {} ({} steps{}); max abs error against ref, '!' marks NaN/inf pixels\n",
                               r.scene, r.name, r.variant, r.values.size(), r.log ? ", log" : "");
-  s += fmt::format("{:>12}", r.name.size() > 12 ? r.name.substr(0, 12) : r.name);
+  const size_t w = std::max<size_t>(12, r.name.size());
+  s += fmt::format("{:>{}}", r.name, w);
   for (vm::Precision p : r.precisions) s += fmt::format(" {:>11}", vm::PrecisionName(p));
   s += "\n";
   for (size_t i = 0; i < r.values.size(); ++i) {
-    s += fmt::format("{:>12.4g}", r.values[i]);
+    s += fmt::format("{:>{}.4g}", r.values[i], w);
     for (size_t p = 0; p < r.precisions.size(); ++p) {
       const SweepCell& c = r.cells[i][p];
       std::string cell = !c.ok ? "failed" : fmt::format("{:.3e}{}", c.error.maxAbs, c.error.nonfinitePixels ? "!" : " ");

@@ -94,7 +94,7 @@ struct SweepRequest {
   double lo = 0, hi = 1;
   bool log = false;
   int steps = 9;                          // 2..200
-  std::string variant;                    // default: the scene's reference variant
+  std::string variant;                    // a [[variants]] name or a technique; default: the reference variant
   std::string light = "vecLightDir";      // the parameter light_angle sets
   std::vector<vm::Precision> precisions;  // default fp32, fp24, fp16, pp
   double threshold = 2.0 / 255;           // "the error grows": max abs error at or over this (the golden-image

@@ -50,6 +50,12 @@ bool ParseSweep(const std::string& spec, SweepRequest& req, std::string& error) 
 }
 
 bool ApplyKnob(scene::Scene& sc, const std::string& name, double value, const std::string& light, std::string& error) {
+  // The geometric knobs stay within 1e30 (and world_scale above 1e-30), so the scene's floats stay finite.
+  const bool geometric = name == "world_scale" || name == "world_offset" || name == "camera_distance";
+  if (geometric && !(std::fabs(value) <= 1e30 && (name != "world_scale" || value >= 1e-30))) {
+    error = fmt::format("{} must be within {}1e30 (got {})", name, name == "world_scale" ? "1e-30 .. " : "+-", value);
+    return false;
+  }
   const float v = float(value);
   if (name == "world_scale") {
     if (!(v > 0) || !std::isfinite(v)) {

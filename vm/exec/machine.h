@@ -127,7 +127,8 @@ class Machine {
   Precision EffectivePrecision() const { return effective_; }
   // Per-lane registers of the current batch.
   Vec& Reg(File f, int index);
-  // The double registers of the double engine (fp24, ref): after Run, the results before narrowing to float.
+  // The double registers of the double engine (fp24, ref): after Run, the results before narrowing to float
+  // (ref: unrounded). Read-only in effect: Run starts by widening Reg into them, so set inputs through Reg.
   // Under the float engine they are not used (all zero).
   VecD& RegD(File f, int index);
   void SetConstants(const Constants* c) { constants_ = c; }
@@ -147,6 +148,7 @@ class Machine {
   template <class T> VecT<T> Fetch(const XSrc& s);
   template <class T, bool kRound> void Write(const XDst& d, const VecT<T>& v, uint32_t mask);
   template <class T> void RoundInputs();
+  template <class T> void WriteLanes(const XDst& d, const VecT<T>& v, uint32_t mask, VecT<T>& r);
   template <class T> [[gnu::noinline]] void RoundWritten(VecT<T>& r, uint8_t writeMask, uint32_t mask);
   template <class T>
   void Sample(const XInst& in, const VecT<T>& coord, int sampler, VecT<T>& out, int mode, const VecT<T>* ddx, const VecT<T>* ddy);

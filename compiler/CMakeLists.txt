@@ -1,7 +1,9 @@
 # One library per stage; the links below are the layering.
-add_library(hlslc_support STATIC support/diag.cpp support/files.cpp)
+find_package(nlohmann_json REQUIRED)
+add_library(hlslc_support STATIC support/diag.cpp support/sarif.cpp support/files.cpp support/progress.cpp)
 hlslc_headers(hlslc_support compiler/support)
-target_link_libraries(hlslc_support PUBLIC fmt::fmt)
+target_link_libraries(hlslc_support PUBLIC fmt::fmt PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(hlslc_support PRIVATE HLSLC_VERSION="${PROJECT_VERSION}")
 
 add_library(hlslc_pp STATIC pp/lexer.cpp pp/preprocessor.cpp)
 hlslc_headers(hlslc_pp compiler/pp)
@@ -30,7 +32,7 @@ target_link_libraries(hlslc_codegen PUBLIC hlslc_ir hlslc_profiles)
 
 add_library(hlslc_driver STATIC driver/driver.cpp driver/options.cpp driver/fit.cpp)
 hlslc_headers(hlslc_driver compiler/driver)
-target_link_libraries(hlslc_driver PUBLIC hlslc_sema hlslc_opt hlslc_codegen)
+target_link_libraries(hlslc_driver PUBLIC hlslc_sema hlslc_opt hlslc_codegen PRIVATE nlohmann_json::nlohmann_json)
 
 # The scene layer (compiler/scene): above both the compiler driver (it compiles .fx sources) and the VM (it
 # draws with vm/raster). Nothing below it includes it; only the tool and the tests link it. vm/ never includes
@@ -54,9 +56,16 @@ add_library(hlslc_trade STATIC trade/trade.cpp trade/plot.cpp trade/sweep.cpp)
 hlslc_headers(hlslc_trade compiler/trade)
 target_link_libraries(hlslc_trade PUBLIC hlslc_scene nlohmann_json::nlohmann_json)
 
+# Reflection (compiler/reflect, docs/reflection.md): parameters, techniques and constant tables as data and JSON.
+add_library(hlslc_reflect STATIC reflect/source.cpp reflect/bytecode.cpp reflect/json.cpp)
+hlslc_headers(hlslc_reflect compiler/reflect)
+target_link_libraries(hlslc_reflect PUBLIC hlslc_driver hlslc_isa nlohmann_json::nlohmann_json)
+
 # The tool: the top layer. main.cpp compiles; cmd_*.cpp are the subcommands.
-add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp tool/cmd_trade.cpp)
+add_executable(hlslc tool/main.cpp tool/compile_job.cpp tool/cmd_batch.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp
+               tool/cmd_render.cpp tool/cmd_reflect.cpp tool/cmd_trade.cpp)
 hlslc_headers(hlslc compiler/tool)
-find_package(nlohmann_json 3 REQUIRED)  # render --stats JSON
-target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_trade nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED)
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_reflect hlslc_trade Threads::Threads
+                      nlohmann_json::nlohmann_json)
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

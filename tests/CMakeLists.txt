@@ -4,9 +4,9 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_executable(hlslc_unit_tests unit/main.cpp unit/test_pp.cpp unit/test_parse.cpp unit/test_passes.cpp
                unit/test_isa.cpp unit/test_compile.cpp unit/test_vm.cpp unit/test_profiles.cpp unit/test_raster.cpp
                unit/test_fold.cpp unit/test_scaling.cpp
-               unit/test_scene.cpp unit/test_vm_numeric.cpp unit/test_limits.cpp unit/test_load.cpp
+               unit/test_scene.cpp unit/test_vm_numeric.cpp unit/test_limits.cpp unit/test_load.cpp unit/test_reflect.cpp
                unit/test_precision.cpp)
-target_link_libraries(hlslc_unit_tests PRIVATE hlslc_driver hlslc_scene Catch2::Catch2)
+target_link_libraries(hlslc_unit_tests PRIVATE hlslc_driver hlslc_scene hlslc_reflect Catch2::Catch2)
 target_compile_definitions(hlslc_unit_tests PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME unit COMMAND hlslc_unit_tests)
 
@@ -38,3 +38,14 @@ target_link_libraries(hlslc_trade_tests PRIVATE hlslc_trade Catch2::Catch2)
 target_compile_definitions(hlslc_trade_tests PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME trade COMMAND hlslc_trade_tests)
 add_test(NAME trade_cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/trade/run.py --hlslc $<TARGET_FILE:hlslc>)
+add_test(NAME reflect COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/reflect/run.py --hlslc $<TARGET_FILE:hlslc>)
+# The install and the CMake package: a consumer project builds with find_package(hlslc) + hlslc_add_shaders.
+find_program(HLSLC_NINJA NAMES ninja ninja-build)
+if(HLSLC_NINJA)
+  add_test(NAME package COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/package/run.py
+           --build ${PROJECT_BINARY_DIR} --cmake ${CMAKE_COMMAND} --ninja ${HLSLC_NINJA} --cxx ${CMAKE_CXX_COMPILER})
+endif()
+# Build integration on the command line: SARIF, depfiles, batch compiles and their progress line.
+add_test(NAME cli-build COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/build_integration.py
+         --hlslc $<TARGET_FILE:hlslc>)
+target_sources(hlslc_unit_tests PRIVATE unit/test_progress.cpp)

@@ -18,6 +18,7 @@ const char* HelpText() {
        hlslc disasm <file.bin>
        hlslc reflect <file.fx|file.hlsl|shader.bin> [/E entry /T profile] [-o file.json]
        hlslc batch <jobs.txt> [-j N] [--keep-going]   many compiles in one process (one command line a line)
+       hlslc trade <scene.toml> [--json] [--plot trade.svg] [--heatmaps DIR] [--sweep NAME=LO..HI[:log]]
 
 Options (prefix '/' or '-'; values glued or separate: /Tps_2_0 or /T ps_2_0):
   /T <profile>      target: vs_1_1 vs_2_0 vs_2_a vs_2_x vs_2_sw vs_3_0 vs_3_sw ps_1_1 ps_1_2 ps_1_3 ps_1_4

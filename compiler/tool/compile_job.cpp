@@ -120,7 +120,7 @@ JobOutput CompileJob(const std::vector<std::string>& rawArgs, const JobEnv& env)
     return o;
   }
   if (cl.version) {
-    o.out = "hlslc 0.1.0 (Direct3D 9 HLSL: vs_1_1-vs_3_sw, ps_1_1-ps_3_sw, fx_2_0; fit, render, asm, disasm, reflect, batch)\n";
+    o.out = "hlslc 0.1.0 (Direct3D 9 HLSL: vs_1_1-vs_3_sw, ps_1_1-ps_3_sw, fx_2_0; fit, render, asm, disasm, reflect, batch, trade)\n";
     return o;
   }
   for (const std::string& e : cl.errors) o.err += fmt::format("hlslc: error: {}\n", e);

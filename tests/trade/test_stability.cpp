@@ -11,7 +11,6 @@
 #include "compiler/trade/trade.h"
 
 #include <fmt/format.h>
-#include <memory>
 
 using namespace hlslc;
 
@@ -213,7 +212,8 @@ TEST_CASE("stability: the eye at the surface: vertices with w near 0 and triangl
   // The clipped picture is the same picture in every precision up to the pixel shader's rounding.
   for (size_t i = 0; i < r.values.size(); ++i) CHECK(r.cells[i][0].error.maxAbs <= 1e-5);
   scene::Scene sc = Load(scene);
-  REQUIRE(trade::ApplyKnob(sc, "camera_distance", 1.0, "", *std::make_unique<std::string>()));
+  std::string err;
+  REQUIRE(trade::ApplyKnob(sc, "camera_distance", 1.0, "", err));
   scene::RenderResult at = Draw(sc, vm::Precision::Fp32);
   CHECK(at.stats.clipped > 0);
   CHECK(at.stats.pixels > 0);

@@ -49,16 +49,23 @@ find_library(TINYOBJ_LIBRARY tinyobjloader REQUIRED)
 target_include_directories(hlslc_scene PRIVATE ${TINYOBJ_INCLUDE_DIR})
 target_link_libraries(hlslc_scene PUBLIC hlslc_driver hlslc_vm PRIVATE PNG::PNG ${TINYOBJ_LIBRARY})
 
-# Reflection (compiler/reflect, docs/reflection.md): parameters, techniques and constant tables as data and JSON.
+# hlslc trade (compiler/trade): variants of a scene, their cost and their error against a reference render;
+# above the scene layer. The tool and a playground server link it.
 find_package(nlohmann_json REQUIRED)
+add_library(hlslc_trade STATIC trade/trade.cpp trade/plot.cpp trade/sweep.cpp)
+hlslc_headers(hlslc_trade compiler/trade)
+target_link_libraries(hlslc_trade PUBLIC hlslc_scene nlohmann_json::nlohmann_json)
+
+# Reflection (compiler/reflect, docs/reflection.md): parameters, techniques and constant tables as data and JSON.
 add_library(hlslc_reflect STATIC reflect/source.cpp reflect/bytecode.cpp reflect/json.cpp)
 hlslc_headers(hlslc_reflect compiler/reflect)
 target_link_libraries(hlslc_reflect PUBLIC hlslc_driver hlslc_isa nlohmann_json::nlohmann_json)
 
 # The tool: the top layer. main.cpp compiles; cmd_*.cpp are the subcommands.
 add_executable(hlslc tool/main.cpp tool/compile_job.cpp tool/cmd_batch.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp
-               tool/cmd_render.cpp tool/cmd_reflect.cpp)
+               tool/cmd_render.cpp tool/cmd_reflect.cpp tool/cmd_trade.cpp)
 hlslc_headers(hlslc compiler/tool)
 find_package(Threads REQUIRED)
-target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_reflect Threads::Threads nlohmann_json::nlohmann_json)
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_reflect hlslc_trade Threads::Threads
+                      nlohmann_json::nlohmann_json)
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -47,8 +47,26 @@ find_library(TINYOBJ_LIBRARY tinyobjloader REQUIRED)
 target_include_directories(hlslc_scene PRIVATE ${TINYOBJ_INCLUDE_DIR})
 target_link_libraries(hlslc_scene PUBLIC hlslc_driver hlslc_vm PRIVATE PNG::PNG ${TINYOBJ_LIBRARY})
 
+# The playground (compiler/serve, hlslc serve): HTTP with Debian's cpp-httplib (a shared library; its pkg-config
+# file carries the feature macros the library was built with), JSON with nlohmann-json. The page
+# (compiler/serve/page) is embedded at build time by embed.cmake: no network and no files at run time.
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+set(HLSLC_PAGE_FILES serve/page/index.html serve/page/app.js serve/page/style.css)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/serve_assets.cpp
+                   COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/serve_assets.cpp
+                           -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/serve/page -P ${CMAKE_CURRENT_SOURCE_DIR}/serve/embed.cmake
+                   DEPENDS serve/embed.cmake ${HLSLC_PAGE_FILES}
+                   COMMENT "Embedding the playground page")
+add_library(hlslc_serve STATIC serve/server.cpp serve/api.cpp serve/controls.cpp ${CMAKE_CURRENT_BINARY_DIR}/serve_assets.cpp)
+hlslc_headers(hlslc_serve compiler/serve)
+target_link_libraries(hlslc_serve PUBLIC hlslc_driver hlslc_scene
+                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
+
 # The tool: the top layer. main.cpp compiles; cmd_*.cpp are the subcommands.
-add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp)
+add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp tool/cmd_serve.cpp)
 hlslc_headers(hlslc compiler/tool)
-target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene)
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_serve)
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

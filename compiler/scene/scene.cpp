@@ -77,11 +77,11 @@ bool Flatten(const ast::Expr& e, std::vector<float>& out) {
   }
 }
 
-void CollectDefaults(const std::string& file, const std::string& source, Defaults& out) {
+void CollectDefaults(const std::string& file, const std::string& source, const FileReader& read, Defaults& out) {
   SourceManager sm;
   DiagEngine diags(sm);
   PreprocessOptions ppo;
-  ppo.readFile = ReadFile;
+  ppo.readFile = read;
   Preprocessor pp(sm, diags, ppo);
   std::vector<Token> tokens = pp.Run(file, source);
   if (diags.HasErrors()) return;
@@ -95,14 +95,14 @@ void CollectDefaults(const std::string& file, const std::string& source, Default
 }
 
 bool Compile(const std::string& file, const std::string& source, const std::string& profile, const std::string& entry,
-             Compiled& out, std::string& diagnostics, std::string& error) {
+             const FileReader& read, Compiled& out, std::string& diagnostics, std::string& error) {
   SourceManager sm;
   DiagEngine diags(sm);
   driver::CompileOptions o;
   o.file = file;
   o.target = profile;
   o.entry = entry;
-  o.readFile = ReadFile;
+  o.readFile = read;
   driver::CompileResult r = driver::Compile(source, o, sm, diags);
   diagnostics += diags.FormatAll(DiagFormat::Fxc, false);
   if (!r.ok || r.shaders.empty()) {
@@ -121,8 +121,9 @@ bool Compile(const std::string& file, const std::string& source, const std::stri
   return true;
 }
 
-bool LoadShader(const ShaderSource& s, Compiled& out, Defaults& defaults, std::string& diagnostics, std::string& error) {
-  auto data = ReadFile(s.file);
+bool LoadShader(const ShaderSource& s, const FileReader& read, Compiled& out, Defaults& defaults, std::string& diagnostics,
+                std::string& error) {
+  auto data = read(s.file);
   if (!data) {
     error = fmt::format("cannot open '{}': {}", s.file, std::strerror(errno));
     return false;
@@ -144,8 +145,8 @@ bool LoadShader(const ShaderSource& s, Compiled& out, Defaults& defaults, std::s
     ReadTable(out);
     return true;
   }
-  CollectDefaults(s.file, *data, defaults);
-  return Compile(s.file, *data, s.profile, s.entry, out, diagnostics, error);
+  CollectDefaults(s.file, *data, read, defaults);
+  return Compile(s.file, *data, s.profile, s.entry, read, out, diagnostics, error);
 }
 
 // Values of the standard semantics (FX Composer / DXSAS names).
@@ -466,8 +467,9 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
   std::vector<driver::CompileResult::SamplerInfo> effectSamplers;
   std::deque<vm::Texture> textures;
   Defaults defaults;
+  const FileReader read = sc.readFile ? sc.readFile : FileReader(ReadFile);
   if (!sc.effect.empty()) {
-    auto src = ReadFile(sc.effect);
+    auto src = read(sc.effect);
     if (!src) {
       error = fmt::format("cannot open '{}': {}", sc.effect, std::strerror(errno));
       return false;
@@ -477,14 +479,14 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
     driver::CompileOptions o;
     o.file = sc.effect;
     o.target = "fx_2_0";
-    o.readFile = ReadFile;
+    o.readFile = read;
     driver::CompileResult r = driver::Compile(*src, o, sm, diags);
     out.diagnostics += diags.FormatAll(DiagFormat::Fxc, false);
     if (!r.ok) {
       error = fmt::format("cannot compile '{}'", sc.effect);
       return false;
     }
-    CollectDefaults(sc.effect, *src, defaults);
+    CollectDefaults(sc.effect, *src, read, defaults);
     effectSamplers = r.samplers;
     // Parameters with a standard semantic bind themselves unless the scene names them.
     for (const auto& [name, semantic] : r.parameterSemantics) {
@@ -516,12 +518,12 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
       return false;
     }
   } else {
-    if (!LoadShader(sc.ps, ps, defaults, out.diagnostics, error)) return false;
+    if (!LoadShader(sc.ps, read, ps, defaults, out.diagnostics, error)) return false;
     if (sc.vs.file.empty()) {
       std::string src = PassThroughVS(ps.program);
       std::string profile = ps.program.version.major >= 3 ? "vs_3_0" : "vs_2_0";
-      if (!Compile("<pass-through vertex shader>", src, profile, "main", vs, out.diagnostics, error)) return false;
-    } else if (!LoadShader(sc.vs, vs, defaults, out.diagnostics, error)) {
+      if (!Compile("<pass-through vertex shader>", src, profile, "main", read, vs, out.diagnostics, error)) return false;
+    } else if (!LoadShader(sc.vs, read, vs, defaults, out.diagnostics, error)) {
       return false;
     }
   }
@@ -536,7 +538,7 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
     if (!IsRegisterName(p.name) && std::find(known.begin(), known.end(), p.name) == known.end()) {
       bool semanticOnly = false;
       for (const Param& q : sc.params) semanticOnly = semanticOnly || q.name == p.name;
-      if (!semanticOnly) continue;  // automatic bindings of parameters the compiled code does not use
+      if (!semanticOnly || !sc.strictNames) continue;  // automatic bindings of parameters the code does not use
       error = Located(p.where, fmt::format("parameter '{}' is not a parameter of the shaders (they have: {})", p.name,
                                            known.empty() ? std::string("none") : fmt::format("{}", fmt::join(known, ", "))));
       return false;
@@ -553,7 +555,7 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
     const TextureDesc& td = sc.textures[i];
     bool effectName = false;
     for (const auto& s : effectSamplers) effectName = effectName || s.name == td.name || s.texture == td.name;
-    if (effectName) continue;  // a sampler of the effect that the compiled code does not read
+    if (effectName || !sc.strictNames) continue;  // a sampler of the effect that the compiled code does not read
     if (IsRegisterName(td.name, "s")) {
       error = Located(td.where, fmt::format("texture '{}': neither shader declares sampler {}", td.name, td.name));
     } else if (!ps.hasTable || !vs.hasTable) {

@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -68,6 +69,9 @@ struct TextureDesc {
 
 bool MakeTexture(const TextureDesc& d, vm::Texture& t, std::string& error);
 
+// Reads a source file (the effect, a shader, an #include) by path; nullopt when it cannot (errno says why).
+using FileReader = std::function<std::optional<std::string>(const std::string& path)>;
+
 struct Scene {
   std::string effect, technique;  // .fx and technique, or:
   ShaderSource vs, ps;
@@ -85,6 +89,12 @@ struct Scene {
   std::vector<TextureDesc> textures;
   vm::Numerics numerics;  // precision model and operation accuracy (keys `precision`, `math`)
   std::string baseDir;  // the scene file's directory ("" for "scene.toml": the working directory)
+  // Where the effect, shader sources and their #includes come from; empty: the file system. The playground
+  // (hlslc serve) serves the source from memory and refuses every other path.
+  FileReader readFile;
+  // A parameter or texture the scene names that the shaders do not have is an error (a misspelt name would
+  // otherwise pass silently); false ignores it (the playground sends a value for every control, used or not).
+  bool strictNames = true;
 };
 
 // Loads and checks a scene file. Errors are complete messages: "scene.toml(12): error: 'size' must be ...".

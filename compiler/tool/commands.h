@@ -10,6 +10,7 @@ int Disasm(const std::vector<std::string>& args);  // cmd_asm.cpp
 int Asm(const std::vector<std::string>& args);     // cmd_asm.cpp
 int Fit(const std::vector<std::string>& args);     // cmd_fit.cpp
 int Render(const std::vector<std::string>& args);  // cmd_render.cpp
+int Serve(const std::vector<std::string>& args);   // cmd_serve.cpp
 
 std::string Bytes(const std::vector<uint32_t>& tokens);  // tokens as little-endian bytes
 

@@ -68,6 +68,7 @@ int main(int argc, char** argv) {
   if (!args.empty() && args[0] == "render") return tool::Render({args.begin() + 1, args.end()});
   if (!args.empty() && args[0] == "asm") return tool::Asm({args.begin() + 1, args.end()});
   if (!args.empty() && args[0] == "fit") return tool::Fit({args.begin() + 1, args.end()});
+  if (!args.empty() && args[0] == "serve") return tool::Serve({args.begin() + 1, args.end()});
   driver::CommandLine cl = driver::ParseCommandLine(args);
   bool color = cl.color == "always" || (cl.color == "auto" && isatty(2) && !std::getenv("NO_COLOR"));
   if (cl.color == "always" && std::getenv("NO_COLOR")) color = false;

@@ -30,3 +30,10 @@ target_link_libraries(hlslc_scene_bench PRIVATE hlslc_scene)
 target_compile_definitions(hlslc_scene_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(hlslc_scaling_bench bench/scaling_bench.cpp)
 target_link_libraries(hlslc_scaling_bench PRIVATE hlslc_driver)
+
+# The playground (hlslc serve): the JSON endpoints over HTTP (fast, no browser), and the page driven in headless
+# Chromium with puppeteer-core (tests/serve/run_browser.py; exit 77 = skipped when chromium, node or npm is missing).
+add_test(NAME serve COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/serve/api.py --hlslc $<TARGET_FILE:hlslc>)
+add_test(NAME serve_browser COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/serve/run_browser.py
+         --hlslc $<TARGET_FILE:hlslc> --work ${CMAKE_CURRENT_BINARY_DIR}/serve_browser)
+set_tests_properties(serve_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -2,15 +2,19 @@
 // everything else comes from the JSON endpoints (/api/compile, /api/fit, /api/render, /api/trade).
 'use strict';
 
-const DEFAULT_SOURCE = `// hlslc playground: edit the effect; the listing, the fit table and the render follow as you type.
-// Parameters with a semantic are bound by the scene; the others get controls from their annotations.
+const DEFAULT_SOURCE = `// Edit the effect: the listing, the fit table and the render follow.
+// Parameters with a semantic are bound by the scene; the others get
+// controls from their annotations (UIName, UIWidget, UIMin, UIMax).
 float4x4 matWorldViewProj : WORLDVIEWPROJECTION;
 float4x4 matWorld : WORLD;
 float4 vecEye : VIEWPOSITION;
 
-float4 vecLightDir < string UIName = "Light direction"; > = { -0.45, 0.55, 0.70, 0 };
-float4 DiffuseColor < string UIName = "Diffuse colour"; string UIWidget = "color"; > = { 0.9, 0.25, 0.1, 1 };
-float4 AmbientColor < string UIName = "Ambient colour"; string UIWidget = "color"; > = { 0.08, 0.04, 0.04, 1 };
+float4 vecLightDir < string UIName = "Light direction"; >
+    = { -0.45, 0.55, 0.70, 0 };
+float4 DiffuseColor < string UIName = "Diffuse colour";
+                      string UIWidget = "color"; > = { 0.9, 0.25, 0.1, 1 };
+float4 AmbientColor < string UIName = "Ambient colour";
+                      string UIWidget = "color"; > = { 0.08, 0.04, 0.04, 1 };
 float SpecularPower < string UIName = "Shininess"; string UIWidget = "slider";
                       float UIMin = 1; float UIMax = 64; float UIStep = 1; > = 16;
 
@@ -33,7 +37,8 @@ VS_OUTPUT VS(float4 Pos : POSITION, float3 Normal : NORMAL)
     return Out;
 }
 
-float4 PS(float3 Light : TEXCOORD0, float3 Norm : TEXCOORD1, float3 View : TEXCOORD2) : COLOR
+float4 PS(float3 Light : TEXCOORD0, float3 Norm : TEXCOORD1,
+          float3 View : TEXCOORD2) : COLOR
 {
     float3 N = normalize(Norm);
     float3 L = normalize(Light);
@@ -266,6 +271,7 @@ function fillSelect(select, items, keep) {
   }
   if (items.some((it) => it.value === current)) select.value = current;
   else if (keep !== undefined && items.some((it) => it.value === keep)) select.value = keep;
+  else if (items.length) select.value = items[0].value;
 }
 
 async function compile() {
@@ -290,7 +296,7 @@ async function compile() {
     }
     state.techniques = json.techniques || [];
     const techs = state.techniques.map((t) => ({ value: t, label: t }));
-    techs.push({ value: '', label: '(the entry on a quad)' });
+    techs.push({ value: '-', label: '(the entry on a quad)' });
     fillSelect(ui.technique, techs);
     if (json.controls) updateControls(json.controls);
   }
@@ -394,7 +400,7 @@ function renderRequest() {
     mesh: ui.mesh.value, params: {},
   };
   for (const c of state.controls) req.params[c.name] = state.values[c.name];
-  if (ui.technique.value) {
+  if (ui.technique.value && ui.technique.value !== '-') {
     req.technique = ui.technique.value;
   } else {
     const p = ui.profile.value;
@@ -422,7 +428,9 @@ async function render() {
     ui.renderInfo.textContent = `${json.width}x${json.height}, ${json.precision}/${json.math}, ${s.pixels} pixels, ${s.instructions} instructions`;
     state.times.render = json.ms;
   } else {
-    ui.renderError.textContent = json.error || `HTTP ${status}`;
+    // The first compiler error says more than "cannot compile".
+    const first = (json.diagnostics || '').split('\n').find((l) => l.includes(': error X'));
+    ui.renderError.textContent = (json.error || `HTTP ${status}`) + (first ? '\n' + first : '');
   }
   showStatus();
 }

@@ -3,6 +3,20 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
+# The playground's browser test (tests/serve, ctest serve_browser) drives Debian's chromium with puppeteer-core,
+# which `npm ci` installs from the npm registry: chromium, and node + npm when missing.
+BROWSER_PKGS="chromium"
+command -v node >/dev/null && command -v npm >/dev/null || BROWSER_PKGS="$BROWSER_PKGS nodejs npm"
+missing=""
+for p in $BROWSER_PKGS; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
+if [ -n "$missing" ]; then
+  if [ "$(id -u)" = 0 ]; then
+    apt-get update -qq
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing
+  else
+    echo "note: the browser test is skipped without:$missing (sudo apt-get install$missing)" >&2
+  fi
+fi
 ctest --test-dir build --output-on-failure
 BUILD_DIR=build-asan CMAKE_ARGS="-DHLSLC_SANITIZE=ON" scripts/setup.sh
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure

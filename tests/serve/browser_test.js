@@ -16,13 +16,16 @@ function startServer(hlslc) {
   return new Promise((resolve, reject) => {
     const proc = spawn(hlslc, ['serve', '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
     let out = '';
+    const timer = setTimeout(() => reject(new Error('hlslc serve did not print its URL')), 20000);
     proc.stdout.on('data', (d) => {
       out += d;
       const m = /listening on (http:\/\/\S+)/.exec(out);
-      if (m) resolve({ proc, url: m[1] });
+      if (m) {
+        clearTimeout(timer);
+        resolve({ proc, url: m[1] });
+      }
     });
     proc.on('exit', (code) => reject(new Error(`hlslc serve exited with ${code}: ${out}`)));
-    setTimeout(() => reject(new Error('hlslc serve did not print its URL')), 20000);
   });
 }
 
@@ -97,7 +100,9 @@ async function main() {
     // The trade endpoint may answer 501 (not in this build): the page shows that, it is not a script error.
     page.on('console', (m) => { if (m.type() === 'error' && !m.text().includes('status of 501')) errors.push(m.text()); });
     await page.setViewport({ width: 1400, height: 900 });
+    const t0 = Date.now();
     await page.goto(url, { waitUntil: 'load' });
+    if (process.env.HLSLC_TRACE) console.log('loaded', Date.now() - t0);
 
     // 1. The page compiles and renders its example.
     await page.waitForFunction(() => document.getElementById('listing').textContent.includes('ps_2_0') &&

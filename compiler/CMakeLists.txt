@@ -47,10 +47,16 @@ find_library(TINYOBJ_LIBRARY tinyobjloader REQUIRED)
 target_include_directories(hlslc_scene PRIVATE ${TINYOBJ_INCLUDE_DIR})
 target_link_libraries(hlslc_scene PUBLIC hlslc_driver hlslc_vm PRIVATE PNG::PNG ${TINYOBJ_LIBRARY})
 
+# hlslc trade (compiler/trade): variants of a scene, their cost and their error against a reference render;
+# above the scene layer. The tool and a playground server link it.
+find_package(nlohmann_json REQUIRED)
+add_library(hlslc_trade STATIC trade/trade.cpp trade/plot.cpp trade/sweep.cpp)
+hlslc_headers(hlslc_trade compiler/trade)
+target_link_libraries(hlslc_trade PUBLIC hlslc_scene nlohmann_json::nlohmann_json)
+
 # The playground (compiler/serve, hlslc serve): HTTP with Debian's cpp-httplib (a shared library; its pkg-config
 # file carries the feature macros the library was built with), JSON with nlohmann-json. The page
 # (compiler/serve/page) is embedded at build time by embed.cmake: no network and no files at run time.
-find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
@@ -63,10 +69,12 @@ add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/serve_assets.cpp
 add_library(hlslc_serve STATIC serve/server.cpp serve/api.cpp serve/controls.cpp ${CMAKE_CURRENT_BINARY_DIR}/serve_assets.cpp)
 hlslc_headers(hlslc_serve compiler/serve)
 target_link_libraries(hlslc_serve PUBLIC hlslc_driver hlslc_scene
-                      PRIVATE nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
+                      PRIVATE hlslc_trade nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
 
 # The tool: the top layer. main.cpp compiles; cmd_*.cpp are the subcommands.
-add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp tool/cmd_serve.cpp)
+add_executable(hlslc tool/main.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp tool/cmd_render.cpp tool/cmd_trade.cpp
+               tool/cmd_serve.cpp)
 hlslc_headers(hlslc compiler/tool)
-target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_serve)
+find_package(nlohmann_json 3 REQUIRED)  # render --stats JSON
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_trade hlslc_serve nlohmann_json::nlohmann_json)
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -11,6 +11,7 @@
 #include "compiler/driver/fit.h"
 #include "compiler/scene/scene.h"
 #include "compiler/serve/serve.h"
+#include "compiler/trade/trade.h"
 
 namespace hlslc::serve {
 
@@ -203,14 +204,12 @@ std::optional<Response> ShaderField(const json& req, const char* key, scene::Sha
   return std::nullopt;
 }
 
-Response ApiRender(const std::string& body, const Limits& limits) {
-  auto t0 = std::chrono::steady_clock::now();
-  json req;
-  Common c;
-  if (auto e = ParseCommon(body, limits, req, c)) return *e;
-  scene::Scene sc;
+// The scene of a render or trade request: the source from memory, a sphere (or the mesh asked for), the
+// parameters and a procedural texture for every sampler. `c` must outlive the scene (its reader reads c.source).
+std::optional<Response> BuildScene(const json& req, const Common& c, const Limits& limits, scene::Scene& sc) {
   sc.readFile = [&](const std::string& p) { return ReadOnlySource(c.source, p); };
   sc.strictNames = false;
+  sc.defines = c.defines;
   sc.segments = {64, 32};
   if (auto e = StringField(req, "technique", sc.technique)) return *e;
   if (auto e = ShaderField(req, "vs", sc.vs)) return *e;
@@ -265,6 +264,16 @@ Response ApiRender(const std::string& body, const Limits& limits) {
     td.width = td.height = 64;
     sc.textures.push_back(td);
   }
+  return std::nullopt;
+}
+
+Response ApiRender(const std::string& body, const Limits& limits) {
+  auto t0 = std::chrono::steady_clock::now();
+  json req;
+  Common c;
+  if (auto e = ParseCommon(body, limits, req, c)) return *e;
+  scene::Scene sc;
+  if (auto e = BuildScene(req, c, limits, sc)) return *e;
   scene::RenderResult rr;
   std::string error;
   if (!scene::Render(sc, rr, error))
@@ -284,12 +293,42 @@ Response ApiRender(const std::string& body, const Limits& limits) {
                  {"ms", Millis(t0)}});
 }
 
+// hlslc trade on the request's scene (compiler/trade): each technique of the effect (or the one named, or the
+// pixel shader) at fp32, fp24, fp16 and pp against the reference at ref; its table, JSON rows and SVG plot.
 Response ApiTrade(const std::string& body, const Limits& limits) {
+  auto t0 = std::chrono::steady_clock::now();
   json req;
   Common c;
   if (auto e = ParseCommon(body, limits, req, c)) return *e;
-  return Error(501, "/api/trade is not available in this build: it needs the trade library (compiler/trade, hlslc_trade), "
-                    "which is not linked yet");
+  if (!req.contains("width") && !req.contains("height")) req["width"] = req["height"] = 128;
+  scene::Scene sc;
+  if (auto e = BuildScene(req, c, limits, sc)) return *e;
+  if (!sc.effect.empty()) {
+    std::vector<std::string> techniques = OutlineOf(c.source, c.defines).techniques;
+    if (!sc.technique.empty()) techniques = {sc.technique};
+    if (techniques.empty()) return Ok(json{{"ok", false}, {"error", "the effect has no technique (or name a pixel shader with 'ps')"}});
+    if (techniques.size() > 8) techniques.resize(8);  // at most 8 x 4 variants
+    for (const std::string& t : techniques) {
+      scene::Variant v;
+      v.name = t;
+      v.technique = t;
+      sc.variants.push_back(v);
+    }
+  }
+  trade::Request tr;
+  tr.precisions = {vm::Precision::Fp32, vm::Precision::Fp24, vm::Precision::Fp16, vm::Precision::Pp};
+  tr.repeats = 3;
+  trade::Report report;
+  std::string error;
+  if (!trade::Run(sc, tr, report, error)) return Ok(json{{"ok", false}, {"error", error}, {"ms", Millis(t0)}});
+  report.scene = kFile;  // names the table and the plot
+  return Ok(json{{"ok", true},
+                 {"rows", trade::ToJson(report)},
+                 {"table", trade::FormatTable(report)},
+                 {"svg", trade::PlotSvg(report)},
+                 {"reference", report.reference},
+                 {"diagnostics", report.diagnostics},
+                 {"ms", Millis(t0)}});
 }
 
 }  // namespace

@@ -166,9 +166,13 @@ def main():
         st, body = s.api("/api/render", {"source": BROKEN_PS, "ps": {"entry": "main", "profile": "ps_2_0"}})
         check("render of a broken shader", st == 200 and body["ok"] is False and "X3000" in body["diagnostics"], body)
 
-        # Trade: wired to compiler/trade when it is linked, else 501 with a clear error.
+        # Trade (compiler/trade): the technique at four precision models against the reference.
         st, body = s.api("/api/trade", {"source": phong, "technique": "Phong", "width": 32, "height": 32, "params": bind})
-        check("trade", (st == 501 and "trade" in body["error"]) or (st == 200 and body["ok"]), (st, body))
+        names = [r["variant"] for r in body.get("rows", [])]
+        check("trade", st == 200 and body["ok"] and names == ["Phong/fp32", "Phong/fp24", "Phong/fp16", "Phong/pp"] and
+              "<svg" in body["svg"] and body["reference"] == "Phong", (st, body))
+        st, body = s.api("/api/trade", {"source": phong, "width": 1000})
+        check("trade over 512 400", st == 400, body)
 
         # Several requests at once: each is answered (200, or 503 when the server is busy), none is lost.
         results = []

@@ -97,8 +97,7 @@ async function main() {
     const page = await browser.newPage();
     const errors = [];
     page.on('pageerror', (e) => errors.push(e.message));
-    // The trade endpoint may answer 501 (not in this build): the page shows that, it is not a script error.
-    page.on('console', (m) => { if (m.type() === 'error' && !m.text().includes('status of 501')) errors.push(m.text()); });
+    page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
     await page.setViewport({ width: 1400, height: 900 });
     const t0 = Date.now();
     await page.goto(url, { waitUntil: 'load' });
@@ -180,12 +179,16 @@ async function main() {
     await page.select('#precision', 'fp32');
     await page.waitForFunction(() => document.getElementById('render-info').textContent.includes('fp32'), { timeout: 20000, polling: 50 });
 
-    // 7. The trade panel answers (a plot, or the server's explanation).
+    // 7. The trade panel: the plot and the table of the technique at four precision models.
     await page.click('#trade-run');
     await page.waitForFunction(() => { const t = document.getElementById('trade').textContent; return t && t !== 'running...'; },
       { timeout: 60000, polling: 100 });
-    const tradeText = await page.$eval('#trade', (e) => e.textContent);
-    check('trade panel answers', tradeText.length > 0, tradeText);
+    const trade = await page.$eval('#trade', (e) => ({ text: e.textContent, plot: !!e.querySelector('img'), table: e.querySelector('pre') ? e.querySelector('pre').textContent : '' }));
+    check('trade panel shows the plot and table', trade.plot && trade.table.includes('Phong/fp16') && trade.table.includes('psnr_db'), trade);
+    if (shot) {
+      const panel = await page.$('#trade-panel');
+      await panel.screenshot({ path: shot.replace(/\.png$/, '.trade.png') });
+    }
 
     check('no script errors', errors.length === 0, errors);
     check('the example renders its technique', first.technique === 'Phong', first.technique);

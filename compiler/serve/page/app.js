@@ -521,8 +521,13 @@ async function trade() {
     img.src = 'data:image/svg+xml;charset=utf-8,' + encodeURIComponent(json.svg);
     ui.trade.appendChild(img);
   }
-  const rows = json.rows || json.variants || [];
-  if (rows.length) {
+  const rows = json.rows || [];
+  if (json.table) {
+    const pre = document.createElement('pre');
+    pre.className = 'listing';
+    pre.textContent = json.table;
+    ui.trade.appendChild(pre);
+  } else if (rows.length) {
     const keys = Object.keys(rows[0]).filter((k) => typeof rows[0][k] !== 'object');
     const table = document.createElement('table');
     const head = document.createElement('tr');

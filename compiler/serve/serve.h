@@ -16,6 +16,8 @@ struct Limits {
   size_t maxSource = size_t(256) << 10; // the `source` field (400 beyond)
   int maxSide = 512;                    // render width and height (400 beyond)
   int maxJobs = 2;                      // compile/fit/render/trade requests at once (503 beyond)
+  int maxSeconds = 20;                  // a compile, fit or render (trade: 3 times this); then 504
+  size_t maxMemory = size_t(2) << 30;   // address space of the process serving one request (not under ASan)
 };
 
 struct Response {
@@ -26,6 +28,9 @@ struct Response {
 
 // One API request: `path` is "/api/compile" etc., `body` the JSON request. Unknown paths get 404.
 Response HandleApi(const std::string& path, const std::string& body, const Limits& limits);
+// HandleApi in a child process (fork) under the time and memory limits: past maxSeconds the child is killed and
+// the answer is 504; a child that runs out of memory or dies answers 500. The server uses this.
+Response HandleApiIsolated(const std::string& path, const std::string& body, const Limits& limits);
 
 // A control the page shows for an effect parameter, from its annotations (UIName, UIWidget = "slider" | "color",
 // UIMin, UIMax, UIStep, as FX Composer and RenderMonkey read them) and its type and default value. Every

@@ -1,9 +1,19 @@
 // The HTTP side of the playground (cpp-httplib 0.11, Debian's libcpp-httplib): the embedded page, the JSON
 // endpoints, the limits. cpp-httplib uses exceptions inside; none crosses this file: the exception handler
 // answers 500, and HandleApi does not throw.
+#include <fcntl.h>
 #include <httplib.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <chrono>
 #include <nlohmann/json.hpp>
 
 #include "compiler/serve/serve.h"
@@ -52,7 +62,99 @@ class JobSlot {
   bool ok_ = false;
 };
 
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAsan = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAsan = true;
+#else
+constexpr bool kAsan = false;
+#endif
+#else
+constexpr bool kAsan = false;
+#endif
+
+bool WriteAll(int fd, const std::string& s) {
+  size_t at = 0;
+  while (at < s.size()) {
+    ssize_t n = write(fd, s.data() + at, s.size() - at);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    at += size_t(n);
+  }
+  return true;
+}
+
 }  // namespace
+
+// The child computes the answer and writes "status\ntype\nbody" to a pipe; the parent waits for it until the
+// deadline. Only the forking thread exists in the child, which runs the compiler and the VM (glibc's malloc is
+// safe after fork) and leaves with _exit.
+Response HandleApiIsolated(const std::string& path, const std::string& body, const Limits& limits) {
+  int fds[2];
+  if (pipe2(fds, O_CLOEXEC) != 0) return {500, "application/json", ErrorBody("internal error: no pipe")};
+  pid_t pid = fork();
+  if (pid < 0) {
+    close(fds[0]);
+    close(fds[1]);
+    return {503, "application/json", ErrorBody("busy: cannot start a worker process, try again")};
+  }
+  if (pid == 0) {
+    close(fds[0]);
+    if (!kAsan && limits.maxMemory) {
+      rlimit rl{limits.maxMemory, limits.maxMemory};
+      setrlimit(RLIMIT_AS, &rl);
+    }
+    Response r;
+    try {
+      r = HandleApi(path, body, limits);
+    } catch (...) {
+      r = {500, "application/json", ErrorBody("internal error: out of memory (the limit is " +
+                                              std::to_string(limits.maxMemory >> 20) + " MB)")};
+    }
+    bool ok = WriteAll(fds[1], std::to_string(r.status) + "\n" + r.type + "\n" + r.body);
+    _exit(ok ? 0 : 1);
+  }
+  close(fds[1]);
+  const int seconds = path == "/api/trade" ? 3 * limits.maxSeconds : limits.maxSeconds;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  std::string out;
+  bool timedOut = false;
+  char buf[65536];
+  for (;;) {
+    auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) {
+      timedOut = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    int k = poll(&p, 1, int(std::min<long long>(left, 1000)));
+    if (k < 0 && errno == EINTR) continue;
+    if (k < 0) break;
+    if (k == 0) continue;
+    ssize_t n = read(fds[0], buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;  // EOF: the child is done
+    out.append(buf, size_t(n));
+  }
+  close(fds[0]);
+  if (timedOut) kill(pid, SIGKILL);
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timedOut)
+    return {504, "application/json", ErrorBody("the request took longer than the limit of " + std::to_string(seconds) +
+                                               " s and was stopped")};
+  size_t a = out.find('\n'), b = a == std::string::npos ? a : out.find('\n', a + 1);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || b == std::string::npos)
+    return {500, "application/json", ErrorBody("internal error: the worker process died (out of memory? the limit is " +
+                                               std::to_string(limits.maxMemory >> 20) + " MB)")};
+  Response r;
+  r.status = std::atoi(out.substr(0, a).c_str());
+  r.type = out.substr(a + 1, b - a - 1);
+  r.body = out.substr(b + 1);
+  return r;
+}
 
 bool Run(const Options& options, const std::function<void(const std::string& url)>& onListening, std::string& error) {
   httplib::Server server;
@@ -61,6 +163,11 @@ bool Run(const Options& options, const std::function<void(const std::string& url
   const bool loopback = IsLoopback(options.host);
 
   server.set_payload_max_length(limits.maxBody);
+  // SO_REUSEADDR only (cpp-httplib's default adds SO_REUSEPORT, which lets a second server bind a port in use).
+  server.set_socket_options([](socket_t sock) {
+    int yes = 1;
+    setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   server.set_read_timeout(10, 0);
   server.set_write_timeout(10, 0);
   server.set_default_headers({{"Cache-Control", "no-store"}, {"X-Content-Type-Options", "nosniff"}});
@@ -99,7 +206,7 @@ bool Run(const Options& options, const std::function<void(const std::string& url
       res.set_content(ErrorBody(StatusText(503)), "application/json");
       return;
     }
-    Response r = HandleApi(req.path, req.body, limits);
+    Response r = HandleApiIsolated(req.path, req.body, limits);
     res.status = r.status;
     res.set_content(r.body, r.type.c_str());
   });

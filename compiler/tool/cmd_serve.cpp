@@ -20,9 +20,10 @@ constexpr const char* kUsage =
     "  --port N     the TCP port (default 8080; 0 picks a free one); the URL is printed once listening\n"
     "  --host ADDR  the address to listen on (default 127.0.0.1: this machine only; 0.0.0.0 for every interface)\n"
     "  --jobs N     compile/render requests served at once, 1-64 (default 2); more get 503\n"
+    "  --time-limit S  seconds a compile, fit or render may take, 1-600 (default 20; trade 3x); then 504\n"
     "  --help       this text\n"
     "\n"
-    "  Limits: request bodies 1 MB (413), sources 256 KB, renders 512x512 (400).\n";
+    "  Limits: request bodies 1 MB (413), sources 256 KB, renders 512x512 (400), 2 GB of memory a request.\n";
 
 bool ParseInt(const std::string& s, int lo, int hi, int& out) {
   if (s.empty() || s.size() > 6) return false;
@@ -44,7 +45,7 @@ int Serve(const std::vector<std::string>& args) {
       std::fputs(kUsage, stdout);
       return 0;
     }
-    if (a != "--port" && a != "--host" && a != "--jobs") {
+    if (a != "--port" && a != "--host" && a != "--jobs" && a != "--time-limit") {
       std::fprintf(stderr, "hlslc serve: unknown argument '%s'\n%s", a.c_str(), kUsage);
       return 2;
     }
@@ -59,6 +60,10 @@ int Serve(const std::vector<std::string>& args) {
     }
     if (a == "--jobs" && !ParseInt(v, 1, 64, o.limits.maxJobs)) {
       std::fprintf(stderr, "hlslc serve: --jobs takes a number from 1 to 64 (got '%s')\n", v.c_str());
+      return 2;
+    }
+    if (a == "--time-limit" && !ParseInt(v, 1, 600, o.limits.maxSeconds)) {
+      std::fprintf(stderr, "hlslc serve: --time-limit takes seconds from 1 to 600 (got '%s')\n", v.c_str());
       return 2;
     }
     if (a == "--host") {

@@ -25,9 +25,21 @@ BROKEN_PS = """float4 main() : COLOR
 """
 
 
+# Unrolls to a million operations: the compile runs for tens of seconds, past a 1 s time limit.
+SLOW_PS = """float4 main(float2 uv : TEXCOORD0) : COLOR
+{
+    float4 c = float4(uv, 0, 1);
+    for (int i = 0; i < 1000; i++)
+        for (int j = 0; j < 1000; j++)
+            c = c * 0.999 + 0.001;
+    return c;
+}
+"""
+
+
 class Server:
-    def __init__(self, hlslc):
-        self.proc = subprocess.Popen([hlslc, "serve", "--port", "0"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    def __init__(self, hlslc, *extra):
+        self.proc = subprocess.Popen([hlslc, "serve", "--port", "0", *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         line = self.proc.stdout.readline()
         if "listening on http://127.0.0.1:" not in line:
             self.proc.kill()
@@ -184,8 +196,27 @@ def main():
         for t in threads:
             t.join()
         check("concurrent requests", len(results) == 8 and set(results) <= {200, 503} and 200 in results, results)
+        # A second server cannot take the port of the first.
+        r = subprocess.run([args.hlslc, "serve", "--port", str(s.port)], capture_output=True, text=True, timeout=10)
+        check("port in use", r.returncode == 1 and "cannot bind" in r.stderr, (r.returncode, r.stderr))
     finally:
         s.stop()
+
+    # The time limit: the worker is stopped and the answer is 504; the server goes on serving.
+    t = Server(args.hlslc, "--time-limit", "1")
+    try:
+        st, body = t.api("/api/compile", {"source": SLOW_PS, "profile": "ps_3_sw"})
+        check("time limit 504", st == 504 and "longer than the limit of 1 s" in body["error"], (st, body))
+        st, body = t.api("/api/compile", {"source": FLAT_PS, "profile": "ps_2_0"})
+        check("served after a timeout", st == 200 and body["ok"], (st, body))
+    finally:
+        t.stop()
+
+    # Command-line errors.
+    for bad, text in ((["--port", "70000"], "--port"), (["--jobs", "0"], "--jobs"), (["--time-limit", "x"], "--time-limit"),
+                      (["--bogus"], "unknown argument"), (["--host"], "needs a value")):
+        r = subprocess.run([args.hlslc, "serve", *bad], capture_output=True, text=True, timeout=10)
+        check(f"serve {' '.join(bad)} exits 2", r.returncode == 2 and text in r.stderr, (r.returncode, r.stderr))
     if failures:
         print(f"{len(failures)} failure(s)")
         return 1

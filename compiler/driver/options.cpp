@@ -16,6 +16,7 @@ const char* HelpText() {
                     [--texture name=checker|normalmap|cube|constant|file.png] -o out.png
        hlslc asm <file.asm> -o <file.bin>
        hlslc disasm <file.bin>
+       hlslc serve [--port 8080] [--host 127.0.0.1]              the playground in a browser (docs/serve.md)
 
 Options (prefix '/' or '-'; values glued or separate: /Tps_2_0 or /T ps_2_0):
   /T <profile>      target: vs_1_1 vs_2_0 vs_2_a vs_2_x vs_2_sw vs_3_0 vs_3_sw ps_1_1 ps_1_2 ps_1_3 ps_1_4

@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (cl.version) {
-    std::printf("hlslc 0.1.0 (Direct3D 9 HLSL: vs_1_1-vs_3_sw, ps_1_1-ps_3_sw, fx_2_0; fit, render, asm, disasm)\n");
+    std::printf("hlslc 0.1.0 (Direct3D 9 HLSL: vs_1_1-vs_3_sw, ps_1_1-ps_3_sw, fx_2_0; fit, render, asm, disasm, serve)\n");
     return 0;
   }
   for (const std::string& e : cl.errors) std::fprintf(stderr, "hlslc: error: %s\n", e.c_str());

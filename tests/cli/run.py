@@ -144,7 +144,7 @@ def main():
         check("deep nesting", r[0] == 1 and "deep.hlsl(1," in r[2] and "X3095" in r[2], r[2])
 
         # Subcommands: --help prints usage and exits 0.
-        for sub in ("fit", "asm", "disasm"):
+        for sub in ("fit", "asm", "disasm", "serve"):
             r = run(hlslc, [sub, "--help"], tmp)
             check(f"{sub} --help", r[0] == 0 and "usage: hlslc " + sub in r[1], r[1] + r[2])
 

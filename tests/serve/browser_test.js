@@ -15,6 +15,7 @@ function arg(name, dflt) {
 function startServer(hlslc) {
   return new Promise((resolve, reject) => {
     const proc = spawn(hlslc, ['serve', '--port', '0'], { stdio: ['ignore', 'pipe', 'inherit'] });
+    process.on('exit', () => proc.kill());  // also when the test fails or is interrupted
     let out = '';
     const timer = setTimeout(() => reject(new Error('hlslc serve did not print its URL')), 20000);
     proc.stdout.on('data', (d) => {

@@ -5,6 +5,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "compiler/driver/driver.h"
@@ -192,6 +193,14 @@ std::string Base64(const std::string& in) {
   return out;
 }
 
+// A JSON number as a float: beyond the float range it is an infinity (a plain conversion would be undefined).
+float ToFloat(const json& v) {
+  double d = v.get<double>();
+  if (d > double(std::numeric_limits<float>::max())) return std::numeric_limits<float>::infinity();
+  if (d < -double(std::numeric_limits<float>::max())) return -std::numeric_limits<float>::infinity();
+  return float(d);
+}
+
 // {"entry": "PS", "profile": "ps_2_0"} into a scene shader slot.
 std::optional<Response> ShaderField(const json& req, const char* key, scene::ShaderSource& s) {
   if (!req.contains(key)) return std::nullopt;
@@ -243,12 +252,12 @@ std::optional<Response> BuildScene(const json& req, const Common& c, const Limit
       scene::Param prm;
       prm.name = it.key();
       const json& v = it.value();
-      if (v.is_number()) prm.values.push_back(v.get<float>());
+      if (v.is_number()) prm.values.push_back(ToFloat(v));
       else if (v.is_string()) prm.semantic = v.get<std::string>();
       else if (v.is_array() && !v.empty() && v.size() <= 64) {
         for (const json& x : v) {
           if (!x.is_number()) return Error(400, fmt::format("parameter '{}': values must be numbers", prm.name));
-          prm.values.push_back(x.get<float>());
+          prm.values.push_back(ToFloat(x));
         }
       } else {
         return Error(400, fmt::format("parameter '{}' must be a number, 1-64 numbers or a semantic name", prm.name));

@@ -17,6 +17,14 @@ float4 main(float2 t : TEXCOORD0) : COLOR
     return Tint * Gain;
 }
 """
+CONTROLS_PS = """float Hidden < string UIWidget = "None"; > = 2;
+float3 NoDefault;
+int Count < string SasUiLabel = "How many"; int UIMax = 8; > = 3;
+float Wide < string UIWidget = "slider"; > = 5;
+static float Internal = 1;
+float4x4 M;
+float4 main() : COLOR { return float4(NoDefault * Count * Hidden * Wide * Internal, M[0][0]); }
+"""
 BROKEN_PS = """float4 main() : COLOR
 {
     float4 c = 1
@@ -143,6 +151,13 @@ def main():
               ctl["Tint"]["values"] == [0.25, 0.5, 1, 1] and ctl.get("Gain", {}).get("widget") == "slider" and
               ctl["Gain"]["max"] == 4, ctl)
 
+        st, body = s.api("/api/compile", {"source": CONTROLS_PS, "profile": "ps_2_0"})
+        ctl = {c["name"]: c for c in body.get("controls", [])}
+        check("controls: hidden, no default, int, widened range, no static or matrix", set(ctl) == {"NoDefault", "Count", "Wide"} and
+              ctl["NoDefault"]["values"] == [0, 0, 0] and ctl["NoDefault"]["widget"] == "number" and
+              ctl["Count"]["label"] == "How many" and ctl["Count"]["step"] == 1 and ctl["Count"]["widget"] == "slider" and
+              ctl["Wide"]["max"] == 5 and ctl["Wide"]["min"] == 0, ctl)
+
         # Fit.
         st, body = s.api("/api/fit", {"source": phong})
         ps = [e for e in body.get("entries", []) if e["stage"] == "pixel"]
@@ -167,6 +182,9 @@ def main():
         st, body = s.api("/api/render", {"source": FLAT_PS, "ps": {"entry": "main", "profile": "ps_2_0"}, "width": 8, "height": 8,
                                          "params": {"Gain": 0.5, "Unused": [1, 2]}})
         check("render params change the image", st == 200 and body["ok"] and img1 and body["image"] != img1, body)
+        st, body = s.api("/api/render", {"source": FLAT_PS, "ps": {"entry": "main", "profile": "ps_2_0"}, "width": 4, "height": 4,
+                                         "params": {"Gain": 1e300, "Tint": [-1e300, 0, 0, 1]}})
+        check("render with numbers beyond float", st == 200 and body["ok"], body)
         st, body = s.api("/api/render", {"source": FLAT_PS, "ps": {"entry": "main", "profile": "ps_2_0"}, "precision": "fp16"})
         check("render precision fp16", st == 200 and body["ok"] and body["precision"] == "fp16", body)
         st, body = s.api("/api/render", {"source": phong, "width": 513, "height": 64})

@@ -110,6 +110,7 @@ struct Scene {
   bool strictNames = true;
   std::vector<std::pair<std::string, std::string>> defines;  // /D for every compile (a variant's defines)
   std::vector<Variant> variants;  // [[variants]] (hlslc trade)
+  std::array<float, 3> worldOffset{0, 0, 0};  // the WORLD semantic translates by this (hlslc trade's world_offset)
   std::string reference;          // the variant errors are measured against (`reference = "name"`; else the first)
 };
 

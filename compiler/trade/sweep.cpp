@@ -50,6 +50,12 @@ bool ParseSweep(const std::string& spec, SweepRequest& req, std::string& error) 
 }
 
 bool ApplyKnob(scene::Scene& sc, const std::string& name, double value, const std::string& light, std::string& error) {
+  // The geometric knobs stay within 1e30 (and world_scale above 1e-30), so the scene's floats stay finite.
+  const bool geometric = name == "world_scale" || name == "world_offset" || name == "camera_distance";
+  if (geometric && !(std::fabs(value) <= 1e30 && (name != "world_scale" || value >= 1e-30))) {
+    error = fmt::format("{} must be within {}1e30 (got {})", name, name == "world_scale" ? "1e-30 .. " : "+-", value);
+    return false;
+  }
   const float v = float(value);
   if (name == "world_scale") {
     if (!(v > 0) || !std::isfinite(v)) {
@@ -69,6 +75,19 @@ bool ApplyKnob(scene::Scene& sc, const std::string& name, double value, const st
     }
     sc.zNear *= v;
     sc.zFar *= v;
+    return true;
+  }
+  if (name == "world_offset") {
+    // The object and the camera moved together to (d, d, d): the picture stays, world coordinates grow.
+    if (!std::isfinite(v)) {
+      error = fmt::format("world_offset must be finite (got {})", value);
+      return false;
+    }
+    for (size_t k = 0; k < 3; ++k) {
+      sc.worldOffset[k] += v;
+      sc.eye[k] += v;
+      sc.target[k] += v;
+    }
     return true;
   }
   if (name == "camera_distance") {
@@ -101,7 +120,7 @@ bool ApplyKnob(scene::Scene& sc, const std::string& name, double value, const st
   }
   // A scene parameter: every value set (added when the scene does not bind it, e.g. one with a default value).
   if (name.empty() || !(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_')) {
-    error = fmt::format("unknown sweep knob '{}' (world_scale, camera_distance, light_angle, or a parameter name)", name);
+    error = fmt::format("unknown sweep knob '{}' (world_scale, world_offset, camera_distance, light_angle, or a parameter name)", name);
     return false;
   }
   auto it = std::find_if(sc.params.begin(), sc.params.end(), [&](const scene::Param& p) { return p.name == name; });
@@ -133,11 +152,15 @@ bool Sweep(const SweepRequest& req, SweepReport& report, std::string& error) {
   if (!sc.variants.empty()) variant = sc.variants.front();
   if (!want.empty()) {
     auto it = std::find_if(sc.variants.begin(), sc.variants.end(), [&](const scene::Variant& v) { return v.name == want; });
-    if (it == sc.variants.end()) {
+    if (it != sc.variants.end()) {
+      variant = *it;
+    } else if (!sc.effect.empty() && !req.variant.empty()) {  // a technique of the effect
+      variant = {};
+      variant.name = variant.technique = want;
+    } else {
       error = fmt::format("error: the scene has no variant '{}'", want);
       return false;
     }
-    variant = *it;
   }
   report = {};
   report.scene = req.scenePath;
@@ -195,16 +218,23 @@ bool Sweep(const SweepRequest& req, SweepReport& report, std::string& error) {
       if (req.progress) req.progress(++done, total);
     }
   }
+  bool any = false;
+  for (const auto& row : report.cells)
+    for (const SweepCell& c : row) any = any || c.ok;
+  if (!any) {  // nothing rendered: a scene or knob error rather than an extreme
+    error = report.cells[0][0].failure;
+    return false;
+  }
   for (size_t p = 0; p < report.precisions.size(); ++p) {
-    std::optional<double> over, nonfinite;
+    std::vector<double> over, nonfinite;
     for (size_t i = 0; i < report.values.size(); ++i) {
       const SweepCell& c = report.cells[i][p];
       if (!c.ok) continue;
-      if (!over && c.error.maxAbs >= req.threshold) over = report.values[i];
-      if (!nonfinite && c.error.nonfinitePixels > 0) nonfinite = report.values[i];
+      if (c.error.maxAbs >= req.threshold) over.push_back(report.values[i]);
+      if (c.error.nonfinitePixels > 0) nonfinite.push_back(report.values[i]);
     }
-    report.firstOver.push_back(over);
-    report.firstNonfinite.push_back(nonfinite);
+    report.over.push_back(over);
+    report.nonfinite.push_back(nonfinite);
   }
   return true;
 }
@@ -241,8 +271,8 @@ nlohmann::json ToJson(const SweepReport& r) {
   nlohmann::json summary;
   for (size_t p = 0; p < r.precisions.size(); ++p) {
     nlohmann::json s;
-    s["error_reaches_threshold_at"] = r.firstOver[p] ? nlohmann::json(*r.firstOver[p]) : nlohmann::json(nullptr);
-    s["nonfinite_at"] = r.firstNonfinite[p] ? nlohmann::json(*r.firstNonfinite[p]) : nlohmann::json(nullptr);
+    s["error_over_threshold_at"] = r.over[p];
+    s["nonfinite_at"] = r.nonfinite[p];
     summary[std::string(vm::PrecisionName(r.precisions[p]))] = s;
   }
   o["summary"] = summary;
@@ -252,11 +282,12 @@ nlohmann::json ToJson(const SweepReport& r) {
 std::string FormatTable(const SweepReport& r) {
   std::string s = fmt::format("{}: {} sweep of {} ({} steps{}); max abs error against ref, '!' marks NaN/inf pixels\n",
                               r.scene, r.name, r.variant, r.values.size(), r.log ? ", log" : "");
-  s += fmt::format("{:>12}", r.name.size() > 12 ? r.name.substr(0, 12) : r.name);
+  const size_t w = std::max<size_t>(12, r.name.size());
+  s += fmt::format("{:>{}}", r.name, w);
   for (vm::Precision p : r.precisions) s += fmt::format(" {:>11}", vm::PrecisionName(p));
   s += "\n";
   for (size_t i = 0; i < r.values.size(); ++i) {
-    s += fmt::format("{:>12.4g}", r.values[i]);
+    s += fmt::format("{:>{}.4g}", r.values[i], w);
     for (size_t p = 0; p < r.precisions.size(); ++p) {
       const SweepCell& c = r.cells[i][p];
       std::string cell = !c.ok ? "failed" : fmt::format("{:.3e}{}", c.error.maxAbs, c.error.nonfinitePixels ? "!" : " ");
@@ -266,9 +297,14 @@ std::string FormatTable(const SweepReport& r) {
   }
   for (size_t p = 0; p < r.precisions.size(); ++p) {
     s += fmt::format("{}: ", vm::PrecisionName(r.precisions[p]));
-    s += r.firstOver[p] ? fmt::format("error reaches {:.4g} at {} = {:.4g}", r.threshold, r.name, *r.firstOver[p])
-                        : fmt::format("error stays under {:.4g}", r.threshold);
-    s += r.firstNonfinite[p] ? fmt::format("; NaN/inf from {} = {:.4g}", r.name, *r.firstNonfinite[p]) : "; no NaN/inf";
+    auto list = [](const std::vector<double>& v) {
+      std::string t;
+      for (double x : v) t += fmt::format("{}{:.4g}", t.empty() ? "" : ", ", x);
+      return t;
+    };
+    s += r.over[p].empty() ? fmt::format("error under {:.4g} at every step", r.threshold)
+                           : fmt::format("error at or over {:.4g} at {} = {}", r.threshold, r.name, list(r.over[p]));
+    s += r.nonfinite[p].empty() ? "; no NaN/inf" : fmt::format("; NaN/inf at {} = {}", r.name, list(r.nonfinite[p]));
     s += "\n";
   }
   for (size_t i = 0; i < r.values.size(); ++i)

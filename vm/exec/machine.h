@@ -127,7 +127,8 @@ class Machine {
   Precision EffectivePrecision() const { return effective_; }
   // Per-lane registers of the current batch.
   Vec& Reg(File f, int index);
-  // The double registers of the double engine (fp24, ref): after Run, the results before narrowing to float.
+  // The double registers of the double engine (fp24, ref): after Run, the results before narrowing to float
+  // (ref: unrounded). Read-only in effect: Run starts by widening Reg into them, so set inputs through Reg.
   // Under the float engine they are not used (all zero).
   VecD& RegD(File f, int index);
   void SetConstants(const Constants* c) { constants_ = c; }
@@ -142,25 +143,27 @@ class Machine {
 
  private:
   enum class Rounding : uint8_t { None, Fp24, Fp16, Pp };
-  template <class T, bool kZ> ExecStatus RunT();
+  template <class T, bool kZ, bool kRound> ExecStatus RunT();
   template <class T> VecT<T>& R(File f, int index);
   template <class T> VecT<T> Fetch(const XSrc& s);
-  template <class T> void Write(const XDst& d, const VecT<T>& v, uint32_t mask);
+  template <class T, bool kRound> void Write(const XDst& d, const VecT<T>& v, uint32_t mask);
   template <class T> void RoundInputs();
+  template <class T> void WriteLanes(const XDst& d, const VecT<T>& v, uint32_t mask, VecT<T>& r);
+  template <class T> [[gnu::noinline]] void RoundWritten(VecT<T>& r, uint8_t writeMask, uint32_t mask);
   template <class T>
   void Sample(const XInst& in, const VecT<T>& coord, int sampler, VecT<T>& out, int mode, const VecT<T>* ddx, const VecT<T>* ddy);
 
   const Program& p_;
-  Numerics numerics_;
-  Precision effective_ = Precision::Fp32;
-  Rounding rounding_ = Rounding::None;
-  bool doubleEngine_ = false;
-  std::vector<VecD> regsD_;
   const Constants* constants_ = nullptr;
   const std::array<SamplerState, 16>* samplers_ = nullptr;
   std::vector<Vec> regs_;
   std::array<int, 20> base_{};
   float fixedRange_ = 0;  // ps_1_x fixed-point range (0 = floating point)
+  Numerics numerics_;
+  Precision effective_ = Precision::Fp32;
+  Rounding rounding_ = Rounding::None;
+  bool doubleEngine_ = false;
+  std::vector<VecD> regsD_;
 };
 
 }  // namespace hlslc::vm

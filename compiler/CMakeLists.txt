@@ -61,11 +61,27 @@ add_library(hlslc_reflect STATIC reflect/source.cpp reflect/bytecode.cpp reflect
 hlslc_headers(hlslc_reflect compiler/reflect)
 target_link_libraries(hlslc_reflect PUBLIC hlslc_driver hlslc_isa nlohmann_json::nlohmann_json)
 
-# The tool: the top layer. main.cpp compiles; cmd_*.cpp are the subcommands.
-add_executable(hlslc tool/main.cpp tool/compile_job.cpp tool/cmd_batch.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp
-               tool/cmd_render.cpp tool/cmd_reflect.cpp tool/cmd_trade.cpp)
-hlslc_headers(hlslc compiler/tool)
+# The playground (compiler/serve, hlslc serve): HTTP with Debian's cpp-httplib (a shared library; its pkg-config
+# file carries the feature macros the library was built with), JSON with nlohmann-json. The page
+# (compiler/serve/page) is embedded at build time by embed.cmake: no network and no files at run time.
 find_package(Threads REQUIRED)
-target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_reflect hlslc_trade Threads::Threads
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+set(HLSLC_PAGE_FILES serve/page/index.html serve/page/app.js serve/page/style.css)
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/serve_assets.cpp
+                   COMMAND ${CMAKE_COMMAND} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/serve_assets.cpp
+                           -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/serve/page -P ${CMAKE_CURRENT_SOURCE_DIR}/serve/embed.cmake
+                   DEPENDS serve/embed.cmake ${HLSLC_PAGE_FILES}
+                   COMMENT "Embedding the playground page")
+add_library(hlslc_serve STATIC serve/server.cpp serve/api.cpp serve/controls.cpp ${CMAKE_CURRENT_BINARY_DIR}/serve_assets.cpp)
+hlslc_headers(hlslc_serve compiler/serve)
+target_link_libraries(hlslc_serve PUBLIC hlslc_driver hlslc_scene
+                      PRIVATE hlslc_trade nlohmann_json::nlohmann_json PkgConfig::HTTPLIB Threads::Threads)
+
+# The tool: the top layer. main.cpp dispatches; compile_job.cpp compiles; cmd_*.cpp are the subcommands.
+add_executable(hlslc tool/main.cpp tool/compile_job.cpp tool/cmd_batch.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp
+               tool/cmd_render.cpp tool/cmd_reflect.cpp tool/cmd_trade.cpp tool/cmd_serve.cpp)
+hlslc_headers(hlslc compiler/tool)
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_reflect hlslc_trade hlslc_serve Threads::Threads
                       nlohmann_json::nlohmann_json)
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

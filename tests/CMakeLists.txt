@@ -49,3 +49,10 @@ endif()
 add_test(NAME cli-build COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/build_integration.py
          --hlslc $<TARGET_FILE:hlslc>)
 target_sources(hlslc_unit_tests PRIVATE unit/test_progress.cpp)
+
+# The playground (hlslc serve): the JSON endpoints over HTTP (fast, no browser), and the page driven in headless
+# Chromium with puppeteer-core (tests/serve/run_browser.py; exit 77 = skipped when chromium, node or npm is missing).
+add_test(NAME serve COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/serve/api.py --hlslc $<TARGET_FILE:hlslc>)
+add_test(NAME serve_browser COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/serve/run_browser.py
+         --hlslc $<TARGET_FILE:hlslc> --work ${CMAKE_CURRENT_BINARY_DIR}/serve_browser)
+set_tests_properties(serve_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

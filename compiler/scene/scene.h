@@ -3,6 +3,7 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,6 +70,8 @@ struct TextureDesc {
 
 bool MakeTexture(const TextureDesc& d, vm::Texture& t, std::string& error);
 
+// Reads a source file (the effect, a shader, an #include) by path; nullopt when it cannot (errno says why).
+using FileReader = std::function<std::optional<std::string>(const std::string& path)>;
 // One variant of a scene for `hlslc trade` ([[variants]] tables): what it changes of the scene's shaders and
 // numeric model. Unset fields keep the scene's.
 struct Variant {
@@ -99,6 +102,12 @@ struct Scene {
   std::vector<TextureDesc> textures;
   vm::Numerics numerics;  // precision model and operation accuracy (keys `precision`, `math`)
   std::string baseDir;  // the scene file's directory ("" for "scene.toml": the working directory)
+  // Where the effect, shader sources and their #includes come from; empty: the file system. The playground
+  // (hlslc serve) serves the source from memory and refuses every other path.
+  FileReader readFile;
+  // A parameter or texture the scene names that the shaders do not have is an error (a misspelt name would
+  // otherwise pass silently); false ignores it (the playground sends a value for every control, used or not).
+  bool strictNames = true;
   std::vector<std::pair<std::string, std::string>> defines;  // /D for every compile (a variant's defines)
   std::vector<Variant> variants;  // [[variants]] (hlslc trade)
   std::array<float, 3> worldOffset{0, 0, 0};  // the WORLD semantic translates by this (hlslc trade's world_offset)

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   if (!args.empty() && args[0] == "render") return tool::Render({args.begin() + 1, args.end()});
   if (!args.empty() && args[0] == "asm") return tool::Asm({args.begin() + 1, args.end()});
   if (!args.empty() && args[0] == "fit") return tool::Fit({args.begin() + 1, args.end()});
+  if (!args.empty() && args[0] == "serve") return tool::Serve({args.begin() + 1, args.end()});
   if (!args.empty() && args[0] == "trade") return tool::Trade({args.begin() + 1, args.end()});
   if (!args.empty() && args[0] == "reflect") return tool::Reflect({args.begin() + 1, args.end()});
   if (!args.empty() && args[0] == "batch") return tool::Batch({args.begin() + 1, args.end()});

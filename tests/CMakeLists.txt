@@ -30,3 +30,5 @@ target_link_libraries(hlslc_scene_bench PRIVATE hlslc_scene)
 target_compile_definitions(hlslc_scene_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(hlslc_scaling_bench bench/scaling_bench.cpp)
 target_link_libraries(hlslc_scaling_bench PRIVATE hlslc_driver)
+# The VM's per-operation accuracy against MPFR (docs/accuracy.md); skipped without libmpfr-dev.
+add_subdirectory(accuracy)

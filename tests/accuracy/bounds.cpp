@@ -1,0 +1,91 @@
+// The error bounds `hlslc_accuracy --check` asserts (docs/accuracy.md explains each). They are a priori bounds
+// of the evaluation the VM documents, not the measured maxima: a regression that loses accuracy fails the check,
+// a measurement that happens to be better than the bound does not.
+#include <cmath>
+#include <map>
+
+#include "accuracy.h"
+
+namespace hlslc::accuracy {
+
+std::string Model::Name() const {
+  return std::string(vm::PrecisionName(numerics.precision)) + "/" + std::string(vm::MathModeName(numerics.math));
+}
+
+const Format& ResultFormat(const Model& m, bool vertex) {
+  if (vertex) return kFp32;  // the precision models are the pixel shader's
+  switch (m.numerics.precision) {
+    case vm::Precision::Fp24: return kFp24;
+    case vm::Precision::Fp16:
+    case vm::Precision::Pp: return kFp16;
+    case vm::Precision::Fp32:
+    case vm::Precision::Ref: break;
+  }
+  return kFp32;
+}
+
+namespace {
+
+struct Fp32Bound {
+  double ulp;
+  const char* why;
+};
+
+// fp32, exact math: the VM evaluates each instruction in IEEE single, rounding to nearest after every step (no
+// fused multiply-add: D3D9's mad is not documented as fused and the portable x86-64 baseline has no FMA).
+// Terms-unit ops are measured in ULPs of the sum of the magnitudes of their terms; each rounding step then costs
+// at most half of that unit.
+const std::map<std::string, Fp32Bound>& Fp32Exact() {
+  static const std::map<std::string, Fp32Bound> table = {
+      {"add", {0.5, "one rounding"}},
+      {"sub", {0.5, "one rounding"}},
+      {"mul", {0.5, "one rounding"}},
+      {"mad", {1.0, "two roundings (a*b, +c), unit: |a*b|+|c|"}},
+      {"dp2add", {2.0, "four roundings, unit: sum of |terms|"}},
+      {"dp3", {2.5, "five roundings, unit: sum of |terms|"}},
+      {"dp4", {3.5, "seven roundings, unit: sum of |terms|"}},
+      {"crs", {1.5, "three roundings per component, unit: sum of |terms|"}},
+      {"lrp", {1.5, "three roundings (b-c, *s, +c), unit: |s(b-c)|+|c|"}},
+      {"dst", {0.5, "one rounding (y = a.y*b.y), the rest exact"}},
+      {"rcp", {0.5, "one IEEE division"}},
+      {"rsq", {1.5, "sqrt then division: 0.5 ULP + the sqrt rounding (2^-24 relative, < 1 ULP)"}},
+      {"exp", {1.0, "glibc exp2f (documented < 1 ULP)"}},
+      {"expp", {1.0, "glibc exp2f (documented < 1 ULP)"}},
+      {"log", {1.0, "glibc log2f (documented < 1 ULP)"}},
+      {"logp", {1.0, "glibc log2f (documented < 1 ULP)"}},
+      {"pow", {1.0, "glibc powf (documented < 1 ULP)"}},
+      {"lit", {1.0, "glibc powf for z, the rest exact"}},
+      {"sincos", {1.0, "glibc sinf/cosf (documented < 1 ULP)"}},
+      {"nrm", {4.5, "relative error < 4.5 * 2^-24: x²+y²+z² (3, halved by the sqrt), sqrt, division, product"}},
+      {"frc", {1.0, "x - floor(x): one rounding; below 1 the result is clamped to 1 - 2^-24"}},
+      {"min", {0, "exact"}},
+      {"max", {0, "exact"}},
+      {"abs", {0, "exact"}},
+      {"cmp", {0, "exact"}},
+      {"slt", {0, "exact"}},
+      {"sge", {0, "exact"}},
+      {"sgn", {0, "exact"}},
+  };
+  return table;
+}
+
+}  // namespace
+
+Bound BoundFor(const Op& op, const Domain& d, const Model& m) {
+  (void)d;
+  Bound b;
+  auto it = Fp32Exact().find(op.name);
+  if (it == Fp32Exact().end()) return {0, -1, "no bound"};
+  b.maxUlp = it->second.ulp;
+  b.why = it->second.why;
+  const Format& f = ResultFormat(m, op.vertex);
+  if (f.p != kFp32.p && b.maxUlp > 0) {
+    // computed in fp32, then rounded once to the narrower format: half a unit plus the fp32 error in its units
+    b.maxUlp = 0.5 + b.maxUlp * std::ldexp(1.0, f.p - kFp32.p);
+    if (!f.denormals) b.maxUlp += 0.5;  // results below 2^emin flush to zero: up to one unit of 2^emin
+    b.why = std::string("fp32 (") + b.why + ") rounded to " + f.name;
+  }
+  return b;
+}
+
+}  // namespace hlslc::accuracy

@@ -25,11 +25,14 @@ struct Format {
   const char* name;
   int p;
   int emin, emax;
-  bool denormals;  // gradual underflow; false: results below 2^emin flush to zero
+  bool denormals;  // gradual underflow; false: results below 2^emin (after rounding) flush to signed zero
+  bool saturate;   // finite results beyond the largest saturate to it; false: they round to ±inf (IEEE)
 };
-constexpr Format kFp32{"fp32", 24, -126, 127, true};
-constexpr Format kFp24{"fp24", 17, -62, 63, false};
-constexpr Format kFp16{"fp16", 11, -14, 15, true};
+// The VM's formats (docs/vm.md, vm/exec/numerics.h): IEEE single and binary16; s16e7 as ATI R300 class parts
+// hold it (bias 63, no denormals, saturating).
+constexpr Format kFp32{"fp32", 24, -126, 127, true, false};
+constexpr Format kFp24{"fp24", 17, -62, 63, false, true};
+constexpr Format kFp16{"fp16", 11, -14, 15, true, false};
 
 // One MPFR number at kPrec bits (RAII).
 struct Big {
@@ -41,6 +44,7 @@ struct Big {
   ~Big() { mpfr_clear(v); }
 };
 
+double MaxFinite(const Format& f);
 // `t` rounded to nearest-even in format f (overflow to ±inf, underflow to the denormal grid or to zero).
 double RoundTo(const mpfr_t t, const Format& f);
 double RoundTo(double x, const Format& f);

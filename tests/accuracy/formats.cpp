@@ -7,9 +7,7 @@
 
 namespace hlslc::accuracy {
 
-namespace {
 double MaxFinite(const Format& f) { return std::ldexp(2.0 - std::ldexp(1.0, 1 - f.p), f.emax); }
-}  // namespace
 
 double RoundTo(const mpfr_t t, const Format& f) {
   if (mpfr_nan_p(t)) return std::numeric_limits<double>::quiet_NaN();
@@ -31,7 +29,7 @@ double RoundTo(const mpfr_t t, const Format& f) {
     mpfr_set(r, t, MPFR_RNDN);
     out = mpfr_get_d(r, MPFR_RNDN);
     if (std::fabs(out) < std::ldexp(1.0, f.emin)) out = std::signbit(out) ? -0.0 : 0.0;  // flushed
-    if (std::fabs(out) > MaxFinite(f)) out = out > 0 ? HUGE_VAL : -HUGE_VAL;
+    if (std::fabs(out) > MaxFinite(f)) out = std::copysign(f.saturate ? MaxFinite(f) : HUGE_VAL, out);
   }
   mpfr_clear(r);
   return out;
@@ -56,6 +54,11 @@ double UlpError(double v, const mpfr_t t, const mpfr_t unit, const Format& f) {
   if (std::isnan(v)) return kInf;
   double rt = RoundTo(t, f);
   if (std::isinf(v)) return rt == v ? 0 : kInf;
+  // beyond the range: the format's own result (a saturated maximum) is the correctly rounded one
+  if (f.saturate && v == rt && std::fabs(rt) == MaxFinite(f)) {
+    Big m(MaxFinite(f));
+    if (mpfr_cmpabs(t, m.v) > 0) return 0;
+  }
   if (mpfr_inf_p(t)) return kInf;
   Big d;
   mpfr_set_d(d.v, v, MPFR_RNDN);

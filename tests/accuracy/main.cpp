@@ -150,7 +150,7 @@ std::optional<Stats> Measure(const Op& op, const Domain& d, const Model& m, long
         double v = op.perComponent ? r0[size_t(k % 4)][size_t(k / 4)] : r0[size_t(c)][size_t(k)];
         const mpfr_t& t = exact[size_t(c)].v;
         const mpfr_t& unit = op.unit == Unit::Terms ? terms[size_t(c)].v : t;
-        if (op.unit == Unit::Terms && std::isinf(RoundTo(unit, f))) {
+        if (op.unit == Unit::Terms && std::fabs(RoundTo(unit, f)) >= MaxFinite(f)) {
           ++st.skipped;
           continue;
         }

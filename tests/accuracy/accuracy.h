@@ -117,7 +117,10 @@ struct Bound {
   double maxUlp = 0;      // maximum error in the op's unit
   double absErr = -1;     // >= 0: also the maximum absolute error (the MSDocs figures on their interval)
   std::string why;
+  std::string knownAbs;   // a known deviation of the VM from absErr: reported, not a check failure
 };
 Bound BoundFor(const Op& op, const Domain& d, const Model& m);
+// The fraction bits math mode d3d9 keeps of an op's result (0: the op is exact in d3d9 too).
+int D3d9Bits(const std::string& op);
 
 }  // namespace hlslc::accuracy

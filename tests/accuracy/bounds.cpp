@@ -71,8 +71,16 @@ const std::map<std::string, Fp32Bound>& Fp32Exact() {
 
 }  // namespace
 
+int D3d9Bits(const std::string& op) {
+  // vm/exec/machine.cpp GuaranteedBits, from the MSDocs instruction pages (rcp/rsq: abs error 2^-22 on (1,2) and
+  // (1,4); exp/log: 21 bits; expp/logp: 10 bits; pow: 15 bits)
+  if (op == "rcp" || op == "rsq" || op == "exp" || op == "log") return 21;
+  if (op == "expp" || op == "logp") return 10;
+  if (op == "pow") return 15;
+  return 0;
+}
+
 Bound BoundFor(const Op& op, const Domain& d, const Model& m) {
-  (void)d;
   Bound b;
   auto it = Fp32Exact().find(op.name);
   if (it == Fp32Exact().end()) return {0, -1, "no bound"};
@@ -85,6 +93,15 @@ Bound BoundFor(const Op& op, const Domain& d, const Model& m) {
     if (!f.denormals) b.maxUlp += 0.5;  // results below 2^emin flush to zero: up to one unit of 2^emin
     b.why = std::string("fp32 (") + b.why + ") rounded to " + f.name;
   }
+  if (int bits = D3d9Bits(op.name); bits && m.numerics.math == vm::MathMode::D3D9) {
+    // d3d9 cuts the result to `bits` fraction bits, toward zero: less than 2^(fraction bits - bits) units more
+    b.maxUlp += std::ldexp(1.0, f.p - 1 - bits);
+    b.why += ", cut to " + std::to_string(bits) + " fraction bits (d3d9)";
+  }
+  // MSDocs rcp/rsq: absolute error at most 2^-22 on (1, 2) and (1, 4) (a statement about full precision)
+  if (f.p == kFp32.p && ((op.name == "rcp" && d.name == "(1, 2)") || (op.name == "rsq" && d.name == "(1, 4)"))) b.absErr = 0x1p-22;
+  if (op.name == "rsq" && m.numerics.math == vm::MathMode::D3D9)
+    b.knownAbs = "d3d9 rsq cuts 1/sqrtf(x), already up to 1.5 ULP off, to 21 bits: up to 4.5 * 2^-24 > 2^-22";
   return b;
 }
 

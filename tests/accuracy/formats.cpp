@@ -64,7 +64,9 @@ double UlpError(double v, const mpfr_t t, const mpfr_t unit, const Format& f) {
   mpfr_set_d(d.v, v, MPFR_RNDN);
   mpfr_sub(d.v, d.v, t, MPFR_RNDN);
   mpfr_abs(d.v, d.v, MPFR_RNDN);
-  mpfr_mul_2si(d.v, d.v, -UlpExp(unit, f), MPFR_RNDN);
+  // below 2^emin a flushing format's unit is 2^emin, whatever the terms (a flushed result is that far off)
+  long e = !f.denormals && mpfr_get_exp(t) <= f.emin ? std::max(UlpExp(unit, f), long(f.emin)) : UlpExp(unit, f);
+  mpfr_mul_2si(d.v, d.v, -e, MPFR_RNDN);
   return mpfr_get_d(d.v, MPFR_RNDU);
 }
 

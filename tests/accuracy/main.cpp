@@ -66,20 +66,15 @@ std::optional<vm::Program> Build(const std::string& text, std::string& error) {
   return vm::Load(tokens, error);
 }
 
-// Selects the model on a machine. The fp32/exact model is the VM's default.
-bool Configure(vm::Machine& machine, const Model& m, std::string& error) {
-  (void)machine;
-  if (m.numerics == vm::Numerics{}) return true;
-  error = "this VM has no API to select the numeric model " + m.Name();
-  return false;
-}
+// Selects the model on a machine (vm::Machine::SetNumerics; it applies to ps_2_0+ and leaves vertex shaders fp32).
+void Configure(vm::Machine& machine, const Model& m) { machine.SetNumerics(m.numerics); }
 
 // Runs `text` once with lane 0's inputs v0..v2 = `in` and returns r0 of lane 0.
 std::optional<Vec4> RunOnce(const std::string& text, const Model& m, const Inputs& in, std::string& error) {
   auto p = Build(text, error);
   if (!p) return std::nullopt;
   vm::Machine machine(*p);
-  if (!Configure(machine, m, error)) return std::nullopt;
+  Configure(machine, m);
   for (int s = 0; s < 3; ++s)
     for (int c = 0; c < 4; ++c) machine.Reg(vm::File::Input, s)[size_t(c)][0] = float(in[size_t(s)][size_t(c)]);
   if (machine.Run() != vm::ExecStatus::Ok) {
@@ -116,7 +111,7 @@ std::optional<Stats> Measure(const Op& op, const Domain& d, const Model& m, long
     return std::nullopt;
   }
   vm::Machine machine(*p);
-  if (!Configure(machine, m, error)) return std::nullopt;
+  Configure(machine, m);
   const Format& f = ResultFormat(m, op.vertex);
   Rng rng(Seed(seed, op.name, d.name, f.name));  // the same inputs for every math mode of a format
   const int perRun = op.perComponent ? 4 * vm::kLanes : vm::kLanes;
@@ -184,7 +179,10 @@ struct Special {
   int comp;            // the component checked
   double expected;
   std::string rule;
-  double tolerance = 0;  // ULPs (fp32) allowed, for results that are not exact by definition
+  double tolerance = 0;  // ULPs allowed, for results that are not exact by definition
+  bool belowOne = false;  // frc: the expected value is also at most the format's largest value below 1
+  // A known deviation of the VM in formats narrower than fp32 (reported in the table, not a check failure).
+  std::string knownNarrow;
 };
 
 Vec4 All(double x) { return {x, x, x, x}; }
@@ -213,7 +211,7 @@ std::vector<Special> Specials() {
       one("log(-8)", "log r0, v0.x", -8.0, 3.0, "log(x) = log2(|x|)"),
       one("log(+inf)", "log r0, v0.x", inf, inf, "IEEE log2(inf)"),
       one("log(NaN)", "log r0, v0.x", nan, nan, "IEEE: NaN"),
-      one("exp(200)", "exp r0, v0.x", 200.0, inf, "exp overflow: +inf"),
+      one("exp(200)", "exp r0, v0.x", 200.0, 0x1p200, "exp overflow: the format's (+inf; fp24 saturates)"),
       one("exp(-200)", "exp r0, v0.x", -200.0, 0.0, "IEEE underflow: +0"),
       one("exp(-inf)", "exp r0, v0.x", -inf, 0.0, "IEEE exp2(-inf)"),
       two("pow(0, 0)", "pow r0, v0.x, v1.x", 0.0, 0.0, 1.0, "pow = |x|^y; 0^0 = 1 (C pow)"),
@@ -227,6 +225,9 @@ std::vector<Special> Specials() {
       two("add(FLT_MAX, FLT_MAX)", "add r0, v0, v1", fmax, fmax, inf, "IEEE overflow: +inf"),
       one("frc(-1e-9)", "frc r0, v0", -1e-9, 0x1.fffffep-1, "frc in [0, 1): the largest float below 1"),
       one("frc(-0)", "frc r0, v0", -0.0, 0.0, "x - floor(x) = +0"),
+      Special{"frc(-2^-20)", "frc r0, v0", false, Inputs{All(-0x1p-20), All(0), All(0)}, 0, 1 - 0x1p-20,
+              "frc in [0, 1): 1 - 2^-20, at most the largest value below 1", 0, true,
+              "frc clamps below 1 in fp32, then the result rounds up to 1 in the narrower format"},
       one("frc(+inf)", "frc r0, v0", inf, nan, "x - floor(x) = NaN"),
       two("min(NaN, 1)", "min r0, v0, v1", nan, 1.0, 1.0, "min/max with a NaN: src1"),
       two("min(1, NaN)", "min r0, v0, v1", 1.0, nan, nan, "min/max with a NaN: src1"),
@@ -253,16 +254,25 @@ std::vector<Special> Specials() {
 
 struct SpecialResult {
   const Special* special;
+  bool skipped;     // an input the model's format cannot hold
+  double expected;  // the rule's value in the model's format
   double vm;
   bool match;
 };
 
-bool Same(double a, double b, double tolUlp) {
+bool Same(double a, double b, double tolUlp, const Format& f) {
   if (std::isnan(a) || std::isnan(b)) return std::isnan(a) && std::isnan(b);
   if (a == b) return std::signbit(a) == std::signbit(b) || tolUlp > 0;
   if (tolUlp == 0 || std::isinf(a) || std::isinf(b)) return false;
   Big t(b), u(b);
-  return UlpError(a, t.v, u.v, kFp32) <= tolUlp;
+  return UlpError(a, t.v, u.v, f) <= tolUlp;
+}
+
+// The rule's value in format f (the fp32 rule rounded: FLT_MAX saturates in fp24 and overflows in fp16).
+double Expected(const Special& sp, const Format& f) {
+  double e = std::isnan(sp.expected) ? sp.expected : RoundTo(sp.expected, f);
+  if (sp.belowOne) e = std::min(e, 1 - std::ldexp(1.0, -f.p));
+  return e;
 }
 
 // ---- output ----------------------------------------------------------------------------------------------
@@ -300,15 +310,15 @@ std::string Markdown(const std::vector<ModelResult>& results, long samples) {
   for (const ModelResult& r : results) {
     out += fmt::format("\n### {} ({} samples per domain, one result per compared component; ULPs of {})\n\n", r.model.Name(), samples,
                        r.model.numerics.precision == vm::Precision::Fp32 ? "fp32" : ResultFormat(r.model, false).name);
-    out += "| op | domain | results | unit | max ULP | mean ULP | bound |\n|---|---|---|---|---|---|---|\n";
+    out += "| op | domain | results | unit | max ULP | mean ULP | bound | max abs error |\n|---|---|---|---|---|---|---|---|\n";
     for (const Row& row : r.rows) {
       const Stats& s = row.stats;
       std::string domain = row.domain->name;
       if (row.op->vertex && ResultFormat(r.model, false).p != kFp32.p) domain += " (vs: fp32)";
-      out += fmt::format("| {}{} | {} | {}{} | {} | {} | {} | {} |\n", row.op->name, row.op->vertex ? " (vs)" : "",
+      out += fmt::format("| {}{} | {} | {}{} | {} | {} | {} | {} | {} |\n", row.op->name, row.op->vertex ? " (vs)" : "",
                          Cell(domain), s.samples, s.skipped ? fmt::format(" (+{} overflowing)", s.skipped) : "",
                          row.op->unit == Unit::Terms ? "Σ\\|terms\\|" : "result", Num(s.maxUlp),
-                         Num(s.samples ? s.sumUlp / double(s.samples) : 0), Num(row.bound.maxUlp));
+                         Num(s.samples ? s.sumUlp / double(s.samples) : 0), Num(row.bound.maxUlp), Num(s.maxAbs));
     }
   }
   out += "\n### Special values\n\n";
@@ -320,9 +330,17 @@ std::string Markdown(const std::vector<ModelResult>& results, long samples) {
   if (results.empty()) return out;
   for (size_t i = 0; i < results[0].specials.size(); ++i) {
     const Special& sp = *results[0].specials[i].special;
-    out += fmt::format("| {} | {} | {} |", Cell(sp.name), Cell(sp.rule), Value(sp.expected));
-    for (const ModelResult& r : results)
-      out += fmt::format(" {} {} |", Value(r.specials[i].vm), r.specials[i].match ? "yes" : "**no**");
+    const double fp32 = Expected(sp, kFp32);
+    out += fmt::format("| {} | {} | {} |", Cell(sp.name), Cell(sp.rule), Value(fp32));
+    for (const ModelResult& r : results) {
+      const SpecialResult& x = r.specials[i];
+      if (x.skipped) out += " — |";
+      else
+        out += fmt::format(" {}{} {} |", Value(x.vm), Same(x.expected, fp32, 0, kFp32) ? "" : " (rule: " + Value(x.expected) + ")",
+                           x.match                                                                       ? "yes"
+                           : ResultFormat(r.model, sp.vertex).p < kFp32.p && !sp.knownNarrow.empty() ? "**no** (known)"
+                                                                                                      : "**no**");
+    }
     out += "\n";
   }
   return out;
@@ -358,9 +376,11 @@ nlohmann::json Json(const std::vector<ModelResult>& results, long samples, uint6
     for (const SpecialResult& sr : r.specials)
       m["specials"].push_back({{"case", sr.special->name},
                                {"rule", sr.special->rule},
-                               {"expected", JsonNum(sr.special->expected)},
+                               {"expected", JsonNum(sr.expected)},
+                               {"skipped", sr.skipped},
                                {"vm", JsonNum(sr.vm)},
-                               {"match", sr.match}});
+                               {"match", sr.match},
+                               {"known_deviation", sr.special->knownNarrow}});
     j["models"].push_back(std::move(m));
   }
   return j;
@@ -405,7 +425,7 @@ constexpr const char* kUsage =
     "  --samples N        results per op and domain (default 65536)\n"
     "  --seed N           seed of the sampled inputs (default 1)\n"
     "  --models LIST      comma-separated precision/math models (fp32/exact, fp24/d3d9, pp/exact, ...) or 'all'\n"
-    "                     (default: all that this VM can select)\n"
+    "                     (default: all eight)\n"
     "  --ops LIST         comma-separated ops (default: all)\n"
     "  --json             JSON instead of markdown\n"
     "  --check            assert the bounds and the special-value rules; exit 1 naming each failure\n"
@@ -510,15 +530,8 @@ int Main(int argc, char** argv) {
   if (!models) {
     models.emplace();
     for (vm::Precision p : {vm::Precision::Fp32, vm::Precision::Fp24, vm::Precision::Fp16, vm::Precision::Pp})
-      for (vm::MathMode m : {vm::MathMode::Exact, vm::MathMode::D3D9}) {
-        Model model{{p, m}, p == vm::Precision::Pp};
-        vm::Program dummy;
-        vm::Machine probe(dummy);
-        std::string ignored;
-        if (Configure(probe, model, ignored)) models->push_back(model);
-      }
+      for (vm::MathMode m : {vm::MathMode::Exact, vm::MathMode::D3D9}) models->push_back({{p, m}, p == vm::Precision::Pp});
   }
-
   std::vector<ModelResult> results;
   std::vector<std::string> failures;
   std::vector<Special> specials = Specials();
@@ -544,26 +557,61 @@ int Main(int argc, char** argv) {
                                          Value(st->worstVm), Value(st->worstExact), st->worstComp, w[0][0], w[0][1], w[0][2],
                                          w[0][3], w[1][0], w[1][1], w[1][2], w[1][3], w[2][0], w[2][1], w[2][2], w[2][3]));
         }
+        if (check && row.bound.absErr >= 0 && !(st->maxAbs <= row.bound.absErr) && !row.bound.knownAbs.empty())
+          std::fprintf(stderr, "hlslc_accuracy: known deviation: %s %s [%s]: max absolute error %a > %a: %s\n", model.Name().c_str(),
+                       op.name.c_str(), d.name.c_str(), st->maxAbs, row.bound.absErr, row.bound.knownAbs.c_str());
+        else if (check && row.bound.absErr >= 0 && !(st->maxAbs <= row.bound.absErr))
+          failures.push_back(fmt::format("{} {} [{}]: max absolute error {:a} > {:a} (MSDocs)", model.Name(), op.name, d.name,
+                                         st->maxAbs, row.bound.absErr));
         mr.rows.push_back(std::move(row));
       }
     }
     for (const Special& sp : specials) {
+      const Format& f = ResultFormat(model, sp.vertex);
+      bool representable = true;
+      for (const Vec4& v : sp.in)
+        for (double x : v) representable = representable && (std::isnan(x) || RoundTo(x, f) == x);
+      if (!representable) {
+        mr.specials.push_back({&sp, true, kNaN, kNaN, true});
+        continue;
+      }
       std::string error;
-      auto r = RunOnce(Header(sp.vertex) + sp.text + "\n" + (sp.vertex ? "mov o0, r0\n" : "mov oC0, r0\n"), model, sp.in, error);
+      std::string text = sp.text;
+      if (model.pp && !sp.vertex) text.insert(text.find(' '), "_pp");
+      auto r = RunOnce(Header(sp.vertex) + text + "\n" + (sp.vertex ? "mov o0, r0\n" : "mov oC0, r0\n"), model, sp.in, error);
       if (!r) {
         std::fprintf(stderr, "hlslc_accuracy: %s: special %s: %s\n", model.Name().c_str(), sp.name.c_str(), error.c_str());
         return 1;
       }
       double v = (*r)[size_t(sp.comp)];
-      bool match = Same(v, sp.expected, sp.tolerance);
-      mr.specials.push_back({&sp, v, match});
-      if (check && !match)
+      double expected = Expected(sp, f);
+      bool match = Same(v, expected, sp.tolerance, f);
+      mr.specials.push_back({&sp, false, expected, v, match});
+      if (check && !match && !(f.p < kFp32.p && !sp.knownNarrow.empty()))
         failures.push_back(fmt::format("{} special {}: vm {} but the rule '{}' gives {}", model.Name(), sp.name, Value(v), sp.rule,
-                                       Value(sp.expected)));
+                                       Value(expected)));
     }
     results.push_back(std::move(mr));
   }
 
+  // d3d9 must really be worse than exact where it keeps fewer bits than the format holds (the first, typical
+  // domain of each op; the same inputs under both math modes)
+  for (const ModelResult& d3d9 : results) {
+    if (d3d9.model.numerics.math != vm::MathMode::D3D9) continue;
+    for (const ModelResult& exact : results) {
+      if (exact.model.numerics.precision != d3d9.model.numerics.precision || exact.model.numerics.math != vm::MathMode::Exact) continue;
+      for (const Row& rd : d3d9.rows)
+        for (const Row& re : exact.rows) {
+          int bits = D3d9Bits(rd.op->name);
+          const Format& f = ResultFormat(d3d9.model, rd.op->vertex);
+          if (re.op != rd.op || re.domain != rd.domain || rd.domain != &rd.op->domains[0] || !bits || bits > f.p - 1) continue;
+          if (check && !(rd.stats.maxUlp > re.stats.maxUlp))
+            failures.push_back(fmt::format("{} {} [{}]: d3d9 max {} ULP is not worse than exact ({} ULP) though it keeps {} bits",
+                                           d3d9.model.Name(), rd.op->name, rd.domain->name, Num(rd.stats.maxUlp),
+                                           Num(re.stats.maxUlp), bits));
+        }
+    }
+  }
   if (check) {
     for (const std::string& f : failures) std::fprintf(stderr, "hlslc_accuracy: FAIL %s\n", f.c_str());
     size_t n = 0;

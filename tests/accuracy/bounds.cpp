@@ -45,7 +45,7 @@ const std::map<std::string, Fp32Bound>& Fp32Exact() {
       {"dp3", {2.5, "five roundings, unit: sum of |terms|"}},
       {"dp4", {3.5, "seven roundings, unit: sum of |terms|"}},
       {"crs", {1.5, "three roundings per component, unit: sum of |terms|"}},
-      {"lrp", {1.5, "three roundings (b-c, *s, +c), unit: |s(b-c)|+|c|"}},
+      {"lrp", {2.0, "b-c rounded (|s| times half its ULP: up to one unit), then *s and +c (half each), unit: |s(b-c)|+|c|"}},
       {"dst", {0.5, "one rounding (y = a.y*b.y), the rest exact"}},
       {"rcp", {0.5, "one IEEE division"}},
       {"rsq", {1.5, "sqrt then division: 0.5 ULP + the sqrt rounding (2^-24 relative, < 1 ULP)"}},
@@ -100,8 +100,6 @@ Bound BoundFor(const Op& op, const Domain& d, const Model& m) {
   }
   // MSDocs rcp/rsq: absolute error at most 2^-22 on (1, 2) and (1, 4) (a statement about full precision)
   if (f.p == kFp32.p && ((op.name == "rcp" && d.name == "(1, 2)") || (op.name == "rsq" && d.name == "(1, 4)"))) b.absErr = 0x1p-22;
-  if (op.name == "rsq" && m.numerics.math == vm::MathMode::D3D9)
-    b.knownAbs = "d3d9 rsq cuts 1/sqrtf(x), already up to 1.5 ULP off, to 21 bits: up to 4.5 * 2^-24 > 2^-22";
   return b;
 }
 

@@ -308,7 +308,7 @@ std::string Cell(std::string s) { return Replace(std::move(s), "|", "\\|"); }
 std::string Markdown(const std::vector<ModelResult>& results, long samples) {
   std::string out;
   for (const ModelResult& r : results) {
-    out += fmt::format("\n### {} ({} samples per domain, one result per compared component; ULPs of {})\n\n", r.model.Name(), samples,
+    out += fmt::format("\n#### {} ({} samples per domain, one result per compared component; ULPs of {})\n\n", r.model.Name(), samples,
                        r.model.numerics.precision == vm::Precision::Fp32 ? "fp32" : ResultFormat(r.model, false).name);
     out += "| op | domain | results | unit | max ULP | mean ULP | bound | max abs error |\n|---|---|---|---|---|---|---|---|\n";
     for (const Row& row : r.rows) {
@@ -321,8 +321,8 @@ std::string Markdown(const std::vector<ModelResult>& results, long samples) {
                          Num(s.samples ? s.sumUlp / double(s.samples) : 0), Num(row.bound.maxUlp), Num(s.maxAbs));
     }
   }
-  out += "\n### Special values\n\n";
-  out += "| case | rule (docs/vm.md) | expected |";
+  out += "\n#### Special values\n\n";
+  out += "| case | rule (docs/vm.md) | fp32 value |";
   for (const ModelResult& r : results) out += " " + r.model.Name() + " |";
   out += "\n|---|---|---|";
   for (size_t i = 0; i < results.size(); ++i) out += "---|";
@@ -334,12 +334,10 @@ std::string Markdown(const std::vector<ModelResult>& results, long samples) {
     out += fmt::format("| {} | {} | {} |", Cell(sp.name), Cell(sp.rule), Value(fp32));
     for (const ModelResult& r : results) {
       const SpecialResult& x = r.specials[i];
+      bool known = ResultFormat(r.model, sp.vertex).p < kFp32.p && !sp.knownNarrow.empty();
       if (x.skipped) out += " — |";
-      else
-        out += fmt::format(" {}{} {} |", Value(x.vm), Same(x.expected, fp32, 0, kFp32) ? "" : " (rule: " + Value(x.expected) + ")",
-                           x.match                                                                       ? "yes"
-                           : ResultFormat(r.model, sp.vertex).p < kFp32.p && !sp.knownNarrow.empty() ? "**no** (known)"
-                                                                                                      : "**no**");
+      else if (x.match) out += Same(x.expected, fp32, 0, kFp32) ? " yes |" : " yes: " + Value(x.vm) + " |";
+      else out += fmt::format(" **no**{}: {} (rule: {}) |", known ? " (known)" : "", Value(x.vm), Value(x.expected));
     }
     out += "\n";
   }
@@ -631,7 +629,7 @@ int Main(int argc, char** argv) {
     }
     return 0;
   }
-  if (json) std::printf("%s\n", Json(results, samples, seed).dump(2).c_str());
+  if (json) std::printf("%s\n", Json(results, samples, seed).dump(2, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   else std::fputs(Markdown(results, samples).c_str(), stdout);
   return 0;
 }
@@ -639,4 +637,8 @@ int Main(int argc, char** argv) {
 }  // namespace
 }  // namespace hlslc::accuracy
 
-int main(int argc, char** argv) { return hlslc::accuracy::Main(argc, argv); }
+int main(int argc, char** argv) {
+  int rc = hlslc::accuracy::Main(argc, argv);
+  mpfr_free_cache();  // MPFR's cached constants, so leak checkers see a clean exit
+  return rc;
+}

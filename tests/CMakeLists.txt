@@ -56,3 +56,5 @@ add_test(NAME serve COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/se
 add_test(NAME serve_browser COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/serve/run_browser.py
          --hlslc $<TARGET_FILE:hlslc> --work ${CMAKE_CURRENT_BINARY_DIR}/serve_browser)
 set_tests_properties(serve_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+# The VM's per-operation accuracy against MPFR (docs/accuracy.md); skipped without libmpfr-dev.
+add_subdirectory(accuracy)

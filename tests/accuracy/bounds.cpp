@@ -92,6 +92,11 @@ Bound BoundFor(const Op& op, const Domain& d, const Model& m) {
     b.maxUlp = 0.5 + b.maxUlp * std::ldexp(1.0, f.p - kFp32.p);
     if (!f.denormals) b.maxUlp += 0.5;  // results below 2^emin flush to zero: up to one unit of 2^emin
     b.why = std::string("fp32 (") + b.why + ") rounded to " + f.name;
+    if (op.name == "frc" && b.maxUlp < 1) {
+      // where the rounding would reach 1.0 the result is the format's largest value below 1: less than one unit
+      b.maxUlp = 1;
+      b.why += ", at most the largest value below 1";
+    }
   }
   if (int bits = D3d9Bits(op.name); bits && m.numerics.math == vm::MathMode::D3D9) {
     // d3d9 cuts the result to `bits` fraction bits, toward zero: less than 2^(fraction bits - bits) units more

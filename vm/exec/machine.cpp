@@ -362,7 +362,20 @@ template <class T, bool kZ, bool kRound> ExecStatus Machine::RunT() {
       case Opcode::Cmp: { V a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] >= 0 ? b[c][l] : e[c][l]; }); break; }
       case Opcode::Cnd: { V a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return a[c][l] > T(0.5) ? b[c][l] : e[c][l]; }); break; }
       case Opcode::Lrp: { V a = S(0), b = S(1), e = S(2); each([&](int c, int l) { return Mul<kZ>(a[c][l], b[c][l] - e[c][l]) + e[c][l]; }); break; }
-      case Opcode::Frc: { V a = S(0); each([&](int c, int l) { return Fraction(a[c][l]); }); break; }
+      case Opcode::Frc: {
+        V a = S(0);
+        each([&](int c, int l) { return Fraction(a[c][l]); });
+        // The result stays below 1 in the format it is written in too: under fp24/fp16 (and pp for a _pp frc)
+        // a fraction just below 1 would round up to 1.0, so it becomes the format's largest value below 1
+        // (1 - 2^-17 in s16e7, 1 - 2^-11 in s10e5).
+        if constexpr (kRound) {
+          if (rounding_ != Rounding::Pp || in.dst.pp) {
+            const T below1 = rounding_ == Rounding::Fp24 ? T(1) - T(0x1p-17) : T(1) - T(0x1p-11);
+            each([&](int c, int l) { return d[c][l] > below1 ? below1 : d[c][l]; });
+          }
+        }
+        break;
+      }
       case Opcode::Abs: { V a = S(0); each([&](int c, int l) { return std::fabs(a[c][l]); }); break; }
       case Opcode::Sgn: { V a = S(0); each([&](int c, int l) { T x = a[c][l]; return x > 0 ? T(1) : (x < 0 ? T(-1) : T(0)); }); break; }
       case Opcode::Rcp: case Opcode::Rsq: case Opcode::Exp: case Opcode::Log: case Opcode::Expp: case Opcode::Logp: {

@@ -7,31 +7,13 @@ scripts/setup.sh
 # which `npm ci` installs from the npm registry: chromium, and node + npm when missing.
 BROWSER_PKGS="chromium"
 command -v node >/dev/null && command -v npm >/dev/null || BROWSER_PKGS="$BROWSER_PKGS nodejs npm"
-missing=""
-for p in $BROWSER_PKGS; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
-if [ -n "$missing" ]; then
-  if [ "$(id -u)" = 0 ]; then
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing
-  else
-    echo "note: the browser test is skipped without:$missing (sudo apt-get install$missing)" >&2
-  fi
-fi
+source scripts/packages.sh
+install_packages optional $BROWSER_PKGS || echo "note: the browser test is skipped" >&2
 ctest --test-dir build --output-on-failure
 BUILD_DIR=build-asan CMAKE_ARGS="-DHLSLC_SANITIZE=ON" scripts/setup.sh
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure
 # Fuzzing (docs/fuzzing.md): clang-19 + libFuzzer; build build-fuzz, run every target over its regression corpus
 # (tests/fuzz/corpus/<target>/), then fuzz each for 20 s from seeds generated out of the tests. A crash fails.
 FUZZ_PKGS="clang-19 libclang-rt-19-dev libfuzzer-19-dev"
-missing=""
-for p in $FUZZ_PKGS; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
-if [ -n "$missing" ]; then
-  if [ "$(id -u)" = 0 ]; then
-    apt-get update -qq
-    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $missing
-  else
-    echo "missing Debian packages:$missing (run as root or: sudo apt-get install$missing)" >&2
-    exit 1
-  fi
-fi
+install_packages required $FUZZ_PKGS
 HLSLC=build/bin/hlslc FUZZ_JOBS=2 scripts/fuzz.sh ci 20

@@ -126,15 +126,36 @@ minimize() {
   echo "minimized: $B/artifacts/$t/minimized-$(basename "$crash")"
 }
 
+# One updating progress line on stderr, only when stderr is a terminal (never in pipes or CI logs).
+progress() {
+  if [ -t 2 ]; then printf '\r[%s/%s] %s\033[K' "$1" "$2" "$3" >&2; fi
+}
+progress_done() {
+  if [ -t 2 ]; then printf '\r\033[K' >&2; fi
+}
+
 ci() {
-  local secs=${1:-20} t fail=0
+  local secs=${1:-20} t fail=0 k=0 n pid rc elapsed
+  n=$(echo $TARGETS | wc -w)
   build
   seed >/dev/null
   regress || fail=1
   for t in $TARGETS; do
+    k=$((k + 1))
     mkdir -p "$B/artifacts/$t"
     touch "$B/artifacts/.ci-start"
-    if ! run "$t" "$secs" >"$B/ci-$t.log" 2>&1; then
+    run "$t" "$secs" >"$B/ci-$t.log" 2>&1 &
+    pid=$!
+    elapsed=0
+    while kill -0 "$pid" 2>/dev/null; do
+      progress "$k" "$n" "fuzzing $t: ${elapsed}s of about ${secs}s"
+      sleep 1
+      elapsed=$((elapsed + 1))
+    done
+    rc=0
+    wait "$pid" || rc=$?
+    progress_done
+    if [ "$rc" != 0 ]; then
       tail -60 "$B/ci-$t.log"
       echo "FAIL: $t found a crash in ${secs}s: $(find "$B/artifacts/$t" -type f -newer "$B/artifacts/.ci-start" | tr '\n' ' ')" >&2
       fail=1

@@ -9,9 +9,9 @@ BROWSER_PKGS="chromium"
 command -v node >/dev/null && command -v npm >/dev/null || BROWSER_PKGS="$BROWSER_PKGS nodejs npm"
 source scripts/packages.sh
 install_packages optional $BROWSER_PKGS || echo "note: the browser test is skipped" >&2
-ctest --test-dir build --output-on-failure
-BUILD_DIR=build-asan CMAKE_ARGS="-DHLSLC_SANITIZE=ON" scripts/setup.sh
-ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure
+ctest --test-dir build --output-on-failure -j2
+BUILD_DIR=build-asan CMAKE_ARGS="-DHLSLC_SANITIZE=ON -DHLSLC_BENCHMARKS=OFF" scripts/setup.sh
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -j2
 # Fuzzing (docs/fuzzing.md): clang-19 + libFuzzer; build build-fuzz, run every target over its regression corpus
 # (tests/fuzz/corpus/<target>/), then fuzz each for 20 s from seeds generated out of the tests. A crash fails.
 FUZZ_PKGS="clang-19 libclang-rt-19-dev libfuzzer-19-dev"

@@ -13,9 +13,18 @@ add_test(NAME unit COMMAND hlslc_unit_tests)
 add_test(NAME cli COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/run.py --hlslc $<TARGET_FILE:hlslc>)
 add_test(NAME golden COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/golden/run.py --hlslc $<TARGET_FILE:hlslc>)
 
+# Benchmarks (programs, not tests; docs/performance.md). The sanitizer build in CI leaves them out.
+option(HLSLC_BENCHMARKS "Build the benchmark programs (tests/bench)" ON)
+if(HLSLC_BENCHMARKS)
 add_executable(hlslc_compile_bench bench/compile_bench.cpp)
 target_link_libraries(hlslc_compile_bench PRIVATE hlslc_driver)
 target_compile_definitions(hlslc_compile_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(hlslc_scene_bench bench/render_bench.cpp)
+target_link_libraries(hlslc_scene_bench PRIVATE hlslc_scene)
+target_compile_definitions(hlslc_scene_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(hlslc_scaling_bench bench/scaling_bench.cpp)
+target_link_libraries(hlslc_scaling_bench PRIVATE hlslc_driver)
+endif()
 add_test(NAME exec COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exec/run.py --hlslc $<TARGET_FILE:hlslc>)
 add_test(NAME scene COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scene/run.py --hlslc $<TARGET_FILE:hlslc>)
 # Differential checks (no expected values): folding vs the VM, ps_2_0 vs ps_3_0, /Od vs /O3, asm round trip.
@@ -26,11 +35,6 @@ if(HLSLC_SANITIZE)
 endif()
 add_test(NAME images COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/images/run.py --hlslc $<TARGET_FILE:hlslc>
          --out ${CMAKE_CURRENT_BINARY_DIR}/images ${HLSLC_IMAGE_FLAGS})
-add_executable(hlslc_scene_bench bench/render_bench.cpp)
-target_link_libraries(hlslc_scene_bench PRIVATE hlslc_scene)
-target_compile_definitions(hlslc_scene_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_executable(hlslc_scaling_bench bench/scaling_bench.cpp)
-target_link_libraries(hlslc_scaling_bench PRIVATE hlslc_driver)
 
 # hlslc trade (compiler/trade): metrics, variants, output forms, and the stability cases at the extremes.
 add_executable(hlslc_trade_tests unit/main.cpp trade/test_trade.cpp trade/test_stability.cpp)

@@ -1,6 +1,8 @@
 // The syntax tree. Nodes own their children; every node has a source location. Types are kept as names here
 // (float4x4, VS_OUTPUT) and resolved by sema.
 #pragma once
+#include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -151,5 +153,10 @@ struct TranslationUnit {
   std::vector<Typedef> typedefs;
   std::vector<TopLevel> order;
 };
+
+// The numbers of a constant initializer (literals, +/- of them, initializer lists and constructors of them), in
+// order: float3 Atten = {1, -0.5, 0} gives 1, -0.5, 0. False for anything else, past `maxCount` numbers or
+// nested deeper than 64. Default values for the scene binder, reflection and the playground's controls.
+bool FlattenLiterals(const Expr& e, std::vector<double>& out, size_t maxCount = SIZE_MAX);
 
 }  // namespace hlslc::ast

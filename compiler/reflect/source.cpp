@@ -84,29 +84,6 @@ std::string ExprText(const ast::Expr& e, int depth = 0) {
   return "";
 }
 
-// Literal numbers, negations, initializer lists and constructors of them, flattened.
-bool Flatten(const ast::Expr& e, std::vector<double>& out, int depth = 0) {
-  if (depth > 64 || out.size() > 4096) return false;
-  switch (e.kind) {
-    case ast::ExprKind::IntLit: out.push_back(double(e.ival)); return true;
-    case ast::ExprKind::BoolLit: out.push_back(e.ival ? 1 : 0); return true;
-    case ast::ExprKind::FloatLit: out.push_back(e.fval); return true;
-    case ast::ExprKind::Unary: {
-      if (e.args.size() != 1 || !e.args[0] || (e.op != "-" && e.op != "+")) return false;
-      size_t at = out.size();
-      if (!Flatten(*e.args[0], out, depth + 1)) return false;
-      if (e.op == "-")
-        for (size_t i = at; i < out.size(); ++i) out[i] = -out[i];
-      return true;
-    }
-    case ast::ExprKind::InitList:
-    case ast::ExprKind::Construct:
-      for (const auto& a : e.args)
-        if (!a || !Flatten(*a, out, depth + 1)) return false;
-      return true;
-    default: return false;
-  }
-}
 
 struct Context {
   const ast::TranslationUnit& unit;
@@ -204,7 +181,7 @@ Value MakeValue(const Type& t, const ast::Expr& e) {
     return v;
   }
   std::vector<double> nums;
-  if (!Flatten(e, nums) || nums.empty()) {
+  if (!ast::FlattenLiterals(e, nums, 4096) || nums.empty()) {
     v.kind = Value::Kind::Expression;
     v.text = ExprText(e);
     return v;

@@ -59,25 +59,10 @@ using Defaults = std::map<std::string, std::vector<float>>;
 using Defines = std::vector<std::pair<std::string, std::string>>;
 
 bool Flatten(const ast::Expr& e, std::vector<float>& out) {
-  switch (e.kind) {
-    case ast::ExprKind::IntLit: out.push_back(float(e.ival)); return true;
-    case ast::ExprKind::BoolLit: out.push_back(e.ival ? 1.f : 0.f); return true;
-    case ast::ExprKind::FloatLit: out.push_back(float(e.fval)); return true;
-    case ast::ExprKind::Unary: {
-      if (e.args.size() != 1 || (e.op != "-" && e.op != "+")) return false;
-      size_t at = out.size();
-      if (!Flatten(*e.args[0], out)) return false;
-      if (e.op == "-")
-        for (size_t i = at; i < out.size(); ++i) out[i] = -out[i];
-      return true;
-    }
-    case ast::ExprKind::InitList:
-    case ast::ExprKind::Construct:
-      for (const auto& a : e.args)
-        if (!a || !Flatten(*a, out)) return false;
-      return true;
-    default: return false;
-  }
+  std::vector<double> d;
+  if (!ast::FlattenLiterals(e, d)) return false;
+  out.insert(out.end(), d.begin(), d.end());
+  return true;
 }
 
 void CollectDefaults(const std::string& file, const std::string& source, const FileReader& read, Defaults& out) {

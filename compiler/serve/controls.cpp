@@ -26,27 +26,6 @@ std::optional<ast::TranslationUnit> ParseSource(const std::string& source,
   return unit;  // with syntax errors too: the parser recovers, and the declarations it kept are still useful
 }
 
-bool Flatten(const ast::Expr& e, std::vector<double>& out) {
-  switch (e.kind) {
-    case ast::ExprKind::IntLit: out.push_back(double(e.ival)); return true;
-    case ast::ExprKind::BoolLit: out.push_back(e.ival ? 1 : 0); return true;
-    case ast::ExprKind::FloatLit: out.push_back(e.fval); return true;
-    case ast::ExprKind::Unary: {
-      if (e.args.size() != 1 || !e.args[0] || (e.op != "-" && e.op != "+")) return false;
-      size_t at = out.size();
-      if (!Flatten(*e.args[0], out)) return false;
-      if (e.op == "-")
-        for (size_t i = at; i < out.size(); ++i) out[i] = -out[i];
-      return true;
-    }
-    case ast::ExprKind::InitList:
-    case ast::ExprKind::Construct:
-      for (const auto& a : e.args)
-        if (!a || !Flatten(*a, out)) return false;
-      return true;
-    default: return false;
-  }
-}
 
 std::string Lower(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
@@ -63,7 +42,7 @@ std::optional<std::string> StringValue(const ast::Expr& e) {
 
 std::optional<double> NumberValue(const ast::Expr& e) {
   std::vector<double> v;
-  if (!Flatten(e, v) || v.size() != 1) return std::nullopt;
+  if (!ast::FlattenLiterals(e, v) || v.size() != 1) return std::nullopt;
   return v[0];
 }
 
@@ -97,7 +76,7 @@ std::vector<Control> Controls(const std::string& source, const std::vector<std::
     c.label = v.name;
     c.line = int(v.loc.line);
     std::vector<double> init;
-    bool hasDefault = v.init && Flatten(*v.init, init) && !init.empty();
+    bool hasDefault = v.init && ast::FlattenLiterals(*v.init, init) && !init.empty();
     if (hasDefault && init.size() == 1) init.assign(size_t(n), init[0]);
     c.values = hasDefault && init.size() == size_t(n) ? init : std::vector<double>(size_t(n), 0.0);
     bool hasMin = false, hasMax = false, hidden = false;

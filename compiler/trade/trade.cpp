@@ -21,7 +21,9 @@ constexpr vm::Precision kModels[] = {vm::Precision::Fp32, vm::Precision::Fp24, v
 
 // The techniques of the scene's effect, in file order.
 bool Techniques(const scene::Scene& sc, std::vector<std::string>& out, std::string& error) {
-  auto src = ReadFile(sc.effect);
+  // The scene's own reader when it has one (sources held in memory, as the playground's), else the file system.
+  const scene::FileReader read = sc.readFile ? sc.readFile : scene::FileReader(ReadFile);
+  auto src = read(sc.effect);
   if (!src) {
     error = fmt::format("error: cannot open '{}'", sc.effect);
     return false;
@@ -31,7 +33,7 @@ bool Techniques(const scene::Scene& sc, std::vector<std::string>& out, std::stri
   driver::CompileOptions o;
   o.file = sc.effect;
   o.target = "fx_2_0";
-  o.readFile = ReadFile;
+  o.readFile = read;
   o.defines = sc.defines;
   driver::CompileResult r = driver::Compile(*src, o, sm, diags);
   if (!r.ok) {

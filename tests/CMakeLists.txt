@@ -24,6 +24,23 @@ target_link_libraries(hlslc_scene_bench PRIVATE hlslc_scene)
 target_compile_definitions(hlslc_scene_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(hlslc_scaling_bench bench/scaling_bench.cpp)
 target_link_libraries(hlslc_scaling_bench PRIVATE hlslc_driver)
+# The peer benchmark (docs/vm.md "Peer benchmark"): the same scene through Mesa llvmpipe (OSMesa) and the VM in one
+# run. Optional: only with OSMesa (libosmesa6-dev, pkg-config 'osmesa'); the 'peer' test is a smoke test of its
+# output (one small frame, the JSON's shape, the two images agree), never a timing.
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
+endif()
+if(OSMESA_FOUND)
+  find_package(nlohmann_json REQUIRED)
+  add_executable(hlslc_peer_bench bench/llvmpipe_peer.cpp)
+  target_link_libraries(hlslc_peer_bench PRIVATE hlslc_scene nlohmann_json::nlohmann_json PkgConfig::OSMESA)
+  target_compile_definitions(hlslc_peer_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME peer COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/peer_smoke.py
+           --bench $<TARGET_FILE:hlslc_peer_bench> --out ${CMAKE_CURRENT_BINARY_DIR}/peer)
+else()
+  message(STATUS "OSMesa (libosmesa6-dev) not found: hlslc_peer_bench and the 'peer' test are skipped")
+endif()
 endif()
 add_test(NAME exec COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exec/run.py --hlslc $<TARGET_FILE:hlslc>)
 add_test(NAME scene COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scene/run.py --hlslc $<TARGET_FILE:hlslc>)

@@ -139,6 +139,8 @@ bool LoadShader(const ShaderSource& s, const FileReader& read, Compiled& out, De
   return Compile(s.file, *data, s.profile, s.entry, read, out, diagnostics, error, defines);
 }
 
+}  // namespace
+
 // Values of the standard semantics (FX Composer / DXSAS names).
 std::optional<std::vector<float>> SemanticValue(const std::string& semantic, const Scene& sc) {
   std::string s = Upper(semantic);
@@ -176,6 +178,24 @@ std::optional<std::vector<float>> SemanticValue(const std::string& semantic, con
     for (float x : row) v.push_back(x);
   return v;
 }
+
+bool MakeMesh(const Scene& sc, vm::Mesh& mesh, std::string& error) {
+  bool quad = sc.quad || (sc.effect.empty() && sc.vs.file.empty());
+  if (quad || sc.meshKind == "quad") mesh = MakeQuad();
+  else if (sc.meshKind == "sphere") mesh = MakeSphere(sc.segments[0], sc.segments[1], sc.radius);
+  else if (sc.meshKind == "plane") mesh = MakePlane(sc.size);
+  else if (sc.meshKind == "cube") mesh = MakeCube(sc.size);
+  else if (sc.meshKind == "torus") mesh = MakeTorus(sc.segments[0], sc.segments[1], sc.radius, sc.minorRadius);
+  else if (sc.meshKind == "obj") {
+    if (!LoadObj(sc.meshFile, mesh, error)) return false;
+  } else {
+    error = fmt::format("unknown mesh type '{}' (quad, sphere, plane, cube, torus, obj)", sc.meshKind);
+    return false;
+  }
+  return true;
+}
+
+namespace {
 
 bool IsRegisterName(const std::string& n, const char* files = "cib") {
   return n.size() > 1 && std::strchr(files, n[0]) &&
@@ -560,18 +580,8 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
     return false;
   }
   vm::Mesh mesh;
-  bool quad = sc.quad || (sc.effect.empty() && sc.vs.file.empty());
-  if (quad || sc.meshKind == "quad") mesh = MakeQuad();
-  else if (sc.meshKind == "sphere") mesh = MakeSphere(sc.segments[0], sc.segments[1], sc.radius);
-  else if (sc.meshKind == "plane") mesh = MakePlane(sc.size);
-  else if (sc.meshKind == "cube") mesh = MakeCube(sc.size);
-  else if (sc.meshKind == "torus") mesh = MakeTorus(sc.segments[0], sc.segments[1], sc.radius, sc.minorRadius);
-  else if (sc.meshKind == "obj") {
-    if (!LoadObj(sc.meshFile, mesh, error)) return false;
-  } else {
-    error = fmt::format("unknown mesh type '{}' (quad, sphere, plane, cube, torus, obj)", sc.meshKind);
-    return false;
-  }
+  const bool quad = sc.quad || (sc.effect.empty() && sc.vs.file.empty());
+  if (!MakeMesh(sc, mesh, error)) return false;
   out.vsTokens = vs.tokens;
   out.psTokens = ps.tokens;
   // The draw's wall time (hlslc trade): taken when RenderScene returns, that is after the draw.

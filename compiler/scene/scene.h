@@ -127,6 +127,13 @@ struct RenderResult {
 
 bool Render(const Scene& scene, RenderResult& out, std::string& error);
 
+// The pieces of a render that another renderer needs to draw the same scene (the peer benchmark,
+// tests/bench/llvmpipe_peer.cpp): the value of a standard semantic (WORLD, VIEWPOSITION, WORLDVIEWPROJECTION,
+// ... with INVERSE/TRANSPOSE; matrices as 16 values row by row, D3D's row-vector convention), nullopt when the
+// name is not one; and the mesh the scene draws (the full-screen quad for a pixel-shader-only scene).
+std::optional<std::vector<float>> SemanticValue(const std::string& semantic, const Scene& scene);
+bool MakeMesh(const Scene& scene, vm::Mesh& mesh, std::string& error);
+
 // The scene with `v` applied: its effect/technique or shaders, defines, precision and math.
 Scene WithVariant(const Scene& scene, const Variant& v);
 

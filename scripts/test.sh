@@ -2,12 +2,15 @@
 # Every test: set up, build, run the unit and golden tests; then the same under ASan + UBSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/packages.sh
+# The peer benchmark (tests/bench/llvmpipe_peer.cpp, ctest peer: Mesa llvmpipe through OSMesa): optional, before
+# setup.sh configures, so the build finds it.
+install_packages optional libosmesa6-dev || echo "note: the peer benchmark and its test are skipped" >&2
 scripts/setup.sh
 # The playground's browser test (tests/serve, ctest serve_browser) drives Debian's chromium with puppeteer-core,
 # which `npm ci` installs from the npm registry: chromium, and node + npm when missing.
 BROWSER_PKGS="chromium"
 command -v node >/dev/null && command -v npm >/dev/null || BROWSER_PKGS="$BROWSER_PKGS nodejs npm"
-source scripts/packages.sh
 install_packages optional $BROWSER_PKGS || echo "note: the browser test is skipped" >&2
 ctest --test-dir build --output-on-failure -j2
 BUILD_DIR=build-asan CMAKE_ARGS="-DHLSLC_SANITIZE=ON -DHLSLC_BENCHMARKS=OFF" scripts/setup.sh

@@ -381,7 +381,8 @@ uint8_t ToByte(float f) {  // as scene::EncodeImages writes a PNG
 
 // The two images in 8-bit RGB (GL's colour buffer is RGBA8; the VM's float target is quantised as its PNG is).
 struct Comparison {
-  int maxAbs = 0;
+  int maxAbs = 0;          // over every pixel
+  int maxAbsCovered = 0;   // over the pixels both renderers drew
   double meanAbs = 0;
   uint64_t differing = 0;  // pixels with a channel more than 1 apart (beyond a rounding step)
   uint64_t coverage = 0;   // pixels drawn by one renderer and left at the clear colour by the other
@@ -404,6 +405,7 @@ Comparison Compare(const std::vector<uint8_t>& gl, const vm::Target& t, const st
       vmBg = vmBg && b == bg[k];
     }
     c.maxAbs = std::max(c.maxAbs, worst);
+    if (!glBg && !vmBg) c.maxAbsCovered = std::max(c.maxAbsCovered, worst);
     c.differing += worst > 1;
     c.coverage += glBg != vmBg;
   }
@@ -511,6 +513,7 @@ int main(int argc, char** argv) {
   j["ratio"] = glFrame > 0 ? vmFrame / glFrame : 0.0;
   j["ratio_per_fragment"] = glFrags && vmFrags ? perFragment(vmFrame, vmFrags) / perFragment(glFrame, glFrags) : 0.0;
   j["image"] = {{"max_abs_diff", cmp.maxAbs},
+                {"max_abs_diff_covered", cmp.maxAbsCovered},
                 {"mean_abs_diff", cmp.meanAbs},
                 {"pixels_differing", cmp.differing},
                 {"coverage_differing", cmp.coverage},

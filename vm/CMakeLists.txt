@@ -4,6 +4,13 @@ hlslc_headers(hlslc_isa vm/isa)
 target_link_libraries(hlslc_isa PUBLIC fmt::fmt)
 
 # The shader core of the virtual GPU: validation, pre-decoding, the batch interpreter, texture sampling.
-add_library(hlslc_vm STATIC exec/load.cpp exec/numerics.cpp exec/machine.cpp exec/texture.cpp raster/pipeline.cpp)
+# The interpreter (exec/run.cpp) is compiled once per SIMD target and dispatched at run time by Highway
+# (docs/vm.md "Speed"); no FMA contraction anywhere in the VM, so every target gives the same bits.
+find_package(hwy REQUIRED CONFIG)
+find_package(Threads REQUIRED)
+add_library(hlslc_vm STATIC exec/load.cpp exec/numerics.cpp exec/machine.cpp exec/run.cpp exec/texture.cpp
+            raster/pipeline.cpp)
 hlslc_headers(hlslc_vm vm/exec vm/raster)
-target_link_libraries(hlslc_vm PUBLIC hlslc_isa)
+target_link_libraries(hlslc_vm PUBLIC hlslc_isa PRIVATE hwy::hwy Threads::Threads)
+target_compile_options(hlslc_vm PRIVATE -ffp-contract=off)
+set_source_files_properties(exec/run.cpp PROPERTIES COMPILE_OPTIONS "-O3")

@@ -580,8 +580,17 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
     ~DrawTimer() { seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); }
   } timer{out.drawSeconds};
-  out.target.Resize(sc.width, sc.height, sc.clear);
-  return vm::Draw(mesh, vb, pb, quad ? vm::Cull::None : sc.cull, out.target, out.stats, error, sc.numerics);
+  vm::DrawOptions options;
+  options.numerics = sc.numerics;
+  options.threads = sc.threads;
+  for (int f = 0; f < std::max(1, sc.frames); ++f) {
+    auto start = std::chrono::steady_clock::now();
+    out.stats = {};
+    out.target.Resize(sc.width, sc.height, sc.clear);
+    if (!vm::Draw(mesh, vb, pb, quad ? vm::Cull::None : sc.cull, out.target, out.stats, error, options)) return false;
+    out.frameSeconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return true;
 }
 
 }  // namespace

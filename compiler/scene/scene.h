@@ -112,6 +112,11 @@ struct Scene {
   std::vector<Variant> variants;  // [[variants]] (hlslc trade)
   std::array<float, 3> worldOffset{0, 0, 0};  // the WORLD semantic translates by this (hlslc trade's world_offset)
   std::string reference;          // the variant errors are measured against (`reference = "name"`; else the first)
+  // How the draw runs (hlslc render --threads/--bench): threads of the rasterizer (the image is the same bits
+  // for every count) and how many times the frame is drawn after one compile (the timings of each go to
+  // RenderResult::frameSeconds; the image is the last frame's).
+  int threads = 1;
+  int frames = 1;
 };
 
 // Loads and checks a scene file. Errors are complete messages: "scene.toml(12): error: 'size' must be ...".
@@ -123,6 +128,7 @@ struct RenderResult {
   std::string diagnostics;  // compiler output (warnings)
   std::vector<uint32_t> vsTokens, psTokens;  // the bytecode that was drawn (slot counts for hlslc trade)
   double drawSeconds = 0;   // wall time of the draw alone (no compile, no texture set-up)
+  std::vector<double> frameSeconds;  // per frame (Scene::frames): clearing the target and the draw
 };
 
 bool Render(const Scene& scene, RenderResult& out, std::string& error);

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -43,6 +44,11 @@ constexpr const char* kUsage =
     "  --precision MODEL    the pixel shader's precision: fp32 (default) fp24 fp16 pp ref (docs/vm.md)\n"
     "  --math MODE          operation accuracy: exact (default) or d3d9 (the least the D3D9 docs allow)\n"
     "  --zero-times-inf R   0 * inf in mul/mad/dp/lrp: nan (IEEE, default) or zero (D3D9-era hardware)\n"
+    "  --threads T          rasterizer threads (default 1; 0: one per hardware thread); the image is the same\n"
+    "                       bits for every count\n"
+    "  --bench N            draw the frame N times after one compile and print one JSON line: frame_ms (median),\n"
+    "                       frame_ms_min, fragments (pixels shaded per frame), ns_per_fragment, frames, threads,\n"
+    "                       width, height (-o, --probe and --stats still work on the last frame)\n"
     "  --help               this text\n"
     "Scene files and limits: docs/scenes.md.\n";
 
@@ -81,6 +87,25 @@ nlohmann::ordered_json Modeled(const vm::Numerics& n, const vm::DrawStats& s) {
   return m;
 }
 
+// --bench: the frame times of the render (compile excluded) as one JSON line.
+nlohmann::ordered_json BenchJson(const scene::RenderResult& r, int threads) {
+  std::vector<double> ms;
+  for (double s : r.frameSeconds) ms.push_back(s * 1000);
+  std::sort(ms.begin(), ms.end());
+  double median = ms.empty() ? 0 : (ms.size() % 2 ? ms[ms.size() / 2] : (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]) / 2);
+  nlohmann::ordered_json j;
+  j["frames"] = ms.size();
+  j["threads"] = threads == 0 ? int(std::max(1u, std::thread::hardware_concurrency())) : threads;
+  j["width"] = r.target.width;
+  j["height"] = r.target.height;
+  j["fragments"] = r.stats.pixels;
+  j["triangles"] = r.stats.triangles;
+  j["frame_ms"] = median;
+  j["frame_ms_min"] = ms.empty() ? 0 : ms.front();
+  j["ns_per_fragment"] = r.stats.pixels ? median * 1e6 / double(r.stats.pixels) : 0.0;
+  return j;
+}
+
 bool EndsWith(const std::string& s, const char* suffix) {
   size_t n = std::strlen(suffix);
   return s.size() > n && s.compare(s.size() - n, n, suffix) == 0;
@@ -97,6 +122,7 @@ int Render(const std::vector<std::string>& args) {
   std::string scenePath, out;
   std::vector<std::pair<int, int>> probes;
   bool stats = false, haveSize = false;
+  int bench = 0, threads = 1;
   int w = 0, h = 0;
   auto split = [](const std::string& v, scene::ShaderSource& s) {
     size_t c = v.rfind(':');
@@ -152,7 +178,18 @@ int Render(const std::vector<std::string>& args) {
         return 2;
       }
     }
-    else if (a == "--size") {
+    else if (a == "--bench" || a == "--threads") {
+      std::string v = value();
+      char* end = nullptr;
+      errno = 0;
+      long n = std::strtol(v.c_str(), &end, 10);
+      long lo = a == "--bench" ? 1 : 0;
+      if (v.empty() || *end || errno || n < lo || n > 100000) {
+        std::fprintf(stderr, "hlslc render: %s takes an integer from %ld to 100000, not '%s'\n", a.c_str(), lo, v.c_str());
+        return 2;
+      }
+      (a == "--bench" ? bench : threads) = int(n);
+    } else if (a == "--size") {
       std::string v = value();
       char x = 0, rest = 0;
       if (std::sscanf(v.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w <= 0 || h <= 0) {
@@ -239,6 +276,8 @@ int Render(const std::vector<std::string>& args) {
   if (zeroInf) sc.numerics.zeroTimesInf = *zeroInf;
   for (auto& c : consts) sc.params.push_back(c);
   for (auto& t : textures) sc.textures.push_back(t);
+  sc.threads = threads;
+  sc.frames = std::max(1, bench);
   scene::RenderResult r;
   bool ok = scene::Render(sc, r, error);
   std::fputs(r.diagnostics.c_str(), stderr);
@@ -246,7 +285,7 @@ int Render(const std::vector<std::string>& args) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }
-  if (out.empty() && probes.empty() && !stats) {
+  if (out.empty() && probes.empty() && !stats && !bench) {
     std::fprintf(stderr, "error: no output: give -o out.png (or --probe X,Y / --stats)\n");
     return 1;
   }
@@ -282,8 +321,9 @@ int Render(const std::vector<std::string>& args) {
     j["modeled"] = Modeled(sc.numerics, r.stats);
     std::printf("%s\n", j.dump().c_str());
   }
+  if (bench) std::printf("%s\n", BenchJson(r, threads).dump().c_str());
   for (size_t i = 1; i < files.size(); ++i) std::fprintf(stderr, "%s: an extra render target\n", files[i].first.c_str());
-  if (out.empty()) std::fprintf(stderr, "hlslc render: no -o given: no image written\n");
+  if (out.empty() && !bench) std::fprintf(stderr, "hlslc render: no -o given: no image written\n");
   return 0;
 }
 

@@ -285,7 +285,7 @@ def main():
                    ["--size takes WxH"], out="o.png", rc=2)
     loop = r.asm(d, "loop", LOOP_ASM)
     p = r.expect_ok("a frame over 4M instructions in total renders (the limit is per pixel)", d,
-                    ["render", "--ps", loop, "--quad", "--size", "384x384", "--probe", "5,5", "--stats"], [[0.255, 0.255, 0.255, 0.255]], tol=1e-4)
+                    ["render", "--ps", loop, "--quad", "--size", "800x800", "--probe", "5,5", "--stats"], [[0.255, 0.255, 0.255, 0.255]], tol=1e-4)
     try:
         st = [strict_json(l) for l in p.stdout.splitlines() if "instructions" in l][0]
         r.check("stats: more than 4M instructions executed", st["instructions"] > 1 << 22, str(st))

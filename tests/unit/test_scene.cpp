@@ -161,8 +161,8 @@ TEST_CASE("the step limit counts per invocation, not per machine lifetime") {
 }
 
 TEST_CASE("a draw may execute far more instructions in total than one invocation may") {
-  // 64x64 pixels in 256 batches of 16; each batch about 2 x 255 x 40 = 20k steps: 5M in total, over the 4M that the
-  // old per-draw count allowed.
+  // 128x128 pixels in 256 batches of 64; each batch about 2 x 255 x 40 = 20k steps: 5M in total, over the 4M that
+  // the old per-draw count allowed.
   vm::Program vs = LoadAsm("vs_2_0\ndcl_position v0\nmov oPos, v0");
   vm::Program ps = LoadAsm(
       "ps_3_0\ndef c0, 0.0001, 0, 0, 1\ndefi i0, 255, 0, 0, 0\ndefi i1, 40, 0, 0, 0\nmov r0, c0.y\n"
@@ -172,7 +172,7 @@ TEST_CASE("a draw may execute far more instructions in total than one invocation
   vb.program = &vs;
   pb.program = &ps;
   vm::Target target;
-  target.Resize(64, 64, {0, 0, 0, 0});
+  target.Resize(128, 128, {0, 0, 0, 0});
   vm::DrawStats stats;
   std::string error;
   REQUIRE(vm::Draw(mesh, vb, pb, vm::Cull::None, target, stats, error));

@@ -18,7 +18,9 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <cstdlib>
 #include <functional>
+#include <new>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,12 +30,33 @@
 
 namespace hlslc::vm {
 
-constexpr int kLanes = 16;  // 4 quads
+// ---- The batch layout (what the interpreter, the rasterizer and vm/jit share) ----
+// A batch is kLanes invocations: 64 lanes = 16 quads of 2x2 pixels (lane 4q + p is pixel p of quad q, p = x + 2y
+// inside the quad), or 64 vertices. A register is `Vec`: 4 components of kLanes floats each, component-major
+// (SoA: reg[c][lane]); the register file is one array of Vec (Machine::regs_, 64-byte aligned, so every
+// component row is 256 bytes and 64-byte aligned), register `index` of file `f` at regs_[base_[f] + index]
+// (base_ from kFileSizes in machine.cpp). Lane masks are LaneMask bit sets, bit = lane.
+constexpr int kLanes = 64;  // 16 quads
+using LaneMask = uint64_t;
+constexpr LaneMask kAllLanes = ~LaneMask(0);
 using Lanes = std::array<float, kLanes>;
 using Vec = std::array<Lanes, 4>;
 template <class T>
 using VecT = std::array<std::array<T, kLanes>, 4>;
 using VecD = VecT<double>;
+
+// Storage for register files: 64-byte aligned (cache lines, AVX-512 loads).
+template <class T>
+struct AlignedAllocator {
+  using value_type = T;
+  AlignedAllocator() = default;
+  template <class U> AlignedAllocator(const AlignedAllocator<U>&) {}
+  T* allocate(size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
+  void deallocate(T* p, size_t) { ::operator delete(p, std::align_val_t(64)); }
+  template <class U> bool operator==(const AlignedAllocator<U>&) const { return true; }
+};
+template <class T>
+using AlignedVector = std::vector<T, AlignedAllocator<T>>;
 
 // Register files of the batch, flattened into one array (see machine.cpp for the layout).
 enum class File : uint8_t { Temp, Input, Texture, Const, ConstInt, ConstBool, Sampler, RastOut, AttrOut, Output, ColorOut,
@@ -69,6 +92,16 @@ struct XInst {
 };
 
 enum class ExecStatus { Ok, StepLimit, CallDepth, BadProgram };
+
+class Machine;
+// The seam where a batch is executed: Machine::Run hands the batch to the runner when one is set (vm/jit
+// compiles the program to native code behind it), else it interprets. A runner reads and writes the registers
+// in the layout above and must give the interpreter's results bit for bit.
+class ShaderRunner {
+ public:
+  virtual ~ShaderRunner() = default;
+  virtual ExecStatus Run(Machine& m) = 0;
+};
 
 struct Texture {
   int width = 0, height = 0;
@@ -134,36 +167,50 @@ class Machine {
   void SetConstants(const Constants* c) { constants_ = c; }
   void SetSamplers(const std::array<SamplerState, 16>* s) { samplers_ = s; }
   // Lanes that hold real work (the rest are helpers: executed for derivatives, never written out).
-  uint32_t liveMask = 0xFFFF;
-  uint32_t killed = 0;  // lanes discarded by texkill
+  LaneMask liveMask = kAllLanes;
+  LaneMask killed = 0;  // lanes discarded by texkill
   uint64_t stepLimit = 1u << 22;  // instructions per Run (one batch: per vertex / per pixel invocation)
   Stats stats;
+  // Executes the batch: through `runner` when set, else the interpreter.
   ExecStatus Run();
+  ExecStatus Interpret();
+  ShaderRunner* runner = nullptr;
+  // Clears the batch for the next one: texkill results, and the registers the program can read before it
+  // writes them (the rest are written before they are read, so their old values cannot show).
   void Reset();
+  const Program& program() const { return p_; }
 
- private:
+  // ---- internal state: the interpreter's kernels (vm/exec/run.cpp) and vm/jit work on it; not an API ----
   enum class Rounding : uint8_t { None, Fp24, Fp16, Pp };
-  template <class T, bool kZ, bool kRound> ExecStatus RunT();
   template <class T> VecT<T>& R(File f, int index);
-  template <class T> VecT<T> Fetch(const XSrc& s);
-  template <class T, bool kRound> void Write(const XDst& d, const VecT<T>& v, uint32_t mask);
+  void Analyze();
   template <class T> void RoundInputs();
-  template <class T> void WriteLanes(const XDst& d, const VecT<T>& v, uint32_t mask, VecT<T>& r);
-  template <class T> [[gnu::noinline]] void RoundWritten(VecT<T>& r, uint8_t writeMask, uint32_t mask);
+  template <class T> void BroadcastConstants();
   template <class T>
   void Sample(const XInst& in, const VecT<T>& coord, int sampler, VecT<T>& out, int mode, const VecT<T>* ddx, const VecT<T>* ddy);
 
   const Program& p_;
   const Constants* constants_ = nullptr;
   const std::array<SamplerState, 16>* samplers_ = nullptr;
-  std::vector<Vec> regs_;
+  AlignedVector<Vec> regs_;
   std::array<int, 20> base_{};
+  // Registers Reset clears (indexes into regs_) and the registers the program touches at all.
+  std::vector<int> resetSlots_, usedSlots_;
+  // Constants read without relative addressing, broadcast over the lanes at the start of Run (as the model
+  // stores them): constSlots_ names each (file, register); srcSlot_[pc * 5 + k] is the slot of source k (4: the
+  // predicate) of instruction pc, or -1. Matrix instructions read their rows from consecutive slots.
+  std::vector<std::pair<File, int>> constSlots_;
+  std::vector<int> srcSlot_;
+  AlignedVector<Vec> constF_;
+  AlignedVector<VecD> constD_;
+  // Per instruction: the destination is not one of the sources (the result may be computed in place).
+  std::vector<uint8_t> inPlace_;
   float fixedRange_ = 0;  // ps_1_x fixed-point range (0 = floating point)
   Numerics numerics_;
   Precision effective_ = Precision::Fp32;
   Rounding rounding_ = Rounding::None;
   bool doubleEngine_ = false;
-  std::vector<VecD> regsD_;
+  AlignedVector<VecD> regsD_;
 };
 
 }  // namespace hlslc::vm

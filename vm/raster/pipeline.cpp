@@ -118,7 +118,8 @@ struct ScreenVertex {
 }  // namespace
 
 bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, Target& target, DrawStats& stats,
-          std::string& error, const Numerics& numerics) {
+          std::string& error, const DrawOptions& options) {
+  const Numerics& numerics = options.numerics;
   const Program& vs = *vsb.program;
   const Program& ps = *psb.program;
   std::vector<Varying> varyings;
@@ -233,12 +234,12 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   auto flush = [&]() -> bool {
     if (batch.empty()) return true;
     pvm.Reset();
-    uint32_t live = 0;
+    LaneMask live = 0;
     for (size_t q = 0; q < batch.size(); ++q) {
       const PendingQuad& pq = batch[q];
       for (int p = 0; p < 4; ++p) {
         int lane = int(q) * 4 + p;
-        if (pq.cover & (1u << p)) live |= 1u << lane;
+        if (pq.cover & (1u << p)) live |= LaneMask(1) << lane;
         for (size_t k = 0; k < varyings.size(); ++k) {
           Vec& r = pvm.Reg(varyings[k].psFile, varyings[k].psIndex);
           for (int c = 0; c < 4; ++c) {
@@ -271,7 +272,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
       const PendingQuad& pq = batch[q];
       for (int p = 0; p < 4; ++p) {
         int lane = int(q) * 4 + p;
-        if (!(live & (1u << lane)) || (pvm.killed & (1u << lane))) continue;
+        if (!(live & (LaneMask(1) << lane)) || (pvm.killed & (LaneMask(1) << lane))) continue;
         int x = pq.x + (p & 1), y = pq.y + (p >> 1);
         size_t at = size_t(y) * size_t(W) + size_t(x);
         float z = pq.z[size_t(p)];

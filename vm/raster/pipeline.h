@@ -50,10 +50,23 @@ struct DrawStats {
   bool depthTested = false, derivatives = false, filtered = false;
 };
 
+struct DrawOptions {
+  // The model both shaders run under (vm::Machine applies it: the pixel shader gets the precision model, the
+  // vertex shader fp32, or double under ref; docs/vm.md "Precision models and numeric rules").
+  Numerics numerics;
+  // Threads that shade and rasterise (1: the calling thread only; 0: std::thread::hardware_concurrency()).
+  // The image is the same bits for every count (docs/vm.md "Threads").
+  int threads = 1;
+};
+
 // Draws; returns false with `error` when the shaders and the mesh do not fit together or execution fails.
-// `numerics` is the model both shaders run under (vm::Machine applies it: the pixel shader gets the precision
-// model, the vertex shader fp32, or double under ref; docs/vm.md "Precision models and numeric rules").
 bool Draw(const Mesh& mesh, ShaderBinding& vs, ShaderBinding& ps, Cull cull, Target& target, DrawStats& stats,
-          std::string& error, const Numerics& numerics = {});
+          std::string& error, const DrawOptions& options);
+inline bool Draw(const Mesh& mesh, ShaderBinding& vs, ShaderBinding& ps, Cull cull, Target& target, DrawStats& stats,
+                 std::string& error, const Numerics& numerics = {}) {
+  DrawOptions o;
+  o.numerics = numerics;
+  return Draw(mesh, vs, ps, cull, target, stats, error, o);
+}
 
 }  // namespace hlslc::vm

@@ -9,7 +9,8 @@
 //
 // Threads: --threads 1 runs llvmpipe with LP_NUM_THREADS=0, which rasterises and shades in the calling thread
 // (no rasteriser threads at all); --threads T > 1 sets LP_NUM_THREADS=T: T rasteriser threads shade the bins
-// while the calling thread does vertex shading, setup and binning, then waits in glFinish.
+// while the calling thread does vertex shading, setup and binning, then waits in glFinish. The VM gets T as
+// Scene::threads (vm::DrawOptions::threads).
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/osmesa.h>
 #include <GL/glext.h>
@@ -360,8 +361,9 @@ class GlPeer {
   std::string renderer_, version_;
 };
 
-// The hlslc side: the scene library's render (compile, bind, draw); the time is the draw alone
-// (RenderResult::drawSeconds: the target's clear and vm::Draw), as the GL frame leaves the shader compile out.
+// The hlslc side: the scene library's render (compile, bind, draw), the code path of `hlslc render --bench`
+// with one frame a call (Scene::frames = 1) so that the rounds can alternate; the time is that frame's
+// (RenderResult::frameSeconds: the target's clear and vm::Draw), as the GL frame leaves the shader compile out.
 struct VmFrameResult {
   double ms = 0;
   scene::RenderResult result;
@@ -370,7 +372,7 @@ struct VmFrameResult {
 bool VmFrame(const scene::Scene& sc, VmFrameResult& out, std::string& error) {
   out.result = {};
   if (!scene::Render(sc, out.result, error)) return false;
-  out.ms = out.result.drawSeconds * 1e3;
+  out.ms = (out.result.frameSeconds.empty() ? out.result.drawSeconds : out.result.frameSeconds.back()) * 1e3;
   return true;
 }
 
@@ -462,7 +464,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }
-  const int vmThreads = 1;  // the VM draws on one thread (no threads option in the draw path yet)
+  sc.frames = 1;
+  sc.threads = o.threads;  // vm::DrawOptions::threads, as `hlslc render --threads T` passes it
 
   // A first, untimed frame on each side: llvmpipe JIT-compiles its shader variants on the first draw; it also
   // gives the fragment counts and the images.
@@ -509,7 +512,7 @@ int main(int argc, char** argv) {
   j["hlslc"] = {{"frame_ms", vmFrame},
                 {"fragments", vmFrags},
                 {"ns_per_fragment", perFragment(vmFrame, vmFrags)},
-                {"threads", vmThreads}};
+                {"threads", sc.threads}};
   j["ratio"] = glFrame > 0 ? vmFrame / glFrame : 0.0;
   j["ratio_per_fragment"] = glFrags && vmFrags ? perFragment(vmFrame, vmFrags) / perFragment(glFrame, glFrags) : 0.0;
   j["image"] = {{"max_abs_diff", cmp.maxAbs},

@@ -9,8 +9,10 @@ target_link_libraries(hlslc_isa PUBLIC fmt::fmt)
 find_package(hwy REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 add_library(hlslc_vm STATIC exec/load.cpp exec/numerics.cpp exec/machine.cpp exec/run.cpp exec/texture.cpp
-            raster/pipeline.cpp)
+            raster/pipeline.cpp raster/setup.cpp raster/tile.cpp)
 hlslc_headers(hlslc_vm vm/exec vm/raster)
 target_link_libraries(hlslc_vm PUBLIC hlslc_isa PRIVATE hwy::hwy Threads::Threads)
 target_compile_options(hlslc_vm PRIVATE -ffp-contract=off)
-set_source_files_properties(exec/run.cpp PROPERTIES COMPILE_OPTIONS "-O3")
+# The kernels: -O3 (vectorisation), and no errno from sqrt nor trapping FP (neither changes a result: they let
+# sqrt and guarded divisions vectorise).
+set_source_files_properties(exec/run.cpp raster/tile.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")

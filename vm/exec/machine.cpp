@@ -116,9 +116,10 @@ void Machine::Analyze() {
     inPlace_[pc] = !alias && !in.predicated && dslot >= 0 && in.op != isa::Opcode::Texcoord;
   }
   // Registers read from outside the program (inputs the caller sets, vPos/vFace) are reset like the rest when
-  // read; the loop counter and the address registers always start at 0.
-  for (File f : {File::Loop, File::Addr, File::Predicate})
-    for (int i = 0; i < kFileSizes[size_t(f)]; ++i) used[size_t(base_[size_t(f)] + i)] = reset[size_t(base_[size_t(f)] + i)] = 1;
+  // read; with flow control, the loop counter and the address registers always start at 0.
+  if (!straight)
+    for (File f : {File::Loop, File::Addr, File::Predicate})
+      for (int i = 0; i < kFileSizes[size_t(f)]; ++i) used[size_t(base_[size_t(f)] + i)] = reset[size_t(base_[size_t(f)] + i)] = 1;
   for (size_t i = 0; i < regs_.size(); ++i) {
     if (used[i]) usedSlots_.push_back(int(i));
     if (reset[i]) resetSlots_.push_back(int(i));
@@ -139,6 +140,13 @@ void Machine::SetNumerics(Numerics n) {
   for (Vec& v : regs_)
     for (Lanes& l : v) l.fill(0);
   Reset();
+}
+
+void Machine::SetInputs(const std::vector<std::pair<File, int>>& regs) {
+  for (auto [f, index] : regs) {
+    int slot = base_[size_t(f)] + index;
+    resetSlots_.erase(std::remove(resetSlots_.begin(), resetSlots_.end(), slot), resetSlots_.end());
+  }
 }
 
 void Machine::Reset() {

@@ -178,6 +178,9 @@ class Machine {
   // Clears the batch for the next one: texkill results, and the registers the program can read before it
   // writes them (the rest are written before they are read, so their old values cannot show).
   void Reset();
+  // Registers the caller sets before every Run (for the lanes it uses): Reset leaves them alone. Lanes the
+  // caller does not set then keep old values; they must be lanes whose results are not used.
+  void SetInputs(const std::vector<std::pair<File, int>>& regs);
   const Program& program() const { return p_; }
 
   // ---- internal state: the interpreter's kernels (vm/exec/run.cpp) and vm/jit work on it; not an API ----

@@ -99,7 +99,11 @@ template <class T, bool kZ, bool kRound> class Interpreter {
   ExecStatus Run();
 
  private:
-  V& R(File f, int index) { return M.R<T>(f, index); }
+  V& R(File f, int index) {
+    size_t at = size_t(M.base_[size_t(f)] + index);
+    if constexpr (std::is_same_v<T, float>) return M.regs_[at];
+    else return M.regsD_[at];
+  }
   AlignedVector<V>& Table() {
     if constexpr (std::is_same_v<T, float>) return M.constF_;
     else return M.constD_;

@@ -233,10 +233,11 @@ template <class T, bool kZ, bool kRound> ExecStatus Interpreter<T, kZ, kRound>::
         Src<T> a = S(0);
         const T *__restrict x = a.c[0], *__restrict y = a.c[1], *__restrict z = a.c[2];
         alignas(64) T f[kLanes];
-        bool special = false;
+        unsigned special = 0;
         for (int l = 0; l < kLanes; ++l) {
-          f[l] = x[l] * x[l] + y[l] * y[l] + z[l] * z[l];
-          special |= !(f[l] >= std::numeric_limits<T>::min()) || f[l] > std::numeric_limits<T>::max();
+          T s = x[l] * x[l] + y[l] * y[l] + z[l] * z[l];
+          f[l] = s;
+          special |= (s >= std::numeric_limits<T>::min() && s <= std::numeric_limits<T>::max()) ? 0u : 1u;
         }
         if (!special) {
           for (int l = 0; l < kLanes; ++l) sc[l] = T(1) / std::sqrt(f[l]);

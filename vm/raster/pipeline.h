@@ -3,6 +3,8 @@
 // coordinates), back-face culling, top-left rasterisation, perspective-correct varyings, a z-buffer, the pixel
 // shader per 2x2 quad, texkill, and a float RGBA target. Anything a scene asks for beyond this is an error.
 #pragma once
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -57,6 +59,9 @@ struct DrawOptions {
   // Threads that shade and rasterise (1: the calling thread only; 0: std::thread::hardware_concurrency()).
   // The image is the same bits for every count (docs/vm.md "Threads").
   int threads = 1;
+  // Where shaders run (the seam for vm/jit): when set, each Machine of the draw (the vertex stage, one per
+  // thread for the pixel stage) gets a runner made here for its program (null: the interpreter).
+  std::function<std::unique_ptr<ShaderRunner>(const Program&, const Numerics&)> runners;
 };
 
 // Draws; returns false with `error` when the shaders and the mesh do not fit together or execution fails.

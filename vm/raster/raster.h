@@ -1,0 +1,83 @@
+// The rasterizer's internals, shared by vm/raster/pipeline.cpp (the draw: linking, vertex stage, threads),
+// setup.cpp (clipping, projection, culling, triangle setup, binning into tiles) and tile.cpp (quads of a tile,
+// the pixel shader over batches of 16 quads, depth test and colour writes). Not an API.
+//
+// Bit-identical for every thread count: the screen is cut into fixed tiles (kTile x kTile pixels); each tile is
+// rasterised by one thread, its triangles in draw order, its quads batched in that order and flushed at the end
+// of the tile, so which thread takes a tile changes nothing (not even the instruction count).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "vm/raster/pipeline.h"
+
+namespace hlslc::vm::raster {
+
+constexpr int kTile = 64;  // pixels per tile side (even: quads never straddle tiles)
+
+// A varying: where the vertex shader writes it and where the pixel shader reads it.
+struct Varying {
+  File vsFile;
+  int vsIndex;
+  File psFile;
+  int psIndex;
+};
+
+// A triangle ready to rasterise: vertices a, b, c in clockwise screen order, edge functions in the exact form
+// edge(p, q, x, y) = double(q.x - p.x) * (y - p.y) - double(q.y - p.y) * (x - p.x) for the edges (b, c), (c, a),
+// (a, b), and the pixel bounds (x0, y0 even).
+struct SetupTri {
+  float x[3], y[3], z[3], invW[3];
+  uint32_t vary[3];  // offsets of the vertices' varyings (divided by w) in Setup::vary
+  double area;
+  double ex[3], ey[3], px[3], py[3];  // per edge: double(q.x - p.x), double(q.y - p.y), p.x, p.y
+  bool topLeft[3];
+  int x0, x1, y0, y1;
+  float face;  // vFace: +1 front (clockwise on screen), -1 back
+};
+
+struct Setup {
+  std::vector<SetupTri> tris;
+  std::vector<float> vary;  // stride = 4 * varyings per vertex
+  std::vector<std::vector<uint32_t>> bins;  // per tile, the triangles that touch it, in draw order
+  int tilesX = 0, tilesY = 0;
+};
+
+// What every tile needs, read-only while tiles are rasterised.
+struct DrawContext {
+  const Program* ps = nullptr;
+  const Constants* constants = nullptr;
+  const std::array<SamplerState, 16>* samplers = nullptr;
+  Numerics numerics;
+  const std::vector<Varying>* varyings = nullptr;
+  const Setup* setup = nullptr;
+  Target* target = nullptr;
+  std::array<bool, 4> writesColor{};
+};
+
+// One thread's pixel stage: its own machine and statistics.
+struct TileWorker {
+  explicit TileWorker(const DrawContext& c);
+  const DrawContext& ctx;
+  Machine vm;
+  DrawStats stats;
+  std::string error;
+  int failedTile = -1;
+};
+
+// The clip-space vertices of the draw: position and varyings, stride 4 + 4 * varyings floats.
+struct ClipVertices {
+  std::vector<float> data;
+  size_t stride = 0;
+  size_t count = 0;
+};
+
+// Clipping, projection, culling and setup of every triangle, then binning; counts triangles, culled and
+// clipped into `stats`. False with `error` for an index out of range.
+bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t varyings, Cull cull, int width, int height,
+                    Setup& out, DrawStats& stats, std::string& error);
+
+// Rasterises and shades tile `tile` (index into Setup::bins). False with worker.error when the shader fails.
+bool RasterTile(TileWorker& worker, int tile);
+
+}  // namespace hlslc::vm::raster

@@ -1,0 +1,158 @@
+// Triangle setup: assembly (lists, strips), near-plane clipping (Sutherland-Hodgman against z >= 0 in clip
+// space), perspective divide, the viewport (D3D9: pixel centres at integer coordinates), back-face culling, the
+// edge functions with the top-left rule, the bounds, and binning into tiles. The arithmetic is the reference
+// pipeline's, operation for operation, so the coverage and the interpolation weights are the same bits.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "vm/raster/raster.h"
+
+namespace hlslc::vm::raster {
+
+namespace {
+
+// A vertex on the screen: x, y, z, 1/w, then the varyings divided by w.
+void Project(const float* clip, size_t nv, int W, int H, float* out) {
+  float w = clip[3];
+  if (!(w > 1e-20f)) w = 1e-20f;  // near-plane clipping keeps w > 0; guard against w -> 0
+  float invW = 1 / w;
+  out[0] = (clip[0] * invW + 1) * 0.5f * float(W);
+  out[1] = (1 - clip[1] * invW) * 0.5f * float(H);
+  out[2] = clip[2] * invW;
+  out[3] = invW;
+  for (size_t j = 0; j < nv * 4; ++j) out[4 + j] = clip[4 + j] * invW;
+}
+
+// Sutherland-Hodgman against the D3D near plane z >= 0; vertices of `stride` floats (position, varyings).
+std::vector<float> ClipNear(const std::vector<float>& poly, size_t stride) {
+  std::vector<float> out;
+  size_t n = poly.size() / stride;
+  for (size_t i = 0; i < n; ++i) {
+    const float* a = &poly[i * stride];
+    const float* b = &poly[((i + 1) % n) * stride];
+    float da = a[2], db = b[2];
+    if (da >= 0) out.insert(out.end(), a, a + stride);
+    if ((da >= 0) != (db >= 0)) {
+      float t = da / (da - db);
+      for (size_t k = 0; k < stride; ++k) out.push_back(a[k] + t * (b[k] - a[k]));
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull cull, int W, int H, Setup& out,
+                    DrawStats& stats, std::string& error) {
+  const size_t n = verts.count, stride = verts.stride, sstride = 4 + nv * 4;
+  // Every vertex projected once (the triangles that need no clipping share them).
+  std::vector<float> screen(n * sstride);
+  for (size_t i = 0; i < n; ++i) Project(&verts.data[i * stride], nv, W, H, &screen[i * sstride]);
+  out.vary.clear();
+  out.tris.clear();
+  const size_t vstride = nv * 4;
+  out.vary.reserve(n * vstride);
+  for (size_t i = 0; i < n; ++i) out.vary.insert(out.vary.end(), &screen[i * sstride + 4], &screen[i * sstride + 4] + vstride);
+  std::vector<float> clipped;  // screen vertices of a clipped polygon
+  const bool strip = mesh.topology == Topology::TriangleStrip;
+  for (size_t t = 0; t + 2 < mesh.indices.size(); t += strip ? 1 : 3) {
+    ++stats.triangles;
+    uint32_t idx[3];
+    for (int k = 0; k < 3; ++k) {
+      // strips: triangle t is (t, t+1, t+2), odd ones as (t+1, t, t+2) to keep one winding
+      size_t at = t + size_t(k);
+      if (strip && (t & 1) && k < 2) at = t + size_t(1 - k);
+      idx[k] = mesh.indices[at];
+      if (idx[k] >= n) {
+        error = fmt::format("index {} out of range ({} vertices)", idx[k], n);
+        return false;
+      }
+    }
+    bool needsClip = false;
+    for (uint32_t i : idx) needsClip = needsClip || verts.data[i * stride + 2] < 0 || verts.data[i * stride + 3] <= 0;
+    // the polygon's screen vertices and the offsets of their varyings
+    const float* sv[4];
+    uint32_t vo[4];
+    size_t count = 3;
+    if (!needsClip) {
+      for (int k = 0; k < 3; ++k) {
+        sv[k] = &screen[idx[k] * sstride];
+        vo[k] = uint32_t(idx[k] * vstride);
+      }
+    } else {
+      ++stats.clipped;
+      std::vector<float> poly;
+      for (uint32_t i : idx) poly.insert(poly.end(), &verts.data[i * stride], &verts.data[i * stride] + stride);
+      poly = ClipNear(poly, stride);
+      count = poly.size() / stride;
+      if (count < 3) continue;
+      clipped.assign(count * sstride, 0);
+      for (size_t k = 0; k < count; ++k) {
+        Project(&poly[k * stride], nv, W, H, &clipped[k * sstride]);
+        vo[k] = uint32_t(out.vary.size());
+        out.vary.insert(out.vary.end(), &clipped[k * sstride + 4], &clipped[k * sstride + 4] + vstride);
+        sv[k] = &clipped[k * sstride];
+      }
+    }
+    for (size_t k = 1; k + 1 < count; ++k) {
+      size_t ia = 0, ib = k, ic = k + 1;
+      const float *a = sv[ia], *b = sv[ib], *c = sv[ic];
+      double area = double(b[0] - a[0]) * (c[1] - a[1]) - double(c[0] - a[0]) * (b[1] - a[1]);
+      if (area == 0 || !std::isfinite(area)) continue;
+      // Screen y points down: clockwise on screen has positive area. D3DCULL_CCW culls counter-clockwise.
+      if ((cull == Cull::CCW && area < 0) || (cull == Cull::CW && area > 0)) {
+        ++stats.culled;
+        continue;
+      }
+      SetupTri tri;
+      tri.face = area > 0 ? 1.f : -1.f;
+      if (area < 0) std::swap(b, c), std::swap(ib, ic), area = -area;
+      tri.area = area;
+      const float* v[3] = {a, b, c};
+      const size_t vi[3] = {ia, ib, ic};
+      for (int j = 0; j < 3; ++j) {
+        tri.x[j] = v[j][0];
+        tri.y[j] = v[j][1];
+        tri.z[j] = v[j][2];
+        tri.invW[j] = v[j][3];
+        tri.vary[j] = vo[vi[j]];
+      }
+      // edges (b, c), (c, a), (a, b). Top-left rule: a pixel centre exactly on an edge belongs to the triangle
+      // when the edge is a top edge (horizontal, walked rightwards in this clockwise order) or a left edge
+      // (walked upwards; y points down).
+      const float* e[3][2] = {{b, c}, {c, a}, {a, b}};
+      for (int j = 0; j < 3; ++j) {
+        const float *p = e[j][0], *q = e[j][1];
+        tri.ex[j] = double(q[0] - p[0]);
+        tri.ey[j] = double(q[1] - p[1]);
+        tri.px[j] = p[0];
+        tri.py[j] = p[1];
+        double dx = q[0] - p[0], dy = q[1] - p[1];
+        tri.topLeft[j] = (dy == 0 && dx > 0) || dy < 0;
+      }
+      // Bounds clamped to the viewport before the conversion to int: huge screen coordinates are finite floats
+      // far outside the int range.
+      auto clampTo = [](float x, int size) { return std::clamp(x, -2.f, float(size) + 2.f); };
+      float minx = clampTo(std::min({a[0], b[0], c[0]}), W), maxx = clampTo(std::max({a[0], b[0], c[0]}), W);
+      float miny = clampTo(std::min({a[1], b[1], c[1]}), H), maxy = clampTo(std::max({a[1], b[1], c[1]}), H);
+      tri.x0 = std::max(0, int(std::floor(minx))) & ~1, tri.x1 = std::min(W - 1, int(std::ceil(maxx)));
+      tri.y0 = std::max(0, int(std::floor(miny))) & ~1, tri.y1 = std::min(H - 1, int(std::ceil(maxy)));
+      out.tris.push_back(tri);
+    }
+  }
+  // binning: each tile lists the triangles whose bounds touch it, in draw order
+  out.tilesX = (W + kTile - 1) / kTile;
+  out.tilesY = (H + kTile - 1) / kTile;
+  out.bins.assign(size_t(out.tilesX) * size_t(out.tilesY), {});
+  for (size_t i = 0; i < out.tris.size(); ++i) {
+    const SetupTri& tri = out.tris[i];
+    if (tri.x1 < tri.x0 || tri.y1 < tri.y0) continue;
+    for (int ty = tri.y0 / kTile; ty <= tri.y1 / kTile; ++ty)
+      for (int tx = tri.x0 / kTile; tx <= tri.x1 / kTile; ++tx) out.bins[size_t(ty) * size_t(out.tilesX) + size_t(tx)].push_back(uint32_t(i));
+  }
+  return true;
+}
+
+}  // namespace hlslc::vm::raster

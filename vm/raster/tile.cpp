@@ -173,8 +173,8 @@ bool Tile::Flush() {
   for (int q = 0; q < b_.n; ++q) live |= LaneMask(b_.cover[q]) << (4 * q);
   vm.liveMask = live;
   ExecStatus st = vm.Run();
-  vm.Reset();
   if (st != ExecStatus::Ok) {
+    vm.Reset();
     w_.error = st == ExecStatus::StepLimit
                    ? fmt::format("pixel shader exceeded the step limit ({} instructions per pixel)", vm.stepLimit)
                    : "pixel shader execution failed";
@@ -201,6 +201,7 @@ bool Tile::Flush() {
       ++w_.stats.pixels;
     }
   }
+  vm.Reset();  // after the outputs are read: ready for the next batch's inputs
   b_.n = 0;
   return true;
 }

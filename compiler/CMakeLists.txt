@@ -84,4 +84,7 @@ add_executable(hlslc tool/main.cpp tool/compile_job.cpp tool/cmd_batch.cpp tool/
 hlslc_headers(hlslc compiler/tool)
 target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_reflect hlslc_trade hlslc_serve Threads::Threads
                       nlohmann_json::nlohmann_json)
+if(TARGET hlslc_jit)
+  target_link_libraries(hlslc PRIVATE hlslc_jit)  # hlslc render --jit (HLSLC_JIT=ON)
+endif()
 set_target_properties(hlslc PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

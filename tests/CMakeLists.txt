@@ -62,3 +62,17 @@ add_test(NAME serve_browser COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE
 set_tests_properties(serve_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 # The VM's per-operation accuracy against MPFR (docs/accuracy.md); skipped without libmpfr-dev.
 add_subdirectory(accuracy)
+
+# The optional JIT (HLSLC_JIT=ON, vm/jit): its instructions against the interpreter's, bit for bit (jit_unit),
+# and every exec test and sample scene rendered on both engines and compared (jit).
+if(TARGET hlslc_jit)
+  add_executable(hlslc_jit_tests unit/main.cpp jit/test_jit.cpp)
+  target_link_libraries(hlslc_jit_tests PRIVATE hlslc_jit Catch2::Catch2)
+  add_test(NAME jit_unit COMMAND hlslc_jit_tests)
+  add_test(NAME jit COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/jit/run.py --hlslc $<TARGET_FILE:hlslc>)
+  if(HLSLC_BENCHMARKS)
+    add_executable(hlslc_jit_bench bench/jit_bench.cpp)
+    target_link_libraries(hlslc_jit_bench PRIVATE hlslc_scene hlslc_jit)
+    target_compile_definitions(hlslc_jit_bench PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endif()

@@ -7,3 +7,23 @@ target_link_libraries(hlslc_isa PUBLIC fmt::fmt)
 add_library(hlslc_vm STATIC exec/load.cpp exec/numerics.cpp exec/machine.cpp exec/texture.cpp raster/pipeline.cpp)
 hlslc_headers(hlslc_vm vm/exec vm/raster)
 target_link_libraries(hlslc_vm PUBLIC hlslc_isa)
+
+# The optional LLVM ORC JIT of the bytecode (vm/jit, docs/vm.md "JIT"): HLSLC_JIT=ON needs Debian's llvm-19-dev.
+# LLVM is linked here only; without the option nothing of LLVM is searched for, built or linked.
+option(HLSLC_JIT "Build the LLVM 19 ORC JIT of shader bytecode (vm/jit; needs llvm-19-dev)" OFF)
+if(HLSLC_JIT)
+  # LLVM's version file accepts only an exact major.minor, so the major version is checked here.
+  find_package(LLVM REQUIRED CONFIG HINTS /usr/lib/llvm-19/lib/cmake/llvm)
+  if(NOT LLVM_VERSION_MAJOR EQUAL 19)
+    message(FATAL_ERROR "HLSLC_JIT needs LLVM 19 (Debian: llvm-19-dev), found ${LLVM_PACKAGE_VERSION} in ${LLVM_DIR}")
+  endif()
+  message(STATUS "HLSLC_JIT: LLVM ${LLVM_PACKAGE_VERSION} from ${LLVM_DIR}")
+  add_library(hlslc_jit STATIC jit/engine.cpp jit/translate.cpp jit/adapter.cpp)
+  hlslc_headers(hlslc_jit vm/jit)
+  target_link_libraries(hlslc_jit PUBLIC hlslc_vm PRIVATE LLVM)
+  # LLVM's headers are not ours: no warnings from them
+  target_include_directories(hlslc_jit SYSTEM PRIVATE ${LLVM_INCLUDE_DIRS})
+  separate_arguments(HLSLC_LLVM_DEFS NATIVE_COMMAND "${LLVM_DEFINITIONS}")
+  target_compile_definitions(hlslc_jit PRIVATE ${HLSLC_LLVM_DEFS})
+  target_compile_definitions(hlslc_jit PUBLIC HLSLC_HAVE_JIT=1)
+endif()

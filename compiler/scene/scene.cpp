@@ -536,6 +536,7 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
       return false;
     }
   vm::ShaderBinding vb, pb;
+  vb.engine = pb.engine = sc.engine;
   if (!Bind(sc, params, defaults, vs, "vertex", vb, error) || !Bind(sc, params, defaults, ps, "pixel", pb, error)) return false;
   std::vector<bool> used(sc.textures.size(), false);
   if (!BindSamplers(sc, effectSamplers, vs, vb, textures, used, error) ||

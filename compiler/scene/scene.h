@@ -101,6 +101,8 @@ struct Scene {
   std::vector<Param> params;
   std::vector<TextureDesc> textures;
   vm::Numerics numerics;  // precision model and operation accuracy (keys `precision`, `math`)
+  // Runs the shaders instead of the interpreter where it can (hlslc render --jit: vm/jit); not owned, not a key.
+  vm::ShaderEngine* engine = nullptr;
   std::string baseDir;  // the scene file's directory ("" for "scene.toml": the working directory)
   // Where the effect, shader sources and their #includes come from; empty: the file system. The playground
   // (hlslc serve) serves the source from memory and refuses every other path.

@@ -17,6 +17,9 @@
 #include "compiler/scene/scene.h"
 #include "compiler/support/files.h"
 #include "compiler/tool/commands.h"
+#ifdef HLSLC_HAVE_JIT
+#include "vm/jit/jit.h"
+#endif
 
 namespace hlslc::tool {
 
@@ -43,6 +46,10 @@ constexpr const char* kUsage =
     "  --precision MODEL    the pixel shader's precision: fp32 (default) fp24 fp16 pp ref (docs/vm.md)\n"
     "  --math MODE          operation accuracy: exact (default) or d3d9 (the least the D3D9 docs allow)\n"
     "  --zero-times-inf R   0 * inf in mul/mad/dp/lrp: nan (IEEE, default) or zero (D3D9-era hardware)\n"
+    "  --jit                run the shaders with the LLVM JIT (builds with -DHLSLC_JIT=ON; fp32 only: other\n"
+    "                       models, and ps_1_x, run on the interpreter, with a note)\n"
+    "  --jit-check          render with the interpreter and with the JIT and compare every bit of the targets;\n"
+    "                       prints {\"jit_identical\":true|false,...} as JSON, exit 1 when they differ\n"
     "  --help               this text\n"
     "Scene files and limits: docs/scenes.md.\n";
 
@@ -86,6 +93,53 @@ bool EndsWith(const std::string& s, const char* suffix) {
   return s.size() > n && s.compare(s.size() - n, n, suffix) == 0;
 }
 
+#ifdef HLSLC_HAVE_JIT
+// --jit-check: the same render on the interpreter and on the JIT; every float of every target compared by its bits.
+int JitCheck(const scene::Scene& sc, vm::jit::Engine& engine) {
+  scene::Scene jitted = sc;
+  jitted.engine = &engine;
+  scene::RenderResult a, b;
+  std::string error;
+  if (!scene::Render(sc, a, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 1;
+  }
+  if (!scene::Render(jitted, b, error)) {
+    std::fprintf(stderr, "hlslc render: --jit-check: the JIT's render failed: %s\n", error.c_str());
+    return 1;
+  }
+  uint64_t differ = 0, compared = 0, nanPayload = 0;
+  auto cmp = [&](const std::vector<float>& x, const std::vector<float>& y) {
+    if (x.size() != y.size()) {
+      differ += std::max(x.size(), y.size());
+      return;
+    }
+    compared += x.size();
+    // NaN against NaN counts as the same whatever its sign and payload (docs/vm.md "JIT": which NaN an addition
+    // of two NaNs returns depends on the operand order the C++ compiler or LLVM chose)
+    for (size_t i = 0; i < x.size(); ++i)
+      if (std::memcmp(&x[i], &y[i], sizeof(float)) != 0) {
+        if (std::isnan(x[i]) && std::isnan(y[i])) ++nanPayload;
+        else ++differ;
+      }
+  };
+  cmp(a.target.rgba, b.target.rgba);
+  cmp(a.target.depth, b.target.depth);
+  for (size_t t = 0; t < a.target.extra.size(); ++t) cmp(a.target.extra[t], b.target.extra[t]);
+  bool same = differ == 0 && a.stats.instructions == b.stats.instructions && a.stats.pixels == b.stats.pixels;
+  nlohmann::ordered_json j;
+  j["jit_identical"] = same;
+  j["floats"] = compared;
+  j["differing"] = differ;
+  j["nan_payloads_differing"] = nanPayload;
+  j["instructions"] = {a.stats.instructions, b.stats.instructions};
+  j["jit_programs"] = engine.prepared;
+  j["interpreter_programs"] = engine.fallbacks;
+  std::printf("%s\n", j.dump().c_str());
+  return same ? 0 : 1;
+}
+#endif
+
 }  // namespace
 
 // hlslc render scene.toml -o out.png
@@ -96,7 +150,7 @@ int Render(const std::vector<std::string>& args) {
   scene::Scene sc;
   std::string scenePath, out;
   std::vector<std::pair<int, int>> probes;
-  bool stats = false, haveSize = false;
+  bool stats = false, haveSize = false, jit = false, jitCheck = false;
   int w = 0, h = 0;
   auto split = [](const std::string& v, scene::ShaderSource& s) {
     size_t c = v.rfind(':');
@@ -133,6 +187,8 @@ int Render(const std::vector<std::string>& args) {
     else if (a == "--vs-profile") sc.vs.profile = value();
     else if (a == "--quad") sc.quad = true;
     else if (a == "--stats") stats = true;
+    else if (a == "--jit") jit = true;
+    else if (a == "--jit-check") jitCheck = true;
     else if (a == "--precision") {
       std::string v = value();
       if (!(precision = vm::ParsePrecision(v))) {
@@ -239,8 +295,30 @@ int Render(const std::vector<std::string>& args) {
   if (zeroInf) sc.numerics.zeroTimesInf = *zeroInf;
   for (auto& c : consts) sc.params.push_back(c);
   for (auto& t : textures) sc.textures.push_back(t);
+#ifdef HLSLC_HAVE_JIT
+  std::unique_ptr<vm::jit::Engine> engine;
+  if (jit || jitCheck) {
+    engine = vm::jit::Engine::Create(error);
+    if (!engine) {
+      std::fprintf(stderr, "hlslc render: --jit: %s\n", error.c_str());
+      return 1;
+    }
+  }
+  if (jitCheck) return JitCheck(sc, *engine);
+  if (jit) sc.engine = engine.get();
+#else
+  if (jit || jitCheck) {
+    std::fprintf(stderr, "hlslc render: %s: this hlslc was built without the JIT (configure with -DHLSLC_JIT=ON; "
+                         "needs llvm-19-dev; docs/vm.md \"JIT\")\n", jit ? "--jit" : "--jit-check");
+    return 2;
+  }
+#endif
   scene::RenderResult r;
   bool ok = scene::Render(sc, r, error);
+#ifdef HLSLC_HAVE_JIT
+  if (engine)
+    for (const std::string& f : engine->fallbacks) std::fprintf(stderr, "hlslc render: --jit: the %s\n", f.c_str());
+#endif
   std::fputs(r.diagnostics.c_str(), stderr);
   if (!ok) {
     std::fprintf(stderr, "%s\n", error.c_str());

@@ -133,6 +133,12 @@ class Machine {
   VecD& RegD(File f, int index);
   void SetConstants(const Constants* c) { constants_ = c; }
   void SetSamplers(const std::array<SamplerState, 16>* s) { samplers_ = s; }
+  // For an external engine (vm/exec/engine.h, vm/jit): the bound constants, and the interpreter's own texture
+  // sampling of the float engine (mode: 0 plain, 1 projected, 2 biased, 3 explicit lod, 4 ddx/ddy given).
+  const Constants* constants() const { return constants_; }
+  void SampleFloat(const Vec& coord, int sampler, Vec& out, int mode, const Vec* ddx, const Vec* ddy) {
+    Sample<float>(XInst{}, coord, sampler, out, mode, ddx, ddy);
+  }
   // Lanes that hold real work (the rest are helpers: executed for derivatives, never written out).
   uint32_t liveMask = 0xFFFF;
   uint32_t killed = 0;  // lanes discarded by texkill

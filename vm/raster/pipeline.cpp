@@ -167,6 +167,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   stats.vsPrecision = vm.EffectivePrecision();
   vm.SetConstants(&vsc);
   vm.SetSamplers(&vsb.samplers);
+  std::unique_ptr<BatchRunner> vsRunner = vsb.engine ? vsb.engine->Prepare(vs, numerics) : nullptr;
   for (size_t base = 0; base < n; base += kLanes) {
     vm.Reset();
     for (auto& [reg, attr] : inputs) {
@@ -176,7 +177,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
         for (int c = 0; c < 4; ++c) r[size_t(c)][size_t(l)] = attr->data[i][size_t(c)];
       }
     }
-    ExecStatus st = vm.Run();
+    ExecStatus st = vsRunner ? vsRunner->Run(vm) : vm.Run();
     if (st != ExecStatus::Ok) {
       error = st == ExecStatus::StepLimit
                   ? fmt::format("vertex shader exceeded the step limit ({} instructions per vertex)", vm.stepLimit)
@@ -220,6 +221,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   }
   pvm.SetConstants(&psc);
   pvm.SetSamplers(&psb.samplers);
+  std::unique_ptr<BatchRunner> psRunner = psb.engine ? psb.engine->Prepare(ps, numerics) : nullptr;
   const int W = target.width, H = target.height;
   struct PendingQuad {
     int x, y;
@@ -260,7 +262,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
         for (int c = 0; c < 4; ++c) pvm.Reg(File::Misc, 1)[size_t(c)][lane] = face;
       }
     pvm.liveMask = live;
-    ExecStatus st = pvm.Run();
+    ExecStatus st = psRunner ? psRunner->Run(pvm) : pvm.Run();
     if (st != ExecStatus::Ok) {
       error = st == ExecStatus::StepLimit
                   ? fmt::format("pixel shader exceeded the step limit ({} instructions per pixel)", pvm.stepLimit)

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "vm/exec/engine.h"
 #include "vm/exec/machine.h"
 
 namespace hlslc::vm {
@@ -39,6 +40,7 @@ struct ShaderBinding {
   const Program* program = nullptr;
   Constants constants;
   std::array<SamplerState, 16> samplers{};
+  ShaderEngine* engine = nullptr;  // runs the shader instead of the interpreter when it can (vm/jit); not owned
 };
 
 struct DrawStats {

@@ -1,0 +1,85 @@
+// Benchmark (not a test; HLSLC_JIT=ON builds): the reference workload of shared/reference/performance-anchors.md,
+// the 1024x1024 Phong scene, rendered on the interpreter and on the JIT in the same run, frames alternating; the
+// median frame time (whole render: compile, vertex and pixel shading, rasterisation) and the median draw time of
+// each, per fragment, and the ratio; the two images must be identical bit for bit.
+//   build/tests/hlslc_jit_bench [frames] [scene.toml]
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "compiler/scene/scene.h"
+#include "vm/jit/jit.h"
+
+using namespace hlslc;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  int frames = argc > 1 ? std::max(1, std::atoi(argv[1])) : 5;
+  std::string path = argc > 2 ? argv[2] : std::string(HLSLC_SOURCE_DIR) + "/samples/phong.toml";
+  scene::Scene sc;
+  std::string error;
+  if (!scene::LoadScene(path, sc, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 1;
+  }
+  if (argc <= 2) sc.width = sc.height = 1024;
+  auto engine = vm::jit::Engine::Create(error);
+  if (!engine) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 1;
+  }
+  scene::Scene jitted = sc;
+  jitted.engine = engine.get();
+  // the first JIT frame compiles the shaders (cached after): timed apart
+  scene::RenderResult warm;
+  auto t0 = Clock::now();
+  if (!scene::Render(jitted, warm, error)) {
+    std::fprintf(stderr, "%s\n", error.c_str());
+    return 1;
+  }
+  double firstJit = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  std::vector<double> frameI, frameJ, drawI, drawJ;
+  scene::RenderResult ri, rj;
+  for (int f = 0; f < frames; ++f) {
+    for (int k = 0; k < 2; ++k) {
+      scene::RenderResult r;
+      auto s = Clock::now();
+      if (!scene::Render(k ? jitted : sc, r, error)) {
+        std::fprintf(stderr, "%s\n", error.c_str());
+        return 1;
+      }
+      double ms = std::chrono::duration<double, std::milli>(Clock::now() - s).count();
+      (k ? frameJ : frameI).push_back(ms);
+      (k ? drawJ : drawI).push_back(r.drawSeconds * 1e3);
+      (k ? rj : ri) = std::move(r);
+    }
+  }
+  bool same = ri.target.rgba.size() == rj.target.rgba.size() &&
+              std::memcmp(ri.target.rgba.data(), rj.target.rgba.data(), ri.target.rgba.size() * sizeof(float)) == 0 &&
+              std::memcmp(ri.target.depth.data(), rj.target.depth.data(), ri.target.depth.size() * sizeof(float)) == 0;
+  double px = double(ri.stats.pixels);
+  double fi = Median(frameI), fj = Median(frameJ), di = Median(drawI), dj = Median(drawJ);
+  std::printf("fragments %llu; JIT target %s; programs on the JIT %d\n", (unsigned long long)ri.stats.pixels,
+              engine->Target().c_str(), engine->prepared);
+  for (const std::string& why : engine->fallbacks) std::printf("  interpreter: %s\n", why.c_str());
+  std::printf("interpreter: frame %8.1f ms %7.1f ns/fragment, draw %8.1f ms %7.1f ns/fragment\n", fi, fi * 1e6 / px, di,
+              di * 1e6 / px);
+  std::printf("JIT:         frame %8.1f ms %7.1f ns/fragment, draw %8.1f ms %7.1f ns/fragment (first frame, compiling: %.1f ms)\n",
+              fj, fj * 1e6 / px, dj, dj * 1e6 / px, firstJit);
+  std::printf("ratio JIT / interpreter: frame %.3f, draw %.3f; images %s\n", fj / fi, dj / di, same ? "identical" : "DIFFER");
+  std::printf("{\"frames\":%d,\"fragments\":%llu,\"interp_frame_ms\":%.2f,\"jit_frame_ms\":%.2f,\"interp_draw_ms\":%.2f,"
+              "\"jit_draw_ms\":%.2f,\"jit_first_frame_ms\":%.2f,\"identical\":%s}\n",
+              frames, (unsigned long long)ri.stats.pixels, fi, fj, di, dj, firstJit, same ? "true" : "false");
+  return same ? 0 : 1;
+}

@@ -1,0 +1,187 @@
+// The ORC JIT: one LLJIT per Engine, the host CPU as the target (the JIT runs on the machine it compiles for;
+// the AOT build stays portable), no FP contraction, the O2 pipeline; compiled programs are cached by content.
+#include <llvm/ExecutionEngine/Orc/ExecutionUtils.h>
+#include <llvm/ExecutionEngine/Orc/JITTargetMachineBuilder.h>
+#include <llvm/ExecutionEngine/Orc/LLJIT.h>
+#include <llvm/ExecutionEngine/Orc/ThreadSafeModule.h>
+#include <llvm/IR/LLVMContext.h>
+#include <llvm/IR/Module.h>
+#include <llvm/IR/Verifier.h>
+#include <llvm/Passes/PassBuilder.h>
+#include <llvm/Support/TargetSelect.h>
+#include <llvm/Support/raw_ostream.h>
+#include <llvm/Target/TargetMachine.h>
+
+#include <map>
+
+#include "vm/jit/adapter.h"
+#include "vm/jit/jit.h"
+#include "vm/jit/translate.h"
+
+namespace hlslc::vm::jit {
+
+struct Engine::State {
+  std::unique_ptr<llvm::orc::LLJIT> jit;
+  std::unique_ptr<llvm::TargetMachine> tm;
+  std::map<std::string, ShaderFn> cache;
+  int next = 0;
+  std::string lastIr;
+};
+
+namespace {
+
+class Runner : public BatchRunner {
+ public:
+  explicit Runner(ShaderFn fn) : fn_(fn) {}
+  ExecStatus Run(Machine& m) override { return Invoke(fn_, m, scratch_); }
+
+ private:
+  ShaderFn fn_;
+  std::vector<uint8_t> scratch_;
+};
+
+// The program's content (the cache key): everything translation reads.
+std::string Key(const Program& p) {
+  std::string k;
+  auto put = [&](auto v) { k.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  put(int(p.version.IsPixel()));
+  put(p.version.major);
+  put(p.version.minor);
+  auto src = [&](const XSrc& s) {
+    put(s.file), put(s.index), put(s.swz), put(s.mod), put(s.relative), put(s.relFile), put(s.relComp);
+  };
+  for (const XInst& x : p.code) {
+    put(x.op), put(x.control), put(x.dst.file), put(x.dst.index), put(x.dst.mask), put(x.dst.sat), put(x.dst.pp),
+        put(x.dst.shift), put(x.nsrc), put(x.predicated), put(x.target);
+    for (int i = 0; i < x.nsrc; ++i) src(x.src[size_t(i)]);
+    if (x.predicated) src(x.pred);
+  }
+  return k;
+}
+
+std::string Text(llvm::Error e) { return llvm::toString(std::move(e)); }
+
+}  // namespace
+
+Engine::Engine() : s_(std::make_unique<State>()) {}
+Engine::~Engine() = default;
+
+std::unique_ptr<Engine> Engine::Create(std::string& error) {
+  llvm::InitializeNativeTarget();
+  llvm::InitializeNativeTargetAsmPrinter();
+  auto jtmb = llvm::orc::JITTargetMachineBuilder::detectHost();
+  if (!jtmb) {
+    error = "the JIT cannot target this machine: " + Text(jtmb.takeError());
+    return nullptr;
+  }
+  jtmb->getOptions().AllowFPOpFusion = llvm::FPOpFusion::Strict;  // a * b + c stays two roundings
+  jtmb->setCodeGenOptLevel(llvm::CodeGenOptLevel::Aggressive);
+  auto tm = jtmb->createTargetMachine();
+  if (!tm) {
+    error = "the JIT cannot target this machine: " + Text(tm.takeError());
+    return nullptr;
+  }
+  auto jit = llvm::orc::LLJITBuilder().setJITTargetMachineBuilder(std::move(*jtmb)).create();
+  if (!jit) {
+    error = "the JIT cannot start: " + Text(jit.takeError());
+    return nullptr;
+  }
+  std::unique_ptr<Engine> e(new Engine());
+  e->s_->tm = std::move(*tm);
+  e->s_->jit = std::move(*jit);
+  llvm::orc::LLJIT& j = *e->s_->jit;
+  llvm::orc::SymbolMap syms;
+  for (const Helper& h : Helpers())
+    syms[j.mangleAndIntern(h.name)] = {llvm::orc::ExecutorAddr::fromPtr(h.address),
+                                       llvm::JITSymbolFlags::Exported | llvm::JITSymbolFlags::Callable};
+  if (llvm::Error err = j.getMainJITDylib().define(llvm::orc::absoluteSymbols(std::move(syms)))) {
+    error = "the JIT cannot start: " + Text(std::move(err));
+    return nullptr;
+  }
+  // what LLVM itself may call (memset, roundevenf on CPUs without SSE4.1, ...): the process's libraries
+  auto gen = llvm::orc::DynamicLibrarySearchGenerator::GetForCurrentProcess(j.getDataLayout().getGlobalPrefix());
+  if (!gen) {
+    error = "the JIT cannot start: " + Text(gen.takeError());
+    return nullptr;
+  }
+  j.getMainJITDylib().addGenerator(std::move(*gen));
+  return e;
+}
+
+std::string Engine::Target() const {
+  return s_->tm->getTargetCPU().str() + ", " + std::to_string(kLanes) + " lanes per batch";
+}
+
+const std::string& Engine::LastIr() const { return s_->lastIr; }
+
+std::unique_ptr<BatchRunner> Engine::Prepare(const Program& p, const Numerics& n, std::string& why) {
+  // The models the JIT implements: fp32 with exact math and IEEE 0 * inf (the effective precision, as
+  // Machine::SetNumerics computes it: vertex shaders run fp32 under fp24/fp16/pp).
+  bool floatPixel = p.version.IsPixel() && p.version.major >= 2;
+  Precision effective = n.precision == Precision::Ref || floatPixel ? n.precision : Precision::Fp32;
+  if (p.version.IsPixel() && p.version.major == 1) why = "ps_1_x (fixed point) runs on the interpreter";
+  else if (effective != Precision::Fp32) why = "precision " + std::string(PrecisionName(effective)) + " runs on the interpreter";
+  else if (n.math != MathMode::Exact) why = "math d3d9 runs on the interpreter";
+  else if (n.zeroTimesInf != ZeroTimesInf::Nan) why = "zero-times-inf zero runs on the interpreter";
+  std::unique_ptr<BatchRunner> r = Compile(p, why);
+  if (r) ++prepared;
+  else fallbacks.push_back(std::string(p.version.IsPixel() ? "pixel" : "vertex") + " shader: " + why);
+  return r;
+}
+
+std::unique_ptr<BatchRunner> Engine::Compile(const Program& p, std::string& why) {
+  if (!why.empty()) return nullptr;
+  std::string key = Key(p);
+  auto it = s_->cache.find(key);
+  if (it != s_->cache.end()) return std::make_unique<Runner>(it->second);
+  Layout layout;
+  if (!LayoutOf(p, layout)) {
+    why = "the machine's register layout is not the one the JIT was written for";
+    return nullptr;
+  }
+  auto ctx = std::make_unique<llvm::LLVMContext>();
+  auto mod = std::make_unique<llvm::Module>("hlslc", *ctx);
+  mod->setDataLayout(s_->tm->createDataLayout());
+  mod->setTargetTriple(s_->tm->getTargetTriple().str());
+  std::string name = "hlslc_shader_" + std::to_string(s_->next++);
+  if (!Translate(p, layout, name, *mod, why)) return nullptr;
+  std::string verify;
+  llvm::raw_string_ostream vs(verify);
+  if (llvm::verifyModule(*mod, &vs)) {
+    why = "internal error: the translated function does not verify: " + vs.str();
+    return nullptr;
+  }
+  {
+    llvm::LoopAnalysisManager lam;
+    llvm::FunctionAnalysisManager fam;
+    llvm::CGSCCAnalysisManager cgam;
+    llvm::ModuleAnalysisManager mam;
+    llvm::PassBuilder pb(s_->tm.get());
+    pb.registerModuleAnalyses(mam);
+    pb.registerCGSCCAnalyses(cgam);
+    pb.registerFunctionAnalyses(fam);
+    pb.registerLoopAnalyses(lam);
+    pb.crossRegisterProxies(lam, fam, cgam, mam);
+    llvm::ModulePassManager mpm = pb.buildPerModuleDefaultPipeline(llvm::OptimizationLevel::O2);
+    mpm.run(*mod, mam);
+  }
+  if (keepIr) {
+    s_->lastIr.clear();
+    llvm::raw_string_ostream os(s_->lastIr);
+    mod->print(os, nullptr);
+  }
+  if (llvm::Error err = s_->jit->addIRModule(llvm::orc::ThreadSafeModule(std::move(mod), std::move(ctx)))) {
+    why = "the JIT failed: " + Text(std::move(err));
+    return nullptr;
+  }
+  auto sym = s_->jit->lookup(name);
+  if (!sym) {
+    why = "the JIT failed: " + Text(sym.takeError());
+    return nullptr;
+  }
+  ShaderFn fn = sym->toPtr<ShaderFn>();
+  s_->cache.emplace(std::move(key), fn);
+  return std::make_unique<Runner>(fn);
+}
+
+}  // namespace hlslc::vm::jit

@@ -78,8 +78,41 @@ int main(int argc, char** argv) {
   std::printf("JIT:         frame %8.1f ms %7.1f ns/fragment, draw %8.1f ms %7.1f ns/fragment (first frame, compiling: %.1f ms)\n",
               fj, fj * 1e6 / px, dj, dj * 1e6 / px, firstJit);
   std::printf("ratio JIT / interpreter: frame %.3f, draw %.3f; images %s\n", fj / fi, dj / di, same ? "identical" : "DIFFER");
+  // The pixel shader alone, over as many 16-lane batches as the frame shades: interpolated-looking inputs, the
+  // constants 0.5 (no texture), the same Machine for both engines.
+  std::string lerr;
+  auto prog = vm::Load(ri.psTokens, lerr);
+  double si = 0, sj = 0;
+  if (prog) {
+    vm::Constants k;
+    k.f.assign(64, {0.5f, 0.25f, 0.75f, 1.f});
+    vm::Machine m(*prog);
+    m.SetConstants(&k);
+    auto setInputs = [&]() {
+      for (int r = 0; r < 8; ++r)
+        for (int c = 0; c < 4; ++c)
+          for (int l = 0; l < vm::kLanes; ++l)
+            m.Reg(vm::File::Texture, r)[size_t(c)][size_t(l)] = m.Reg(vm::File::Input, r % 2)[size_t(c)][size_t(l)] =
+                0.1f + 0.05f * float(l) + 0.2f * float(c) - 0.03f * float(r);
+    };
+    std::string why;
+    auto runner = engine->Prepare(*prog, vm::Numerics{}, why);
+    size_t batches = size_t(px) / vm::kLanes + 1;
+    for (int k2 = 0; k2 < 2 && runner; ++k2) {
+      std::vector<double> t;
+      for (int rep = 0; rep < 3; ++rep) {
+        setInputs();
+        auto s0 = Clock::now();
+        for (size_t b = 0; b < batches; ++b)
+          if ((k2 ? runner->Run(m) : m.Run()) != vm::ExecStatus::Ok) return 1;
+        t.push_back(std::chrono::duration<double, std::nano>(Clock::now() - s0).count() / double(batches * vm::kLanes));
+      }
+      (k2 ? sj : si) = Median(t);
+    }
+    std::printf("pixel shader alone: interpreter %.2f ns/fragment, JIT %.2f ns/fragment, ratio %.3f\n", si, sj, sj / si);
+  }
   std::printf("{\"frames\":%d,\"fragments\":%llu,\"interp_frame_ms\":%.2f,\"jit_frame_ms\":%.2f,\"interp_draw_ms\":%.2f,"
-              "\"jit_draw_ms\":%.2f,\"jit_first_frame_ms\":%.2f,\"identical\":%s}\n",
-              frames, (unsigned long long)ri.stats.pixels, fi, fj, di, dj, firstJit, same ? "true" : "false");
+              "\"jit_draw_ms\":%.2f,\"jit_first_frame_ms\":%.2f,\"interp_ps_ns\":%.2f,\"jit_ps_ns\":%.2f,\"identical\":%s}\n",
+              frames, (unsigned long long)ri.stats.pixels, fi, fj, di, dj, firstJit, si, sj, same ? "true" : "false");
   return same ? 0 : 1;
 }

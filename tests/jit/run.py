@@ -28,6 +28,9 @@ def check(cmd, what, failures, totals, expect_jit):
     totals["floats"] += j["floats"]
     totals["jit"] += j["jit_programs"]
     totals["interpreter"] += len(j["interpreter_programs"])
+    totals["nan"] += j["nan_payloads_differing"]
+    for why in j["interpreter_programs"]:
+        totals["why"].add(why)
     if not j["jit_identical"]:
         failures.append(f"{what}: the JIT differs from the interpreter: {j}")
     elif expect_jit and j["jit_programs"] == 0:
@@ -40,7 +43,7 @@ def main():
     a = ap.parse_args()
     hlslc = str(pathlib.Path(a.hlslc).resolve())
     tmp = pathlib.Path(tempfile.mkdtemp(prefix="hlslc-jit-"))
-    failures, totals = [], {"cases": 0, "floats": 0, "jit": 0, "interpreter": 0}
+    failures, totals = [], {"cases": 0, "floats": 0, "jit": 0, "interpreter": 0, "nan": 0, "why": set()}
     for f in sorted((ROOT / "tests" / "exec").glob("*.shader_test")):
         src, profiles, n = None, [], 0
         for b in parse(f):
@@ -73,7 +76,10 @@ def main():
     for m in failures:
         print("FAIL:", m)
     print(f"{totals['cases'] - len(failures)} identical, {len(failures)} failed; {totals['floats']} floats compared; "
-          f"programs on the JIT {totals['jit']}, left to the interpreter {totals['interpreter']}")
+          f"programs on the JIT {totals['jit']}, left to the interpreter {totals['interpreter']}; NaNs of another "
+          f"sign or payload {totals['nan']}")
+    for why in sorted(totals["why"]):
+        print("  on the interpreter:", why)
     return 1 if failures else 0
 
 

@@ -90,7 +90,7 @@ bool SameFloat(float a, float b) { return Bits(a) == Bits(b) || (std::isnan(a) &
 struct Outcome {
   vm::ExecStatus status;
   std::vector<float> regs;  // Temp .. Misc, flat
-  uint32_t killed;
+  vm::LaneMask killed;
   uint64_t instructions;
 };
 

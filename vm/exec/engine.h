@@ -1,6 +1,6 @@
-// The seam where another engine runs shaders instead of the interpreter (vm/jit, the optional LLVM JIT).
-// vm::Draw asks a binding's engine for a runner once per draw and calls it for every batch; a runner executes
-// the program over the Machine's batch registers exactly as Machine::Run would (same results, same status).
+// Where another engine runs shaders instead of the interpreter (vm/jit, the optional LLVM JIT): vm::Draw asks
+// a binding's engine for a runner once per draw and sets it as the Machine's runner (Machine::Run's seam); a
+// runner executes the program over the batch exactly as the interpreter would (same results, same status).
 // An engine that cannot run a program under a model returns no runner, and the interpreter runs it.
 #pragma once
 #include <memory>
@@ -9,12 +9,8 @@
 
 namespace hlslc::vm {
 
-class BatchRunner {
- public:
-  virtual ~BatchRunner() = default;
-  // Runs the program over m's batch: m's registers, constants, samplers, liveMask, killed, stepLimit, stats.
-  virtual ExecStatus Run(Machine& m) = 0;
-};
+// A runner executes a program over a Machine's batch (machine.h's ShaderRunner: Draw sets Machine::runner).
+using BatchRunner = ShaderRunner;
 
 class ShaderEngine {
  public:

@@ -1,19 +1,19 @@
 // The register layout, the call into a compiled shader, and the run-time helpers (adapter.h).
 #include "vm/jit/adapter.h"
 
+#include "vm/exec/run.h"
+
 #include <cmath>
+#include <algorithm>
 #include <cstring>
+#include <iterator>
 #include <limits>
 
 namespace hlslc::vm::jit {
 
 namespace {
 
-// Registers per file, in vm::File order, as vm/exec/machine.cpp lays them out (checked against a Machine in
-// LayoutOf).
-constexpr int kFileSizes[kFiles] = {32, 16, 8, 0, 0, 0, 0, 3, 2, 12, 4, 1, 1, 1, 1, 2, 0};
-
-using Batch = std::array<float, kLanes>;
+static_assert(std::size(kFileSizes) == kFiles);
 
 // Texture reads go through the interpreter's sampling (vm/exec/texture.cpp), so filtering is the same code.
 void Sample(Ctx* c, const float* coord, int32_t sampler, float* out, int32_t mode, const float* ddx, const float* ddy) {
@@ -21,7 +21,7 @@ void Sample(Ctx* c, const float* coord, int32_t sampler, float* out, int32_t mod
   std::memcpy(&in, coord, sizeof in);
   if (ddx) std::memcpy(&dx, ddx, sizeof dx);
   if (ddy) std::memcpy(&dy, ddy, sizeof dy);
-  static_cast<Machine*>(c->machine)->SampleFloat(in, sampler, r, mode, ddx ? &dx : nullptr, ddy ? &dy : nullptr);
+  static_cast<Machine*>(c->machine)->Sample<float>(XInst{}, in, sampler, r, mode, ddx ? &dx : nullptr, ddy ? &dy : nullptr);
   std::memcpy(out, &r, sizeof r);
 }
 
@@ -105,18 +105,19 @@ bool LayoutOf(const Program& p, Layout& out) {
   return sizeof(Vec) == sizeof(float) * 4 * kLanes;
 }
 
-ExecStatus Invoke(ShaderFn fn, Machine& m, std::vector<uint8_t>& scratch) {
+ExecStatus Invoke(ShaderFn fn, Machine& m) {
   Ctx c{};
   c.regs = m.Reg(File::Temp, 0)[0].data();
-  if (const Constants* k = m.constants()) {
+  std::array<uint8_t, 2048> bools;  // b#: at most 2048 (vm::Load's limit)
+  if (const Constants* k = m.constants_) {
     c.cf = k->f.empty() ? nullptr : k->f[0].data();
     c.nf = int64_t(k->f.size());
     c.ci = k->i.empty() ? nullptr : k->i[0].data();
     c.ni = int64_t(k->i.size());
-    scratch.resize(k->b.size());
-    for (size_t i = 0; i < k->b.size(); ++i) scratch[i] = k->b[i] ? 1 : 0;
-    c.cb = scratch.data();
-    c.nb = int64_t(scratch.size());
+    size_t nb = std::min(k->b.size(), bools.size());
+    for (size_t i = 0; i < nb; ++i) bools[i] = k->b[i] ? 1 : 0;
+    c.cb = bools.data();
+    c.nb = int64_t(nb);
   }
   c.machine = &m;
   c.stepLimit = m.stepLimit;

@@ -1,8 +1,8 @@
 // The JIT's one dependence on the interpreter's register layout and batch (vm/exec/machine.h): where each
 // register file sits in the Machine's flat register array, the context a compiled shader gets, and the
 // run-time helpers it calls (texture sampling through the interpreter's own code, libm through functions
-// compiled with the same compiler flags as the interpreter). When the batch layout changes, this file and
-// adapter.cpp change; translate.cpp only sees Layout and Ctx.
+// compiled with the same compiler flags as the interpreter). When the batch layout (machine.h "The batch
+// layout") changes, this file and adapter.cpp change; translate.cpp only sees Layout and Ctx.
 #pragma once
 #include <array>
 #include <cstddef>
@@ -41,7 +41,7 @@ struct Ctx {
   void* machine;
   uint64_t stepLimit;
   uint64_t steps;   // out: instructions executed (as the interpreter counts them)
-  uint32_t killed;  // in/out: texkill lanes
+  uint64_t killed;  // in/out: texkill lanes (LaneMask bits)
 };
 
 using ShaderFn = int32_t (*)(Ctx*);
@@ -53,7 +53,7 @@ struct Helper {
 // The run-time helpers' names and addresses (the engine defines them in the JIT's symbol table).
 std::span<const Helper> Helpers();
 
-// Runs `fn` over m's batch as Machine::Run would. `scratch` holds b# as bytes between runs.
-ExecStatus Invoke(ShaderFn fn, Machine& m, std::vector<uint8_t>& scratch);
+// Runs `fn` over m's batch as the interpreter would (several threads may run one fn on their own Machines).
+ExecStatus Invoke(ShaderFn fn, Machine& m);
 
 }  // namespace hlslc::vm::jit

@@ -33,11 +33,10 @@ namespace {
 class Runner : public BatchRunner {
  public:
   explicit Runner(ShaderFn fn) : fn_(fn) {}
-  ExecStatus Run(Machine& m) override { return Invoke(fn_, m, scratch_); }
+  ExecStatus Run(Machine& m) override { return Invoke(fn_, m); }
 
  private:
   ShaderFn fn_;
-  std::vector<uint8_t> scratch_;
 };
 
 // The program's content (the cache key): everything translation reads.

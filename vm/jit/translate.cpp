@@ -856,8 +856,8 @@ bool Tx::Run(const std::string& name, std::string& why) {
       B.CreateAlignedStore(Ld(slots[size_t(c)]), RegPtr(File(key.first), key.second, c), L::Align(4));
   }
   L::Value* killedAt = B.CreateConstGEP1_64(i8, ctx_, offsetof(Ctx, killed));
-  L::Value* k = B.CreateZExt(B.CreateBitCast(Ld(killed_), iL), i32);
-  B.CreateStore(B.CreateOr(B.CreateLoad(i32, killedAt), k), killedAt);
+  L::Value* k = B.CreateZExtOrTrunc(B.CreateBitCast(Ld(killed_), iL), i64);
+  B.CreateStore(B.CreateOr(B.CreateLoad(i64, killedAt), k), killedAt);
   B.CreateStore(Ld(steps_), B.CreateConstGEP1_64(i8, ctx_, offsetof(Ctx, steps)));
   B.CreateRet(statusPhi_);
   return done(true);

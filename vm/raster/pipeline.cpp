@@ -118,7 +118,8 @@ struct ScreenVertex {
 }  // namespace
 
 bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, Target& target, DrawStats& stats,
-          std::string& error, const Numerics& numerics) {
+          std::string& error, const DrawOptions& options) {
+  const Numerics& numerics = options.numerics;
   const Program& vs = *vsb.program;
   const Program& ps = *psb.program;
   std::vector<Varying> varyings;
@@ -168,6 +169,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   vm.SetConstants(&vsc);
   vm.SetSamplers(&vsb.samplers);
   std::unique_ptr<BatchRunner> vsRunner = vsb.engine ? vsb.engine->Prepare(vs, numerics) : nullptr;
+  vm.runner = vsRunner.get();
   for (size_t base = 0; base < n; base += kLanes) {
     vm.Reset();
     for (auto& [reg, attr] : inputs) {
@@ -177,7 +179,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
         for (int c = 0; c < 4; ++c) r[size_t(c)][size_t(l)] = attr->data[i][size_t(c)];
       }
     }
-    ExecStatus st = vsRunner ? vsRunner->Run(vm) : vm.Run();
+    ExecStatus st = vm.Run();
     if (st != ExecStatus::Ok) {
       error = st == ExecStatus::StepLimit
                   ? fmt::format("vertex shader exceeded the step limit ({} instructions per vertex)", vm.stepLimit)
@@ -222,6 +224,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   pvm.SetConstants(&psc);
   pvm.SetSamplers(&psb.samplers);
   std::unique_ptr<BatchRunner> psRunner = psb.engine ? psb.engine->Prepare(ps, numerics) : nullptr;
+  pvm.runner = psRunner.get();
   const int W = target.width, H = target.height;
   struct PendingQuad {
     int x, y;
@@ -235,12 +238,12 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   auto flush = [&]() -> bool {
     if (batch.empty()) return true;
     pvm.Reset();
-    uint32_t live = 0;
+    LaneMask live = 0;
     for (size_t q = 0; q < batch.size(); ++q) {
       const PendingQuad& pq = batch[q];
       for (int p = 0; p < 4; ++p) {
         int lane = int(q) * 4 + p;
-        if (pq.cover & (1u << p)) live |= 1u << lane;
+        if (pq.cover & (1u << p)) live |= LaneMask(1) << lane;
         for (size_t k = 0; k < varyings.size(); ++k) {
           Vec& r = pvm.Reg(varyings[k].psFile, varyings[k].psIndex);
           for (int c = 0; c < 4; ++c) {
@@ -262,7 +265,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
         for (int c = 0; c < 4; ++c) pvm.Reg(File::Misc, 1)[size_t(c)][lane] = face;
       }
     pvm.liveMask = live;
-    ExecStatus st = psRunner ? psRunner->Run(pvm) : pvm.Run();
+    ExecStatus st = pvm.Run();
     if (st != ExecStatus::Ok) {
       error = st == ExecStatus::StepLimit
                   ? fmt::format("pixel shader exceeded the step limit ({} instructions per pixel)", pvm.stepLimit)
@@ -273,7 +276,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
       const PendingQuad& pq = batch[q];
       for (int p = 0; p < 4; ++p) {
         int lane = int(q) * 4 + p;
-        if (!(live & (1u << lane)) || (pvm.killed & (1u << lane))) continue;
+        if (!(live & (LaneMask(1) << lane)) || (pvm.killed & (LaneMask(1) << lane))) continue;
         int x = pq.x + (p & 1), y = pq.y + (p >> 1);
         size_t at = size_t(y) * size_t(W) + size_t(x);
         float z = pq.z[size_t(p)];

@@ -25,32 +25,32 @@ void Sample(Ctx* c, const float* coord, int32_t sampler, float* out, int32_t mod
   std::memcpy(out, &r, sizeof r);
 }
 
-// libm as the interpreter calls it (std:: overloads for float: exp2f, log2f, powf, sinf, cosf), lane by lane.
-void Exp2(const float* in, float* out) {
-  for (int l = 0; l < kLanes; ++l) out[l] = std::exp2(in[l]);
+// libm as the interpreter calls it (std:: overloads for float: exp2f, log2f, powf, sinf, cosf), over n lanes.
+void Exp2(const float* in, float* out, int32_t n) {
+  for (int l = 0; l < n; ++l) out[l] = std::exp2(in[l]);
 }
-void Log2(const float* in, float* out) {
-  for (int l = 0; l < kLanes; ++l) out[l] = std::log2(in[l]);
+void Log2(const float* in, float* out, int32_t n) {
+  for (int l = 0; l < n; ++l) out[l] = std::log2(in[l]);
 }
-void Sin(const float* in, float* out) {
-  for (int l = 0; l < kLanes; ++l) out[l] = std::sin(in[l]);
+void Sin(const float* in, float* out, int32_t n) {
+  for (int l = 0; l < n; ++l) out[l] = std::sin(in[l]);
 }
-void Cos(const float* in, float* out) {
-  for (int l = 0; l < kLanes; ++l) out[l] = std::cos(in[l]);
+void Cos(const float* in, float* out, int32_t n) {
+  for (int l = 0; l < n; ++l) out[l] = std::cos(in[l]);
 }
-void Pow(const float* a, const float* b, float* out) {
-  for (int l = 0; l < kLanes; ++l) out[l] = std::pow(a[l], b[l]);
+void Pow(const float* a, const float* b, float* out, int32_t n) {
+  for (int l = 0; l < n; ++l) out[l] = std::pow(a[l], b[l]);
 }
 
 // nrm where the plain formula fails (the sum of squares is zero, subnormal, infinite or NaN): the interpreter's
-// algorithm (vm/exec/machine.cpp Normalize), statement for statement, over a batch (x, y, z, w: 4 x kLanes).
-void Nrm(const float* in, float* out) {
-  for (int l = 0; l < kLanes; ++l) {
-    float x = in[l], y = in[kLanes + l], z = in[2 * kLanes + l], w = in[3 * kLanes + l];
+// algorithm (vm/exec/ops-inl.h Normalize), statement for statement, over n lanes (x, y, z, w: 4 x n floats).
+void Nrm(const float* in, float* out, int32_t n) {
+  for (int l = 0; l < n; ++l) {
+    float x = in[l], y = in[n + l], z = in[2 * n + l], w = in[3 * n + l];
     float& ox = out[l];
-    float& oy = out[kLanes + l];
-    float& oz = out[2 * kLanes + l];
-    float& ow = out[3 * kLanes + l];
+    float& oy = out[n + l];
+    float& oz = out[2 * n + l];
+    float& ow = out[3 * n + l];
     float f = x * x + y * y + z * z;
     if (f == 0 || !(f >= std::numeric_limits<float>::min()) || std::isinf(f)) {
       float m = std::fmax(std::fabs(x), std::fmax(std::fabs(y), std::fabs(z)));

@@ -10,6 +10,7 @@
 #include <llvm/Passes/PassBuilder.h>
 #include <llvm/Support/TargetSelect.h>
 #include <llvm/Support/raw_ostream.h>
+#include <llvm/MC/MCSubtargetInfo.h>
 #include <llvm/Target/TargetMachine.h>
 
 #include <map>
@@ -26,6 +27,7 @@ struct Engine::State {
   std::map<std::string, ShaderFn> cache;
   int next = 0;
   std::string lastIr;
+  int chunkLanes = 4;  // floats per vector register of the host: 4 (SSE), 8 (AVX), 16 (AVX-512)
 };
 
 namespace {
@@ -87,6 +89,8 @@ std::unique_ptr<Engine> Engine::Create(std::string& error) {
   }
   std::unique_ptr<Engine> e(new Engine());
   e->s_->tm = std::move(*tm);
+  const llvm::MCSubtargetInfo* sti = e->s_->tm->getMCSubtargetInfo();
+  e->s_->chunkLanes = sti->checkFeatures("+avx512f") ? 16 : sti->checkFeatures("+avx") ? 8 : 4;
   e->s_->jit = std::move(*jit);
   llvm::orc::LLJIT& j = *e->s_->jit;
   llvm::orc::SymbolMap syms;
@@ -108,7 +112,8 @@ std::unique_ptr<Engine> Engine::Create(std::string& error) {
 }
 
 std::string Engine::Target() const {
-  return s_->tm->getTargetCPU().str() + ", " + std::to_string(kLanes) + " lanes per batch";
+  return s_->tm->getTargetCPU().str() + ", batches of " + std::to_string(kLanes) + " lanes, straight-line code in chunks of " +
+         std::to_string(s_->chunkLanes);
 }
 
 const std::string& Engine::LastIr() const { return s_->lastIr; }
@@ -143,7 +148,7 @@ std::unique_ptr<BatchRunner> Engine::Compile(const Program& p, std::string& why)
   mod->setDataLayout(s_->tm->createDataLayout());
   mod->setTargetTriple(s_->tm->getTargetTriple().str());
   std::string name = "hlslc_shader_" + std::to_string(s_->next++);
-  if (!Translate(p, layout, name, *mod, why)) return nullptr;
+  if (!Translate(p, layout, name, *mod, s_->chunkLanes, why)) return nullptr;
   std::string verify;
   llvm::raw_string_ostream vs(verify);
   if (llvm::verifyModule(*mod, &vs)) {

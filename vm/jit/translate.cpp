@@ -29,19 +29,20 @@ bool IsRegisterFile(File f) {
 
 class Tx {
  public:
-  Tx(const Program& p, const Layout& lay, L::Module& m)
-      : p_(p), lay_(lay), mod_(m), c_(m.getContext()), B(c_), EB(c_) {
+  // w: the lanes of the vectors (the batch's, or a divisor of it: then the function loops over chunks of w lanes)
+  Tx(const Program& p, const Layout& lay, L::Module& m, int w)
+      : p_(p), lay_(lay), W_(w), chunks_(lay.lanes / w), mod_(m), c_(m.getContext()), B(c_), EB(c_) {
     f32 = L::Type::getFloatTy(c_);
     i1 = L::Type::getInt1Ty(c_);
     i8 = L::Type::getInt8Ty(c_);
     i32 = L::Type::getInt32Ty(c_);
     i64 = L::Type::getInt64Ty(c_);
-    iL = L::IntegerType::get(c_, unsigned(lay.lanes));
+    iL = L::IntegerType::get(c_, unsigned(w));
     ptr = L::PointerType::get(c_, 0);
-    vf = L::FixedVectorType::get(f32, unsigned(lay.lanes));
-    vm = L::FixedVectorType::get(i1, unsigned(lay.lanes));
-    vi = L::FixedVectorType::get(i32, unsigned(lay.lanes));
-    vi64 = L::FixedVectorType::get(i64, unsigned(lay.lanes));
+    vf = L::FixedVectorType::get(f32, unsigned(w));
+    vm = L::FixedVectorType::get(i1, unsigned(w));
+    vi = L::FixedVectorType::get(i32, unsigned(w));
+    vi64 = L::FixedVectorType::get(i64, unsigned(w));
   }
 
   bool Run(const std::string& name, std::string& why);
@@ -109,7 +110,7 @@ class Tx {
   }
   L::Value* LaneIota() {
     std::vector<L::Constant*> l;
-    for (int i = 0; i < lay_.lanes; ++i) l.push_back(L::ConstantInt::get(i64, uint64_t(i)));
+    for (int i = 0; i < W_; ++i) l.push_back(L::ConstantInt::get(i64, uint64_t(i)));
     return L::ConstantVector::get(l);
   }
 
@@ -124,7 +125,7 @@ class Tx {
   L::FunctionCallee Helper(const char* name, std::vector<L::Type*> args) {
     return mod_.getOrInsertFunction(name, L::FunctionType::get(L::Type::getVoidTy(c_), args, false));
   }
-  L::Value* SpillPtr(L::AllocaInst* buf, int c) { return B.CreateConstGEP1_64(f32, buf, uint64_t(c * lay_.lanes)); }
+  L::Value* SpillPtr(L::AllocaInst* buf, int c) { return B.CreateConstGEP1_64(f32, buf, uint64_t(c * W_)); }
   void Spill(L::AllocaInst* buf, const V4& v) {
     for (int c = 0; c < 4; ++c) B.CreateAlignedStore(v[size_t(c)], SpillPtr(buf, c), L::Align(4));
   }
@@ -135,13 +136,13 @@ class Tx {
   }
   L::Value* CallUnary(const char* name, L::Value* x) {
     B.CreateAlignedStore(x, SpillPtr(spillA_, 0), L::Align(4));
-    B.CreateCall(Helper(name, {ptr, ptr}), {spillA_, spillOut_});
+    B.CreateCall(Helper(name, {ptr, ptr, i32}), {spillA_, spillOut_, L::ConstantInt::get(i32, uint64_t(W_))});
     return B.CreateAlignedLoad(vf, SpillPtr(spillOut_, 0), L::Align(4));
   }
   L::Value* CallPow(L::Value* a, L::Value* b) {
     B.CreateAlignedStore(a, SpillPtr(spillA_, 0), L::Align(4));
     B.CreateAlignedStore(b, SpillPtr(spillB_, 0), L::Align(4));
-    B.CreateCall(Helper("hlslc_jit_pow", {ptr, ptr, ptr}), {spillA_, spillB_, spillOut_});
+    B.CreateCall(Helper("hlslc_jit_pow", {ptr, ptr, ptr, i32}), {spillA_, spillB_, spillOut_, L::ConstantInt::get(i32, uint64_t(W_))});
     return B.CreateAlignedLoad(vf, SpillPtr(spillOut_, 0), L::Align(4));
   }
 
@@ -173,6 +174,7 @@ class Tx {
 
   const Program& p_;
   const Layout& lay_;
+  const int W_, chunks_;
   L::Module& mod_;
   L::LLVMContext& c_;
   L::IRBuilder<> B, EB;
@@ -203,7 +205,7 @@ V4 Tx::Uniform(File f, int index) {
   if (it != uniform_.end()) return it->second;
   L::IRBuilder<>& b = EB;
   V4 v;
-  auto splat = [&](L::Value* s) { return b.CreateVectorSplat(unsigned(lay_.lanes), s); };
+  auto splat = [&](L::Value* s) { return b.CreateVectorSplat(unsigned(W_), s); };
   if (f == File::ConstBool) {
     L::Value* ok = b.CreateICmpSLT(L::ConstantInt::get(i64, uint64_t(index)), nb_);
     auto* t1 = L::FixedVectorType::get(i8, 1);
@@ -233,12 +235,12 @@ V4 Tx::Uniform(File f, int index) {
 V4 Tx::GatherConst(const XSrc& s) {
   L::Value* idx = B.CreateAdd(AddressIndex(Read(s.relFile, 0, s.relComp)), L::ConstantInt::get(vi, s.index));
   L::Value* wide = B.CreateSExt(idx, vi64);
-  L::Value* n = B.CreateVectorSplat(unsigned(lay_.lanes), s.file == File::Const ? nf_ : s.file == File::ConstInt ? ni_ : nb_);
+  L::Value* n = B.CreateVectorSplat(unsigned(W_), s.file == File::Const ? nf_ : s.file == File::ConstInt ? ni_ : nb_);
   L::Value* ok = B.CreateAnd(B.CreateICmpSGE(wide, L::ConstantInt::get(vi64, 0)), B.CreateICmpSLT(wide, n));
   L::Value* safe = Sel(ok, wide, L::ConstantInt::get(vi64, 0));
   V4 v;
   if (s.file == File::ConstBool) {
-    auto* v8 = L::FixedVectorType::get(i8, unsigned(lay_.lanes));
+    auto* v8 = L::FixedVectorType::get(i8, unsigned(W_));
     L::Value* x = B.CreateMaskedGather(v8, B.CreateGEP(i8, cb_, safe), L::Align(1), ok, L::Constant::getNullValue(v8));
     L::Value* s1 = Sel(B.CreateICmpNE(x, L::ConstantInt::get(v8, 0)), C(1), C(0));
     for (auto& c : v) c = s1;
@@ -464,7 +466,7 @@ bool Tx::Arithmetic(const XInst& in, V4& d, bool& write) {
       B.CreateCondBr(Any(slow), slowBB, join);
       B.SetInsertPoint(slowBB);
       Spill(spillA_, a);
-      B.CreateCall(Helper("hlslc_jit_nrm", {ptr, ptr}), {spillA_, spillOut_});
+      B.CreateCall(Helper("hlslc_jit_nrm", {ptr, ptr, i32}), {spillA_, spillOut_, L::ConstantInt::get(i32, uint64_t(W_))});
       V4 r = Unspill(spillOut_);
       for (int c = 0; c < 4; ++c) St(d_[size_t(c)], r[size_t(c)]);
       B.CreateBr(join);
@@ -511,7 +513,7 @@ bool Tx::Arithmetic(const XInst& in, V4& d, bool& write) {
     case Opcode::Dsx: case Opcode::Dsy: {  // per quad: a[q + 1] - a[q] (x), a[q + 2] - a[q] (y)
       V4 a = S(0);
       std::vector<int> other, base;
-      for (int l = 0; l < lay_.lanes; ++l) {
+      for (int l = 0; l < W_; ++l) {
         other.push_back((l & ~3) + (in.op == Opcode::Dsx ? 1 : 2));
         base.push_back(l & ~3);
       }
@@ -624,7 +626,7 @@ bool Tx::Instruction(const XInst& in, int depth, std::map<int, L::BasicBlock*>& 
       St(f.step, B.CreateExtractElement(ic, uint64_t(2)));
       if (loop) {  // aL = i.y in every lane and component; the old aL.x of lane 0 comes back at the end
         St(f.savedLoop, B.CreateExtractElement(Read(File::Loop, 0, 0), uint64_t(0)));
-        L::Value* start = B.CreateVectorSplat(unsigned(lay_.lanes), B.CreateSIToFP(B.CreateExtractElement(ic, uint64_t(1)), f32));
+        L::Value* start = B.CreateVectorSplat(unsigned(W_), B.CreateSIToFP(B.CreateExtractElement(ic, uint64_t(1)), f32));
         for (int c = 0; c < 4; ++c) Store(File::Loop, 0, c, start);
         written_.insert({int(File::Loop), 0});
       }
@@ -653,7 +655,7 @@ bool Tx::Instruction(const XInst& in, int depth, std::map<int, L::BasicBlock*>& 
       B.CreateCondBr(cont, again, done);
       B.SetInsertPoint(again);
       if (f.kind == Opcode::Loop) {
-        L::Value* step = B.CreateVectorSplat(unsigned(lay_.lanes), B.CreateSIToFP(Ld(f.step), f32));
+        L::Value* step = B.CreateVectorSplat(unsigned(W_), B.CreateSIToFP(Ld(f.step), f32));
         for (int c = 0; c < 4; ++c) Store(File::Loop, 0, c, B.CreateFAdd(Read(File::Loop, 0, c), step));
       }
       St(m_, B.CreateAnd(Ld(f.saved), B.CreateNot(broken)));
@@ -663,7 +665,7 @@ bool Tx::Instruction(const XInst& in, int depth, std::map<int, L::BasicBlock*>& 
       Exit(int(ExecStatus::StepLimit));
       B.SetInsertPoint(done);
       if (f.kind == Opcode::Loop) {
-        L::Value* back = B.CreateVectorSplat(unsigned(lay_.lanes), Ld(f.savedLoop));
+        L::Value* back = B.CreateVectorSplat(unsigned(W_), Ld(f.savedLoop));
         for (int c = 0; c < 4; ++c) Store(File::Loop, 0, c, back);
       }
       L::Value* saved = Ld(f.saved);
@@ -798,13 +800,16 @@ bool Tx::Run(const std::string& name, std::string& why) {
   fn_ = L::Function::Create(L::FunctionType::get(i32, {ptr}, false), L::Function::ExternalLinkage, name, mod_);
   fn_->addParamAttr(0, L::Attribute::NoAlias);
   ctx_ = fn_->getArg(0);
+  // entry: the context; head: one chunk of W_ lanes (the whole batch when chunks_ == 1) starts; body: the
+  // program; finish: registers back to the Machine, texkill lanes, the step count, the next chunk or exit.
   L::BasicBlock* entry = NewBlock("entry");
+  L::BasicBlock* head = NewBlock("chunk");
   L::BasicBlock* body = NewBlock("body");
-  exit_ = NewBlock("exit");
   finish_ = NewBlock("finish");
+  exit_ = NewBlock("exit");
   EB.SetInsertPoint(entry);
   auto field = [&](size_t off, L::Type* t) { return EB.CreateLoad(t, EB.CreateConstGEP1_64(i8, ctx_, off)); };
-  regs_ = field(offsetof(Ctx, regs), ptr);
+  L::Value* regsBase = field(offsetof(Ctx, regs), ptr);
   cf_ = field(offsetof(Ctx, cf), ptr);
   nf_ = field(offsetof(Ctx, nf), i64);
   ci_ = field(offsetof(Ctx, ci), ptr);
@@ -815,40 +820,31 @@ bool Tx::Run(const std::string& name, std::string& why) {
   m_ = Slot(vm, "m");
   steps_ = Slot(i64, "steps");
   killed_ = Slot(vm, "killed");
-  auto* buf = L::ArrayType::get(f32, uint64_t(4 * lay_.lanes));
+  auto* buf = L::ArrayType::get(f32, uint64_t(4 * W_));
   spillA_ = Slot(buf, "a");
   spillB_ = Slot(buf, "b");
   spillC_ = Slot(buf, "c");
   spillOut_ = Slot(buf, "out");
-  EB.CreateStore(AllTrue(), m_);
-  EB.CreateStore(L::ConstantInt::get(i64, 0), steps_);
-  EB.CreateStore(AllFalse(), killed_);
-  for (auto& d : d_) {
-    d = Slot(vf, "d");
-    EB.CreateStore(C(0), d);
-  }
+  for (auto& d : d_) d = Slot(vf, "d");
   for (auto& [key, slots] : cache_)
-    for (int c = 0; c < 4; ++c) {
-      slots[size_t(c)] = Slot(vf, "reg");
-      EB.CreateStore(EB.CreateAlignedLoad(vf, EB.CreateConstGEP1_64(f32, regs_, uint64_t(lay_.base[size_t(key.first)] +
-                                                                                          key.second * lay_.regStride + c * lay_.compStride)),
-                                          L::Align(4)),
-                     slots[size_t(c)]);
-    }
+    for (auto& sl : slots) sl = Slot(vf, "reg");
+  B.SetInsertPoint(head);
+  L::PHINode* chunk = B.CreatePHI(i64, 2, "k");
+  chunk->addIncoming(L::ConstantInt::get(i64, 0), entry);
+  regs_ = B.CreateGEP(f32, regsBase, B.CreateMul(chunk, L::ConstantInt::get(i64, uint64_t(W_))));
+  B.CreateStore(AllTrue(), m_);
+  B.CreateStore(L::ConstantInt::get(i64, 0), steps_);
+  B.CreateStore(AllFalse(), killed_);
+  for (auto& d : d_) B.CreateStore(C(0), d);  // the interpreter's `V d{}`
+  for (auto& [key, slots] : cache_)
+    for (int c = 0; c < 4; ++c) St(slots[size_t(c)], B.CreateAlignedLoad(vf, RegPtr(File(key.first), key.second, c), L::Align(4)));
+  B.CreateBr(body);
   B.SetInsertPoint(exit_);
   statusPhi_ = B.CreatePHI(i32, 4, "status");
-  B.SetInsertPoint(finish_);
-  {
-    L::Value* over = B.CreateICmpUGT(Ld(steps_), stepLimit_);
-    L::Value* st = B.CreateSelect(over, L::ConstantInt::get(i32, uint64_t(ExecStatus::StepLimit)), L::ConstantInt::get(i32, 0));
-    statusPhi_->addIncoming(st, B.GetInsertBlock());
-    B.CreateBr(exit_);
-  }
   B.SetInsertPoint(body);
   if (!Body(0, 0, true)) return done(false);
-  EB.CreateBr(body);
-  // exit: registers back to the Machine, texkill lanes, the step count
-  B.SetInsertPoint(exit_);
+  EB.CreateBr(head);
+  B.SetInsertPoint(finish_);
   for (auto& key : written_) {
     if (!cache_.count(key)) continue;
     const auto& slots = cache_.at(key);
@@ -857,16 +853,47 @@ bool Tx::Run(const std::string& name, std::string& why) {
   }
   L::Value* killedAt = B.CreateConstGEP1_64(i8, ctx_, offsetof(Ctx, killed));
   L::Value* k = B.CreateZExtOrTrunc(B.CreateBitCast(Ld(killed_), iL), i64);
+  k = B.CreateShl(k, B.CreateMul(chunk, L::ConstantInt::get(i64, uint64_t(W_))));
   B.CreateStore(B.CreateOr(B.CreateLoad(i64, killedAt), k), killedAt);
-  B.CreateStore(Ld(steps_), B.CreateConstGEP1_64(i8, ctx_, offsetof(Ctx, steps)));
+  L::Value* steps = Ld(steps_);
+  B.CreateStore(steps, B.CreateConstGEP1_64(i8, ctx_, offsetof(Ctx, steps)));  // the same in every chunk
+  L::Value* over = B.CreateICmpUGT(steps, stepLimit_);
+  L::Value* st = B.CreateSelect(over, L::ConstantInt::get(i32, uint64_t(ExecStatus::StepLimit)), L::ConstantInt::get(i32, 0));
+  L::Value* next = B.CreateAdd(chunk, L::ConstantInt::get(i64, 1));
+  chunk->addIncoming(next, finish_);
+  statusPhi_->addIncoming(st, finish_);
+  B.CreateCondBr(B.CreateAnd(B.CreateICmpULT(next, L::ConstantInt::get(i64, uint64_t(chunks_))), B.CreateNot(over)), head, exit_);
+  B.SetInsertPoint(exit_);
   B.CreateRet(statusPhi_);
   return done(true);
 }
 
+// Straight-line programs without texture reads run in chunks of the host's vector width: every lane is then
+// independent of the others but for its quad (dsx/dsy), and the interpreter's batch-wide decisions (skipping a
+// block whose mask is empty, the step count) cannot differ between chunks.
+bool Chunkable(const Program& p) {
+  for (size_t pc = 0; pc < p.code.size(); ++pc) {
+    switch (p.code[pc].op) {
+      case Opcode::If: case Opcode::Ifc: case Opcode::Else: case Opcode::Endif: case Opcode::Rep: case Opcode::Loop:
+      case Opcode::Endrep: case Opcode::Endloop: case Opcode::Break: case Opcode::Breakc: case Opcode::Breakp:
+      case Opcode::Call: case Opcode::Callnz: case Opcode::Label:
+      case Opcode::Tex: case Opcode::Texldl: case Opcode::Texldd: return false;
+      case Opcode::Ret:
+        if (pc + 1 != p.code.size()) return false;
+        break;
+      default: break;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
-bool Translate(const Program& p, const Layout& layout, const std::string& name, llvm::Module& m, std::string& why) {
-  Tx t(p, layout, m);
+bool Translate(const Program& p, const Layout& layout, const std::string& name, llvm::Module& m, int chunkLanes,
+               std::string& why) {
+  int w = layout.lanes;
+  if (chunkLanes >= 4 && chunkLanes % 4 == 0 && layout.lanes % chunkLanes == 0 && Chunkable(p)) w = chunkLanes;
+  Tx t(p, layout, m, w);
   return t.Run(name, why);
 }
 

@@ -15,7 +15,9 @@ class Module;
 namespace hlslc::vm::jit {
 
 // Adds the function to `m`; false with `why` when the program uses something the JIT does not translate
-// (the interpreter runs it then).
-bool Translate(const Program& p, const Layout& layout, const std::string& name, llvm::Module& m, std::string& why);
+// (the interpreter runs it then). `chunkLanes`: the host's vector width in floats; straight-line programs
+// without texture reads loop over chunks of that many lanes (the rest work on the whole batch at once).
+bool Translate(const Program& p, const Layout& layout, const std::string& name, llvm::Module& m, int chunkLanes,
+               std::string& why);
 
 }  // namespace hlslc::vm::jit

@@ -2,15 +2,19 @@
 # Every test: set up, build, run the unit and golden tests; then the same under ASan + UBSan.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh
+source scripts/packages.sh
+# The optional LLVM JIT (vm/jit, docs/vm.md "JIT"): built and tested (ctest jit, jit_unit) in the main build when
+# llvm-19-dev is there (installed here as root); the sanitizer build below never has it.
+JIT_ARGS="-DHLSLC_JIT=OFF"
+if install_packages optional llvm-19-dev; then JIT_ARGS="-DHLSLC_JIT=ON"; else echo "note: the JIT is not built" >&2; fi
+CMAKE_ARGS="$JIT_ARGS" scripts/setup.sh
 # The playground's browser test (tests/serve, ctest serve_browser) drives Debian's chromium with puppeteer-core,
 # which `npm ci` installs from the npm registry: chromium, and node + npm when missing.
 BROWSER_PKGS="chromium"
 command -v node >/dev/null && command -v npm >/dev/null || BROWSER_PKGS="$BROWSER_PKGS nodejs npm"
-source scripts/packages.sh
 install_packages optional $BROWSER_PKGS || echo "note: the browser test is skipped" >&2
 ctest --test-dir build --output-on-failure -j2
-BUILD_DIR=build-asan CMAKE_ARGS="-DHLSLC_SANITIZE=ON -DHLSLC_BENCHMARKS=OFF" scripts/setup.sh
+BUILD_DIR=build-asan CMAKE_ARGS="-DHLSLC_SANITIZE=ON -DHLSLC_BENCHMARKS=OFF -DHLSLC_JIT=OFF" scripts/setup.sh
 ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -j2
 # Fuzzing (docs/fuzzing.md): clang-19 + libFuzzer; build build-fuzz, run every target over its regression corpus
 # (tests/fuzz/corpus/<target>/), then fuzz each for 20 s from seeds generated out of the tests. A crash fails.

@@ -593,6 +593,8 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
   vm::DrawOptions options;
   options.numerics = sc.numerics;
   options.threads = sc.threads;
+  if (sc.engine)  // vm/jit: a runner per Machine of the draw (compiled programs are shared, stateless)
+    options.runners = [engine = sc.engine](const vm::Program& p, const vm::Numerics& n) { return engine->Prepare(p, n); };
   for (int f = 0; f < std::max(1, sc.frames); ++f) {
     auto start = std::chrono::steady_clock::now();
     out.stats = {};

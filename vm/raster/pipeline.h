@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "vm/exec/engine.h"
 #include "vm/exec/machine.h"
 
 namespace hlslc::vm {

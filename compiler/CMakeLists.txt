@@ -13,7 +13,7 @@ add_library(hlslc_parse STATIC parse/parser.cpp parse/literals.cpp)
 hlslc_headers(hlslc_parse compiler/parse)
 target_link_libraries(hlslc_parse PUBLIC hlslc_pp)
 
-add_library(hlslc_ir STATIC ir/ir.cpp)
+add_library(hlslc_ir STATIC ir/ir.cpp ir/verify.cpp)
 hlslc_headers(hlslc_ir compiler/ir)
 target_link_libraries(hlslc_ir PUBLIC hlslc_support hlslc_isa)
 
@@ -22,7 +22,7 @@ hlslc_headers(hlslc_sema compiler/sema)
 target_link_libraries(hlslc_sema PUBLIC hlslc_parse hlslc_ir)
 
 add_library(hlslc_opt STATIC opt/const_fold.cpp opt/copy_prop.cpp opt/swizzle_fold.cpp opt/cse.cpp opt/dce.cpp
-            opt/mad_fusion.cpp opt/pow_expand.cpp opt/legalize.cpp opt/pipeline.cpp)
+            opt/mad_fusion.cpp opt/pow_expand.cpp opt/legalize.cpp opt/pipeline.cpp opt/target.cpp)
 hlslc_headers(hlslc_opt compiler/opt)
 target_link_libraries(hlslc_opt PUBLIC hlslc_ir hlslc_profiles)
 

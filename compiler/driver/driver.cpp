@@ -26,14 +26,27 @@ bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, cons
   req.requestLoc = requestLoc;
   req.rowMajorDefault = opt.rowMajor;
   req.uniformArgs = uniformArgs;
+  opt::Target target = opt::TargetFor(profile);
+  req.keepFlowControl = target.keepFlowControl;
   auto fn = sema::LowerEntry(unit, req, diags);
   if (!fn) return false;
-  opt::PassContext ctx{profile, profile.Version()};
+  opt::PassContext ctx{profile, profile.Version(), target};
   std::string error;
   if (!opt::RunPipeline(*fn, ctx, opt.optLevel, trace, error)) {
     diags.Error(requestLoc, 8000, "internal compiler error: IR verification failed " + error);
     return false;
   }
+  // Until codegen emits flow control and relative addressing (opt::Target::keepFlowControl, ir.h "Structure"),
+  // the IR must be straight-line here; a uniform array indexed at run time is reported, not miscompiled.
+  if (!target.keepFlowControl && !ir::IsStraightLine(*fn)) {
+    diags.Error(requestLoc, 8000, "internal compiler error: control flow left in the IR for a straight-line target");
+    return false;
+  }
+  for (const ir::Inst& in : fn->insts)
+    if (in.op == ir::Op::UniformIndexed) {
+      diags.Error(in.loc, 9001, "not supported by hlslc: indexing a uniform array with a run-time index (relative addressing) in code generation");
+      return false;
+    }
   auto sel = codegen::Select(*fn, profile, diags);
   if (!sel) return false;
   SourceLoc where = fn->insts.empty() ? requestLoc : fn->insts.back().loc;

@@ -26,7 +26,17 @@ int OpArity(Op op) {
   return kArity[size_t(op)];
 }
 
-bool HasValue(Op op) { return op != Op::Output && op != Op::Kill; }
+bool IsMarker(Op op) {
+  switch (op) {
+    case Op::If: case Op::Else: case Op::EndIf: case Op::Loop: case Op::EndLoop: case Op::Break: case Op::BreakIf:
+      return true;
+    default: return false;
+  }
+}
+
+bool HasSideEffect(Op op) { return IsMarker(op) || op == Op::Store || op == Op::Output || op == Op::Kill; }
+
+bool HasValue(Op op) { return !HasSideEffect(op); }
 
 ValueId Builder::Add(Inst inst) {
   if (auto folded = Evaluate(f_, inst)) {
@@ -323,6 +333,18 @@ std::string Print(const Function& f) {
       case Op::Uniform: line += fmt::format(" {}[{}]", f.uniforms[size_t(in.param)].name, in.param2); break;
       case Op::Output: line += fmt::format(" {}{}", f.outputs[size_t(in.param)].semantic, f.outputs[size_t(in.param)].index); break;
       case Op::Tex: line += fmt::format(" {}", f.uniforms[size_t(in.param)].name); break;
+      case Op::UniformIndexed: line += fmt::format(" {}[{} +", f.uniforms[size_t(in.param)].name, in.param2); break;
+      case Op::Load:
+      case Op::Store: line += fmt::format(" {}[{}{}]", f.vars[size_t(in.param)].name, in.param2, in.op == Op::Load && in.args.empty() ? "" : " +"); break;
+      case Op::Loop: {
+        const LoopInfo& l = f.loops[size_t(in.param)];
+        line += l.tripUniform >= 0 ? fmt::format(" #{} trip={}[{}]", in.param, f.uniforms[size_t(l.tripUniform)].name, l.tripUniformReg)
+                                   : fmt::format(" #{} trip={}", in.param, l.trip);
+        if (l.usesIndex) line += fmt::format(" index={}+k*{}", l.start, l.step);
+        if (l.boundOnly) line += " bound";
+        break;
+      }
+      case Op::LoopIndex: line += fmt::format(" #{}", in.param); break;
       default: break;
     }
     for (size_t a = 0; a < in.args.size(); ++a) line += fmt::format("{}%{}", a || in.op == Op::Output || in.op == Op::Tex ? ", " : " ", in.args[a]);
@@ -330,74 +352,10 @@ std::string Print(const Function& f) {
       line += ".";
       for (int k = 0; k < in.width; ++k) line += "xyzw"[in.swz[size_t(k)] & 3];
     }
+    if (in.partial && HasValue(in.op)) line += " pp";
     out += line + "\n";
   }
   return out;
-}
-
-bool Verify(const Function& f, std::string& error) {
-  for (size_t i = 0; i < f.insts.size(); ++i) {
-    const Inst& in = f.insts[i];
-    if (in.dead) continue;
-    auto fail = [&](std::string m) {
-      error = fmt::format("%{} ({}): {}", i, OpName(in.op), m);
-      return false;
-    };
-    int arity = OpArity(in.op);
-    if (arity >= 0 && int(in.args.size()) != arity) return fail("wrong number of arguments");
-    if (in.width < 1 || in.width > 4) return fail("width out of range");
-    for (ValueId a : in.args) {
-      if (a >= i) return fail(fmt::format("argument %{} is not defined before use", a));
-      if (f.insts[a].dead) return fail(fmt::format("argument %{} is dead", a));
-      if (!HasValue(f.insts[a].op)) return fail(fmt::format("argument %{} has no value", a));
-    }
-    auto w = [&](size_t n) { return int(f.insts[in.args[n]].width); };
-    switch (in.op) {
-      case Op::Swizzle:
-        for (int k = 0; k < in.width; ++k)
-          if (in.swz[size_t(k)] >= w(0)) return fail("swizzle selects a component the argument lacks");
-        break;
-      case Op::Compose: {
-        int total = 0;
-        for (size_t n = 0; n < in.args.size(); ++n) total += w(n);
-        if (total != in.width) return fail("compose width differs from the sum of its parts");
-        break;
-      }
-      case Op::Dot:
-        if (in.width != 1 || w(0) != w(1) || w(0) < 2) return fail("dot needs two equal vectors and width 1");
-        break;
-      case Op::Rcp:
-      case Op::Rsq:
-      case Op::Exp2:
-      case Op::Log2:
-      case Op::Pow:
-        if (in.width != 1) return fail("scalar operation with width > 1");
-        for (size_t n = 0; n < in.args.size(); ++n)
-          if (w(n) != 1) return fail("scalar operation with a vector argument");
-        break;
-      case Op::Nrm:
-      case Op::Cross:
-        if (in.width != 3) return fail("nrm/cross produce 3 components");
-        break;
-      case Op::Input:
-        if (in.param < 0 || size_t(in.param) >= f.inputs.size()) return fail("input index out of range");
-        break;
-      case Op::Output:
-        if (in.param < 0 || size_t(in.param) >= f.outputs.size()) return fail("output index out of range");
-        break;
-      case Op::Uniform:
-      case Op::Tex:
-        if (in.param < 0 || size_t(in.param) >= f.uniforms.size()) return fail("uniform index out of range");
-        break;
-      case Op::Const: break;
-      default:
-        // component-wise: every argument is as wide as the result or a scalar
-        for (size_t n = 0; n < in.args.size(); ++n)
-          if (w(n) != in.width && w(n) != 1) return fail("component-wise operation with mismatched widths");
-        break;
-    }
-  }
-  return true;
 }
 
 void Compact(Function& f) {

@@ -1,7 +1,9 @@
-// The typed IR between the front end and code generation: a straight-line SSA list of vector operations.
+// The typed IR between the front end and code generation: an SSA list of vector operations in program order,
+// with structured control flow (If/Else/EndIf, Loop/EndLoop, Break, BreakIf) expressed as marker instructions
+// in that same list, and mutable variables (Load/Store) for values that live across blocks.
 // Each instruction defines one value (its index); arguments refer to earlier instructions. Passes rewrite
-// arguments and mark instructions dead; Compact() renumbers. Verify() checks every invariant and runs
-// between passes.
+// arguments and mark instructions dead; Compact() renumbers. Verify() checks every invariant (the rules are
+// listed under "Structure" below) and runs between passes.
 #pragma once
 #include <array>
 #include <cstdint>
@@ -25,6 +27,96 @@ bool HasValue(Op op);  // false for Output and Kill
 
 using ValueId = uint32_t;
 
+// ============================================================================================================
+// Structure (the contract between the front end, the passes and code generation; Verify() enforces it)
+// ============================================================================================================
+//
+// BLOCKS. `Function::insts` is one list in program order. Marker instructions delimit blocks:
+//     If c  <then-block>  [Else  <else-block>]  EndIf
+//     Loop  <body-block>  EndLoop
+// The list outside every marker is the root block. Blocks nest properly (an If opened inside a loop body closes
+// inside it); an Else belongs to the innermost open If and appears at most once. Markers have no value, and
+// their `width` is 1. The root block is the function body; it runs once from top to bottom.
+//
+// VALUES ACROSS BLOCKS. A value may be used only where its definition dominates the use: the definition comes
+// earlier in the list AND lies in the same block as the use or in a block that encloses it (is still open at
+// the use). A value defined in a then-block is therefore invisible in the else-block and after EndIf; a value
+// defined in a loop body is invisible after EndLoop and is recomputed every iteration. Anything that flows out
+// of a block, or around a loop's back edge, goes through a mutable variable (below): Store inside, Load after.
+// There are no phi nodes.
+//
+// IF. `If c`: arg 0 is a scalar (width 1); the then-block runs when c != 0 (the front end passes 0/1 bools, so
+// codegen may emit `if_ne c, 0`, `if b#` for a bool uniform, or predication). param = FlowHint.
+//
+// LOOP. `Loop`: param = index into `Function::loops` (LoopInfo). The body runs at most `LoopInfo::trip` times
+// (a constant, or an int uniform read at run time: rep i# / loop aL, i#); a Break or a true BreakIf leaves the
+// innermost loop early (BreakIf c = `break_ne c, 0`). EndLoop goes back to the top of the body. Loops whose own
+// condition is not a fixed count are expressed as an upper-bound trip count plus a BreakIf at the top of the
+// body (fxc's `rep` + `break_comp` pattern); LoopInfo::boundOnly says the trip is only the bound.
+// LoopIndex(loop) (width 1, arity 0) is the loop's counter `start + k * step` in iteration k (aL); it may be
+// used only inside that loop (it is defined by the Loop marker, so it dominates the whole body).
+//
+// NO CONTINUE, NO RETURN OPS. D3D9 has no `continue`, and the front end gives every function one exit: `continue`
+// and an early `return` inside control flow become a flag variable plus an If guarding the rest of the iteration
+// (or function), as fxc does; the return value is a variable Loaded at the end. Outputs (Op::Output) appear only
+// in the root block, after all control flow, once per output register.
+//
+// DISCARD. Op::Kill (discard when any component < 0) may appear in any block of a pixel shader. In flattened
+// code the front end passes -cond (cond = the 0/1 scalar under which the discard runs), as today.
+//
+// VARIABLES. `Function::vars` lists mutable variables (VarInfo): `elements` vectors of `width` components each
+// (elements > 1 for a local array). Load(var) [param2 = constant element, optional arg 0 = scalar index added to
+// it] reads one element (width = the var's width); Store(var) [arg 0 = value of the var's width, optional arg 1 =
+// scalar index] writes one whole element (no write mask: the front end composes the element first). Stores and
+// Loads are ordered side effects: passes keep their relative order and never CSE two Loads across a Store of
+// the same var. A Load of a never-stored element reads 0. An index is an integer-valued float (the front end
+// truncates it); out of range: the element is clamped to [0, elements).
+// Passes: `Promote` (mem2reg) replaces Loads/Stores of straight-line code with SSA values; dynamic indices are
+// lowered to select chains (fxc's way for temporaries) before codegen, so CODEGEN SEES ONLY CONSTANT-ELEMENT
+// Load/Store, and only when keepFlowControl is on (each (var, element) becomes a temp register).
+//
+// RELATIVE ADDRESSING OF UNIFORMS. UniformIndexed: param = uniform, param2 = constant register offset n inside
+// it, arg 0 = scalar index in registers (element index * registers per element, integer-valued). Value = the
+// float4 register `base(uniform) + n + index` (width 4; take components with Swizzle). Codegen: `mova a0.x, idx`
+// + `c[a0.x + base + n]`, or `c[aL + base + n]` when arg 0 is a LoopIndex (vs_3_0/ps_3_0 aL). A constant index
+// never reaches codegen as UniformIndexed (the front end emits Op::Uniform for it).
+//
+// PRECISION. Every value carries `partial`: true when HLSL computes it in `half` (min precision). The front end
+// sets it on every instruction whose result type is half (including intrinsics: dot, pow, step, lerp, ...);
+// passes that replace or expand an instruction give the new instructions the original's `partial`; codegen marks
+// a pixel-shader instruction `_pp` when its `partial` is set. `kind` says how the front end typed the value
+// (float, int = integer-valued float, bool = 0/1 float); it is informational for passes (all arithmetic is float).
+//
+// STRAIGHT-LINE FORM. With `opt::Target::keepFlowControl` false (every profile until flow-control codegen exists,
+// and always for ps_1_x/ps_2_0/vs_1_1), the pipeline unrolls and flattens everything: the function is one root
+// block with no markers, no Load/Store and no LoopIndex, which the existing codegen (codegen/select.cpp) consumes.
+// UniformIndexed can remain in straight-line form (vs_1_1 `mova`); codegen reports X9001 where it lacks it.
+// IsStraightLine() tests this form.
+//
+// PASSES ON STRUCTURED IR. A pass that appends instructions and calls opt::Reorder must give each appended
+// value users whose definitions it dominates once placed: Reorder places an appended value before the first of
+// its users lifted to the innermost block enclosing all its users (before that block's child If/Loop marker when
+// the first user is nested deeper). CSE reuses a value only where its block is still open. DCE keeps every
+// side effect (markers, Store, Output, Kill) and removes unused Loads.
+//
+// EXAMPLE (ps_3_0 with keepFlowControl: `float4 r = 0; for (int i = 0; i < n; i++) { if (i == 2) break; r += a[i]; }`):
+//     %0:4 = const 0, 0, 0, 0
+//     store r[0], %0
+//     loop #0 trip=n[0] index=0+k*1          (LoopInfo: tripUniform = n, usesIndex)
+//       %3:1 = loopindex #0
+//       ...   %7:1 = <i == 2 as 0/1>
+//       breakif %7
+//       %8:4 = uniformidx a[0 +, %3           (c[aL + base(a)])
+//       %9:4 = load r[0]
+//       %10:4 = add %9, %8
+//       store r[0], %10
+//     endloop
+//     %11:4 = load r[0]
+//     output COLOR0, %11
+
+enum class FlowHint : uint8_t { None = 0, Branch = 1, Flatten = 2, Loop = 3, Unroll = 4 };
+enum class ValueKind : uint8_t { Float = 0, Int = 1, Bool = 2 };
+
 struct Inst {
   Op op = Op::Const;
   uint8_t width = 4;
@@ -34,6 +126,29 @@ struct Inst {
   int param = 0, param2 = 0;
   bool dead = false;
   bool partial = false;  // computed in half precision (HLSL half): pixel shaders mark it _pp
+  ValueKind kind = ValueKind::Float;
+  SourceLoc loc;
+};
+
+// A mutable variable (see "Structure": VARIABLES).
+struct VarInfo {
+  std::string name;    // for listings and messages ("i", "a[]", "$ret", "$cont")
+  uint8_t width = 4;   // components of one element
+  int elements = 1;    // array length (1 = not an array)
+  bool partial = false;
+  ValueKind kind = ValueKind::Float;
+  SourceLoc loc;
+};
+
+// A loop's trip count and counter (see "Structure": LOOP).
+struct LoopInfo {
+  int trip = 1;               // iterations when tripUniform < 0 (1..255 for rep/loop; larger counts are bounds)
+  int tripUniform = -1;       // >= 0: the trip count is this int uniform's x (i#), read when the loop starts
+  int tripUniformReg = 0;     // register offset inside that uniform
+  int start = 0, step = 1;    // LoopIndex = start + k * step (loop aL, i#: i#.y = start, i#.z = step)
+  bool boundOnly = false;     // the body starts with a BreakIf (the loop's condition); trip is an upper bound
+  bool usesIndex = false;     // a LoopIndex of this loop exists (loop aL rather than rep)
+  FlowHint hint = FlowHint::None;  // [loop] / [unroll]
   SourceLoc loc;
 };
 
@@ -64,6 +179,8 @@ struct Function {
   std::vector<Inst> insts;
   std::vector<Signature> inputs, outputs;
   std::vector<Uniform> uniforms;
+  std::vector<VarInfo> vars;    // mutable variables (Load/Store param)
+  std::vector<LoopInfo> loops;  // Loop / LoopIndex param
 };
 
 // Builder with eager constant folding (used by the front end).
@@ -103,7 +220,22 @@ int PowExpandExponent(float n);
 float PowChain(float x, int k);
 
 std::string Print(const Function& f);
+// Checks every rule of "Structure" plus the per-op width rules; on failure `error` names the instruction.
 bool Verify(const Function& f, std::string& error);
+// True when `f` has no markers, Load/Store or LoopIndex (the form the straight-line codegen consumes).
+bool IsStraightLine(const Function& f);
+// Control-flow markers and memory operations: passes keep them and their relative order (never DCE/CSE them,
+// except that an unused Load may be removed).
+bool IsMarker(Op op);       // If, Else, EndIf, Loop, EndLoop, Break, BreakIf
+bool HasSideEffect(Op op);  // markers, Store, Output, Kill
+// For each instruction, the index of the marker that opens its block (-1 = root block); for an If the matching
+// Else (or -1) and EndIf, for a Loop the matching EndLoop (`match`). Valid only on IR that passed Verify.
+struct BlockMap {
+  std::vector<int> parent;  // opening marker of the block containing each instruction
+  std::vector<int> match;   // If -> EndIf, Else -> EndIf, Loop -> EndLoop, EndIf -> If, EndLoop -> Loop; else -1
+  std::vector<int> elseOf;  // If -> its Else or -1
+};
+BlockMap MapBlocks(const Function& f);
 // Removes dead instructions and renumbers values.
 void Compact(Function& f);
 // Number of live uses of each value.

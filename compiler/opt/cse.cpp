@@ -58,14 +58,41 @@ bool Cse(ir::Function& f, const PassContext&) {
   std::vector<uint32_t> table(cap, 0);  // instruction id + 1, 0 = empty
   Forwarder fwd(f.insts.size());
   bool changed = false;
+  // Structured IR (ir.h): a value is reused only while the block defining it is open. Straight-line IR has one
+  // block, so this costs nothing there.
+  std::vector<uint32_t> blockOf;
+  std::vector<bool> open(1, true);
+  std::vector<uint32_t> stack;
+  uint32_t current = 0;
+  bool structured = !ir::IsStraightLine(f);
+  if (structured) blockOf.assign(f.insts.size(), 0);
   for (size_t i = 0; i < f.insts.size(); ++i) {
     ir::Inst& in = f.insts[i];
     if (in.dead) continue;
     fwd.Resolve(in);
-    if (!ir::HasValue(in.op)) continue;
+    if (structured) {
+      blockOf[i] = current;
+      if (in.op == ir::Op::If || in.op == ir::Op::Loop || in.op == ir::Op::Else) {
+        if (in.op == ir::Op::Else && !stack.empty()) {
+          open[stack.back()] = false;
+          stack.pop_back();
+        }
+        open.push_back(true);
+        stack.push_back(current = uint32_t(open.size() - 1));
+      } else if ((in.op == ir::Op::EndIf || in.op == ir::Op::EndLoop) && !stack.empty()) {
+        open[stack.back()] = false;
+        stack.pop_back();
+        current = stack.empty() ? 0 : stack.back();
+      }
+    }
+    if (!ir::HasValue(in.op) || in.op == ir::Op::Load) continue;  // loads read memory: never merged
     size_t slot = size_t(Hash(in)) & (cap - 1);
     while (table[slot] != 0 && !Same(f.insts[table[slot] - 1], in)) slot = (slot + 1) & (cap - 1);
     if (table[slot] == 0) {
+      table[slot] = uint32_t(i + 1);
+      continue;
+    }
+    if (structured && !open[blockOf[table[slot] - 1]]) {  // the earlier one is out of scope: this one replaces it
       table[slot] = uint32_t(i + 1);
       continue;
     }

@@ -37,15 +37,64 @@ ir::EvalTarget EvalTargetOf(const PassContext& ctx) {
   return t;
 }
 
+namespace {
+
+// Structured IR: the point before which an appended value `v` goes so that it dominates all its users: the first
+// user lifted to the innermost block enclosing every user (a lifted Else stands for its If).
+std::vector<int> PlacementPoints(const ir::Function& f) {
+  size_t n = f.insts.size();
+  ir::BlockMap bm = ir::MapBlocks(f);
+  std::vector<int> firstUser(n, -1), lca(n, -2);  // lca: opening marker of the common block, -1 root, -2 none
+  auto depthOf = [&](int marker) {
+    int d = 0;
+    for (int m = marker; m >= 0; m = bm.parent[size_t(m)]) ++d;
+    return d;
+  };
+  auto common = [&](int a, int b) {
+    int da = depthOf(a), db = depthOf(b);
+    while (da > db) a = bm.parent[size_t(a)], --da;
+    while (db > da) b = bm.parent[size_t(b)], --db;
+    while (a != b) a = bm.parent[size_t(a)], b = bm.parent[size_t(b)];
+    return a;
+  };
+  for (size_t u = 0; u < n; ++u) {
+    const ir::Inst& in = f.insts[u];
+    if (in.dead) continue;
+    for (ir::ValueId a : in.args) {
+      if (firstUser[a] < 0 || int(u) < firstUser[a]) firstUser[a] = int(u);
+      lca[a] = lca[a] == -2 ? bm.parent[u] : common(lca[a], bm.parent[u]);
+    }
+  }
+  std::vector<int> point(n, -1);
+  for (size_t v = 0; v < n; ++v) {
+    if (firstUser[v] < 0 || firstUser[v] > int(v)) continue;  // in place already
+    int p = firstUser[v];
+    while (bm.parent[size_t(p)] != lca[v] && bm.parent[size_t(p)] >= 0) p = bm.parent[size_t(p)];
+    if (f.insts[size_t(p)].op == ir::Op::Else) p = bm.match[size_t(bm.match[size_t(p)])];  // Else -> EndIf -> If
+    point[v] = p;
+  }
+  return point;
+}
+
+}  // namespace
+
 void Reorder(ir::Function& f) {
   // Stable topological order: each instruction after its arguments, side effects in their original order.
+  // Straight-line IR: an appended value goes before its first user. Structured IR: before its placement point.
+  std::vector<int> point;
+  std::vector<std::vector<ir::ValueId>> due;  // values to place before each instruction
+  if (!ir::IsStraightLine(f)) {
+    point = PlacementPoints(f);
+    due.resize(f.insts.size());
+    for (size_t v = 0; v < point.size(); ++v)
+      if (point[v] >= 0) due[size_t(point[v])].push_back(ir::ValueId(v));
+  }
   std::vector<int> state(f.insts.size(), 0);  // 0 new, 1 visiting, 2 placed
   std::vector<ir::ValueId> order;
   order.reserve(f.insts.size());
   std::vector<std::pair<ir::ValueId, size_t>> stack;
-  for (size_t root = 0; root < f.insts.size(); ++root) {
-    if (f.insts[root].dead || state[root]) continue;
-    stack.push_back({ir::ValueId(root), 0});
+  auto place = [&](ir::ValueId root) {
+    stack.push_back({root, 0});
     state[root] = 1;
     while (!stack.empty()) {
       auto& [v, next] = stack.back();
@@ -62,6 +111,14 @@ void Reorder(ir::Function& f) {
       order.push_back(v);
       stack.pop_back();
     }
+  };
+  for (size_t root = 0; root < f.insts.size(); ++root) {
+    if (!due.empty())
+      for (ir::ValueId v : due[root])
+        if (state[v] == 0 && !f.insts[v].dead) place(v);
+    if (f.insts[root].dead || state[root]) continue;
+    if (!point.empty() && point[root] >= 0) continue;  // placed at its point
+    place(ir::ValueId(root));
   }
   std::vector<ir::ValueId> remap(f.insts.size(), 0);
   std::vector<ir::Inst> out;

@@ -18,6 +18,7 @@ struct EntryRequest {
   SourceLoc requestLoc;      // where the entry was named (technique pass), for X3501
   bool rowMajorDefault = false;  // /Zpr
   const std::vector<ast::ExprPtr>* uniformArgs = nullptr;  // compile vs_2_0 VS(true, 2)
+  bool keepFlowControl = false;  // opt::Target::keepFlowControl: emit If/Loop (ir.h "Structure") where fxc branches
 };
 
 std::optional<ir::Function> LowerEntry(const ast::TranslationUnit& unit, const EntryRequest& request, DiagEngine& diags);

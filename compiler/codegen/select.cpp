@@ -773,9 +773,12 @@ class Selector {
           m.op = isa::Opcode::Mov;
           m.dst = {pl.kind == Place::InOutput, pl.id, 0};
           std::array<int8_t, 4> c{-1, -1, -1, -1};
+          // a splat constant (r.yzw = 0) reads one component (a replicate swizzle every profile has)
+          bool splat = p.op == Op::Const;
+          for (int k = 1; k < p.width && splat; ++k) splat = std::memcmp(&p.f[size_t(k)], &p.f[0], sizeof(float)) == 0;
           for (int k = 0; k < p.width; ++k) {
             m.dst.mask |= uint8_t(1 << (pl.offset + offset + k));
-            c[size_t(pl.offset + offset + k)] = int8_t(k);
+            c[size_t(pl.offset + offset + k)] = int8_t(splat ? 0 : k);
           }
           m.srcs = {MakeOperand(part, c, in.loc)};
           m.loc = in.loc;

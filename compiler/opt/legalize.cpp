@@ -21,8 +21,11 @@ bool Has(const PassContext& ctx, isa::Opcode op) {
 struct Rewriter {
   ir::Function& f;
   SourceLoc loc;
+  bool partial = false;  // the expanded instruction's precision, given to every instruction of the expansion
   ir::ValueId Make(ir::Op op, int width, std::vector<ir::ValueId> args) {
-    return AppendOp(f, op, width, std::move(args), loc);
+    ir::ValueId v = AppendOp(f, op, width, std::move(args), loc);
+    f.insts[v].partial = partial;
+    return v;
   }
   ir::ValueId Const(float v, int width) {
     ir::Inst in;
@@ -53,7 +56,7 @@ bool Legalize(ir::Function& f, const PassContext& ctx) {
     if (f.insts[i].dead) continue;
     fwd.Resolve(f.insts[i]);
     const ir::Inst in = f.insts[i];
-    Rewriter r{f, in.loc};
+    Rewriter r{f, in.loc, in.partial};
     const int w = in.width;
     ir::ValueId result = 0;
     bool rewrite = true;

@@ -47,8 +47,13 @@ bool PowExpand(ir::Function& f, const PassContext& ctx) {
     if (!k) continue;
     ir::ValueId x = f.insts[i].args[0];
     SourceLoc loc = f.insts[i].loc;
-    if ((k & 1) && !NonNegative(f, x, ctx)) x = AppendOp(f, ir::Op::Abs, 1, {x}, loc);
-    auto mul = [&](ir::ValueId a, ir::ValueId b) { return AppendOp(f, ir::Op::Mul, 1, {a, b}, loc); };
+    bool partial = f.insts[i].partial;  // the expansion keeps the pow's precision (half: _pp)
+    auto mark = [&](ir::ValueId v) {
+      f.insts[v].partial = partial;
+      return v;
+    };
+    if ((k & 1) && !NonNegative(f, x, ctx)) x = mark(AppendOp(f, ir::Op::Abs, 1, {x}, loc));
+    auto mul = [&](ir::ValueId a, ir::ValueId b) { return mark(AppendOp(f, ir::Op::Mul, 1, {a, b}, loc)); };
     ir::ValueId result = 0, square = x;
     bool have = false;
     while (k) {  // the order ir::PowChain evaluates

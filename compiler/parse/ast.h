@@ -63,6 +63,7 @@ struct VarDecl {
   std::string name;
   SourceLoc loc;
   int arraySize = -1;  // -1: not an array
+  ExprPtr arraySizeExpr;  // the dimension when it is not a literal (arraySize is then 1 until sema evaluates it)
   std::string semantic;
   SourceLoc semLoc;
   std::string reg;  // register(c0)
@@ -87,6 +88,9 @@ struct Stmt {
   ExprPtr step;  // For
   StmtPtr init;  // For
   std::vector<StmtPtr> body;  // Block statements; If: [then, else?]; loops: [body]
+  std::string attr;           // the last attribute before the statement, lower case: unroll, loop, branch, flatten
+  int attrArg = -1;           // [unroll(n)]
+  SourceLoc attrLoc;
 };
 
 struct Param {

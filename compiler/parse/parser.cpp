@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cstdlib>
 #include <map>
 #include <optional>
 #include <set>
@@ -463,8 +464,9 @@ class Parser {
           auto size = Conditional();
           if (!size) return false;
           if (size->kind != ExprKind::IntLit) {
-            diags_.Error(size->loc, 3058, "array dimensions must be literal scalar expressions");
+            // a constant expression (static const int N = 4; float a[N * 2];): sema evaluates it (X3058 there)
             d.arraySize = 1;
+            d.arraySizeExpr = std::move(size);
           } else {
             d.arraySize = int(size->ival);
           }
@@ -661,9 +663,27 @@ class Parser {
       if (!Expect(";")) return nullptr;
       return s;
     }
-    if (Peek().Is("[")) {  // attributes like [unroll], [loop]
+    if (Peek().Is("[")) {  // attributes like [unroll], [unroll(4)], [loop], [branch], [flatten]
+      SourceLoc attrLoc = Peek().loc;
+      Advance();
+      std::string attr;
+      int arg = -1;
+      if (!AtEnd() && Peek().kind == TokenKind::Identifier) {
+        for (char c : Peek().text) attr += char(std::tolower(static_cast<unsigned char>(c)));
+        Advance();
+        if (Accept("(")) {
+          if (!AtEnd() && Peek().kind == TokenKind::IntLit) arg = int(std::min(std::strtol(Peek().text.c_str(), nullptr, 0), 1L << 20));
+          while (!AtEnd() && !Accept(")")) Advance();
+        }
+      }
       while (!AtEnd() && !Accept("]")) Advance();
-      return Statement();
+      auto inner = Statement();
+      if (inner && inner->attr.empty()) {
+        inner->attr = attr;
+        inner->attrArg = arg;
+        inner->attrLoc = attrLoc;
+      }
+      return inner;
     }
     if (StartsDecl()) return DeclStatement();
     return ExprStatement();

@@ -28,7 +28,40 @@ bool Lowerer::IsIntrinsic(const std::string& name) const {
   return false;
 }
 
+// `half` follows through every intrinsic: when the arguments' common type is half (no float argument), the
+// result is half and every instruction computing it is partial precision (_pp).
 Val Lowerer::Intrinsic(const std::string& name, std::vector<Val>& args, const ast::Expr& call) {
+  bool anyHalf = false, anyFloat = false;
+  bool isTex = name.rfind("tex", 0) == 0;
+  for (const Val& a : args) {
+    if (!a.type.IsNumeric()) continue;
+    bool literal = !a.comps.empty();  // a constant (lerp(h, g, 0.25)) takes the other arguments' precision
+    for (const Comp& c : a.comps) literal = literal && func_.insts[c.id].op == ir::Op::Const;
+    anyHalf = anyHalf || a.type.base == Base::Half;
+    anyFloat = anyFloat || (!literal && (a.type.base == Base::Float || a.type.base == Base::Double));
+  }
+  Val r = IntrinsicImpl(name, args, call);
+  if (r.IsError() || isTex || !anyHalf || anyFloat || !r.type.IsNumeric()) return r;
+  if (r.type.base == Base::Float) r.type.base = Base::Half;
+  if (r.type.base != Base::Half) return r;
+  // mark the instructions of the result and those feeding it that this call created
+  size_t first = callFirstInst_;
+  std::vector<ir::ValueId> work;
+  for (const Comp& c : r.comps) work.push_back(c.id);
+  while (!work.empty()) {
+    ir::ValueId v = work.back();
+    work.pop_back();
+    if (v < first) continue;
+    ir::Inst& in = func_.insts[v];
+    if (in.partial || in.op == ir::Op::Const || in.op == ir::Op::Input || in.op == ir::Op::Uniform || in.op == ir::Op::Tex) continue;
+    in.partial = true;
+    for (ir::ValueId a : in.args) work.push_back(a);
+  }
+  return r;
+}
+
+Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, const ast::Expr& call) {
+  callFirstInst_ = func_.insts.size();
   using ir::Op;
   const SourceLoc& loc = call.loc;
   int params = 0;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <climits>
+#include <cmath>
 #include <tuple>
 
 #include "compiler/sema/lowerer.h"
@@ -112,9 +113,9 @@ std::optional<ir::Function> Lowerer::Run() {
       Field f;
       f.name = fd.name;
       f.type = ResolveType(fd.typeName, fd.typeLoc, fd.packRowMajor, fd.mods);
-      if (fd.arraySize > 0) {
+      if (int size = ArraySize(fd); size > 0) {
         Type arr = Type::Make(Class::Array, f.type.base, 1, 1);
-        arr.arrayLen = fd.arraySize;
+        arr.arrayLen = size;
         arr.elem = std::make_shared<Type>(f.type);
         f.type = arr;
       }
@@ -197,8 +198,7 @@ std::optional<ir::Function> Lowerer::Run() {
     std::vector<std::pair<int, int>> slices;  // (output index, component offset)
   };
   std::vector<OutBinding> outParams;
-  frames_.push_back({});
-  frames_.back().retType = ResolveType(entry->retType, entry->retLoc, false, 0);
+  Type entryRet = ResolveType(entry->retType, entry->retLoc, false, 0);
   size_t uniformArg = 0;
   for (const ast::Param& p : entry->params) {
     Type t = ResolveType(p.typeName, p.typeLoc, p.packRowMajor, p.mods);
@@ -211,7 +211,20 @@ std::optional<ir::Function> Lowerer::Run() {
         var.comps = v.comps;
         var.isConst = true;
       } else {
-        NotSupported(p.loc, fmt::format("uniform entry-point parameter '{}' without a value from compile", p.name));
+        // a constant of the table named "$name", as fxc names it
+        UniformDecl u{"$" + p.name, p.typeName, p.mods, p.packRowMajor, {}, {}, p.loc};
+        Type ut = t;
+        if (p.arraySize > 0) {
+          ut = Type::Make(Class::Array, t.base, 1, 1);
+          ut.arrayLen = p.arraySize;
+          ut.elem = std::make_shared<Type>(t);
+        }
+        Val v = UniformValue(u, ut, p.loc);
+        if (v.IsError()) continue;
+        var.type = ut;
+        var.comps = v.comps;
+        var.object = v.object;
+        var.isConst = true;
       }
       Declared(var, p.name, 0);
       scopes_.back()[p.name] = var;
@@ -259,9 +272,9 @@ std::optional<ir::Function> Lowerer::Run() {
     if (isOut) outParams.push_back(std::move(ob));
   }
 
+  BeginFrame(entryRet, entry->loc);
   Statement(*entry->body);
-  Frame frame = frames_.back();
-  frames_.pop_back();
+  Frame frame = EndFrame(entry->name, entry->loc);
 
   auto emitOutput = [&](int idx, const std::vector<Comp>& comps, const SourceLoc& loc) {
     ir::ValueId v = MaterializeComps(comps, loc);
@@ -275,9 +288,7 @@ std::optional<ir::Function> Lowerer::Run() {
   };
   const Type& rt = frame.retType;
   if (rt.cls != Class::Void && !rt.IsError()) {
-    if (!frame.returned) {
-      diags_.Error(entry->loc, 3080, fmt::format("'{}': function must return a value", entry->name));
-    } else if (!frame.ret.IsError()) {
+    if (frame.returned && !frame.ret.IsError()) {
       if (rt.cls == Class::Struct) {
         const ast::StructDecl* sd = nullptr;
         for (const auto& s : unit_.structs)
@@ -313,11 +324,25 @@ std::optional<ir::Function> Lowerer::Run() {
   return std::move(func_);
 }
 
+int Lowerer::ArraySize(const ast::VarDecl& d) {
+  if (!d.arraySizeExpr) return d.arraySize;
+  // a constant expression over literals and static const scalars
+  Val v = Expr(*d.arraySizeExpr);
+  if (v.IsError()) return 1;
+  auto k = ConstScalar(v);
+  if (!k || !v.type.IsNumeric() || *k != std::floor(*k) || *k < 1 || *k > 65536) {
+    diags_.Error(d.arraySizeExpr->loc, 3058, "array dimensions must be literal scalar expressions");
+    return 1;
+  }
+  return int(*k);
+}
+
 Type Lowerer::DeclType(const ast::VarDecl& d) {
   Type t = ResolveType(d.typeName, d.typeLoc, d.packRowMajor, d.mods);
-  if (t.IsError() || d.arraySize <= 0) return t;
+  int size = ArraySize(d);
+  if (t.IsError() || size <= 0) return t;
   Type arr = Type::Make(Class::Array, t.base, 1, 1);
-  arr.arrayLen = d.arraySize;
+  arr.arrayLen = size;
   arr.elem = std::make_shared<Type>(t);
   return arr;
 }
@@ -341,13 +366,20 @@ bool Lowerer::GlobalVal(const std::string& name, const SourceLoc& loc, Val& out)
     out = Error();
     return true;
   }
+  UniformDecl u{name, d.typeName, d.mods, d.packRowMajor, d.reg, d.regLoc, d.loc};
+  out = UniformValue(u, t, loc);
+  return true;
+}
+
+Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& loc) {
+  const std::string& name = d.name;
   bool rowMajor = (d.mods & ast::kRowMajor) || (!(d.mods & ast::kColumnMajor) && (d.packRowMajor || req_.rowMajorDefault));
   auto idxIt = uniformIndex_.find(name);
   int index;
   if (idxIt == uniformIndex_.end()) {
     ir::Uniform u;
     u.name = name;
-    u.typeText = d.typeName;
+    u.typeText = d.typeText;
     u.loc = d.loc;
     u.rowMajor = rowMajor;
     Type et = t.cls == Class::Array ? *t.elem : t;
@@ -363,14 +395,12 @@ bool Lowerer::GlobalVal(const std::string& name, const SourceLoc& loc, Val& out)
     }
     if (et.cls == Class::Struct) {
       NotSupported(loc, fmt::format("struct uniform '{}'", name));
-      out = Error();
-      return true;
+      return Error();
     }
     if (et.cls == Class::Object) {
       if (et.base != Base::Sampler) {
         NotSupported(loc, fmt::format("'{}' of type '{}' used as a value", name, et.Name()));
-        out = Error();
-        return true;
+        return Error();
       }
       u.kind = et.samplerDim == 4 ? ir::Uniform::Kind::SamplerCube
                : et.samplerDim == 2 ? ir::Uniform::Kind::Sampler2D
@@ -401,8 +431,7 @@ bool Lowerer::GlobalVal(const std::string& name, const SourceLoc& loc, Val& out)
   v.type.isConst = true;
   if (t.cls == Class::Object) {
     v.object = index;
-    out = v;
-    return true;
+    return v;
   }
   auto reg = [&](int r) {
     auto key = std::make_pair(index, r);
@@ -431,12 +460,11 @@ bool Lowerer::GlobalVal(const std::string& name, const SourceLoc& loc, Val& out)
       for (int c = 0; c < et.Components(); ++c) v.comps.push_back({reg(base), uint8_t(c)});
     }
   }
-  out = v;
-  return true;
+  return v;
 }
 
 void Lowerer::DeclareLocal(const ast::VarDecl& d) {
-  if (d.arraySize == 0) {
+  if (d.arraySize == 0 && !d.arraySizeExpr) {
     diags_.Error(d.loc, 3074, "implicit array missing initial value");
     return;
   }
@@ -499,7 +527,50 @@ Val Lowerer::InitializerFor(const ast::Expr& init, const Type& t, const SourceLo
   return Convert(v, t, loc, false);
 }
 
+Val Lowerer::Trunc(const Val& v, const SourceLoc& loc) {
+  // toward zero: sign(x) * floor(|x|), floor(a) = a - frc(a); constants fold exactly
+  bool allConst = true;
+  for (const Comp& c : v.comps) allConst = allConst && func_.insts[c.id].op == ir::Op::Const;
+  if (allConst) {
+    Val r = v;
+    for (Comp& c : r.comps) {
+      float x = func_.insts[c.id].f[c.c];
+      c = ConstVal(std::isfinite(x) ? std::trunc(x) : x, loc).comps[0];
+    }
+    return r;
+  }
+  Val a = Map(ir::Op::Abs, v, loc);
+  Val fl = Map2(ir::Op::Add, a, Map(ir::Op::Neg, Map(ir::Op::Frc, a, loc), loc), loc);
+  Val r = Map3(ir::Op::Cmp, v, fl, Map(ir::Op::Neg, fl, loc), loc);
+  r.type = v.type;
+  return r;
+}
+
 Val Lowerer::Convert(Val v, const Type& to, const SourceLoc& loc, bool explicitCast, const char* context) {
+  Base from = v.type.cls == Class::Array && v.type.elem ? v.type.elem->base : v.type.base;
+  Val r = ConvertShape(std::move(v), to, loc, explicitCast, context);
+  if (r.IsError() || r.type.cls == Class::Object || r.type.cls == Class::Struct || r.type.cls == Class::Void) return r;
+  return ConvertBase(r, from, to, loc);
+}
+
+// The base-type half of a conversion (fxc emulates int and bool on floats): to int/uint truncates toward zero,
+// to bool is != 0.
+Val Lowerer::ConvertBase(Val r, Base from, const Type& to, const SourceLoc& loc) {
+  auto elemBase = [](const Type& t) { return t.cls == Class::Array && t.elem ? t.elem->base : t.base; };
+  Base tb = elemBase(to);
+  bool fromFloat = from == Base::Float || from == Base::Half || from == Base::Double;
+  Type keep = r.type;
+  if ((tb == Base::Int || tb == Base::Uint) && fromFloat) {
+    r = Trunc(r, loc);
+  } else if (tb == Base::Bool && from != Base::Bool && from != Base::Error) {
+    Val absx = Map(ir::Op::Abs, r, loc);
+    r = Map2(ir::Op::Slt, Splat(ConstVal(0, loc), r.type), absx, loc);
+  }
+  r.type = keep;
+  return r;
+}
+
+Val Lowerer::ConvertShape(Val v, const Type& to, const SourceLoc& loc, bool explicitCast, const char* context) {
   if (v.IsError() || to.IsError()) return Error();
   const Type& from = v.type;
   auto fail = [&] {
@@ -586,11 +657,31 @@ const ast::FuncDecl* Lowerer::FindFunction(const std::string& name, const std::v
     for (const ast::Param& p : f->params)
       if (!p.defaultValue) ++required;
     if (args.size() < required || args.size() > f->params.size()) continue;
+    // per argument: the same type 4, the same shape 3, a scalar splat 2, a truncation 1; a widening is not viable
     int score = 1;
+    bool viable = true;
     for (size_t i = 0; i < args.size(); ++i) {
-      Type pt = BuiltinType(f->params[i].typeName);
-      if (!pt.IsError() && pt.SameAs(args[i].type)) score += 2;
+      const ast::Param& p = f->params[i];
+      Type pt = BuiltinType(p.typeName);
+      if (pt.IsError()) {
+        auto st = structByName_.find(p.typeName);
+        if (st != structByName_.end()) {
+          pt = Type::Make(Class::Struct, Base::Struct, 1, 1);
+          pt.st = st->second;
+        }
+      }
+      if (pt.IsError() || p.arraySize > 0) {
+        score += 2;  // arrays and unknown types: left to the conversion's diagnostics
+        continue;
+      }
+      const Type& at = args[i].type;
+      if (pt.SameAs(at)) score += 4;
+      else if (at.IsNumeric() && pt.IsNumeric() && at.cls == pt.cls && at.rows == pt.rows && at.cols == pt.cols) score += 3;
+      else if (at.cls == Class::Scalar && pt.IsNumeric()) score += 2;
+      else if (at.IsNumeric() && pt.IsNumeric() && at.Components() > pt.Components()) score += 1;
+      else if (at.IsNumeric() && pt.IsNumeric()) viable = false;
     }
+    if (!viable && cands.size() > 1) continue;  // one candidate: its conversion reports the mismatch
     if (score > bestScore) {
       best = f;
       bestScore = score;
@@ -603,13 +694,15 @@ const ast::FuncDecl* Lowerer::FindFunction(const std::string& name, const std::v
   return best;
 }
 
-Val Lowerer::InlineCall(const ast::FuncDecl& f, const ast::Expr& call) {
+Val Lowerer::InlineCall(const ast::FuncDecl& f, const ast::Expr& call, const std::vector<Val>* evaluated) {
   if (std::find(callStack_.begin(), callStack_.end(), &f) != callStack_.end()) {
     diags_.Error(call.loc, 3500, fmt::format("'{}': recursive function calls are not allowed", f.name));
     return Error();
   }
   std::vector<Val> args;
-  for (const auto& a : call.args) args.push_back(Expr(*a));
+  if (evaluated) args = *evaluated;
+  else
+    for (const auto& a : call.args) args.push_back(Expr(*a));
   for (const Val& a : args)
     if (a.IsError()) return Error();
   std::map<std::string, Var> scope;
@@ -618,6 +711,12 @@ Val Lowerer::InlineCall(const ast::FuncDecl& f, const ast::Expr& call) {
     const ast::Param& p = f.params[i];
     Type pt = ResolveType(p.typeName, p.typeLoc, p.packRowMajor, p.mods);
     if (pt.IsError()) return Error();
+    if (p.arraySize > 0) {
+      Type arr = Type::Make(Class::Array, pt.base, 1, 1);
+      arr.arrayLen = p.arraySize;
+      arr.elem = std::make_shared<Type>(pt);
+      pt = arr;
+    }
     Var var;
     var.type = pt;
     Val v;
@@ -645,15 +744,10 @@ Val Lowerer::InlineCall(const ast::FuncDecl& f, const ast::Expr& call) {
   auto savedScopes = std::move(scopes_);
   scopes_.clear();
   scopes_.push_back(std::move(scope));
-  frames_.push_back({});
-  frames_.back().retType = ResolveType(f.retType, f.retLoc, false, 0);
-  std::vector<ir::ValueId> outerConds = conditions_;
-  conditions_.clear();
+  BeginFrame(ResolveType(f.retType, f.retLoc, false, 0), f.loc);
   Statement(*f.body);
-  conditions_ = outerConds;
-  Frame frame = frames_.back();
-  frames_.pop_back();
-  std::map<std::string, Var> calleeScope = scopes_.front();
+  Frame frame = EndFrame(f.name, f.loc);
+  std::map<std::string, Var> calleeScope = std::move(scopes_.front());
   scopes_ = std::move(savedScopes);
   callStack_.pop_back();
   for (auto& [i, lv] : writeBack) {
@@ -667,22 +761,217 @@ Val Lowerer::InlineCall(const ast::FuncDecl& f, const ast::Expr& call) {
     v.type = Type::Void();
     return v;
   }
-  if (!frame.returned) {
-    diags_.Error(f.loc, 3080, fmt::format("'{}': function must return a value", f.name));
-    return Error();
-  }
+  if (!frame.returned) return Error();  // EndFrame reported X3080
   return frame.ret;
+}
+
+void Lowerer::BeginFrame(const Type& retType, const SourceLoc& loc) {
+  frames_.push_back({});
+  Frame& fr = frames_.back();
+  fr.retType = retType;
+  fr.condBase = conditions_.size();
+  fr.structBase = structDepth_;
+  fr.retFlag = HiddenVar("$retf", Type::Scalar(Base::Bool), loc);
+  if (retType.cls != Class::Void && !retType.IsError() && retType.Components() > 0)
+    fr.retVal = HiddenVar("$ret", retType, loc);
+}
+
+Lowerer::Frame Lowerer::EndFrame(const std::string& name, const SourceLoc& loc) {
+  Frame fr = std::move(frames_.back());
+  frames_.pop_back();
+  const Comp& flag = fr.retFlag->comps[0];
+  bool never = func_.insts[flag.id].op == ir::Op::Const && func_.insts[flag.id].f[flag.c] == 0;
+  if (fr.retType.cls != Class::Void && !fr.retType.IsError()) {
+    if (never && !fr.returned) {
+      if (!diags_.HasErrors()) diags_.Error(loc, 3080, fmt::format("'{}': function must return a value", name));
+    } else if (fr.retVal && !fr.ret.IsError()) {
+      // early returns merged into "$ret"
+      fr.ret.type = fr.retType;
+      fr.ret.comps = fr.retVal->comps;
+      fr.ret.object = fr.retVal->object;
+      fr.returned = true;
+    }
+  }
+  fr.retVal = nullptr;
+  fr.retFlag = nullptr;
+  return fr;
+}
+
+Var* Lowerer::HiddenVar(const std::string& name, const Type& t, const SourceLoc& loc) {
+  Var var;
+  var.type = t;
+  var.comps = Splat(ConstVal(0, loc), t).comps;
+  Declared(var, name, int(scopes_.size()) - 1);
+  auto& slot = scopes_.back()[name];
+  slot = std::move(var);
+  return &slot;
+}
+
+void Lowerer::SetFlag(Var* v, const SourceLoc& loc) {
+  LValue lv;
+  lv.var = v;
+  lv.type = v->type;
+  lv.indices = {0};
+  Store(lv, ConstVal(1, loc), loc);
+}
+
+std::vector<Comp> Lowerer::ExitKey() {
+  std::vector<Comp> key;
+  if (frames_.empty()) return key;
+  Frame& fr = frames_.back();
+  if (fr.retFlag) key.push_back(fr.retFlag->comps[0]);
+  if (!fr.loops.empty()) {
+    key.push_back(fr.loops.back().brk->comps[0]);
+    if (fr.loops.back().cont) key.push_back(fr.loops.back().cont->comps[0]);
+  }
+  return key;
+}
+
+Val Lowerer::ExitFlag(const SourceLoc& loc) {
+  std::vector<Comp> key = ExitKey();
+  Val r = ConstVal(0, loc, Base::Bool);
+  bool first = true;
+  for (const Comp& c : key) {
+    const ir::Inst& in = func_.insts[c.id];
+    if (in.op == ir::Op::Const) {
+      if (in.f[c.c] == 0) continue;
+      return ConstVal(1, loc, Base::Bool);
+    }
+    Val v;
+    v.type = Type::Scalar(Base::Bool);
+    v.comps = {c};
+    r = first ? v : Map(ir::Op::Sat, Map2(ir::Op::Add, r, v, loc), loc);
+    r.type = Type::Scalar(Base::Bool);
+    first = false;
+  }
+  return r;
+}
+
+bool Lowerer::Dead() {
+  for (const Comp& c : ExitKey()) {
+    const ir::Inst& in = func_.insts[c.id];
+    if (in.op == ir::Op::Const && in.f[c.c] != 0) return true;
+  }
+  return false;
+}
+
+void Lowerer::Guarded(const SourceLoc& loc, const std::function<void()>& fn, const WriteSet* writes) {
+  if (Dead()) return;
+  Frame& fr = frames_.back();
+  std::vector<Comp> key = ExitKey();
+  Val exited = ExitFlag(loc);
+  if (ConstScalar(exited) || key == fr.guardKey) {  // no exit can have happened, or already guarded by it
+    fn();
+    return;
+  }
+  Val alive = Map2(ir::Op::Add, ConstVal(1, loc), Map(ir::Op::Neg, exited, loc), loc);
+  alive.type = Type::Scalar(Base::Bool);
+  std::vector<Comp> saved = fr.guardKey;
+  auto body = [&] {
+    frames_.back().guardKey = key;
+    fn();
+  };
+  if (req_.keepFlowControl && writes) StructuredIf(alive, body, nullptr, *writes, loc);
+  else FlatIf(alive, body, nullptr, loc);
+  frames_.back().guardKey = saved;
+}
+
+void Lowerer::StatementList(const std::vector<ast::StmtPtr>& body, size_t from) {
+  for (size_t i = from; i < body.size(); ++i) {
+    if (diags_.TooMany() || Dead()) return;
+    std::vector<Comp> before = ExitKey();
+    Statement(*body[i]);
+    if (i + 1 == body.size() || Dead()) return;
+    if (ExitKey() != before) {  // an exit may have happened: the rest runs only where it did not
+      WriteSet rest;
+      if (req_.keepFlowControl)
+        for (size_t k = i + 1; k < body.size(); ++k) CollectWrites(*body[k], rest);
+      Guarded(body[i + 1]->loc, [&] { StatementList(body, i + 1); }, &rest);
+      return;
+    }
+  }
+}
+
+void Lowerer::FlatIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
+                     const SourceLoc& loc) {
+  ir::ValueId cv = Materialize(cond, loc);
+  if (!conditions_.empty()) cv = b_.Binary(ir::Op::Mul, conditions_.back(), cv, 1, loc);
+  // Both branches run on the variables in place; the journal keeps the value each written variable had
+  // before the branch, so only what a branch writes is saved, restored and merged (copying every scope per
+  // if/else would be quadratic). Each branch body is its own scope.
+  journals_.emplace_back();
+  conditions_.push_back(cv);
+  scopes_.emplace_back();
+  thenFn();
+  scopes_.pop_back();
+  conditions_.pop_back();
+  std::vector<std::vector<Comp>> thenComps;
+  size_t thenWritten = journals_.back().saved.size();
+  for (auto& [var, old] : journals_.back().saved) {
+    thenComps.push_back(var->comps);
+    var->comps = old.first;
+    var->object = old.second;
+  }
+  if (elseFn) {
+    ir::ValueId notc = b_.Binary(ir::Op::Add, b_.Const({1, 0, 0, 0}, 1, loc),
+                                 b_.Unary(ir::Op::Neg, Materialize(cond, loc), 1, loc), 1, loc);
+    if (!conditions_.empty()) notc = b_.Binary(ir::Op::Mul, conditions_.back(), notc, 1, loc);
+    conditions_.push_back(notc);
+    scopes_.emplace_back();
+    (*elseFn)();
+    scopes_.pop_back();
+    conditions_.pop_back();
+  }
+  Journal journal = std::move(journals_.back());
+  journals_.pop_back();
+  // Merge: every variable whose components differ becomes lerp(cond, then, else), in scope order (statics
+  // last), by name within a scope; a float4 whose four components differ merges in one vector lrp (up to 4
+  // at a time), so a float4 stays 4-wide.
+  ir::ValueId condScalar = Materialize(cond, loc);
+  std::vector<size_t> order(journal.saved.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    const Var& x = *journal.saved[a].first;
+    const Var& y = *journal.saved[b].first;
+    return std::tie(x.level, x.name) < std::tie(y.level, y.name);
+  });
+  for (size_t k : order) {
+    Var& elseVar = *journal.saved[k].first;
+    const std::vector<Comp>& thenVar = k < thenWritten ? thenComps[k] : journal.saved[k].second.first;
+    if (thenVar == elseVar.comps) continue;
+    bool half = elseVar.type.base == Base::Half ||
+                (elseVar.type.cls == Class::Array && elseVar.type.elem && elseVar.type.elem->base == Base::Half);
+    std::vector<size_t> diff;
+    for (size_t q = 0; q < elseVar.comps.size(); ++q)
+      if (!(thenVar[q] == elseVar.comps[q])) diff.push_back(q);
+    // one vector lrp when all four components of a 4-wide variable differ (a float4 stays 4-wide); otherwise one
+    // per scalar: a narrower vector lrp could end up at an offset inside a later compose, which needs a swizzle
+    // ps_2_0 lacks (codegen does not legalise that yet)
+    size_t group = elseVar.comps.size() == 4 && diff.size() == 4 ? 4 : 1;
+    for (size_t g = 0; g < diff.size(); g += group) {
+      size_t n = std::min<size_t>(group, diff.size() - g);
+      std::vector<Comp> tc, ec;
+      for (size_t j = 0; j < n; ++j) {
+        tc.push_back(thenVar[diff[g + j]]);
+        ec.push_back(elseVar.comps[diff[g + j]]);
+      }
+      ir::ValueId t = MaterializeComps(tc, loc);
+      ir::ValueId e = MaterializeComps(ec, loc);
+      ir::ValueId m = b_.Ternary(ir::Op::Lrp, condScalar, t, e, int(n), loc);
+      if (half && func_.insts[m].op != ir::Op::Const) func_.insts[m].partial = true;
+      for (size_t j = 0; j < n; ++j) elseVar.comps[diff[g + j]] = {m, uint8_t(n == 1 ? 0 : j)};
+    }
+  }
 }
 
 void Lowerer::Statement(const ast::Stmt& s) {
   if (diags_.TooMany()) return;
-  if (!frames_.empty() && frames_.back().returned) return;  // code after return is unreachable
+  if (!frames_.empty() && (frames_.back().returned || Dead())) return;  // code after an exit is unreachable
   switch (s.kind) {
-    case StmtKind::Empty:
-    case StmtKind::Continue: return;
+    case StmtKind::Empty: return;
     case StmtKind::Block:
       scopes_.emplace_back();
-      for (const auto& st : s.body) Statement(*st);
+      StatementList(s.body, 0);
       {
         // Writes to outer variables survive the scope.
         auto inner = std::move(scopes_.back());
@@ -695,21 +984,29 @@ void Lowerer::Statement(const ast::Stmt& s) {
     case StmtKind::Expr: Expr(*s.expr); return;
     case StmtKind::Return: {
       Frame& fr = frames_.back();
-      if (!conditions_.empty()) {
-        NotSupported(s.loc, "return inside a conditional branch (flattened if/else)");
-        return;
-      }
       if (s.expr) {
         Val v = Expr(*s.expr);
         if (fr.retType.cls == Class::Void) {
           diags_.Error(s.expr->loc, 3079, "void functions cannot return a value");
           return;
         }
-        fr.ret = Convert(v, fr.retType, s.expr->loc, false);
+        Val r = Convert(v, fr.retType, s.expr->loc, false);
+        if (r.IsError()) return;
+        if (fr.retVal && r.comps.size() == fr.retVal->comps.size()) {
+          LValue lv;
+          lv.var = fr.retVal;
+          lv.type = fr.retVal->type;
+          for (int k = 0; k < int(r.comps.size()); ++k) lv.indices.push_back(k);
+          Store(lv, r, s.expr->loc);
+          if (r.object >= 0) fr.retVal->object = r.object;
+        }
+        fr.ret = r;
       } else if (fr.retType.cls != Class::Void) {
         diags_.Error(s.loc, 3080, "function must return a value");
+        return;
       }
-      fr.returned = true;
+      if (fr.retFlag) SetFlag(fr.retFlag, s.loc);
+      if (conditions_.size() == fr.condBase && fr.loops.empty() && structDepth_ == fr.structBase) fr.returned = true;
       return;
     }
     case StmtKind::Discard: {
@@ -731,7 +1028,20 @@ void Lowerer::Statement(const ast::Stmt& s) {
       func_.insts.push_back(k);
       return;
     }
-    case StmtKind::Break: NotSupported(s.loc, "break"); return;
+    case StmtKind::Break:
+    case StmtKind::Continue: {
+      Frame& fr = frames_.back();
+      if (fr.loops.empty()) {
+        diags_.Error(s.loc, 3518, fmt::format("{} must be inside a loop", s.kind == StmtKind::Break ? "break" : "continue"));
+        return;
+      }
+      if (fr.loops.back().structured && conditions_.size() == fr.loops.back().condBase) {
+        StructuredBreak(s);
+        return;
+      }
+      SetFlag(s.kind == StmtKind::Break ? fr.loops.back().brk : fr.loops.back().cont, s.loc);
+      return;
+    }
     case StmtKind::If: {
       Val c = Expr(*s.expr);
       if (c.IsError()) return;
@@ -751,92 +1061,111 @@ void Lowerer::Statement(const ast::Stmt& s) {
         return;
       }
       Val cond = Bool(c, s.expr->loc);
-      ir::ValueId cv = Materialize(cond, s.expr->loc);
-      if (!conditions_.empty()) cv = b_.Binary(ir::Op::Mul, conditions_.back(), cv, 1, s.expr->loc);
-      // Both branches run on the variables in place; the journal keeps the value each written variable had
-      // before the branch, so only what a branch writes is saved, restored and merged (copying every scope per
-      // if/else would be quadratic). Each branch body is its own scope.
-      journals_.emplace_back();
-      conditions_.push_back(cv);
-      scopes_.emplace_back();
-      Statement(*s.body[0]);
-      scopes_.pop_back();
-      conditions_.pop_back();
-      std::vector<std::vector<Comp>> thenComps;
-      size_t thenWritten = journals_.back().saved.size();
-      for (auto& [var, old] : journals_.back().saved) {
-        thenComps.push_back(var->comps);
-        var->comps = old.first;
-        var->object = old.second;
+      std::function<void()> thenFn = [&] { Statement(*s.body[0]); };
+      std::function<void()> elseFn = [&] { Statement(*s.body[1]); };
+      if (req_.keepFlowControl && s.attr != "flatten") {
+        WriteSet w;
+        for (const auto& b : s.body) CollectWrites(*b, w);
+        StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc);
+        return;
       }
-      if (s.body.size() > 1) {
-        ir::ValueId notc = b_.Binary(ir::Op::Add, b_.Const({1, 0, 0, 0}, 1, s.loc),
-                                     b_.Unary(ir::Op::Neg, Materialize(cond, s.loc), 1, s.loc), 1, s.loc);
-        if (!conditions_.empty()) notc = b_.Binary(ir::Op::Mul, conditions_.back(), notc, 1, s.loc);
-        conditions_.push_back(notc);
-        scopes_.emplace_back();
-        Statement(*s.body[1]);
-        scopes_.pop_back();
-        conditions_.pop_back();
-      }
-      Journal journal = std::move(journals_.back());
-      journals_.pop_back();
-      // Merge: every variable whose components differ becomes lerp(cond, then, else), in scope order (statics
-      // last), by name within a scope.
-      ir::ValueId condScalar = Materialize(cond, s.expr->loc);
-      std::vector<size_t> order(journal.saved.size());
-      for (size_t k = 0; k < order.size(); ++k) order[k] = k;
-      std::sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-        const Var& x = *journal.saved[a].first;
-        const Var& y = *journal.saved[b].first;
-        return std::tie(x.level, x.name) < std::tie(y.level, y.name);
-      });
-      for (size_t k : order) {
-        Var& elseVar = *journal.saved[k].first;
-        const std::vector<Comp>& thenVar = k < thenWritten ? thenComps[k] : journal.saved[k].second.first;
-        if (thenVar == elseVar.comps) continue;
-        for (size_t q = 0; q < elseVar.comps.size(); ++q) {
-          if (thenVar[q] == elseVar.comps[q]) continue;
-          ir::ValueId t = MaterializeComps({thenVar[q]}, s.loc);
-          ir::ValueId e = MaterializeComps({elseVar.comps[q]}, s.loc);
-          ir::ValueId m = b_.Ternary(ir::Op::Lrp, condScalar, t, e, 1, s.loc);
-          elseVar.comps[q] = {m, 0};
-        }
-      }
+      FlatIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, s.expr->loc);
       return;
     }
     case StmtKind::For:
     case StmtKind::While:
-    case StmtKind::Do: {
-      scopes_.emplace_back();
-      if (s.init) Statement(*s.init);
-      constexpr int kMaxIterations = 1024;
-      int n = 0;
-      bool first = true;
-      for (; n <= kMaxIterations; ++n) {
-        if (!(s.kind == StmtKind::Do && first) && s.expr) {
-          Val c = Expr(*s.expr);
-          if (c.IsError()) break;
-          auto k = ConstScalar(c);
-          if (!k) {
-            NotSupported(s.expr->loc, "a loop whose trip count is not a compile-time constant");
-            break;
-          }
-          if (*k == 0) break;
-        }
-        first = false;
-        if (n == kMaxIterations) {
-          NotSupported(s.loc, fmt::format("a loop of more than {} iterations (it is unrolled)", kMaxIterations));
-          break;
-        }
-        Statement(*s.body[0]);
-        if (diags_.HasErrors()) break;
-        if (s.step) Expr(*s.step);
+    case StmtKind::Do:
+      if (req_.keepFlowControl && WantsStructuredLoop(s)) {
+        StructuredLoop(s);
+        return;
       }
-      scopes_.pop_back();
+      Loop(s);
       return;
+  }
+}
+
+void Lowerer::Loop(const ast::Stmt& s) {
+  scopes_.emplace_back();
+  size_t loopScope = scopes_.size() - 1;
+  if (s.init) Statement(*s.init);
+  Frame& fr = frames_.back();
+  LoopCtx ctx;
+  ctx.brk = HiddenVar("$brk", Type::Scalar(Base::Bool), s.loc);
+  fr.loops.push_back(ctx);
+  // fxc unrolls a loop at most 1024 times ([unroll(n)] asks for n); past that it cannot.
+  int limit = s.attr == "unroll" && s.attrArg > 0 ? s.attrArg : 1024;
+  int n = 0;
+  bool first = true;
+  bool failed = false;
+  for (;; ++n) {
+    if (Dead() || diags_.HasErrors()) break;
+    if (!(s.kind == StmtKind::Do && first) && s.expr) {
+      // The condition is evaluated where the loop is still running; once it is false there, the loop is done.
+      Val c;
+      Guarded(s.expr->loc, [&] { c = Expr(*s.expr); });
+      if (Dead()) break;
+      if (c.IsError() || c.comps.empty()) break;
+      if (c.comps.size() != 1) {
+        diags_.Warning(s.expr->loc, 3206, "implicit truncation of vector type");
+        c.comps.resize(1);
+        c.type = Type::Scalar(c.type.base);
+      }
+      auto k = ConstScalar(c);
+      if (k && *k == 0) break;
+      if (!k) {  // a run-time condition: if (!cond) break;
+        Val stop = Map2(ir::Op::Sge, ConstVal(0, s.expr->loc), Map(ir::Op::Abs, c, s.expr->loc), s.expr->loc);
+        Guarded(s.expr->loc, [&] {
+          FlatIf(stop, [&] { SetFlag(frames_.back().loops.back().brk, s.expr->loc); }, nullptr, s.expr->loc);
+        });
+        if (Dead()) break;
+      }
+    }
+    first = false;
+    if (n == limit) {
+      diags_.Error(s.loc, 3511, fmt::format("unable to unroll loop, loop does not appear to terminate in a timely manner "
+                                            "({} iterations)",
+                                            limit));
+      failed = true;
+      break;
+    }
+    scopes_.emplace_back();
+    frames_.back().loops.back().cont = HiddenVar("$cont", Type::Scalar(Base::Bool), s.loc);
+    Guarded(s.loc, [&] { Statement(*s.body[0]); });
+    frames_.back().loops.back().cont = nullptr;
+    scopes_.pop_back();
+    if (diags_.HasErrors()) break;
+    if (s.step) {
+      // The step of a loop whose counter lives in the loop's own scope runs unguarded: after a break its value is
+      // never read, and keeping it constant keeps the trip count known. Other steps run where the loop continues.
+      journals_.emplace_back();
+      Expr(*s.step);
+      Journal probe = std::move(journals_.back());
+      journals_.pop_back();
+      bool local = true;
+      for (auto& [var, old] : probe.saved) {
+        bool inLoopScope = false;
+        for (auto& [name, v] : scopes_[loopScope]) inLoopScope = inLoopScope || &v == var;
+        local = local && inLoopScope;
+      }
+      if (!local) {
+        for (auto& [var, old] : probe.saved) {
+          var->comps = old.first;
+          var->object = old.second;
+        }
+        Guarded(s.step->loc, [&] { Expr(*s.step); });
+      } else {
+        // the journals open around the loop must still see these writes
+        for (auto& [var, old] : probe.saved)
+          for (size_t j = size_t(std::max(var->born, 0)); j < journals_.size(); ++j) {
+            Journal& jr = journals_[j];
+            if (jr.seen.emplace(var, jr.saved.size()).second) jr.saved.push_back({var, old});
+          }
+      }
     }
   }
+  (void)failed;
+  frames_.back().loops.pop_back();
+  scopes_.pop_back();
 }
 
 std::optional<ir::Function> LowerEntry(const ast::TranslationUnit& unit, const EntryRequest& request,

@@ -200,25 +200,48 @@ Val Lowerer::Binary(const std::string& op, Val a, Val b, const SourceLoc& loc) {
   if (op == "+") r = Map2(Op::Add, a, b, loc);
   else if (op == "-") r = Map2(Op::Add, a, Map(Op::Neg, b, loc), loc);
   else if (op == "*") r = Map2(Op::Mul, a, b, loc);
-  else if (op == "/") r = Map2(Op::Mul, a, PerScalar(Op::Rcp, b, loc), loc);
-  else if (op == "%") {
-    // fmod semantics: a - b * trunc(a / b); supported for constants only
+  else if (op == "/" || op == "%") {
+    bool isInt = t.base == Base::Int || t.base == Base::Uint || t.base == Base::Bool;
+    auto allConst = [&](const Val& v) {
+      for (const Comp& c : v.comps)
+        if (func_.insts[c.id].op != Op::Const) return false;
+      return true;
+    };
+    if (allConst(a) && allConst(b) && (op == "%" || isInt)) {
+      // constants: C semantics (truncating int division, fmod), folded exactly
+      std::vector<float> vals;
+      for (size_t k = 0; k < std::max(a.comps.size(), b.comps.size()); ++k) {
+        const Comp& ca = a.comps[k % a.comps.size()];
+        const Comp& cb = b.comps[k % b.comps.size()];
+        float fa = func_.insts[ca.id].f[ca.c];
+        float fb = func_.insts[cb.id].f[cb.c];
+        if (isInt && fb == 0) {
+          diags_.Error(loc, 3684, op == "/" ? "integer divide by zero" : "integer modulus by zero");
+          return Error();
+        }
+        vals.push_back(op == "%" ? std::fmod(fa, fb) : std::trunc(fa / fb));
+      }
+      Val c;
+      if (vals.size() > 4) {
+        for (float v : vals) c.comps.push_back(ConstVal(v, loc).comps[0]);
+      } else {
+        c = ConstVec(vals, loc);
+      }
+      c.type = t;
+      return c;
+    }
+    // q = a / b; int: truncated toward zero, computed as a * rcp(b) scaled up by 2^-22 so an exact quotient is not
+    // truncated to the integer below it (exact for |a| < 2^21)
     Val q = Map2(Op::Mul, a, PerScalar(Op::Rcp, b, loc), loc);
-    bool allConst = true;
-    for (const Comp& c : q.comps) allConst = allConst && func_.insts[c.id].op == Op::Const;
-    if (!allConst) {
-      NotSupported(loc, "the '%' operator on non-constant values");
-      return Error();
+    if (op == "/" && !isInt) {
+      r = q;
+    } else {
+      if (isInt) q = Map2(Op::Mul, q, ConstVal(1.0f + 0x1p-22f, loc), loc);
+      q.type = t;
+      Val tq = Trunc(q, loc);
+      if (op == "/") r = tq;
+      else r = Map2(Op::Add, a, Map(Op::Neg, Map2(Op::Mul, b, tq, loc), loc), loc);  // a - b * trunc(a / b)
     }
-    std::vector<float> vals;
-    for (size_t k = 0; k < q.comps.size(); ++k) {
-      float fa = func_.insts[a.comps[k].id].f[a.comps[k].c];
-      float fb = func_.insts[b.comps[k].id].f[b.comps[k].c];
-      vals.push_back(std::fmod(fa, fb));
-    }
-    Val c = ConstVec(vals, loc);
-    c.type = t;
-    return c;
   } else if (op == "<") r = Map2(Op::Slt, a, b, loc);
   else if (op == ">") r = Map2(Op::Slt, b, a, loc);
   else if (op == "<=") r = Map2(Op::Sge, b, a, loc);
@@ -368,6 +391,7 @@ Val Lowerer::Expr(const ast::Expr& e) {
         Val cur;
         cur.type = lv->type;
         for (int i : lv->indices) cur.comps.push_back(lv->var->comps[size_t(i)]);
+        if (lv->dynCount > 0) cur = Expr(*e.args[0]);  // the element the run-time index names
         rhs = Binary(e.op.substr(0, e.op.size() - 1), cur, rhs, e.loc);
         if (rhs.IsError()) return rhs;
       }
@@ -383,6 +407,7 @@ Val Lowerer::Expr(const ast::Expr& e) {
       Val cur;
       cur.type = lv->type;
       for (int i : lv->indices) cur.comps.push_back(lv->var->comps[size_t(i)]);
+      if (lv->dynCount > 0) cur = Expr(*e.args[0]);
       Val next = Binary(e.op == "++" ? "+" : "-", cur, ConstVal(1, e.loc), e.loc);
       if (next.IsError()) return next;
       next = Convert(next, lv->type, e.loc, true);
@@ -428,16 +453,19 @@ Val Lowerer::Expr(const ast::Expr& e) {
           return Intrinsic(e.op, args, e);
         }
       }
-      std::vector<Val> probe;
-      probe.resize(e.args.size());
-      bool found;
-      const ast::FuncDecl* f = FindFunction(e.op, probe, e.loc, found);
-      if (!found) {
+      if (!funcsByName_.count(e.op)) {
         diags_.Error(e.loc, 3004, fmt::format("undeclared identifier '{}'", e.op));
         return Error();
       }
+      // the arguments are evaluated once, in order; overload resolution looks at their types
+      std::vector<Val> args;
+      for (const auto& a : e.args) args.push_back(Expr(*a));
+      for (const Val& a : args)
+        if (a.IsError()) return Error();
+      bool found;
+      const ast::FuncDecl* f = FindFunction(e.op, args, e.loc, found);
       if (!f) return Error();
-      return InlineCall(*f, e);
+      return InlineCall(*f, e, &args);
     }
     case ExprKind::Construct: {
       Type t = ResolveType(e.op, e.loc, false, 0);
@@ -484,10 +512,7 @@ Val Lowerer::Expr(const ast::Expr& e) {
       Val idx = Expr(*e.args[1]);
       if (base.IsError() || idx.IsError()) return Error();
       auto k = ConstScalar(idx);
-      if (!k) {
-        NotSupported(e.args[1]->loc, "indexing with a non-constant index (relative addressing)");
-        return Error();
-      }
+      if (!k) return DynamicIndex(e, base, idx);
       int i = int(*k);
       const Type& t = base.type;
       Val r;
@@ -583,8 +608,26 @@ std::optional<LValue> Lowerer::LExpr(const ast::Expr& e) {
       Val idx = Expr(*e.args[1]);
       auto k = ConstScalar(idx);
       if (!k) {
-        NotSupported(e.args[1]->loc, "writing through a non-constant index");
-        return std::nullopt;
+        // a write through a run-time index: every element that index may name is written (select), as fxc
+        // lowers temporary arrays; the l-value records the index for Store
+        LValue lv;
+        lv.var = base->var;
+        const Type& t = base->type;
+        int n, count;
+        if (t.cls == Class::Array) n = t.elem->Components(), count = t.arrayLen, lv.type = *t.elem;
+        else if (t.cls == Class::Matrix) n = t.cols, count = t.rows, lv.type = Type::Vector(t.base, t.cols);
+        else if (t.cls == Class::Vector) n = 1, count = t.cols, lv.type = Type::Scalar(t.base);
+        else {
+          diags_.Error(e.loc, 3121, "array, matrix, vector, or indexable object type expected in index expression");
+          return std::nullopt;
+        }
+        if (idx.IsError() || idx.comps.empty() || !idx.type.IsNumeric()) return std::nullopt;
+        for (int c = 0; c < n; ++c) lv.indices.push_back(base->indices[size_t(c)]);
+        lv.dynIndex = idx.comps[0];
+        lv.dynCount = count;
+        lv.dynStride = n;
+        lv.dynAll = base->indices;
+        return lv;
       }
       int i = int(*k);
       const Type& t = base->type;
@@ -632,8 +675,103 @@ void Lowerer::Store(const LValue& lv, const Val& v, const SourceLoc& loc) {
     Journal& jr = journals_[j];
     if (jr.seen.emplace(lv.var, jr.saved.size()).second) jr.saved.push_back({lv.var, {lv.var->comps, lv.var->object}});
   }
+  if (lv.dynCount > 0) {
+    // element j = (index == j) ? v : element j, for every element
+    Val idx;
+    idx.type = Type::Scalar(Base::Float);
+    idx.comps = {lv.dynIndex};
+    for (int j = 0; j < lv.dynCount; ++j) {
+      Val lo = Map2(ir::Op::Sge, idx, ConstVal(float(j) - 0.5f, loc), loc);
+      Val hi = Map2(ir::Op::Slt, idx, ConstVal(float(j) + 0.5f, loc), loc);
+      Val eq = Map2(ir::Op::Mul, lo, hi, loc);
+      Val old;
+      old.type = lv.type;
+      for (int c = 0; c < lv.dynStride; ++c) old.comps.push_back(lv.var->comps[size_t(lv.dynAll[size_t(j * lv.dynStride + c)])]);
+      Val nv = Map3(ir::Op::Lrp, eq, v, old, loc);
+      for (int c = 0; c < lv.dynStride; ++c) lv.var->comps[size_t(lv.dynAll[size_t(j * lv.dynStride + c)])] = nv.comps[size_t(c)];
+    }
+    return;
+  }
   for (size_t k = 0; k < lv.indices.size(); ++k) lv.var->comps[size_t(lv.indices[k])] = v.comps[k];
   if (v.object >= 0) lv.var->object = v.object;
+}
+
+Val Lowerer::DynamicIndex(const ast::Expr& e, const Val& base, const Val& idxIn) {
+  const SourceLoc& loc = e.args[1]->loc;
+  if (idxIn.comps.empty() || !idxIn.type.IsNumeric()) return Error();
+  Val idx;
+  idx.type = Type::Scalar(idxIn.type.base);
+  idx.comps = {idxIn.comps[0]};
+  const Type& t = base.type;
+  // A uniform array: relative addressing (UniformIndexed, ir.h), one register per row of the element.
+  const ast::Expr& be = *e.args[0];
+  if (be.kind == ExprKind::Ident && !Lookup(be.op) && t.cls == Class::Array && t.elem) {
+    auto it = uniformIndex_.find(be.op);
+    auto git = globals_.find(be.op);
+    if (it != uniformIndex_.end() && git != globals_.end()) {
+      const ast::VarDecl& d = *git->second;
+      bool rowMajor = (d.mods & ast::kRowMajor) || (!(d.mods & ast::kColumnMajor) && (d.packRowMajor || req_.rowMajorDefault));
+      const Type& et = *t.elem;
+      int stride = RegistersFor(et, rowMajor);
+      Val ii = idx.type.base == Base::Int || idx.type.base == Base::Uint || idx.type.base == Base::Bool ? idx : Trunc(idx, loc);
+      Val regIdx = stride == 1 ? ii : Map2(ir::Op::Mul, ii, ConstVal(float(stride), loc), loc);
+      ir::ValueId ri = Materialize(regIdx, loc);
+      auto reg = [&](int r) {
+        ir::Inst in;
+        in.op = ir::Op::UniformIndexed;
+        in.width = 4;
+        in.param = it->second;
+        in.param2 = r;
+        in.args = {ri};
+        in.loc = e.loc;
+        func_.insts.push_back(in);
+        return ir::ValueId(func_.insts.size() - 1);
+      };
+      Val r;
+      r.type = et;
+      if (et.cls == Class::Matrix) {
+        std::vector<ir::ValueId> regs;
+        for (int q = 0; q < stride; ++q) regs.push_back(reg(q));
+        for (int row = 0; row < et.rows; ++row)
+          for (int c = 0; c < et.cols; ++c)
+            r.comps.push_back(rowMajor ? Comp{regs[size_t(row)], uint8_t(c)} : Comp{regs[size_t(c)], uint8_t(row)});
+      } else if (et.IsNumeric()) {
+        ir::ValueId id = reg(0);
+        for (int c = 0; c < et.Components(); ++c) r.comps.push_back({id, uint8_t(c)});
+      } else {
+        NotSupported(e.loc, fmt::format("indexing an array of '{}' with a run-time index", et.Name()));
+        return Error();
+      }
+      return r;
+    }
+  }
+  // Anything else (local arrays, matrices, vectors): a select over the elements, as fxc does for temporaries.
+  int n, count;
+  Type rt;
+  if (t.cls == Class::Array && t.elem) n = t.elem->Components(), count = t.arrayLen, rt = *t.elem;
+  else if (t.cls == Class::Matrix) n = t.cols, count = t.rows, rt = Type::Vector(t.base, t.cols);
+  else if (t.cls == Class::Vector) n = 1, count = t.cols, rt = Type::Scalar(t.base);
+  else {
+    diags_.Error(e.loc, 3121, "array, matrix, vector, or indexable object type expected in index expression");
+    return Error();
+  }
+  if (int(base.comps.size()) != t.Components() || n <= 0 || !rt.IsNumeric()) {
+    NotSupported(e.loc, "indexing this type with a run-time index");
+    return Error();
+  }
+  auto element = [&](int j) {
+    Val v;
+    v.type = rt;
+    v.comps.assign(base.comps.begin() + j * n, base.comps.begin() + (j + 1) * n);
+    return v;
+  };
+  Val r = element(0);
+  for (int j = 1; j < count; ++j) {
+    Val sel = Map2(ir::Op::Sge, idx, ConstVal(float(j) - 0.5f, loc), loc);  // index >= j (integer-valued index)
+    r = Map3(ir::Op::Lrp, sel, element(j), r, loc);
+    r.type = rt;
+  }
+  return r;
 }
 
 }  // namespace hlslc::sema

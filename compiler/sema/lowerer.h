@@ -2,6 +2,7 @@
 // conversions), lower_expr.cpp (expressions) and intrinsics.cpp (intrinsic functions).
 #pragma once
 #include <deque>
+#include <functional>
 #include <map>
 #include <unordered_map>
 
@@ -46,6 +47,10 @@ struct LValue {
   Var* var = nullptr;
   std::vector<int> indices;  // components of var written
   Type type;
+  // a write through a run-time index: dynCount elements of dynStride components (dynAll: all their components)
+  Comp dynIndex{0, 0};
+  int dynCount = 0, dynStride = 0;
+  std::vector<int> dynAll;
 };
 
 class Lowerer {
@@ -56,19 +61,32 @@ class Lowerer {
   // ---- lower.cpp ----
   Type ResolveType(const std::string& name, const SourceLoc& loc, bool rowMajorDefault, uint32_t mods);
   Type DeclType(const ast::VarDecl& d);  // resolved type including the array dimension
+  int ArraySize(const ast::VarDecl& d);  // -1 not an array; a constant-expression dimension evaluated (X3058)
   void DeclareLocal(const ast::VarDecl& d);
   void Statement(const ast::Stmt& s);
   Val Convert(Val v, const Type& to, const SourceLoc& loc, bool explicitCast, const char* context = nullptr);
+  Val ConvertShape(Val v, const Type& to, const SourceLoc& loc, bool explicitCast, const char* context);
+  Val ConvertBase(Val r, Base from, const Type& to, const SourceLoc& loc);
   Val InitializerFor(const ast::Expr& init, const Type& t, const SourceLoc& loc);
   std::vector<Comp> Flatten(const ast::Expr& e, bool& error);
-  Val InlineCall(const ast::FuncDecl& f, const ast::Expr& call);
+  Val InlineCall(const ast::FuncDecl& f, const ast::Expr& call, const std::vector<Val>* evaluated = nullptr);
   const ast::FuncDecl* FindFunction(const std::string& name, const std::vector<Val>& args, const SourceLoc& loc,
                                     bool& found);
   Var* Lookup(const std::string& name);
   bool GlobalVal(const std::string& name, const SourceLoc& loc, Val& out);
+  // A uniform of the constant table: a global, or a uniform entry-point parameter ("$name").
+  struct UniformDecl {
+    std::string name, typeText;
+    uint32_t mods = 0;
+    bool packRowMajor = false;
+    std::string reg;
+    SourceLoc regLoc, loc;
+  };
+  Val UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& loc);
 
   // ---- lower_expr.cpp ----
   Val Expr(const ast::Expr& e);
+  Val DynamicIndex(const ast::Expr& e, const Val& base, const Val& idx);
   std::optional<LValue> LExpr(const ast::Expr& e);
   void Store(const LValue& lv, const Val& v, const SourceLoc& loc);
   Val Binary(const std::string& op, Val a, Val b, const SourceLoc& loc);
@@ -78,6 +96,8 @@ class Lowerer {
   // ---- intrinsics.cpp ----
   bool IsIntrinsic(const std::string& name) const;
   Val Intrinsic(const std::string& name, std::vector<Val>& args, const ast::Expr& call);
+  Val IntrinsicImpl(const std::string& name, std::vector<Val>& args, const ast::Expr& call);
+  size_t callFirstInst_ = 0;  // first instruction an intrinsic call created (for _pp marking)
 
   // ---- value helpers ----
   ir::ValueId Materialize(const Val& v, const SourceLoc& loc);
@@ -111,12 +131,39 @@ class Lowerer {
   std::map<std::string, Var> statics_;
   std::vector<std::map<std::string, Var>> scopes_;
   std::vector<const ast::FuncDecl*> callStack_;
+  // Exits in flattened code (break, continue, early return): each is a hidden 0/1 variable ("$brk", "$cont",
+  // "$retf") that the exit sets; the statements after an exit that may have happened run guarded by "no exit
+  // yet" (a flattened if), so the journal merges them like any other variable.
+  struct Mirror {
+    Var* var = nullptr;
+    int irVar = -1;  // ir::Function::vars index
+  };
+  struct LoopCtx {
+    Var* brk = nullptr;
+    Var* cont = nullptr;  // of the current iteration
+    bool structured = false;       // an ir Loop (keepFlowControl), not unrolled
+    std::vector<Mirror> mirrors;   // its variables, stored before a Break
+    size_t condBase = 0;           // conditions_ open at the loop (more: inside a flattened if)
+  };
+  // The names a statement may assign (structured.cpp), for the IR variables around a structured construct.
+  struct WriteSet {
+    std::vector<std::string> names;
+    bool callsUser = false;
+  };
   // inlining state of the innermost function
   struct Frame {
     Val ret;
     bool returned = false;
     Type retType;
+    Var* retVal = nullptr;   // "$ret" (non-void functions)
+    Var* retFlag = nullptr;  // "$retf"
+    std::vector<LoopCtx> loops;
+    std::vector<Comp> guardKey;  // the exit flags' values under which the current statements already run
+    size_t condBase = 0;         // conditions_ open when the function was entered
+    int structBase = 0;          // structDepth_ when the function was entered
   };
+  void BeginFrame(const Type& retType, const SourceLoc& loc);  // pushes a frame and its hidden variables
+  Frame EndFrame(const std::string& name, const SourceLoc& loc);  // pops it; ret/returned from the variables
   std::deque<Frame> frames_;  // a deque: references to a frame stay valid while calls push more frames
   std::vector<ir::ValueId> conditions_;  // active if-conditions (0/1 scalars), innermost last
   std::vector<Journal> journals_;        // open flattened branches, innermost last
@@ -126,6 +173,39 @@ class Lowerer {
     v.name = name;
   }
   int loopDepth_ = 0;
+
+  // ---- flattened control flow (lower.cpp) ----
+  // Runs `thenFn` (and `elseFn`) as a flattened branch on the 0/1 scalar `cond`: both run on the variables in
+  // place and every variable a branch writes is merged with lrp (a float4 written whole stays one 4-wide lrp).
+  void FlatIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
+              const SourceLoc& loc);
+  std::vector<Comp> ExitKey();          // current values of the exit flags that stop the innermost statements
+  Val ExitFlag(const SourceLoc& loc);   // OR of those flags (0/1 scalar)
+  bool Dead();                          // an exit certainly happened (the flags are the constant 1)
+  // fn under "no exit yet"; with `writes` and keepFlowControl, as a structured if
+  void Guarded(const SourceLoc& loc, const std::function<void()>& fn, const WriteSet* writes = nullptr);
+  void StatementList(const std::vector<ast::StmtPtr>& body, size_t from);
+  void Loop(const ast::Stmt& s);
+  Var* HiddenVar(const std::string& name, const Type& t, const SourceLoc& loc);
+  void SetFlag(Var* v, const SourceLoc& loc);
+  Val Trunc(const Val& v, const SourceLoc& loc);  // float -> int: toward zero
+
+  // ---- structured control flow (structured.cpp; keepFlowControl) ----
+  void CollectWrites(const ast::Expr& e, WriteSet& w);
+  void CollectWrites(const ast::Stmt& s, WriteSet& w);
+  std::vector<Mirror> Track(const WriteSet& w);
+  void StoreMirrors(const std::vector<Mirror>& ms, const SourceLoc& loc);
+  void LoadMirrors(const std::vector<Mirror>& ms, const SourceLoc& loc);
+  void Marker(ir::Op op, std::vector<ir::ValueId> args, int param, const SourceLoc& loc);
+  void CloseBlock(size_t openedAt);
+  bool CheckMirrored(const Journal& j, const std::vector<Mirror>& ms, const SourceLoc& loc);
+  void StructuredIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
+                    const WriteSet& writes, const SourceLoc& loc);
+  bool StructuredLoop(const ast::Stmt& s);
+  void StructuredBreak(const ast::Stmt& s);
+  bool WantsStructuredLoop(const ast::Stmt& s);
+  std::unordered_map<const Var*, int> irVarOf_;
+  int structDepth_ = 0;
 };
 
 int RegistersFor(const Type& t, bool rowMajor);

@@ -1,0 +1,450 @@
+// Lowering, part 4: structured control flow for targets that keep it (EntryRequest::keepFlowControl, ir.h
+// "Structure"). A variable a branch or loop body may write is mirrored in an IR variable around the construct:
+// Store before it, Store at the end of each branch / iteration (and before each Break), Load after it (and at
+// the top of a loop body). Which variables: the names the construct's statements assign (CollectWrites, a
+// syntactic over-approximation); a write the scan missed is reported, never miscompiled.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <optional>
+
+#include "compiler/sema/lowerer.h"
+
+namespace hlslc::sema {
+
+using ast::ExprKind;
+using ast::StmtKind;
+
+namespace {
+
+const ast::Expr* RootOf(const ast::Expr* e) {
+  while (e && (e->kind == ExprKind::Member || e->kind == ExprKind::Index) && !e->args.empty()) e = e->args[0].get();
+  return e;
+}
+
+}  // namespace
+
+void Lowerer::CollectWrites(const ast::Expr& e, WriteSet& w) {
+  switch (e.kind) {
+    case ExprKind::Assign:
+    case ExprKind::PreIncDec:
+    case ExprKind::PostIncDec:
+      if (const ast::Expr* r = RootOf(e.args.empty() ? nullptr : e.args[0].get()); r && r->kind == ExprKind::Ident)
+        w.names.push_back(r->op);
+      break;
+    case ExprKind::Call:
+      if (funcsByName_.count(e.op)) {
+        w.callsUser = true;  // a callee may write statics and its out arguments
+        for (const auto& a : e.args)
+          if (const ast::Expr* r = RootOf(a.get()); r && r->kind == ExprKind::Ident) w.names.push_back(r->op);
+      }
+      break;
+    default: break;
+  }
+  for (const auto& a : e.args)
+    if (a) CollectWrites(*a, w);
+}
+
+void Lowerer::CollectWrites(const ast::Stmt& s, WriteSet& w) {
+  switch (s.kind) {
+    case StmtKind::Return:
+      w.names.push_back("$retf");
+      w.names.push_back("$ret");
+      break;
+    case StmtKind::Break: w.names.push_back("$brk"); break;
+    case StmtKind::Continue: w.names.push_back("$cont"); break;
+    default: break;
+  }
+  for (const ast::VarDecl& d : s.decls)
+    if (d.init) CollectWrites(*d.init, w);
+  if (s.expr) CollectWrites(*s.expr, w);
+  if (s.step) CollectWrites(*s.step, w);
+  if (s.init) CollectWrites(*s.init, w);
+  for (const auto& b : s.body)
+    if (b) CollectWrites(*b, w);
+}
+
+std::vector<Lowerer::Mirror> Lowerer::Track(const WriteSet& w) {
+  std::vector<Mirror> out;
+  auto add = [&](Var* v) {
+    if (!v || v->type.Components() <= 0 || v->object >= 0 || v->type.cls == Class::Object) return;
+    for (const Mirror& m : out)
+      if (m.var == v) return;
+    Mirror m;
+    m.var = v;
+    auto it = irVarOf_.find(v);
+    if (it != irVarOf_.end()) {
+      m.irVar = it->second;
+    } else {
+      int n = v->type.Components();
+      ir::VarInfo info;
+      info.name = v->name.empty() ? "$t" : v->name;
+      info.width = uint8_t(std::min(n, 4));
+      info.elements = (n + 3) / 4;
+      info.partial = v->type.base == Base::Half;
+      func_.vars.push_back(info);
+      m.irVar = int(func_.vars.size() - 1);
+      irVarOf_[v] = m.irVar;
+    }
+    out.push_back(m);
+  };
+  for (const std::string& n : w.names) add(Lookup(n));
+  if (w.callsUser)
+    for (auto& [name, v] : statics_)
+      if (!v.isConst) add(&v);
+  return out;
+}
+
+void Lowerer::StoreMirrors(const std::vector<Mirror>& ms, const SourceLoc& loc) {
+  for (const Mirror& m : ms) {
+    const ir::VarInfo& info = func_.vars[size_t(m.irVar)];
+    const std::vector<Comp>& comps = m.var->comps;
+    for (int e = 0; e < info.elements; ++e) {
+      std::vector<Comp> chunk;
+      for (int k = 0; k < info.width; ++k) {
+        size_t q = std::min(comps.size() - 1, size_t(e * 4 + k));
+        chunk.push_back(comps[q]);
+      }
+      ir::Inst st;
+      st.op = ir::Op::Store;
+      st.width = info.width;
+      st.args = {MaterializeComps(chunk, loc)};
+      st.param = m.irVar;
+      st.param2 = e;
+      st.loc = loc;
+      func_.insts.push_back(st);
+    }
+  }
+}
+
+void Lowerer::LoadMirrors(const std::vector<Mirror>& ms, const SourceLoc& loc) {
+  for (const Mirror& m : ms) {
+    const ir::VarInfo& info = func_.vars[size_t(m.irVar)];
+    std::vector<Comp>& comps = m.var->comps;
+    for (int e = 0; e < info.elements; ++e) {
+      ir::Inst ld;
+      ld.op = ir::Op::Load;
+      ld.width = info.width;
+      ld.param = m.irVar;
+      ld.param2 = e;
+      ld.partial = info.partial;
+      ld.loc = loc;
+      func_.insts.push_back(ld);
+      ir::ValueId id = ir::ValueId(func_.insts.size() - 1);
+      for (int k = 0; k < info.width && size_t(e * 4 + k) < comps.size(); ++k)
+        comps[size_t(e * 4 + k)] = {id, uint8_t(info.width == 1 ? 0 : k)};
+    }
+  }
+}
+
+void Lowerer::Marker(ir::Op op, std::vector<ir::ValueId> args, int param, const SourceLoc& loc) {
+  ir::Inst in;
+  in.op = op;
+  in.width = 1;
+  in.args = std::move(args);
+  in.param = param;
+  in.loc = loc;
+  func_.insts.push_back(std::move(in));
+}
+
+void Lowerer::CloseBlock(size_t openedAt) {
+  // Values defined inside the block are out of scope after it: forget cached uniform registers made there.
+  for (auto it = uniformRegs_.begin(); it != uniformRegs_.end();)
+    it = it->second >= openedAt ? uniformRegs_.erase(it) : std::next(it);
+}
+
+bool Lowerer::CheckMirrored(const Journal& j, const std::vector<Mirror>& ms, const SourceLoc& loc) {
+  for (const auto& [var, old] : j.saved) {
+    bool ok = false;
+    for (const Mirror& m : ms) ok = ok || m.var == var;
+    if (!ok && var->type.Components() > 0 && var->object < 0) {
+      NotSupported(loc, fmt::format("a write to '{}' inside flow control that hlslc cannot follow", var->name));
+      return false;
+    }
+  }
+  return true;
+}
+
+void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
+                           const WriteSet& writes, const SourceLoc& loc) {
+  std::vector<Mirror> ms = Track(writes);
+  StoreMirrors(ms, loc);
+  std::vector<std::vector<Comp>> before;
+  for (const Mirror& m : ms) before.push_back(m.var->comps);
+  ir::ValueId c = Materialize(cond, loc);
+  journals_.emplace_back();
+  size_t opened = func_.insts.size();
+  Marker(ir::Op::If, {c}, int(ir::FlowHint::Branch), loc);
+  ++structDepth_;
+  scopes_.emplace_back();
+  thenFn();
+  scopes_.pop_back();
+  StoreMirrors(ms, loc);
+  for (size_t k = 0; k < ms.size(); ++k) ms[k].var->comps = before[k];
+  CloseBlock(opened);
+  if (elseFn) {
+    opened = func_.insts.size();
+    Marker(ir::Op::Else, {}, 0, loc);
+    scopes_.emplace_back();
+    (*elseFn)();
+    scopes_.pop_back();
+    StoreMirrors(ms, loc);
+    for (size_t k = 0; k < ms.size(); ++k) ms[k].var->comps = before[k];
+    CloseBlock(opened);
+  }
+  Marker(ir::Op::EndIf, {}, 0, loc);
+  --structDepth_;
+  Journal j = std::move(journals_.back());
+  journals_.pop_back();
+  // restore what the branches wrote (the journal's values are the ones before the if), then reload the mirrors
+  for (auto& [var, old] : j.saved) {
+    var->comps = old.first;
+    var->object = old.second;
+  }
+  CheckMirrored(j, ms, loc);
+  LoadMirrors(ms, loc);
+  // the outer journals must see that these variables changed
+  for (const Mirror& m : ms)
+    for (size_t q = size_t(std::max(m.var->born, 0)); q < journals_.size(); ++q) {
+      Journal& jr = journals_[q];
+      if (jr.seen.emplace(m.var, jr.saved.size()).second) {
+        auto it = std::find_if(j.saved.begin(), j.saved.end(), [&](const auto& p) { return p.first == m.var; });
+        if (it != j.saved.end()) jr.saved.push_back({m.var, it->second});
+      }
+    }
+}
+
+namespace {
+
+// for (int i = A; i < N; i++) with A constant, N constant or an int uniform, and a step of i++ / ++i / i += k
+struct CounterLoop {
+  std::string var;
+  int start = 0, step = 1;
+  int trip = -1;                 // constant trip count
+  const ast::Expr* bound = nullptr;  // i < bound
+  bool inclusive = false;
+};
+
+std::optional<float> Literal(const ast::Expr& e) {
+  if (e.kind == ExprKind::IntLit) return float(e.ival);
+  if (e.kind == ExprKind::Unary && e.op == "-" && !e.args.empty() && e.args[0]->kind == ExprKind::IntLit)
+    return -float(e.args[0]->ival);
+  return std::nullopt;
+}
+
+std::optional<CounterLoop> MatchCounter(const ast::Stmt& s) {
+  if (s.kind != StmtKind::For || !s.init || !s.expr || !s.step) return std::nullopt;
+  CounterLoop c;
+  const ast::Stmt& init = *s.init;
+  if (init.kind == StmtKind::Decl && init.decls.size() == 1 && init.decls[0].init &&
+      (init.decls[0].typeName == "int" || init.decls[0].typeName == "uint")) {
+    auto a = Literal(*init.decls[0].init);
+    if (!a) return std::nullopt;
+    c.var = init.decls[0].name;
+    c.start = int(*a);
+  } else {
+    return std::nullopt;
+  }
+  const ast::Expr& cond = *s.expr;
+  if (cond.kind != ExprKind::Binary || (cond.op != "<" && cond.op != "<=") || cond.args[0]->kind != ExprKind::Ident ||
+      cond.args[0]->op != c.var)
+    return std::nullopt;
+  c.inclusive = cond.op == "<=";
+  c.bound = cond.args[1].get();
+  const ast::Expr& st = *s.step;
+  if ((st.kind == ExprKind::PostIncDec || st.kind == ExprKind::PreIncDec) && st.op == "++" &&
+      st.args[0]->kind == ExprKind::Ident && st.args[0]->op == c.var) {
+    c.step = 1;
+  } else if (st.kind == ExprKind::Assign && st.op == "+=" && st.args[0]->kind == ExprKind::Ident &&
+             st.args[0]->op == c.var && Literal(*st.args[1]) && *Literal(*st.args[1]) > 0) {
+    c.step = int(*Literal(*st.args[1]));
+  } else {
+    return std::nullopt;
+  }
+  if (auto n = Literal(*c.bound)) {
+    int end = int(*n) + (c.inclusive ? 1 : 0);
+    c.trip = end > c.start ? (end - c.start + c.step - 1) / c.step : 0;
+  }
+  return c;
+}
+
+}  // namespace
+
+bool Lowerer::StructuredLoop(const ast::Stmt& s) {
+  std::optional<CounterLoop> counter = MatchCounter(s);
+  WriteSet body;
+  if (!s.body.empty() && s.body[0]) CollectWrites(*s.body[0], body);
+  if (counter)
+    for (const std::string& n : body.names)
+      if (n == counter->var) counter.reset();  // the body moves the counter: not a counted loop
+  // the trip count: constant, an int uniform (i#), or only a bound (the condition is tested in the body)
+  ir::LoopInfo info;
+  info.loc = s.loc;
+  info.hint = s.attr == "loop" ? ir::FlowHint::Loop : ir::FlowHint::None;
+  int uniformTrip = -1;
+  if (counter && !counter->inclusive && counter->trip < 0 && counter->start == 0 && counter->step == 1 &&
+      counter->bound->kind == ExprKind::Ident && !Lookup(counter->bound->op)) {
+    Val b;
+    if (GlobalVal(counter->bound->op, counter->bound->loc, b) && !b.IsError() && b.comps.size() == 1 &&
+        (b.type.base == Base::Int || b.type.base == Base::Uint) &&
+        func_.insts[b.comps[0].id].op == ir::Op::Uniform) {
+      uniformTrip = func_.insts[b.comps[0].id].param;
+      info.tripUniform = uniformTrip;
+      info.tripUniformReg = func_.insts[b.comps[0].id].param2;
+    }
+  }
+  bool counted = counter && (counter->trip >= 0 || uniformTrip >= 0);
+  if (counted && counter->trip > 255) counted = false;
+  if (counted) {
+    if (counter->trip >= 0) info.trip = counter->trip;
+    info.start = counter->start;
+    info.step = counter->step;
+    info.usesIndex = true;
+  } else {
+    info.trip = 255;  // rep's largest count; the condition breaks out earlier
+    info.boundOnly = s.expr != nullptr;
+  }
+  scopes_.emplace_back();
+  if (s.init && !counted) Statement(*s.init);
+  WriteSet all = body;
+  if (s.expr && !counted) CollectWrites(*s.expr, all);
+  if (s.step && !counted) CollectWrites(*s.step, all);
+  all.names.push_back("$retf");
+  std::vector<Mirror> ms = Track(all);
+  StoreMirrors(ms, s.loc);
+  func_.loops.push_back(info);
+  int loopId = int(func_.loops.size() - 1);
+  journals_.emplace_back();
+  size_t opened = func_.insts.size();
+  Marker(ir::Op::Loop, {}, loopId, s.loc);
+  ++structDepth_;
+  LoadMirrors(ms, s.loc);
+  Frame& fr = frames_.back();
+  LoopCtx ctx;
+  ctx.brk = HiddenVar("$brk", Type::Scalar(Base::Bool), s.loc);
+  ctx.structured = true;
+  ctx.mirrors = ms;
+  ctx.condBase = conditions_.size();
+  fr.loops.push_back(ctx);
+  if (counted) {
+    Var var;
+    var.type = Type::Scalar(Base::Int);
+    ir::Inst li;
+    li.op = ir::Op::LoopIndex;
+    li.width = 1;
+    li.param = loopId;
+    li.kind = ir::ValueKind::Int;
+    li.loc = s.loc;
+    func_.insts.push_back(li);
+    var.comps = {{ir::ValueId(func_.insts.size() - 1), 0}};
+    var.isConst = true;  // the body does not write it (checked above)
+    Declared(var, counter->var, int(scopes_.size()) - 1);
+    scopes_.back()[counter->var] = var;
+  } else if (s.expr && s.kind != StmtKind::Do) {
+    Val c = Expr(*s.expr);
+    if (!c.IsError() && !c.comps.empty()) {
+      c.comps.resize(1);
+      Val stop = Map2(ir::Op::Sge, ConstVal(0, s.expr->loc), Map(ir::Op::Abs, c, s.expr->loc), s.expr->loc);
+      Marker(ir::Op::BreakIf, {Materialize(stop, s.expr->loc)}, 0, s.expr->loc);
+    }
+  }
+  scopes_.emplace_back();
+  frames_.back().loops.back().cont = HiddenVar("$cont", Type::Scalar(Base::Bool), s.loc);
+  if (!s.body.empty() && s.body[0]) Statement(*s.body[0]);
+  frames_.back().loops.back().cont = nullptr;
+  scopes_.pop_back();
+  // end of the iteration: a break or return that happened in flattened code leaves here
+  Frame& f2 = frames_.back();
+  Var* brk = f2.loops.back().brk;
+  std::vector<Comp> exits = {brk->comps[0]};
+  if (f2.retFlag) exits.push_back(f2.retFlag->comps[0]);
+  bool certain = false;
+  std::vector<Comp> dynamic;
+  for (const Comp& e : exits) {
+    const ir::Inst& in = func_.insts[e.id];
+    if (in.op == ir::Op::Const) certain = certain || in.f[e.c] != 0;
+    else dynamic.push_back(e);
+  }
+  if (!certain) {
+    if (s.step && !counted) Expr(*s.step);
+    if (s.kind == StmtKind::Do && s.expr) {
+      Val c = Expr(*s.expr);
+      if (!c.IsError() && !c.comps.empty()) {
+        c.comps.resize(1);
+        Val stop = Map2(ir::Op::Sge, ConstVal(0, s.expr->loc), Map(ir::Op::Abs, c, s.expr->loc), s.expr->loc);
+        dynamic.push_back(stop.comps[0]);
+      }
+    }
+  }
+  StoreMirrors(ms, s.loc);
+  if (certain) {
+    Marker(ir::Op::Break, {}, 0, s.loc);
+  } else if (!dynamic.empty()) {
+    Val any;
+    any.type = Type::Scalar(Base::Bool);
+    any.comps = {dynamic[0]};
+    for (size_t k = 1; k < dynamic.size(); ++k) {
+      Val v;
+      v.type = any.type;
+      v.comps = {dynamic[k]};
+      any = Map(ir::Op::Sat, Map2(ir::Op::Add, any, v, s.loc), s.loc);
+    }
+    Marker(ir::Op::BreakIf, {Materialize(any, s.loc)}, 0, s.loc);
+  }
+  Marker(ir::Op::EndLoop, {}, 0, s.loc);
+  --structDepth_;
+  CloseBlock(opened);
+  frames_.back().loops.pop_back();
+  Journal j = std::move(journals_.back());
+  journals_.pop_back();
+  for (auto& [var, old] : j.saved) {
+    var->comps = old.first;
+    var->object = old.second;
+  }
+  CheckMirrored(j, ms, s.loc);
+  scopes_.pop_back();
+  LoadMirrors(ms, s.loc);
+  return true;
+}
+
+bool Lowerer::WantsStructuredLoop(const ast::Stmt& s) {
+  if (s.attr == "unroll") return false;
+  if (s.attr == "loop") return true;
+  if (!s.expr) return false;  // for (;;) with breaks: unrolled (and X3511 when it cannot be)
+  WriteSet w;
+  CollectWrites(*s.expr, w);
+  if (!w.names.empty() || w.callsUser) return false;
+  // fxc unrolls a loop whose condition is known at compile time: try it on the initial values (the probe's
+  // writes are undone; its instructions are dead code)
+  int errors = diags_.ErrorCount();
+  journals_.emplace_back();
+  scopes_.emplace_back();
+  if (s.init) Statement(*s.init);
+  Val c = Expr(*s.expr);
+  scopes_.pop_back();
+  Journal j = std::move(journals_.back());
+  journals_.pop_back();
+  for (auto& [var, old] : j.saved) {
+    var->comps = old.first;
+    var->object = old.second;
+  }
+  if (diags_.ErrorCount() != errors || c.IsError()) return false;
+  return !ConstScalar(c).has_value() || c.comps.size() != 1;
+}
+
+void Lowerer::StructuredBreak(const ast::Stmt& s) {
+  // break / continue directly in a structured loop body (no flattened condition in between)
+  Frame& fr = frames_.back();
+  LoopCtx& l = fr.loops.back();
+  if (s.kind == StmtKind::Break) {
+    StoreMirrors(l.mirrors, s.loc);
+    Marker(ir::Op::Break, {}, 0, s.loc);
+    // the rest of this block is unreachable: the flag makes it dead; the loop's end sees a constant and the
+    // enclosing if restores the flag's value from before the branch
+    SetFlag(l.brk, s.loc);
+  } else {
+    SetFlag(l.cont, s.loc);
+  }
+}
+
+}  // namespace hlslc::sema

@@ -1,0 +1,372 @@
+// The front end's structured IR (EntryRequest::keepFlowControl, ir.h "Structure"): shaders lowered with real
+// If/Loop, checked by the verifier, run through the pass pipeline, and executed by a small reference interpreter
+// of the IR written here (independent of codegen and the VM). Expected values worked out by hand.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "compiler/opt/pass.h"
+#include "helpers.h"
+#include "compiler/parse/parser.h"
+#include "compiler/pp/preprocessor.h"
+#include "compiler/sema/sema.h"
+
+using namespace hlslc;
+
+namespace {
+
+using V4 = std::array<float, 4>;
+
+struct Lowered {
+  std::optional<ir::Function> f;
+  std::string diags;
+};
+
+Lowered Lower(const std::string& src, bool keep = true, const char* profile = "ps_3_0") {
+  SourceManager sm;
+  DiagEngine diags(sm);
+  Preprocessor pp(sm, diags, {});
+  auto tokens = pp.Run("t.hlsl", src);
+  ast::TranslationUnit unit = Parse(tokens, diags);
+  const profiles::Profile& p = *profiles::FindProfile(profile);
+  sema::EntryRequest req;
+  req.name = "main";
+  req.stage = p.stage;
+  req.profile = p.name;
+  req.shaderMajor = p.major;
+  req.keepFlowControl = keep;
+  Lowered out;
+  if (!diags.HasErrors()) out.f = sema::LowerEntry(unit, req, diags);
+  out.diags = diags.FormatAll(DiagFormat::Fxc, false);
+  return out;
+}
+
+// Runs the function: inputs by index, uniforms by name (register r of uniform u at uniforms[name][r]).
+struct Interp {
+  const ir::Function& f;
+  std::vector<V4> inputs;
+  std::map<std::string, std::vector<V4>> uniforms;
+  std::vector<V4> outputs = std::vector<V4>(8, V4{});
+  int steps = 0;
+
+  V4 Uni(int u, int reg) {
+    auto it = uniforms.find(f.uniforms[size_t(u)].name);
+    if (it == uniforms.end() || reg < 0 || size_t(reg) >= it->second.size()) return {};
+    return it->second[size_t(reg)];
+  }
+  void Run() {
+    ir::BlockMap bm = ir::MapBlocks(f);
+    std::vector<V4> val(f.insts.size());
+    std::vector<std::vector<V4>> mem(f.vars.size());
+    for (size_t v = 0; v < f.vars.size(); ++v) mem[v].assign(size_t(f.vars[v].elements), V4{});
+    std::vector<int> iter(f.loops.size(), 0);
+    auto at = [&](ir::ValueId a, int k) { return f.insts[a].width == 1 ? val[a][0] : val[a][size_t(k)]; };
+    size_t pc = 0;
+    while (pc < f.insts.size() && ++steps < 100000) {
+      const ir::Inst& in = f.insts[pc];
+      V4 r{};
+      auto comp = [&](auto fn) {
+        for (int k = 0; k < in.width; ++k) r[size_t(k)] = fn(k);
+      };
+      switch (in.op) {
+        case ir::Op::Input: r = inputs[size_t(in.param)]; break;
+        case ir::Op::Uniform: r = Uni(in.param, in.param2); break;
+        case ir::Op::UniformIndexed: r = Uni(in.param, in.param2 + int(val[in.args[0]][0])); break;
+        case ir::Op::Const: r = in.f; break;
+        case ir::Op::Swizzle: comp([&](int k) { return val[in.args[0]][in.swz[size_t(k)]]; }); break;
+        case ir::Op::Compose: {
+          int o = 0;
+          for (ir::ValueId a : in.args)
+            for (int k = 0; k < f.insts[a].width; ++k) r[size_t(o++)] = val[a][size_t(k)];
+          break;
+        }
+        case ir::Op::Neg: comp([&](int k) { return -at(in.args[0], k); }); break;
+        case ir::Op::Abs: comp([&](int k) { return std::fabs(at(in.args[0], k)); }); break;
+        case ir::Op::Sat: comp([&](int k) { return std::fmin(1.f, std::fmax(0.f, at(in.args[0], k))); }); break;
+        case ir::Op::Rcp: r[0] = 1 / at(in.args[0], 0); break;
+        case ir::Op::Frc: comp([&](int k) { float x = at(in.args[0], k); return x - std::floor(x); }); break;
+        case ir::Op::Add: comp([&](int k) { return at(in.args[0], k) + at(in.args[1], k); }); break;
+        case ir::Op::Mul: comp([&](int k) { return at(in.args[0], k) * at(in.args[1], k); }); break;
+        case ir::Op::Min: comp([&](int k) { return std::fmin(at(in.args[0], k), at(in.args[1], k)); }); break;
+        case ir::Op::Max: comp([&](int k) { return std::fmax(at(in.args[0], k), at(in.args[1], k)); }); break;
+        case ir::Op::Slt: comp([&](int k) { return at(in.args[0], k) < at(in.args[1], k) ? 1.f : 0.f; }); break;
+        case ir::Op::Sge: comp([&](int k) { return at(in.args[0], k) >= at(in.args[1], k) ? 1.f : 0.f; }); break;
+        case ir::Op::Mad: comp([&](int k) { return at(in.args[0], k) * at(in.args[1], k) + at(in.args[2], k); }); break;
+        case ir::Op::Lrp:
+          comp([&](int k) { return at(in.args[0], k) * (at(in.args[1], k) - at(in.args[2], k)) + at(in.args[2], k); });
+          break;
+        case ir::Op::Cmp: comp([&](int k) { return at(in.args[0], k) >= 0 ? at(in.args[1], k) : at(in.args[2], k); }); break;
+        case ir::Op::Dot: {
+          float s = 0;
+          for (int k = 0; k < f.insts[in.args[0]].width; ++k) s += at(in.args[0], k) * at(in.args[1], k);
+          r[0] = s;
+          break;
+        }
+        case ir::Op::Load: {
+          int e = in.param2 + (in.args.empty() ? 0 : int(val[in.args[0]][0]));
+          r = mem[size_t(in.param)][size_t(std::clamp(e, 0, f.vars[size_t(in.param)].elements - 1))];
+          break;
+        }
+        case ir::Op::Store: {
+          int e = in.param2 + (in.args.size() < 2 ? 0 : int(val[in.args[1]][0]));
+          mem[size_t(in.param)][size_t(std::clamp(e, 0, f.vars[size_t(in.param)].elements - 1))] = val[in.args[0]];
+          break;
+        }
+        case ir::Op::LoopIndex: {
+          const ir::LoopInfo& l = f.loops[size_t(in.param)];
+          r[0] = float(l.start + iter[size_t(in.param)] * l.step);
+          break;
+        }
+        case ir::Op::Output: outputs[size_t(in.param)] = val[in.args[0]]; break;
+        case ir::Op::If:
+          if (val[in.args[0]][0] == 0) {
+            int e = bm.elseOf[pc];
+            pc = size_t(e >= 0 ? e : bm.match[pc]) + 1;
+            continue;
+          }
+          break;
+        case ir::Op::Else: pc = size_t(bm.match[pc]) + 1; continue;  // end of the then-block
+        case ir::Op::Loop: {
+          const ir::LoopInfo& l = f.loops[size_t(in.param)];
+          int trip = l.tripUniform >= 0 ? int(Uni(l.tripUniform, l.tripUniformReg)[0]) : l.trip;
+          iter[size_t(in.param)] = 0;
+          if (trip <= 0) {
+            pc = size_t(bm.match[pc]) + 1;
+            continue;
+          }
+          break;
+        }
+        case ir::Op::EndLoop: {
+          int lp = bm.match[pc];
+          const ir::LoopInfo& l = f.loops[size_t(f.insts[size_t(lp)].param)];
+          int trip = l.tripUniform >= 0 ? int(Uni(l.tripUniform, l.tripUniformReg)[0]) : l.trip;
+          if (++iter[size_t(f.insts[size_t(lp)].param)] < trip) {
+            pc = size_t(lp) + 1;
+            continue;
+          }
+          break;
+        }
+        case ir::Op::Break:
+        case ir::Op::BreakIf: {
+          if (in.op == ir::Op::BreakIf && val[in.args[0]][0] == 0) break;
+          int p = bm.parent[pc];
+          while (p >= 0 && f.insts[size_t(p)].op != ir::Op::Loop) p = bm.parent[size_t(p)];
+          pc = size_t(bm.match[size_t(p)]) + 1;
+          continue;
+        }
+        default: break;
+      }
+      val[pc] = r;
+      ++pc;
+    }
+  }
+};
+
+std::string Check(const ir::Function& f) {
+  std::string e;
+  return ir::Verify(f, e) ? std::string("ok") : e;
+}
+
+int Count(const ir::Function& f, ir::Op op) {
+  int n = 0;
+  for (const ir::Inst& in : f.insts) n += in.op == op && !in.dead;
+  return n;
+}
+
+// lowers, verifies, runs the pipeline with flow control kept, verifies again
+ir::Function Prepare(const std::string& src) {
+  Lowered l = Lower(src);
+  INFO(l.diags);
+  REQUIRE(l.f);
+  REQUIRE(Check(*l.f) == "ok");
+  const profiles::Profile& p = *profiles::FindProfile("ps_3_0");
+  opt::PassContext ctx{p, p.Version()};
+  ctx.target.keepFlowControl = true;
+  std::string error;
+  INFO(ir::Print(*l.f));
+  REQUIRE(opt::RunPipeline(*l.f, ctx, 3, nullptr, error));
+  REQUIRE(Check(*l.f) == "ok");
+  return std::move(*l.f);
+}
+
+}  // namespace
+
+TEST_CASE("structured: a float4 if/else stays one branch with 4-wide values") {
+  const char* src = R"(
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float4 r;
+  if (uv.x > 0.5) r = float4(1, 2, 3, 4); else r = float4(5, 6, 7, 8);
+  return r;
+})";
+  ir::Function f = Prepare(src);
+  CHECK(Count(f, ir::Op::If) == 1);
+  CHECK(Count(f, ir::Op::Else) == 1);
+  CHECK(Count(f, ir::Op::Lrp) == 0);
+  for (const ir::Inst& in : f.insts)
+    if (in.op == ir::Op::Store) CHECK(in.width == 4);
+  for (float u : {0.25f, 0.75f}) {
+    Interp it{f, {{u, 0, 0, 0}}, {}};
+    it.Run();
+    V4 want = u > 0.5f ? V4{1, 2, 3, 4} : V4{5, 6, 7, 8};
+    CHECK(it.outputs[0] == want);
+  }
+}
+
+TEST_CASE("structured: a loop over an int uniform is a counted loop with its index") {
+  const char* src = R"(
+int n;
+float4 k[8];
+float4 main() : COLOR {
+  float4 s = 0;
+  for (int i = 0; i < n; i++) s += k[i];
+  return s;
+})";
+  ir::Function f = Prepare(src);
+  REQUIRE(f.loops.size() == 1);
+  CHECK(f.loops[0].tripUniform >= 0);
+  CHECK(f.loops[0].usesIndex);
+  CHECK(Count(f, ir::Op::LoopIndex) == 1);
+  CHECK(Count(f, ir::Op::UniformIndexed) == 1);
+  Interp it{f, {}, {}};
+  it.uniforms["n"] = {{3, 0, 0, 0}};
+  it.uniforms["k"] = {{1, 0, 0, 0}, {10, 0, 0, 0}, {100, 0, 0, 0}, {1000, 0, 0, 0}};
+  it.Run();
+  CHECK(it.outputs[0][0] == 111);
+  it.uniforms["n"] = {{0, 0, 0, 0}};
+  it.Run();
+  CHECK(it.outputs[0][0] == 0);
+}
+
+TEST_CASE("structured: break and continue in a loop with a run-time condition") {
+  const char* src = R"(
+float4 c;
+float4 main() : COLOR {
+  float4 r = 0;
+  float x = 0;
+  while (x < c.x) {
+    x += 1;
+    if (x == c.y) continue;
+    if (x > c.z) break;
+    r.x += x;
+  }
+  r.y = x;
+  return r;
+})";
+  ir::Function f = Prepare(src);
+  CHECK(Count(f, ir::Op::Loop) == 1);
+  CHECK(Count(f, ir::Op::If) >= 2);
+  // c = (10, 2, 4): x = 1 (+1), 2 (skipped), 3 (+3), 4 (+4), 5 > 4 breaks -> r.x = 8, x = 5
+  Interp it{f, {}, {}};
+  it.uniforms["c"] = {{10, 2, 4, 0}};
+  it.Run();
+  CHECK(it.outputs[0][0] == 8);
+  CHECK(it.outputs[0][1] == 5);
+  // c = (3, 0, 100): 1 + 2 + 3, x = 3
+  it.uniforms["c"] = {{3, 0, 100, 0}};
+  it.Run();
+  CHECK(it.outputs[0][0] == 6);
+  CHECK(it.outputs[0][1] == 3);
+}
+
+TEST_CASE("structured: an early return inside a branch") {
+  const char* src = R"(
+float4 f(float u) {
+  if (u < 0.5) return float4(1, 0, 0, 1);
+  float4 r = float4(2, 0, 0, 1);
+  r.y = u;
+  return r;
+}
+float4 main(float2 uv : TEXCOORD0) : COLOR { return f(uv.x); })";
+  ir::Function f = Prepare(src);
+  CHECK(Count(f, ir::Op::If) >= 1);
+  Interp a{f, {{0.25f, 0, 0, 0}}, {}};
+  a.Run();
+  CHECK(a.outputs[0] == V4{1, 0, 0, 1});
+  Interp b{f, {{0.75f, 0, 0, 0}}, {}};
+  b.Run();
+  CHECK(b.outputs[0] == V4{2, 0.75f, 0, 1});
+}
+
+TEST_CASE("structured: constant loops are still unrolled, [loop] keeps them") {
+  const char* unrolled = R"(
+float4 main() : COLOR { float4 s = 0; for (int i = 0; i < 4; i++) s.x += i; return s; })";
+  ir::Function f = Prepare(unrolled);
+  CHECK(ir::IsStraightLine(f));
+  const char* kept = R"(
+float4 main() : COLOR { float4 s = 0; [loop] for (int i = 0; i < 4; i++) s.x += i; return s; })";
+  ir::Function g = Prepare(kept);
+  REQUIRE(g.loops.size() == 1);
+  CHECK(g.loops[0].trip == 4);
+  CHECK(g.loops[0].tripUniform < 0);
+  Interp it{g, {}, {}};
+  it.Run();
+  CHECK(it.outputs[0][0] == 6);
+}
+
+TEST_CASE("structured: [flatten] and straight-line targets flatten; the flag off gives no markers") {
+  const char* src = R"(
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float4 r = 0;
+  [flatten] if (uv.x > 0.5) r = 1;
+  return r;
+})";
+  ir::Function f = Prepare(src);
+  CHECK(ir::IsStraightLine(f));
+  const char* loop = R"(
+float4 c;
+float4 main() : COLOR { float4 r = 0; for (int i = 0; i < 3; i++) { if (c.x > i) r += 1; } return r; })";
+  Lowered l = Lower(loop, false, "ps_2_0");
+  REQUIRE(l.f);
+  CHECK(ir::IsStraightLine(*l.f));
+}
+
+TEST_CASE("flattened: a float4 if/else is one 4-wide lrp, also at ps_3_0") {
+  const char* src = R"(
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float4 r;
+  if (uv.x > 0.5) r = float4(uv, 1, 2); else r = float4(3, 5, uv.x, 4);
+  return r;
+})";
+  for (const char* prof : {"ps_2_0", "ps_3_0"}) {
+    auto c = test::CompileText(src, prof, "main");
+    INFO(c.diags);
+    REQUIRE(c.result.ok);
+    const std::string& l = c.result.shaders[0].listing;
+    INFO(l);
+    size_t n = 0;
+    for (size_t p = l.find("lrp"); p != std::string::npos; p = l.find("lrp", p + 1)) ++n;
+    CHECK(n == 1);
+  }
+}
+
+TEST_CASE("half keeps _pp through dot, pow, step, lerp and the intrinsics' expansions") {
+  const char* src = R"(
+half4 main(half4 a : TEXCOORD0, half4 b : TEXCOORD1) : COLOR {
+  half d = dot(a.xyz, b.xyz);
+  half p = pow(a.w, b.w);
+  half4 s = step(a, b);
+  half4 l = lerp(a, b, 0.25);
+  return s * d + p + l;
+})";
+  auto c = test::CompileText(src, "ps_2_0", "main");
+  INFO(c.diags);
+  REQUIRE(c.result.ok);
+  const std::string& l = c.result.shaders[0].listing;
+  INFO(l);
+  CHECK(l.find("dp3_pp") != std::string::npos);
+  // every instruction that computes something is partial precision
+  std::istringstream in(l);
+  std::string line;
+  int computed = 0;
+  while (std::getline(in, line)) {
+    size_t p = line.find_first_not_of(' ');
+    if (p == std::string::npos || line[p] == '/' || line.compare(p, 3, "ps_") == 0 || line.compare(p, 3, "def") == 0 ||
+        line.compare(p, 3, "dcl") == 0 || line.find("oC0") != std::string::npos)
+      continue;
+    ++computed;
+    CHECK(line.find("_pp") != std::string::npos);
+  }
+  CHECK(computed >= 4);
+}

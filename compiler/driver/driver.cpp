@@ -28,6 +28,7 @@ bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, cons
   req.uniformArgs = uniformArgs;
   opt::Target target = opt::TargetFor(profile);
   req.keepFlowControl = target.keepFlowControl;
+  req.dynamicFlow = target.dynamicFlow;
   auto fn = sema::LowerEntry(unit, req, diags);
   if (!fn) return false;
   opt::PassContext ctx{profile, profile.Version(), target};

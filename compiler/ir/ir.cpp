@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -321,10 +322,15 @@ std::optional<std::array<float, 4>> Evaluate(const Function& f, const Inst& inst
 
 std::string Print(const Function& f) {
   std::string out;
+  int depth = 0;  // blocks open: their instructions are indented
   for (size_t i = 0; i < f.insts.size(); ++i) {
     const Inst& in = f.insts[i];
     if (in.dead) continue;
-    std::string line = HasValue(in.op) ? fmt::format("%{}:{} = {}", i, int(in.width), OpName(in.op)) : OpName(in.op);
+    bool closes = in.op == Op::Else || in.op == Op::EndIf || in.op == Op::EndLoop;
+    std::string line(size_t(2 * std::max(0, closes ? depth - 1 : depth)), ' ');
+    if (in.op == Op::If || in.op == Op::Loop) ++depth;
+    if ((in.op == Op::EndIf || in.op == Op::EndLoop) && depth > 0) --depth;
+    line += HasValue(in.op) ? fmt::format("%{}:{} = {}", i, int(in.width), OpName(in.op)) : std::string(OpName(in.op));
     switch (in.op) {
       case Op::Const:
         for (int k = 0; k < in.width; ++k) line += (k ? ", " : " ") + isa::FormatFloat(in.f[size_t(k)]);
@@ -333,9 +339,22 @@ std::string Print(const Function& f) {
       case Op::Uniform: line += fmt::format(" {}[{}]", f.uniforms[size_t(in.param)].name, in.param2); break;
       case Op::Output: line += fmt::format(" {}{}", f.outputs[size_t(in.param)].semantic, f.outputs[size_t(in.param)].index); break;
       case Op::Tex: line += fmt::format(" {}", f.uniforms[size_t(in.param)].name); break;
-      case Op::UniformIndexed: line += fmt::format(" {}[{} +", f.uniforms[size_t(in.param)].name, in.param2); break;
+      case Op::UniformIndexed:
+        out += line + fmt::format(" {}[{} + %{}]{}\n", f.uniforms[size_t(in.param)].name, in.param2, in.args[0], in.partial ? " pp" : "");
+        continue;
       case Op::Load:
-      case Op::Store: line += fmt::format(" {}[{}{}]", f.vars[size_t(in.param)].name, in.param2, in.op == Op::Load && in.args.empty() ? "" : " +"); break;
+      case Op::Store: {
+        // load v[n] / load v[n + %i]; store v[n], %x / store v[n + %i], %x
+        const Inst* idx = nullptr;
+        size_t ix = in.op == Op::Load ? 0 : 1;
+        if (ix < in.args.size()) idx = &f.insts[in.args[ix]];
+        line += idx ? fmt::format(" {}[{} + %{}]", f.vars[size_t(in.param)].name, in.param2, in.args[ix])
+                    : fmt::format(" {}[{}]", f.vars[size_t(in.param)].name, in.param2);
+        if (in.op == Op::Store) line += fmt::format(", %{}", in.args[0]);
+        if (in.partial && in.op == Op::Load) line += " pp";
+        out += line + "\n";
+        continue;
+      }
       case Op::Loop: {
         const LoopInfo& l = f.loops[size_t(in.param)];
         line += l.tripUniform >= 0 ? fmt::format(" #{} trip={}[{}]", in.param, f.uniforms[size_t(l.tripUniform)].name, l.tripUniformReg)

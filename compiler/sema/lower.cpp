@@ -871,7 +871,7 @@ void Lowerer::Guarded(const SourceLoc& loc, const std::function<void()>& fn, con
     frames_.back().guardKey = key;
     fn();
   };
-  if (req_.keepFlowControl && writes) StructuredIf(alive, body, nullptr, *writes, loc);
+  if (req_.keepFlowControl && req_.dynamicFlow && writes) StructuredIf(alive, body, nullptr, *writes, loc);
   else FlatIf(alive, body, nullptr, loc);
   frames_.back().guardKey = saved;
 }
@@ -1063,7 +1063,7 @@ void Lowerer::Statement(const ast::Stmt& s) {
       Val cond = Bool(c, s.expr->loc);
       std::function<void()> thenFn = [&] { Statement(*s.body[0]); };
       std::function<void()> elseFn = [&] { Statement(*s.body[1]); };
-      if (req_.keepFlowControl && s.attr != "flatten") {
+      if (req_.keepFlowControl && s.attr != "flatten" && (req_.dynamicFlow || IsBoolUniform(cond))) {
         WriteSet w;
         for (const auto& b : s.body) CollectWrites(*b, w);
         StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc);

@@ -204,6 +204,7 @@ class Lowerer {
   bool StructuredLoop(const ast::Stmt& s);
   void StructuredBreak(const ast::Stmt& s);
   bool WantsStructuredLoop(const ast::Stmt& s);
+  bool IsBoolUniform(const Val& v);
   std::unordered_map<const Var*, int> irVarOf_;
   int structDepth_ = 0;
 };

@@ -19,6 +19,8 @@ struct EntryRequest {
   bool rowMajorDefault = false;  // /Zpr
   const std::vector<ast::ExprPtr>* uniformArgs = nullptr;  // compile vs_2_0 VS(true, 2)
   bool keepFlowControl = false;  // opt::Target::keepFlowControl: emit If/Loop (ir.h "Structure") where fxc branches
+  bool dynamicFlow = true;       // opt::Target::dynamicFlow: false (vs_2_0 static flow control) keeps only ifs on
+                                 // bool uniforms and counted loops without break/return; the rest is flattened
 };
 
 std::optional<ir::Function> LowerEntry(const ast::TranslationUnit& unit, const EntryRequest& request, DiagEngine& diags);

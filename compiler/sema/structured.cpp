@@ -309,7 +309,6 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   WriteSet all = body;
   if (s.expr && !counted) CollectWrites(*s.expr, all);
   if (s.step && !counted) CollectWrites(*s.step, all);
-  all.names.push_back("$retf");
   std::vector<Mirror> ms = Track(all);
   StoreMirrors(ms, s.loc);
   func_.loops.push_back(info);
@@ -320,6 +319,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   ++structDepth_;
   LoadMirrors(ms, s.loc);
   Frame& fr = frames_.back();
+  Comp retAtTop = fr.retFlag ? fr.retFlag->comps[0] : Comp{0, 0};
   LoopCtx ctx;
   ctx.brk = HiddenVar("$brk", Type::Scalar(Base::Bool), s.loc);
   ctx.structured = true;
@@ -357,7 +357,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   Frame& f2 = frames_.back();
   Var* brk = f2.loops.back().brk;
   std::vector<Comp> exits = {brk->comps[0]};
-  if (f2.retFlag) exits.push_back(f2.retFlag->comps[0]);
+  if (f2.retFlag && !(f2.retFlag->comps[0] == retAtTop)) exits.push_back(f2.retFlag->comps[0]);  // a return in the body
   bool certain = false;
   std::vector<Comp> dynamic;
   for (const Comp& e : exits) {
@@ -407,8 +407,30 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   return true;
 }
 
+bool Lowerer::IsBoolUniform(const Val& v) {
+  if (v.comps.size() != 1) return false;
+  const ir::Inst& in = func_.insts[v.comps[0].id];
+  return in.op == ir::Op::Uniform && func_.uniforms[size_t(in.param)].kind == ir::Uniform::Kind::Bool;
+}
+
 bool Lowerer::WantsStructuredLoop(const ast::Stmt& s) {
   if (s.attr == "unroll") return false;
+  if (!req_.dynamicFlow) {
+    // static flow control only: a counted loop (rep / loop aL with a constant or i# count) whose body has no
+    // break, continue or return (those need break_comp)
+    std::optional<CounterLoop> c = MatchCounter(s);
+    if (!c) return false;
+    WriteSet w;
+    if (!s.body.empty() && s.body[0]) CollectWrites(*s.body[0], w);
+    for (const std::string& n : w.names)
+      if (n == "$brk" || n == "$cont" || n == "$retf" || n == c->var) return false;
+    if (c->trip >= 0) return s.attr == "loop" && c->trip <= 255;
+    if (c->start != 0 || c->step != 1 || c->inclusive || c->bound->kind != ExprKind::Ident || Lookup(c->bound->op))
+      return false;
+    auto g = globals_.find(c->bound->op);  // i < n with n an int uniform (i#)
+    return g != globals_.end() && (g->second->typeName == "int" || g->second->typeName == "uint") &&
+           g->second->arraySize < 0 && !(g->second->mods & ast::kStatic);
+  }
   if (s.attr == "loop") return true;
   if (!s.expr) return false;  // for (;;) with breaks: unrolled (and X3511 when it cannot be)
   WriteSet w;

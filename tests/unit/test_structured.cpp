@@ -24,7 +24,7 @@ struct Lowered {
   std::string diags;
 };
 
-Lowered Lower(const std::string& src, bool keep = true, const char* profile = "ps_3_0") {
+Lowered Lower(const std::string& src, bool keep = true, const char* profile = "ps_3_0", bool dynamicFlow = true) {
   SourceManager sm;
   DiagEngine diags(sm);
   Preprocessor pp(sm, diags, {});
@@ -37,6 +37,7 @@ Lowered Lower(const std::string& src, bool keep = true, const char* profile = "p
   req.profile = p.name;
   req.shaderMajor = p.major;
   req.keepFlowControl = keep;
+  req.dynamicFlow = dynamicFlow;
   Lowered out;
   if (!diags.HasErrors()) out.f = sema::LowerEntry(unit, req, diags);
   out.diags = diags.FormatAll(DiagFormat::Fxc, false);
@@ -369,4 +370,97 @@ half4 main(half4 a : TEXCOORD0, half4 b : TEXCOORD1) : COLOR {
     CHECK(line.find("_pp") != std::string::npos);
   }
   CHECK(computed >= 4);
+}
+
+TEST_CASE("structured: nested ifs, a variable only the else writes, discard in a branch") {
+  const char* src = R"(
+float4 c;
+float4 main() : COLOR {
+  float a = 1, b = 2;
+  if (c.x > 0) {
+    if (c.y > 0) a = 10; else b = 20;
+  } else {
+    b = 30;
+    if (c.z > 0) discard;
+  }
+  return float4(a, b, 0, 1);
+})";
+  ir::Function f = Prepare(src);
+  CHECK(Count(f, ir::Op::If) == 3);
+  CHECK(Count(f, ir::Op::Kill) == 1);
+  auto run = [&](V4 cv) {
+    Interp it{f, {}, {}};
+    it.uniforms["c"] = {cv};
+    it.Run();
+    return it.outputs[0];
+  };
+  CHECK(run({1, 1, 0, 0}) == V4{10, 2, 0, 1});
+  CHECK(run({1, -1, 0, 0}) == V4{1, 20, 0, 1});
+  CHECK(run({-1, 0, -1, 0}) == V4{1, 30, 0, 1});
+  CHECK(ir::Print(f).find("\n  ") != std::string::npos);  // the blocks are indented in the listing
+}
+
+TEST_CASE("structured: a return inside a loop of an inlined function") {
+  const char* src = R"(
+float4 c;
+float first(float x) {
+  for (int k = 0; k < 8; k++) { if (k * k > x) return k; }
+  return -1;
+}
+float4 main() : COLOR { return float4(first(c.x), first(c.y), 0, 1); })";
+  // the constant loop is unrolled by default; [loop] is not written, so check the flattened value and the
+  // structured branches agree with the hand values
+  ir::Function f = Prepare(src);
+  Interp it{f, {}, {}};
+  it.uniforms["c"] = {{8.5f, 100, 0, 0}};
+  it.Run();
+  CHECK(it.outputs[0] == V4{3, -1, 0, 1});
+}
+
+TEST_CASE("structured: a return inside a [loop] loop leaves the loop") {
+  const char* src = R"(
+float4 c;
+float first(float x) {
+  [loop] for (int k = 0; k < 8; k++) { if (k * k > x) return k; }
+  return -1;
+}
+float4 main() : COLOR { return float4(first(c.x), first(c.y), 0, 1); })";
+  ir::Function f = Prepare(src);
+  CHECK(Count(f, ir::Op::Loop) == 2);
+  CHECK(Count(f, ir::Op::LoopIndex) == 2);
+  Interp it{f, {}, {}};
+  it.uniforms["c"] = {{8.5f, 100, 0, 0}};
+  it.Run();
+  CHECK(it.outputs[0] == V4{3, -1, 0, 1});
+  it.uniforms["c"] = {{-1, 0.5f, 0, 0}};
+  it.Run();
+  CHECK(it.outputs[0] == V4{0, 1, 0, 1});
+}
+
+TEST_CASE("structured: static flow control only (vs_2_0) keeps int-uniform loops and bool-uniform ifs") {
+  const char* src = R"(
+int n;
+bool useB;
+float4 k[8];
+float4 b;
+float4 main(float4 p : POSITION) : POSITION {
+  float4 s = 0;
+  for (int i = 0; i < n; i++) { s += k[i]; if (p.x > 0) s += 1; }
+  if (useB) s += b;
+  if (p.y > 0) s *= 2;
+  return s;
+})";
+  Lowered l = Lower(src, true, "vs_2_0", false);
+  INFO(l.diags);
+  REQUIRE(l.f);
+  REQUIRE(Check(*l.f) == "ok");
+  CHECK(Count(*l.f, ir::Op::Loop) == 1);
+  CHECK(Count(*l.f, ir::Op::If) == 1);  // on the bool uniform; the computed conditions are flattened
+  CHECK(Count(*l.f, ir::Op::BreakIf) == 0);
+  for (const ir::Inst& in : l.f->insts)
+    if (in.op == ir::Op::If) {
+      ir::ValueId c = in.args[0];
+      while (l.f->insts[c].op == ir::Op::Swizzle) c = l.f->insts[c].args[0];
+      CHECK(l.f->insts[c].op == ir::Op::Uniform);
+    }
 }

@@ -89,7 +89,7 @@ std::optional<Profile> ApplyCaps(const Profile& base, const Caps& c) {
     p.predication = c.psPredication;
     p.gradients = c.psGradients;
     p.dependentReadOrder = c.psNoDependentReadLimit ? -1 : 3;
-    if (c.psStaticFlowDepth > 0) p.flow = 1, p.staticFlowDepth = c.psStaticFlowDepth;
+    if (c.psStaticFlowDepth > 0) p.flow = 1, p.staticFlowDepth = c.psStaticFlowDepth, p.staticIfDepth = 24;
     if (c.psDynamicFlowDepth > 0) p.flow = 2, p.dynamicFlowDepth = c.psDynamicFlowDepth;
   }
   if (base.major == 3 && c.maxPixelShader30InstructionSlots > 0) p.slots = c.maxPixelShader30InstructionSlots;

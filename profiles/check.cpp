@@ -51,6 +51,70 @@ const char* StageWord(const Profile& p) { return p.IsPixel() ? "pixel" : "vertex
 
 }  // namespace
 
+FlowUsage MeasureFlow(const isa::Program& prog, const FlowLimits& lim, std::vector<FlowViolation>* out) {
+  using isa::Opcode;
+  enum class Block : uint8_t { Loop, StaticIf, DynamicIf };
+  std::vector<Block> stack;
+  FlowUsage u;
+  int loops = 0, ifs = 0, dyn = 0;
+  bool reported[4] = {false, false, false, false};
+  auto over = [&](int kind, int at, int used, int limit, std::string what) {
+    if (!out || limit < 0 || used <= limit || reported[kind]) return;
+    reported[kind] = true;
+    out->push_back({at, std::move(what), used, limit});
+  };
+  for (size_t k = 0; k < prog.code.size(); ++k) {
+    const isa::Instruction& in = prog.code[k];
+    const int at = int(k);
+    bool predicateIf = in.op == Opcode::If && !in.srcs.empty() && in.srcs[0].type == isa::RegType::Predicate;
+    bool staticOp = (in.op == Opcode::If && !predicateIf) || in.op == Opcode::Rep || in.op == Opcode::Loop ||
+                    in.op == Opcode::Call ||
+                    (in.op == Opcode::Callnz && in.srcs.size() > 1 && in.srcs[1].type == isa::RegType::ConstBool) ||
+                    (in.op == Opcode::Else && !stack.empty() && stack.back() == Block::StaticIf);
+    if (staticOp) {
+      ++u.staticFlowCount;
+      over(3, at, u.staticFlowCount, lim.staticFlowCount,
+           fmt::format("{} static flow-control instructions", u.staticFlowCount));
+    }
+    switch (in.op) {
+      case Opcode::Rep:
+      case Opcode::Loop:
+        stack.push_back(Block::Loop);
+        u.loopDepth = std::max(u.loopDepth, ++loops);
+        over(0, at, loops, lim.loopDepth, fmt::format("loops nested {} deep", loops));
+        break;
+      case Opcode::If:
+      case Opcode::Ifc:
+        if (in.op == Opcode::If && !predicateIf) {
+          stack.push_back(Block::StaticIf);
+          u.staticIfDepth = std::max(u.staticIfDepth, ++ifs);
+          over(1, at, ifs, lim.staticIfDepth, fmt::format("static if (if b#) nested {} deep", ifs));
+        } else {
+          stack.push_back(Block::DynamicIf);
+          u.dynamicDepth = std::max(u.dynamicDepth, ++dyn);
+          over(2, at, dyn, lim.dynamicDepth, fmt::format("dynamic flow control nested {} deep", dyn));
+        }
+        break;
+      case Opcode::Breakc:
+      case Opcode::Breakp:
+        u.dynamicDepth = std::max(u.dynamicDepth, dyn + 1);
+        over(2, at, dyn + 1, lim.dynamicDepth, fmt::format("dynamic flow control nested {} deep (break_comp needs a level)", dyn + 1));
+        break;
+      case Opcode::Endrep:
+      case Opcode::Endloop:
+      case Opcode::Endif:
+        if (stack.empty()) break;
+        if (stack.back() == Block::Loop) --loops;
+        else if (stack.back() == Block::StaticIf) --ifs;
+        else --dyn;
+        stack.pop_back();
+        break;
+      default: break;
+    }
+  }
+  return u;
+}
+
 int SlotCost(const isa::Instruction& in, const isa::Program& prog, const Profile& p) {
   return Cost(in, prog, p, CubeSamplers(prog));
 }
@@ -68,7 +132,6 @@ CheckResult Check(const isa::Program& prog, const Profile& p) {
   int phase = 0;
   std::map<int, int> texOrder;  // temp register -> order of the texture result it depends on (-1 none)
   std::set<int> written;
-  std::vector<isa::Opcode> stack;
   const std::vector<bool> cubes = CubeSamplers(prog);
   int maxR = -1, maxC = -1, maxI = -1, maxB = -1, maxV = -1, maxT = -1, maxS = -1;
   for (size_t k = 0; k < prog.code.size(); ++k) {
@@ -219,21 +282,16 @@ CheckResult Check(const isa::Program& prog, const Profile& p) {
       }
       if (in.hasDst && in.dst.type == isa::RegType::Temp) written.insert(in.dst.index);
     }
-    // ---- flow-control nesting ----
-    if (in.op == Opcode::Rep || in.op == Opcode::Loop || in.op == Opcode::If || in.op == Opcode::Ifc) {
-      stack.push_back(in.op);
-      int s = 0, d = 0;
-      for (auto op : stack) (op == Opcode::Ifc ? d : s) += 1;
-      u.staticDepth = std::max(u.staticDepth, s);
-      u.dynamicDepth = std::max(u.dynamicDepth, d);
-      if (in.op != Opcode::If && in.op != Opcode::Ifc && s > p.staticFlowDepth && p.flow > 0)
-        add(4564, at, fmt::format("loops nested {} deep. Max. allowed by the target ({}) is {}.", s, p.name, p.staticFlowDepth));
-      if (in.op == Opcode::Ifc && d > p.dynamicFlowDepth && p.flow > 1)
-        add(4564, at, fmt::format("dynamic flow control nested {} deep. Max. allowed by the target ({}) is {}.", d, p.name, p.dynamicFlowDepth));
-    } else if ((in.op == Opcode::Endrep || in.op == Opcode::Endloop || in.op == Opcode::Endif) && !stack.empty()) {
-      stack.pop_back();
-    }
   }
+  std::vector<FlowViolation> flow;
+  FlowUsage fu = MeasureFlow(prog, FlowLimitsOf(p), &flow);
+  u.loopDepth = fu.loopDepth;
+  u.staticIfDepth = fu.staticIfDepth;
+  u.dynamicDepth = fu.dynamicDepth;
+  u.staticFlowCount = fu.staticFlowCount;
+  if (p.flow > 0)
+    for (const FlowViolation& f : flow)
+      add(4564, f.instruction, fmt::format("{}. Max. allowed by the target ({}) is {}.", f.what, p.name, f.limit));
   u.temps = maxR + 1;
   u.floatConsts = maxC + 1;
   u.intConsts = maxI + 1;

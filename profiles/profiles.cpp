@@ -34,7 +34,8 @@ bool Set(Profile& p, std::string_view f, int v) {
       {"outputs", &Profile::outputs}, {"constReadPorts", &Profile::constReadPorts},
       {"inputReadPorts", &Profile::inputReadPorts}, {"tempReadPorts", &Profile::tempReadPorts},
       {"texReadPorts", &Profile::texReadPorts}, {"flow", &Profile::flow}, {"staticFlowDepth", &Profile::staticFlowDepth},
-      {"dynamicFlowDepth", &Profile::dynamicFlowDepth}, {"dependentReadOrder", &Profile::dependentReadOrder},
+      {"dynamicFlowDepth", &Profile::dynamicFlowDepth}, {"staticIfDepth", &Profile::staticIfDepth},
+      {"staticFlowCount", &Profile::staticFlowCount}, {"dependentReadOrder", &Profile::dependentReadOrder},
       {"tempRange", &Profile::tempRange}, {"constRange", &Profile::constRange}};
   for (const Field& x : kInts)
     if (f == x.name) {
@@ -87,6 +88,35 @@ std::vector<std::pair<std::string, int>> Fields(const Profile& p) {
   std::vector<std::pair<std::string, int>> out;
   for (const Entry& e : kEntries)
     if (p.name == e.profile) out.push_back({e.field, e.value});
+  return out;
+}
+
+FlowLimits FlowLimitsOf(const Profile& p) {
+  FlowLimits l;
+  l.loopDepth = p.flow >= 1 ? p.staticFlowDepth : 0;
+  l.staticIfDepth = p.flow >= 1 ? p.staticIfDepth : 0;
+  l.dynamicDepth = p.flow >= 2 ? p.dynamicFlowDepth : 0;
+  l.staticFlowCount = p.staticFlowCount;
+  return l;
+}
+
+FlowLimits FlowLimitsFor(isa::Version v) {
+  FlowLimits out;
+  bool any = false;
+  auto widest = [](int a, int b) { return a < 0 || b < 0 ? -1 : std::max(a, b); };
+  for (const Profile& p : Registry()) {
+    if (p.Version().Token() != v.Token()) continue;  // the _sw profiles too: the VM runs their code
+    FlowLimits l = FlowLimitsOf(p);
+    if (!any) {
+      out = l;
+      any = true;
+      continue;
+    }
+    out.loopDepth = std::max(out.loopDepth, l.loopDepth);
+    out.dynamicDepth = std::max(out.dynamicDepth, l.dynamicDepth);
+    out.staticIfDepth = widest(out.staticIfDepth, l.staticIfDepth);
+    out.staticFlowCount = widest(out.staticFlowCount, l.staticFlowCount);
+  }
   return out;
 }
 

@@ -20,7 +20,9 @@ struct Profile {
   int inputs = 0, texcoords = 0, samplers = 0, colorOutputs = 0, outputs = 0;
   int constReadPorts = 0, inputReadPorts = 0, tempReadPorts = 0, texReadPorts = 0;  // 0 = no limit
   bool arbitrarySwizzle = false, predication = false, gradients = false;
-  int flow = 0, staticFlowDepth = 0, dynamicFlowDepth = 0;
+  int flow = 0, staticFlowDepth = 0, dynamicFlowDepth = 0;  // loop/rep (and call) nesting; if_comp/if p0 nesting
+  int staticIfDepth = 0;     // if b# nesting (-1: only staticFlowCount limits it)
+  int staticFlowCount = -1;  // static flow instructions in a program (-1 = unlimited)
   int dependentReadOrder = -1;  // -1 = no limit
   int tempRange = 0, constRange = 0;  // ps_1_x fixed point ranges; 0 = floating point
   std::string card;  // set when caps were applied
@@ -35,6 +37,14 @@ const Profile* FindProfile(std::string_view name);
 std::string_view Source(std::string_view profile, std::string_view field);
 // Field names and values of one profile, in file order (for reports).
 std::vector<std::pair<std::string, int>> Fields(const Profile& p);
+
+// Flow-control limits of a bytecode version: the largest any profile with that version token allows (_sw included)
+// (vm/exec/load.cpp validates programs against them; the checker uses the target profile's own values).
+struct FlowLimits {
+  int loopDepth = 0, staticIfDepth = 0, dynamicDepth = 0, staticFlowCount = -1;  // -1 = unlimited
+};
+FlowLimits FlowLimitsOf(const Profile& p);
+FlowLimits FlowLimitsFor(isa::Version v);
 
 // A device caps file (TOML): name, source, and the D3DCAPS9 values it reports.
 struct Caps {

@@ -6,4 +6,5 @@ target_link_libraries(hlslc_isa PUBLIC fmt::fmt)
 # The shader core of the virtual GPU: validation, pre-decoding, the batch interpreter, texture sampling.
 add_library(hlslc_vm STATIC exec/load.cpp exec/numerics.cpp exec/machine.cpp exec/texture.cpp raster/pipeline.cpp)
 hlslc_headers(hlslc_vm vm/exec vm/raster)
-target_link_libraries(hlslc_vm PUBLIC hlslc_isa)
+# profiles/: the flow-control nesting limits the loader validates (the checker's data, FlowLimitsFor).
+target_link_libraries(hlslc_vm PUBLIC hlslc_isa hlslc_profiles)

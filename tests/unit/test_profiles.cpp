@@ -41,7 +41,7 @@ TEST_CASE("every profile has every field, each with a source") {
   REQUIRE(profiles::AllProfiles().size() == 18);
   for (const auto& p : profiles::AllProfiles()) {
     auto fields = profiles::Fields(p);
-    CHECK(fields.size() == 30);
+    CHECK(fields.size() == 32);
     for (auto& [name, value] : fields) {
       INFO(p.name << "." << name);
       CHECK_FALSE(profiles::Source(p.name, name).empty());

@@ -3,6 +3,7 @@
 
 #include <cstring>
 
+#include "profiles/check.h"
 #include "vm/exec/machine.h"
 
 namespace hlslc::vm {
@@ -84,6 +85,15 @@ std::optional<Program> Load(std::span<const uint32_t> tokens, std::string& error
   }
   Program p;
   p.version = decoded->version;
+  // Flow-control nesting within what the version allows (profiles/profiles.def, the checker's data).
+  std::vector<profiles::FlowViolation> flow;
+  profiles::MeasureFlow(*decoded, profiles::FlowLimitsFor(p.version), &flow);
+  if (!flow.empty()) {
+    const isa::Instruction& bad = decoded->code[size_t(flow[0].instruction)];
+    error = fmt::format("token {}: '{}': {}; {} allows {}", bad.tokenOffset, isa::FormatInstruction(bad, p.version),
+                        flow[0].what, p.version.Name(), flow[0].limit);
+    return std::nullopt;
+  }
   const Limits lim = LimitsFor(p.version);
   std::vector<int> labels(2048, -1);
   auto regOk = [&](isa::RegType t, int index, File& f, int& idx, size_t instIndex) {

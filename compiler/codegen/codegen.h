@@ -1,7 +1,11 @@
 // IR -> Direct3D 9 instructions.
 //   select.cpp   chooses instructions on virtual registers: source modifiers (neg), swizzles, _sat folding,
 //                results written straight into output registers and into the components of a composed vector,
-//                literal constants packed into def registers, read-port and swizzle legalisation, X4532
+//                literal constants packed into def registers, read-port and swizzle legalisation, X4532;
+//                variables (Load/Store) as temps, relative addressing (mova a0 / aL), the flow-control markers
+//   flow.cpp     plans the flow control before selection (docs/architecture.md "Flow control and relative
+//                addressing"): each If static (if b#), dynamic (if_comp) or predicated (setp + (p0)), each Loop
+//                rep i# or loop aL, i#, the i#/b# registers, texture reads hoisted out of divergent flow (X4121)
 //   regalloc.cpp assigns virtual registers to r# components (vectors keep identity placement, scalars pack into
 //                free components), minimising the number of registers
 //   emit.cpp     builds the isa::Program (dcl, def, code), the constant table, the listing and the C header
@@ -15,7 +19,8 @@
 
 namespace hlslc::codegen {
 
-enum class OperandKind : uint8_t { VReg, Input, ConstReg, Sampler };
+enum class OperandKind : uint8_t { VReg, Input, ConstReg, Sampler, ConstInt, ConstBool, Predicate, LoopCounter };
+enum class RelKind : uint8_t { None, A0, AL };  // ConstReg read as c[a0.x + id] / c[aL + id]
 
 struct Operand {
   OperandKind kind = OperandKind::VReg;
@@ -23,13 +28,15 @@ struct Operand {
   std::array<int8_t, 4> lane{-1, -1, -1, -1};  // per instruction lane: logical component of the base read there
   bool neg = false;
   isa::SrcMod mod = isa::SrcMod::None;  // ps_1_x: 1-x, _bias, _bx2 (neg is applied on top)
+  RelKind rel = RelKind::None;
+  uint32_t relValue = 0;  // A0: the ir value a0.x must hold (selection loads it before the instruction)
 };
 
 struct Dest {
   bool isOutput = false;
   uint32_t id = 0;     // vreg or output index
   uint8_t mask = 0;    // logical components written (vreg) / components of the output register
-  bool isFixed = false;  // a fixed register (ps_1_x: texcoord t0 / tex t0)
+  bool isFixed = false;  // a fixed register (ps_1_x: texcoord t0 / tex t0; a0; p0)
   isa::RegType fixedType = isa::RegType::Texture;
 };
 
@@ -42,6 +49,8 @@ struct MInst {
   bool pp = false;         // partial precision (half arithmetic in ps_2_0+)
   bool dstNotSrc = false;  // nrm/pow: destination must differ from the sources
   bool componentWise = true;  // operand lanes are indexed by destination component (else by position: dp3/dp4)
+  uint8_t control = 0;        // if_comp / break_comp / setp comparison (1 gt, 2 eq, 3 ge, 4 lt, 5 ne, 6 le)
+  int8_t predicate = 0;       // 1: (p0) instr, -1: (!p0) instr
   std::vector<Operand> srcs;
   SourceLoc loc;
 };
@@ -52,6 +61,7 @@ struct VReg {
   int fixedOutput = -1;
   int fixedReg = -1;   // must live in r<fixedReg> (ps_1_x: the colour in r0, texld r<stage>)
   // after allocation
+  bool variable = false;  // a Load/Store variable: written in several places, live around loops it is used in
   int reg = -1;
   int comp = 0;  // scalars: the physical component
 };
@@ -60,6 +70,11 @@ struct ConstDef {
   int reg;
   std::array<float, 4> v;
   uint8_t used;  // components holding a value
+};
+
+struct IntDef {  // defi i#, count, start, step, 0 (a loop's constant trip count)
+  int reg;
+  std::array<int32_t, 4> v;
 };
 
 struct RegisterBinding {
@@ -73,6 +88,7 @@ struct Selection {
   std::vector<MInst> code;
   std::vector<VReg> vregs;
   std::vector<ConstDef> defs;
+  std::vector<IntDef> defis;
   std::vector<RegisterBinding> bindings;
   std::vector<int> inputReg;    // ir input index -> v#/t# register (-1 unused)
   std::vector<int> outputReg;   // ir output index -> register number of its type

@@ -84,9 +84,23 @@ struct Emitter {
       case OperandKind::ConstReg:
         s.type = isa::RegType::Const;
         s.index = uint16_t(o.id);
+        if (o.rel != RelKind::None) {  // c[a0.x + n] / c[aL + n]
+          s.relative = true;
+          s.relType = o.rel == RelKind::AL ? isa::RegType::Loop : isa::RegType::Addr;
+          s.relIndex = 0;
+          s.relSwizzle = o.rel == RelKind::AL ? isa::kSwizzleIdentity : isa::MakeSwizzle(0, 0, 0, 0);
+        }
         break;
       case OperandKind::Sampler:
-        s.type = isa::RegType::Sampler;
+      case OperandKind::ConstInt:
+      case OperandKind::ConstBool:
+      case OperandKind::Predicate:
+      case OperandKind::LoopCounter:
+        s.type = o.kind == OperandKind::Sampler    ? isa::RegType::Sampler
+                 : o.kind == OperandKind::ConstInt ? isa::RegType::ConstInt
+                 : o.kind == OperandKind::ConstBool ? isa::RegType::ConstBool
+                 : o.kind == OperandKind::Predicate ? isa::RegType::Predicate
+                                                    : isa::RegType::Loop;
         s.index = uint16_t(o.id);
         s.swizzle = isa::kSwizzleIdentity;
         return s;
@@ -95,7 +109,7 @@ struct Emitter {
     if (m.componentWise) {
       for (int k = 0; k < 4; ++k) {
         if (!(m.dst.mask & (1 << k)) || o.lane[size_t(k)] < 0) continue;
-        int lane = m.dst.isOutput ? k : PhysComp(Operand{OperandKind::VReg, m.dst.id, {}, false}, k);
+        int lane = m.dst.isOutput || m.dst.isFixed ? k : PhysComp(Operand{OperandKind::VReg, m.dst.id, {}, false}, k);
         phys[size_t(lane)] = int8_t(PhysComp(o, o.lane[size_t(k)]));
       }
     } else {
@@ -144,6 +158,15 @@ struct Emitter {
       in.op = isa::Opcode::Def;
       in.hasDst = true;
       in.dst.type = isa::RegType::Const;
+      in.dst.index = uint16_t(d.reg);
+      std::memcpy(in.values.data(), d.v.data(), 16);
+      prog.code.push_back(in);
+    }
+    for (const IntDef& d : sel.defis) {  // defi i#: a loop's constant count, start and step
+      isa::Instruction in;
+      in.op = isa::Opcode::Defi;
+      in.hasDst = true;
+      in.dst.type = isa::RegType::ConstInt;
       in.dst.index = uint16_t(d.reg);
       std::memcpy(in.values.data(), d.v.data(), 16);
       prog.code.push_back(in);
@@ -200,7 +223,15 @@ struct Emitter {
         continue;
       }
       in.hasDst = m.hasDst;
-      in.dst = Dst(m);
+      if (m.hasDst) in.dst = Dst(m);
+      in.control = m.control;
+      if (m.predicate) {  // (p0) / (!p0)
+        in.predicated = true;
+        in.predicate.type = isa::RegType::Predicate;
+        in.predicate.index = 0;
+        in.predicate.swizzle = isa::kSwizzleIdentity;
+        in.predicate.mod = m.predicate < 0 ? isa::SrcMod::Not : isa::SrcMod::None;
+      }
       for (const Operand& o : m.srcs) in.srcs.push_back(Src(m, o));
       prog.code.push_back(in);
     }
@@ -265,7 +296,8 @@ std::vector<uint32_t> ConstantTable(const ir::Function& f, const Selection& sel,
   for (size_t i = 0; i < n; ++i) {
     const ir::Uniform& u = f.uniforms[size_t(binds[i].uniform)];
     size_t at = infoAt + 20 * i;
-    uint16_t set = binds[i].set == 's' ? 3 : u.kind == ir::Uniform::Kind::Bool ? 0 : 2;
+    // D3DXREGISTER_SET of the register the uniform is bound in: BOOL 0, INT4 1, FLOAT4 2, SAMPLER 3
+    uint16_t set = binds[i].set == 's' ? 3 : binds[i].set == 'b' ? 0 : binds[i].set == 'i' ? 1 : 2;
     Put16(b, at + 4, set);
     Put16(b, at + 6, uint16_t(binds[i].reg));
     Put16(b, at + 8, uint16_t(binds[i].count));

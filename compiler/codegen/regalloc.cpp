@@ -1,6 +1,10 @@
 // Register allocation at component granularity: linear scan over live ranges in instruction order.
 // Vectors keep identity placement (component k in .k: ps_2_0 has no arbitrary swizzle, and nrm/crs/texld
 // need it); scalars take any free component, so four scalars can share one register (r0.w next to r0.xyz).
+// Structured flow control: the code is in program order with if/else/endif and rep/loop blocks, so a range from
+// the first write to the last read covers every if/else merge; a loop's back edge is the one place a value flows
+// backwards: a value defined before a loop and read inside it stays live to the loop's end, and a variable
+// (written in several places) referenced inside a loop is live through the whole loop.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -64,13 +68,50 @@ void AllocateRegisters(Selection& sel) {
   for (size_t i = 0; i < sel.code.size(); ++i) {
     const MInst& m = sel.code[i];
     int at = int(i);
-    if (m.hasDst && !m.dst.isOutput) {
+    bool addressOrPredicate = m.dst.isFixed && (m.dst.fixedType == isa::RegType::Addr || m.dst.fixedType == isa::RegType::Predicate);
+    if (m.hasDst && !m.dst.isOutput && !addressOrPredicate) {
       uint32_t v = m.dst.id;
       if (start[v] < 0) start[v] = at;
       end[v] = std::max(end[v], at);
     }
     for (const Operand& s : m.srcs)
       if (s.kind == OperandKind::VReg) end[s.id] = std::max(end[s.id], m.dstNotSrc ? at + 1 : at);
+  }
+  // Loops: [rep/loop, endrep/endloop] positions, then the back-edge extension.
+  std::vector<std::pair<int, int>> loops;
+  {
+    std::vector<int> open;
+    for (size_t i = 0; i < sel.code.size(); ++i) {
+      isa::Opcode op = sel.code[i].op;
+      if (op == isa::Opcode::Rep || op == isa::Opcode::Loop) open.push_back(int(i));
+      if ((op == isa::Opcode::Endrep || op == isa::Opcode::Endloop) && !open.empty()) {
+        loops.push_back({open.back(), int(i)});
+        open.pop_back();
+      }
+    }
+  }
+  if (!loops.empty()) {
+    std::vector<std::vector<int>> refs(n);  // positions each register is referenced at
+    for (size_t i = 0; i < sel.code.size(); ++i) {
+      const MInst& m = sel.code[i];
+      if (m.hasDst && !m.dst.isOutput && !m.dst.isFixed) refs[m.dst.id].push_back(int(i));
+      for (const Operand& s : m.srcs)
+        if (s.kind == OperandKind::VReg) refs[s.id].push_back(int(i));
+    }
+    for (uint32_t v = 0; v < n; ++v) {
+      if (start[v] < 0) continue;
+      for (auto [ls, le] : loops) {
+        bool inside = false;
+        for (int r : refs[v]) inside = inside || (r > ls && r < le);
+        if (!inside) continue;
+        if (sel.vregs[v].variable) {
+          start[v] = std::min(start[v], ls);
+          end[v] = std::max(end[v], le);
+        } else if (start[v] < ls) {
+          end[v] = std::max(end[v], le);
+        }
+      }
+    }
   }
   std::vector<uint32_t> order;
   for (uint32_t v = 0; v < n; ++v)

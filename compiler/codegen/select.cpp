@@ -13,6 +13,7 @@
 #include <unordered_map>
 
 #include "compiler/codegen/codegen.h"
+#include "compiler/codegen/flow.h"
 
 namespace hlslc::codegen {
 
@@ -44,6 +45,8 @@ namespace {
 bool Computed(Op op) {
   switch (op) {
     case Op::Input: case Op::Uniform: case Op::Const: case Op::Swizzle: case Op::Neg: case Op::Output: case Op::Kill:
+    case Op::If: case Op::Else: case Op::EndIf: case Op::Loop: case Op::EndLoop: case Op::Break: case Op::BreakIf:
+    case Op::Load: case Op::Store: case Op::UniformIndexed: case Op::LoopIndex:
       return false;
     default: return true;
   }
@@ -103,11 +106,16 @@ class Selector {
 
   std::optional<Selection> Run() {
     uses_ = ir::UseCounts(f_);
+    if (!PlanFlow(f_, p_, diags_, plan_)) return std::nullopt;
     BindRegisters();
     if (!CheckExpressible()) return std::nullopt;
     Decide();
+    PlanVariables();
     if (ps1_) Ps1Prologue();
-    for (size_t i = 0; i < f_.insts.size(); ++i) EmitInst(ir::ValueId(i));
+    for (size_t i = 0; i < f_.insts.size(); ++i) {
+      EmitScheduled(ir::ValueId(i));
+      EmitInst(ir::ValueId(i));
+    }
     if (diags_.HasErrors()) return std::nullopt;
     return std::move(sel_);
   }
@@ -133,6 +141,14 @@ class Selector {
       if (in.op == Op::Tex && !p_.IsPixel() && p_.major < 3) missing = true;
       if (missing) bad.push_back(in.loc);
     }
+    // A uniform bound in i# (a loop count) or b# (if b#) cannot also be read as a float value.
+    for (const ir::Inst& in : f_.insts)
+      if (!in.dead && (in.op == Op::Uniform || in.op == Op::UniformIndexed) &&
+          (plan_.intUniform[size_t(in.param)] || plan_.boolUniform[size_t(in.param)]) && !ConditionOnly(in)) {
+        diags_.Error(in.loc, 9001, fmt::format("not supported by hlslc: '{}' is a loop count (i#) and is also read as a value; "
+                                               "copy it into a float uniform", f_.uniforms[size_t(in.param)].name));
+        ok = false;
+      }
     // Every expression the profile cannot express, in source order.
     std::sort(bad.begin(), bad.end(), [](const SourceLoc& a, const SourceLoc& b) {
       return std::tie(a.physFile, a.physLine, a.col) < std::tie(b.physFile, b.physLine, b.col);
@@ -203,7 +219,9 @@ class Selector {
     // Uniforms that live code reads get registers: explicit register(c#) first, then declaration order.
     std::vector<bool> used(f_.uniforms.size(), false);
     for (const ir::Inst& in : f_.insts)
-      if (in.op == Op::Uniform || in.op == Op::Tex) used[size_t(in.param)] = true;
+      if (!in.dead && (in.op == Op::Uniform || in.op == Op::Tex || in.op == Op::UniformIndexed)) used[size_t(in.param)] = true;
+    for (const ir::LoopInfo& li : f_.loops)
+      if (li.tripUniform >= 0) used[size_t(li.tripUniform)] = true;
     std::vector<int> order;
     for (size_t u = 0; u < f_.uniforms.size(); ++u)
       if (used[u]) order.push_back(int(u));
@@ -214,6 +232,9 @@ class Selector {
     });
     std::map<char, std::vector<bool>> taken;
     auto setOf = [&](const ir::Uniform& u) {
+      size_t index = size_t(&u - f_.uniforms.data());
+      if (plan_.intUniform[index]) return 'i';  // a loop's trip count (rep/loop i#)
+      if (plan_.boolUniform[index]) return 'b';  // if b#
       switch (u.kind) {
         case ir::Uniform::Kind::Sampler:
         case ir::Uniform::Kind::Sampler2D:
@@ -269,6 +290,7 @@ class Selector {
     std::sort(sel_.bindings.begin(), sel_.bindings.end(),
               [](const RegisterBinding& a, const RegisterBinding& b) { return std::tie(a.set, a.reg) < std::tie(b.set, b.reg); });
     nextConst_ = int(taken['c'].size());
+    nextInt_ = int(taken['i'].size());
     // Inputs and outputs.
     sel_.inputReg.assign(f_.inputs.size(), -1);
     sel_.inputMask.assign(f_.inputs.size(), 0);
@@ -301,6 +323,7 @@ class Selector {
 
   void Decide() {
     place_.assign(f_.insts.size(), {});
+    FoldConditions();
     satFolded_.assign(f_.insts.size(), false);
     satOn_.assign(f_.insts.size(), false);
     shiftFolded_.assign(f_.insts.size(), false);
@@ -335,7 +358,11 @@ class Selector {
           place_[x] = {Place::InOutput, uint32_t(in.param), 0};
         continue;
       }
-      if (!Computed(in.op)) continue;
+      if (in.op == Op::Store) {
+        DecideStore(ir::ValueId(i));
+        continue;
+      }
+      if (!Computed(in.op) || folded_[i]) continue;
       if (place_[i].kind == Place::None) {
         bool vector = in.width > 1 || in.op == Op::Nrm || in.op == Op::Cross || in.op == Op::Tex;
         // ps_1_x: every value takes a whole register; a scalar is replicated into all four channels
@@ -468,6 +495,8 @@ class Selector {
     bool scalarBase;            // base holds one component (replicate-friendly)
     bool replicated = false;    // ps_1_x: a scalar held in all four channels
     isa::SrcMod mod = isa::SrcMod::None;
+    RelKind rel = RelKind::None;  // UniformIndexed: c[a0.x + id] / c[aL + id]
+    ir::ValueId relValue = 0;     // the index value a0 must hold
   };
 
   // Literal constants are packed into def registers: a scalar reuses any def component holding its bits, else
@@ -571,6 +600,24 @@ class Selector {
         return {OperandKind::Input, uint32_t(in.param), {0, 1, 2, 3}, false, false};
       case Op::Uniform:
         return {OperandKind::ConstReg, uint32_t(uniformReg_[size_t(in.param)] + in.param2), {0, 1, 2, 3}, false, false};
+      case Op::UniformIndexed: {
+        Base b{OperandKind::ConstReg, uint32_t(uniformReg_[size_t(in.param)] + in.param2), {0, 1, 2, 3}, false, false};
+        b.rel = plan_.indexAL[v] ? RelKind::AL : RelKind::A0;
+        b.relValue = in.args[0];
+        return b;
+      }
+      case Op::LoopIndex: {
+        Base b{OperandKind::VReg, shadow_[size_t(in.param)], {0, -1, -1, -1}, false, true};
+        return b;
+      }
+      case Op::Load:
+        if (!loadCopy_[v]) {
+          uint32_t r = VarVreg(in);
+          Base b{OperandKind::VReg, r, {-1, -1, -1, -1}, false, !sel_.vregs[r].vector};
+          for (int k = 0; k < in.width; ++k) b.map[size_t(k)] = int8_t(k);
+          return b;
+        }
+        return PlacedBase(v);  // copied (the variable is written while the loaded value is still read)
       case Op::Const: return ConstBase(in);
       case Op::Add:
         if (auto [mod, y] = Ps1Modifier(v); mod != isa::SrcMod::None) {
@@ -587,14 +634,20 @@ class Selector {
       default: {
         if (in.op == Op::Tex && ps1_ && p_.minor < 4 && TexInput(in) >= 0)  // tex t<n>: the sample replaced t<n>
           return {OperandKind::Input, uint32_t(TexInput(in)), {0, 1, 2, 3}, false, false};
-        const Place& pl = place_[v];
-        Base b{OperandKind::VReg, pl.id, {-1, -1, -1, -1}, false, false};
-        for (int k = 0; k < in.width; ++k) b.map[size_t(k)] = int8_t(pl.offset + k);
-        b.scalarBase = !sel_.vregs[pl.id].vector;
-        b.replicated = ps1_ && in.width == 1;
-        return b;
+        return PlacedBase(v);
       }
     }
+  }
+
+  // A computed value: the register (and offset) Decide placed it in.
+  Base PlacedBase(ir::ValueId v) {
+    const ir::Inst& in = f_.insts[v];
+    const Place& pl = place_[v];
+    Base b{OperandKind::VReg, pl.id, {-1, -1, -1, -1}, false, false};
+    for (int k = 0; k < in.width; ++k) b.map[size_t(k)] = int8_t(pl.offset + k);
+    b.scalarBase = !sel_.vregs[pl.id].vector;
+    b.replicated = ps1_ && in.width == 1;
+    return b;
   }
 
   // Operand reading logical components `comps` of value v (comps[lane] = component of v, -1 = unused lane).
@@ -605,6 +658,8 @@ class Selector {
     o.id = b.id;
     o.neg = b.neg;
     o.mod = b.mod;
+    o.rel = b.rel;
+    o.relValue = b.relValue;
     for (int l = 0; l < 4; ++l) o.lane[size_t(l)] = comps[size_t(l)] < 0 ? -1 : b.map[size_t(comps[size_t(l)])];
     if (ps1_) {
       if (b.replicated)  // every channel holds the scalar: read each lane straight
@@ -641,6 +696,8 @@ class Selector {
       s.kind = b.kind;
       s.id = b.id;
       s.neg = b.neg;
+      s.rel = b.rel;
+      s.relValue = b.relValue;
       s.lane = {-1, -1, -1, -1};
       s.lane[size_t(k)] = b.map[size_t(k)];
       m.srcs = {s};
@@ -656,39 +713,86 @@ class Selector {
 
   // Read-port limits: an instruction reads at most p_.constReadPorts distinct c# (and inputReadPorts v# in
   // vertex shaders); the rest are copied to temporaries first.
+  // Read-port limits: an instruction reads at most p_.constReadPorts distinct c# (and inputReadPorts v# in
+  // vertex shaders); the rest are copied to temporaries first. Relative reads through a0 get a0 loaded first (an
+  // instruction reading two different a0 indices copies all but one through temporaries). Inside a predicated
+  // branch every instruction is predicated.
   void Push(MInst m, bool componentWise) {
+    auto raw = [&](MInst x) {
+      if (predicate_ && x.op != isa::Opcode::Setp) x.predicate = predicate_;
+      sel_.code.push_back(std::move(x));
+    };
+    auto copyToTemp = [&](Operand& s) {
+      uint32_t t = NewVReg(4, true);
+      MInst mv;
+      mv.op = isa::Opcode::Mov;
+      mv.dst = {false, t, 0xF};
+      Operand src = s;
+      src.neg = false;
+      src.lane = {0, 1, 2, 3};
+      mv.srcs = {src};
+      mv.loc = m.loc;
+      mv.componentWise = true;
+      raw(mv);
+      return t;
+    };
+    std::vector<uint32_t> a0Values;
+    for (const Operand& s : m.srcs)
+      if (s.rel == RelKind::A0 && std::find(a0Values.begin(), a0Values.end(), s.relValue) == a0Values.end())
+        a0Values.push_back(s.relValue);
+    for (size_t g = 0; g < a0Values.size(); ++g) {
+      LoadA0(a0Values[g], m.loc);
+      if (g + 1 == a0Values.size()) break;
+      for (Operand& s : m.srcs)
+        if (s.rel == RelKind::A0 && s.relValue == a0Values[g]) {
+          Operand copy = s;
+          uint32_t t = copyToTemp(copy);
+          for (Operand& other : m.srcs)
+            if (other.rel == RelKind::A0 && other.relValue == a0Values[g] && other.id == copy.id && other.kind == copy.kind) {
+              other.kind = OperandKind::VReg;
+              other.id = t;
+              other.rel = RelKind::None;
+            }
+        }
+    }
+    auto key = [](const Operand& s) {
+      return (uint64_t(s.rel == RelKind::A0 ? s.relValue : 0) << 34) | (uint64_t(s.rel) << 32) | s.id;
+    };
     for (int kind = 0; kind < 2; ++kind) {
       OperandKind k = kind == 0 ? OperandKind::ConstReg : OperandKind::Input;
       int limit = kind == 0 ? p_.constReadPorts : (p_.IsPixel() ? 99 : p_.inputReadPorts);
-      std::vector<uint32_t> distinct;
+      std::vector<uint64_t> distinct;
       for (Operand& s : m.srcs) {
         if (s.kind != k) continue;
-        if (std::find(distinct.begin(), distinct.end(), s.id) != distinct.end()) continue;
+        if (std::find(distinct.begin(), distinct.end(), key(s)) != distinct.end()) continue;
         if (int(distinct.size()) < limit) {
-          distinct.push_back(s.id);
+          distinct.push_back(key(s));
           continue;
         }
-        uint32_t t = NewVReg(4, true);
-        MInst mv;
-        mv.op = isa::Opcode::Mov;
-        mv.dst = {false, t, 0xF};
-        Operand src = s;
-        src.neg = false;
-        src.lane = {0, 1, 2, 3};
-        mv.srcs = {src};
-        mv.loc = m.loc;
-        mv.componentWise = true;
-        sel_.code.push_back(mv);
-        uint32_t oldId = s.id;
+        uint64_t old = key(s);
+        uint32_t t = copyToTemp(s);
         for (Operand& other : m.srcs)
-          if (other.kind == k && other.id == oldId) {
+          if (other.kind == k && key(other) == old) {
             other.kind = OperandKind::VReg;
             other.id = t;
+            other.rel = RelKind::None;
           }
       }
     }
     m.componentWise = componentWise;
-    sel_.code.push_back(std::move(m));
+    raw(std::move(m));
+  }
+
+  // a0.x = the index value (mova; vs_1_1: mov a0.x), unless it already holds it.
+  void LoadA0(ir::ValueId index, const SourceLoc& loc) {
+    if (a0Value_ == index) return;
+    MInst mv;
+    mv.op = p_.major >= 2 ? isa::Opcode::Mova : isa::Opcode::Mov;
+    mv.dst = {false, 0, 0x1, true, isa::RegType::Addr};
+    mv.srcs = {MakeOperand(index, {0, -1, -1, -1}, loc)};
+    mv.loc = loc;
+    Push(mv, true);
+    a0Value_ = index;
   }
 
   Dest DestFor(ir::ValueId v, int width) {
@@ -703,6 +807,23 @@ class Selector {
 
   void EmitInst(ir::ValueId v) {
     const ir::Inst& in = f_.insts[v];
+    if (in.dead) return;
+    if (plan_.hoistTo[v] >= 0 && !emittingHoisted_) return;  // emitted before its divergent construct
+    switch (in.op) {
+      case Op::If: case Op::Else: case Op::EndIf: case Op::Loop: case Op::EndLoop: case Op::Break: case Op::BreakIf:
+        EmitFlow(v);
+        return;
+      case Op::Store: EmitStore(v); return;
+      case Op::Load:
+        if (loadCopy_[v]) {
+          Operand o{OperandKind::VReg, VarVreg(in), {-1, -1, -1, -1}, false};
+          for (int k = 0; k < in.width; ++k) o.lane[size_t(k)] = int8_t(k);
+          EmitCopy(v, o);
+        }
+        return;
+      default: break;
+    }
+    if (folded_[v]) return;  // a comparison the if/break tests directly
     if (!Computed(in.op) && in.op != Op::Output && in.op != Op::Kill) return;
     if (in.op == Op::Sat && satFolded_[v]) return;
     if (shiftFolded_[v] || IsPs1View(v)) return;
@@ -869,6 +990,347 @@ class Selector {
     }
   }
 
+
+  // ---- variables (Load/Store): one temp per (variable, element) ----
+  uint32_t VarVreg(const ir::Inst& in) {
+    uint64_t key = (uint64_t(uint32_t(in.param)) << 32) | uint32_t(in.param2);
+    auto it = varVreg_.find(key);
+    if (it != varVreg_.end()) return it->second;
+    const ir::VarInfo& var = f_.vars[size_t(in.param)];
+    uint32_t r = NewVReg(var.width, var.width > 1);
+    sel_.vregs[r].variable = true;
+    varVreg_[key] = r;
+    return r;
+  }
+  static bool SameElement(const ir::Inst& a, const ir::Inst& b) { return a.param == b.param && a.param2 == b.param2; }
+
+  // A stored value computed by one instruction in the Store's block, with no other access to the element in
+  // between, is computed straight into the variable's register (no mov).
+  void DecideStore(ir::ValueId s) {
+    const ir::Inst& st = f_.insts[s];
+    uint32_t var = VarVreg(st);
+    ir::ValueId x = st.args[0];
+    const ir::Inst& xi = f_.insts[x];
+    bool oneInstruction = xi.op != Op::Compose && xi.op != Op::Sat && xi.op != Op::Nrm && xi.op != Op::Pow &&
+                          xi.op != Op::Cross && xi.op != Op::Tex && !(xi.op == Op::Dot && f_.insts[xi.args[0]].width == 2);
+    bool ok = Computed(xi.op) && oneInstruction && uses_[x] == 1 && place_[x].kind == Place::None && !folded_[x] &&
+              xi.width == sel_.vregs[var].width && plan_.blockOf[x] == plan_.blockOf[s] && plan_.hoistTo[x] < 0 &&
+              !IsPs1View(x);
+    for (ir::ValueId k = x + 1; ok && k < s; ++k) {
+      const ir::Inst& o = f_.insts[k];
+      if (!o.dead && (o.op == Op::Load || o.op == Op::Store) && SameElement(o, st)) ok = false;
+    }
+    if (!ok) return;
+    place_[x] = {Place::InVReg, var, 0};
+    storeCoalesced_[s] = true;
+  }
+
+  // Loads read the variable's register directly unless the variable is written while the loaded value is still
+  // to be read (then the Load copies it); variables read before any write on some path start at 0.
+  void PlanVariables() {
+    const size_t n = f_.insts.size();
+    loadCopy_.assign(n, false);
+    shadow_.assign(f_.loops.size(), 0);
+    for (size_t k = 0; k < f_.loops.size(); ++k)
+      if (plan_.loopShadow[k]) {
+        shadow_[k] = NewVReg(1, false);
+        sel_.vregs[shadow_[k]].variable = true;
+      }
+    if (!plan_.any) return;
+    std::vector<std::vector<ir::ValueId>> users(n);
+    for (size_t i = 0; i < n; ++i)
+      if (!f_.insts[i].dead)
+        for (ir::ValueId a : f_.insts[i].args) users[a].push_back(ir::ValueId(i));
+    std::map<uint64_t, std::vector<size_t>> writes;  // element -> positions its register is written at
+    auto keyOf = [](const ir::Inst& in) { return (uint64_t(uint32_t(in.param)) << 32) | uint32_t(in.param2); };
+    for (size_t i = 0; i < n; ++i) {
+      const ir::Inst& in = f_.insts[i];
+      if (in.dead || in.op != Op::Store) continue;
+      writes[keyOf(in)].push_back(storeCoalesced_[i] ? size_t(in.args[0]) : i);
+    }
+    for (size_t i = 0; i < n; ++i) {
+      const ir::Inst& in = f_.insts[i];
+      if (in.dead || in.op != Op::Load) continue;
+      size_t last = i;
+      for (ir::ValueId u : users[i]) last = std::max(last, plan_.hoistTo[u] >= 0 ? size_t(plan_.hoistTo[u]) : size_t(u));
+      for (size_t w : writes[keyOf(in)])
+        if (w > i && w < last) loadCopy_[i] = true;
+      if (loadCopy_[i]) place_[i] = {Place::InVReg, NewVReg(in.width, in.width > 1), 0};
+    }
+    // definite assignment over the structure: a Load of an element not stored on every path before it
+    struct Frame {
+      bool loop;
+      std::set<uint64_t> saved, then;
+      bool hasElse = false;
+    };
+    std::vector<Frame> frames;
+    std::set<uint64_t> assigned, initialised;
+    for (size_t i = 0; i < n; ++i) {
+      const ir::Inst& in = f_.insts[i];
+      if (in.dead) continue;
+      switch (in.op) {
+        case Op::If: frames.push_back({false, assigned, {}, false}); break;
+        case Op::Loop: frames.push_back({true, assigned, {}, false}); break;
+        case Op::Else:
+          if (!frames.empty()) {
+            frames.back().then = assigned;
+            frames.back().hasElse = true;
+            assigned = frames.back().saved;
+          }
+          break;
+        case Op::EndIf:
+        case Op::EndLoop:
+          if (frames.empty()) break;
+          if (in.op == Op::EndIf && frames.back().hasElse) {
+            std::set<uint64_t> both;
+            for (uint64_t k : assigned)
+              if (frames.back().then.count(k)) both.insert(k);
+            assigned = std::move(both);
+          } else {
+            assigned = frames.back().saved;
+          }
+          frames.pop_back();
+          break;
+        case Op::Store: assigned.insert(keyOf(in)); break;
+        case Op::Load:
+          if (!assigned.count(keyOf(in)) && !initialised.count(keyOf(in))) {
+            initialised.insert(keyOf(in));
+            int at = plan_.outerOf[i] >= 0 ? plan_.outerOf[i] : int(i);
+            zeroInit_[size_t(at)].push_back(VarVreg(in));
+          }
+          break;
+        default: break;
+      }
+    }
+    for (size_t i = 0; i < n; ++i)
+      if (plan_.hoistTo[i] >= 0) hoisted_[size_t(plan_.hoistTo[i])].push_back(ir::ValueId(i));
+  }
+
+  // Before instruction i: variables that start at 0, texture reads moved out of the construct i opens.
+  void EmitScheduled(ir::ValueId i) {
+    if (auto it = zeroInit_.find(i); it != zeroInit_.end())
+      for (uint32_t r : it->second) {
+        ir::Inst zero;
+        zero.op = Op::Const;
+        zero.width = sel_.vregs[r].width;
+        Base b = ConstBase(zero);
+        Operand o;
+        o.kind = b.kind;
+        o.id = b.id;
+        o.lane = {-1, -1, -1, -1};
+        for (int k = 0; k < zero.width; ++k) o.lane[size_t(k)] = b.map[size_t(k)];
+        MInst m;
+        m.op = isa::Opcode::Mov;
+        m.dst = {false, r, uint8_t((1 << zero.width) - 1)};
+        m.srcs = {o};
+        m.loc = f_.insts[i].loc;
+        Push(m, true);
+      }
+    if (auto it = hoisted_.find(i); it != hoisted_.end())
+      for (ir::ValueId t : it->second) {
+        emittingHoisted_ = true;
+        EmitInst(t);
+        emittingHoisted_ = false;
+      }
+  }
+
+  void EmitCopy(ir::ValueId v, const Operand& src) {
+    const ir::Inst& in = f_.insts[v];
+    MInst m;
+    m.op = isa::Opcode::Mov;
+    m.dst = DestFor(v, in.width);
+    m.pp = in.partial && p_.IsPixel() && p_.major >= 2;
+    m.srcs = {src};
+    m.loc = in.loc;
+    Push(m, true);
+  }
+
+  void EmitStore(ir::ValueId s) {
+    if (storeCoalesced_[s]) return;
+    const ir::Inst& st = f_.insts[s];
+    uint32_t var = VarVreg(st);
+    ir::ValueId x = st.args[0];
+    int w = sel_.vregs[var].width, xw = f_.insts[x].width;
+    std::array<int8_t, 4> c{-1, -1, -1, -1};
+    for (int k = 0; k < w; ++k) c[size_t(k)] = int8_t(xw == 1 ? 0 : k);
+    MInst m;
+    m.op = isa::Opcode::Mov;
+    m.dst = {false, var, uint8_t((1 << w) - 1)};
+    m.pp = f_.insts[x].partial && p_.IsPixel() && p_.major >= 2;
+    m.srcs = {MakeOperand(x, c, st.loc)};
+    m.loc = st.loc;
+    Push(m, true);
+  }
+
+  // ---- flow control ----
+  // A Uniform read only as the condition of an if b# (or as a loop count) is no float operand.
+  bool ConditionOnly(const ir::Inst& in) const {
+    if (in.op != Op::Uniform) return false;
+    size_t u = size_t(in.param);
+    return plan_.boolUniform[u];
+  }
+
+  // Comparisons an if_comp / break_comp / setp tests directly are not computed when nothing else reads them.
+  void FoldConditions() {
+    folded_.assign(f_.insts.size(), false);
+    storeCoalesced_.assign(f_.insts.size(), false);
+    for (size_t i = 0; i < f_.insts.size(); ++i) {
+      const ir::Inst& in = f_.insts[i];
+      if (in.dead || !(in.op == Op::BreakIf || (in.op == Op::If && plan_.ifKind[i] != IfKind::Static))) continue;
+      Comparison c = ConditionOf(f_, in.args[0]);
+      if (!c.againstNeg && uses_[in.args[0]] == 1) folded_[in.args[0]] = true;
+    }
+  }
+
+  std::vector<Operand> CompareOperands(ir::ValueId cond, const SourceLoc& loc, uint8_t& control) {
+    Comparison c = ConditionOf(f_, cond);
+    control = c.control;
+    const std::array<int8_t, 4> rep{0, 0, 0, 0};
+    if (c.againstNeg) {
+      Operand a = MakeOperand(cond, rep, loc), b = a;
+      b.neg = !b.neg;
+      return {a, b};
+    }
+    return {MakeOperand(c.a, rep, loc), MakeOperand(c.b, rep, loc)};
+  }
+
+  uint32_t IntRegister(const ir::LoopInfo& li) {
+    if (li.tripUniform >= 0) return uint32_t(uniformReg_[size_t(li.tripUniform)] + li.tripUniformReg);
+    std::array<int32_t, 4> v{li.trip, li.start, li.step, 0};
+    for (const IntDef& d : sel_.defis)
+      if (d.v == v) return uint32_t(d.reg);
+    sel_.defis.push_back({nextInt_++, v});
+    return uint32_t(sel_.defis.back().reg);
+  }
+
+  void EmitFlow(ir::ValueId v) {
+    const ir::Inst& in = f_.insts[v];
+    a0Value_ = kNoValue;  // control flow joins: a0 is loaded again after every marker
+    MInst m;
+    m.hasDst = false;
+    m.loc = in.loc;
+    m.componentWise = false;
+    auto scalarOperand = [](OperandKind k, uint32_t id) {
+      Operand o;
+      o.kind = k;
+      o.id = id;
+      o.lane = {0, 1, 2, 3};
+      return o;
+    };
+    switch (in.op) {
+      case Op::If: {
+        IfKind k = plan_.ifKind[v];
+        flowStack_.push_back(k);
+        if (k == IfKind::Static) {
+          m.op = isa::Opcode::If;
+          m.srcs = {scalarOperand(OperandKind::ConstBool, uint32_t(uniformReg_[size_t(plan_.ifBool[v])]))};
+          Push(m, false);
+          return;
+        }
+        if (k == IfKind::Predicated) {
+          MInst sp;
+          sp.op = isa::Opcode::Setp;
+          sp.loc = in.loc;
+          sp.dst = {false, 0, 0xF, true, isa::RegType::Predicate};
+          sp.srcs = CompareOperands(in.args[0], in.loc, sp.control);
+          Push(sp, false);
+          predicate_ = 1;
+          return;
+        }
+        m.op = isa::Opcode::Ifc;
+        m.srcs = CompareOperands(in.args[0], in.loc, m.control);
+        Push(m, false);
+        return;
+      }
+      case Op::Else:
+        if (!flowStack_.empty() && flowStack_.back() == IfKind::Predicated) {
+          predicate_ = -1;
+          return;
+        }
+        m.op = isa::Opcode::Else;
+        Push(m, false);
+        return;
+      case Op::EndIf: {
+        IfKind k = flowStack_.empty() ? IfKind::Dynamic : flowStack_.back();
+        if (!flowStack_.empty()) flowStack_.pop_back();
+        if (k == IfKind::Predicated) {
+          predicate_ = 0;
+          return;
+        }
+        m.op = isa::Opcode::Endif;
+        Push(m, false);
+        return;
+      }
+      case Op::Loop: {
+        const ir::LoopInfo& li = f_.loops[size_t(in.param)];
+        size_t l = size_t(in.param);
+        loopStack_.push_back(l);
+        if (plan_.loopShadow[l]) {
+          ir::Inst start;
+          start.op = Op::Const;
+          start.width = 1;
+          start.f[0] = float(li.start);
+          Base b = ConstBase(start);
+          Operand o;
+          o.kind = b.kind;
+          o.id = b.id;
+          o.lane = {b.map[0], -1, -1, -1};
+          MInst mv;
+          mv.op = isa::Opcode::Mov;
+          mv.dst = {false, shadow_[l], 1};
+          mv.srcs = {o};
+          mv.loc = in.loc;
+          Push(mv, true);
+        }
+        uint32_t reg = IntRegister(li);
+        if (plan_.loopAL[l]) {
+          m.op = isa::Opcode::Loop;
+          m.srcs = {scalarOperand(OperandKind::LoopCounter, 0), scalarOperand(OperandKind::ConstInt, reg)};
+        } else {
+          m.op = isa::Opcode::Rep;
+          m.srcs = {scalarOperand(OperandKind::ConstInt, reg)};
+        }
+        Push(m, false);
+        return;
+      }
+      case Op::EndLoop: {
+        size_t l = loopStack_.empty() ? 0 : loopStack_.back();
+        if (!loopStack_.empty()) loopStack_.pop_back();
+        if (l < f_.loops.size() && plan_.loopShadow[l]) {
+          ir::Inst step;
+          step.op = Op::Const;
+          step.width = 1;
+          step.f[0] = float(f_.loops[l].step);
+          Base b = ConstBase(step);
+          Operand o;
+          o.kind = b.kind;
+          o.id = b.id;
+          o.lane = {b.map[0], -1, -1, -1};
+          Operand self{OperandKind::VReg, shadow_[l], {0, -1, -1, -1}, false};
+          MInst add;
+          add.op = isa::Opcode::Add;
+          add.dst = {false, shadow_[l], 1};
+          add.srcs = {self, o};
+          add.loc = in.loc;
+          Push(add, true);
+        }
+        m.op = l < f_.loops.size() && plan_.loopAL[l] ? isa::Opcode::Endloop : isa::Opcode::Endrep;
+        Push(m, false);
+        return;
+      }
+      case Op::Break:
+        m.op = isa::Opcode::Break;
+        Push(m, false);
+        return;
+      case Op::BreakIf:
+        m.op = isa::Opcode::Breakc;
+        m.srcs = CompareOperands(in.args[0], in.loc, m.control);
+        Push(m, false);
+        return;
+      default: return;
+    }
+  }
+
   const ir::Function& f_;
   const profiles::Profile& p_;
   isa::Version v_;
@@ -882,6 +1344,19 @@ class Selector {
   std::vector<int8_t> shiftOn_;
   std::vector<bool> satOn_;         // _sat on the instruction computing the value (a saturate folded into it)
   int nextConst_ = 0;
+  int nextInt_ = 0;  // the first i# register after the int uniforms (defi for constant trip counts)
+  static constexpr ir::ValueId kNoValue = ~ir::ValueId(0);
+  FlowPlan plan_;
+  std::map<uint64_t, uint32_t> varVreg_;             // (variable, element) -> its register
+  std::vector<bool> storeCoalesced_, loadCopy_, folded_;
+  std::vector<uint32_t> shadow_;                     // per loop: the register counting its LoopIndex
+  std::map<ir::ValueId, std::vector<uint32_t>> zeroInit_;     // before instruction: variables that start at 0
+  std::map<ir::ValueId, std::vector<ir::ValueId>> hoisted_;   // before marker: texture reads moved out
+  bool emittingHoisted_ = false;
+  int8_t predicate_ = 0;                             // inside a predicated branch: 1 (p0), -1 (!p0)
+  std::vector<IfKind> flowStack_;
+  std::vector<size_t> loopStack_;
+  ir::ValueId a0Value_ = kNoValue;                   // the index a0.x holds
   std::unordered_map<uint32_t, std::pair<size_t, int>> constAt_;   // literal bits -> first (def, component) holding them
   std::unordered_map<uint32_t, std::vector<size_t>> firstComp_;   // bits of a def's .x -> defs, in order
   std::set<size_t> defsWithFree_;                                 // defs with a free component

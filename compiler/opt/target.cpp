@@ -6,7 +6,7 @@ namespace hlslc::opt {
 namespace {
 // Code generation emits D3D9 flow control (if/else/endif, rep/loop, break_comp, LoopIndex as aL, constant-element
 // Load/Store as temps). false until compiler/codegen implements it; then profiles with flow control keep it.
-constexpr bool kCodegenFlowControl = false;
+constexpr bool kCodegenFlowControl = true;
 }  // namespace
 
 Target TargetFor(const profiles::Profile& profile) {

@@ -153,7 +153,19 @@ TEST_CASE("read ports, swizzles, modifiers, dependent reads, availability") {
   CHECK(ps30.usage.texture == 10);
   // loops nested deeper than the profile allows
   std::string nest = "vs_2_0\ndefi i0, 2, 0, 0, 0\n" + Repeat("rep i0", 5) + Repeat("endrep", 5);
-  CHECK(Has(CheckAsm(nest, *profiles::FindProfile("vs_2_0")), 4564, "loops nested 5 deep. Max. allowed by the target (vs_2_0) is 4."));
+  CHECK(Has(CheckAsm(nest, *profiles::FindProfile("vs_2_0")), 4564, "loops nested 2 deep. Max. allowed by the target (vs_2_0) is 1."));
+  std::string nest3 = "vs_3_0\ndefi i0, 2, 0, 0, 0\n" + Repeat("rep i0", 5) + Repeat("endrep", 5);
+  CHECK(Has(CheckAsm(nest3, *profiles::FindProfile("vs_3_0")), 4564, "loops nested 5 deep. Max. allowed by the target (vs_3_0) is 4."));
+  // if b# nesting (ps_3_0: 24), the vs_2_0 static flow count (16), break_comp needing a free dynamic level
+  std::string ifs = "ps_3_0\n" + Repeat("if b0", 25) + Repeat("endif", 25);
+  CHECK(Has(CheckAsm(ifs, *profiles::FindProfile("ps_3_0")), 4564, "static if (if b#) nested 25 deep. Max. allowed by the target (ps_3_0) is 24."));
+  std::string count = "vs_2_0\n" + Repeat("if b0\nendif", 17);
+  auto counted = CheckAsm(count, *profiles::FindProfile("vs_2_0"));
+  CHECK(counted.usage.staticFlowCount == 17);
+  CHECK(Has(counted, 4564, "17 static flow-control instructions. Max. allowed by the target (vs_2_0) is 16."));
+  std::string brk = "vs_3_0\ndefi i0, 2, 0, 0, 0\nrep i0\n" + Repeat("if_gt r0.x, r1.x", 24) + "break_gt r0.x, r1.x\n" +
+                    Repeat("endif", 24) + "endrep\n";
+  CHECK(Has(CheckAsm(brk, *profiles::FindProfile("vs_3_0")), 4564, "dynamic flow control nested 25 deep (break_comp needs a level)"));
 }
 
 TEST_CASE("caps files describe real cards and change the limits") {

@@ -91,7 +91,7 @@ TEST_CASE("the CTAB reader reads back what the writer wrote") {
   CHECK((pal.rows == 4 && pal.columns == 3 && pal.elements == 2));
   CHECK(pal.registerCount == 8);  // two elements of four rows
   const auto& fog = byName["Fog"];
-  CHECK(fog.registerSet == 0);  // D3DXRS_BOOL
+  CHECK(fog.registerSet == 2);  // D3DXRS_FLOAT4: a bool read as a value lives in c# (as fxc places it), not in b#
   CHECK(fog.type == 1);
   CHECK(fog.cls == 0);
   CHECK((byName["Light"].cls == 1 && byName["Light"].columns == 3 && byName["Light"].registerCount == 1));

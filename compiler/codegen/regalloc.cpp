@@ -68,7 +68,9 @@ void AllocateRegisters(Selection& sel) {
   for (size_t i = 0; i < sel.code.size(); ++i) {
     const MInst& m = sel.code[i];
     int at = int(i);
-    bool addressOrPredicate = m.dst.isFixed && (m.dst.fixedType == isa::RegType::Addr || m.dst.fixedType == isa::RegType::Predicate);
+    // a0 (mova, vs_1_1 mov) and p0 (setp) are not temporaries; ps_1_x texcoord/tex write fixed t# (Texture has
+    // Addr's register-type number, so the opcode tells them apart)
+    bool addressOrPredicate = m.dst.isFixed && (m.op == isa::Opcode::Setp || m.op == isa::Opcode::Mova || m.op == isa::Opcode::Mov);
     if (m.hasDst && !m.dst.isOutput && !addressOrPredicate) {
       uint32_t v = m.dst.id;
       if (start[v] < 0) start[v] = at;

@@ -236,6 +236,16 @@ std::string FormatFit(const std::string& file, const std::vector<FitEntry>& entr
         row["tempLimit"] = p.temps;
         row["constants"] = used(r.usage.floatConsts);
         row["constantLimit"] = p.floatConsts;
+        // flow-control nesting against the profile data (profiles.def; -1 = no limit but the static flow count)
+        profiles::FlowLimits fl = profiles::FlowLimitsOf(p);
+        row["loopDepth"] = used(r.usage.loopDepth);
+        row["loopDepthLimit"] = fl.loopDepth;
+        row["staticIfDepth"] = used(r.usage.staticIfDepth);
+        row["staticIfDepthLimit"] = fl.staticIfDepth;
+        row["dynamicDepth"] = used(r.usage.dynamicDepth);
+        row["dynamicDepthLimit"] = fl.dynamicDepth;
+        row["staticFlowCount"] = used(r.usage.staticFlowCount);
+        row["staticFlowCountLimit"] = fl.staticFlowCount;
         row["errors"] = r.errors;
         row["reason"] = r.reason.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.reason);
         rows.push_back(std::move(row));
@@ -264,6 +274,15 @@ std::string FormatFit(const std::string& file, const std::vector<FitEntry>& entr
                        !r.supported ? "n/a" : r.fits ? "yes" : "no", r.supported ? slots : "",
                        r.supported ? arith : "", r.supported ? tex : "", r.supported ? fmt::format("{}/{}", used(r.usage.temps), p.temps) : "",
                        r.supported ? fmt::format("{}/{}", used(r.usage.floatConsts), p.floatConsts) : "", reason);
+    }
+    // Flow-control nesting (used/limit from profiles.def), for the rows whose code has flow control.
+    for (const FitRow& r : e.rows) {
+      const profiles::Usage& u = r.usage;
+      if (!r.compiled || !r.supported || u.loopDepth + u.staticIfDepth + u.dynamicDepth + u.staticFlowCount == 0) continue;
+      profiles::FlowLimits fl = profiles::FlowLimitsOf(r.limits);
+      s += fmt::format("  {:<8} flow control: loops {}/{}, if b# {}/{}, dynamic {}/{}, static flow instructions {}/{}\n", r.profile,
+                       u.loopDepth, fl.loopDepth, u.staticIfDepth, Limit(fl.staticIfDepth), u.dynamicDepth, fl.dynamicDepth,
+                       u.staticFlowCount, Limit(fl.staticFlowCount));
     }
     s += fmt::format("  lowest profile that fits: {}\n\n", e.lowest.empty() ? "none" : e.lowest);
   }

@@ -4,9 +4,13 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 
 #include "compiler/codegen/codegen.h"
+#include "compiler/driver/fit.h"
+#include "vm/isa/assemble.h"
 #include "profiles/check.h"
 #include "vm/exec/machine.h"
 
@@ -93,6 +97,7 @@ Built Build(const Ir& ir, const std::string& profile) {
   Built b;
   b.out = codegen::Emit(ir.f, *sel, *p, "");
   b.diags = diags.FormatAll(DiagFormat::Fxc, false);
+  if (std::getenv("FLOWGEN_LISTINGS")) std::printf("==== %s\n%s%s\n", profile.c_str(), b.diags.c_str(), b.out.listing.c_str());
   INFO(b.out.listing);
   profiles::CheckResult check = profiles::Check(b.out.program, *p);
   for (const auto& v : check.violations) INFO(v.message);
@@ -414,4 +419,47 @@ TEST_CASE("flow nesting limits come from the profile data and the checker report
   auto res = Run(run, {}, [](int l) { return std::array<float, 4>{float(l), 1, 0, 0}; });
   CHECK(res[3][0] == 3 * 64.f);
   CHECK(res[3][1] == 64.f);
+}
+
+TEST_CASE("the VM loader validates flow-control nesting against the profile data of the version") {
+  auto load = [](const std::string& text) {
+    isa::AsmError ae;
+    auto prog = isa::Assemble(text, ae);
+    INFO(ae.message);
+    REQUIRE(prog);
+    std::string err;
+    auto p = vm::Load(isa::Encode(*prog), err);
+    return err;
+  };
+  auto reps = [](const std::string& version, int n) {
+    std::string s = version + "\ndefi i0, 2, 0, 1, 0\n";
+    for (int k = 0; k < n; ++k) s += "rep i0\n";
+    for (int k = 0; k < n; ++k) s += "endrep\n";
+    return s;
+  };
+  CHECK(load(reps("vs_2_0", 1)).empty());
+  CHECK(Has(load(reps("vs_2_0", 2)), "loops nested 2 deep; vs_2_0 allows 1"));
+  CHECK(load(reps("vs_3_0", 4)).empty());
+  CHECK(Has(load(reps("vs_3_0", 5)), "loops nested 5 deep; vs_3_0 allows 4"));
+  CHECK(load(reps("ps_2_x", 4)).empty());  // ps_2_sw / caps allow 4
+}
+
+TEST_CASE("the fit report shows flow-control nesting against the profile limits") {
+  driver::FitEntry e;
+  e.label = e.entry = "main";
+  e.stage = isa::ShaderType::Vertex;
+  driver::FitRow row;
+  row.profile = "vs_2_0";
+  row.limits = *profiles::FindProfile("vs_2_0");
+  row.compiled = true;
+  row.usage.loopDepth = 2;
+  row.usage.staticIfDepth = 1;
+  row.usage.staticFlowCount = 3;
+  e.rows.push_back(row);
+  std::string text = driver::FormatFit("f.hlsl", {e}, nullptr, false);
+  CHECK(Has(text, "vs_2_0   flow control: loops 2/1, if b# 1/unlimited, dynamic 0/0, static flow instructions 3/16"));
+  std::string json = driver::FormatFit("f.hlsl", {e}, nullptr, true);
+  CHECK(Has(json, "\"loopDepth\": 2"));
+  CHECK(Has(json, "\"loopDepthLimit\": 1"));
+  CHECK(Has(json, "\"staticFlowCountLimit\": 16"));
 }

@@ -1153,6 +1153,8 @@ class Selector {
     const ir::Inst& st = f_.insts[s];
     uint32_t var = VarVreg(st);
     ir::ValueId x = st.args[0];
+    // storing what the element already holds (its own Load, not written since): nothing to do
+    if (f_.insts[x].op == Op::Load && SameElement(f_.insts[x], st) && !loadCopy_[x]) return;
     int w = sel_.vregs[var].width, xw = f_.insts[x].width;
     std::array<int8_t, 4> c{-1, -1, -1, -1};
     for (int k = 0; k < w; ++k) c[size_t(k)] = int8_t(xw == 1 ? 0 : k);

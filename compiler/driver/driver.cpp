@@ -27,6 +27,10 @@ bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, cons
   req.rowMajorDefault = opt.rowMajor;
   req.uniformArgs = uniformArgs;
   opt::Target target = opt::TargetFor(profile);
+  // Code generation emits flow control for every profile that has it (TargetFor); the front end keeps it under
+  // /Gfp until its default choices (which ifs and loops fxc flattens and unrolls) are fxc's, so the default
+  // output stays the flattened code the article shaders' slot counts and the differential tests rely on.
+  if (!opt.preferFlowControl) target.keepFlowControl = false;
   req.keepFlowControl = target.keepFlowControl;
   auto fn = sema::LowerEntry(unit, req, diags);
   if (!fn) return false;
@@ -42,11 +46,8 @@ bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, cons
     diags.Error(requestLoc, 8000, "internal compiler error: control flow left in the IR for a straight-line target");
     return false;
   }
-  for (const ir::Inst& in : fn->insts)
-    if (in.op == ir::Op::UniformIndexed) {
-      diags.Error(in.loc, 9001, "not supported by hlslc: indexing a uniform array with a run-time index (relative addressing) in code generation");
-      return false;
-    }
+  // UniformIndexed (a uniform array read at a run-time index) is code generation's: mova a0 / aL in vertex
+  // shaders, X4511 in pixel shaders (codegen/flow.cpp).
   auto sel = codegen::Select(*fn, profile, diags);
   if (!sel) return false;
   SourceLoc where = fn->insts.empty() ? requestLoc : fn->insts.back().loc;

@@ -44,8 +44,10 @@ Options (prefix '/' or '-'; values glued or separate: /Tps_2_0 or /T ps_2_0):
   /Vi               print every #include as it is resolved (to stderr)
   /Gec              backwards compatibility: ps_1_x targets compile as ps_2_0 (as fxc)
   /Qstrip_reflect   no constant table (CTAB) in the bytecode
-  /Qstrip_debug /Gfa  accepted: hlslc writes no debug data and flattens all flow control
-  /Zi /Vd /Op /Ges /Gis /No /Cc /LD /Gfp /Qstrip_priv
+  /Gfp              prefer flow control: keep [branch] ifs and loops the front end does not unroll as D3D9
+                    flow control (if/if_comp/setp, rep/loop, break_comp) on profiles that have it
+  /Qstrip_debug /Gfa  accepted: hlslc writes no debug data and (/Gfa, the default) flattens all flow control
+  /Zi /Vd /Op /Ges /Gis /No /Cc /LD /Qstrip_priv
                     accepted for fxc compatibility, without effect (a warning says so)
   /nologo           no banner
   @<file>           read more arguments from a response file
@@ -160,9 +162,8 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
         else if (s == "Qstrip_debug") {
           // hlslc writes no debug information, so there is nothing to strip
         } else if (s == "Gfa" || s == "Gfp") {
-          // hlslc flattens and unrolls all flow control today: /Gfa is its behaviour, /Gfp cannot be honoured
-          if (s == "Gfp")
-            cl.warnings.push_back("option '/Gfp' (prefer flow control) has no effect: hlslc flattens all flow control");
+          // /Gfa (avoid flow control) is the default; /Gfp keeps flow control (opt::Target::keepFlowControl)
+          cl.compile.preferFlowControl = s == "Gfp";
         } else {
           static const std::pair<const char*, const char*> kWhy[] = {
               {"Zi", "hlslc writes no debug information"},

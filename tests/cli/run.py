@@ -57,10 +57,10 @@ def main():
         check("absolute path input", r[0] == 0, r[2])
 
         # fxc options without an effect in hlslc warn, and the compile still succeeds.
-        for opt in ("/Zi", "/Vd", "/Op", "/Ges", "/Gis", "/No", "/Cc", "/Gfp"):
+        for opt in ("/Zi", "/Vd", "/Op", "/Ges", "/Gis", "/No", "/Cc"):
             r = run(hlslc, ["/T", "ps_2_0", opt, "ps.hlsl"], tmp)
             check(f"{opt} warns", r[0] == 0 and "warning" in r[2] and opt in r[2] and "has no effect" in r[2], r[2])
-        for opt in ("/Gfa", "/Qstrip_debug"):
+        for opt in ("/Gfa", "/Gfp", "/Qstrip_debug"):
             r = run(hlslc, ["/T", "ps_2_0", opt, "ps.hlsl"], tmp)
             check(f"{opt} accepted silently", r[0] == 0 and r[2] == "", r[2])
 

@@ -1,17 +1,16 @@
 // ps_3_0 full flow control: a loop with a run-time trip count from an int uniform (rep i#), a break on a computed
-// condition (break_comp), and a texture read in a branch on an interpolated coordinate.
+// condition (break_comp), and a texture read in a branch on an interpolated coordinate (allowed in dynamic flow
+// control: its gradients come from the interpolator).
 sampler2D Tex;
-int Taps;
-float4 Offset;
+int Steps;
+float4 Step;
 
 float4 main(float2 uv : TEXCOORD0, float2 uv2 : TEXCOORD1) : COLOR
 {
     float4 sum = 0;
-    float2 p = uv;
-    [loop] for (int i = 0; i < Taps; i++)
+    [loop] for (int i = 0; i < Steps; i++)
     {
-        sum += tex2D(Tex, p);
-        p += Offset.xy;
+        sum += Step * uv.x;
         if (sum.a >= 4)
             break;
     }

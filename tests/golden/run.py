@@ -146,10 +146,10 @@ def main():
     for line in (ROOT / "tests/golden/samples.list").read_text().splitlines():
         if not line.strip() or line.startswith("#"):
             continue
-        src, entry, profile = line.split()
+        src, entry, profile, *flags = line.split()  # flags: extra options (e.g. /Gfp), not in the file name
         count += 1
         stem = f"{src}.{entry if entry != '-' else 'all'}.{profile}"
-        args = ["/T", profile] + ([] if entry == "-" else ["/E", entry]) + [src]
+        args = ["/T", profile] + ([] if entry == "-" else ["/E", entry]) + flags + [src]
         rc, out, err = run(hlslc, args, ROOT)
         compare(ROOT / (stem + ".asm"), out, a.update, failures)
         compare(ROOT / (stem + ".diag"), err, a.update, failures)

@@ -32,6 +32,7 @@ bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, cons
   // output stays the flattened code the article shaders' slot counts and the differential tests rely on.
   if (!opt.preferFlowControl) target.keepFlowControl = false;
   req.keepFlowControl = target.keepFlowControl;
+  req.dynamicFlow = target.dynamicFlow;
   auto fn = sema::LowerEntry(unit, req, diags);
   if (!fn) return false;
   opt::PassContext ctx{profile, profile.Version(), target};

@@ -28,39 +28,27 @@
     dcl_texcoord1 v1.xy
     dcl_2d s0
     mov r0, c1
-    mov r1.w, c1.x
     rep i0
-    mov r1.y, r1.w
     mad r2, c0, v0.x, r0
-    mov r1.z, c1.x
-    add r1.x, r2.w, c2.x
-    cmp r1.x, r1.x, c2.y, c1.x
-    if_ne r1.x, -r1.x
+    mov r1.w, c1.x
+    add r1.z, r2.w, c2.x
+    cmp r1.z, r1.z, c2.y, c1.x
+    if_ne r1.z, -r1.z
     mov r0, r2
-    mov r1.w, r1.y
     break
-    mov r1.z, c2.y
-    endif
-    mov r0, r2
-    mov r1.w, r1.y
-    add_sat r1.y, r1.z, r1.y
-    break_ne r1.y, -r1.y
-    endrep
-    mov r2, r0
-    add r1.z, c2.y, -r1.w
-    mov r0, r2
-    mov r3, c1
-    if_ne r1.z, -r1.z
-    mov r0, r2
-    add r1.z, v0.y, c2.z
-    cmp r1.z, r1.z, c1.x, c2.y
-    if_ne r1.z, -r1.z
-    texld r4, v1, s0
-    add r0, r2, r4
-    endif
-    mul r3, r0, c3
     mov r1.w, c2.y
     endif
-    mov oC0, r3
+    mov r0, r2
+    break_ne r1.w, -r1.w
+    endrep
+    mov r1, r0
+    mov r0, r1
+    add r2.w, v0.y, c2.z
+    cmp r2.w, r2.w, c1.x, c2.y
+    if_ne r2.w, -r2.w
+    texld r2, v1, s0
+    add r0, r1, r2
+    endif
+    mul oC0, r0, c3
 
-// approximately 46 instruction slots used (1 texture, 45 arithmetic)
+// approximately 32 instruction slots used (1 texture, 31 arithmetic)

@@ -25,47 +25,28 @@
     def c6, 1, 1, 1, 1
     dcl_position v0
     dcl_color v1
-    dp4 r0.x, v0, c0
-    dp4 r0.y, v0, c1
-    dp4 r0.z, v0, c2
-    dp4 r0.w, v0, c3
-    mov r1, v1
+    dp4 oPos.x, v0, c0
+    dp4 oPos.y, v0, c1
+    dp4 oPos.z, v0, c2
+    dp4 oPos.w, v0, c3
+    mov r0, v1
     if_lt c5.x, v0.y
-    mov r1, v1.zyxw
+    mov r0, v1.zyxw
     else
-    add r1, c6, -v1
+    add r0, c6, -v1
     endif
-    mov r2, c5
-    mov r3.w, c5.x
+    mov r1, c5
     rep i0
-    mov r3.y, r3.w
-    add r4, r2, c4
-    mov r3.z, c5.x
-    if_lt c6.x, r4.x
-    mov r2, r4
-    mov r3.w, r3.y
+    add r3, r1, c4
+    mov r2.w, c5.x
+    if_lt c6.x, r3.x
+    mov r1, r3
     break
-    mov r3.z, c6.x
+    mov r2.w, c6.x
     endif
-    mov r2, r4
-    mov r3.w, r3.y
-    add_sat r3.y, r3.z, r3.y
-    break_ne r3.y, -r3.y
+    mov r1, r3
+    break_ne r2.w, -r2.w
     endrep
-    add r3.z, c6.x, -r3.w
-    mov r4, r0
-    mov r5, c5
-    mov r6, c5
-    mov r7, c5
-    if_ne r3.z, -r3.z
-    mul r1, r1, r2
-    mov r4, r0
-    mov r5, r1
-    mov r3.w, c6.x
-    mov r6, r0
-    mov r7, r1
-    endif
-    mov oPos, r6
-    mov oD0, r7
+    mul oD0, r0, r1
 
-// approximately 53 instruction slots used
+// approximately 32 instruction slots used

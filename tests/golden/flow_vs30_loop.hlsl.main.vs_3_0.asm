@@ -28,42 +28,22 @@
     dcl_position v0
     dcl_position o0
     dcl_color o1
-    dp4 r0.x, v0, c0
-    dp4 r0.y, v0, c1
-    dp4 r0.z, v0, c2
-    dp4 r0.w, v0, c3
-    mov r1, c8
-    mov r2.w, c8.x
-    mov r2.z, c8.x
+    dp4 o0.x, v0, c0
+    dp4 o0.y, v0, c1
+    dp4 o0.z, v0, c2
+    dp4 o0.w, v0, c3
+    mov r0, c8
+    mov r1.w, c8.x
     rep i0
-    mov r2.y, r2.w
-    mova a0.x, r2.z
-    add r1, r1, c4[a0.x]
-    mov r2.w, r2.y
-    break_ne r2.y, -r2.y
-    add r2.z, r2.z, c9.x
+    mova a0.x, r1.w
+    add r0, r0, c4[a0.x]
+    add r1.w, r1.w, c9.x
     endrep
-    mov r3, r1
-    add r2.z, c9.x, -r2.w
-    mov r1, r3
-    mov r4, r0
-    mov r5, c8
-    mov r6, c8
-    mov r7, c8
-    if_ne r2.z, -r2.z
-    mov r1, r3
+    mov r1, r0
+    mov r0, r1
     if b0
-    mul r1, r3, c9
+    mul r0, r1, c9
     endif
-    mov r3, r1
-    mov r1, r3
-    mov r4, r0
-    mov r5, r3
-    mov r2.w, c9.x
-    mov r6, r0
-    mov r7, r3
-    endif
-    mov o0, r6
-    mov o1, r7
+    mov o1, r0
 
-// approximately 46 instruction slots used
+// approximately 22 instruction slots used

@@ -11,7 +11,8 @@ find_package(Threads REQUIRED)
 add_library(hlslc_vm STATIC exec/load.cpp exec/numerics.cpp exec/machine.cpp exec/run.cpp exec/texture.cpp
             raster/pipeline.cpp raster/setup.cpp raster/tile.cpp)
 hlslc_headers(hlslc_vm vm/exec vm/raster)
-target_link_libraries(hlslc_vm PUBLIC hlslc_isa PRIVATE hwy::hwy Threads::Threads)
+# profiles/: the flow-control nesting limits the loader validates (the checker's data, FlowLimitsFor).
+target_link_libraries(hlslc_vm PUBLIC hlslc_isa hlslc_profiles PRIVATE hwy::hwy Threads::Threads)
 target_compile_options(hlslc_vm PRIVATE -ffp-contract=off)
 # The kernels: -O3 (vectorisation), and no errno from sqrt nor trapping FP (neither changes a result: they let
 # sqrt and guarded divisions vectorise).

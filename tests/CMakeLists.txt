@@ -26,6 +26,9 @@ add_executable(hlslc_scaling_bench bench/scaling_bench.cpp)
 target_link_libraries(hlslc_scaling_bench PRIVATE hlslc_driver)
 endif()
 add_test(NAME exec COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exec/run.py --hlslc $<TARGET_FILE:hlslc>)
+# Issue 7's probes (flow control, int/bool, functions, relative addressing at every profile, vertex shaders too):
+# runs listed in tests/exec7/xfail.txt may fail (the compiler cannot do them yet); every other run must pass.
+add_test(NAME exec7 COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exec7/run.py --hlslc $<TARGET_FILE:hlslc>)
 add_test(NAME scene COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scene/run.py --hlslc $<TARGET_FILE:hlslc>)
 # Differential checks (no expected values): folding vs the VM, ps_2_0 vs ps_3_0, /Od vs /O3, asm round trip.
 add_test(NAME diff COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/diff/run.py --hlslc $<TARGET_FILE:hlslc>)

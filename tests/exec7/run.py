@@ -86,6 +86,7 @@ def main():
             (xfails if listed else failures).extend(msgs)
         elif listed:
             xpasses.append(f"{key} {prof}")
+    failing = len(new_xfail)
     if a.write_xfail:
         if a.k:  # keep the lines of the blocks that were not run
             ran = {(key, prof) for _, _, prof, key in jobs}
@@ -113,8 +114,8 @@ def main():
     lines = sum(shader_test.probe_count(b) for f in sorted(HERE.glob("*.shader_test")) for b in shader_test.shader_blocks(f))
     unexpected = len({m.split(" [")[0] + m.split(" [")[1].split("]")[0] for m in failures})
     print(f"{lines} probes in the files (a fail block counts 1); {passed} probe runs passed; {len(jobs)} block runs: "
-          f"{len(jobs) - len(new_xfail)} pass ({len(xpasses)} of them listed in xfail.txt), "
-          f"{len(new_xfail) - unexpected} xfail, {unexpected} fail")
+          f"{len(jobs) - failing} pass ({len(xpasses)} of them listed in xfail.txt), "
+          f"{failing - unexpected} xfail, {unexpected} fail")
     if a.write_xfail:
         return 0
     print(f"{len(failures)} unexpected failures")

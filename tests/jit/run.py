@@ -14,7 +14,7 @@ import argparse, json, os, pathlib, subprocess, sys, tempfile
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 sys.path.insert(0, str(ROOT / "tests" / "exec"))
-from run import parse  # noqa: E402  (the exec tests' own file format)
+from shader_test import parse  # noqa: E402  (the exec tests' own file format, tests/exec/shader_test.py)
 
 
 def check(cmd, what, failures, totals, expect_jit):

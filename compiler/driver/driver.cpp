@@ -15,9 +15,9 @@ namespace hlslc::driver {
 
 namespace {
 
-bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, const profiles::Profile& profile,
-                const SourceLoc& requestLoc, const std::vector<ast::ExprPtr>* uniformArgs, const CompileOptions& opt,
-                DiagEngine& diags, ShaderResult& out, std::string* trace) {
+bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, const profiles::Profile& profile,
+                 const SourceLoc& requestLoc, const std::vector<ast::ExprPtr>* uniformArgs, const CompileOptions& opt,
+                 bool keepFlow, DiagEngine& diags, ShaderResult& out, std::string* trace) {
   sema::EntryRequest req;
   req.name = entry;
   req.stage = profile.stage;
@@ -30,7 +30,7 @@ bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, cons
   // Code generation emits flow control for every profile that has it (TargetFor); the front end keeps it under
   // /Gfp until its default choices (which ifs and loops fxc flattens and unrolls) are fxc's, so the default
   // output stays the flattened code the article shaders' slot counts and the differential tests rely on.
-  if (!opt.preferFlowControl) target.keepFlowControl = false;
+  if (!keepFlow) target.keepFlowControl = false;
   req.keepFlowControl = target.keepFlowControl;
   req.dynamicFlow = target.dynamicFlow;
   auto fn = sema::LowerEntry(unit, req, diags);
@@ -71,6 +71,29 @@ bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, cons
   out.slots = o.slots;
   out.temps = sel->tempsUsed;
   return out.fits;
+}
+
+// The default (/Gfa) flattens and unrolls. As fxc does, a loop that cannot be unrolled (X3511) stays a D3D9 loop
+// where the profile has flow control: the compile is tried flattened first (its diagnostics kept aside) and, when
+// X3511 is its only error, done again with flow control kept (/Gfp's code).
+bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, const profiles::Profile& profile,
+                const SourceLoc& requestLoc, const std::vector<ast::ExprPtr>* uniformArgs, const CompileOptions& opt,
+                DiagEngine& diags, ShaderResult& out, std::string* trace) {
+  if (opt.preferFlowControl || !opt::TargetFor(profile).keepFlowControl)
+    return CompileWith(unit, entry, profile, requestLoc, uniformArgs, opt, opt.preferFlowControl, diags, out, trace);
+  DiagEngine trial = diags.Fork();
+  size_t traceSize = trace ? trace->size() : 0;
+  bool ok = CompileWith(unit, entry, profile, requestLoc, uniformArgs, opt, false, trial, out, trace);
+  bool onlyUnroll = trial.HasErrors();
+  for (const Diagnostic& d : trial.All())
+    if (d.severity == Severity::Error && d.code != 3511) onlyUnroll = false;
+  if (!onlyUnroll) {
+    diags.Absorb(trial);
+    return ok;
+  }
+  if (trace) trace->resize(traceSize);
+  out = ShaderResult{};
+  return CompileWith(unit, entry, profile, requestLoc, uniformArgs, opt, true, diags, out, trace);
 }
 
 // The profile a target name compiles for: /Gec upgrades ps_1_x to ps_2_0 as fxc's backwards-compatibility mode does.

@@ -53,6 +53,23 @@ void DiagEngine::Add(Severity sev, const SourceLoc& loc, int code, std::string m
   }
 }
 
+DiagEngine DiagEngine::Fork() const {
+  DiagEngine d(sm_);
+  d.disabled_ = disabled_;
+  d.werror_ = werror_;
+  return d;
+}
+
+void DiagEngine::Absorb(const DiagEngine& other) {
+  for (const Diagnostic& d : other.diags_) {
+    if (d.code == 9004) continue;  // the fork's own "too many errors": Add closes this list where it must
+    if (!d.loc.Valid())
+      AddUnlocated(d.severity, d.code, d.message);
+    else
+      Add(d.severity, d.loc, d.code, d.message);
+  }
+}
+
 void DiagEngine::AddUnlocated(Severity sev, int code, std::string message) {
   diags_.push_back({sev, code, SourceLoc{}, Printable(message)});
   if (sev == Severity::Error) ++errors_;

@@ -51,6 +51,11 @@ class DiagEngine {
   void DisableWarning(int code) { disabled_.insert(code); }
   void SetWarningsAsErrors(bool on) { werror_ = on; }
   bool HasErrors() const { return errors_ > 0; }
+  // A fresh engine with this one's settings (disabled warnings, warnings as errors) and no diagnostics, for a
+  // trial compile whose diagnostics are kept (Absorb) or dropped.
+  DiagEngine Fork() const;
+  // Reports every diagnostic of `other` (a Fork of this engine) here, as it was reported there.
+  void Absorb(const DiagEngine& other);
   int ErrorCount() const { return errors_; }
   const std::vector<Diagnostic>& All() const { return diags_; }
   // Stop reporting after this many errors (cascades help nobody): the parser stops, and any later error or

@@ -6,10 +6,11 @@ source scripts/packages.sh
 # The peer benchmark (tests/bench/llvmpipe_peer.cpp, ctest peer: Mesa llvmpipe through OSMesa): optional, before
 # setup.sh configures, so the build finds it.
 install_packages optional libosmesa6-dev || echo "note: the peer benchmark and its test are skipped" >&2
-# The optional LLVM JIT (vm/jit, docs/vm.md "JIT"): built and tested (ctest jit, jit_unit) in the main build when
-# llvm-19-dev is there (installed here as root); the sanitizer build below never has it.
+# The optional LLVM JIT (vm/jit, docs/vm.md "JIT") is not in this run: its build, libLLVM's load at every hlslc
+# start and its suites cost about 4 of CI's 30 minutes. scripts/jit.sh builds it (build-jit) and runs ctest jit and
+# jit_unit; HLSLC_TEST_JIT=1 puts it into this run's main build instead.
 JIT_ARGS="-DHLSLC_JIT=OFF"
-if install_packages optional llvm-19-dev; then JIT_ARGS="-DHLSLC_JIT=ON"; else echo "note: the JIT is not built" >&2; fi
+if [ "${HLSLC_TEST_JIT:-0}" = 1 ] && install_packages optional llvm-19-dev; then JIT_ARGS="-DHLSLC_JIT=ON"; fi
 CMAKE_ARGS="$JIT_ARGS" scripts/setup.sh
 # The playground's browser test (tests/serve, ctest serve_browser) drives Debian's chromium with puppeteer-core,
 # which `npm ci` installs from the npm registry: chromium, and node + npm when missing.

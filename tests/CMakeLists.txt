@@ -1,7 +1,10 @@
 find_package(Catch2 REQUIRED)
+# Catch2's main (about a minute of compile) once for every test program.
+add_library(hlslc_catch_main OBJECT unit/main.cpp)
+target_link_libraries(hlslc_catch_main PRIVATE Catch2::Catch2)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
-add_executable(hlslc_unit_tests unit/main.cpp unit/test_pp.cpp unit/test_parse.cpp unit/test_passes.cpp
+add_executable(hlslc_unit_tests $<TARGET_OBJECTS:hlslc_catch_main> unit/test_pp.cpp unit/test_parse.cpp unit/test_passes.cpp
                unit/test_isa.cpp unit/test_compile.cpp unit/test_vm.cpp unit/test_profiles.cpp unit/test_raster.cpp
                unit/test_fold.cpp unit/test_scaling.cpp
                unit/test_scene.cpp unit/test_vm_numeric.cpp unit/test_limits.cpp unit/test_load.cpp unit/test_reflect.cpp
@@ -59,7 +62,7 @@ add_test(NAME images COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/i
          --out ${CMAKE_CURRENT_BINARY_DIR}/images ${HLSLC_IMAGE_FLAGS})
 
 # hlslc trade (compiler/trade): metrics, variants, output forms, and the stability cases at the extremes.
-add_executable(hlslc_trade_tests unit/main.cpp trade/test_trade.cpp trade/test_stability.cpp)
+add_executable(hlslc_trade_tests $<TARGET_OBJECTS:hlslc_catch_main> trade/test_trade.cpp trade/test_stability.cpp)
 target_link_libraries(hlslc_trade_tests PRIVATE hlslc_trade Catch2::Catch2)
 target_compile_definitions(hlslc_trade_tests PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME trade COMMAND hlslc_trade_tests)
@@ -88,7 +91,7 @@ add_subdirectory(accuracy)
 # The optional JIT (HLSLC_JIT=ON, vm/jit): its instructions against the interpreter's, bit for bit (jit_unit),
 # and every exec test and sample scene rendered on both engines and compared (jit).
 if(TARGET hlslc_jit)
-  add_executable(hlslc_jit_tests unit/main.cpp jit/test_jit.cpp)
+  add_executable(hlslc_jit_tests $<TARGET_OBJECTS:hlslc_catch_main> jit/test_jit.cpp)
   target_link_libraries(hlslc_jit_tests PRIVATE hlslc_jit Catch2::Catch2)
   add_test(NAME jit_unit COMMAND hlslc_jit_tests)
   add_test(NAME jit COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/jit/run.py --hlslc $<TARGET_FILE:hlslc>)

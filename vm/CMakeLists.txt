@@ -17,6 +17,12 @@ target_compile_options(hlslc_vm PRIVATE -ffp-contract=off)
 # The kernels: -O3 (vectorisation), and no errno from sqrt nor trapping FP (neither changes a result: they let
 # sqrt and guarded divisions vectorise).
 set_source_files_properties(exec/run.cpp raster/tile.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
+# Sanitizer and fuzz builds check the code, not its speed: they compile Highway's baseline target only
+# (HWY_COMPILE_ONLY_STATIC). Every target gives the same bits, and run.cpp for three targets under ASan took 8 of
+# CI's 30 minutes.
+if(HLSLC_SANITIZE OR HLSLC_FUZZ)
+  target_compile_definitions(hlslc_vm PRIVATE HWY_COMPILE_ONLY_STATIC=1)
+endif()
 
 # The optional LLVM ORC JIT of the bytecode (vm/jit, docs/vm.md "JIT"): HLSLC_JIT=ON needs Debian's llvm-19-dev.
 # LLVM is linked here only; without the option nothing of LLVM is searched for, built or linked.

@@ -12,6 +12,15 @@ template <class T> inline T Log2(T f) {
   f = std::fabs(f);
   return f == 0 ? T(-FLT_MAX) : std::log2(f);
 }
+// The lanes where pred(l) holds, as a mask. One place builds lane masks from per-lane conditions: gcc 12 under
+// -fsanitize=address,undefined miscompiled the reduction `m |= LaneMask(cond) << l` (a predicated write lost
+// every lane, tests/unit/test_vm.cpp "predication"); a branch per lane keeps it out of that vectoriser path.
+template <class F> inline LaneMask LanesWhere(F pred) {
+  LaneMask m = 0;
+  for (int l = 0; l < kLanes; ++l)
+    if (pred(l)) m |= LaneMask(1) << l;
+  return m;
+}
 template <class T> inline T Min(T a, T b) { return a < b ? a : b; }
 template <class T> inline T Max(T a, T b) { return a >= b ? a : b; }
 // a * b, and under ZeroTimesInf::Zero (kZ) 0 times inf or NaN is +0 (docs/vm.md); every other product is IEEE's.

@@ -346,10 +346,10 @@ template <class T, bool kZ, bool kRound> ExecStatus Interpreter<T, kZ, kRound>::
         LaneMask cond = 0;
         if (in.op == Opcode::If) {
           Src<T> b = S(0);
-          for (int l = 0; l < kLanes; ++l) cond |= LaneMask(b.c[0][l] != 0) << l;
+          cond = LanesWhere([&](int l) { return b.c[0][l] != 0; });
         } else {
           Src<T> a = S(0), b = S(1);
-          for (int l = 0; l < kLanes; ++l) cond |= LaneMask(Compare(in.control, a.c[0][l], b.c[0][l])) << l;
+          cond = LanesWhere([&](int l) { return Compare(in.control, a.c[0][l], b.c[0][l]); });
         }
         frames.push_back({Opcode::If, m, cond, pc, 0, 0, 0, 0});
         m &= cond;
@@ -417,10 +417,10 @@ template <class T, bool kZ, bool kRound> ExecStatus Interpreter<T, kZ, kRound>::
         if (in.op == Opcode::Break) cond = kAll;
         else if (in.op == Opcode::Breakc) {
           Src<T> a = S(0), b = S(1);
-          for (int l = 0; l < kLanes; ++l) cond |= LaneMask(Compare(in.control, a.c[0][l], b.c[0][l])) << l;
+          cond = LanesWhere([&](int l) { return Compare(in.control, a.c[0][l], b.c[0][l]); });
         } else {
           Src<T> a = S(0);
-          for (int l = 0; l < kLanes; ++l) cond |= LaneMask(a.c[0][l] != 0) << l;
+          cond = LanesWhere([&](int l) { return a.c[0][l] != 0; });
         }
         for (auto it = frames.rbegin(); it != frames.rend(); ++it)
           if (it->kind == Opcode::Loop || it->kind == Opcode::Rep) {
@@ -460,8 +460,8 @@ template <class T, bool kZ, bool kRound> ExecStatus Interpreter<T, kZ, kRound>::
     } else if (in.predicated) {
       Src<T> pv = Resolve(in.pred, slots[4], scratch_[4]);
       for (int c = 0; c < 4; ++c) {
-        LaneMask pm = 0;
-        for (int l = 0; l < kLanes; ++l) pm |= LaneMask(pv.c[c][l] != 0) << l;
+        const T* pc4 = pv.c[c];
+        LaneMask pm = LanesWhere([&](int l) { return pc4[l] != 0; });
         XDst one = in.dst;
         one.mask = uint8_t(in.dst.mask & (1 << c));
         if (one.mask) Write(one, d, m & pm);

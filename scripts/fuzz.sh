@@ -12,6 +12,7 @@
 # Targets: fuzz_compile (HLSL/.fx at every profile + fit), fuzz_asm (assembler round trip), fuzz_vm (bytecode
 # loader, interpreter, a tiny draw), fuzz_scene (TOML scenes rendered at most 16x16).
 # Environment: BUILD_DIR (default build-fuzz), FUZZ_JOBS (ninja -j, default 1), FUZZ_FLAGS (extra libFuzzer flags),
+# FUZZ_TESTS=ON (the test programs too, for ctest under the sanitizers), FUZZ_WERROR=ON,
 # HLSLC (the hlslc that compiles seed bytecode; default the instrumented one in build-fuzz).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,15 +34,24 @@ max_len() {
 
 lock() {
   # Builds share the machine: one at a time (see README); no lock tool, no lock.
-  if command -v flock >/dev/null; then flock /tmp/hlslc-build.lock "$@"; else "$@"; fi
+  # FUZZ_LOCK names the lock file (default /tmp/hlslc-build.lock); FUZZ_LOCK= (empty) builds without one.
+  local lockfile=${FUZZ_LOCK-/tmp/hlslc-build.lock}
+  if [ -n "$lockfile" ] && command -v flock >/dev/null; then flock "$lockfile" "$@"; else "$@"; fi
 }
 
 build() {
   # The seeds need an hlslc to compile bytecode: the instrumented one unless HLSLC names another.
   local tool=hlslc
   [ -n "${HLSLC:-}" ] && tool=
+  # FUZZ_TESTS=ON builds the test programs too, instrumented the same way: CI runs its sanitizer suites in this
+  # build (one instrumented build instead of two). FUZZ_WERROR=ON makes clang's warnings errors. -O1 with line
+  # tables only: the sanitizers' usual setting, stack traces with file:line, and a third less compile time.
+  local targets="fuzz $tool"
+  [ "${FUZZ_TESTS:-OFF}" = ON ] && targets=all
   lock sh -c "CC=clang-19 CXX=clang++-19 cmake -S . -B '$B' -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHLSLC_FUZZ=ON \
-              -DHLSLC_TESTS=OFF >/dev/null && ninja -j${FUZZ_JOBS:-1} -C '$B' fuzz $tool"
+              -DHLSLC_TESTS=${FUZZ_TESTS:-OFF} -DHLSLC_BENCHMARKS=OFF -DHLSLC_JIT=OFF -DHLSLC_WERROR=${FUZZ_WERROR:-OFF} \
+              -DCMAKE_CXX_FLAGS_RELWITHDEBINFO='-O1 -gline-tables-only -DNDEBUG' \
+              ${FUZZ_CMAKE_ARGS:-} >/dev/null && ninja -j${FUZZ_JOBS:-1} -C '$B' $targets"
 }
 
 seed() {

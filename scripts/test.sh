@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Every test: set up, build, run the unit and golden tests; then the same under ASan + UBSan.
+# Every test: set up, build, run every suite; then the compiler/VM suites under ASan + UBSan (clang), and the fuzzers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/packages.sh
@@ -18,10 +18,16 @@ BROWSER_PKGS="chromium"
 command -v node >/dev/null && command -v npm >/dev/null || BROWSER_PKGS="$BROWSER_PKGS nodejs npm"
 install_packages optional $BROWSER_PKGS || echo "note: the browser test is skipped" >&2
 ctest --test-dir build --output-on-failure -j2
-BUILD_DIR=build-asan CMAKE_ARGS="-DHLSLC_SANITIZE=ON -DHLSLC_BENCHMARKS=OFF -DHLSLC_JIT=OFF" scripts/setup.sh
-ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build-asan --output-on-failure -j2
-# Fuzzing (docs/fuzzing.md): clang-19 + libFuzzer; build build-fuzz, run every target over its regression corpus
-# (tests/fuzz/corpus/<target>/), then fuzz each for 20 s from seeds generated out of the tests. A crash fails.
+# Sanitizers and fuzzing in one instrumented build (docs/fuzzing.md): clang-19 with ASan + UBSan + libFuzzer's
+# coverage, the test programs included (FUZZ_TESTS=ON). The suites that exercise the compiler, the VM and the
+# scenes run under the sanitizers; the ones that only drive the tool's plumbing (diff against the golden tool
+# output, the threads' bit-identity, the browser, the install and CMake package, the peer benchmark) ran above.
 FUZZ_PKGS="clang-19 libclang-rt-19-dev libfuzzer-19-dev"
 install_packages required $FUZZ_PKGS
-HLSLC=build/bin/hlslc FUZZ_JOBS=2 scripts/fuzz.sh ci 20
+export FUZZ_TESTS=ON FUZZ_WERROR=ON FUZZ_JOBS=2 HLSLC=build/bin/hlslc
+scripts/fuzz.sh build
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build-fuzz --output-on-failure -j2 -E '^(diff|threads|serve_browser|package|cli-build|peer|jit.*)$'
+# Then every fuzz target over its regression corpus (tests/fuzz/corpus/<target>/), and 20 s of fuzzing each from
+# seeds generated out of the tests. A crash fails.
+scripts/fuzz.sh ci 20

@@ -2,6 +2,10 @@ find_package(Catch2 REQUIRED)
 # Catch2's main (about a minute of compile) once for every test program.
 add_library(hlslc_catch_main OBJECT unit/main.cpp)
 target_link_libraries(hlslc_catch_main PRIVATE Catch2::Catch2)
+# Catch's own runner needs neither optimisation, debug info nor the sanitizers (the tests around it have them):
+# -O0 -g0 takes its compile from 60 s (171 s under ASan) to about 15 s. The last flags given win.
+target_compile_options(hlslc_catch_main PRIVATE -O0 -g0 $<$<BOOL:${HLSLC_SANITIZE}>:-fno-sanitize=all>
+                       $<$<BOOL:${HLSLC_FUZZ}>:-fno-sanitize=all>)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_executable(hlslc_unit_tests $<TARGET_OBJECTS:hlslc_catch_main> unit/test_pp.cpp unit/test_parse.cpp unit/test_passes.cpp

@@ -20,6 +20,11 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-missing-field-initial
 if(HLSLC_WERROR)
   add_compile_options(-Werror)
 endif()
+# clang 19 over Debian 12's libstdc++ 12 flags std::stable_sort's own use of the deprecated
+# std::get_temporary_buffer (bits/stl_tempbuf.h) at every call site: the library's, not ours.
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-Wno-deprecated-declarations)
+endif()
 # GCC 12 reports false -Wrestrict warnings inside libstdc++'s std::string at -O3 (GCC bug 105329, fixed in 13):
 # not a defect of ours, and it would stop a Release build with HLSLC_WERROR.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)

@@ -72,11 +72,15 @@ std::vector<Lowerer::Mirror> Lowerer::Track(const WriteSet& w) {
       if (m.var == v) return;
     Mirror m;
     m.var = v;
+    // irVarOf_ is keyed by address: a variable of a scope that has ended may have left its entry to a new
+    // variable at the same address. The entry is reused only for the same shape (the old one is dead).
+    const int n = v->type.Components();
     auto it = irVarOf_.find(v);
-    if (it != irVarOf_.end()) {
+    if (it != irVarOf_.end() && func_.vars[size_t(it->second)].width == uint8_t(std::min(n, 4)) &&
+        func_.vars[size_t(it->second)].elements == (n + 3) / 4 &&
+        func_.vars[size_t(it->second)].partial == (v->type.base == Base::Half)) {
       m.irVar = it->second;
     } else {
-      int n = v->type.Components();
       ir::VarInfo info;
       info.name = v->name.empty() ? "$t" : v->name;
       info.width = uint8_t(std::min(n, 4));
@@ -402,8 +406,10 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
     var->object = old.second;
   }
   CheckMirrored(j, ms, s.loc);
-  scopes_.pop_back();
+  // The mirrors point at variables of the loop's own scope too (the for-init `int i`): load them before that
+  // scope is freed (a heap-use-after-free the fuzzer's seeds found).
   LoadMirrors(ms, s.loc);
+  scopes_.pop_back();
   return true;
 }
 
@@ -443,13 +449,13 @@ bool Lowerer::WantsStructuredLoop(const ast::Stmt& s) {
   scopes_.emplace_back();
   if (s.init) Statement(*s.init);
   Val c = Expr(*s.expr);
-  scopes_.pop_back();
   Journal j = std::move(journals_.back());
   journals_.pop_back();
   for (auto& [var, old] : j.saved) {
     var->comps = old.first;
     var->object = old.second;
   }
+  scopes_.pop_back();  // after the journal: it may name the init's own variables
   if (diags_.ErrorCount() != errors || c.IsError()) return false;
   return !ConstScalar(c).has_value() || c.comps.size() != 1;
 }

@@ -10,6 +10,7 @@
 
 #include "compiler/codegen/codegen.h"
 #include "compiler/driver/fit.h"
+#include "ir_builder.h"
 #include "vm/isa/assemble.h"
 #include "profiles/check.h"
 #include "vm/exec/machine.h"
@@ -24,14 +25,7 @@ namespace {
 struct Ir {
   ir::Function f;
   ValueId Add(Op op, int width, std::vector<ValueId> args = {}, int param = 0, int param2 = 0) {
-    ir::Inst in;
-    in.op = op;
-    in.width = uint8_t(width);
-    in.args = std::move(args);
-    in.param = param;
-    in.param2 = param2;
-    f.insts.push_back(in);
-    return ValueId(f.insts.size() - 1);
+    return test::Append(f, op, width, std::move(args), param, param2);
   }
   ValueId Const(std::array<float, 4> v, int width) {
     ValueId c = Add(Op::Const, width);

@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "compiler/opt/pass.h"
+#include "ir_builder.h"
 
 using namespace hlslc;
 
@@ -22,14 +23,7 @@ struct S {
     f.loops.push_back(l);
   }
   ir::ValueId Add(ir::Op op, int width, std::vector<ir::ValueId> args = {}, int param = 0, int param2 = 0) {
-    ir::Inst in;
-    in.op = op;
-    in.width = uint8_t(width);
-    in.args = std::move(args);
-    in.param = param;
-    in.param2 = param2;
-    f.insts.push_back(in);
-    return ir::ValueId(f.insts.size() - 1);
+    return test::Append(f, op, width, std::move(args), param, param2);
   }
   ir::ValueId Marker(ir::Op op, std::vector<ir::ValueId> args = {}, int param = 0) { return Add(op, 1, std::move(args), param); }
   std::string Check() {

@@ -24,6 +24,7 @@
 #include <limits>
 #include <vector>
 
+#include "vm/exec/normalize.h"
 #include "vm/exec/run.h"
 
 HWY_BEFORE_NAMESPACE();

@@ -1,6 +1,7 @@
 // The register layout, the call into a compiled shader, and the run-time helpers (adapter.h).
 #include "vm/jit/adapter.h"
 
+#include "vm/exec/normalize.h"
 #include "vm/exec/run.h"
 
 #include <cmath>
@@ -43,33 +44,10 @@ void Pow(const float* a, const float* b, float* out, int32_t n) {
 }
 
 // nrm where the plain formula fails (the sum of squares is zero, subnormal, infinite or NaN): the interpreter's
-// algorithm (vm/exec/ops-inl.h Normalize), statement for statement, over n lanes (x, y, z, w: 4 x n floats).
+// function (vm/exec/normalize.h) over n lanes (x, y, z, w: 4 x n floats).
 void Nrm(const float* in, float* out, int32_t n) {
-  for (int l = 0; l < n; ++l) {
-    float x = in[l], y = in[n + l], z = in[2 * n + l], w = in[3 * n + l];
-    float& ox = out[l];
-    float& oy = out[n + l];
-    float& oz = out[2 * n + l];
-    float& ow = out[3 * n + l];
-    float f = x * x + y * y + z * z;
-    if (f == 0 || !(f >= std::numeric_limits<float>::min()) || std::isinf(f)) {
-      float m = std::fmax(std::fabs(x), std::fmax(std::fabs(y), std::fabs(z)));
-      if (m == 0 || std::isnan(f) || std::isinf(m)) {
-        float s = f == 0 ? 0 : 1 / std::sqrt(f);
-        ox = x * s, oy = y * s, oz = z * s, ow = w * s;
-        continue;
-      }
-      int e;
-      std::frexp(m, &e);
-      x = std::ldexp(x, -e), y = std::ldexp(y, -e), z = std::ldexp(z, -e);
-      float s = 1 / std::sqrt(x * x + y * y + z * z);
-      ox = x * s, oy = y * s, oz = z * s;
-      ow = std::ldexp(w, -e) * s;
-      continue;
-    }
-    float s = 1 / std::sqrt(f);
-    ox = x * s, oy = y * s, oz = z * s, ow = w * s;
-  }
+  for (int l = 0; l < n; ++l)
+    Normalize(in[l], in[n + l], in[2 * n + l], in[3 * n + l], out[l], out[n + l], out[2 * n + l], out[3 * n + l]);
 }
 
 const Helper kHelpers[] = {

@@ -17,7 +17,7 @@ namespace {
 
 bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, const profiles::Profile& profile,
                  const SourceLoc& requestLoc, const std::vector<ast::ExprPtr>* uniformArgs, const CompileOptions& opt,
-                 bool keepFlow, DiagEngine& diags, ShaderResult& out, std::string* trace) {
+                 DiagEngine& diags, ShaderResult& out, std::string* trace) {
   sema::EntryRequest req;
   req.name = entry;
   req.stage = profile.stage;
@@ -27,11 +27,13 @@ bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, con
   req.rowMajorDefault = opt.rowMajor;
   req.uniformArgs = uniformArgs;
   opt::Target target = opt::TargetFor(profile);
-  // Code generation emits flow control for every profile that has it (TargetFor); the front end keeps it under
-  // /Gfp until its default choices (which ifs and loops fxc flattens and unrolls) are fxc's, so the default
-  // output stays the flattened code the article shaders' slot counts and the differential tests rely on.
-  if (!keepFlow) target.keepFlowControl = false;
+  // Code generation emits flow control for every profile that has it (TargetFor); which ifs and loops stay flow
+  // control is the front end's choice, per statement (sema/flow_choice.cpp, docs/flow-control.md): /Gfa, fxc's
+  // default or /Gfp, the attributes, and loops that cannot be unrolled.
   req.keepFlowControl = target.keepFlowControl;
+  req.flowPolicy = opt.avoidFlowControl    ? sema::FlowPolicy::Avoid
+                   : opt.preferFlowControl ? sema::FlowPolicy::Prefer
+                                           : sema::FlowPolicy::Default;
   req.dynamicFlow = target.dynamicFlow;
   auto fn = sema::LowerEntry(unit, req, diags);
   if (!fn) return false;
@@ -41,8 +43,7 @@ bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, con
     diags.Error(requestLoc, 8000, "internal compiler error: IR verification failed " + error);
     return false;
   }
-  // Until codegen emits flow control and relative addressing (opt::Target::keepFlowControl, ir.h "Structure"),
-  // the IR must be straight-line here; a uniform array indexed at run time is reported, not miscompiled.
+  // A profile without flow control (opt::Target::keepFlowControl off) gets straight-line IR (ir.h "Structure").
   if (!target.keepFlowControl && !ir::IsStraightLine(*fn)) {
     diags.Error(requestLoc, 8000, "internal compiler error: control flow left in the IR for a straight-line target");
     return false;
@@ -73,27 +74,10 @@ bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, con
   return out.fits;
 }
 
-// The default (/Gfa) flattens and unrolls. As fxc does, a loop that cannot be unrolled (X3511) stays a D3D9 loop
-// where the profile has flow control: the compile is tried flattened first (its diagnostics kept aside) and, when
-// X3511 is its only error, done again with flow control kept (/Gfp's code).
 bool CompileOne(const ast::TranslationUnit& unit, const std::string& entry, const profiles::Profile& profile,
                 const SourceLoc& requestLoc, const std::vector<ast::ExprPtr>* uniformArgs, const CompileOptions& opt,
                 DiagEngine& diags, ShaderResult& out, std::string* trace) {
-  if (opt.preferFlowControl || !opt::TargetFor(profile).keepFlowControl)
-    return CompileWith(unit, entry, profile, requestLoc, uniformArgs, opt, opt.preferFlowControl, diags, out, trace);
-  DiagEngine trial = diags.Fork();
-  size_t traceSize = trace ? trace->size() : 0;
-  bool ok = CompileWith(unit, entry, profile, requestLoc, uniformArgs, opt, false, trial, out, trace);
-  bool onlyUnroll = trial.HasErrors();
-  for (const Diagnostic& d : trial.All())
-    if (d.severity == Severity::Error && d.code != 3511) onlyUnroll = false;
-  if (!onlyUnroll) {
-    diags.Absorb(trial);
-    return ok;
-  }
-  if (trace) trace->resize(traceSize);
-  out = ShaderResult{};
-  return CompileWith(unit, entry, profile, requestLoc, uniformArgs, opt, true, diags, out, trace);
+  return CompileWith(unit, entry, profile, requestLoc, uniformArgs, opt, diags, out, trace);
 }
 
 // The profile a target name compiles for: /Gec upgrades ps_1_x to ps_2_0 as fxc's backwards-compatibility mode does.

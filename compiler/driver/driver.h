@@ -24,7 +24,9 @@ struct CompileOptions {
   bool preprocessOnly = false;  // /P
   bool traceIr = false;         // --dump-ir
   bool partialPrecision = false;  // /Gpp: _pp on every pixel shader instruction
-  bool preferFlowControl = false; // /Gfp: keep flow control where the profile has it (else flattened/unrolled)
+  bool preferFlowControl = false; // /Gfp: every if and loop the profile can keep stays flow control
+  bool avoidFlowControl = false;  // /Gfa: only [branch]/[loop] and loops that cannot be unrolled stay flow control
+                                  // (neither: fxc's default; docs/flow-control.md)
   bool stripReflection = false;   // /Qstrip_reflect: no constant table (CTAB) in the bytecode
   bool upgradePs1x = false;       // /Gec: ps_1_x targets compile as ps_2_0 (fxc's backwards-compatibility mode)
   bool traceIncludes = false;     // /Vi: CompileResult::includeTrace lists every #include

@@ -44,9 +44,11 @@ Options (prefix '/' or '-'; values glued or separate: /Tps_2_0 or /T ps_2_0):
   /Vi               print every #include as it is resolved (to stderr)
   /Gec              backwards compatibility: ps_1_x targets compile as ps_2_0 (as fxc)
   /Qstrip_reflect   no constant table (CTAB) in the bytecode
-  /Gfp              prefer flow control: keep [branch] ifs and loops the front end does not unroll as D3D9
-                    flow control (if/if_comp/setp, rep/loop, break_comp) on profiles that have it
-  /Qstrip_debug /Gfa  accepted: hlslc writes no debug data and (/Gfa, the default) flattens all flow control
+  /Gfp              prefer flow control: every if the profile can branch on and every loop that does not
+                    unroll to a constant count stays D3D9 flow control (if/if_comp/setp, rep/loop, break_comp)
+  /Gfa              avoid flow control: only [branch]/[loop] and loops that cannot be unrolled stay flow
+                    control. Neither: fxc's default (docs/flow-control.md): also `if b#` on bool uniforms in SM3
+  /Qstrip_debug     accepted: hlslc writes no debug data
   /Zi /Vd /Op /Ges /Gis /No /Cc /LD /Qstrip_priv
                     accepted for fxc compatibility, without effect (a warning says so)
   /nologo           no banner
@@ -162,8 +164,9 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
         else if (s == "Qstrip_debug") {
           // hlslc writes no debug information, so there is nothing to strip
         } else if (s == "Gfa" || s == "Gfp") {
-          // /Gfa (avoid flow control) is the default; /Gfp keeps flow control (opt::Target::keepFlowControl)
+          // /Gfa avoids flow control, /Gfp prefers it (sema::FlowPolicy); the last one given counts
           cl.compile.preferFlowControl = s == "Gfp";
+          cl.compile.avoidFlowControl = s == "Gfa";
         } else {
           static const std::pair<const char*, const char*> kWhy[] = {
               {"Zi", "hlslc writes no debug information"},

@@ -678,6 +678,14 @@ class Parser {
       }
       while (!AtEnd() && !Accept("]")) Advance();
       auto inner = Statement();
+      // fxc's X3524 for attributes that exclude each other (the text DXC's tests and ReShade FX quote)
+      auto excludes = [](const std::string& x, const std::string& y) {
+        return (x == "unroll" && (y == "loop" || y == "fastopt")) || (x == "branch" && y == "flatten");
+      };
+      if (inner && !inner->attr.empty() && (excludes(attr, inner->attr) || excludes(inner->attr, attr)))
+        diags_.Error(attrLoc, 3524, fmt::format("can't use {} and {} attributes together",
+                                                attr == "unroll" || attr == "flatten" ? inner->attr : attr,
+                                                attr == "unroll" || attr == "flatten" ? attr : inner->attr));
       if (inner && inner->attr.empty()) {
         inner->attr = attr;
         inner->attrArg = arg;

@@ -871,7 +871,7 @@ void Lowerer::Guarded(const SourceLoc& loc, const std::function<void()>& fn, con
     frames_.back().guardKey = key;
     fn();
   };
-  if (req_.keepFlowControl && req_.dynamicFlow && writes) StructuredIf(alive, body, nullptr, *writes, loc);
+  if (StructuredGuards() && writes) StructuredIf(alive, body, nullptr, *writes, loc);
   else FlatIf(alive, body, nullptr, loc);
   frames_.back().guardKey = saved;
 }
@@ -884,7 +884,7 @@ void Lowerer::StatementList(const std::vector<ast::StmtPtr>& body, size_t from) 
     if (i + 1 == body.size() || Dead()) return;
     if (ExitKey() != before) {  // an exit may have happened: the rest runs only where it did not
       WriteSet rest;
-      if (req_.keepFlowControl)
+      if (StructuredGuards())
         for (size_t k = i + 1; k < body.size(); ++k) CollectWrites(*body[k], rest);
       Guarded(body[i + 1]->loc, [&] { StatementList(body, i + 1); }, &rest);
       return;
@@ -1063,7 +1063,7 @@ void Lowerer::Statement(const ast::Stmt& s) {
       Val cond = Bool(c, s.expr->loc);
       std::function<void()> thenFn = [&] { Statement(*s.body[0]); };
       std::function<void()> elseFn = [&] { Statement(*s.body[1]); };
-      if (req_.keepFlowControl && s.attr != "flatten" && (req_.dynamicFlow || IsBoolUniform(cond))) {
+      if (KeepIf(s, cond)) {
         WriteSet w;
         for (const auto& b : s.body) CollectWrites(*b, w);
         StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc);
@@ -1075,7 +1075,7 @@ void Lowerer::Statement(const ast::Stmt& s) {
     case StmtKind::For:
     case StmtKind::While:
     case StmtKind::Do:
-      if (req_.keepFlowControl && WantsStructuredLoop(s)) {
+      if (KeepLoop(s)) {
         StructuredLoop(s);
         return;
       }
@@ -1122,6 +1122,7 @@ void Lowerer::Loop(const ast::Stmt& s) {
     }
     first = false;
     if (n == limit) {
+      UnrollFailed(s);  // kept as a loop in the next run where the profile can (LowerEntry)
       diags_.Error(s.loc, 3511, fmt::format("unable to unroll loop, loop does not appear to terminate in a timely manner "
                                             "({} iterations)",
                                             limit));
@@ -1166,12 +1167,6 @@ void Lowerer::Loop(const ast::Stmt& s) {
   (void)failed;
   frames_.back().loops.pop_back();
   scopes_.pop_back();
-}
-
-std::optional<ir::Function> LowerEntry(const ast::TranslationUnit& unit, const EntryRequest& request,
-                                       DiagEngine& diags) {
-  Lowerer l(unit, request, diags);
-  return l.Run();
 }
 
 }  // namespace hlslc::sema

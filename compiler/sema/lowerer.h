@@ -57,6 +57,10 @@ class Lowerer {
  public:
   Lowerer(const ast::TranslationUnit& unit, const EntryRequest& req, DiagEngine& diags);
   std::optional<ir::Function> Run();
+  // The loops fxc could not unroll in an earlier run, kept as loops in this one (LowerEntry, flow_choice.cpp),
+  // and the ones this run could not unroll (X3511) that the profile can keep.
+  void KeepLoops(std::vector<const ast::Stmt*> loops) { keptLoops_ = std::move(loops); }
+  const std::vector<const ast::Stmt*>& UnrollFailures() const { return unrollFailed_; }
 
   // ---- lower.cpp ----
   Type ResolveType(const std::string& name, const SourceLoc& loc, bool rowMajorDefault, uint32_t mods);
@@ -205,6 +209,13 @@ class Lowerer {
   void StructuredBreak(const ast::Stmt& s);
   bool WantsStructuredLoop(const ast::Stmt& s);
   bool IsBoolUniform(const Val& v);
+
+  // ---- which ifs and loops stay flow control (flow_choice.cpp; docs/flow-control.md) ----
+  bool KeepIf(const ast::Stmt& s, const Val& cond);  // [branch] the profile cannot keep: X3554 warning, flattened
+  bool KeepLoop(const ast::Stmt& s);                 // [loop] the profile cannot keep: X3531
+  bool StructuredGuards() const;                     // exit guards ("no exit yet") as structured ifs
+  void UnrollFailed(const ast::Stmt& s);             // X3511 on s: remember it when the profile can keep it
+  std::vector<const ast::Stmt*> keptLoops_, unrollFailed_;
   std::unordered_map<const Var*, int> irVarOf_;
   int structDepth_ = 0;
 };

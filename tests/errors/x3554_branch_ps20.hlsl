@@ -1,0 +1,2 @@
+// flags: /T ps_2_0 /E main
+float4 main(float4 c : COLOR0) : COLOR { float4 r = c; [branch] if (c.x > 0.5) r = 1; return r; }

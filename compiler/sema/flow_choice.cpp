@@ -47,7 +47,10 @@ bool Lowerer::KeepIf(const ast::Stmt& s, const Val& cond) {
 
 bool Lowerer::KeepLoop(const ast::Stmt& s) {
   if (s.attr == "unroll") return false;
-  bool asked = s.attr == "loop" || req_.flowPolicy == FlowPolicy::Prefer || Contains(keptLoops_, &s);
+  // a count from an int uniform cannot be unrolled (and unrolling it would index past the arrays it walks): kept
+  // at once where the profile can run it, as fxc's `rep i0` for `i < g_iVect.x` at ps_3_0
+  bool asked = s.attr == "loop" || req_.flowPolicy == FlowPolicy::Prefer || Contains(keptLoops_, &s) ||
+               UniformTripCount(s);
   if (!asked) return false;
   bool can = req_.keepFlowControl && WantsStructuredLoop(s);
   // a [loop] is never unrolled: fxc's X3531 where it would have to be (no loop instructions in the profile, or

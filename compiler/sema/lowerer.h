@@ -209,6 +209,7 @@ class Lowerer {
   void StructuredBreak(const ast::Stmt& s);
   bool WantsStructuredLoop(const ast::Stmt& s);
   bool IsBoolUniform(const Val& v);
+  bool UniformTripCount(const ast::Stmt& s);  // for (int i = 0; i < n; i++), n an int uniform
 
   // ---- which ifs and loops stay flow control (flow_choice.cpp; docs/flow-control.md) ----
   bool KeepIf(const ast::Stmt& s, const Val& cond);  // [branch] the profile cannot keep: X3554 warning, flattened

@@ -413,6 +413,17 @@ bool Lowerer::IsBoolUniform(const Val& v) {
   return in.op == ir::Op::Uniform && func_.uniforms[size_t(in.param)].kind == ir::Uniform::Kind::Bool;
 }
 
+bool Lowerer::UniformTripCount(const ast::Stmt& s) {
+  // for (int i = 0; i < n; i++) with n an int uniform (i#): the count is only known at run time
+  std::optional<CounterLoop> c = MatchCounter(s);
+  if (!c || c->trip >= 0 || c->start != 0 || c->step != 1 || c->inclusive || c->bound->kind != ExprKind::Ident ||
+      Lookup(c->bound->op))
+    return false;
+  auto g = globals_.find(c->bound->op);
+  return g != globals_.end() && (g->second->typeName == "int" || g->second->typeName == "uint") &&
+         g->second->arraySize < 0 && !(g->second->mods & ast::kStatic);
+}
+
 bool Lowerer::WantsStructuredLoop(const ast::Stmt& s) {
   if (s.attr == "unroll") return false;
   if (!req_.dynamicFlow) {

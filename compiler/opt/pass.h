@@ -11,15 +11,11 @@ namespace hlslc::opt {
 
 // What this target's code generation consumes, per profile (TargetFor, compiler/opt/target.cpp).
 //
-// keepFlowControl: leave If/Else/EndIf, Loop/EndLoop, Break/BreakIf, LoopIndex and constant-element Load/Store in
-// the IR (ir.h "Structure") instead of unrolling every loop and flattening every if into selects. THE SWITCH:
-// TargetFor() turns it on only when the profile has flow control (Profile::flow > 0) AND the constant
-// kCodegenFlowControl in target.cpp is true; that constant stays false until compiler/codegen emits the
-// markers (the flowgen branch turns it on). While it is false every profile gets the straight-line form the
-// existing codegen consumes. Even when on, [flatten]/[unroll] and loops fxc unrolls by default (constant trip
-// counts, FlowHint::None) are still flattened/unrolled by the front end; what stays is [branch]/[loop], loops
-// whose trip count is not a compile-time constant, and ifs whose condition is not constant and whose branches
-// hold a texture read with computed derivatives, a break or a discard.
+// keepFlowControl: the profile has flow control (Profile::flow > 0 and kCodegenFlowControl in target.cpp), so
+// the IR may hold If/Else/EndIf, Loop/EndLoop, Break/BreakIf, LoopIndex and constant-element Load/Store (ir.h
+// "Structure"). Which ifs and loops the front end keeps is its choice per statement (sema/flow_choice.cpp,
+// docs/flow-control.md: [branch]/[loop], loops that cannot be unrolled, the /Gfa / default / /Gfp policy); the
+// rest is flattened and unrolled, and without keepFlowControl the IR is straight-line.
 struct Target {
   bool keepFlowControl = false;
   bool dynamicFlow = false;   // Profile::flow >= 2: if/break on computed conditions (if_comp, break_comp)

@@ -186,7 +186,7 @@ class Lowerer {
   std::vector<Comp> ExitKey();          // current values of the exit flags that stop the innermost statements
   Val ExitFlag(const SourceLoc& loc);   // OR of those flags (0/1 scalar)
   bool Dead();                          // an exit certainly happened (the flags are the constant 1)
-  // fn under "no exit yet"; with `writes` and keepFlowControl, as a structured if
+  // fn under "no exit yet"; with `writes` and StructuredGuards() (/Gfp, dynamic flow control), as a structured if
   void Guarded(const SourceLoc& loc, const std::function<void()>& fn, const WriteSet* writes = nullptr);
   void StatementList(const std::vector<ast::StmtPtr>& body, size_t from);
   void Loop(const ast::Stmt& s);
@@ -194,7 +194,7 @@ class Lowerer {
   void SetFlag(Var* v, const SourceLoc& loc);
   Val Trunc(const Val& v, const SourceLoc& loc);  // float -> int: toward zero
 
-  // ---- structured control flow (structured.cpp; keepFlowControl) ----
+  // ---- structured control flow (structured.cpp; the ifs and loops flow_choice.cpp keeps) ----
   void CollectWrites(const ast::Expr& e, WriteSet& w);
   void CollectWrites(const ast::Stmt& s, WriteSet& w);
   std::vector<Mirror> Track(const WriteSet& w);

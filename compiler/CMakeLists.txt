@@ -61,6 +61,12 @@ add_library(hlslc_reflect STATIC reflect/source.cpp reflect/bytecode.cpp reflect
 hlslc_headers(hlslc_reflect compiler/reflect)
 target_link_libraries(hlslc_reflect PUBLIC hlslc_driver hlslc_isa nlohmann_json::nlohmann_json)
 
+# The effect binary (compiler/effect, docs/effects.md): fx_2_0 .fxo writing from the reflected effect, reading
+# and listing; above reflection.
+add_library(hlslc_effect STATIC effect/states.cpp effect/fxo_write.cpp effect/fxo_read.cpp effect/fxo_list.cpp)
+hlslc_headers(hlslc_effect compiler/effect)
+target_link_libraries(hlslc_effect PUBLIC hlslc_reflect hlslc_isa)
+
 # The playground (compiler/serve, hlslc serve): HTTP with Debian's cpp-httplib (a shared library; its pkg-config
 # file carries the feature macros the library was built with), JSON with nlohmann-json. The page
 # (compiler/serve/page) is embedded at build time by embed.cmake: no network and no files at run time.
@@ -82,7 +88,7 @@ target_link_libraries(hlslc_serve PUBLIC hlslc_driver hlslc_scene
 add_executable(hlslc tool/main.cpp tool/compile_job.cpp tool/cmd_batch.cpp tool/cmd_asm.cpp tool/cmd_fit.cpp
                tool/cmd_render.cpp tool/cmd_reflect.cpp tool/cmd_trade.cpp tool/cmd_serve.cpp)
 hlslc_headers(hlslc compiler/tool)
-target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_reflect hlslc_trade hlslc_serve Threads::Threads
+target_link_libraries(hlslc PRIVATE hlslc_driver hlslc_scene hlslc_reflect hlslc_effect hlslc_trade hlslc_serve Threads::Threads
                       nlohmann_json::nlohmann_json)
 if(TARGET hlslc_jit)
   target_link_libraries(hlslc PRIVATE hlslc_jit)  # hlslc render --jit (HLSLC_JIT=ON)

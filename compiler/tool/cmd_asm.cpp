@@ -5,6 +5,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "compiler/effect/effect.h"
 #include "compiler/support/files.h"
 #include "compiler/tool/commands.h"
 #include "profiles/check.h"
@@ -21,7 +22,7 @@ std::string Bytes(const std::vector<uint32_t>& tokens) {
 
 int Disasm(const std::vector<std::string>& args) {
   if (args.size() == 1 && (args[0] == "--help" || args[0] == "-h")) {
-    std::printf("usage: hlslc disasm <file.bin>\n  prints the assembly of Direct3D 9 shader bytecode (the /Fc format)\n");
+    std::printf("usage: hlslc disasm <file.bin|file.fxo>\n  prints the assembly of Direct3D 9 shader bytecode (the /Fc format), or the parameters, techniques,\n  passes, states and shaders of an fx_2_0 effect binary (/T fx_2_0 /Fo)\n");
     return 0;
   }
   if (args.size() != 1) {
@@ -32,6 +33,17 @@ int Disasm(const std::vector<std::string>& args) {
   if (!data) {
     std::fprintf(stderr, "%s: error: cannot open file\n", args[0].c_str());
     return 1;
+  }
+  std::span<const uint8_t> bytes(reinterpret_cast<const uint8_t*>(data->data()), data->size());
+  if (effect::IsEffectBinary(bytes)) {  // an fx_2_0 effect (.fxo): its parameters, techniques and shaders
+    std::string error;
+    auto fx = effect::ReadEffect(bytes, error);
+    if (!fx) {
+      std::fprintf(stderr, "%s: error: malformed fx_2_0 effect: %s\n", args[0].c_str(), error.c_str());
+      return 1;
+    }
+    std::fputs(effect::Listing(*fx).c_str(), stdout);
+    return 0;
   }
   if (data->size() % 4) {
     std::fprintf(stderr, "%s: error: size %zu is not a multiple of 4 bytes\n", args[0].c_str(), data->size());

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <filesystem>
 
 #include "compiler/codegen/codegen.h"
+#include "compiler/effect/effect.h"
 #include "compiler/driver/options.h"
 #include "compiler/support/files.h"
 #include "compiler/tool/commands.h"
@@ -234,14 +236,24 @@ JobOutput CompileJob(const std::vector<std::string>& rawArgs, const JobEnv& env)
     if (r.shaders.size() > 1) listing += "\n";
   }
   bool isEffect = cl.compile.target.rfind("fx_", 0) == 0;
+  // fx_2_0 /Fo, /Fh: the effect binary (compiler/effect) instead of one shader's tokens.
+  std::string effectBinary;
   if (isEffect && (!cl.objectFile.empty() || !cl.headerFile.empty())) {
-    o.err += "error X9001: not supported by hlslc: writing an fx_2_0 effect binary (/Fo, /Fh); use /Fc "
-             "for the listings or /T with /E for one shader\n\ncompilation failed; no code produced\n";
-    o.status = 1;
-    return o;
+    SourceManager esm;
+    DiagEngine ediags(esm);
+    auto bin = effect::WriteEffect(*source, cl.compile, esm, ediags);
+    if (!bin) {
+      o.err += ediags.FormatAll(cl.diagFormat, color && !Machine(cl.diagFormat));
+      return fail("");
+    }
+    effectBinary = std::move(*bin);
   }
   if (!r.shaders.empty()) tokens = r.shaders[0].tokens;
   if (cl.compile.stripReflection) tokens = StripReflection(tokens);
+  if (isEffect && !effectBinary.empty()) {
+    tokens.assign(effectBinary.size() / 4, 0);
+    std::memcpy(tokens.data(), effectBinary.data(), effectBinary.size());
+  }
   if (!cl.objectFile.empty()) outputs.push_back({cl.objectFile, Bytes(tokens)});
   if (!cl.listingFile.empty()) outputs.push_back({cl.listingFile, listing});
   if (!cl.headerFile.empty()) {

@@ -2,6 +2,7 @@
 // samplers with their states, techniques, passes and states by name, and the shaders disassembled.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "compiler/effect/effect.h"

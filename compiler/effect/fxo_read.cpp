@@ -2,6 +2,7 @@
 // used, so malformed input is an error message, never a crash or a huge allocation (docs/effects.md).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstring>
 
 #include "compiler/effect/effect.h"

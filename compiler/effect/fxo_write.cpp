@@ -74,13 +74,12 @@ uint32_t TypeCode(const std::string& t) {
   return it == kCodes.end() ? 0xFFFFFFFFu : it->second;
 }
 
-bool IsObjectType(uint32_t t) { return t >= kTypeString && t <= kTypeVertexShader; }
 bool IsTextureType(uint32_t t) { return t >= kTypeTexture && t <= kTypeTextureCube; }
 bool IsSamplerType(uint32_t t) { return t >= kTypeSampler && t <= kTypeSamplerCube; }
 
 class Writer {
  public:
-  Writer(DiagEngine& diags) : diags_(diags) {}
+  explicit Writer(DiagEngine& diags) : diags_(diags) {}
 
   std::optional<std::string> Run(const reflect::Reflection& r, const ast::TranslationUnit& unit) {
     size_t k = 0;
@@ -260,7 +259,7 @@ class Writer {
       Unsupported(loc, fmt::format("a parameter of type '{}' in an effect binary", in.name));
       return false;
     }
-    if (in.cls == "object") {
+    if (in.cls == "object" || out.type >= kTypeString) {
       out.cls = kClassObject;
       return true;
     }

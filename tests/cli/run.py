@@ -20,6 +20,13 @@ float4 main(float4 c : COLOR0) : COLOR {
 }
 """
 
+FX = """float4x4 k;
+float4 PS() : COLOR { return k[0]; }
+technique T { pass P0 {
+  CullMode = None;
+  PixelShader = compile ps_2_0 PS(); } }
+"""
+
 
 def run(hlslc, args, cwd, timeout=60):
     env = dict(os.environ, NO_COLOR="1")
@@ -156,6 +163,27 @@ def main():
               r[1] + r[2])
         r = run(hlslc, ["fit", "-E", "VS", str(ROOT / "samples/phong.fx")], tmp)
         check("fit -E VS", r[0] == 0 and ": vertex shader: VS" in r[1] and "ps_2_0" not in r[1], r[1] + r[2])
+
+        # fx_2_0 /Fo: the effect binary (tag 0xFEFF0901); hlslc disasm lists it; bad .fxo files are errors.
+        (tmp / "e.fx").write_text(FX)
+        r = run(hlslc, ["/T", "fx_2_0", "e.fx", "/Fo", "e.fxo"], tmp)
+        data = (tmp / "e.fxo").read_bytes() if (tmp / "e.fxo").exists() else b""
+        check("fx_2_0 /Fo writes the effect binary", r[0] == 0 and data[:4] == b"\x01\x09\xff\xfe" and len(data) % 4 == 0, r[2])
+        r = run(hlslc, ["disasm", "e.fxo"], tmp)
+        check("disasm of an .fxo", r[0] == 0 and "technique T" in r[1] and "pass P0" in r[1] and
+              "CullMode = NONE (1);" in r[1] and "ps_2_0" in r[1], r[1] + r[2])
+        for name, blob in (("short.fxo", data[:40]), ("tagonly.fxo", data[:4]),
+                           ("garbage.fxo", b"\x01\x09\xff\xfe" + bytes(range(7, 250, 3))),
+                           ("bigsize.fxo", data[:4] + b"\xf0\xff\xff\x7f" + data[8:])):
+            (tmp / name).write_bytes(blob)
+            r = run(hlslc, ["disasm", name], tmp)
+            check(f"disasm {name}", r[0] == 1 and "malformed fx_2_0 effect: offset 0x" in r[2] and r[1] == "", r[1] + r[2])
+        r = run(hlslc, ["/T", "fx_2_0", "e.fx", "/Fh", "e.h"], tmp)
+        check("fx_2_0 /Fh", r[0] == 0 and "{\n      1,   9, 255, 254," in (tmp / "e.h").read_text(), r[2])
+        (tmp / "bad.fx").write_text(FX.replace("CullMode = None;", "ViewTransform = k;"))
+        r = run(hlslc, ["/T", "fx_2_0", "bad.fx", "/Fo", "bad.fxo"], tmp)
+        check("fx_2_0 /Fo X9001", r[0] == 1 and "bad.fx(4," in r[2] and "error X9001: not supported by hlslc: the state 'ViewTransform'" in r[2]
+              and not (tmp / "bad.fxo").exists(), r[2])
 
         # asm: the program must fit the profile of its version line.
         (tmp / "r40.asm").write_text("ps_2_0\nmov r40, c0\nmov oC0, r40\n")

@@ -4,6 +4,8 @@
   samples: every line of tests/golden/samples.list compiles an entry point (or a whole effect with fx_2_0);
            the listing must equal <input>.<entry>.<profile>.asm and the diagnostics <...>.diag, next to the input.
            The /Fo bytecode must disassemble (hlslc disasm) to the listing's instructions.
+  effects: every file of tests/golden/effects.list compiles with /T fx_2_0 /Fo to an effect binary whose
+           `hlslc disasm` listing must equal <input>.fxo.txt, next to the input.
   errors:  every tests/errors/*.hlsl names its flags on line 1 ("// flags: ..."); its diagnostics must equal
            <file>.expected.diag. A failing case must exit non-zero and leave an existing /Fo file untouched.
 
@@ -167,6 +169,24 @@ def main():
             rc5, dis2, _ = run(hlslc, ["disasm", str(asm_out)], ROOT) if rc4 == 0 else (1, "", "")
             if rc4 or rc5 or body(dis2) != body(out):
                 failures.append(f"{stem}: asm -> bin -> asm round trip differs\n{err4}")
+
+    # effect binaries: /T fx_2_0 /Fo, then `hlslc disasm` of the .fxo must equal <input>.fxo.txt
+    for line in (ROOT / "tests/golden/effects.list").read_text().splitlines():
+        src = line.split("#", 1)[0].strip()
+        if not src:
+            continue
+        count += 1
+        fxo = tmp / "effect.fxo"
+        if fxo.exists():
+            fxo.unlink()
+        rc, _, err = run(hlslc, ["/T", "fx_2_0", src, "/Fo", str(fxo)], ROOT)
+        if rc != 0 or not fxo.exists():
+            failures.append(f"{src}: /T fx_2_0 /Fo failed (exit {rc})\n{err}")
+            continue
+        rc, listing, err = run(hlslc, ["disasm", str(fxo)], ROOT)
+        if rc != 0:
+            failures.append(f"{src}: disasm of the .fxo failed (exit {rc})\n{err}")
+        compare(ROOT / (src + ".fxo.txt"), listing, a.update, failures)
 
     for case in sorted((ROOT / "tests/errors").glob("*.hlsl")):
         count += 1

@@ -103,9 +103,9 @@ TEST_CASE("effect: the header, a float parameter and its name as Wine's float bl
   // the state: PixelShader (147), index 0, a PIXELSHADER object typedef, value = object 1
   CHECK(Dw(b, s + 56) == 147);
   CHECK(Dw(b, s + 60) == 0);
-  uint32_t std = Dw(b, s + 64), sval = Dw(b, s + 68);
-  CHECK(Dw(b, 8 + std) == 15);
-  CHECK(Dw(b, 8 + std + 4) == 4);
+  uint32_t stype = Dw(b, s + 64), sval = Dw(b, s + 68);
+  CHECK(Dw(b, 8 + stype) == 15);
+  CHECK(Dw(b, 8 + stype + 4) == 4);
   CHECK(Dw(b, 8 + sval) == 1);
   // no object data, one resource: technique 0, pass 0, element 0, state 0, usage 0, the ps_2_0 bytecode
   CHECK(Dw(b, s + 72) == 0);

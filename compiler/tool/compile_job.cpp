@@ -186,6 +186,7 @@ JobOutput CompileJob(const std::vector<std::string>& rawArgs, const JobEnv& env)
   o.err += r.irTrace;
   o.err += r.includeTrace;
   std::string diagText = diags.FormatAll(cl.diagFormat, false);
+  size_t diagAt = o.err.size();  // where the diagnostics start (an effect binary's X9001 joins them)
   o.err += color && !Machine(cl.diagFormat) ? diags.FormatAll(cl.diagFormat, true) : diagText;
   auto fail = [&](const std::string& error) {
     if (!error.empty()) o.err += "hlslc: error: " + error + "\n";
@@ -239,11 +240,16 @@ JobOutput CompileJob(const std::vector<std::string>& rawArgs, const JobEnv& env)
   // fx_2_0 /Fo, /Fh: the effect binary (compiler/effect) instead of one shader's tokens.
   std::string effectBinary;
   if (isEffect && (!cl.objectFile.empty() || !cl.headerFile.empty())) {
-    SourceManager esm;
-    DiagEngine ediags(esm);
-    auto bin = effect::WriteEffect(*source, cl.compile, esm, ediags);
+    auto bin = effect::WriteEffect(*source, cl.compile, sm, diags);
     if (!bin) {
-      o.err += ediags.FormatAll(cl.diagFormat, color && !Machine(cl.diagFormat));
+      // One set of diagnostics (one JSON/SARIF document): the compilation's and the writer's together.
+      o.err.resize(diagAt);
+      o.err += diags.FormatAll(cl.diagFormat, color && !Machine(cl.diagFormat));
+      if (!cl.errorFile.empty()) {
+        std::string error;
+        if (!WriteFileAtomic(cl.errorFile, diags.FormatAll(cl.diagFormat, false), error))
+          o.err += "hlslc: error: " + error + "\n";
+      }
       return fail("");
     }
     effectBinary = std::move(*bin);

@@ -117,7 +117,19 @@ std::string StateText(const Binary& b, const State& s, const Resource* res, bool
   } else {
     value = ValueText(b, s.type, s.value);
     if (info && info->values != StateEnum::None && s.value.dwords.size() == 1) {
-      std::string n = EnumName(info->values, s.value.dwords[0]);
+      uint32_t x = s.value.dwords[0];
+      std::string n = EnumName(info->values, x);
+      if (n.empty() && x && (info->values == StateEnum::ColorWrite || info->values == StateEnum::Wrap)) {
+        for (uint32_t bit = 1; bit && bit <= x; bit <<= 1) {  // flags: RED | GREEN | BLUE
+          if (!(x & bit)) continue;
+          std::string f = EnumName(info->values, bit);
+          if (f.empty()) {
+            n.clear();
+            break;
+          }
+          n += (n.empty() ? "" : " | ") + f;
+        }
+      }
       if (!n.empty()) value = n + " (" + value + ")";
     }
   }
@@ -128,8 +140,8 @@ std::string StateText(const Binary& b, const State& s, const Resource* res, bool
 
 std::string Listing(const Binary& b) {
   std::string out = "// fx_2_0 effect (D3DX9 effect binary, tag 0xFEFF0901)\n";
-  out += fmt::format("// {} parameters, {} techniques, {} objects; {} bytes of unstructured data\n", b.parameters.size(),
-                     b.techniques.size(), b.objectCount, b.unstructuredSize);
+  out += fmt::format("// parameters: {}, techniques: {}, objects: {}, unstructured data: {} bytes\n",
+                     b.parameters.size(), b.techniques.size(), b.objectCount, b.unstructuredSize);
   out += "\n// parameters\n";
   for (size_t i = 0; i < b.parameters.size(); ++i) {
     const Parameter& p = b.parameters[i];

@@ -573,7 +573,8 @@ std::optional<std::string> WriteEffect(const std::string& source, const driver::
   ro.compile = options;
   ro.target = "fx_2_0";
   auto r = reflect::FromSource(source, ro, rsm, rdiags);
-  if (!r) {
+  if (!r) {  // not expected after a successful compilation: report why, on the caller's engine
+    reflect::FromSource(source, ro, sm, diags);
     if (!diags.HasErrors()) diags.Error(SourceLoc{}, 9001, "not supported by hlslc: this effect in an effect binary");
     return std::nullopt;
   }

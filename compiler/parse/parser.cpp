@@ -373,6 +373,10 @@ class Parser {
       s.isRef = true;
       s.refName = Advance().text;
       Advance();
+    } else if (Peek().kind == TokenKind::Identifier && Peek(1).Is(";") && IsTypeName(Peek())) {
+      // A value name, also one spelled like a type (ColorArg1 = Texture: D3DTA_TEXTURE).
+      s.value = Make(ExprKind::Ident, Peek().loc, Peek().text);
+      Advance();
     } else {
       s.value = Is("{") ? InitList() : Assignment();
       if (!s.value) return false;

@@ -239,7 +239,7 @@ bool flag = true;
 L light = {0, 1, 0, 8};
 float weights[3] = {0.5, 0.25, 0.125};
 string name = "hi";
-float4 PS() : COLOR { return M[0] * weights[1] + light.power + (flag ? counts.x : 0); }
+float4 PS() : COLOR { return M[0] * weights[1] + (flag ? counts.x : 0); }  // structs stay unused (X9001)
 technique t <int order = 2;> { pass p <float3 tint = {1, 0.5, 0};> { PixelShader = compile ps_2_0 PS(); } }
 )");
   INFO(w.diags);
@@ -367,7 +367,7 @@ TEST_CASE("effect reader: truncated, corrupted and random input is an error, nev
 sampler S = sampler_state { Texture = <T>; MinFilter = Linear; };
 struct P { float4 a; int b[2]; };
 P p <string ui = "x";> = {1, 2, 3, 4, 5, 6};
-float4 PS(float2 uv : TEXCOORD0) : COLOR { return tex2D(S, uv) * p.a; }
+float4 PS(float2 uv : TEXCOORD0) : COLOR { return tex2D(S, uv); }
 technique t { pass p0 { CullMode = None; PixelShader = compile ps_2_0 PS(); } }
 )");
   INFO(w.diags);

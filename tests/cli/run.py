@@ -28,6 +28,62 @@ technique T { pass P0 {
 """
 
 
+def walk_fxo(data):
+    """An fx_2_0 walker written from the layout (docs/effects.md; Wine's d3dx_parse_effect), independent of
+    hlslc's reader: returns (techniques [(name, [(pass, [(operation, index)])])], parameter names, objects)."""
+    import struct
+    u32 = lambda at: struct.unpack_from("<I", data, at)[0]
+    assert u32(0) == 0xFEFF0901 and u32(4) % 4 == 0 and u32(8) == 0
+    base, end = 8, 8 + u32(4)
+    def string(off):
+        if off == 0:
+            return ""
+        assert off % 4 == 0 and base + off + 4 <= end
+        n = u32(base + off)
+        raw = data[base + off + 4: base + off + 4 + n]
+        assert len(raw) == n and raw[-1:] == b"\0" and (4 + n + 3) // 4 * 4 + off <= end - base
+        assert data[base + off + 4 + n: base + off + (4 + n + 3) // 4 * 4] == b"\0" * ((4 - n % 4) % 4)
+        return raw[:-1].decode()
+    pos = end
+    def take():
+        nonlocal pos
+        v = u32(pos)
+        pos += 4
+        return v
+    nparams, ntech, _, nobjects = take(), take(), take(), take()
+    params = []
+    for _ in range(nparams):
+        td, _val, _flags, nanno = take(), take(), take(), take()
+        params.append(string(u32(base + td + 8)))
+        pos += 8 * nanno
+    techs = []
+    for _ in range(ntech):
+        name, nanno, npass = string(take()), take(), take()
+        pos += 8 * nanno
+        passes = []
+        for _ in range(npass):
+            pname, pnanno, nstates = string(take()), take(), take()
+            pos += 8 * pnanno
+            states = []
+            for _ in range(nstates):
+                op, index, _td, _val = take(), take(), take(), take()
+                states.append((op, index))
+            passes.append((pname, states))
+        techs.append((name, passes))
+    nobj, nres = take(), take()
+    for _ in range(nobj):
+        oid, size = take(), take()
+        assert 0 < oid < nobjects
+        pos += (size + 3) // 4 * 4
+    for _ in range(nres):
+        pos += 16
+        usage, size = take(), take()
+        assert usage in (0, 1)
+        pos += (size + 3) // 4 * 4
+    assert pos == len(data), (pos, len(data))
+    return techs, params, nobjects
+
+
 def run(hlslc, args, cwd, timeout=60):
     env = dict(os.environ, NO_COLOR="1")
     p = subprocess.run([hlslc] + args, cwd=cwd, capture_output=True, env=env, timeout=timeout)
@@ -169,6 +225,26 @@ def main():
         r = run(hlslc, ["/T", "fx_2_0", "e.fx", "/Fo", "e.fxo"], tmp)
         data = (tmp / "e.fxo").read_bytes() if (tmp / "e.fxo").exists() else b""
         check("fx_2_0 /Fo writes the effect binary", r[0] == 0 and data[:4] == b"\x01\x09\xff\xfe" and len(data) % 4 == 0, r[2])
+        try:
+            walked = walk_fxo(data)
+        except Exception as e:  # noqa: BLE001 - any failure
+            walked = repr(e)
+        # technique T, pass P0: CullMode (8) = None, PixelShader (147); parameter k; objects 0 (unused), 1 (shader)
+        check("the .fxo layout walked independently", walked == ([("T", [("P0", [(8, 0), (147, 0)])])], ["k"], 2), walked)
+        # every sample: the techniques and passes its source declares (read with a regex here), each pass's
+        # VertexShader (146) and PixelShader (147) states
+        import re
+        for fx in sorted((ROOT / "samples").glob("*.fx")):
+            src = fx.read_text()
+            want = [(t, [(p, [(146, 0), (147, 0)]) for p in re.findall(r"\bpass\s+(\w+)", body)])
+                    for t, body in re.findall(r"^technique\s+(\w+)\s*\{(.*?)^\}", src, re.M | re.S)]
+            out = tmp / (fx.stem + ".fxo")
+            r = run(hlslc, ["/T", "fx_2_0", str(fx), "/Fo", str(out)], tmp)
+            try:
+                got = walk_fxo(out.read_bytes())[0]
+            except Exception as e:  # noqa: BLE001 - any failure
+                got = repr(e)
+            check(f"{fx.name} .fxo techniques and passes", r[0] == 0 and want and got == want, f"{got} vs {want} {r[2]}")
         r = run(hlslc, ["disasm", "e.fxo"], tmp)
         check("disasm of an .fxo", r[0] == 0 and "technique T" in r[1] and "pass P0" in r[1] and
               "CullMode = NONE (1);" in r[1] and "ps_2_0" in r[1], r[1] + r[2])

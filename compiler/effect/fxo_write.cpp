@@ -269,6 +269,14 @@ class Writer {
     return true;
   }
 
+  static uint64_t LeafCount(const TypeDesc& t) {  // saturating: float4 a[2000000000] must not be expanded
+    uint64_t one = 0;
+    if (t.cls == kClassStruct)
+      for (const TypeDesc& m : t.members) one = std::min<uint64_t>(one + LeafCount(m), uint64_t(1) << 40);
+    else
+      one = uint64_t(t.rows) * t.columns;
+    return std::min<uint64_t>(one * std::max<uint64_t>(1, t.elements), uint64_t(1) << 40);
+  }
   static void Leaves(const TypeDesc& t, std::vector<uint32_t>& types) {
     for (uint32_t e = 0; e < std::max(1u, t.elements); ++e) {
       if (t.cls == kClassStruct)
@@ -281,12 +289,12 @@ class Writer {
   // The numeric value dwords of a default or annotation value (zeros without one).
   bool Numeric(const TypeDesc& t, const std::optional<reflect::Value>& v, const SourceLoc& loc,
                std::vector<uint32_t>& out) {
-    std::vector<uint32_t> types;
-    Leaves(t, types);
-    if (types.size() > (1u << 20)) {
-      Unsupported(loc, "a parameter of more than 1048576 components");
+    if (LeafCount(t) > (1u << 20)) {
+      Unsupported(loc, "a parameter of more than 1048576 components in an effect binary");
       return false;
     }
+    std::vector<uint32_t> types;
+    Leaves(t, types);
     std::vector<double> nums;
     if (v) {
       switch (v->kind) {

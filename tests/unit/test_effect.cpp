@@ -430,3 +430,14 @@ TEST_CASE("effect states: the table's anchors (Wine state_table, vkd3d fx_2 stat
   CHECK(effect::EnumValue(effect::StateEnum::Cmp, "LessEqual") == 4u);
   CHECK(effect::EnumName(effect::StateEnum::Filter, 3) == "ANISOTROPIC");
 }
+
+TEST_CASE("effect: a huge array parameter is X9001, not a huge allocation") {
+  Written w = Write(R"(float4 big[300000];
+float4 PS() : COLOR { return 1; }
+technique t { pass p { PixelShader = compile ps_2_0 PS(); } }
+)");
+  CHECK_FALSE(w.bin);
+  CHECK(w.diags.find("t.fx(1,") != std::string::npos);
+  CHECK(w.diags.find("error X9001: not supported by hlslc: a parameter of more than 1048576 components") !=
+        std::string::npos);
+}

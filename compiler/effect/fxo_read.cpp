@@ -282,23 +282,27 @@ class Reader {
   bool CheckResource(const Binary& b, const Resource& r) {
     const State* st = nullptr;
     if (r.technique == kNoTechnique) {
-      if (r.index >= b.parameters.size()) return Bad(pos_, fmt::format("a resource for parameter {} of {}", r.index, b.parameters.size()));
+      if (r.index >= b.parameters.size())
+        return Bad(pos_, fmt::format("a resource for parameter {} of {}", r.index, b.parameters.size()));
       const Parameter& p = b.parameters[r.index];
       if (r.state >= p.value.samplerStates.size())
         return Bad(pos_, fmt::format("a resource for state {} of parameter '{}' ({} sampler states)", r.state,
                                      p.type.name, p.value.samplerStates.size()));
       st = &p.value.samplerStates[r.state];
     } else {
-      if (r.technique >= b.techniques.size()) return Bad(pos_, fmt::format("a resource for technique {} of {}", r.technique, b.techniques.size()));
+      if (r.technique >= b.techniques.size())
+        return Bad(pos_, fmt::format("a resource for technique {} of {}", r.technique, b.techniques.size()));
       const Technique& t = b.techniques[r.technique];
-      if (r.index >= t.passes.size()) return Bad(pos_, fmt::format("a resource for pass {} of {}", r.index, t.passes.size()));
+      if (r.index >= t.passes.size())
+        return Bad(pos_, fmt::format("a resource for pass {} of {}", r.index, t.passes.size()));
       if (r.state >= t.passes[r.index].states.size())
         return Bad(pos_, fmt::format("a resource for state {} of {}", r.state, t.passes[r.index].states.size()));
       st = &t.passes[r.index].states[r.state];
     }
     if (st->value.objects.empty()) return Bad(pos_, "a resource for a state whose value is not an object");
     if (r.usage > 2) return Bad(pos_, fmt::format("resource usage {} (0 to 2)", r.usage));
-    if (r.usage == 1 && (r.bytes.empty() || r.bytes.back() != '\0')) return Bad(pos_, "a parameter name without its NUL");
+    if (r.usage == 1 && (r.bytes.empty() || r.bytes.back() != '\0'))
+      return Bad(pos_, "a parameter name without its NUL");
     return true;
   }
 

@@ -20,6 +20,69 @@ float4 main(float4 c : COLOR0) : COLOR {
 }
 """
 
+FX = """float4x4 k;
+float4 PS() : COLOR { return k[0]; }
+technique T { pass P0 {
+  CullMode = None;
+  PixelShader = compile ps_2_0 PS(); } }
+"""
+
+
+def walk_fxo(data):
+    """An fx_2_0 walker written from the layout (docs/effects.md; Wine's d3dx_parse_effect), independent of
+    hlslc's reader: returns (techniques [(name, [(pass, [(operation, index)])])], parameter names, objects)."""
+    import struct
+    u32 = lambda at: struct.unpack_from("<I", data, at)[0]
+    assert u32(0) == 0xFEFF0901 and u32(4) % 4 == 0 and u32(8) == 0
+    base, end = 8, 8 + u32(4)
+    def string(off):
+        if off == 0:
+            return ""
+        assert off % 4 == 0 and base + off + 4 <= end
+        n = u32(base + off)
+        raw = data[base + off + 4: base + off + 4 + n]
+        assert len(raw) == n and raw[-1:] == b"\0" and (4 + n + 3) // 4 * 4 + off <= end - base
+        assert data[base + off + 4 + n: base + off + (4 + n + 3) // 4 * 4] == b"\0" * ((4 - n % 4) % 4)
+        return raw[:-1].decode()
+    pos = end
+    def take():
+        nonlocal pos
+        v = u32(pos)
+        pos += 4
+        return v
+    nparams, ntech, _, nobjects = take(), take(), take(), take()
+    params = []
+    for _ in range(nparams):
+        td, _val, _flags, nanno = take(), take(), take(), take()
+        params.append(string(u32(base + td + 8)))
+        pos += 8 * nanno
+    techs = []
+    for _ in range(ntech):
+        name, nanno, npass = string(take()), take(), take()
+        pos += 8 * nanno
+        passes = []
+        for _ in range(npass):
+            pname, pnanno, nstates = string(take()), take(), take()
+            pos += 8 * pnanno
+            states = []
+            for _ in range(nstates):
+                op, index, _td, _val = take(), take(), take(), take()
+                states.append((op, index))
+            passes.append((pname, states))
+        techs.append((name, passes))
+    nobj, nres = take(), take()
+    for _ in range(nobj):
+        oid, size = take(), take()
+        assert 0 < oid < nobjects
+        pos += (size + 3) // 4 * 4
+    for _ in range(nres):
+        pos += 16
+        usage, size = take(), take()
+        assert usage in (0, 1)
+        pos += (size + 3) // 4 * 4
+    assert pos == len(data), (pos, len(data))
+    return techs, params, nobjects
+
 
 def run(hlslc, args, cwd, timeout=60):
     env = dict(os.environ, NO_COLOR="1")
@@ -156,6 +219,47 @@ def main():
               r[1] + r[2])
         r = run(hlslc, ["fit", "-E", "VS", str(ROOT / "samples/phong.fx")], tmp)
         check("fit -E VS", r[0] == 0 and ": vertex shader: VS" in r[1] and "ps_2_0" not in r[1], r[1] + r[2])
+
+        # fx_2_0 /Fo: the effect binary (tag 0xFEFF0901); hlslc disasm lists it; bad .fxo files are errors.
+        (tmp / "e.fx").write_text(FX)
+        r = run(hlslc, ["/T", "fx_2_0", "e.fx", "/Fo", "e.fxo"], tmp)
+        data = (tmp / "e.fxo").read_bytes() if (tmp / "e.fxo").exists() else b""
+        check("fx_2_0 /Fo writes the effect binary", r[0] == 0 and data[:4] == b"\x01\x09\xff\xfe" and len(data) % 4 == 0, r[2])
+        try:
+            walked = walk_fxo(data)
+        except Exception as e:  # noqa: BLE001 - any failure
+            walked = repr(e)
+        # technique T, pass P0: CullMode (8) = None, PixelShader (147); parameter k; objects 0 (unused), 1 (shader)
+        check("the .fxo layout walked independently", walked == ([("T", [("P0", [(8, 0), (147, 0)])])], ["k"], 2), walked)
+        # every sample: the techniques and passes its source declares (read with a regex here), each pass's
+        # VertexShader (146) and PixelShader (147) states
+        import re
+        for fx in sorted((ROOT / "samples").glob("*.fx")):
+            src = fx.read_text()
+            want = [(t, [(p, [(146, 0), (147, 0)]) for p in re.findall(r"\bpass\s+(\w+)", body)])
+                    for t, body in re.findall(r"^technique\s+(\w+)\s*\{(.*?)^\}", src, re.M | re.S)]
+            out = tmp / (fx.stem + ".fxo")
+            r = run(hlslc, ["/T", "fx_2_0", str(fx), "/Fo", str(out)], tmp)
+            try:
+                got = walk_fxo(out.read_bytes())[0]
+            except Exception as e:  # noqa: BLE001 - any failure
+                got = repr(e)
+            check(f"{fx.name} .fxo techniques and passes", r[0] == 0 and want and got == want, f"{got} vs {want} {r[2]}")
+        r = run(hlslc, ["disasm", "e.fxo"], tmp)
+        check("disasm of an .fxo", r[0] == 0 and "technique T" in r[1] and "pass P0" in r[1] and
+              "CullMode = NONE (1);" in r[1] and "ps_2_0" in r[1], r[1] + r[2])
+        for name, blob in (("short.fxo", data[:40]), ("tagonly.fxo", data[:4]),
+                           ("garbage.fxo", b"\x01\x09\xff\xfe" + bytes(range(7, 250, 3))),
+                           ("bigsize.fxo", data[:4] + b"\xf0\xff\xff\x7f" + data[8:])):
+            (tmp / name).write_bytes(blob)
+            r = run(hlslc, ["disasm", name], tmp)
+            check(f"disasm {name}", r[0] == 1 and "malformed fx_2_0 effect: offset 0x" in r[2] and r[1] == "", r[1] + r[2])
+        r = run(hlslc, ["/T", "fx_2_0", "e.fx", "/Fh", "e.h"], tmp)
+        check("fx_2_0 /Fh", r[0] == 0 and "{\n      1,   9, 255, 254," in (tmp / "e.h").read_text(), r[2])
+        (tmp / "bad.fx").write_text(FX.replace("CullMode = None;", "ViewTransform = k;"))
+        r = run(hlslc, ["/T", "fx_2_0", "bad.fx", "/Fo", "bad.fxo"], tmp)
+        check("fx_2_0 /Fo X9001", r[0] == 1 and "bad.fx(4," in r[2] and "error X9001: not supported by hlslc: the state 'ViewTransform'" in r[2]
+              and not (tmp / "bad.fxo").exists(), r[2])
 
         # asm: the program must fit the profile of its version line.
         (tmp / "r40.asm").write_text("ps_2_0\nmov r40, c0\nmov oC0, r40\n")

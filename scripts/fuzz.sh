@@ -10,7 +10,8 @@
 #   scripts/fuzz.sh ci [seconds]             build, seed, regress, then run every target for `seconds` (default 20)
 #
 # Targets: fuzz_compile (HLSL/.fx at every profile + fit), fuzz_asm (assembler round trip), fuzz_vm (bytecode
-# loader, interpreter, a tiny draw), fuzz_scene (TOML scenes rendered at most 16x16).
+# loader, interpreter, a tiny draw), fuzz_scene (TOML scenes rendered at most 16x16), fuzz_fxo (the fx_2_0 effect
+# binary reader and its listing).
 # Environment: BUILD_DIR (default build-fuzz), FUZZ_JOBS (ninja -j, default 1), FUZZ_FLAGS (extra libFuzzer flags),
 # FUZZ_TESTS=ON (the test programs too, for ctest under the sanitizers), FUZZ_WERROR=ON,
 # HLSLC (the hlslc that compiles seed bytecode; default the instrumented one in build-fuzz).
@@ -18,7 +19,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 B=${BUILD_DIR:-build-fuzz}
-TARGETS="fuzz_compile fuzz_asm fuzz_vm fuzz_scene"
+TARGETS="fuzz_compile fuzz_asm fuzz_vm fuzz_scene fuzz_fxo"
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 COMMON_FLAGS="-rss_limit_mb=2048 -timeout=10 -print_final_stats=1"
 
@@ -28,6 +29,7 @@ max_len() {
     fuzz_asm) echo 8192 ;;
     fuzz_vm) echo 8192 ;;
     fuzz_scene) echo 4096 ;;
+    fuzz_fxo) echo 16384 ;;
     *) echo "unknown target '$1' (one of: $TARGETS)" >&2; exit 2 ;;
   esac
 }
@@ -59,7 +61,7 @@ seed() {
   [ -x "$hlslc" ] || build
   [ -x "$hlslc" ] || { echo "no hlslc at $hlslc" >&2; exit 1; }
   rm -rf "$S"
-  mkdir -p "$S"/fuzz_compile "$S"/fuzz_asm "$S"/fuzz_vm "$S"/fuzz_scene
+  mkdir -p "$S"/fuzz_compile "$S"/fuzz_asm "$S"/fuzz_vm "$S"/fuzz_scene "$S"/fuzz_fxo
   # HLSL: the samples, the error cases, the cli inputs and every shader section of the execution tests.
   cp samples/*.fx tests/errors/*.hlsl tests/cli/*.fx "$S"/fuzz_compile/
   # The runaway-macro case expands 10^7 tokens before X1510: half a second per compilation, a timeout under the
@@ -93,6 +95,8 @@ PY
   for f in "$S"/fuzz_compile/*.hlsl; do
     for p in ps_2_0 ps_3_0; do "$hlslc" /nologo /T $p /E main "$f" /Fo "$S/fuzz_vm/$(basename "$f" .hlsl).$p.bin" >/dev/null 2>&1 || true; done
   done
+  # Effect binaries: every sample effect written as fx_2_0.
+  for f in samples/*.fx; do "$hlslc" /nologo /T fx_2_0 "$f" /Fo "$S/fuzz_fxo/$(basename "$f" .fx).fxo" >/dev/null 2>&1 || true; done
   # Scenes: the samples' scenes (the harness's work directory holds copies of their effects).
   cp samples/*.toml "$S"/fuzz_scene/
   for t in $TARGETS; do echo "$t: $(ls "$S/$t" | wc -l) seeds in $S/$t"; done

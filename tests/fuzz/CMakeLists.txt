@@ -1,6 +1,6 @@
 # libFuzzer targets (docs/fuzzing.md). Only with -DHLSLC_FUZZ=ON and clang: the top-level CMakeLists.txt then
 # compiles every library with -fsanitize=fuzzer-no-link,address,undefined; the targets link with -fsanitize=fuzzer.
-set(HLSLC_FUZZ_TARGETS fuzz_compile fuzz_asm fuzz_vm fuzz_scene)
+set(HLSLC_FUZZ_TARGETS fuzz_compile fuzz_asm fuzz_vm fuzz_scene fuzz_fxo)
 foreach(t ${HLSLC_FUZZ_TARGETS})
   add_executable(${t} ${t}.cpp)
   target_compile_options(${t} PRIVATE -fsanitize=fuzzer)
@@ -12,4 +12,5 @@ target_link_libraries(fuzz_compile PRIVATE hlslc_driver hlslc_vm)
 target_link_libraries(fuzz_asm PRIVATE hlslc_vm hlslc_isa)
 target_link_libraries(fuzz_vm PRIVATE hlslc_vm hlslc_isa)
 target_link_libraries(fuzz_scene PRIVATE hlslc_scene)
+target_link_libraries(fuzz_fxo PRIVATE hlslc_effect)
 add_custom_target(fuzz DEPENDS ${HLSLC_FUZZ_TARGETS})

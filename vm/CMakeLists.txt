@@ -20,7 +20,10 @@ set_source_files_properties(exec/run.cpp raster/tile.cpp PROPERTIES COMPILE_OPTI
 # Sanitizer and fuzz builds check the code, not its speed: they compile Highway's baseline target only
 # (HWY_COMPILE_ONLY_STATIC). Every target gives the same bits, and run.cpp for three targets under ASan took 8 of
 # CI's 30 minutes.
-if(HLSLC_SANITIZE OR HLSLC_FUZZ)
+# HLSLC_HWY_BASELINE=ON does the same for a normal build: its images, compared with those of a build that
+# dispatches to AVX2 or AVX-512, check that every target gives the same bits.
+option(HLSLC_HWY_BASELINE "Compile only Highway's baseline SIMD target (SSE2) for the VM kernels" OFF)
+if(HLSLC_SANITIZE OR HLSLC_FUZZ OR HLSLC_HWY_BASELINE)
   target_compile_definitions(hlslc_vm PRIVATE HWY_COMPILE_ONLY_STATIC=1)
 endif()
 

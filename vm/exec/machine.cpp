@@ -40,6 +40,7 @@ bool IsFlow(isa::Opcode op) {
 // which instructions may compute in place.
 void Machine::Analyze() {
   const auto& code = p_.code;
+  // reset: per register, the components Reset clears (a bit per component)
   std::vector<uint8_t> used(regs_.size(), 0), written(regs_.size(), 0), reset(regs_.size(), 0);
   bool straight = true;
   auto slotOf = [&](File f, int index) -> int {
@@ -48,7 +49,7 @@ void Machine::Analyze() {
     return base_[size_t(f)] + index;
   };
   auto wholeFile = [&](File f) {
-    for (int i = 0; i < kFileSizes[size_t(f)]; ++i) used[size_t(base_[size_t(f)] + i)] = reset[size_t(base_[size_t(f)] + i)] = 1;
+    for (int i = 0; i < kFileSizes[size_t(f)]; ++i) used[size_t(base_[size_t(f)] + i)] = 1, reset[size_t(base_[size_t(f)] + i)] = 0xF;
   };
   auto constSlot = [&](File f, int index) {
     for (size_t i = 0; i < constSlots_.size(); ++i)
@@ -67,10 +68,33 @@ void Machine::Analyze() {
                   in.op == isa::Opcode::M3x3 || in.op == isa::Opcode::M3x2;
     bool alias = false;
     int dslot = slotOf(in.dst.file, in.dst.index);
+    // The components of source k the instruction reads: a component-wise operation reads, for each component
+    // of its write mask, the one its swizzle puts there; dp3 and nrm the first three of the swizzle; any other
+    // (and the predicate) every component its swizzle names.
+    auto readComps = [&](const XSrc& s, int k) {
+      using isa::Opcode;
+      int n = 4;
+      uint8_t lanesOf = 0xF;
+      switch (in.op) {
+        case Opcode::Mov: case Opcode::Add: case Opcode::Sub: case Opcode::Mul: case Opcode::Mad: case Opcode::Min:
+        case Opcode::Max: case Opcode::Slt: case Opcode::Sge: case Opcode::Cmp: case Opcode::Lrp: case Opcode::Frc:
+        case Opcode::Abs:
+          if (k < 4 && !matrix) lanesOf = in.dst.mask;
+          break;
+        case Opcode::Dp3: case Opcode::Nrm:
+          if (k < 4) n = 3;
+          break;
+        default: break;
+      }
+      uint8_t comps = 0;
+      for (int c = 0; c < n; ++c)
+        if (lanesOf & (1 << c)) comps = uint8_t(comps | (1 << s.swz[size_t(c)]));
+      return comps;
+    };
     auto readSrc = [&](const XSrc& s, int k) {
       if (s.relative) {
         int a = slotOf(s.relFile, 0);
-        if (a >= 0) used[size_t(a)] = reset[size_t(a)] = 1;
+        if (a >= 0) used[size_t(a)] = 1, reset[size_t(a)] = 0xF;
         if (!IsConstFile(s.file)) {
           wholeFile(s.file);
           alias = alias || s.file == in.dst.file;
@@ -90,7 +114,8 @@ void Machine::Analyze() {
         if (sl < 0) continue;
         used[size_t(sl)] = 1;
         if (sl == dslot) alias = true;
-        if (!straight || written[size_t(sl)] != 0xF) reset[size_t(sl)] = 1;
+        // straight-line code: only what is read before it is written (Reset clears a component row of 64 lanes)
+        reset[size_t(sl)] |= straight ? uint8_t(readComps(s, k) & ~written[size_t(sl)] & 0xF) : 0xF;
       }
     };
     for (int k = 0; k < in.nsrc && k < 4; ++k) readSrc(in.src[size_t(k)], k);
@@ -109,7 +134,8 @@ void Machine::Analyze() {
       // texkill, texcoord and tex read their destination register; outside straight-line code every register
       // the program touches is cleared
       bool readsDst = in.op == isa::Opcode::Texkill || in.op == isa::Opcode::Texcoord || in.op == isa::Opcode::Tex;
-      if (!straight || (readsDst && written[size_t(dslot)] != 0xF)) reset[size_t(dslot)] = 1;
+      if (!straight) reset[size_t(dslot)] = 0xF;
+      else if (readsDst) reset[size_t(dslot)] |= uint8_t(~written[size_t(dslot)] & 0xF);
       written[size_t(dslot)] |= in.dst.mask;
     }
     // texcoord reads its destination lane by lane: never in place
@@ -119,10 +145,11 @@ void Machine::Analyze() {
   // read; with flow control, the loop counter and the address registers always start at 0.
   if (!straight)
     for (File f : {File::Loop, File::Addr, File::Predicate})
-      for (int i = 0; i < kFileSizes[size_t(f)]; ++i) used[size_t(base_[size_t(f)] + i)] = reset[size_t(base_[size_t(f)] + i)] = 1;
+      for (int i = 0; i < kFileSizes[size_t(f)]; ++i) used[size_t(base_[size_t(f)] + i)] = 1, reset[size_t(base_[size_t(f)] + i)] = 0xF;
   for (size_t i = 0; i < regs_.size(); ++i) {
     if (used[i]) usedSlots_.push_back(int(i));
-    if (reset[i]) resetSlots_.push_back(int(i));
+    for (int c = 0; c < 4; ++c)
+      if (reset[i] & (1 << c)) resetRows_.push_back(int(i) * 4 + c);
   }
 }
 
@@ -145,13 +172,12 @@ void Machine::SetNumerics(Numerics n) {
 void Machine::SetInputs(const std::vector<std::pair<File, int>>& regs) {
   for (auto [f, index] : regs) {
     int slot = base_[size_t(f)] + index;
-    resetSlots_.erase(std::remove(resetSlots_.begin(), resetSlots_.end(), slot), resetSlots_.end());
+    resetRows_.erase(std::remove_if(resetRows_.begin(), resetRows_.end(), [&](int r) { return r / 4 == slot; }), resetRows_.end());
   }
 }
 
 void Machine::Reset() {
-  for (int s : resetSlots_)
-    for (Lanes& l : regs_[size_t(s)]) l.fill(0);
+  for (int r : resetRows_) regs_[size_t(r / 4)][size_t(r % 4)].fill(0);
   if (!regsD_.empty())
     for (VecD& v : regsD_)
       for (auto& l : v) l.fill(0);

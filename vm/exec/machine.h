@@ -197,8 +197,9 @@ class Machine {
   const std::array<SamplerState, 16>* samplers_ = nullptr;
   AlignedVector<Vec> regs_;
   std::array<int, 20> base_{};
-  // Registers Reset clears (indexes into regs_) and the registers the program touches at all.
-  std::vector<int> resetSlots_, usedSlots_;
+  // The component rows Reset clears (register index into regs_ * 4 + component) and the registers the program
+  // touches at all.
+  std::vector<int> resetRows_, usedSlots_;
   // Constants read without relative addressing, broadcast over the lanes at the start of Run (as the model
   // stores them): constSlots_ names each (file, register); srcSlot_[pc * 5 + k] is the slot of source k (4: the
   // predicate) of instruction pc, or -1. Matrix instructions read their rows from consecutive slots.

@@ -17,10 +17,13 @@ using namespace raster;
 void Target::Resize(int w, int h, std::array<float, 4> clear) {
   width = w;
   height = h;
-  rgba.assign(size_t(w) * size_t(h) * 4, 0);
-  for (size_t i = 0; i < size_t(w) * size_t(h); ++i)
-    for (int c = 0; c < 4; ++c) rgba[i * 4 + size_t(c)] = clear[size_t(c)];
-  depth.assign(size_t(w) * size_t(h), 1.0f);
+  // one pass over each buffer; the storage of the last frame is kept when the size repeats
+  const size_t n = size_t(w) * size_t(h);
+  rgba.resize(n * 4);
+  float* p = rgba.data();
+  for (size_t i = 0; i < n; ++i, p += 4)
+    for (int c = 0; c < 4; ++c) p[c] = clear[size_t(c)];
+  depth.assign(n, 1.0f);
 }
 
 namespace {
@@ -186,6 +189,8 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   for (int rt = 1; rt <= 3; ++rt)
     if (ctx.writesColor[size_t(rt)] && target.extra[size_t(rt - 1)].empty())
       target.extra[size_t(rt - 1)].assign(target.rgba.size(), 0.f);
+  for (const XInst& x : ps.code)
+    for (int k = 0; k < x.nsrc && k < 4; ++k) ctx.readsMisc = ctx.readsMisc || x.src[size_t(k)].file == File::Misc;
   for (const XInst& x : ps.code) {
     bool tex = x.op == isa::Opcode::Tex || x.op == isa::Opcode::Texldl || x.op == isa::Opcode::Texldd;
     // implicit LOD: tex/texldp/texldb (SM2+); ps_1_x texture reads take no LOD from the quad

@@ -53,6 +53,7 @@ struct DrawContext {
   const Setup* setup = nullptr;
   Target* target = nullptr;
   std::array<bool, 4> writesColor{};
+  bool readsMisc = false;  // the pixel shader reads vPos or vFace (the tile sets them only then)
 };
 
 // One thread's pixel stage: its own machine and statistics.

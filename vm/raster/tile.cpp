@@ -1,8 +1,14 @@
-// A tile: its triangles' quads (edge functions per row and column, exactly the reference expression), early
-// depth rejection, perspective-correct interpolation into the pixel shader's input registers, the pixel shader
-// over batches of 16 quads, then the depth test and the colour writes in draw order. Compiled once per SIMD
-// target (Highway's dynamic dispatch, like vm/exec/run.cpp); no FMA contraction, so every target gives the
-// same bits.
+// A tile: its triangles' quads, early depth rejection, perspective-correct interpolation into the pixel shader's
+// input registers, the pixel shader over batches of 16 quads, then the depth test and the colour writes in draw
+// order. Compiled once per SIMD target (Highway's dynamic dispatch, like vm/exec/run.cpp); no FMA contraction
+// and only lane-wise IEEE operations, so every target (whatever its vector length) gives the same bits.
+//
+// Coverage is exact: per edge (p, q) of the triangle, w = double(q.x - p.x) * (y - p.y) - double(q.y - p.y) *
+// (x - p.x) (raster.h), the two products each rounded once, then their difference, evaluated for a pixel row of
+// the triangle's columns at once in double vectors; a pixel is covered when w > 0 for all three edges, or w == 0
+// on an edge that is a top or left edge (the tie rule; setup.cpp). Perspective weights: one reciprocal per pixel,
+// 1 / (sum_e w_e / w(vertex e)), times each w_e; z = (sum_e w_e z_e) * (1 / area); both in double, rounded to
+// float once (docs/vm.md "The pipeline").
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "vm/raster/tile.cpp"
 #ifndef HWY_DISABLED_TARGETS
@@ -14,6 +20,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 #include "vm/raster/raster.h"
@@ -23,6 +30,8 @@ namespace hlslc::vm::raster {
 namespace HWY_NAMESPACE {
 namespace {
 
+namespace hn = hwy::HWY_NAMESPACE;
+
 constexpr int kQuads = kLanes / 4;
 
 struct Batch {
@@ -30,6 +39,16 @@ struct Batch {
   int qx[kQuads], qy[kQuads];
   uint32_t cover[kQuads];  // 4 bits: the pixels the triangle covers and that passed the early depth test
   float z[kQuads][4];
+};
+
+// One quad row (two pixel rows) of a triangle inside a tile, per pixel column from the triangle's first column
+// (at most kTile columns: a multiple of every vector length): the edge functions, then the perspective weights
+// and z of the columns that have covered quads.
+struct QuadRow {
+  alignas(64) double w[2][3][kTile];
+  alignas(64) float bary[2][3][kTile];
+  alignas(64) float z[2][kTile];
+  uint64_t cover[2];  // bit i: pixel column i of the row is covered (and inside the target)
 };
 
 class Tile {
@@ -44,7 +63,7 @@ class Tile {
 
  private:
   void Triangle(const SetupTri& t, int X0, int X1, int Y0, int Y1);
-  void Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const double (&w)[3][4]);
+  void Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const QuadRow& row, int col);
   bool Flush();
 
   TileWorker& w_;
@@ -54,6 +73,7 @@ class Tile {
   Vec *vpos_, *vface_;
   File colorFile_;
   Batch b_;
+  QuadRow row_;
   bool failed_ = false;
 };
 
@@ -70,90 +90,140 @@ bool Tile::Run(int tile) {
   return Flush();
 }
 
+// Coverage: the edge function w_e = ex * (y - py) - ey * (x - px) of each edge, in double, exactly the
+// reference expression (the two products rounded once each, then the difference; no FMA), for a whole pixel row
+// of the triangle's columns in vectors; a pixel is covered when every w_e > 0, or w_e == 0 on a top or left edge.
+// The perspective weights and z follow for the columns of covered quads only: with D = sum w_e / w_e(vertex)
+// (the 1/w of the vertices), the weight of vertex e is w_e / D (one reciprocal per pixel) and z = (sum w_e z_e)
+// / area, in double and rounded to float once (docs/vm.md "The pipeline": as accurate as the per-weight
+// divisions l_e = w_e / area, l_e / sum l_e / w_e they replace).
 void Tile::Triangle(const SetupTri& t, int X0, int X1, int Y0, int Y1) {
   const int x0 = std::max(t.x0, X0), x1 = std::min(t.x1, X1);
   const int y0 = std::max(t.y0, Y0), y1 = std::min(t.y1, Y1);
   if (x0 > x1 || y0 > y1) return;
   const int W = target_.width, H = target_.height;
-  // ex * (y - py) per row and ey * (x - px) per column: the two products of the edge function
-  constexpr int kMax = kTile + 2;
-  double colTerm[3][kMax];
-  const int cols = x1 - x0 + 2;
+  const hn::ScalableTag<double> d;
+  const hn::Rebind<float, hn::ScalableTag<double>> df;
+  const int N = int(hn::Lanes(d));
+  const int cols = (x1 - x0) / 2 * 2 + 2;  // whole quads: at most kTile (x0 is even, the tile kTile wide)
+  const int padded = (cols + N - 1) / N * N;
+  // ey * (x - px) per column: the second product of the edge function
+  alignas(64) double colTerm[3][kTile];
   for (int e = 0; e < 3; ++e)
-    for (int i = 0; i < cols; ++i) colTerm[e][i] = t.ey[e] * (double(x0 + i) - t.px[e]);
+    for (int i = 0; i < padded; ++i) colTerm[e][i] = t.ey[e] * (double(x0 + i) - t.px[e]);
+  const int inside = std::min(cols, W - x0);  // columns inside the target
+  const uint64_t colValid = inside >= 64 ? ~uint64_t(0) : (uint64_t(1) << inside) - 1;
+  const auto zero = hn::Zero(d);
+  const auto tl0 = hn::FirstN(d, t.topLeft[0] ? size_t(N) : 0), tl1 = hn::FirstN(d, t.topLeft[1] ? size_t(N) : 0),
+             tl2 = hn::FirstN(d, t.topLeft[2] ? size_t(N) : 0);
+  const auto iw0 = hn::Set(d, double(t.invW[0])), iw1 = hn::Set(d, double(t.invW[1])), iw2 = hn::Set(d, double(t.invW[2]));
+  const auto z0 = hn::Set(d, double(t.z[0])), z1 = hn::Set(d, double(t.z[1])), z2 = hn::Set(d, double(t.z[2]));
+  const auto one = hn::Set(d, 1.0), invArea = hn::Set(d, 1.0 / t.area), guard = hn::Set(d, 1e-30 * t.area);
+  QuadRow& row = row_;
   for (int qy = y0; qy <= y1; qy += 2) {
-    double rowTerm[3][2];
-    for (int e = 0; e < 3; ++e)
-      for (int r = 0; r < 2; ++r) rowTerm[e][r] = t.ex[e] * (double(qy + r) - t.py[e]);
-    for (int qx = x0; qx <= x1; qx += 2) {
-      double w[3][4];
-      uint32_t cover = 0;
-      for (int p = 0; p < 4; ++p) {
-        int ci = qx - x0 + (p & 1);
-        for (int e = 0; e < 3; ++e) w[e][p] = rowTerm[e][p >> 1] - colTerm[e][ci];
-        bool in = (w[0][p] > 0 || (w[0][p] == 0 && t.topLeft[0])) && (w[1][p] > 0 || (w[1][p] == 0 && t.topLeft[1])) &&
-                  (w[2][p] > 0 || (w[2][p] == 0 && t.topLeft[2]));
-        int x = qx + (p & 1), y = qy + (p >> 1);
-        if (in && x < W && y < H) cover |= 1u << p;
+    for (int r = 0; r < 2; ++r) {
+      // a row below the target is covered nowhere but gives its quads' helper pixels their values
+      const int y = qy + r;
+      // ex * (y - py): the first product, one per row
+      const auto r0 = hn::Set(d, t.ex[0] * (double(y) - t.py[0])), r1 = hn::Set(d, t.ex[1] * (double(y) - t.py[1])),
+                 r2 = hn::Set(d, t.ex[2] * (double(y) - t.py[2]));
+      uint64_t bits = 0;
+      for (int i = 0; i < padded; i += N) {
+        const auto w0 = hn::Sub(r0, hn::Load(d, colTerm[0] + i)), w1 = hn::Sub(r1, hn::Load(d, colTerm[1] + i)),
+                   w2 = hn::Sub(r2, hn::Load(d, colTerm[2] + i));
+        hn::Store(w0, d, row.w[r][0] + i);
+        hn::Store(w1, d, row.w[r][1] + i);
+        hn::Store(w2, d, row.w[r][2] + i);
+        const auto in0 = hn::Or(hn::Gt(w0, zero), hn::And(hn::Eq(w0, zero), tl0));
+        const auto in1 = hn::Or(hn::Gt(w1, zero), hn::And(hn::Eq(w1, zero), tl1));
+        const auto in2 = hn::Or(hn::Gt(w2, zero), hn::And(hn::Eq(w2, zero), tl2));
+        uint8_t m[8] = {};
+        hn::StoreMaskBits(d, hn::And(in0, hn::And(in1, in2)), m);
+        bits |= uint64_t(m[0]) << i;
       }
-      if (!cover) continue;
-      Emit(t, qx, qy, cover, w);
+      row.cover[r] = y < H ? bits & colValid : 0;
+    }
+    const uint64_t any = row.cover[0] | row.cover[1];
+    if (!any) continue;
+    const uint64_t quads = (any | (any >> 1)) & 0x5555555555555555ull;  // bit 2j: quad j has a covered pixel
+    // the weights of the columns from the first covered quad to the last, whole vectors
+    const int first = std::countr_zero(quads) / N * N, last = 63 - std::countl_zero(quads) + 2;
+    for (int r = 0; r < 2; ++r) {
+      for (int i = first; i < last; i += N) {
+        const auto w0 = hn::Load(d, row.w[r][0] + i), w1 = hn::Load(d, row.w[r][1] + i), w2 = hn::Load(d, row.w[r][2] + i);
+        auto D = hn::Add(hn::Add(hn::Mul(w0, iw0), hn::Mul(w1, iw1)), hn::Mul(w2, iw2));
+        D = hn::IfThenElse(hn::Eq(D, zero), guard, D);
+        const auto rcp = hn::Div(one, D);
+        hn::Store(hn::DemoteTo(df, hn::Mul(w0, rcp)), df, row.bary[r][0] + i);
+        hn::Store(hn::DemoteTo(df, hn::Mul(w1, rcp)), df, row.bary[r][1] + i);
+        hn::Store(hn::DemoteTo(df, hn::Mul(w2, rcp)), df, row.bary[r][2] + i);
+        const auto z = hn::Mul(hn::Add(hn::Add(hn::Mul(w0, z0), hn::Mul(w1, z1)), hn::Mul(w2, z2)), invArea);
+        hn::Store(hn::DemoteTo(df, z), df, row.z[r] + i);
+      }
+    }
+    for (uint64_t q = quads; q; q &= q - 1) {
+      const int col = std::countr_zero(q);
+      const uint32_t cover = uint32_t((row.cover[0] >> col) & 3) | uint32_t(((row.cover[1] >> col) & 3) << 2);
+      Emit(t, x0 + col, qy, cover, row, col);
       if (failed_) return;
     }
   }
 }
 
-void Tile::Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const double (&w)[3][4]) {
+void Tile::Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const QuadRow& row, int col) {
   ++w_.stats.quads;
   w_.stats.depthTested = true;  // every covered pixel goes through the z test
-  // perspective-correct weights (l / (1/w interpolated)) and linear z/w, per pixel, in double
-  alignas(32) double l[3][4], iw[4];
-  alignas(16) float z[4], bary[3][4];
-  for (int e = 0; e < 3; ++e)
-    for (int p = 0; p < 4; ++p) l[e][p] = w[e][p] / t.area;
-  for (int p = 0; p < 4; ++p) {
-    double v = l[0][p] * double(t.invW[0]) + l[1][p] * double(t.invW[1]) + l[2][p] * double(t.invW[2]);
-    iw[p] = v == 0 ? 1e-30 : v;
-  }
-  for (int e = 0; e < 3; ++e)
-    for (int p = 0; p < 4; ++p) bary[e][p] = float(l[e][p] / iw[p]);
-  for (int p = 0; p < 4; ++p) z[p] = float(l[0][p] * double(t.z[0]) + l[1][p] * double(t.z[1]) + l[2][p] * double(t.z[2]));
+  const size_t c0 = size_t(col), c1 = size_t(col + 1);
+  alignas(16) const float z[4] = {row.z[0][c0], row.z[0][c1], row.z[1][c0], row.z[1][c1]};
   // Early depth rejection: a pixel that fails the test now fails it after shading too (depth only decreases
   // and nothing else writes it), so it is shaded only as a helper of its quad, and a quad of such pixels not
   // at all. The test after shading decides.
-  const int W = target_.width;
+  const size_t W = size_t(target_.width);
+  const float* depth = &target_.depth[size_t(qy) * W + size_t(qx)];
   for (int p = 0; p < 4; ++p)
-    if ((cover & (1u << p)) && !(z[p] < target_.depth[size_t(qy + (p >> 1)) * size_t(W) + size_t(qx + (p & 1))])) cover &= ~(1u << p);
+    if ((cover & (1u << p)) && !(z[p] < depth[size_t(p >> 1) * W + size_t(p & 1)])) cover &= ~(1u << p);
   if (!cover) return;
   const int q = b_.n++;
   b_.qx[q] = qx;
   b_.qy[q] = qy;
   b_.cover[q] = cover;
+  for (int p = 0; p < 4; ++p) b_.z[q][p] = z[p];
+  // the quad's 4 pixels in one vector of 4 floats (SSE2 and up; Highway's scalar fallback takes 4 steps):
+  // v = ((0 + b0 a0) + b1 a1) + b2 a2
+  const hn::CappedTag<float, 4> d4;
+  const size_t n4 = hn::Lanes(d4);
+  alignas(16) float bary[3][4];
+  for (int e = 0; e < 3; ++e) {
+    bary[e][0] = row.bary[0][e][c0];
+    bary[e][1] = row.bary[0][e][c1];
+    bary[e][2] = row.bary[1][e][c0];
+    bary[e][3] = row.bary[1][e][c1];
+  }
+  const auto zero = hn::Zero(d4);
   const float* vary = ctx_.setup->vary.data();
   const float *va = vary + t.vary[0], *vb = vary + t.vary[1], *vc = vary + t.vary[2];
-  for (size_t k = 0; k < inputs_.size(); ++k) {
-    Vec& r = *inputs_[k];
-    for (int c = 0; c < 4; ++c) {
-      size_t j = k * 4 + size_t(c);
-      float* out = &r[size_t(c)][size_t(q * 4)];
-      const float a0 = va[j], a1 = vb[j], a2 = vc[j];
-      for (int p = 0; p < 4; ++p) {
-        float v = 0;
-        v += bary[0][p] * a0;
-        v += bary[1][p] * a1;
-        v += bary[2][p] * a2;
-        out[p] = v;
+  for (size_t i = 0; i < 4; i += n4) {
+    const auto b0 = hn::Load(d4, bary[0] + i), b1 = hn::Load(d4, bary[1] + i), b2 = hn::Load(d4, bary[2] + i);
+    for (size_t k = 0; k < inputs_.size(); ++k) {
+      Vec& r = *inputs_[k];
+      for (int c = 0; c < 4; ++c) {
+        const size_t j = k * 4 + size_t(c);
+        auto v = hn::Add(zero, hn::Mul(b0, hn::Set(d4, va[j])));
+        v = hn::Add(v, hn::Mul(b1, hn::Set(d4, vb[j])));
+        v = hn::Add(v, hn::Mul(b2, hn::Set(d4, vc[j])));
+        hn::Store(v, d4, &r[size_t(c)][size_t(q * 4) + i]);
       }
     }
   }
   // vPos (misc 0): the pixel's integer coordinates (D3D9 samples pixel centres at integers); vFace (misc 1)
-  for (int p = 0; p < 4; ++p) {
-    size_t lane = size_t(q * 4 + p);
-    (*vpos_)[0][lane] = float(qx + (p & 1));
-    (*vpos_)[1][lane] = float(qy + (p >> 1));
-    (*vpos_)[2][lane] = (*vpos_)[3][lane] = 0;
-    for (int c = 0; c < 4; ++c) (*vface_)[size_t(c)][lane] = t.face;
-    b_.z[q][p] = z[p];
+  if (ctx_.readsMisc) {
+    for (int p = 0; p < 4; ++p) {
+      size_t lane = size_t(q * 4 + p);
+      (*vpos_)[0][lane] = float(qx + (p & 1));
+      (*vpos_)[1][lane] = float(qy + (p >> 1));
+      (*vpos_)[2][lane] = (*vpos_)[3][lane] = 0;
+      for (int c = 0; c < 4; ++c) (*vface_)[size_t(c)][lane] = t.face;
+    }
   }
   if (b_.n == kQuads && !Flush()) failed_ = true;
 }
@@ -166,8 +236,9 @@ bool Tile::Flush() {
   if (b_.n < kQuads) {
     for (Vec* r : inputs_)
       for (auto& c : *r) std::fill(c.begin() + 4 * b_.n, c.end(), 0.f);
-    for (Vec* r : {vpos_, vface_})
-      for (auto& c : *r) std::fill(c.begin() + 4 * b_.n, c.end(), 0.f);
+    if (ctx_.readsMisc)
+      for (Vec* r : {vpos_, vface_})
+        for (auto& c : *r) std::fill(c.begin() + 4 * b_.n, c.end(), 0.f);
   }
   LaneMask live = 0;
   for (int q = 0; q < b_.n; ++q) live |= LaneMask(b_.cover[q]) << (4 * q);
@@ -182,24 +253,27 @@ bool Tile::Flush() {
     return false;
   }
   const Vec& color = vm.Reg(colorFile_, 0);
-  const int W = target_.width;
-  for (int q = 0; q < b_.n; ++q) {
-    for (int p = 0; p < 4; ++p) {
-      size_t lane = size_t(q * 4 + p);
-      if (!(b_.cover[q] & (1u << p)) || (vm.killed & (LaneMask(1) << lane))) continue;
-      size_t at = size_t(b_.qy[q] + (p >> 1)) * size_t(W) + size_t(b_.qx[q] + (p & 1));
-      float z = b_.z[q][p];
-      if (!(z < target_.depth[at])) continue;
-      target_.depth[at] = z;
-      for (int c = 0; c < 4; ++c) target_.rgba[at * 4 + size_t(c)] = color[size_t(c)][lane];
-      for (int rt = 1; rt <= 3; ++rt) {
-        if (!ctx_.writesColor[size_t(rt)]) continue;
-        std::vector<float>& buf = target_.extra[size_t(rt - 1)];
-        const Vec& o = vm.Reg(File::ColorOut, rt);
-        for (int c = 0; c < 4; ++c) buf[at * 4 + size_t(c)] = o[size_t(c)][lane];
-      }
-      ++w_.stats.pixels;
+  const Vec* extra[3] = {};
+  for (int rt = 1; rt <= 3; ++rt)
+    if (ctx_.writesColor[size_t(rt)]) extra[rt - 1] = &vm.Reg(File::ColorOut, rt);
+  const size_t W = size_t(target_.width);
+  float* depth = target_.depth.data();
+  float* rgba = target_.rgba.data();
+  // the covered lanes that texkill kept, in lane order (draw order: two quads of a batch may share a pixel)
+  for (LaneMask m = live & ~vm.killed; m; m &= m - 1) {
+    const int lane = std::countr_zero(m);
+    const int q = lane >> 2, p = lane & 3;
+    const size_t at = size_t(b_.qy[q] + (p >> 1)) * W + size_t(b_.qx[q] + (p & 1));
+    const float z = b_.z[q][p];
+    if (!(z < depth[at])) continue;
+    depth[at] = z;
+    for (int c = 0; c < 4; ++c) rgba[at * 4 + size_t(c)] = color[size_t(c)][size_t(lane)];
+    for (int rt = 0; rt < 3; ++rt) {
+      if (!extra[rt]) continue;
+      float* buf = target_.extra[size_t(rt)].data();
+      for (int c = 0; c < 4; ++c) buf[at * 4 + size_t(c)] = (*extra[rt])[size_t(c)][size_t(lane)];
     }
+    ++w_.stats.pixels;
   }
   vm.Reset();  // after the outputs are read: ready for the next batch's inputs
   b_.n = 0;

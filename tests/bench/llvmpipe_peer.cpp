@@ -369,8 +369,12 @@ struct VmFrameResult {
   scene::RenderResult result;
 };
 
+// The target of the last frame is kept (as `hlslc render --bench` keeps it over its frames and GL its framebuffer
+// object): a frame clears it but allocates nothing.
 bool VmFrame(const scene::Scene& sc, VmFrameResult& out, std::string& error) {
+  vm::Target target = std::move(out.result.target);
   out.result = {};
+  out.result.target = std::move(target);
   if (!scene::Render(sc, out.result, error)) return false;
   out.ms = (out.result.frameSeconds.empty() ? out.result.drawSeconds : out.result.frameSeconds.back()) * 1e3;
   return true;
@@ -484,12 +488,12 @@ int main(int argc, char** argv) {
 
   // Timed rounds: one frame each, the order swapped every round.
   std::vector<double> glMs, vmMs;
+  VmFrameResult r;
   for (int f = 0; f < o.frames; ++f) {
     for (int side = 0; side < 2; ++side) {
       if ((side == 0) == (f % 2 == 0)) {
         glMs.push_back(gl.Frame(false));
       } else {
-        VmFrameResult r;
         if (!VmFrame(sc, r, error)) {
           std::fprintf(stderr, "%s\n", error.c_str());
           return 1;

@@ -180,8 +180,13 @@ void Tile::Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const QuadRow
   // at all. The test after shading decides.
   const size_t W = size_t(target_.width);
   const float* depth = &target_.depth[size_t(qy) * W + size_t(qx)];
-  for (int p = 0; p < 4; ++p)
-    if ((cover & (1u << p)) && !(z[p] < depth[size_t(p >> 1) * W + size_t(p & 1)])) cover &= ~(1u << p);
+  // (without branches: an uncovered pixel, whose depth may lie outside the target, compares its z with itself)
+  uint32_t pass = 0;
+  for (int p = 0; p < 4; ++p) {
+    const float* at = (cover >> p) & 1 ? depth + size_t(p >> 1) * W + size_t(p & 1) : &z[p];
+    pass |= uint32_t(z[p] < *at) << p;
+  }
+  cover &= pass;
   if (!cover) return;
   const int q = b_.n++;
   b_.qx[q] = qx;

@@ -141,6 +141,28 @@ TEST_CASE("texture sampling: NaN and infinite coordinates read texel (0, 0) of t
   CHECK(m.Reg(vm::File::ColorOut, 0)[0][0] == 0.25f);
 }
 
+TEST_CASE("Reset clears the components a program reads before it writes them, in every run") {
+  // r0.w is read (mov oC0, r0) before the program writes it (mov r0.w, c0): every run must read 0 there, not the
+  // 4 the previous run left; the components written first (xyz) read what was written.
+  vm::Program p = LoadAsm("ps_2_0\ndef c0, 1, 2, 3, 4\nmov r0.xyz, c0\nmov oC0, r0\nmov r0.w, c0\nmov oC1, r0");
+  vm::Constants k;
+  k.f = {{1, 2, 3, 4}};
+  vm::Machine m(p);
+  m.SetConstants(&k);
+  for (int run = 0; run < 3; ++run) {
+    m.Reset();
+    INFO("run " << run);
+    REQUIRE(m.Run() == vm::ExecStatus::Ok);
+    for (int l : {0, 37, 63}) {
+      const std::array<float, 4> want0{1, 2, 3, 0}, want1{1, 2, 3, 4};
+      for (int c = 0; c < 4; ++c) {
+        CHECK(m.Reg(vm::File::ColorOut, 0)[size_t(c)][size_t(l)] == want0[size_t(c)]);
+        CHECK(m.Reg(vm::File::ColorOut, 1)[size_t(c)][size_t(l)] == want1[size_t(c)]);
+      }
+    }
+  }
+}
+
 TEST_CASE("the step limit counts per invocation, not per machine lifetime") {
   vm::Program p = LoadAsm("ps_3_0\ndef c0, 1, 1, 1, 1\ndefi i0, 10, 0, 0, 0\nmov r0, c0\nrep i0\nadd r0, r0, c0\nendrep\nmov oC0, r0");
   vm::Constants k;

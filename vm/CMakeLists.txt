@@ -22,7 +22,7 @@ set_source_files_properties(exec/run.cpp raster/tile.cpp PROPERTIES COMPILE_OPTI
 # CI's 30 minutes.
 # HLSLC_HWY_BASELINE=ON does the same for a normal build: its images, compared with those of a build that
 # dispatches to AVX2 or AVX-512, check that every target gives the same bits.
-option(HLSLC_HWY_BASELINE "Compile only Highway's baseline SIMD target (SSE2) for the VM kernels" OFF)
+option(HLSLC_HWY_BASELINE "Compile only Highway's static baseline target for the VM kernels (HWY_SCALAR with Highway 1.0 on x86-64)" OFF)
 if(HLSLC_SANITIZE OR HLSLC_FUZZ OR HLSLC_HWY_BASELINE)
   target_compile_definitions(hlslc_vm PRIVATE HWY_COMPILE_ONLY_STATIC=1)
 endif()

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <chrono>
 
 #include "compiler/codegen/codegen.h"
 #include "compiler/opt/pass.h"
@@ -14,6 +15,24 @@
 namespace hlslc::driver {
 
 namespace {
+
+// Adds the time from its construction to `Lap` (or its end) to one StageTimes field; does nothing without one.
+class StageClock {
+ public:
+  explicit StageClock(StageTimes* times) : times_(times) {
+    if (times_) last_ = std::chrono::steady_clock::now();
+  }
+  void Lap(double StageTimes::*field) {
+    if (!times_) return;
+    auto now = std::chrono::steady_clock::now();
+    times_->*field += std::chrono::duration<double, std::nano>(now - last_).count();
+    last_ = now;
+  }
+
+ private:
+  StageTimes* times_;
+  std::chrono::steady_clock::time_point last_;
+};
 
 bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, const profiles::Profile& profile,
                  const SourceLoc& requestLoc, const std::vector<ast::ExprPtr>* uniformArgs, const CompileOptions& opt,
@@ -33,7 +52,9 @@ bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, con
   if (!keepFlow) target.keepFlowControl = false;
   req.keepFlowControl = target.keepFlowControl;
   req.dynamicFlow = target.dynamicFlow;
+  StageClock clock(opt.stageTimes);
   auto fn = sema::LowerEntry(unit, req, diags);
+  clock.Lap(&StageTimes::sema);
   if (!fn) return false;
   opt::PassContext ctx{profile, profile.Version(), target};
   std::string error;
@@ -41,6 +62,7 @@ bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, con
     diags.Error(requestLoc, 8000, "internal compiler error: IR verification failed " + error);
     return false;
   }
+  clock.Lap(&StageTimes::opt);
   // Until codegen emits flow control and relative addressing (opt::Target::keepFlowControl, ir.h "Structure"),
   // the IR must be straight-line here; a uniform array indexed at run time is reported, not miscompiled.
   if (!target.keepFlowControl && !ir::IsStraightLine(*fn)) {
@@ -53,7 +75,9 @@ bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, con
   if (!sel) return false;
   SourceLoc where = fn->insts.empty() ? requestLoc : fn->insts.back().loc;
   codegen::AllocateRegisters(*sel);
+  clock.Lap(&StageTimes::codegen);
   codegen::Output o = codegen::Emit(*fn, *sel, profile, opt.commandLine, opt.partialPrecision);
+  clock.Lap(&StageTimes::emit);
   // The profile checker on the code before it is written: every violation, at the HLSL expression responsible.
   profiles::CheckResult check = profiles::Check(o.program, profile);
   for (const profiles::Violation& v : check.violations) {
@@ -62,6 +86,7 @@ bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, con
                         : where;
     diags.Error(loc, v.code, v.message);
   }
+  clock.Lap(&StageTimes::check);
   out.usage = check.usage;
   out.fits = check.Fits();
   out.profile = profile.name;
@@ -119,8 +144,10 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
   ppo.readFile = opt.readFile;
   if (opt.traceIncludes) ppo.includeTrace = &result.includeTrace;
   ppo.includedFiles = &result.includes;
+  StageClock clock(opt.stageTimes);
   Preprocessor pp(sm, diags, ppo);
   std::vector<Token> tokens = pp.Run(opt.file, source);
+  clock.Lap(&StageTimes::pp);
   if (opt.preprocessOnly) {
     result.preprocessed = Preprocessor::ToText(tokens, sm);
     result.ok = !diags.HasErrors();
@@ -128,6 +155,7 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
   }
   if (diags.HasErrors()) return result;
   ast::TranslationUnit unit = Parse(tokens, diags);
+  clock.Lap(&StageTimes::parse);
   if (diags.HasErrors()) return result;
   for (const ast::VarDecl& v : unit.vars) {
     if (!v.semantic.empty() && !(v.mods & ast::kStatic)) result.parameterSemantics.push_back({v.name, v.semantic});

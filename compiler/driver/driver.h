@@ -12,6 +12,12 @@
 
 namespace hlslc::driver {
 
+// Nanoseconds spent in each stage, summed over the compile (an effect's every shader): for the compile benchmark.
+// Measured only when CompileOptions::stageTimes points at one (the clock is read twice per stage).
+struct StageTimes {
+  double pp = 0, parse = 0, sema = 0, opt = 0, codegen = 0, emit = 0, check = 0;
+};
+
 struct CompileOptions {
   std::string file;             // path (names the file in diagnostics)
   std::string target;           // vs_1_1 ... ps_3_0, fx_2_0
@@ -32,6 +38,7 @@ struct CompileOptions {
   std::function<std::optional<std::string>(const std::string&)> readFile;
   // Profile lookup (fit --caps passes the device's view of each profile); default profiles::FindProfile.
   std::function<const profiles::Profile*(const std::string&)> profileFor;
+  StageTimes* stageTimes = nullptr;  // the benchmark's per-stage split (null: not measured)
 };
 
 struct ShaderResult {

@@ -1,5 +1,5 @@
 // The pass pipeline: one ordered list, gated by optimisation level and profile, with the IR verifier after
-// every pass. /Od runs only what code generation needs (legalisation, DCE).
+// every pass that changed the IR. /Od runs only what code generation needs (legalisation, DCE).
 #include <fmt/format.h>
 
 #include <functional>
@@ -155,9 +155,12 @@ bool RunPipeline(ir::Function& f, const PassContext& ctx, int optLevel, std::str
     bool any = false;
     for (const Step& s : kSteps) {
       if (optLevel == 0 && !s.always) continue;
+      size_t before = f.insts.size();
       bool changed = s.pass(f, ctx);
       ir::Compact(f);
-      if (!ir::Verify(f, error)) {
+      // A pass that changed nothing (and left no instruction to compact away) leaves the IR the verifier passed
+      // last time: verifying it again finds nothing. Most of the up to 56 pass runs are of that kind.
+      if ((changed || f.insts.size() != before) && !ir::Verify(f, error)) {
         error = fmt::format("after {}: {}", s.name, error);
         return false;
       }

@@ -14,21 +14,32 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <string_view>
 
 namespace hlslc {
 
 using namespace ast;
 
 bool IsBuiltinTypeName(const std::string& n) {
-  static const std::set<std::string> kObjects = {
+  // Asked of nearly every identifier the parser sees: a first-character filter, then a few compares of
+  // string_views (size first), with no allocation.
+  static constexpr std::string_view kObjects[] = {
       "void", "texture", "texture1D", "texture2D", "texture3D", "textureCUBE", "Texture", "Texture2D",
       "sampler", "sampler1D", "sampler2D", "sampler3D", "samplerCUBE", "sampler_state", "SamplerState", "string",
       "vector", "matrix", "dword", "uint", "double", "min16float", "min10float", "min16int", "min12int", "min16uint"};
-  if (kObjects.count(n)) return true;
-  for (const char* base : {"float", "half", "int", "bool", "uint", "double", "dword"}) {
-    size_t len = std::char_traits<char>::length(base);
-    if (n.compare(0, len, base) != 0) continue;
-    std::string rest = n.substr(len);
+  static constexpr std::string_view kBases[] = {"float", "half", "int", "bool", "uint", "double", "dword"};
+  if (n.empty()) return false;
+  switch (n[0]) {
+    case 'v': case 't': case 'T': case 's': case 'S': case 'm': case 'd': case 'u': case 'f': case 'h': case 'i':
+    case 'b': break;
+    default: return false;
+  }
+  std::string_view v(n);
+  for (std::string_view o : kObjects)
+    if (v == o) return true;
+  for (std::string_view base : kBases) {
+    if (v.substr(0, base.size()) != base) continue;
+    std::string_view rest = v.substr(base.size());
     if (rest.empty()) return true;
     if (rest.size() == 1 && rest[0] >= '1' && rest[0] <= '4') return true;
     if (rest.size() == 3 && rest[0] >= '1' && rest[0] <= '4' && rest[1] == 'x' && rest[2] >= '1' && rest[2] <= '4')
@@ -161,10 +172,19 @@ class Parser {
            (IsBuiltinTypeName(tok.text) || structs_.count(tok.text) || typedefs_.count(tok.text));
   }
   bool IsModifier(const Token& tok) const {
-    static const std::set<std::string> kMods = {"static", "const", "uniform", "extern", "shared", "volatile",
-                                                "row_major", "column_major", "in", "out", "inout", "inline",
-                                                "precise", "nointerpolation", "linear", "centroid"};
-    return tok.kind == TokenKind::Identifier && kMods.count(tok.text);
+    static constexpr std::string_view kMods[] = {"static", "const", "uniform", "extern", "shared", "volatile",
+                                                 "row_major", "column_major", "in", "out", "inout", "inline",
+                                                 "precise", "nointerpolation", "linear", "centroid"};
+    if (tok.kind != TokenKind::Identifier || tok.text.empty()) return false;
+    switch (tok.text[0]) {
+      case 's': case 'c': case 'u': case 'e': case 'v': case 'r': case 'i': case 'o': case 'p': case 'n': case 'l':
+        break;
+      default: return false;
+    }
+    std::string_view v(tok.text);
+    for (std::string_view m : kMods)
+      if (v == m) return true;
+    return false;
   }
   uint32_t Modifiers() {
     uint32_t m = 0;
@@ -755,6 +775,9 @@ class Parser {
     auto lhs = Conditional();
     if (!lhs) return nullptr;
     static const char* kOps[] = {"=", "+=", "-=", "*=", "/=", "%=", "&=", "|=", "^=", "<<=", ">>="};
+    // Every assignment operator is a punctuator ending in '=': anything else is no assignment.
+    const Token& next = Peek();
+    if (next.kind != TokenKind::Punct || next.text.empty() || next.text.back() != '=') return lhs;
     for (const char* op : kOps) {
       if (Is(op)) {
         SourceLoc loc = Advance().loc;
@@ -785,7 +808,12 @@ class Parser {
     return e;
   }
   static int Prec(const Token& tok) {
-    if (tok.kind != TokenKind::Punct) return -1;
+    if (tok.kind != TokenKind::Punct || tok.text.empty() || tok.text.size() > 2) return -1;
+    switch (tok.text[0]) {  // the first characters of the table's operators
+      case '|': case '&': case '^': case '=': case '!': case '<': case '>': case '+': case '-': case '*': case '/':
+      case '%': break;
+      default: return -1;
+    }
     static const std::pair<const char*, int> kTable[] = {{"||", 1}, {"&&", 2}, {"|", 3},  {"^", 4},  {"&", 5},
                                                          {"==", 6}, {"!=", 6}, {"<", 7},  {">", 7},  {"<=", 7},
                                                          {">=", 7}, {"<<", 8}, {">>", 8}, {"+", 9},  {"-", 9},

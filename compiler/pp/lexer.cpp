@@ -1,6 +1,5 @@
 #include <algorithm>
 #include <cstring>
-#include <numeric>
 
 #include "compiler/pp/token.h"
 
@@ -48,55 +47,50 @@ size_t PunctLen(const std::string& text, size_t i) {
 
 std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diags) {
   // Remove backslash-newline first, remembering where physical lines start so locations stay physical.
-  // One pass, writing into buffers sized once (the text can only shrink).
-  std::string text;
-  std::vector<uint32_t> lineOf(src.size() + 1), colOf(src.size() + 1);
-  size_t n = 0;
-  uint32_t line = 1, col = 1;
+  // One pass, writing into buffers sized once (the text can only shrink). A source without a backslash has no
+  // splice: it is lexed in place, and locations come from the line counted as the scan goes (no tables).
   const bool anySplice = std::memchr(src.data(), '\\', src.size()) != nullptr;
-  if (!anySplice) {
-    // No backslash, so no line splice: the text is the source, and the positions are filled a line at a time.
-    text = src;
-    n = src.size();
-    size_t pos = 0;
-    while (pos < n) {
-      const void* nl = std::memchr(src.data() + pos, '\n', n - pos);
-      size_t end = nl ? size_t(static_cast<const char*>(nl) - src.data()) + 1 : n;  // the '\n' is on its line
-      std::fill(lineOf.begin() + long(pos), lineOf.begin() + long(end), line);
-      std::iota(colOf.begin() + long(pos), colOf.begin() + long(end), 1u);
-      if (nl) {
+  std::string spliced;
+  std::vector<uint32_t> lineOf, colOf;
+  if (anySplice) {
+    spliced.assign(src.size(), '\0');
+    lineOf.resize(src.size() + 1);
+    colOf.resize(src.size() + 1);
+    size_t n = 0;
+    uint32_t line = 1, col = 1;
+    for (size_t i = 0; i < src.size(); ++i) {
+      if (src[i] == '\\' && (i + 1 < src.size()) && (src[i + 1] == '\n' || (src[i + 1] == '\r' && i + 2 < src.size() && src[i + 2] == '\n'))) {
+        i += src[i + 1] == '\r' ? 2 : 1;
+        ++line;
+        col = 1;
+        continue;
+      }
+      spliced[n] = src[i];
+      lineOf[n] = line;
+      colOf[n] = col;
+      ++n;
+      if (src[i] == '\n') {
         ++line;
         col = 1;
       } else {
-        col = uint32_t(end - pos) + 1;
+        ++col;
       }
-      pos = end;
     }
-  }
-  if (anySplice) text.assign(src.size(), '\0');
-  for (size_t i = 0; anySplice && i < src.size(); ++i) {
-    if (src[i] == '\\' && (i + 1 < src.size()) && (src[i + 1] == '\n' || (src[i + 1] == '\r' && i + 2 < src.size() && src[i + 2] == '\n'))) {
-      i += src[i + 1] == '\r' ? 2 : 1;
-      ++line;
-      col = 1;
-      continue;
-    }
-    text[n] = src[i];
+    spliced.resize(n);
     lineOf[n] = line;
     colOf[n] = col;
-    ++n;
-    if (src[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
+    lineOf.resize(n + 1);
+    colOf.resize(n + 1);
   }
-  text.resize(n);
-  lineOf[n] = line;
-  colOf[n] = col;
-  lineOf.resize(n + 1);
-  colOf.resize(n + 1);
+  const std::string& text = anySplice ? spliced : src;
+  // Without a splice: the physical line of the scan position and the index its line starts at (every '\n' before
+  // the position has been counted; tokens never span lines).
+  uint32_t curLine = 1;
+  size_t curLineStart = 0;
+  auto newline = [&](size_t at) {
+    ++curLine;
+    curLineStart = at + 1;
+  };
 
   std::vector<Token> out;
   // About one token per 4-8 bytes of shader text: usually no regrowth (capped: a file of comments reserves little).
@@ -106,6 +100,12 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
   auto locAt = [&](size_t a, size_t b) {
     SourceLoc l;
     l.file = l.physFile = fileId;
+    if (!anySplice) {  // a and b - 1 are on the current line
+      l.line = l.physLine = curLine;
+      l.col = uint32_t(a - curLineStart + 1);
+      l.endCol = b > a ? uint32_t(b - 1 - curLineStart + 1) : l.col;
+      return l;
+    }
     l.line = l.physLine = lineOf[a];
     l.col = colOf[a];
     l.endCol = (b > a && lineOf[b - 1] == lineOf[a]) ? colOf[b - 1] : colOf[a];
@@ -116,6 +116,7 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
     if (c == '\n') {
       sol = true;
       space = false;
+      newline(i);
       ++i;
       continue;
     }
@@ -130,10 +131,15 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
     }
     if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
       size_t start = i;
+      const SourceLoc startLoc = locAt(start, start + 2);
       i += 2;
-      while (i + 1 < text.size() && !(text[i] == '*' && text[i + 1] == '/')) ++i;
+      while (i + 1 < text.size() && !(text[i] == '*' && text[i + 1] == '/')) {
+        if (text[i] == '\n') newline(i);
+        ++i;
+      }
       if (i + 1 >= text.size()) {
-        diags.Error(locAt(start, start + 2), 1004, "unexpected end of file in comment");
+        if (i < text.size() && text[i] == '\n') newline(i);  // the last character, never reached by the scan
+        diags.Error(startLoc, 1004, "unexpected end of file in comment");
         i = text.size();
         break;
       }

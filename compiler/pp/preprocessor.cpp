@@ -49,6 +49,14 @@ void Preprocessor::Emit(Token t) { out_.push_back(std::move(t)); }
 void Preprocessor::ProcessFile(const std::string& path, const std::string& text, int depth) {
   uint32_t fileId = sm_.AddFile(path, text);
   std::vector<Token> toks = Lex(text, fileId, diags_);
+  if (out_.empty() && macros_.empty() && !expansionOverflow_ &&
+      std::none_of(toks.begin(), toks.end(), [](const Token& t) { return t.startOfLine && t.Is("#"); })) {
+    // The main file with no directive and nothing to expand: the output is its tokens as Lex made them (their
+    // presumed file and line are the physical ones, no #line can change them), less the End token.
+    toks.pop_back();
+    out_ = std::move(toks);
+    return;
+  }
   out_.reserve(out_.size() + toks.size());  // one allocation, not a doubling copy of a large file's tokens
   uint32_t savedPresumed = presumedFile_;
   int savedDelta = lineDelta_;

@@ -600,9 +600,9 @@ class Parser {
     Nest nest(*this, stmtDepth_, kMaxStmtNesting, "statements");
     if (!nest.ok) return nullptr;
     HandlePragmas();
-    auto s = std::make_unique<Stmt>();
-    s->loc = Peek().loc;
     if (Is("{")) return Block();
+    auto s = std::make_unique<Stmt>();  // reused by DeclStatement / ExprStatement: one node per statement
+    s->loc = Peek().loc;
     if (Accept(";")) return s;
     if (Is("return")) {
       Advance();
@@ -705,12 +705,13 @@ class Parser {
       }
       return inner;
     }
-    if (StartsDecl()) return DeclStatement();
-    return ExprStatement();
+    if (StartsDecl()) return DeclStatement(std::move(s));
+    return ExprStatement(std::move(s));
   }
 
-  StmtPtr DeclStatement() {
-    auto s = std::make_unique<Stmt>();
+  // `s`: a fresh node at the statement's first token (Statement's), or null to make one here.
+  StmtPtr DeclStatement(StmtPtr s = nullptr) {
+    if (!s) s = std::make_unique<Stmt>();
     s->kind = StmtKind::Decl;
     s->loc = Peek().loc;
     VarDecl base;
@@ -720,8 +721,8 @@ class Parser {
     return s;
   }
 
-  StmtPtr ExprStatement() {
-    auto s = std::make_unique<Stmt>();
+  StmtPtr ExprStatement(StmtPtr s = nullptr) {
+    if (!s) s = std::make_unique<Stmt>();
     s->kind = StmtKind::Expr;
     s->loc = Peek().loc;
     s->expr = Expression();

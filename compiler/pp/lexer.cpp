@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cstring>
 
 #include "compiler/pp/token.h"
@@ -9,11 +11,25 @@ namespace {
 
 // ASCII classes (the "C" locale's isalpha/isalnum/isdigit/isxdigit, which is the only locale hlslc runs in), as
 // inline tests rather than a libc call per character.
-bool IsDigit(char c) { return c >= '0' && c <= '9'; }
-bool IsAlpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
-bool IsXDigit(char c) { return IsDigit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'); }
-bool IdentStart(char c) { return IsAlpha(c) || c == '_'; }
-bool IdentChar(char c) { return IsAlpha(c) || IsDigit(c) || c == '_'; }
+// One table lookup per character in the scan loops: bit 1 identifier character, 2 identifier start, 4 blank
+// (space, \t, \r, \f, \v; not \n), 8 decimal digit, 16 hex digit.
+constexpr std::array<uint8_t, 256> kClass = [] {
+  std::array<uint8_t, 256> t{};
+  for (int c = 'a'; c <= 'z'; ++c) t[size_t(c)] |= 1 | 2;
+  for (int c = 'A'; c <= 'Z'; ++c) t[size_t(c)] |= 1 | 2;
+  t[size_t('_')] |= 1 | 2;
+  for (int c = '0'; c <= '9'; ++c) t[size_t(c)] |= 1 | 8 | 16;
+  for (int c = 'a'; c <= 'f'; ++c) t[size_t(c)] |= 16;
+  for (int c = 'A'; c <= 'F'; ++c) t[size_t(c)] |= 16;
+  for (char c : {' ', '\t', '\r', '\f', '\v'}) t[size_t(uint8_t(c))] |= 4;
+  return t;
+}();
+bool Is(char c, uint8_t bits) { return (kClass[uint8_t(c)] & bits) != 0; }
+bool IsDigit(char c) { return Is(c, 8); }
+bool IsXDigit(char c) { return Is(c, 16); }
+bool IdentStart(char c) { return Is(c, 2); }
+bool IdentChar(char c) { return Is(c, 1); }
+bool IsBlank(char c) { return Is(c, 4); }
 
 // Length of the longest multi-character punctuator at text[i] (1 if none): "<<=", ">>=", "...", "##", "<<", ">>",
 // "<=", ">=", "==", "!=", "&&", "||", "++", "--", "+=", "-=", "*=", "/=", "%=", "&=", "|=", "^=", "::", "->".
@@ -120,13 +136,15 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
       ++i;
       continue;
     }
-    if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+    if (IsBlank(c)) {
       space = true;
       ++i;
+      while (i < text.size() && IsBlank(text[i])) ++i;
       continue;
     }
     if (c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
-      while (i < text.size() && text[i] != '\n') ++i;
+      const void* nl = std::memchr(text.data() + i, '\n', text.size() - i);
+      i = nl ? size_t(static_cast<const char*>(nl) - text.data()) : text.size();
       continue;
     }
     if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {

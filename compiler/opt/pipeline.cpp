@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <functional>
+#include <iterator>
 
 #include "compiler/opt/pass.h"
 
@@ -151,9 +152,13 @@ bool RunPipeline(ir::Function& f, const PassContext& ctx, int optLevel, std::str
     return false;
   }
   if (trace) *trace += "; IR after lowering\n" + ir::Print(f);
+  // The step that changed the IR last. When it runs again and changes nothing, every step has seen this IR since
+  // and left it as it was (passes are functions of the IR): the rest of the round would change nothing either.
+  int lastChange = -1;
   for (int round = 0; round < 4; ++round) {
     bool any = false;
-    for (const Step& s : kSteps) {
+    for (int k = 0; k < int(std::size(kSteps)); ++k) {
+      const Step& s = kSteps[k];
       if (optLevel == 0 && !s.always) continue;
       size_t before = f.insts.size();
       bool changed = s.pass(f, ctx);
@@ -165,6 +170,8 @@ bool RunPipeline(ir::Function& f, const PassContext& ctx, int optLevel, std::str
         return false;
       }
       if (changed && trace) *trace += fmt::format("; IR after {}\n{}", s.name, ir::Print(f));
+      if (!changed && f.insts.size() == before && lastChange == k) return true;
+      if (changed || f.insts.size() != before) lastChange = k;
       any = any || changed;
     }
     if (!any) break;

@@ -35,16 +35,16 @@ bool IsBuiltinTypeName(const std::string& n) {
     default: return false;
   }
   std::string_view v(n);
-  for (std::string_view o : kObjects)
-    if (v == o) return true;
-  for (std::string_view base : kBases) {
-    if (v.substr(0, base.size()) != base) continue;
+  for (std::string_view base : kBases) {  // the common case first: float, float4, half3x3, int2, bool, ...
+    if (v[0] != base[0] || v.substr(0, base.size()) != base) continue;
     std::string_view rest = v.substr(base.size());
     if (rest.empty()) return true;
     if (rest.size() == 1 && rest[0] >= '1' && rest[0] <= '4') return true;
     if (rest.size() == 3 && rest[0] >= '1' && rest[0] <= '4' && rest[1] == 'x' && rest[2] >= '1' && rest[2] <= '4')
       return true;
   }
+  for (std::string_view o : kObjects)
+    if (v[0] == o[0] && v == o) return true;
   return false;
 }
 

@@ -382,17 +382,17 @@ void Compact(Function& f) {
   bool anyDead = false;
   for (const Inst& in : f.insts) anyDead = anyDead || in.dead;
   if (!anyDead) return;
+  // In place: each live instruction moves down to its new index (never past a live one), no second list.
   std::vector<ValueId> remap(f.insts.size(), 0);
-  std::vector<Inst> out;
-  out.reserve(f.insts.size());
+  size_t w = 0;
   for (size_t i = 0; i < f.insts.size(); ++i) {
     if (f.insts[i].dead) continue;
-    Inst in = std::move(f.insts[i]);
-    for (ValueId& a : in.args) a = remap[a];
-    remap[i] = ValueId(out.size());
-    out.push_back(std::move(in));
+    if (w != i) f.insts[w] = std::move(f.insts[i]);
+    for (ValueId& a : f.insts[w].args) a = remap[a];
+    remap[i] = ValueId(w);
+    ++w;
   }
-  f.insts = std::move(out);
+  f.insts.resize(w);
 }
 
 std::vector<int> UseCounts(const Function& f) {

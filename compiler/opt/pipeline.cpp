@@ -1,8 +1,9 @@
 // The pass pipeline: one ordered list, gated by optimisation level and profile, with the IR verifier after
-// every pass. /Od runs only what code generation needs (legalisation, DCE).
+// every pass that changed the IR. /Od runs only what code generation needs (legalisation, DCE).
 #include <fmt/format.h>
 
 #include <functional>
+#include <iterator>
 
 #include "compiler/opt/pass.h"
 
@@ -151,17 +152,26 @@ bool RunPipeline(ir::Function& f, const PassContext& ctx, int optLevel, std::str
     return false;
   }
   if (trace) *trace += "; IR after lowering\n" + ir::Print(f);
+  // The step that changed the IR last. When it runs again and changes nothing, every step has seen this IR since
+  // and left it as it was (passes are functions of the IR): the rest of the round would change nothing either.
+  int lastChange = -1;
   for (int round = 0; round < 4; ++round) {
     bool any = false;
-    for (const Step& s : kSteps) {
+    for (int k = 0; k < int(std::size(kSteps)); ++k) {
+      const Step& s = kSteps[k];
       if (optLevel == 0 && !s.always) continue;
+      size_t before = f.insts.size();
       bool changed = s.pass(f, ctx);
       ir::Compact(f);
-      if (!ir::Verify(f, error)) {
+      // A pass that changed nothing (and left no instruction to compact away) leaves the IR the verifier passed
+      // last time: verifying it again finds nothing. Most of the up to 56 pass runs are of that kind.
+      if ((changed || f.insts.size() != before) && !ir::Verify(f, error)) {
         error = fmt::format("after {}: {}", s.name, error);
         return false;
       }
       if (changed && trace) *trace += fmt::format("; IR after {}\n{}", s.name, ir::Print(f));
+      if (!changed && f.insts.size() == before && lastChange == k) return true;
+      if (changed || f.insts.size() != before) lastChange = k;
       any = any || changed;
     }
     if (!any) break;

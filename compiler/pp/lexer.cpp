@@ -1,6 +1,7 @@
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <cstring>
-#include <numeric>
 
 #include "compiler/pp/token.h"
 
@@ -10,11 +11,25 @@ namespace {
 
 // ASCII classes (the "C" locale's isalpha/isalnum/isdigit/isxdigit, which is the only locale hlslc runs in), as
 // inline tests rather than a libc call per character.
-bool IsDigit(char c) { return c >= '0' && c <= '9'; }
-bool IsAlpha(char c) { return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
-bool IsXDigit(char c) { return IsDigit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'); }
-bool IdentStart(char c) { return IsAlpha(c) || c == '_'; }
-bool IdentChar(char c) { return IsAlpha(c) || IsDigit(c) || c == '_'; }
+// One table lookup per character in the scan loops: bit 1 identifier character, 2 identifier start, 4 blank
+// (space, \t, \r, \f, \v; not \n), 8 decimal digit, 16 hex digit.
+constexpr std::array<uint8_t, 256> kClass = [] {
+  std::array<uint8_t, 256> t{};
+  for (int c = 'a'; c <= 'z'; ++c) t[size_t(c)] |= 1 | 2;
+  for (int c = 'A'; c <= 'Z'; ++c) t[size_t(c)] |= 1 | 2;
+  t[size_t('_')] |= 1 | 2;
+  for (int c = '0'; c <= '9'; ++c) t[size_t(c)] |= 1 | 8 | 16;
+  for (int c = 'a'; c <= 'f'; ++c) t[size_t(c)] |= 16;
+  for (int c = 'A'; c <= 'F'; ++c) t[size_t(c)] |= 16;
+  for (char c : {' ', '\t', '\r', '\f', '\v'}) t[size_t(uint8_t(c))] |= 4;
+  return t;
+}();
+bool Is(char c, uint8_t bits) { return (kClass[uint8_t(c)] & bits) != 0; }
+bool IsDigit(char c) { return Is(c, 8); }
+bool IsXDigit(char c) { return Is(c, 16); }
+bool IdentStart(char c) { return Is(c, 2); }
+bool IdentChar(char c) { return Is(c, 1); }
+bool IsBlank(char c) { return Is(c, 4); }
 
 // Length of the longest multi-character punctuator at text[i] (1 if none): "<<=", ">>=", "...", "##", "<<", ">>",
 // "<=", ">=", "==", "!=", "&&", "||", "++", "--", "+=", "-=", "*=", "/=", "%=", "&=", "|=", "^=", "::", "->".
@@ -48,55 +63,50 @@ size_t PunctLen(const std::string& text, size_t i) {
 
 std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diags) {
   // Remove backslash-newline first, remembering where physical lines start so locations stay physical.
-  // One pass, writing into buffers sized once (the text can only shrink).
-  std::string text;
-  std::vector<uint32_t> lineOf(src.size() + 1), colOf(src.size() + 1);
-  size_t n = 0;
-  uint32_t line = 1, col = 1;
+  // One pass, writing into buffers sized once (the text can only shrink). A source without a backslash has no
+  // splice: it is lexed in place, and locations come from the line counted as the scan goes (no tables).
   const bool anySplice = std::memchr(src.data(), '\\', src.size()) != nullptr;
-  if (!anySplice) {
-    // No backslash, so no line splice: the text is the source, and the positions are filled a line at a time.
-    text = src;
-    n = src.size();
-    size_t pos = 0;
-    while (pos < n) {
-      const void* nl = std::memchr(src.data() + pos, '\n', n - pos);
-      size_t end = nl ? size_t(static_cast<const char*>(nl) - src.data()) + 1 : n;  // the '\n' is on its line
-      std::fill(lineOf.begin() + long(pos), lineOf.begin() + long(end), line);
-      std::iota(colOf.begin() + long(pos), colOf.begin() + long(end), 1u);
-      if (nl) {
+  std::string spliced;
+  std::vector<uint32_t> lineOf, colOf;
+  if (anySplice) {
+    spliced.assign(src.size(), '\0');
+    lineOf.resize(src.size() + 1);
+    colOf.resize(src.size() + 1);
+    size_t n = 0;
+    uint32_t line = 1, col = 1;
+    for (size_t i = 0; i < src.size(); ++i) {
+      if (src[i] == '\\' && (i + 1 < src.size()) && (src[i + 1] == '\n' || (src[i + 1] == '\r' && i + 2 < src.size() && src[i + 2] == '\n'))) {
+        i += src[i + 1] == '\r' ? 2 : 1;
+        ++line;
+        col = 1;
+        continue;
+      }
+      spliced[n] = src[i];
+      lineOf[n] = line;
+      colOf[n] = col;
+      ++n;
+      if (src[i] == '\n') {
         ++line;
         col = 1;
       } else {
-        col = uint32_t(end - pos) + 1;
+        ++col;
       }
-      pos = end;
     }
-  }
-  if (anySplice) text.assign(src.size(), '\0');
-  for (size_t i = 0; anySplice && i < src.size(); ++i) {
-    if (src[i] == '\\' && (i + 1 < src.size()) && (src[i + 1] == '\n' || (src[i + 1] == '\r' && i + 2 < src.size() && src[i + 2] == '\n'))) {
-      i += src[i + 1] == '\r' ? 2 : 1;
-      ++line;
-      col = 1;
-      continue;
-    }
-    text[n] = src[i];
+    spliced.resize(n);
     lineOf[n] = line;
     colOf[n] = col;
-    ++n;
-    if (src[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
+    lineOf.resize(n + 1);
+    colOf.resize(n + 1);
   }
-  text.resize(n);
-  lineOf[n] = line;
-  colOf[n] = col;
-  lineOf.resize(n + 1);
-  colOf.resize(n + 1);
+  const std::string& text = anySplice ? spliced : src;
+  // Without a splice: the physical line of the scan position and the index its line starts at (every '\n' before
+  // the position has been counted; tokens never span lines).
+  uint32_t curLine = 1;
+  size_t curLineStart = 0;
+  auto newline = [&](size_t at) {
+    ++curLine;
+    curLineStart = at + 1;
+  };
 
   std::vector<Token> out;
   // About one token per 4-8 bytes of shader text: usually no regrowth (capped: a file of comments reserves little).
@@ -106,6 +116,12 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
   auto locAt = [&](size_t a, size_t b) {
     SourceLoc l;
     l.file = l.physFile = fileId;
+    if (!anySplice) {  // a and b - 1 are on the current line
+      l.line = l.physLine = curLine;
+      l.col = uint32_t(a - curLineStart + 1);
+      l.endCol = b > a ? uint32_t(b - 1 - curLineStart + 1) : l.col;
+      return l;
+    }
     l.line = l.physLine = lineOf[a];
     l.col = colOf[a];
     l.endCol = (b > a && lineOf[b - 1] == lineOf[a]) ? colOf[b - 1] : colOf[a];
@@ -116,24 +132,32 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
     if (c == '\n') {
       sol = true;
       space = false;
+      newline(i);
       ++i;
       continue;
     }
-    if (c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v') {
+    if (IsBlank(c)) {
       space = true;
       ++i;
+      while (i < text.size() && IsBlank(text[i])) ++i;
       continue;
     }
     if (c == '/' && i + 1 < text.size() && text[i + 1] == '/') {
-      while (i < text.size() && text[i] != '\n') ++i;
+      const void* nl = std::memchr(text.data() + i, '\n', text.size() - i);
+      i = nl ? size_t(static_cast<const char*>(nl) - text.data()) : text.size();
       continue;
     }
     if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
       size_t start = i;
+      const SourceLoc startLoc = locAt(start, start + 2);
       i += 2;
-      while (i + 1 < text.size() && !(text[i] == '*' && text[i + 1] == '/')) ++i;
+      while (i + 1 < text.size() && !(text[i] == '*' && text[i + 1] == '/')) {
+        if (text[i] == '\n') newline(i);
+        ++i;
+      }
       if (i + 1 >= text.size()) {
-        diags.Error(locAt(start, start + 2), 1004, "unexpected end of file in comment");
+        if (i < text.size() && text[i] == '\n') newline(i);  // the last character, never reached by the scan
+        diags.Error(startLoc, 1004, "unexpected end of file in comment");
         i = text.size();
         break;
       }

@@ -139,6 +139,7 @@ class Selector {
       bool missing = op != isa::Opcode::Nop && !Has(op);
       if (in.op == Op::Dot && f_.insts[in.args[0]].width == 2 && !Has(isa::Opcode::Dp3)) missing = true;
       if (in.op == Op::Tex && !p_.IsPixel() && p_.major < 3) missing = true;
+      if (in.op == Op::Tex && ir::TexExplicitLod(in.param2)) missing = !Has(isa::Opcode::Texldl);  // ps_3_0, vs_3_0
       if (missing) bad.push_back(in.loc);
     }
     // A uniform bound in i# (a loop count) or b# (if b#) cannot also be read as a float value.
@@ -651,7 +652,9 @@ class Selector {
   }
 
   // Operand reading logical components `comps` of value v (comps[lane] = component of v, -1 = unused lane).
-  Operand MakeOperand(ir::ValueId v, const std::array<int8_t, 4>& comps, const SourceLoc& loc, bool allowModifiers = true) {
+  // legalizeSwizzle false: the caller deals with a swizzle the profile does not have (Compose splits its mov).
+  Operand MakeOperand(ir::ValueId v, const std::array<int8_t, 4>& comps, const SourceLoc& loc, bool allowModifiers = true,
+                      bool legalizeSwizzle = true) {
     Base b = Resolve(v);
     Operand o;
     o.kind = b.kind;
@@ -680,34 +683,47 @@ class Selector {
                                             "this way (identity or replicate only)", p_.name));
       return o;
     }
-    bool legal = p_.arbitrarySwizzle || b.scalarBase || LegalSwizzle(o.lane);
+    bool legal = p_.arbitrarySwizzle || b.scalarBase || LegalSwizzle(o.lane) || !legalizeSwizzle;
     if (legal && (allowModifiers || !o.neg)) return o;
-    // Copy the needed components into a temporary, one replicate-swizzled mov each (always legal).
-    int width = f_.insts[v].width;
-    uint32_t t = NewVReg(width, width > 1);
-    for (int k = 0; k < width; ++k) {
-      bool needed = false;
-      for (int l = 0; l < 4; ++l) needed = needed || comps[size_t(l)] == k;
-      if (!needed) continue;
+    // Copy the needed lanes into a temporary that the instruction then reads with the identity swizzle: the lanes
+    // already in place with one mov, the others with one replicate-swizzled mov per source component (both
+    // always legal), so `float4(a.xy, b.xy)` in ps_2_0 is mov t.xy, a / mov t.z, b.x / mov t.w, b.y.
+    uint32_t t = NewVReg(4, true);
+    auto copy = [&](uint8_t mask, std::array<int8_t, 4> lanes) {
       MInst m;
       m.op = isa::Opcode::Mov;
-      m.dst = {false, t, uint8_t(1 << k)};
+      m.dst = {false, t, mask};
       Operand s;
       s.kind = b.kind;
       s.id = b.id;
       s.neg = b.neg;
       s.rel = b.rel;
       s.relValue = b.relValue;
-      s.lane = {-1, -1, -1, -1};
-      s.lane[size_t(k)] = b.map[size_t(k)];
+      s.lane = lanes;
       m.srcs = {s};
       m.loc = loc;
       Push(m, true);
+    };
+    uint8_t inPlace = 0;
+    std::array<int8_t, 4> same{-1, -1, -1, -1};
+    for (int l = 0; l < 4; ++l)
+      if (o.lane[size_t(l)] == l) inPlace = uint8_t(inPlace | (1 << l)), same[size_t(l)] = int8_t(l);
+    if (inPlace) copy(inPlace, same);
+    uint8_t done = inPlace;
+    for (int l = 0; l < 4; ++l) {
+      int8_t src = o.lane[size_t(l)];
+      if (src < 0 || (done & (1 << l))) continue;
+      uint8_t mask = 0;
+      std::array<int8_t, 4> lanes{-1, -1, -1, -1};
+      for (int l2 = l; l2 < 4; ++l2)
+        if (o.lane[size_t(l2)] == src && !(done & (1 << l2))) mask = uint8_t(mask | (1 << l2)), lanes[size_t(l2)] = src;
+      copy(mask, lanes);
+      done = uint8_t(done | mask);
     }
     Operand r;
     r.kind = OperandKind::VReg;
     r.id = t;
-    for (int l = 0; l < 4; ++l) r.lane[size_t(l)] = comps[size_t(l)];
+    for (int l = 0; l < 4; ++l) r.lane[size_t(l)] = o.lane[size_t(l)] < 0 ? -1 : int8_t(l);
     return r;
   }
 
@@ -873,7 +889,10 @@ class Selector {
       MInst mv;
       mv.op = isa::Opcode::Mov;
       mv.dst = {false, t, 0xF};
-      mv.srcs = {MakeOperand(in.args[0], {0, 0, 0, 0}, in.loc)};
+      // (clip(float4) tests four components, discard and clip(float) one)
+      std::array<int8_t, 4> lanes{0, 0, 0, 0};
+      if (f_.insts[in.args[0]].width == 4) lanes = {0, 1, 2, 3};
+      mv.srcs = {MakeOperand(in.args[0], lanes, in.loc)};
       mv.loc = in.loc;
       Push(mv, true);
       MInst k;
@@ -901,9 +920,34 @@ class Selector {
             m.dst.mask |= uint8_t(1 << (pl.offset + offset + k));
             c[size_t(pl.offset + offset + k)] = int8_t(splat ? 0 : k);
           }
-          m.srcs = {MakeOperand(part, c, in.loc)};
+          Operand src = MakeOperand(part, c, in.loc, true, false);
           m.loc = in.loc;
-          Push(m, true);
+          if (ps1_ || p_.arbitrarySwizzle || LegalSwizzle(src.lane)) {
+            m.srcs = {src};
+            Push(m, true);
+          } else {
+            // ps_2_0 has no arbitrary swizzle: one mov per source component, each a replicate (r.zw = v.xy is
+            // mov r.z, v.x / mov r.w, v.y), the lanes already in place in one mov
+            uint8_t done = 0;
+            for (int l = 0; l < 4; ++l) {
+              int8_t from = src.lane[size_t(l)];
+              if (from < 0 || (done & (1 << l))) continue;
+              bool inPlace = from == l;
+              MInst g = m;
+              g.dst.mask = 0;
+              Operand gs = src;
+              gs.lane = {-1, -1, -1, -1};
+              for (int l2 = l; l2 < 4; ++l2) {
+                int8_t f2 = src.lane[size_t(l2)];
+                if (f2 < 0 || (done & (1 << l2)) || (inPlace ? f2 != l2 : f2 != from)) continue;
+                g.dst.mask = uint8_t(g.dst.mask | (1 << l2));
+                gs.lane[size_t(l2)] = f2;
+              }
+              done = uint8_t(done | g.dst.mask);
+              g.srcs = {gs};
+              Push(g, true);
+            }
+          }
         }
         offset += p.width;
       }
@@ -960,8 +1004,11 @@ class Selector {
         return;
       }
       case Op::Tex: {
-        int n = in.param2 == 3 ? 3 : 2;
-        std::array<int8_t, 4> c{0, 1, int8_t(n == 3 ? 2 : -1), -1};
+        // tex2Dlod: texldl reads the level from .w, so all four lanes are the coordinate
+        bool lod = ir::TexExplicitLod(in.param2);
+        if (lod) m.op = isa::Opcode::Texldl;
+        int n = lod ? 4 : ir::TexDimension(in.param2) == 3 ? 3 : 2;
+        std::array<int8_t, 4> c{0, 1, int8_t(n >= 3 ? 2 : -1), int8_t(n == 4 ? 3 : -1)};
         Operand coord = MakeOperand(in.args[0], c, in.loc, false);
         // ps_2_x texld takes a plain register: no swizzle, no modifier.
         bool plain = coord.kind != OperandKind::ConstReg && !coord.neg;
@@ -974,7 +1021,7 @@ class Selector {
           mv.srcs = {coord};
           mv.loc = in.loc;
           Push(mv, true);
-          coord = Operand{OperandKind::VReg, t, {0, 1, int8_t(n == 3 ? 2 : -1), -1}, false};
+          coord = Operand{OperandKind::VReg, t, c, false};
         }
         for (int l = n; l < 4; ++l) coord.lane[size_t(l)] = -1;
         Operand s;

@@ -33,6 +33,7 @@ bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, con
   if (!keepFlow) target.keepFlowControl = false;
   req.keepFlowControl = target.keepFlowControl;
   req.dynamicFlow = target.dynamicFlow;
+  req.hasLoops = profile.flow > 0;
   auto fn = sema::LowerEntry(unit, req, diags);
   if (!fn) return false;
   opt::PassContext ctx{profile, profile.Version(), target};

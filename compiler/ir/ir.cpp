@@ -338,7 +338,7 @@ std::string Print(const Function& f) {
       case Op::Input: line += fmt::format(" {}{}", f.inputs[size_t(in.param)].semantic, f.inputs[size_t(in.param)].index); break;
       case Op::Uniform: line += fmt::format(" {}[{}]", f.uniforms[size_t(in.param)].name, in.param2); break;
       case Op::Output: line += fmt::format(" {}{}", f.outputs[size_t(in.param)].semantic, f.outputs[size_t(in.param)].index); break;
-      case Op::Tex: line += fmt::format(" {}", f.uniforms[size_t(in.param)].name); break;
+      case Op::Tex: line += fmt::format(" {}{}", f.uniforms[size_t(in.param)].name, TexExplicitLod(in.param2) ? " lod" : ""); break;
       case Op::UniformIndexed:
         out += line + fmt::format(" {}[{} + %{}]{}\n", f.uniforms[size_t(in.param)].name, in.param2, in.args[0], in.partial ? " pp" : "");
         continue;

@@ -117,6 +117,11 @@ using ValueId = uint32_t;
 enum class FlowHint : uint8_t { None = 0, Branch = 1, Flatten = 2, Loop = 3, Unroll = 4 };
 enum class ValueKind : uint8_t { Float = 0, Int = 1, Bool = 2 };
 
+// Tex's param2: the dimension (2, 3) plus kTexLod for an explicit level of detail (tex2Dlod: texldl).
+constexpr int kTexLod = 16;
+inline int TexDimension(int param2) { return param2 & (kTexLod - 1); }
+inline bool TexExplicitLod(int param2) { return (param2 & kTexLod) != 0; }
+
 struct Inst {
   Op op = Op::Const;
   uint8_t width = 4;

@@ -14,7 +14,8 @@ struct IntrinsicInfo {
   int params;
 };
 constexpr IntrinsicInfo kIntrinsics[] = {
-    {"abs", 1},      {"ceil", 1},  {"clamp", 3},  {"cross", 2},   {"distance", 2}, {"dot", 2},
+    {"abs", 1},      {"all", 1},   {"any", 1},    {"clip", 1},    {"tex2Dlod", 2},
+    {"ceil", 1},  {"clamp", 3},  {"cross", 2},   {"distance", 2}, {"dot", 2},
     {"exp", 1},      {"exp2", 1},  {"floor", 1},  {"frac", 1},    {"length", 1},   {"lerp", 3},
     {"log", 1},      {"log2", 1},  {"max", 2},    {"min", 2},     {"mul", 2},      {"normalize", 1},
     {"pow", 2},      {"rcp", 1},   {"reflect", 2}, {"rsqrt", 1},  {"saturate", 1}, {"sqrt", 1},
@@ -71,7 +72,7 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
     diags_.Error(loc, 3013, fmt::format("'{}': no matching {} parameter intrinsic function", name, args.size()));
     return Error();
   }
-  bool isTex = name == "tex2D" || name == "texCUBE";
+  bool isTex = name == "tex2D" || name == "texCUBE" || name == "tex2Dlod";
   for (size_t i = isTex ? 1 : 0; i < args.size(); ++i)
     if (!args[i].type.IsNumeric()) {
       diags_.Error(call.args[i]->loc, 3013,
@@ -103,6 +104,69 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
   };
   auto sqrtOf = [&](const Val& s) { return PerScalar(Op::Rcp, PerScalar(Op::Rsq, s, loc), loc); };
 
+  // The number of non-zero components of v (bools are 0/1: dot products with 1 over groups of four).
+  auto countTrue = [&](const Val& v) {
+    Val b = Bool(v, loc);
+    Val sum;
+    for (size_t k = 0; k < b.comps.size(); k += 4) {
+      std::vector<Comp> part(b.comps.begin() + long(k), b.comps.begin() + long(std::min(k + 4, b.comps.size())));
+      Val g;
+      g.type = Type::Scalar(Base::Float);
+      if (part.size() == 1) {
+        g.comps = part;
+      } else {
+        ir::ValueId ones = b_.Const({1, 1, 1, 1}, int(part.size()), loc);
+        g.comps = {{b_.Binary(Op::Dot, MaterializeComps(part, loc), ones, 1, loc), 0}};
+      }
+      sum = k == 0 ? g : Map2(Op::Add, sum, g, loc);
+    }
+    sum.type = Type::Scalar(Base::Float);
+    return sum;
+  };
+  if (name == "any" || name == "all") {
+    if (args[0].comps.empty()) return Error();
+    if (args[0].comps.size() == 1) {
+      Val r = Bool(args[0], loc);
+      r.type = Type::Scalar(Base::Bool);
+      return r;
+    }
+    Val n = countTrue(args[0]);
+    // any: sat(count); all: sat(count - (N - 1)), both exactly 0 or 1
+    if (name == "all") n = Map2(Op::Add, n, ConstVal(1.f - float(args[0].comps.size()), loc), loc);
+    Val r = Map(Op::Sat, n, loc);
+    r.type = Type::Scalar(Base::Bool);
+    return r;
+  }
+  if (name == "clip") {
+    if (req_.stage != isa::ShaderType::Pixel) {
+      diags_.Error(loc, 4532, "cannot map expression to vertex shader instruction set");
+      return Error();
+    }
+    Val x = args[0];
+    x.type = floatType(x.type);
+    if (x.comps.empty()) return Error();
+    // in a flattened branch only where the branch runs: x * cond is 0 (not < 0) elsewhere
+    if (!conditions_.empty()) {
+      Val c;
+      c.type = Type::Scalar(Base::Float);
+      c.comps = {{conditions_.back(), 0}};
+      x = Map2(Op::Mul, x, c, loc);
+    }
+    // texkill tests the four components of a register: a shorter value repeats its last component
+    for (size_t k = 0; k < x.comps.size(); k += 4) {
+      std::vector<Comp> part(x.comps.begin() + long(k), x.comps.begin() + long(std::min(k + 4, x.comps.size())));
+      while (part.size() < 4) part.push_back(part.back());
+      ir::Inst kill;
+      kill.op = Op::Kill;
+      kill.width = 4;
+      kill.args = {MaterializeComps(part, loc)};
+      kill.loc = loc;
+      func_.insts.push_back(kill);
+    }
+    Val v;
+    v.type = Type::Void();
+    return v;
+  }
   if (name == "saturate") return Map(Op::Sat, args[0], loc);
   if (name == "abs") return Map(Op::Abs, args[0], loc);
   if (name == "frac") return Map(Op::Frc, args[0], loc);
@@ -196,15 +260,16 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
       diags_.Error(call.args[0]->loc, 3013, fmt::format("'{}': no matching 2 parameter intrinsic function (first argument must be a sampler)", name));
       return Error();
     }
-    int n = name == "tex2D" ? 2 : 3;
-    Val coord = Convert(args[1], Type::Vector(Base::Float, n), call.args[1]->loc, false);
+    bool lod = name == "tex2Dlod";  // float4(u, v, -, level): texldl
+    int n = name == "texCUBE" ? 3 : 2;
+    Val coord = Convert(args[1], Type::Vector(Base::Float, lod ? 4 : n), call.args[1]->loc, false);
     if (coord.IsError()) return Error();
     ir::Inst t;
     t.op = Op::Tex;
     t.width = 4;
     t.args = {Materialize(coord, loc)};
     t.param = args[0].object;
-    t.param2 = n;
+    t.param2 = n + (lod ? ir::kTexLod : 0);
     t.loc = loc;
     return FromValue(b_.Add(t), Type::Vector(Base::Float, 4));
   }

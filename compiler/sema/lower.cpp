@@ -657,7 +657,8 @@ const ast::FuncDecl* Lowerer::FindFunction(const std::string& name, const std::v
     for (const ast::Param& p : f->params)
       if (!p.defaultValue) ++required;
     if (args.size() < required || args.size() > f->params.size()) continue;
-    // per argument: the same type 4, the same shape 3, a scalar splat 2, a truncation 1; a widening is not viable
+    // per argument: the same type 5, the same shape of another base type 4 (F(3) takes F(int) over F(float), a
+    // comparison F(bool)), a scalar splat 2, a truncation 1; a widening is not viable
     int score = 1;
     bool viable = true;
     for (size_t i = 0; i < args.size(); ++i) {
@@ -675,8 +676,9 @@ const ast::FuncDecl* Lowerer::FindFunction(const std::string& name, const std::v
         continue;
       }
       const Type& at = args[i].type;
-      if (pt.SameAs(at)) score += 4;
-      else if (at.IsNumeric() && pt.IsNumeric() && at.cls == pt.cls && at.rows == pt.rows && at.cols == pt.cols) score += 3;
+      bool sameShape = at.IsNumeric() && pt.IsNumeric() && at.cls == pt.cls && at.rows == pt.rows && at.cols == pt.cols;
+      if (pt.SameAs(at) && (!sameShape || at.base == pt.base)) score += 5;
+      else if (sameShape) score += 4;
       else if (at.cls == Class::Scalar && pt.IsNumeric()) score += 2;
       else if (at.IsNumeric() && pt.IsNumeric() && at.Components() > pt.Components()) score += 1;
       else if (at.IsNumeric() && pt.IsNumeric()) viable = false;
@@ -1075,6 +1077,10 @@ void Lowerer::Statement(const ast::Stmt& s) {
     case StmtKind::For:
     case StmtKind::While:
     case StmtKind::Do:
+      if (s.attr == "loop" && !req_.hasLoops) {  // no loop instruction, and [loop] forbids unrolling
+        diags_.Error(s.loc, 3531, "can't unroll loops marked with loop attribute");
+        return;
+      }
       if (req_.keepFlowControl && WantsStructuredLoop(s)) {
         StructuredLoop(s);
         return;
@@ -1093,16 +1099,33 @@ void Lowerer::Loop(const ast::Stmt& s) {
   ctx.brk = HiddenVar("$brk", Type::Scalar(Base::Bool), s.loc);
   fr.loops.push_back(ctx);
   // fxc unrolls a loop at most 1024 times ([unroll(n)] asks for n); past that it cannot.
-  int limit = s.attr == "unroll" && s.attrArg > 0 ? s.attrArg : 1024;
+  bool explicitCount = s.attr == "unroll" && s.attrArg > 0;
+  int limit = explicitCount ? s.attrArg : 1024;
   int n = 0;
   bool first = true;
   bool failed = false;
+  // this iteration runs only where no run-time break or return happened (see LoopCtx::outOfBounds)
+  auto mayNotRun = [&] {
+    Frame& f = frames_.back();
+    auto runtime = [&](const Var* v) { return v && func_.insts[v->comps[0].id].op != ir::Op::Const; };
+    return runtime(f.loops.back().brk) || runtime(f.retFlag);
+  };
+  IterationSnapshot snap;
+  auto dropped = [&] {  // the iteration named an element out of bounds: it is not part of the loop
+    if (!frames_.back().loops.back().outOfBounds) return false;
+    RestoreSnapshot(snap);
+    return true;
+  };
   for (;; ++n) {
     if (Dead() || diags_.HasErrors()) break;
+    frames_.back().loops.back().uncertain = mayNotRun();
+    snap = TakeSnapshot();
+    bool runtimeCond = false;
     if (!(s.kind == StmtKind::Do && first) && s.expr) {
       // The condition is evaluated where the loop is still running; once it is false there, the loop is done.
       Val c;
       Guarded(s.expr->loc, [&] { c = Expr(*s.expr); });
+      if (dropped()) break;
       if (Dead()) break;
       if (c.IsError() || c.comps.empty()) break;
       if (c.comps.size() != 1) {
@@ -1113,6 +1136,7 @@ void Lowerer::Loop(const ast::Stmt& s) {
       auto k = ConstScalar(c);
       if (k && *k == 0) break;
       if (!k) {  // a run-time condition: if (!cond) break;
+        runtimeCond = true;
         Val stop = Map2(ir::Op::Sge, ConstVal(0, s.expr->loc), Map(ir::Op::Abs, c, s.expr->loc), s.expr->loc);
         Guarded(s.expr->loc, [&] {
           FlatIf(stop, [&] { SetFlag(frames_.back().loops.back().brk, s.expr->loc); }, nullptr, s.expr->loc);
@@ -1121,6 +1145,8 @@ void Lowerer::Loop(const ast::Stmt& s) {
       }
     }
     first = false;
+    // [unroll(n)] on a loop whose condition depends on the input: n iterations, each behind its guarded break
+    if (n == limit && explicitCount && runtimeCond) break;
     if (n == limit) {
       diags_.Error(s.loc, 3511, fmt::format("unable to unroll loop, loop does not appear to terminate in a timely manner "
                                             "({} iterations)",
@@ -1130,9 +1156,11 @@ void Lowerer::Loop(const ast::Stmt& s) {
     }
     scopes_.emplace_back();
     frames_.back().loops.back().cont = HiddenVar("$cont", Type::Scalar(Base::Bool), s.loc);
+    frames_.back().loops.back().uncertain = frames_.back().loops.back().uncertain || mayNotRun();
     Guarded(s.loc, [&] { Statement(*s.body[0]); });
     frames_.back().loops.back().cont = nullptr;
     scopes_.pop_back();
+    if (dropped()) break;
     if (diags_.HasErrors()) break;
     if (s.step) {
       // The step of a loop whose counter lives in the loop's own scope runs unguarded: after a break its value is
@@ -1161,11 +1189,60 @@ void Lowerer::Loop(const ast::Stmt& s) {
             if (jr.seen.emplace(var, jr.saved.size()).second) jr.saved.push_back({var, old});
           }
       }
+      if (dropped()) break;
     }
   }
   (void)failed;
   frames_.back().loops.pop_back();
   scopes_.pop_back();
+}
+
+Lowerer::IterationSnapshot Lowerer::TakeSnapshot() {
+  IterationSnapshot snap;
+  for (auto& scope : scopes_)
+    for (auto& [name, v] : scope) snap.vars.push_back({&v, {v.comps, v.object}});
+  for (auto& [name, v] : statics_) snap.vars.push_back({&v, {v.comps, v.object}});
+  for (const Journal& j : journals_) snap.journalSizes.push_back(j.saved.size());
+  snap.guardKey = frames_.back().guardKey;
+  snap.insts = func_.insts.size();
+  snap.irVars = func_.vars.size();
+  snap.loops = func_.loops.size();
+  return snap;
+}
+
+// Back to the state of the snapshot, which was taken in the same scope, with the same journals open: the variables'
+// values, the journals' first writes and the IR (the iteration's instructions, balanced markers included, go).
+void Lowerer::RestoreSnapshot(const IterationSnapshot& snap) {
+  for (const auto& [v, old] : snap.vars) {
+    v->comps = old.first;
+    v->object = old.second;
+  }
+  for (size_t j = 0; j < snap.journalSizes.size() && j < journals_.size(); ++j) {
+    Journal& jr = journals_[j];
+    while (jr.saved.size() > snap.journalSizes[j]) {
+      jr.seen.erase(jr.saved.back().first);
+      jr.saved.pop_back();
+    }
+  }
+  frames_.back().guardKey = snap.guardKey;
+  func_.insts.resize(snap.insts);
+  func_.vars.resize(snap.irVars);
+  func_.loops.resize(snap.loops);
+  for (auto it = uniformRegs_.begin(); it != uniformRegs_.end();)
+    it = it->second >= snap.insts ? uniformRegs_.erase(it) : std::next(it);
+  for (auto it = irVarOf_.begin(); it != irVarOf_.end();)
+    it = size_t(it->second) >= snap.irVars ? irVarOf_.erase(it) : std::next(it);
+  frames_.back().loops.back().outOfBounds = false;
+}
+
+bool Lowerer::IndexEndsLoop() {
+  for (auto f = frames_.rbegin(); f != frames_.rend(); ++f)
+    for (auto l = f->loops.rbegin(); l != f->loops.rend(); ++l)
+      if (!l->structured && l->uncertain) {
+        l->outOfBounds = true;
+        return true;
+      }
+  return false;
 }
 
 std::optional<ir::Function> LowerEntry(const ast::TranslationUnit& unit, const EntryRequest& request,

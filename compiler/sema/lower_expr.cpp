@@ -517,7 +517,13 @@ Val Lowerer::Expr(const ast::Expr& e) {
       const Type& t = base.type;
       Val r;
       if (int(base.comps.size()) != t.Components()) return Error();  // an earlier error left no value
+      auto zeros = [&](const Type& et) {
+        Val z = Splat(ConstVal(0, e.loc), et);
+        z.type = et;
+        return z;
+      };
       if (t.cls == Class::Array) {
+        if ((i < 0 || i >= t.arrayLen) && t.elem && t.elem->Components() > 0 && t.elem->cls != Class::Object && IndexEndsLoop()) return zeros(*t.elem);
         if (i < 0 || i >= t.arrayLen) {
           diags_.Error(e.args[1]->loc, 3504, fmt::format("array index {} out of bounds", i));
           return Error();
@@ -529,6 +535,8 @@ Val Lowerer::Expr(const ast::Expr& e) {
       }
       if (t.cls == Class::Matrix || t.cls == Class::Vector) {
         int rows = t.cls == Class::Matrix ? t.rows : t.cols;
+        if ((i < 0 || i >= rows) && IndexEndsLoop())
+          return zeros(t.cls == Class::Vector ? Type::Scalar(t.base) : Type::Vector(t.base, t.cols));
         if (i < 0 || i >= rows) {
           diags_.Error(e.args[1]->loc, 3504, fmt::format("array index {} out of bounds", i));
           return Error();
@@ -596,10 +604,14 @@ std::optional<LValue> Lowerer::LExpr(const ast::Expr& e) {
             diags_.Error(e.loc, 3018, fmt::format("invalid subscript '{}': a component is written twice", e.op));
             return std::nullopt;
           }
-      LValue lv;
-      lv.var = base->var;
+      LValue lv = *base;
       lv.type = m.type;
-      for (int p : picked) lv.indices.push_back(base->indices[size_t(p)]);
+      lv.indices.clear();
+      lv.dynOffsets.clear();
+      for (int p : picked) {
+        lv.indices.push_back(base->indices[size_t(p)]);
+        if (base->dynCount > 0) lv.dynOffsets.push_back(base->dynOffsets[size_t(p)]);
+      }
       return lv;
     }
     case ExprKind::Index: {
@@ -622,7 +634,11 @@ std::optional<LValue> Lowerer::LExpr(const ast::Expr& e) {
           return std::nullopt;
         }
         if (idx.IsError() || idx.comps.empty() || !idx.type.IsNumeric()) return std::nullopt;
-        for (int c = 0; c < n; ++c) lv.indices.push_back(base->indices[size_t(c)]);
+        if (base->dynCount > 0) {
+          NotSupported(e.loc, "a write through two run-time indices");
+          return std::nullopt;
+        }
+        for (int c = 0; c < n; ++c) lv.indices.push_back(base->indices[size_t(c)]), lv.dynOffsets.push_back(c);
         lv.dynIndex = idx.comps[0];
         lv.dynCount = count;
         lv.dynStride = n;
@@ -651,10 +667,18 @@ std::optional<LValue> Lowerer::LExpr(const ast::Expr& e) {
         return std::nullopt;
       }
       if (i < 0 || i >= count) {
+        if (IndexEndsLoop()) return std::nullopt;  // the iteration is dropped
         diags_.Error(e.args[1]->loc, 3504, fmt::format("array index {} out of bounds", i));
         return std::nullopt;
       }
       for (int c = 0; c < n; ++c) lv.indices.push_back(base->indices[size_t(i * n + c)]);
+      if (base->dynCount > 0) {  // a constant index into the element a run-time index names (a[j][1] = v)
+        lv.dynIndex = base->dynIndex;
+        lv.dynCount = base->dynCount;
+        lv.dynStride = base->dynStride;
+        lv.dynAll = base->dynAll;
+        for (int c = 0; c < n; ++c) lv.dynOffsets.push_back(base->dynOffsets[size_t(i * n + c)]);
+      }
       return lv;
     }
     default:
@@ -686,9 +710,10 @@ void Lowerer::Store(const LValue& lv, const Val& v, const SourceLoc& loc) {
       Val eq = Map2(ir::Op::Mul, lo, hi, loc);
       Val old;
       old.type = lv.type;
-      for (int c = 0; c < lv.dynStride; ++c) old.comps.push_back(lv.var->comps[size_t(lv.dynAll[size_t(j * lv.dynStride + c)])]);
+      for (int c : lv.dynOffsets) old.comps.push_back(lv.var->comps[size_t(lv.dynAll[size_t(j * lv.dynStride + c)])]);
       Val nv = Map3(ir::Op::Lrp, eq, v, old, loc);
-      for (int c = 0; c < lv.dynStride; ++c) lv.var->comps[size_t(lv.dynAll[size_t(j * lv.dynStride + c)])] = nv.comps[size_t(c)];
+      for (size_t k = 0; k < lv.dynOffsets.size(); ++k)
+        lv.var->comps[size_t(lv.dynAll[size_t(j * lv.dynStride + lv.dynOffsets[k])])] = nv.comps[k];
     }
     return;
   }

@@ -47,10 +47,12 @@ struct LValue {
   Var* var = nullptr;
   std::vector<int> indices;  // components of var written
   Type type;
-  // a write through a run-time index: dynCount elements of dynStride components (dynAll: all their components)
+  // a write through a run-time index: dynCount elements of dynStride components (dynAll: all their components);
+  // dynOffsets: the components of the element written, in the order of `indices` (a[j].y = v writes offset 1)
   Comp dynIndex{0, 0};
   int dynCount = 0, dynStride = 0;
   std::vector<int> dynAll;
+  std::vector<int> dynOffsets;
 };
 
 class Lowerer {
@@ -144,7 +146,24 @@ class Lowerer {
     bool structured = false;       // an ir Loop (keepFlowControl), not unrolled
     std::vector<Mirror> mirrors;   // its variables, stored before a Break
     size_t condBase = 0;           // conditions_ open at the loop (more: inside a flattened if)
+    // An unrolled iteration that runs only where no break or return happened yet (a run-time exit): a constant
+    // array index out of bounds there (X3504 elsewhere) means the iteration cannot run, so the loop ends before
+    // it (fxc bounds `for (i = 0; i < N; i++) K[i]` by K's size); `outOfBounds` is set by the index.
+    bool uncertain = false;
+    bool outOfBounds = false;
   };
+  // The state an unrolled iteration starts from, to drop the iteration (LoopCtx::outOfBounds).
+  struct IterationSnapshot {
+    std::vector<std::pair<Var*, std::pair<std::vector<Comp>, int>>> vars;
+    std::vector<size_t> journalSizes;
+    std::vector<Comp> guardKey;
+    size_t insts = 0, irVars = 0, loops = 0;
+  };
+  IterationSnapshot TakeSnapshot();
+  void RestoreSnapshot(const IterationSnapshot& snap);
+  // At a constant index out of bounds: true when an enclosing unrolled iteration may not run (it is then marked to
+  // be dropped and the index reads zeros), false when the index is an error (X3504).
+  bool IndexEndsLoop();
   // The names a statement may assign (structured.cpp), for the IR variables around a structured construct.
   struct WriteSet {
     std::vector<std::string> names;

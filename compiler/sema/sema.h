@@ -19,6 +19,7 @@ struct EntryRequest {
   bool rowMajorDefault = false;  // /Zpr
   const std::vector<ast::ExprPtr>* uniformArgs = nullptr;  // compile vs_2_0 VS(true, 2)
   bool keepFlowControl = false;  // opt::Target::keepFlowControl: emit If/Loop (ir.h "Structure") where fxc branches
+  bool hasLoops = true;          // the profile has rep/loop (Profile::flow > 0): else [loop] is X3531
   bool dynamicFlow = true;       // opt::Target::dynamicFlow: false (vs_2_0 static flow control) keeps only ifs on
                                  // bool uniforms and counted loops without break/return; the rest is flattened
 };

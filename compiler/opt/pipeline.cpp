@@ -84,6 +84,26 @@ void Reorder(ir::Function& f) {
   std::vector<int> point;
   std::vector<std::vector<ir::ValueId>> due;  // values to place before each instruction
   if (!ir::IsStraightLine(f)) {
+    // A value nothing live reads (a pass expanded an instruction whose result is unused) has no placement point
+    // and would land at the end, outside the block its arguments are in: it is dead, so it goes now.
+    std::vector<bool> live(f.insts.size(), false);
+    std::vector<ir::ValueId> work;
+    for (size_t i = 0; i < f.insts.size(); ++i)
+      if (!f.insts[i].dead && (!ir::HasValue(f.insts[i].op) || ir::HasSideEffect(f.insts[i].op))) {
+        live[i] = true;
+        work.push_back(ir::ValueId(i));
+      }
+    while (!work.empty()) {
+      ir::ValueId v = work.back();
+      work.pop_back();
+      for (ir::ValueId a : f.insts[v].args)
+        if (!live[a]) {
+          live[a] = true;
+          work.push_back(a);
+        }
+    }
+    for (size_t i = 0; i < f.insts.size(); ++i)
+      if (!live[i]) f.insts[i].dead = true;
     point = PlacementPoints(f);
     due.resize(f.insts.size());
     for (size_t v = 0; v < point.size(); ++v)

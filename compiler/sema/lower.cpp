@@ -264,6 +264,18 @@ std::optional<ir::Function> Lowerer::Run() {
             if (fd.name == f.name) semLoc = fd.semLoc.Valid() ? fd.semLoc : fd.loc;
         bind(f.semantic, semLoc, f.type, f.offset, p.name + "." + f.name);
       }
+    } else if (p.arraySize > 0) {
+      // float4 t[4] : TEXCOORD0 is TEXCOORD0..TEXCOORD3, one register per element
+      Type arr = Type::Make(Class::Array, t.base, 1, 1);
+      arr.arrayLen = p.arraySize;
+      arr.elem = std::make_shared<Type>(t);
+      var.type = arr;
+      var.comps = Splat(ConstVal(0, p.loc), arr).comps;
+      ob.type = arr;
+      auto [semName, semIndex] = SplitSemantic(p.semantic);
+      for (int k = 0; k < p.arraySize; ++k)
+        bind(fmt::format("{}{}", semName, semIndex + k), p.semLoc.Valid() ? p.semLoc : p.loc, t, k * t.Components(),
+             fmt::format("{}[{}]", p.name, k));
     } else {
       bind(p.semantic, p.semLoc.Valid() ? p.semLoc : p.loc, t, 0, p.name);
     }

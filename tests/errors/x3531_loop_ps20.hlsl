@@ -1,0 +1,2 @@
+// flags: /T ps_2_0 /E main
+float4 main(float4 c : COLOR0) : COLOR { float4 r = 0; [loop] for (int i = 0; i < 3; i++) r += c; return r; }

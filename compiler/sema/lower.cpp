@@ -885,8 +885,19 @@ void Lowerer::Guarded(const SourceLoc& loc, const std::function<void()>& fn, con
     frames_.back().guardKey = key;
     fn();
   };
-  if (req_.keepFlowControl && req_.dynamicFlow && writes) StructuredIf(alive, body, nullptr, *writes, loc);
-  else FlatIf(alive, body, nullptr, loc);
+  if (req_.keepFlowControl && req_.dynamicFlow && writes) {
+    StructuredIf(alive, body, nullptr, *writes, loc);
+  } else {
+    const Var* only = nullptr;
+    int runtime = 0;
+    auto flag = [&](const Var* v) {
+      if (v && func_.insts[v->comps[0].id].op != ir::Op::Const) ++runtime, only = v;
+    };
+    flag(fr.retFlag);
+    if (!fr.loops.empty()) flag(fr.loops.back().brk), flag(fr.loops.back().cont);
+    guardFlag_ = runtime == 1 && exited.comps.size() == 1 && exited.comps[0] == only->comps[0] ? only : nullptr;
+    FlatIf(alive, body, nullptr, loc);
+  }
   frames_.back().guardKey = saved;
 }
 
@@ -908,6 +919,8 @@ void Lowerer::StatementList(const std::vector<ast::StmtPtr>& body, size_t from) 
 
 void Lowerer::FlatIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
                      const SourceLoc& loc) {
+  const Var* monotone = guardFlag_;  // see guardFlag_
+  guardFlag_ = nullptr;
   ir::ValueId cv = Materialize(cond, loc);
   if (!conditions_.empty()) cv = b_.Binary(ir::Op::Mul, conditions_.back(), cv, 1, loc);
   // Both branches run on the variables in place; the journal keeps the value each written variable had
@@ -953,6 +966,16 @@ void Lowerer::FlatIf(const Val& cond, const std::function<void()>& thenFn, const
     Var& elseVar = *journal.saved[k].first;
     const std::vector<Comp>& thenVar = k < thenWritten ? thenComps[k] : journal.saved[k].second.first;
     if (thenVar == elseVar.comps) continue;
+    bool flag = elseVar.name.rfind("$brk", 0) == 0 || elseVar.name.rfind("$cont", 0) == 0 || elseVar.name.rfind("$retf", 0) == 0;
+    if (&elseVar == monotone && !elseFn) {
+      elseVar.comps = thenVar;
+      continue;
+    }
+    if (flag && thenVar.size() == 1 && func_.insts[thenVar[0].id].op == ir::Op::Const && func_.insts[thenVar[0].id].f[thenVar[0].c] == 1) {
+      // a flag set in the branch: lrp(c, 1, f) = max(c, f) for 0/1 values (one slot, lrp is two)
+      elseVar.comps = {{b_.Binary(ir::Op::Max, condScalar, MaterializeComps(elseVar.comps, loc), 1, loc), 0}};
+      continue;
+    }
     bool half = elseVar.type.base == Base::Half ||
                 (elseVar.type.cls == Class::Array && elseVar.type.elem && elseVar.type.elem->base == Base::Half);
     std::vector<size_t> diff;
@@ -969,9 +992,30 @@ void Lowerer::FlatIf(const Val& cond, const std::function<void()>& thenFn, const
         tc.push_back(thenVar[diff[g + j]]);
         ec.push_back(elseVar.comps[diff[g + j]]);
       }
-      ir::ValueId t = MaterializeComps(tc, loc);
+      // an accumulation (then = else + d, as in r.x += 1): mad(c, d, else), which is the then value exactly where c
+      // is 1 (lrp computes (t - e) + e) and one slot instead of lrp's two
+      std::vector<Comp> dc;
+      for (size_t j = 0; j < n; ++j) {
+        Comp t = Underlying(tc[j]);
+        const ir::Inst& ti = func_.insts[t.id];
+        if (ti.op != ir::Op::Add) break;
+        Comp e = Underlying(ec[j]);
+        auto argComp = [&](int a) {
+          ir::ValueId av = ti.args[size_t(a)];
+          return Underlying({av, uint8_t(func_.insts[av].width == 1 ? 0 : t.c)});
+        };
+        if (argComp(0) == e) dc.push_back({ti.args[1], uint8_t(func_.insts[ti.args[1]].width == 1 ? 0 : t.c)});
+        else if (argComp(1) == e) dc.push_back({ti.args[0], uint8_t(func_.insts[ti.args[0]].width == 1 ? 0 : t.c)});
+        else break;
+      }
       ir::ValueId e = MaterializeComps(ec, loc);
-      ir::ValueId m = b_.Ternary(ir::Op::Lrp, condScalar, t, e, int(n), loc);
+      ir::ValueId m;
+      if (dc.size() == n) {
+        m = b_.Ternary(ir::Op::Mad, condScalar, MaterializeComps(dc, loc), e, int(n), loc);
+      } else {
+        ir::ValueId t = MaterializeComps(tc, loc);
+        m = b_.Ternary(ir::Op::Lrp, condScalar, t, e, int(n), loc);
+      }
       if (half && func_.insts[m].op != ir::Op::Const) func_.insts[m].partial = true;
       for (size_t j = 0; j < n; ++j) elseVar.comps[diff[g + j]] = {m, uint8_t(n == 1 ? 0 : j)};
     }
@@ -1149,7 +1193,10 @@ void Lowerer::Loop(const ast::Stmt& s) {
       if (k && *k == 0) break;
       if (!k) {  // a run-time condition: if (!cond) break;
         runtimeCond = true;
-        Val stop = Map2(ir::Op::Sge, ConstVal(0, s.expr->loc), Map(ir::Op::Abs, c, s.expr->loc), s.expr->loc);
+        ir::Op cop = func_.insts[Underlying(c.comps[0]).id].op;
+        Val stop = cop == ir::Op::Slt || cop == ir::Op::Sge  // a comparison is 0 or 1: 1 - c
+                       ? Map2(ir::Op::Add, ConstVal(1, s.expr->loc), Map(ir::Op::Neg, c, s.expr->loc), s.expr->loc)
+                       : Map2(ir::Op::Sge, ConstVal(0, s.expr->loc), Map(ir::Op::Abs, c, s.expr->loc), s.expr->loc);
         Guarded(s.expr->loc, [&] {
           FlatIf(stop, [&] { SetFlag(frames_.back().loops.back().brk, s.expr->loc); }, nullptr, s.expr->loc);
         });
@@ -1207,6 +1254,23 @@ void Lowerer::Loop(const ast::Stmt& s) {
   (void)failed;
   frames_.back().loops.pop_back();
   scopes_.pop_back();
+}
+
+Comp Lowerer::Underlying(Comp c) {
+  for (;;) {
+    const ir::Inst& in = func_.insts[c.id];
+    if (in.op == ir::Op::Swizzle) {
+      c = {in.args[0], in.swz[c.c]};
+    } else if (in.op == ir::Op::Compose) {
+      int k = c.c;
+      size_t a = 0;
+      while (a < in.args.size() && k >= func_.insts[in.args[a]].width) k -= func_.insts[in.args[a]].width, ++a;
+      if (a == in.args.size()) return c;
+      c = {in.args[a], uint8_t(k)};
+    } else {
+      return c;
+    }
+  }
 }
 
 Lowerer::IterationSnapshot Lowerer::TakeSnapshot() {

@@ -198,6 +198,10 @@ class Lowerer {
   // place and every variable a branch writes is merged with lrp (a float4 written whole stays one 4-wide lrp).
   void FlatIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
               const SourceLoc& loc);
+  // Guarded's FlatIf on "1 - flag" (flag the only exit that may have happened): the flag's merge is its value in
+  // the branch, as flags only go from 0 to 1 (lrp(1 - f, g, f) = g for 0/1 values with g >= f)
+  const Var* guardFlag_ = nullptr;
+  Comp Underlying(Comp c);               // through swizzles and composes to the computed component
   std::vector<Comp> ExitKey();          // current values of the exit flags that stop the innermost statements
   Val ExitFlag(const SourceLoc& loc);   // OR of those flags (0/1 scalar)
   bool Dead();                          // an exit certainly happened (the flags are the constant 1)

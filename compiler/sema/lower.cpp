@@ -896,6 +896,11 @@ void Lowerer::Guarded(const SourceLoc& loc, const std::function<void()>& fn, con
     flag(fr.retFlag);
     if (!fr.loops.empty()) flag(fr.loops.back().brk), flag(fr.loops.back().cont);
     guardFlag_ = runtime == 1 && exited.comps.size() == 1 && exited.comps[0] == only->comps[0] ? only : nullptr;
+    if (guardFlag_) {
+      ir::ValueId a = Materialize(alive, loc);
+      alive = FromValue(a, Type::Scalar(Base::Bool));
+      aliveOf_[a] = guardFlag_;
+    }
     FlatIf(alive, body, nullptr, loc);
   }
   frames_.back().guardKey = saved;
@@ -921,6 +926,7 @@ void Lowerer::FlatIf(const Val& cond, const std::function<void()>& thenFn, const
                      const SourceLoc& loc) {
   const Var* monotone = guardFlag_;  // see guardFlag_
   guardFlag_ = nullptr;
+  size_t start = func_.insts.size();
   ir::ValueId cv = Materialize(cond, loc);
   if (!conditions_.empty()) cv = b_.Binary(ir::Op::Mul, conditions_.back(), cv, 1, loc);
   // Both branches run on the variables in place; the journal keeps the value each written variable had
@@ -975,6 +981,25 @@ void Lowerer::FlatIf(const Val& cond, const std::function<void()>& thenFn, const
       // a flag set in the branch: lrp(c, 1, f) = max(c, f) for 0/1 values (one slot, lrp is two)
       elseVar.comps = {{b_.Binary(ir::Op::Max, condScalar, MaterializeComps(elseVar.comps, loc), 1, loc), 0}};
       continue;
+    }
+    if (monotone && !elseFn) {
+      // then = mad/lrp(alive', d, else) with alive' a later "1 - flag" of this branch's flag: already merged
+      bool merged = true;
+      for (size_t q = 0; q < elseVar.comps.size() && merged; ++q) {
+        if (thenVar[q] == elseVar.comps[q]) continue;
+        Comp t = Underlying(thenVar[q]);
+        const ir::Inst& ti = func_.insts[t.id];
+        merged = (ti.op == ir::Op::Mad || ti.op == ir::Op::Lrp) && ti.args[0] >= start;
+        if (!merged) break;
+        auto it = aliveOf_.find(ti.args[0]);
+        ir::ValueId ev = ti.args[2];
+        merged = it != aliveOf_.end() && it->second == monotone &&
+                 Underlying({ev, uint8_t(func_.insts[ev].width == 1 ? 0 : t.c)}) == Underlying(elseVar.comps[q]);
+      }
+      if (merged) {
+        elseVar.comps = thenVar;
+        continue;
+      }
     }
     bool half = elseVar.type.base == Base::Half ||
                 (elseVar.type.cls == Class::Array && elseVar.type.elem && elseVar.type.elem->base == Base::Half);

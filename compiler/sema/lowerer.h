@@ -201,6 +201,9 @@ class Lowerer {
   // Guarded's FlatIf on "1 - flag" (flag the only exit that may have happened): the flag's merge is its value in
   // the branch, as flags only go from 0 to 1 (lrp(1 - f, g, f) = g for 0/1 values with g >= f)
   const Var* guardFlag_ = nullptr;
+  // Guarded's "1 - flag" conditions (value -> flag): a value merged under one made inside a branch on an earlier
+  // "1 - flag" of the same flag is already that branch's merge (the later flag is >= the earlier one)
+  std::unordered_map<ir::ValueId, const Var*> aliveOf_;
   Comp Underlying(Comp c);               // through swizzles and composes to the computed component
   std::vector<Comp> ExitKey();          // current values of the exit flags that stop the innermost statements
   Val ExitFlag(const SourceLoc& loc);   // OR of those flags (0/1 scalar)

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <climits>
 #include <cmath>
+#include <cstring>
 #include <tuple>
 
 #include "compiler/sema/lowerer.h"
@@ -1004,12 +1005,26 @@ void Lowerer::FlatIf(const Val& cond, const std::function<void()>& thenFn, const
     bool half = elseVar.type.base == Base::Half ||
                 (elseVar.type.cls == Class::Array && elseVar.type.elem && elseVar.type.elem->base == Base::Half);
     std::vector<size_t> diff;
-    for (size_t q = 0; q < elseVar.comps.size(); ++q)
+    // equal: the same component, or two literals with the same bits (lrp(c, 0, 0) is 0)
+    auto same = [&](Comp a, Comp b) {
+      if (a == b) return true;
+      const ir::Inst& x = func_.insts[a.id];
+      const ir::Inst& y = func_.insts[b.id];
+      return x.op == ir::Op::Const && y.op == ir::Op::Const && std::memcmp(&x.f[a.c], &y.f[b.c], sizeof(float)) == 0;
+    };
+    size_t differ = 0;  // components that are not the same value (a literal of the same bits is the same)
+    for (size_t q = 0; q < elseVar.comps.size(); ++q) {
       if (!(thenVar[q] == elseVar.comps[q])) diff.push_back(q);
+      if (!same(thenVar[q], elseVar.comps[q])) ++differ;
+    }
+    if (differ == 0) continue;
     // one vector lrp when all four components of a 4-wide variable differ (a float4 stays 4-wide); otherwise one
     // per scalar: a narrower vector lrp could end up at an offset inside a later compose, which needs a swizzle
     // ps_2_0 lacks (codegen does not legalise that yet)
     size_t group = elseVar.comps.size() == 4 && diff.size() == 4 ? 4 : 1;
+    if (group == 1)
+      diff.erase(std::remove_if(diff.begin(), diff.end(), [&](size_t q) { return same(thenVar[q], elseVar.comps[q]); }),
+                 diff.end());
     for (size_t g = 0; g < diff.size(); g += group) {
       size_t n = std::min<size_t>(group, diff.size() - g);
       std::vector<Comp> tc, ec;

@@ -2,14 +2,19 @@ find_package(Catch2 REQUIRED)
 # Catch2's main (about a minute of compile) once for every test program.
 add_library(hlslc_catch_main OBJECT unit/main.cpp)
 target_link_libraries(hlslc_catch_main PRIVATE Catch2::Catch2)
+# Catch's own runner needs neither optimisation, debug info nor the sanitizers (the tests around it have them):
+# -O0 -g0 takes its compile from 60 s (171 s under ASan) to about 15 s. The last flags given win.
+target_compile_options(hlslc_catch_main PRIVATE -O0 -g0 $<$<BOOL:${HLSLC_SANITIZE}>:-fno-sanitize=all>
+                       $<$<BOOL:${HLSLC_FUZZ}>:-fno-sanitize=all>)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 
 add_executable(hlslc_unit_tests $<TARGET_OBJECTS:hlslc_catch_main> unit/test_pp.cpp unit/test_parse.cpp unit/test_passes.cpp
                unit/test_isa.cpp unit/test_compile.cpp unit/test_vm.cpp unit/test_profiles.cpp unit/test_raster.cpp
                unit/test_fold.cpp unit/test_scaling.cpp
                unit/test_scene.cpp unit/test_vm_numeric.cpp unit/test_limits.cpp unit/test_load.cpp unit/test_reflect.cpp
-               unit/test_precision.cpp unit/test_ir_verify.cpp unit/test_structured.cpp unit/test_flowgen.cpp)
-target_link_libraries(hlslc_unit_tests PRIVATE hlslc_driver hlslc_scene hlslc_reflect Catch2::Catch2)
+               unit/test_precision.cpp unit/test_ir_verify.cpp unit/test_structured.cpp unit/test_flowgen.cpp
+               unit/test_flow_choice.cpp unit/test_effect.cpp)
+target_link_libraries(hlslc_unit_tests PRIVATE hlslc_driver hlslc_scene hlslc_reflect hlslc_effect Catch2::Catch2)
 target_compile_definitions(hlslc_unit_tests PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME unit COMMAND hlslc_unit_tests)
 

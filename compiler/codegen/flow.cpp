@@ -210,7 +210,7 @@ bool PlanFlow(const ir::Function& f, const profiles::Profile& p, DiagEngine& dia
   if (p.IsPixel() && p.major >= 2)
     for (size_t i = 0; i < n; ++i) {
       const ir::Inst& in = f.insts[i];
-      if (in.dead || in.op != Op::Tex) continue;
+      if (in.dead || in.op != Op::Tex || ir::TexExplicitLod(in.param2)) continue;  // texldl takes no gradient
       int outer = -1;
       for (int m : open[i])
         if (divergent[size_t(m)]) {

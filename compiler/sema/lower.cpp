@@ -886,7 +886,7 @@ void Lowerer::Guarded(const SourceLoc& loc, const std::function<void()>& fn, con
     frames_.back().guardKey = key;
     fn();
   };
-  if (req_.keepFlowControl && req_.dynamicFlow && writes) {
+  if (StructuredGuards() && writes) {
     StructuredIf(alive, body, nullptr, *writes, loc);
   } else {
     const Var* only = nullptr;
@@ -915,7 +915,7 @@ void Lowerer::StatementList(const std::vector<ast::StmtPtr>& body, size_t from) 
     if (i + 1 == body.size() || Dead()) return;
     if (ExitKey() != before) {  // an exit may have happened: the rest runs only where it did not
       WriteSet rest;
-      if (req_.keepFlowControl)
+      if (StructuredGuards())
         for (size_t k = i + 1; k < body.size(); ++k) CollectWrites(*body[k], rest);
       Guarded(body[i + 1]->loc, [&] { StatementList(body, i + 1); }, &rest);
       return;
@@ -1161,7 +1161,7 @@ void Lowerer::Statement(const ast::Stmt& s) {
       Val cond = Bool(c, s.expr->loc);
       std::function<void()> thenFn = [&] { Statement(*s.body[0]); };
       std::function<void()> elseFn = [&] { Statement(*s.body[1]); };
-      if (req_.keepFlowControl && s.attr != "flatten" && (req_.dynamicFlow || IsBoolUniform(cond))) {
+      if (KeepIf(s, cond)) {
         WriteSet w;
         for (const auto& b : s.body) CollectWrites(*b, w);
         StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc);
@@ -1173,11 +1173,7 @@ void Lowerer::Statement(const ast::Stmt& s) {
     case StmtKind::For:
     case StmtKind::While:
     case StmtKind::Do:
-      if (s.attr == "loop" && !req_.hasLoops) {  // no loop instruction, and [loop] forbids unrolling
-        diags_.Error(s.loc, 3531, "can't unroll loops marked with loop attribute");
-        return;
-      }
-      if (req_.keepFlowControl && WantsStructuredLoop(s)) {
+      if (KeepLoop(s)) {
         StructuredLoop(s);
         return;
       }
@@ -1247,6 +1243,7 @@ void Lowerer::Loop(const ast::Stmt& s) {
     // [unroll(n)] on a loop whose condition depends on the input: n iterations, each behind its guarded break
     if (n == limit && explicitCount && runtimeCond) break;
     if (n == limit) {
+      UnrollFailed(s);  // kept as a loop in the next run where the profile can (LowerEntry)
       diags_.Error(s.loc, 3511, fmt::format("unable to unroll loop, loop does not appear to terminate in a timely manner "
                                             "({} iterations)",
                                             limit));
@@ -1359,12 +1356,6 @@ bool Lowerer::IndexEndsLoop() {
         return true;
       }
   return false;
-}
-
-std::optional<ir::Function> LowerEntry(const ast::TranslationUnit& unit, const EntryRequest& request,
-                                       DiagEngine& diags) {
-  Lowerer l(unit, request, diags);
-  return l.Run();
 }
 
 }  // namespace hlslc::sema

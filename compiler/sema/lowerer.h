@@ -59,6 +59,10 @@ class Lowerer {
  public:
   Lowerer(const ast::TranslationUnit& unit, const EntryRequest& req, DiagEngine& diags);
   std::optional<ir::Function> Run();
+  // The loops fxc could not unroll in an earlier run, kept as loops in this one (LowerEntry, flow_choice.cpp),
+  // and the ones this run could not unroll (X3511) that the profile can keep.
+  void KeepLoops(std::vector<const ast::Stmt*> loops) { keptLoops_ = std::move(loops); }
+  const std::vector<const ast::Stmt*>& UnrollFailures() const { return unrollFailed_; }
 
   // ---- lower.cpp ----
   Type ResolveType(const std::string& name, const SourceLoc& loc, bool rowMajorDefault, uint32_t mods);
@@ -208,7 +212,7 @@ class Lowerer {
   std::vector<Comp> ExitKey();          // current values of the exit flags that stop the innermost statements
   Val ExitFlag(const SourceLoc& loc);   // OR of those flags (0/1 scalar)
   bool Dead();                          // an exit certainly happened (the flags are the constant 1)
-  // fn under "no exit yet"; with `writes` and keepFlowControl, as a structured if
+  // fn under "no exit yet"; with `writes` and StructuredGuards() (/Gfp, dynamic flow control), as a structured if
   void Guarded(const SourceLoc& loc, const std::function<void()>& fn, const WriteSet* writes = nullptr);
   void StatementList(const std::vector<ast::StmtPtr>& body, size_t from);
   void Loop(const ast::Stmt& s);
@@ -216,7 +220,7 @@ class Lowerer {
   void SetFlag(Var* v, const SourceLoc& loc);
   Val Trunc(const Val& v, const SourceLoc& loc);  // float -> int: toward zero
 
-  // ---- structured control flow (structured.cpp; keepFlowControl) ----
+  // ---- structured control flow (structured.cpp; the ifs and loops flow_choice.cpp keeps) ----
   void CollectWrites(const ast::Expr& e, WriteSet& w);
   void CollectWrites(const ast::Stmt& s, WriteSet& w);
   std::vector<Mirror> Track(const WriteSet& w);
@@ -231,6 +235,14 @@ class Lowerer {
   void StructuredBreak(const ast::Stmt& s);
   bool WantsStructuredLoop(const ast::Stmt& s);
   bool IsBoolUniform(const Val& v);
+  bool UniformTripCount(const ast::Stmt& s);  // for (int i = 0; i < n; i++), n an int uniform
+
+  // ---- which ifs and loops stay flow control (flow_choice.cpp; docs/flow-control.md) ----
+  bool KeepIf(const ast::Stmt& s, const Val& cond);  // [branch] the profile cannot keep: X3554 warning, flattened
+  bool KeepLoop(const ast::Stmt& s);                 // [loop] the profile cannot keep: X3531
+  bool StructuredGuards() const;                     // exit guards ("no exit yet") as structured ifs
+  void UnrollFailed(const ast::Stmt& s);             // X3511 on s: remember it when the profile can keep it
+  std::vector<const ast::Stmt*> keptLoops_, unrollFailed_;
   std::unordered_map<const Var*, int> irVarOf_;
   int structDepth_ = 0;
 };

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstring>
 #include <filesystem>
 
 #include "compiler/codegen/codegen.h"
+#include "compiler/effect/effect.h"
 #include "compiler/driver/options.h"
 #include "compiler/support/files.h"
 #include "compiler/tool/commands.h"
@@ -184,6 +186,7 @@ JobOutput CompileJob(const std::vector<std::string>& rawArgs, const JobEnv& env)
   o.err += r.irTrace;
   o.err += r.includeTrace;
   std::string diagText = diags.FormatAll(cl.diagFormat, false);
+  size_t diagAt = o.err.size();  // where the diagnostics start (an effect binary's X9001 joins them)
   o.err += color && !Machine(cl.diagFormat) ? diags.FormatAll(cl.diagFormat, true) : diagText;
   auto fail = [&](const std::string& error) {
     if (!error.empty()) o.err += "hlslc: error: " + error + "\n";
@@ -234,14 +237,29 @@ JobOutput CompileJob(const std::vector<std::string>& rawArgs, const JobEnv& env)
     if (r.shaders.size() > 1) listing += "\n";
   }
   bool isEffect = cl.compile.target.rfind("fx_", 0) == 0;
+  // fx_2_0 /Fo, /Fh: the effect binary (compiler/effect) instead of one shader's tokens.
+  std::string effectBinary;
   if (isEffect && (!cl.objectFile.empty() || !cl.headerFile.empty())) {
-    o.err += "error X9001: not supported by hlslc: writing an fx_2_0 effect binary (/Fo, /Fh); use /Fc "
-             "for the listings or /T with /E for one shader\n\ncompilation failed; no code produced\n";
-    o.status = 1;
-    return o;
+    auto bin = effect::WriteEffect(*source, cl.compile, sm, diags);
+    if (!bin) {
+      // One set of diagnostics (one JSON/SARIF document): the compilation's and the writer's together.
+      o.err.resize(diagAt);
+      o.err += diags.FormatAll(cl.diagFormat, color && !Machine(cl.diagFormat));
+      if (!cl.errorFile.empty()) {
+        std::string error;
+        if (!WriteFileAtomic(cl.errorFile, diags.FormatAll(cl.diagFormat, false), error))
+          o.err += "hlslc: error: " + error + "\n";
+      }
+      return fail("");
+    }
+    effectBinary = std::move(*bin);
   }
   if (!r.shaders.empty()) tokens = r.shaders[0].tokens;
   if (cl.compile.stripReflection) tokens = StripReflection(tokens);
+  if (isEffect && !effectBinary.empty()) {
+    tokens.assign(effectBinary.size() / 4, 0);
+    std::memcpy(tokens.data(), effectBinary.data(), effectBinary.size());
+  }
   if (!cl.objectFile.empty()) outputs.push_back({cl.objectFile, Bytes(tokens)});
   if (!cl.listingFile.empty()) outputs.push_back({cl.listingFile, listing});
   if (!cl.headerFile.empty()) {

@@ -49,8 +49,11 @@ bool Lowerer::KeepLoop(const ast::Stmt& s) {
   if (s.attr == "unroll") return false;
   // a count from an int uniform cannot be unrolled (and unrolling it would index past the arrays it walks): kept
   // at once where the profile can run it, as fxc's `rep i0` for `i < g_iVect.x` at ps_3_0
+  // (not in a pixel shader: its uniform arrays cannot be indexed at run time (X4511), so the loop unrolls to the
+  // arrays' size (Loop: an out-of-bounds iteration after a run-time exit ends it), and one without arrays is kept
+  // by the X3511 retry)
   bool asked = s.attr == "loop" || req_.flowPolicy == FlowPolicy::Prefer || Contains(keptLoops_, &s) ||
-               UniformTripCount(s);
+               (UniformTripCount(s) && req_.stage != isa::ShaderType::Pixel);
   if (!asked) return false;
   bool can = req_.keepFlowControl && WantsStructuredLoop(s);
   // a [loop] is never unrolled: fxc's X3531 where it would have to be (no loop instructions in the profile, or

@@ -47,10 +47,12 @@ struct LValue {
   Var* var = nullptr;
   std::vector<int> indices;  // components of var written
   Type type;
-  // a write through a run-time index: dynCount elements of dynStride components (dynAll: all their components)
+  // a write through a run-time index: dynCount elements of dynStride components (dynAll: all their components);
+  // dynOffsets: the components of the element written, in the order of `indices` (a[j].y = v writes offset 1)
   Comp dynIndex{0, 0};
   int dynCount = 0, dynStride = 0;
   std::vector<int> dynAll;
+  std::vector<int> dynOffsets;
 };
 
 class Lowerer {
@@ -148,7 +150,24 @@ class Lowerer {
     bool structured = false;       // an ir Loop (keepFlowControl), not unrolled
     std::vector<Mirror> mirrors;   // its variables, stored before a Break
     size_t condBase = 0;           // conditions_ open at the loop (more: inside a flattened if)
+    // An unrolled iteration that runs only where no break or return happened yet (a run-time exit): a constant
+    // array index out of bounds there (X3504 elsewhere) means the iteration cannot run, so the loop ends before
+    // it (fxc bounds `for (i = 0; i < N; i++) K[i]` by K's size); `outOfBounds` is set by the index.
+    bool uncertain = false;
+    bool outOfBounds = false;
   };
+  // The state an unrolled iteration starts from, to drop the iteration (LoopCtx::outOfBounds).
+  struct IterationSnapshot {
+    std::vector<std::pair<Var*, std::pair<std::vector<Comp>, int>>> vars;
+    std::vector<size_t> journalSizes;
+    std::vector<Comp> guardKey;
+    size_t insts = 0, irVars = 0, loops = 0;
+  };
+  IterationSnapshot TakeSnapshot();
+  void RestoreSnapshot(const IterationSnapshot& snap);
+  // At a constant index out of bounds: true when an enclosing unrolled iteration may not run (it is then marked to
+  // be dropped and the index reads zeros), false when the index is an error (X3504).
+  bool IndexEndsLoop();
   // The names a statement may assign (structured.cpp), for the IR variables around a structured construct.
   struct WriteSet {
     std::vector<std::string> names;
@@ -183,6 +202,13 @@ class Lowerer {
   // place and every variable a branch writes is merged with lrp (a float4 written whole stays one 4-wide lrp).
   void FlatIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
               const SourceLoc& loc);
+  // Guarded's FlatIf on "1 - flag" (flag the only exit that may have happened): the flag's merge is its value in
+  // the branch, as flags only go from 0 to 1 (lrp(1 - f, g, f) = g for 0/1 values with g >= f)
+  const Var* guardFlag_ = nullptr;
+  // Guarded's "1 - flag" conditions (value -> flag): a value merged under one made inside a branch on an earlier
+  // "1 - flag" of the same flag is already that branch's merge (the later flag is >= the earlier one)
+  std::unordered_map<ir::ValueId, const Var*> aliveOf_;
+  Comp Underlying(Comp c);               // through swizzles and composes to the computed component
   std::vector<Comp> ExitKey();          // current values of the exit flags that stop the innermost statements
   Val ExitFlag(const SourceLoc& loc);   // OR of those flags (0/1 scalar)
   bool Dead();                          // an exit certainly happened (the flags are the constant 1)

@@ -33,8 +33,8 @@
     def c15, 1, 0.5, 0.25, 1
     dcl_position v0
     dcl_normal v1
-    mad r0, c5, v0.y, v0
-    lrp r0, c4.x, r0, v0
+    mul r0, c5, v0.y
+    mad r0, c4.x, r0, v0
     dp4 oPos.x, r0, c0
     dp4 oPos.y, r0, c1
     dp4 oPos.z, r0, c2
@@ -57,4 +57,4 @@
     lrp oD0.w, r1.w, c15.y, r0.w
     mov oD0.xyz, r0
 
-// approximately 30 instruction slots used
+// approximately 29 instruction slots used

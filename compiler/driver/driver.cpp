@@ -34,6 +34,46 @@ class StageClock {
   std::chrono::steady_clock::time_point last_;
 };
 
+// Inputs marked ignoredUnlessRead (ir::Signature): dropped when no instruction reads them after the passes
+// (the Input instructions are renumbered), X4502 where one still does.
+bool DropIgnoredInputs(ir::Function& fn, const std::string& profile, DiagEngine& diags) {
+  std::vector<uint8_t> read(fn.inputs.size(), 0);
+  std::vector<uint8_t> isInput(fn.insts.size(), 0);
+  for (size_t i = 0; i < fn.insts.size(); ++i)
+    if (fn.insts[i].op == ir::Op::Input) isInput[i] = 1;
+  for (const ir::Inst& in : fn.insts)
+    for (ir::ValueId a : in.args)
+      if (size_t(a) < fn.insts.size() && isInput[size_t(a)] && size_t(fn.insts[size_t(a)].param) < read.size())
+        read[size_t(fn.insts[size_t(a)].param)] = 1;
+  std::vector<int> remap(fn.inputs.size(), -1);
+  std::vector<ir::Signature> kept;
+  bool ok = true;
+  for (size_t k = 0; k < fn.inputs.size(); ++k) {
+    const ir::Signature& s = fn.inputs[k];
+    if (s.ignoredUnlessRead && read[k]) {
+      diags.Error(s.loc, 4502, fmt::format("invalid {} input semantic '{}{}'", profile, s.semantic, s.index ? std::to_string(s.index) : ""));
+      ok = false;
+    }
+    if (s.ignoredUnlessRead) continue;
+    remap[k] = int(kept.size());
+    kept.push_back(s);
+  }
+  if (!ok || kept.size() == fn.inputs.size()) return ok;
+  for (ir::Inst& in : fn.insts) {
+    if (in.op != ir::Op::Input) continue;
+    int to = size_t(in.param) < remap.size() ? remap[size_t(in.param)] : -1;
+    if (to >= 0) {
+      in.param = to;
+    } else {  // the dropped input's own (unread) instruction
+      in.op = ir::Op::Const;
+      in.param = 0;
+      in.f = {0, 0, 0, 0};
+    }
+  }
+  fn.inputs = std::move(kept);
+  return true;
+}
+
 bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, const profiles::Profile& profile,
                  const SourceLoc& requestLoc, const std::vector<ast::ExprPtr>* uniformArgs, const CompileOptions& opt,
                  DiagEngine& diags, ShaderResult& out, std::string* trace) {
@@ -65,6 +105,7 @@ bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, con
     return false;
   }
   clock.Lap(&StageTimes::opt);
+  if (!DropIgnoredInputs(*fn, profile.name, diags)) return false;
   // A profile without flow control (opt::Target::keepFlowControl off) gets straight-line IR (ir.h "Structure").
   if (!target.keepFlowControl && !ir::IsStraightLine(*fn)) {
     diags.Error(requestLoc, 8000, "internal compiler error: control flow left in the IR for a straight-line target");

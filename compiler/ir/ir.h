@@ -163,6 +163,10 @@ struct Signature {
   int index = 0;
   uint8_t width = 4;     // components the shader declares
   SourceLoc loc;
+  // A pixel shader input that fxc ignores unless the shader reads it (POSITION below ps_3_0: the vertex shader's
+  // output struct reused as the pixel shader's input). The driver drops it after the passes, or reports X4502
+  // at `loc` when a live instruction still reads it.
+  bool ignoredUnlessRead = false;
 };
 
 // What the constant table (CTAB) and the listing's Parameters section need about a uniform.

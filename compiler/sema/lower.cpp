@@ -179,7 +179,10 @@ std::optional<ir::Function> Lowerer::Run() {
       return -1;
     }
     auto [name, index] = SplitSemantic(semantic);
-    if (!ValidSemantic(req_.stage, req_.shaderMajor, input, name, index)) {
+    // fxc ignores a POSITION input of a pixel shader below ps_3_0 that the shader never reads (the vertex
+    // shader's output struct reused as the pixel shader's input); reading it is X4502 (driver.cpp).
+    const bool ignorable = input && req_.stage == isa::ShaderType::Pixel && req_.shaderMajor < 3 && name == "POSITION";
+    if (!ignorable && !ValidSemantic(req_.stage, req_.shaderMajor, input, name, index)) {
       diags_.Error(semLoc, 4502, fmt::format("invalid {} {} semantic '{}'", req_.profile, input ? "input" : "output", semantic));
       return -1;
     }
@@ -189,7 +192,7 @@ std::optional<ir::Function> Lowerer::Run() {
         diags_.Error(semLoc, 4502, fmt::format("{} semantic '{}' used more than once", input ? "input" : "output", semantic));
         return -1;
       }
-    list.push_back({name, index, uint8_t(t.Components()), semLoc});
+    list.push_back({name, index, uint8_t(t.Components()), semLoc, ignorable});
     return int(list.size() - 1);
   };
 

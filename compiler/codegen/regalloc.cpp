@@ -68,10 +68,10 @@ void AllocateRegisters(Selection& sel) {
   for (size_t i = 0; i < sel.code.size(); ++i) {
     const MInst& m = sel.code[i];
     int at = int(i);
-    // a0 (mova, vs_1_1 mov) and p0 (setp) are not temporaries; ps_1_x texcoord/tex write fixed t# (Texture has
-    // Addr's register-type number, so the opcode tells them apart)
-    bool addressOrPredicate = m.dst.isFixed && (m.op == isa::Opcode::Setp || m.op == isa::Opcode::Mova || m.op == isa::Opcode::Mov);
-    if (m.hasDst && !m.dst.isOutput && !addressOrPredicate) {
+    // A fixed destination is a physical register, never a temporary: a0 (mova, vs_1_1 mov), p0 (setp) and the
+    // t# that ps_1_x texcoord/tex write (its id is the register number: texcoord t2 with fewer than three
+    // temporaries overflowed these tables, found by fuzz_compile).
+    if (m.hasDst && !m.dst.isOutput && !m.dst.isFixed) {
       uint32_t v = m.dst.id;
       if (start[v] < 0) start[v] = at;
       end[v] = std::max(end[v], at);

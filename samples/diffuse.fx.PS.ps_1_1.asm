@@ -9,7 +9,7 @@
     def c1, 0.100000001, 0, 0, 1
     texcoord t0
     texcoord t1
-    dp3_sat r1, t0, t1
-    mad r0, c0, r1, c1
+    dp3_sat r0, t0, t1
+    mad r0, c0, r0, c1
 
 // approximately 4 instruction slots used (2 texture, 2 arithmetic)

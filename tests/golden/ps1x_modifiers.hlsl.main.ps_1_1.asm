@@ -22,8 +22,8 @@
 
     ps_1_1
     tex t0
-    dp3_sat r1, t0_bx2, c0
-    mul_x2 r0.xyz, r1, 1 - v0
+    dp3_sat r0, t0_bx2, c0
+    mul_x2 r0.xyz, r0, 1 - v0
     +mul r0.w, v0.w, c1.w
 
 // approximately 4 instruction slots used (1 texture, 3 arithmetic)

@@ -261,6 +261,12 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
       return Error();
     }
     bool lod = name == "tex2Dlod";  // float4(u, v, -, level): texldl
+    // vs_3_0 samples only with texldl (there is no texld in a vertex shader): tex2D/texCUBE there is fxc's
+    // X4532, as below vs_3_0 (where code generation reports it)
+    if (!lod && req_.stage == isa::ShaderType::Vertex && req_.shaderMajor >= 3) {
+      diags_.Error(loc, 4532, "cannot map expression to vertex shader instruction set");
+      return Error();
+    }
     int n = name == "texCUBE" ? 3 : 2;
     Val coord = Convert(args[1], Type::Vector(Base::Float, lod ? 4 : n), call.args[1]->loc, false);
     if (coord.IsError()) return Error();

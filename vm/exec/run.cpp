@@ -1,10 +1,10 @@
-// The batch interpreter, compiled once per SIMD target (Highway's foreach_target: SSE2 baseline, AVX2,
-// AVX-512) and chosen at run time by the CPU. Each instruction runs over the whole batch as plain loops over
-// aligned fixed-size lane arrays, which the compiler vectorises for the target; sources resolve to pointers into
-// the register file (a swizzle is a choice of component rows, no copy), only the components of the write mask
-// are computed, and the result goes straight to the destination when it cannot alias a source. The operations
-// and their order are the ones of the scalar definition (no FMA contraction: -ffp-contract=off), so every
-// target gives the same bits.
+// The batch interpreter, compiled once per SIMD target (Highway's foreach_target: the static baseline, whose plain
+// loops gcc vectorises with x86-64's SSE2; AVX2; AVX-512) and chosen at run time by the CPU. Each instruction runs
+// over the whole batch as plain loops over aligned fixed-size lane arrays, which the compiler vectorises for the
+// target; sources resolve to pointers into the register file (a swizzle is a choice of component rows, no copy),
+// only the components of the write mask are computed, and the result goes straight to the destination when it cannot
+// alias a source. The operations and their order are the ones of the scalar definition (no FMA contraction:
+// -ffp-contract=off), so every target gives the same bits.
 //
 // Numeric policy (docs/vm.md): rcp(0) = rsq(0) = FLT_MAX (the documented pseudo-code), rcp(1) = rsq(1) = 1
 // exactly, log(0) = -FLT_MAX, log and rsq of |x|, pow(x, y) = |x|^y, nrm of a zero vector = 0, min/max with a

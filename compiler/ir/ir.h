@@ -87,11 +87,11 @@ using ValueId = uint32_t;
 // a pixel-shader instruction `_pp` when its `partial` is set. `kind` says how the front end typed the value
 // (float, int = integer-valued float, bool = 0/1 float); it is informational for passes (all arithmetic is float).
 //
-// STRAIGHT-LINE FORM. With `opt::Target::keepFlowControl` false (every profile until flow-control codegen exists,
-// and always for ps_1_x/ps_2_0/vs_1_1), the pipeline unrolls and flattens everything: the function is one root
-// block with no markers, no Load/Store and no LoopIndex, which the existing codegen (codegen/select.cpp) consumes.
-// UniformIndexed can remain in straight-line form (vs_1_1 `mova`); codegen reports X9001 where it lacks it.
-// IsStraightLine() tests this form.
+// STRAIGHT-LINE FORM. With `opt::Target::keepFlowControl` false (the profiles without flow control: ps_1_x,
+// ps_2_0, vs_1_1), sema unrolls and flattens everything: the function is one root block with no markers, no
+// Load/Store and no LoopIndex. Elsewhere sema keeps the ifs and loops its flow choice keeps (sema/flow_choice.cpp,
+// docs/flow-control.md) and codegen/flow.cpp emits them. UniformIndexed can remain in straight-line form (vs_1_1
+// `mova`); codegen reports X4511 where a profile cannot index. IsStraightLine() tests this form.
 //
 // PASSES ON STRUCTURED IR. A pass that appends instructions and calls opt::Reorder must give each appended
 // value users whose definitions it dominates once placed: Reorder places an appended value before the first of

@@ -343,9 +343,7 @@ class Writer {
       if (s.base == sema::Base::String && isString) {
         t.type = kTypeString;
         t.cls = kClassObject;
-        std::string text = a.value->op;
-        if (text.size() >= 2 && text.front() == '"' && text.back() == '"') text = text.substr(1, text.size() - 2);
-        uint32_t id = NewObject(Unescape(text) + std::string(1, '\0'), true);
+        uint32_t id = NewObject(reflect::StringValue(a.value->op) + std::string(1, '\0'), true);
         TypedefAt td = Typedef(t);
         uint32_t val = pool_.Dwords({id});
         out.push_back({Names(td), val});
@@ -369,19 +367,6 @@ class Writer {
       TypedefAt td = Typedef(t);
       uint32_t val = pool_.Dwords(dw);
       out.push_back({Names(td), val});
-    }
-    return out;
-  }
-
-  static std::string Unescape(const std::string& s) {
-    std::string out;
-    for (size_t i = 0; i < s.size(); ++i) {
-      if (s[i] == '\\' && i + 1 < s.size()) {
-        char n = s[++i];
-        out += n == 'n' ? '\n' : n == 't' ? '\t' : n;
-      } else {
-        out += s[i];
-      }
     }
     return out;
   }

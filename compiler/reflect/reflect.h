@@ -150,6 +150,10 @@ struct Options {
 
 // Reflects HLSL or .fx source. Compile errors are diagnostics in `diags` (whose SourceManager is `sm`); nullopt
 // then.
+// A string literal token's text (with or without its quotes) with \" \\ \n \t unescaped: annotation and
+// state strings, as reflection and the effect writer read them.
+std::string StringValue(const std::string& token);
+
 std::optional<Reflection> FromSource(const std::string& source, const Options& options, SourceManager& sm,
                                      DiagEngine& diags);
 

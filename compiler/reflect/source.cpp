@@ -30,22 +30,6 @@ std::string Lower(std::string s) {
   return s;
 }
 
-// A string token's text without its quotes, with \" \\ \n \t unescaped.
-std::string StringValue(const std::string& tok) {
-  std::string s = tok;
-  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
-  std::string out;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '\\' && i + 1 < s.size()) {
-      char n = s[++i];
-      out += n == 'n' ? '\n' : n == 't' ? '\t' : n;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
-}
-
 // A float literal in shortest form that still reads as a float (1.0 stays "1.0": "1 / 4" would be integer division).
 std::string FloatText(double d) {
   std::string s = fmt::format("{}", d);
@@ -272,6 +256,23 @@ Shader FromCompiled(const driver::ShaderResult& sr, std::string& error) {
 }
 
 }  // namespace
+
+// A string literal token's text without its quotes, with \" \\ \n \t unescaped.
+std::string StringValue(const std::string& tok) {
+  std::string s = tok;
+  if (s.size() >= 2 && s.front() == '"' && s.back() == '"') s = s.substr(1, s.size() - 2);
+  std::string out;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '\\' && i + 1 < s.size()) {
+      char n = s[++i];
+      out += n == 'n' ? '\n' : n == 't' ? '\t' : n;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
 
 std::optional<Reflection> FromSource(const std::string& source, const Options& options, SourceManager& sm,
                                      DiagEngine& diags) {

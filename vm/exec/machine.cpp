@@ -24,15 +24,11 @@ Machine::Machine(const Program& p, Numerics n) : p_(p) {
 
 namespace {
 bool IsConstFile(File f) { return f == File::Const || f == File::ConstInt || f == File::ConstBool; }
+// Flow control as the ISA table classes it (vm/isa/opcodes.def, kind F), and label: not straight-line code.
 bool IsFlow(isa::Opcode op) {
-  using isa::Opcode;
-  switch (op) {
-    case Opcode::If: case Opcode::Ifc: case Opcode::Else: case Opcode::Endif: case Opcode::Rep: case Opcode::Endrep:
-    case Opcode::Loop: case Opcode::Endloop: case Opcode::Break: case Opcode::Breakc: case Opcode::Breakp:
-    case Opcode::Call: case Opcode::Callnz: case Opcode::Ret: case Opcode::Label:
-      return true;
-    default: return false;
-  }
+  if (op == isa::Opcode::Label) return true;
+  const isa::OpInfo* info = isa::FindOp(uint16_t(op));
+  return info && info->kind == isa::OpKind::Flow;
 }
 }  // namespace
 

@@ -94,6 +94,10 @@ struct Selection {
   std::vector<int> outputReg;   // ir output index -> register number of its type
   std::vector<uint8_t> inputMask;  // components read
   int tempsUsed = 0;
+  // ps_2_x/ps_3_0: the checker counts dependent texture reads per register (a register that ever held a texture
+  // result taints what is later read from it, whatever the write mask), so the allocator keeps texture
+  // coordinates and texture results out of registers that a deeper read tainted (regalloc.cpp).
+  bool registerLevelDependentReads = false;
 };
 
 // Selects instructions; reports X4532 for operations the profile cannot express. nullopt on error.

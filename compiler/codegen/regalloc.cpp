@@ -5,6 +5,8 @@
 // the first write to the last read covers every if/else merge; a loop's back edge is the one place a value flows
 // backwards: a value defined before a loop and read inside it stays live to the loop's end, and a variable
 // (written in several places) referenced inside a loop is live through the whole loop.
+// Pixel shaders of SM2+: texture coordinates and texture results avoid registers that a deeper texture read
+// tainted, so five independent taps stay first-order reads under the checker's register-level rule.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -18,6 +20,53 @@
 namespace hlslc::codegen {
 
 namespace {
+
+// Dependent texture reads as the profile checker counts them (profiles/check.cpp): per register, the deepest
+// texture read whose result (or anything computed from it) was ever written there. `order[v]` is the order the
+// value v has by data dependence alone (-1: no texture read feeds it; a texld: 1 + its coordinate's order, at
+// least 1 for a temporary coordinate, 0 for t#), `feedsTex[v]` whether v flows into a texture coordinate.
+// The allocator then places v only where the register's taint does not raise that order.
+struct DependentReads {
+  std::vector<int> order;
+  std::vector<bool> feedsTex, isTex;
+};
+
+bool IsTextureRead(isa::Opcode op) {
+  const isa::OpInfo* info = isa::FindOp(uint16_t(op));
+  return info && info->kind == isa::OpKind::Texture && op != isa::Opcode::Texkill;
+}
+
+DependentReads MeasureDependentReads(const Selection& sel) {
+  const size_t n = sel.vregs.size();
+  DependentReads d{std::vector<int>(n, -1), std::vector<bool>(n, false), std::vector<bool>(n, false)};
+  auto defines = [](const MInst& m) { return m.hasDst && !m.dst.isOutput && !m.dst.isFixed; };
+  for (const MInst& m : sel.code) {
+    if (!defines(m)) continue;
+    int o = -1;
+    if (IsTextureRead(m.op) && !m.srcs.empty()) {
+      const Operand& c = m.srcs[0];
+      o = c.kind == OperandKind::VReg ? std::max(1, d.order[c.id] + 1) : 0;
+      d.isTex[m.dst.id] = true;
+    } else {
+      for (const Operand& s : m.srcs)
+        if (s.kind == OperandKind::VReg) o = std::max(o, d.order[s.id]);
+    }
+    d.order[m.dst.id] = std::max(d.order[m.dst.id], o);
+  }
+  // feedsTex: backwards from the coordinates, to a fixed point (variables are written in several places).
+  for (const MInst& m : sel.code)
+    if (IsTextureRead(m.op) && !m.srcs.empty() && m.srcs[0].kind == OperandKind::VReg) d.feedsTex[m.srcs[0].id] = true;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (size_t i = sel.code.size(); i-- > 0;) {
+      const MInst& m = sel.code[i];
+      if (!defines(m) || !d.feedsTex[m.dst.id] || IsTextureRead(m.op)) continue;
+      for (const Operand& s : m.srcs)
+        if (s.kind == OperandKind::VReg && !d.feedsTex[s.id]) d.feedsTex[s.id] = changed = true;
+    }
+  }
+  return d;
+}
 
 // A set of register numbers with std::set's ascending order, as bits: insert and erase are O(1), and finding the
 // next member scans a summary word per 4096 registers, then one word (a std::set allocated a node per insert).
@@ -183,6 +232,27 @@ void AllocateRegisters(Selection& sel) {
       index(b.reg, true);
     }
   };
+  // Dependent reads (ps_2_x/ps_3_0), in the checker's terms: taint[r] = -1 while r was never written, else the
+  // deepest texture order ever held in r, at least 0. A texld into a written register counts taint + 1; a
+  // coordinate read from r counts max(1, taint + 1).
+  DependentReads dep;
+  if (sel.registerLevelDependentReads) dep = MeasureDependentReads(sel);
+  std::vector<int> taint;
+  auto taintOf = [&](int r) { return size_t(r) < taint.size() ? taint[size_t(r)] : -1; };
+  auto taintAllows = [&](int r, uint32_t v) {
+    if (!sel.registerLevelDependentReads) return true;
+    int t = taintOf(r), k = dep.order[v];
+    // a texld: keep its order (one that feeds no coordinate may become first order)
+    if (dep.isTex[v]) return t < (k == 0 && !dep.feedsTex[v] ? 1 : k);
+    return !dep.feedsTex[v] || t <= std::max(k, 0);
+  };
+  auto placed = [&](int r, uint32_t v) {
+    if (!sel.registerLevelDependentReads) return;
+    int t = taintOf(r), k = dep.order[v];
+    if (dep.isTex[v] && t >= 0) k = std::max(k, t + 1);
+    if (taint.size() <= size_t(r)) taint.resize(size_t(r) + 1, -1);
+    taint[size_t(r)] = std::max({t, k, 0});
+  };
   int maxReg = -1;
   for (uint32_t v : order) {
     VReg& vr = sel.vregs[v];
@@ -194,12 +264,13 @@ void AllocateRegisters(Selection& sel) {
       vr.reg = r;
       vr.comp = 0;
       maxReg = std::max(maxReg, r);
+      placed(r, v);
       continue;
     }
     const RegSet& candidates = vr.vector ? prefixFree[std::clamp<int>(vr.width, 1, 4)] : anyFree;
     int r = -1;
     for (int c = candidates.Next(0); c >= 0; c = candidates.Next(c + 1))
-      if (!clashesWithFixed(c, s, end[v], v)) {
+      if (!clashesWithFixed(c, s, end[v], v) && taintAllows(c, v)) {
         r = c;
         break;
       }
@@ -218,6 +289,7 @@ void AllocateRegisters(Selection& sel) {
     }
     vr.reg = r;
     maxReg = std::max(maxReg, r);
+    placed(r, v);
   }
   sel.tempsUsed = maxReg + 1;
 }

@@ -1423,6 +1423,7 @@ class Selector {
 std::optional<Selection> Select(const ir::Function& f, const profiles::Profile& profile, DiagEngine& diags) {
   Selector s(f, profile, diags);
   auto sel = s.Run();
+  if (sel) sel->registerLevelDependentReads = profile.IsPixel() && profile.major >= 2;
   return sel;
 }
 

@@ -246,6 +246,9 @@ std::string FormatFit(const std::string& file, const std::vector<FitEntry>& entr
         row["dynamicDepthLimit"] = fl.dynamicDepth;
         row["staticFlowCount"] = used(r.usage.staticFlowCount);
         row["staticFlowCountLimit"] = fl.staticFlowCount;
+        // dependent texture reads (ps_2_x/ps_3_0; 0 = none, 1 = first order; limit -1 = none)
+        row["dependentReadOrder"] = used(std::max(0, r.usage.dependentReadOrder));
+        row["dependentReadOrderLimit"] = p.dependentReadOrder;
         row["errors"] = r.errors;
         row["reason"] = r.reason.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(r.reason);
         rows.push_back(std::move(row));
@@ -283,6 +286,12 @@ std::string FormatFit(const std::string& file, const std::vector<FitEntry>& entr
       s += fmt::format("  {:<8} flow control: loops {}/{}, if b# {}/{}, dynamic {}/{}, static flow instructions {}/{}\n", r.profile,
                        u.loopDepth, fl.loopDepth, u.staticIfDepth, Limit(fl.staticIfDepth), u.dynamicDepth, fl.dynamicDepth,
                        u.staticFlowCount, Limit(fl.staticFlowCount));
+    }
+    // Dependent texture reads (order: 1 = the coordinate was computed, 2 = it came from a texture read, ...).
+    for (const FitRow& r : e.rows) {
+      if (!r.compiled || !r.supported || r.usage.dependentReadOrder < 1 || r.limits.dependentReadOrder < 0) continue;
+      s += fmt::format("  {:<8} dependent texture reads: order {}/{}\n", r.profile, r.usage.dependentReadOrder,
+                       r.limits.dependentReadOrder);
     }
     s += fmt::format("  lowest profile that fits: {}\n\n", e.lowest.empty() ? "none" : e.lowest);
   }

@@ -1,8 +1,11 @@
 // Constant folding: operations on constants become constants (ir::Evaluate holds the rules, computed the way
 // this target's code computes them), plus the algebraic identities that hold bit for bit for every input:
 // x*1 -> x, x + (-0) -> x, -(-x) -> x, sat(sat(x)) -> sat(x), and x*2 -> x+x (no constant register).
-// Not folded, because they are not exact: x*0 -> 0 (inf*0 and NaN*0 are NaN, a negative x gives -0) and
-// x + (+0) -> x (-0 + +0 is +0).
+// One identity is folded although it is exact only up to the sign of zero, as fxc folds it: x + (+0) -> x
+// (-0 + +0 is +0; every other x, NaN and infinities included, is unchanged). It is the first step of every
+// accumulation (`float4 c = 0; c += tex2D(...)`), and no D3D9 instruction tells +0 from -0 except rcp/rsq,
+// whose result for 0 is infinity of the zero's sign (docs/vm.md, "Signed zeros").
+// Not folded, because it is not exact: x*0 -> 0 (inf*0 and NaN*0 are NaN, a negative x gives -0).
 #include <cmath>
 
 #include "compiler/opt/pass.h"
@@ -54,7 +57,9 @@ bool ConstFold(ir::Function& f, const PassContext& ctx) {
       }
     } else if (in.op == ir::Op::Add) {
       for (int k = 0; k < 2 && !in.dead; ++k)
-        if (IsSplat(f, in.args[size_t(1 - k)], -0.0f) && replaceBy(in.args[size_t(k)])) changed = true;
+        if ((IsSplat(f, in.args[size_t(1 - k)], -0.0f) || IsSplat(f, in.args[size_t(1 - k)], 0.0f)) &&
+            replaceBy(in.args[size_t(k)]))
+          changed = true;
     } else if (in.op == ir::Op::Neg && f.insts[in.args[0]].op == ir::Op::Neg) {
       if (replaceBy(f.insts[in.args[0]].args[0])) changed = true;
     } else if (in.op == ir::Op::Sat && f.insts[in.args[0]].op == ir::Op::Sat) {

@@ -33,6 +33,11 @@ ROOT = HERE.parent.parent
 #   x + 0 folded to x (-0 + 0 is +0)                          (case["ident"] == "add0")
 KNOWN = []
 
+# Documented policy, not defects: where hlslc deliberately gives up bit-exactness, each with its reason.
+#   x + 0 folds to x as fxc folds it (compiler/opt/const_fold.cpp, docs/vm.md "signed zeros"): the run time then
+#   keeps -0 where a literal -0 + 0 folds to +0. Only the sign of a zero may differ.
+POLICY = [("add0_zero_sign", lambda case, k, a, b: case.get("ident") == "add0" and a == 0 and b == 0)]
+
 # Where both sides legitimately run different instruction sequences, the results may differ by rounding. In
 # units in the last place of float32; 0 (bit for bit) everywhere else.
 #   opt, pow(x, n) with integer n: |n| ulp. At /O3 pow-expand computes x^n with up to |n|-1 multiplications
@@ -243,7 +248,7 @@ def compare(part, case, ra, rb, label_a, label_b, report, detail, tol=0, xfail_o
     unexplained, explained = [], set()
     for p, (va, vb) in enumerate(zip(ra, rb)):
         for k in range(4):
-            if same(va[k], vb[k], tol):
+            if same(va[k], vb[k], tol) or any(pred(case, k, va[k], vb[k]) for _, pred in POLICY):
                 continue
             why = [name for name, _, pred in KNOWN if xfail_ok and pred(case, k, va[k], vb[k])]
             if why:

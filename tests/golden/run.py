@@ -207,6 +207,8 @@ def main():
     # fit reports: every sample, the 65-slot boundary shader, and one device
     fits = [(["fit", str(f.relative_to(ROOT))], f.with_suffix(f.suffix + ".fit")) for f in sorted((ROOT / "samples").glob("*.fx"))]
     fits.append((["fit", "tests/fit/slots65.hlsl", "-E", "main", "--stage", "ps"], ROOT / "tests/fit/slots65.hlsl.fit"))
+    fits.append((["fit", "tests/fit/taps.hlsl", "-E", "main", "--stage", "ps"], ROOT / "tests/fit/taps.hlsl.fit"))
+    fits.append((["fit", "tests/fit/taps.hlsl", "-E", "warped", "--stage", "ps"], ROOT / "tests/fit/taps.hlsl.warped.fit"))
     fits.append((["fit", "samples/phong.fx", "--caps", "profiles/caps/ati_radeon_9700.toml"], ROOT / "tests/fit/phong.radeon9700.fit"))
     fits.append((["fit", "--profiles"], ROOT / "tests/fit/profiles.txt"))
     for args, golden in fits:

@@ -42,7 +42,7 @@ TEST_CASE("const-fold: identities and x*2 -> x+x") {
   CHECK(ir::Print(t.f) == "%0:4 = input TEXCOORD0\n%1:4 = add %0, %0\noutput COLOR0, %1\n");
 }
 
-TEST_CASE("const-fold: only exact identities (x*1, x + -0; not x*0, x + 0)") {
+TEST_CASE("const-fold: exact identities (x*1, x + -0), x + 0 as fxc folds it; not x*0") {
   Fixture t;
   ir::ValueId x = t.In();
   ir::ValueId one = t.b.Const({1, 1, 1, 1}, 4, {});
@@ -51,12 +51,12 @@ TEST_CASE("const-fold: only exact identities (x*1, x + -0; not x*0, x + 0)") {
   ir::ValueId a = t.b.Binary(ir::Op::Mul, x, one, 4, {});        // x
   ir::ValueId b = t.b.Binary(ir::Op::Add, a, negZero, 4, {});    // x
   ir::ValueId c = t.b.Binary(ir::Op::Mul, b, zero, 4, {});       // stays: inf * 0 is NaN, -1 * 0 is -0
-  t.Out(t.b.Binary(ir::Op::Add, c, zero, 4, {}));                // stays: -0 + 0 is +0
+  t.Out(t.b.Binary(ir::Op::Add, c, zero, 4, {}));                // folds (fxc): only -0 + 0 = +0 changes
   CHECK(opt::ConstFold(t.f, t.ctx));
   ir::Compact(t.f);
   opt::Dce(t.f, t.ctx);
   ir::Compact(t.f);
-  CHECK(ir::Print(t.f) == "%0:4 = input TEXCOORD0\n%1:4 = const 0, 0, 0, 0\n%2:4 = mul %0, %1\n%3:4 = add %2, %1\noutput COLOR0, %3\n");
+  CHECK(ir::Print(t.f) == "%0:4 = input TEXCOORD0\n%1:4 = const 0, 0, 0, 0\n%2:4 = mul %0, %1\noutput COLOR0, %2\n");
 }
 
 TEST_CASE("const-fold: a long chain of replaced values resolves in one pass") {

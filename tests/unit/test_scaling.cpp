@@ -60,7 +60,7 @@ TEST_CASE("a shader of many independent values and many unused globals compiles"
   REQUIRE(c.result.shaders.size() == 1);
   const auto& sh = c.result.shaders[0];
   CHECK(sh.temps == (n + 3) / 4);
-  CHECK(sh.slots.Total() == 2 * n + 1);     // n mad, n add (0 + y0 stays: it is not y0 for y0 = -0), one mul
-  // g0 and the last global (the other globals are unused), then the n + 1 literals packed four to a def
-  CHECK(sh.usage.floatConsts == 2 + (n + 1 + 3) / 4);
+  CHECK(sh.slots.Total() == 2 * n);         // n mad, n - 1 add (0 + y0 folds to y0, as fxc folds it), one mul
+  // g0 and the last global (the other globals are unused), then the n literals packed four to a def
+  CHECK(sh.usage.floatConsts == 2 + (n + 3) / 4);
 }

@@ -90,9 +90,10 @@ bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, con
   // control is the front end's choice, per statement (sema/flow_choice.cpp, docs/flow-control.md): /Gfa, fxc's
   // default or /Gfp, the attributes, and loops that cannot be unrolled.
   req.keepFlowControl = target.keepFlowControl;
-  req.flowPolicy = opt.avoidFlowControl    ? sema::FlowPolicy::Avoid
-                   : opt.preferFlowControl ? sema::FlowPolicy::Prefer
-                                           : sema::FlowPolicy::Default;
+  // /Od implies /Gfp (fxc's documentation; ../shared/reference/fxc-conventions.md); an explicit /Gfa wins.
+  req.flowPolicy = opt.avoidFlowControl                                  ? sema::FlowPolicy::Avoid
+                   : opt.preferFlowControl || opt.disableOptimizations ? sema::FlowPolicy::Prefer
+                                                                         : sema::FlowPolicy::Default;
   req.dynamicFlow = target.dynamicFlow;
   StageClock clock(opt.stageTimes);
   auto fn = sema::LowerEntry(unit, req, diags);

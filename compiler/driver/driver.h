@@ -26,6 +26,7 @@ struct CompileOptions {
   std::vector<std::pair<std::string, std::string>> defines;
   bool rowMajor = false;        // /Zpr
   int optLevel = 1;             // /Od = 0
+  bool disableOptimizations = false;  // /Od: optLevel 0 and, as in fxc, /Gfp unless /Gfa is given
   bool warningsAsErrors = false;
   bool preprocessOnly = false;  // /P
   bool traceIr = false;         // --dump-ir

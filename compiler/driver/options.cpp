@@ -33,7 +33,7 @@ Options (prefix '/' or '-'; values glued or separate: /Tps_2_0 or /T ps_2_0):
   /I <dir>          add an include directory
   /Zpr /Zpc         row- / column-major matrix packing (default column-major)
   /Gpp              force partial precision (_pp on every pixel shader instruction)
-  /Od /O0../O3      disable optimisations / optimisation level (default /O1)
+  /Od /O0../O3      disable optimisations / optimisation level (default /O1); /Od implies /Gfp (as fxc)
   /WX               treat warnings as errors
   /P <file>         preprocess to a file (#line directives name the files)
   /Fe <file>        also write the diagnostics to a file (on failure too)
@@ -150,7 +150,10 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
         std::string s = f;
         if (s == "Zpr") cl.compile.rowMajor = true;
         else if (s == "Zpc") cl.compile.rowMajor = false;
-        else if (s == "Od" || s == "O0") cl.compile.optLevel = 0;
+        else if (s == "Od") {
+          cl.compile.optLevel = 0;
+          cl.compile.disableOptimizations = true;  // fxc: "/Od implies /Gfp"
+        } else if (s == "O0") cl.compile.optLevel = 0;
         else if (s[0] == 'O' && s.size() == 2 && s[1] >= '0' && s[1] <= '3') cl.compile.optLevel = s[1] - '0';
         else if (s == "WX") cl.compile.warningsAsErrors = true;
         else if (s == "nologo") cl.nologo = true;

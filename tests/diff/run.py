@@ -6,7 +6,8 @@
            the VM at run time), both at ps_2_0; probes compared bit for bit (NaN equals NaN, -0 differs from +0).
   profile  the same shader at ps_2_0 and ps_3_0 (uniform expressions and if/else on the texture coordinate),
            probed at four pixels.
-  opt      the same shader compiled with /Od and /O3 (-> bytecode, rendered with `hlslc render --ps x.bin`).
+  opt      the same shader compiled with /Od and /O3 /Gfp (/Od implies /Gfp: both keep the same flow control)
+           (-> bytecode, rendered with `hlslc render --ps x.bin`).
   asm      every golden listing (*.asm under samples/ and tests/): asm -> bytecode a; disasm a -> asm -> b; a == b.
 
 Cases are generated from a seeded random generator (--seed, default 9; --cases scales the counts), so a failure
@@ -204,8 +205,8 @@ class Hlslc:
     def compile(self, src, profile, opt=None):
         """-> (bytecode path or None, stderr)"""
         f = self.file(src, ".hlsl")
-        out = f.with_suffix("." + profile + (opt or "").replace("/", "_") + ".bin")
-        args = ["/nologo", "/T", profile, "/E", "main"] + ([opt] if opt else []) + [str(f), "/Fo", str(out)]
+        out = f.with_suffix("." + profile + (opt or "").replace("/", "_").replace(" ", "") + ".bin")
+        args = ["/nologo", "/T", profile, "/E", "main"] + (opt.split() if opt else []) + [str(f), "/Fo", str(out)]
         p = self.run(args)
         return (out if p.returncode == 0 else None), p.stderr
 
@@ -333,7 +334,8 @@ def part_opt(h, rng, n, report, pool):
     def one(job):
         case, src, profile = job
         bod, eod = h.compile(src, profile, "/Od")
-        bo3, eo3 = h.compile(src, profile, "/O3")
+        # /Od implies /Gfp (as in fxc): /O3 gets /Gfp too, so both keep the same ifs and only the optimiser differs
+        bo3, eo3 = h.compile(src, profile, "/O3 /Gfp")
         rod = ro3 = None
         if bod:
             rod, eod = h.render(bod, profile, case["vals"], probes)

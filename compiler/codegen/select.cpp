@@ -108,6 +108,7 @@ class Selector {
     uses_ = ir::UseCounts(f_);
     if (!PlanFlow(f_, p_, diags_, plan_)) return std::nullopt;
     BindRegisters();
+    FoldConditions();  // a comparison folded into if_comp/break_comp/setp needs no instruction of its own
     if (!CheckExpressible()) return std::nullopt;
     Decide();
     PlanVariables();
@@ -131,7 +132,9 @@ class Selector {
     bool ok = true;
     const char* stage = p_.IsPixel() ? "pixel" : "vertex";
     std::vector<SourceLoc> bad;
-    for (const ir::Inst& in : f_.insts) {
+    for (size_t i = 0; i < f_.insts.size(); ++i) {
+      const ir::Inst& in = f_.insts[i];
+      if (folded_[i]) continue;
       isa::Opcode op = isa::Opcode::Nop;
       if (in.op == Op::Dot) op = Opcode(in.op, f_.insts[in.args[0]].width);
       else if (Computed(in.op) && in.op != Op::Compose) op = Opcode(in.op, in.width);
@@ -324,7 +327,6 @@ class Selector {
 
   void Decide() {
     place_.assign(f_.insts.size(), {});
-    FoldConditions();
     satFolded_.assign(f_.insts.size(), false);
     satOn_.assign(f_.insts.size(), false);
     shiftFolded_.assign(f_.insts.size(), false);

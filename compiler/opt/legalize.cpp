@@ -1,6 +1,8 @@
 // Profile legalisation: rewrite operations the target has no instruction for into ones it has.
 //   lrp(a,b,c)  -> mad(a, b - c, c)            where lrp is missing (vs_1_1)
-//   slt/sge     -> cmp(a - b, 0|1, 1|0)        where they are missing (pixel shaders)
+//   slt/sge     -> cmp(a - b, 0|1, 1|0)        where they are missing (pixel shaders), except a scalar comparison
+//                                              that is only an If/BreakIf condition: code generation emits it
+//                                              as the comparison of if_comp/break_comp/setp (fxc's if_lt a, b)
 //   cmp(a,b,c)  -> lrp(sge(a, 0), b, c)        where cmp is missing (vertex shaders)
 //   nrm(v)      -> v * rsq(dot(v, v))          where nrm is missing (vs_1_1, ps_1_x)
 //   pow(a,b)    -> exp2(b * log2(a))           where pow is missing (vs_1_1)
@@ -51,6 +53,17 @@ struct Rewriter {
 bool Legalize(ir::Function& f, const PassContext& ctx) {
   bool changed = false;
   size_t n = f.insts.size();
+  // Scalar comparisons whose one user is an If or BreakIf condition (codegen/flow.cpp ConditionOf folds them).
+  std::vector<int> uses = ir::UseCounts(f);
+  std::vector<bool> onlyCondition(n, false);
+  for (size_t i = 0; i < n; ++i) {
+    const ir::Inst& in = f.insts[i];
+    if (in.dead || (in.op != ir::Op::If && in.op != ir::Op::BreakIf)) continue;
+    const ir::Inst& c = f.insts[in.args[0]];
+    if ((c.op == ir::Op::Slt || c.op == ir::Op::Sge) && uses[in.args[0]] == 1 && c.width == 1 &&
+        f.insts[c.args[0]].width == 1 && f.insts[c.args[1]].width == 1)
+      onlyCondition[in.args[0]] = true;
+  }
   Forwarder fwd(n);
   for (size_t i = 0; i < n; ++i) {
     if (f.insts[i].dead) continue;
@@ -73,7 +86,7 @@ bool Legalize(ir::Function& f, const PassContext& ctx) {
         break;
       case ir::Op::Slt:
       case ir::Op::Sge:
-        if (Has(ctx, isa::Opcode::Slt)) {
+        if (Has(ctx, isa::Opcode::Slt) || onlyCondition[i]) {
           rewrite = false;
           break;
         }

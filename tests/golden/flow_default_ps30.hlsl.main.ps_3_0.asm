@@ -26,7 +26,7 @@
 
     ps_3_0
     def c2, 0, 0, 0, 0
-    def c3, -0.5, 1, 0.25, 0
+    def c3, 0.5, 1, 0.25, 0
     dcl_texcoord v0.xy
     dcl_2d s0
     texld r0, v0, s0
@@ -41,9 +41,7 @@
     endif
     mov r2, r1
     mov r1, r2
-    add r3.w, v0.y, c3.x
-    cmp r3.w, r3.w, c2.x, c3.y
-    if_ne r3.w, -r3.w
+    if_lt v0.y, c3.x
     add r3.w, r2.w, c3.y
     mov r3.xyz, r2
     mov r1, r3
@@ -54,4 +52,4 @@
     mov oC0.xy, r1
     mov oC0.w, r1.w
 
-// approximately 32 instruction slots used (1 texture, 31 arithmetic)
+// approximately 30 instruction slots used (1 texture, 29 arithmetic)

@@ -24,7 +24,7 @@
 
     ps_3_0
     def c3, 0, 0, 0, 0
-    def c4, 0.5, 1, 0, 0
+    def c4, 0.5, 0, 0, 0
     dcl_texcoord v0.xy
     mov r0, c3
     rep i0
@@ -33,13 +33,11 @@
     mul r1, r0, c1
     lrp r1, c0.x, r1, r0
     mov r0, r1
-    add r2.w, c4.x, -v0.x
-    cmp r2.w, r2.w, c3.x, c4.y
-    if_ne r2.w, -r2.w
+    if_lt c4.x, v0.x
     mov r1.xyz, r1
     mov r1.w, v0.y
     mov r0, r1
     endif
     mov oC0, r0
 
-// approximately 21 instruction slots used
+// approximately 19 instruction slots used

@@ -19,22 +19,19 @@
 //
 
     ps_3_0
-    def c2, 0, 1, 0, 0
-    def c3, 0.5, 0.5, 0.5, 0
+    def c2, 0.5, 0.5, 0.5, 0
     dcl_texcoord v0.xy
     dcl_color v1
     mov r0, v1
-    add r1.w, c1.x, -v1.x
-    cmp r1.w, r1.w, c2.x, c2.y
-    if_ne r1.w, -r1.w
+    if_lt c1.x, v1.x
     mul r0, v1, c0
     endif
-    mul r1.xyz, r0, c3
+    mul r1.xyz, r0, c2
     add r1.xyz, r1, v0.x
-    mul r1.xyz, r1, c3
+    mul r1.xyz, r1, c2
     add r1.xyz, r1, v0.x
-    mul r1.xyz, r1, c3
+    mul r1.xyz, r1, c2
     add oC0.xyz, r1, v0.x
     mov oC0.w, r0.w
 
-// approximately 15 instruction slots used
+// approximately 13 instruction slots used

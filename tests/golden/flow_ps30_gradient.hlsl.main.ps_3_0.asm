@@ -20,17 +20,15 @@
 
     ps_3_0
     def c1, 0, 0, 0, 0
-    def c2, 0.25, 1, 0, 0
+    def c2, 0.25, 0, 0, 0
     dcl_texcoord v0.xy
     dcl_2d s0
     mul r0.xy, v0, c0
     mov r1, c1
-    add r0.w, c2.x, -v0.x
-    cmp r0.w, r0.w, c1.x, c2.y
-    texld r2, r0, s0
-    if_ne r0.w, -r0.w
-    mov r1, r2
+    texld r0, r0, s0
+    if_lt c2.x, v0.x
+    mov r1, r0
     endif
     mov oC0, r1
 
-// approximately 11 instruction slots used (1 texture, 10 arithmetic)
+// approximately 9 instruction slots used (1 texture, 8 arithmetic)

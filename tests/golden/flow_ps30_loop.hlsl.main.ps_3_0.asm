@@ -22,7 +22,7 @@
 
     ps_3_0
     def c1, 0, 0, 0, 0
-    def c2, -4, 1, -0.5, 0
+    def c2, 4, 1, 0.5, 0
     def c3, 0.25, 0.25, 0.25, 0.25
     dcl_texcoord v0.xy
     dcl_texcoord1 v1.xy
@@ -31,9 +31,7 @@
     rep i0
     mad r2, c0, v0.x, r0
     mov r1.w, c1.x
-    add r1.z, r2.w, c2.x
-    cmp r1.z, r1.z, c2.y, c1.x
-    if_ne r1.z, -r1.z
+    if_ge r2.w, c2.x
     mov r0, r2
     break
     mov r1.w, c2.y
@@ -43,12 +41,10 @@
     endrep
     mov r1, r0
     mov r0, r1
-    add r2.w, v0.y, c2.z
-    cmp r2.w, r2.w, c1.x, c2.y
-    if_ne r2.w, -r2.w
+    if_lt v0.y, c2.z
     texld r2, v1, s0
     add r0, r1, r2
     endif
     mul oC0, r0, c3
 
-// approximately 32 instruction slots used (1 texture, 31 arithmetic)
+// approximately 28 instruction slots used (1 texture, 27 arithmetic)

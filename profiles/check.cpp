@@ -201,8 +201,10 @@ CheckResult Check(const isa::Program& prog, const Profile& p) {
     for (const Port& port : ports) {
       if (port.limit <= 0) continue;
       std::set<int> distinct;
-      for (const isa::Src& s : in.srcs)
-        if (s.type == port.type) distinct.insert(s.index);
+      // SM2 sincos reads its two D3DSINCOSCONST registers outside the limit (fxc's sincos r1.xy, r0.x, c23, c24)
+      size_t counted = in.op == Opcode::Sincos ? std::min<size_t>(1, in.srcs.size()) : in.srcs.size();
+      for (size_t si = 0; si < counted; ++si)
+        if (in.srcs[si].type == port.type) distinct.insert(in.srcs[si].index);
       if (int(distinct.size()) > port.limit)
         add(4562, at, fmt::format("'{}' reads {} different {} registers ({}). Max. allowed by the target ({}) is {}.",
                                   isa::FormatInstruction(in, v), distinct.size(), port.what, distinct.size(), p.name, port.limit));

@@ -83,6 +83,7 @@ isa::Opcode Opcode(Op op, int argWidth) {
     case Op::Pow: return isa::Opcode::Pow;
     case Op::Nrm: return isa::Opcode::Nrm;
     case Op::Cross: return isa::Opcode::Crs;
+    case Op::Sincos: return isa::Opcode::Sincos;
     case Op::Dot: return argWidth == 4 ? isa::Opcode::Dp4 : isa::Opcode::Dp3;
     case Op::Tex: return isa::Opcode::Tex;
     default: return isa::Opcode::Nop;
@@ -310,7 +311,7 @@ class Selector {
 
   bool CanWriteOutput(Op op) const {
     if (p_.IsPixel() && p_.major < 3) return false;  // ps_2_x: oC#/oDepth are written by mov only
-    return op != Op::Nrm && op != Op::Pow && op != Op::Cross && op != Op::Tex;
+    return op != Op::Nrm && op != Op::Pow && op != Op::Cross && op != Op::Tex && op != Op::Sincos;
   }
   bool CanSat(Op op) const { return op != Op::Frc && op != Op::Tex && op != Op::Compose && op != Op::Sat; }
 
@@ -366,8 +367,10 @@ class Selector {
       if (!Computed(in.op) || folded_[i]) continue;
       if (place_[i].kind == Place::None) {
         bool vector = in.width > 1 || in.op == Op::Nrm || in.op == Op::Cross || in.op == Op::Tex;
+        // SM2's sincos macro leaves .z (and an unwritten .x/.y) undefined: it takes a register of its own
+        int width = in.op == Op::Sincos && in.args.size() == 3 ? 4 : in.width;
         // ps_1_x: every value takes a whole register; a scalar is replicated into all four channels
-        place_[i] = ps1_ ? Place{Place::InVReg, NewVReg(4, true), 0} : Place{Place::InVReg, NewVReg(in.width, vector), 0};
+        place_[i] = ps1_ ? Place{Place::InVReg, NewVReg(4, true), 0} : Place{Place::InVReg, NewVReg(width, vector), 0};
       }
       if (in.op == Op::Compose && ps1_) {
         // float4(rgb, a): the parts write .rgb and .a of one register (and may co-issue)
@@ -383,7 +386,7 @@ class Selector {
         int offset = 0;
         for (ir::ValueId part : in.args) {
           const ir::Inst& p = f_.insts[part];
-          bool vectorOk = offset == 0 && p.op != Op::Nrm && p.op != Op::Cross && p.op != Op::Tex;
+          bool vectorOk = offset == 0 && p.op != Op::Nrm && p.op != Op::Cross && p.op != Op::Tex && p.op != Op::Sincos;
           if (Computed(p.op) && uses_[part] == 1 && place_[part].kind == Place::None && (p.width == 1 || vectorOk) &&
               (place_[i].kind == Place::InVReg || CanWriteOutput(p.op)))
             place_[part] = {place_[i].kind, place_[i].id, place_[i].offset + offset};
@@ -728,8 +731,6 @@ class Selector {
   }
 
   // Read-port limits: an instruction reads at most p_.constReadPorts distinct c# (and inputReadPorts v# in
-  // vertex shaders); the rest are copied to temporaries first.
-  // Read-port limits: an instruction reads at most p_.constReadPorts distinct c# (and inputReadPorts v# in
   // vertex shaders); the rest are copied to temporaries first. Relative reads through a0 get a0 loaded first (an
   // instruction reading two different a0 indices copies all but one through temporaries). Inside a predicated
   // branch every instruction is predicated.
@@ -778,7 +779,10 @@ class Selector {
       OperandKind k = kind == 0 ? OperandKind::ConstReg : OperandKind::Input;
       int limit = kind == 0 ? p_.constReadPorts : (p_.IsPixel() ? 99 : p_.inputReadPorts);
       std::vector<uint64_t> distinct;
-      for (Operand& s : m.srcs) {
+      // SM2 sincos reads its D3DSINCOSCONST registers outside the read-port limit (fxc: sincos r1.xy, r0.x, c23, c24)
+      size_t counted = m.op == isa::Opcode::Sincos ? 1 : m.srcs.size();
+      for (size_t si = 0; si < counted; ++si) {
+        Operand& s = m.srcs[si];
         if (s.kind != k) continue;
         if (std::find(distinct.begin(), distinct.end(), key(s)) != distinct.end()) continue;
         if (int(distinct.size()) < limit) {
@@ -1003,6 +1007,14 @@ class Selector {
         Push(m, true);
         return;
       }
+      case Op::Sincos: {
+        // sincos dst.xy, src.x (a replicate) [, D3DSINCOSCONST1, D3DSINCOSCONST2 at SM2]; dst a temp other than src
+        m.srcs.push_back(MakeOperand(in.args[0], {0, 0, 0, 0}, in.loc));
+        for (size_t n = 1; n < in.args.size(); ++n) m.srcs.push_back(MakeOperand(in.args[n], {0, 1, 2, 3}, in.loc, false));
+        m.dstNotSrc = true;
+        Push(m, true);
+        return;
+      }
       case Op::Tex: {
         // tex2Dlod: texldl reads the level from .w, so all four lanes are the coordinate
         bool lod = ir::TexExplicitLod(in.param2);
@@ -1062,7 +1074,7 @@ class Selector {
     ir::ValueId x = st.args[0];
     const ir::Inst& xi = f_.insts[x];
     bool oneInstruction = xi.op != Op::Compose && xi.op != Op::Sat && xi.op != Op::Nrm && xi.op != Op::Pow &&
-                          xi.op != Op::Cross && xi.op != Op::Tex && !(xi.op == Op::Dot && f_.insts[xi.args[0]].width == 2);
+                          xi.op != Op::Cross && xi.op != Op::Tex && xi.op != Op::Sincos && !(xi.op == Op::Dot && f_.insts[xi.args[0]].width == 2);
     bool ok = Computed(xi.op) && oneInstruction && uses_[x] == 1 && place_[x].kind == Place::None && !folded_[x] &&
               xi.width == sel_.vregs[var].width && plan_.blockOf[x] == plan_.blockOf[s] && plan_.hoistTo[x] < 0 &&
               !IsPs1View(x);

@@ -204,6 +204,11 @@ std::optional<std::array<float, 4>> EvaluateOn(const Function& f, const Inst& in
       r = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0], 0};
       return r;
     }
+    case Op::Sincos: {  // the VM: cos and sin in float
+      float a = arg(0).f[0];
+      r = {std::cos(a), std::sin(a), 0, 0};
+      return r;
+    }
     case Op::Nrm: {
       const auto& a = arg(0).f;
       if (t.nrm) {

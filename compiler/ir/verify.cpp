@@ -115,6 +115,13 @@ bool Verify(const Function& f, std::string& error) {
         for (size_t n = 0; n < in.args.size(); ++n)
           if (w(n) != 1) return fail("scalar operation with a vector argument");
         break;
+      case Op::Sincos:
+        if (in.width != 2) return fail("sincos produces 2 components (cos, sin)");
+        if (in.args.size() != 1 && in.args.size() != 3) return fail("sincos takes a value and 0 or 2 constants");
+        if (w(0) != 1) return fail("sincos of a vector");
+        for (size_t n = 1; n < in.args.size(); ++n)
+          if (w(n) != 4 || f.insts[in.args[n]].op != Op::Const) return fail("sincos constants must be float4 constants");
+        break;
       case Op::Nrm:
       case Op::Cross:
         if (in.width != 3) return fail("nrm/cross produce 3 components");

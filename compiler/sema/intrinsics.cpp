@@ -4,45 +4,93 @@
 
 #include <cmath>
 
+#include "compiler/sema/intrinsics_table.h"
 #include "compiler/sema/lowerer.h"
 
 namespace hlslc::sema {
 
 namespace {
-struct IntrinsicInfo {
-  const char* name;
-  int params;
-};
-constexpr IntrinsicInfo kIntrinsics[] = {
-    {"abs", 1},      {"all", 1},   {"any", 1},    {"clip", 1},    {"tex2Dlod", 2},
-    {"ceil", 1},  {"clamp", 3},  {"cross", 2},   {"distance", 2}, {"dot", 2},
-    {"exp", 1},      {"exp2", 1},  {"floor", 1},  {"frac", 1},    {"length", 1},   {"lerp", 3},
-    {"log", 1},      {"log2", 1},  {"max", 2},    {"min", 2},     {"mul", 2},      {"normalize", 1},
-    {"pow", 2},      {"rcp", 1},   {"reflect", 2}, {"rsqrt", 1},  {"saturate", 1}, {"sqrt", 1},
-    {"step", 2},     {"tex2D", 2}, {"texCUBE", 2},
+// The core rows lower through Lowerer::IntrinsicImpl (one function for the set that predates the table).
+Val Core(IntrinsicCall& c) { return c.L.IntrinsicImpl(c.name, c.args, c.call); }
+using A = IntrinsicArgs;
+using P = IntrinsicProfile;
+constexpr IntrinsicDef kCore[] = {
+    {"abs", 1, 1, A::Numeric, P::Any, Core},       {"all", 1, 1, A::Numeric, P::Any, Core},
+    {"any", 1, 1, A::Numeric, P::Any, Core},       {"clip", 1, 1, A::Numeric, P::Any, Core},
+    {"ceil", 1, 1, A::Numeric, P::Any, Core},      {"clamp", 3, 3, A::Numeric, P::Any, Core},
+    {"cross", 2, 2, A::Numeric, P::Any, Core},     {"distance", 2, 2, A::Numeric, P::Any, Core},
+    {"dot", 2, 2, A::Numeric, P::Any, Core},       {"exp", 1, 1, A::Numeric, P::Any, Core},
+    {"exp2", 1, 1, A::Numeric, P::Any, Core},      {"floor", 1, 1, A::Numeric, P::Any, Core},
+    {"frac", 1, 1, A::Numeric, P::Any, Core},      {"length", 1, 1, A::Numeric, P::Any, Core},
+    {"lerp", 3, 3, A::Numeric, P::Any, Core},      {"log", 1, 1, A::Numeric, P::Any, Core},
+    {"log2", 1, 1, A::Numeric, P::Any, Core},      {"max", 2, 2, A::Numeric, P::Any, Core},
+    {"min", 2, 2, A::Numeric, P::Any, Core},       {"mul", 2, 2, A::Numeric, P::Any, Core},
+    {"normalize", 1, 1, A::Numeric, P::Any, Core}, {"pow", 2, 2, A::Numeric, P::Any, Core},
+    {"rcp", 1, 1, A::Numeric, P::Any, Core},       {"reflect", 2, 2, A::Numeric, P::Any, Core},
+    {"rsqrt", 1, 1, A::Numeric, P::Any, Core},     {"saturate", 1, 1, A::Numeric, P::Any, Core},
+    {"sqrt", 1, 1, A::Numeric, P::Any, Core},      {"step", 2, 2, A::Numeric, P::Any, Core},
+    // texture sampling
+    {"tex2D", 2, 2, A::SamplerFirst, P::Any, Core},
+    {"tex2Dlod", 2, 2, A::SamplerFirst, P::Any, Core},
+    {"texCUBE", 2, 2, A::SamplerFirst, P::Any, Core},
 };
 }  // namespace
 
-bool Lowerer::IsIntrinsic(const std::string& name) const {
-  for (const auto& i : kIntrinsics)
-    if (name == i.name) return true;
-  return false;
+std::span<const IntrinsicDef> CoreIntrinsics() { return kCore; }
+
+const IntrinsicDef* FindIntrinsic(std::string_view name) {
+  for (auto table : {CoreIntrinsics(), MathIntrinsics()})
+    for (const IntrinsicDef& d : table)
+      if (name == d.name) return &d;
+  return nullptr;
 }
+
+bool Lowerer::IsIntrinsic(const std::string& name) const { return FindIntrinsic(name) != nullptr; }
 
 // `half` follows through every intrinsic: when the arguments' common type is half (no float argument), the
 // result is half and every instruction computing it is partial precision (_pp).
 Val Lowerer::Intrinsic(const std::string& name, std::vector<Val>& args, const ast::Expr& call) {
+  const IntrinsicDef* def = FindIntrinsic(name);
+  const SourceLoc& loc = call.loc;
+  if (!def) {
+    diags_.Error(loc, 3004, fmt::format("undeclared identifier '{}'", name));
+    return Error();
+  }
+  if (args.size() < size_t(def->minArgs) || args.size() > size_t(def->maxArgs)) {
+    diags_.Error(loc, 3013, fmt::format("'{}': no matching {} parameter intrinsic function", name, args.size()));
+    return Error();
+  }
+  for (size_t i = def->args == IntrinsicArgs::SamplerFirst ? 1 : 0; i < args.size(); ++i)
+    if (!args[i].type.IsNumeric()) {
+      diags_.Error(call.args[i]->loc, 3013,
+                   fmt::format("'{}': no matching {} parameter intrinsic function ('{}' argument)", name, args.size(),
+                               args[i].type.Name()));
+      return Error();
+    }
+  if (def->profile == IntrinsicProfile::NoPs1 && req_.stage == isa::ShaderType::Pixel && req_.shaderMajor < 2) {
+    diags_.Error(loc, 4532, fmt::format("cannot map expression to pixel shader instruction set ('{}' needs ps_2_0 "
+                                        "or later)", name));
+    return Error();
+  }
   bool anyHalf = false, anyFloat = false;
-  bool isTex = name.rfind("tex", 0) == 0;
-  for (const Val& a : args) {
+  size_t inputs = def->args == IntrinsicArgs::NumericOut ? def->inArgs : args.size();
+  for (size_t i = 0; i < inputs; ++i) {
+    const Val& a = args[i];
     if (!a.type.IsNumeric()) continue;
     bool literal = !a.comps.empty();  // a constant (lerp(h, g, 0.25)) takes the other arguments' precision
     for (const Comp& c : a.comps) literal = literal && func_.insts[c.id].op == ir::Op::Const;
     anyHalf = anyHalf || a.type.base == Base::Half;
     anyFloat = anyFloat || (!literal && (a.type.base == Base::Float || a.type.base == Base::Double));
   }
-  Val r = IntrinsicImpl(name, args, call);
-  if (r.IsError() || isTex || !anyHalf || anyFloat || !r.type.IsNumeric()) return r;
+  intrinsicHalf_ = def->args != IntrinsicArgs::SamplerFirst && anyHalf && !anyFloat;
+  callFirstInst_ = func_.insts.size();
+  IntrinsicCall c{*this, name, args, call};
+  return HalfResult(def->lower(c));
+}
+
+// A result of a half call (intrinsicHalf_) is half, and so is every instruction the call created for it.
+Val Lowerer::HalfResult(Val r) {
+  if (r.IsError() || !intrinsicHalf_ || !r.type.IsNumeric()) return r;
   if (r.type.base == Base::Float) r.type.base = Base::Half;
   if (r.type.base != Base::Half) return r;
   // mark the instructions of the result and those feeding it that this call created
@@ -62,24 +110,9 @@ Val Lowerer::Intrinsic(const std::string& name, std::vector<Val>& args, const as
 }
 
 Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, const ast::Expr& call) {
-  callFirstInst_ = func_.insts.size();
   using ir::Op;
   const SourceLoc& loc = call.loc;
-  int params = 0;
-  for (const auto& i : kIntrinsics)
-    if (name == i.name) params = i.params;
-  if (int(args.size()) != params) {
-    diags_.Error(loc, 3013, fmt::format("'{}': no matching {} parameter intrinsic function", name, args.size()));
-    return Error();
-  }
   bool isTex = name == "tex2D" || name == "texCUBE" || name == "tex2Dlod";
-  for (size_t i = isTex ? 1 : 0; i < args.size(); ++i)
-    if (!args[i].type.IsNumeric()) {
-      diags_.Error(call.args[i]->loc, 3013,
-                   fmt::format("'{}': no matching {} parameter intrinsic function ('{}' argument)", name, args.size(),
-                               args[i].type.Name()));
-      return Error();
-    }
   auto floatType = [](Type t) {
     if (t.base != Base::Half && t.base != Base::Double) t.base = Base::Float;
     t.isConst = false;

@@ -99,11 +99,13 @@ class Lowerer {
   Val Member(Val base, const std::string& name, const SourceLoc& loc, std::vector<int>* picked);
   Type CommonType(const Type& a, const Type& b, const SourceLoc& loc, bool& ok);
 
-  // ---- intrinsics.cpp ----
+  // ---- intrinsics.cpp (the tables: intrinsics_table.h; the math set: intrinsics_math.cpp) ----
   bool IsIntrinsic(const std::string& name) const;
   Val Intrinsic(const std::string& name, std::vector<Val>& args, const ast::Expr& call);
-  Val IntrinsicImpl(const std::string& name, std::vector<Val>& args, const ast::Expr& call);
+  Val IntrinsicImpl(const std::string& name, std::vector<Val>& args, const ast::Expr& call);  // the core rows
+  Val HalfResult(Val r);  // a half call's result: typed half, its instructions partial (out parameters too)
   size_t callFirstInst_ = 0;  // first instruction an intrinsic call created (for _pp marking)
+  bool intrinsicHalf_ = false;  // the current intrinsic call computes in half (no float argument)
 
   // ---- value helpers ----
   ir::ValueId Materialize(const Val& v, const SourceLoc& loc);

@@ -1,6 +1,7 @@
 // The structured IR's verifier rules (ir.h "Structure") and the passes' structure awareness (CSE scoping,
 // Reorder placement), on IR built by hand.
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "compiler/opt/pass.h"
 #include "ir_builder.h"
@@ -187,4 +188,37 @@ TEST_CASE("reorder: an appended value used inside and after an if goes before th
   // neg now sits right before the if (index of the old if marker)
   CHECK(s.f.insts[ifm].op == ir::Op::Neg);
   CHECK(s.f.insts[ifm + 1].op == ir::Op::If);
+}
+
+TEST_CASE("verify and evaluate: sincos is (cos, sin) of a scalar, with 0 or 2 float4 constants") {
+  S s;
+  auto x = s.Add(ir::Op::Input, 4);
+  auto a = s.Add(ir::Op::Swizzle, 1, {x});
+  auto k1 = s.Add(ir::Op::Const, 4);
+  auto k2 = s.Add(ir::Op::Const, 4);
+  auto sc = s.Add(ir::Op::Sincos, 2, {a, k1, k2});
+  s.Add(ir::Op::Sincos, 2, {a});
+  CHECK(s.Check() == "ok");
+  s.f.insts[sc].width = 4;
+  CHECK(s.Check().find("2 components") != std::string::npos);
+  s.f.insts[sc].width = 2;
+  s.f.insts[sc].args = {a, k1};
+  CHECK(s.Check().find("0 or 2 constants") != std::string::npos);
+  s.f.insts[sc].args = {x};
+  CHECK(s.Check().find("of a vector") != std::string::npos);
+  s.f.insts[sc].args = {a, k1, x};
+  CHECK(s.Check().find("float4 constants") != std::string::npos);
+  // folding: cos and sin in float (the VM's rule), whatever the macro constants
+  auto c = s.Add(ir::Op::Const, 1);
+  s.f.insts[c].f = {0.5f, 0, 0, 0};
+  ir::Inst fold;
+  fold.op = ir::Op::Sincos;
+  fold.width = 2;
+  fold.args = {c, k1, k2};
+  auto r = ir::Evaluate(s.f, fold);
+  REQUIRE(r);
+  CHECK((*r)[0] == std::cos(0.5f));
+  CHECK((*r)[1] == std::sin(0.5f));
+  fold.args = {a};
+  CHECK_FALSE(ir::Evaluate(s.f, fold));
 }

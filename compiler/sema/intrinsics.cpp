@@ -2,6 +2,7 @@
 // operations (vkd3d-style): lerp -> lrp, normalize(float3) -> nrm (expanded later where the profile lacks it).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "compiler/sema/intrinsics_table.h"
@@ -94,15 +95,19 @@ Val Lowerer::HalfResult(Val r) {
   if (r.type.base == Base::Float) r.type.base = Base::Half;
   if (r.type.base != Base::Half) return r;
   // mark the instructions of the result and those feeding it that this call created
+  // (through instructions already partial: a half-typed step is marked when it is built, the scalar ops under it
+  // are not)
   size_t first = callFirstInst_;
   std::vector<ir::ValueId> work;
+  std::vector<bool> seen(func_.insts.size() - std::min(first, func_.insts.size()), false);
   for (const Comp& c : r.comps) work.push_back(c.id);
   while (!work.empty()) {
     ir::ValueId v = work.back();
     work.pop_back();
-    if (v < first) continue;
+    if (v < first || seen[v - first]) continue;
+    seen[v - first] = true;
     ir::Inst& in = func_.insts[v];
-    if (in.partial || in.op == ir::Op::Const || in.op == ir::Op::Input || in.op == ir::Op::Uniform || in.op == ir::Op::Tex) continue;
+    if (in.op == ir::Op::Const || in.op == ir::Op::Input || in.op == ir::Op::Uniform || in.op == ir::Op::Tex) continue;
     in.partial = true;
     for (ir::ValueId a : in.args) work.push_back(a);
   }

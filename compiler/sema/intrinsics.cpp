@@ -69,8 +69,8 @@ Val Lowerer::Intrinsic(const std::string& name, std::vector<Val>& args, const as
       return Error();
     }
   if (def->profile == IntrinsicProfile::NoPs1 && req_.stage == isa::ShaderType::Pixel && req_.shaderMajor < 2) {
-    diags_.Error(loc, 4532, fmt::format("cannot map expression to pixel shader instruction set ('{}' needs ps_2_0 "
-                                        "or later)", name));
+    diags_.Error(loc, 4532, fmt::format("cannot map expression to pixel shader instruction set: {} needs ps_2_0 "
+                                        "or later", name));
     return Error();
   }
   bool anyHalf = false, anyFloat = false;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <optional>
 
+#include "compiler/sema/intrinsics_table.h"
 #include "compiler/sema/lowerer.h"
 
 namespace hlslc::sema {
@@ -37,6 +38,9 @@ void Lowerer::CollectWrites(const ast::Expr& e, WriteSet& w) {
         w.callsUser = true;  // a callee may write statics and its out arguments
         for (const auto& a : e.args)
           if (const ast::Expr* r = RootOf(a.get()); r && r->kind == ExprKind::Ident) w.names.push_back(r->op);
+      } else if (const IntrinsicDef* d = FindIntrinsic(e.op); d && d->args == IntrinsicArgs::NumericOut) {
+        for (size_t i = d->inArgs; i < e.args.size(); ++i)  // sincos, frexp, modf write their out arguments
+          if (const ast::Expr* r = RootOf(e.args[i].get()); r && r->kind == ExprKind::Ident) w.names.push_back(r->op);
       }
       break;
     default: break;

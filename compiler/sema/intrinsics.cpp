@@ -1,4 +1,6 @@
-// Intrinsic functions, table-driven: name, parameter count, lowering. Each lowering builds IR from core
+// Intrinsic functions as data (intrinsics_table.h): the core rows here, the rest of the math set in
+// intrinsics_math.cpp. Intrinsic() looks a call up, checks the argument counts, the argument rule and the profile
+// (X3013, X4532), runs the row's lowering and makes a half call's result _pp. Each lowering builds IR from core
 // operations (vkd3d-style): lerp -> lrp, normalize(float3) -> nrm (expanded later where the profile lacks it).
 #include <fmt/format.h>
 

@@ -1,8 +1,8 @@
 // Internal: the intrinsic functions as data. Each row gives the name, the argument counts, the argument rule,
 // the profiles that can compute it and the lowering. intrinsics.cpp holds the core rows (and looks a call up in
 // every table), intrinsics_math.cpp the rest of the math set (trigonometry, rounding, classification, ...).
-// A new intrinsic is one row in one of the tables plus its lowering function (docs/architecture.md, "Adding an
-// intrinsic").
+// A new intrinsic is one row in one of the tables plus its lowering function (docs/architecture.md, "How to add
+// ...", and "Intrinsics" for the expansions).
 #pragma once
 #include <cstdint>
 #include <span>

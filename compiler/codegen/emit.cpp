@@ -10,6 +10,22 @@ namespace hlslc::codegen {
 
 namespace {
 
+// dcl_2d / dcl_cube / dcl_volume of a sampler: by its type; an untyped `sampler` by what samples it (D3D9 has
+// no 1D texture type: sampler1D is a 2D texture of height 1).
+isa::SamplerType SamplerDeclType(const ir::Function& f, int uniform) {
+  const ir::Uniform& u = f.uniforms[size_t(uniform)];
+  if (u.kind == ir::Uniform::Kind::SamplerCube) return isa::SamplerType::Cube;
+  if (u.kind == ir::Uniform::Kind::Sampler3D) return isa::SamplerType::Volume;
+  if (u.typeText == "sampler" || u.typeText == "SamplerState")
+    for (const ir::Inst& in : f.insts)
+      if (!in.dead && (in.op == ir::Op::Tex || in.op == ir::Op::TexGrad) && in.param == uniform) {
+        int d = ir::TexDimension(in.param2);
+        if (d == ir::kTexCube) return isa::SamplerType::Cube;
+        if (d == ir::kTexVolume) return isa::SamplerType::Volume;
+      }
+  return isa::SamplerType::Tex2D;
+}
+
 constexpr const char* kCreator = "hlslc 0.1.0";
 
 isa::DclUsage UsageOf(const std::string& sem) {
@@ -116,6 +132,12 @@ struct Emitter {
       for (int l = 0; l < 4; ++l) phys[size_t(l)] = int8_t(PhysComp(o, o.lane[size_t(l)]));
     }
     s.swizzle = Swizzle(phys);
+    // a texture coordinate (or texldd gradient) read in place: no swizzle (ps_2_x texld takes none; tex1D's
+    // coordinate is the register's x, not x replicated)
+    bool sample = m.op == isa::Opcode::Tex || m.op == isa::Opcode::Texldl || m.op == isa::Opcode::Texldd;
+    bool inPlace = true;
+    for (int l = 0; l < 4; ++l) inPlace = inPlace && (phys[size_t(l)] < 0 || phys[size_t(l)] == l);
+    if (sample && inPlace) s.swizzle = isa::kSwizzleIdentity;
     s.mod = o.neg ? isa::SrcMod::Neg : isa::SrcMod::None;
     using isa::SrcMod;
     if (o.mod == SrcMod::Bias) s.mod = o.neg ? SrcMod::BiasNeg : SrcMod::Bias;
@@ -205,8 +227,7 @@ struct Emitter {
       in.hasDst = true;
       in.dst.type = isa::RegType::Sampler;
       in.dst.index = uint16_t(b.reg);
-      const ir::Uniform& u = f.uniforms[size_t(b.uniform)];
-      in.samplerType = u.kind == ir::Uniform::Kind::SamplerCube ? isa::SamplerType::Cube : isa::SamplerType::Tex2D;
+      in.samplerType = SamplerDeclType(f, b.uniform);
       prog.code.push_back(in);
     }
     for (const MInst& m : sel.code) {
@@ -311,6 +332,8 @@ std::vector<uint32_t> ConstantTable(const ir::Function& f, const Selection& sel,
       case ir::Uniform::Kind::Sampler2D: type = 12; break;
       case ir::Uniform::Kind::SamplerCube: type = 14; break;
       case ir::Uniform::Kind::Sampler: type = 10; break;
+      case ir::Uniform::Kind::Sampler1D: type = 11; break;
+      case ir::Uniform::Kind::Sampler3D: type = 13; break;
     }
     Put16(b, t, cls);
     Put16(b, t + 2, type);

@@ -210,7 +210,9 @@ bool PlanFlow(const ir::Function& f, const profiles::Profile& p, DiagEngine& dia
   if (p.IsPixel() && p.major >= 2)
     for (size_t i = 0; i < n; ++i) {
       const ir::Inst& in = f.insts[i];
-      if (in.dead || in.op != Op::Tex || ir::TexExplicitLod(in.param2)) continue;  // texldl takes no gradient
+      // texld/texldp/texldb and dsx/dsy take gradients from the 2x2 quad; texldl and texldd (explicit) do not
+      bool gradient = (in.op == Op::Tex && !ir::TexExplicitLod(in.param2)) || in.op == Op::Dsx || in.op == Op::Dsy;
+      if (in.dead || !gradient) continue;
       int outer = -1;
       for (int m : open[i])
         if (divergent[size_t(m)]) {

@@ -52,8 +52,12 @@ bool Computed(Op op) {
   }
 }
 
+// A texture sample (texld*, texldl, texldd): writes a whole register, takes no modifier of its own.
+bool IsSample(Op op) { return op == Op::Tex || op == Op::TexGrad; }
+
 bool ComponentWise(Op op) {
   switch (op) {
+    case Op::Dsx: case Op::Dsy:
     case Op::Abs: case Op::Sat: case Op::Frc: case Op::Add: case Op::Mul: case Op::Min: case Op::Max:
     case Op::Slt: case Op::Sge: case Op::Mad: case Op::Lrp: case Op::Cmp: case Op::Compose:
     case Op::Rcp: case Op::Rsq: case Op::Exp2: case Op::Log2: case Op::Pow:
@@ -85,6 +89,9 @@ isa::Opcode Opcode(Op op, int argWidth) {
     case Op::Cross: return isa::Opcode::Crs;
     case Op::Dot: return argWidth == 4 ? isa::Opcode::Dp4 : isa::Opcode::Dp3;
     case Op::Tex: return isa::Opcode::Tex;
+    case Op::TexGrad: return isa::Opcode::Texldd;
+    case Op::Dsx: return isa::Opcode::Dsx;
+    case Op::Dsy: return isa::Opcode::Dsy;
     default: return isa::Opcode::Nop;
   }
 }
@@ -140,6 +147,11 @@ class Selector {
       if (in.op == Op::Dot && f_.insts[in.args[0]].width == 2 && !Has(isa::Opcode::Dp3)) missing = true;
       if (in.op == Op::Tex && !p_.IsPixel() && p_.major < 3) missing = true;
       if (in.op == Op::Tex && ir::TexExplicitLod(in.param2)) missing = !Has(isa::Opcode::Texldl);  // ps_3_0, vs_3_0
+      // texldp/texldb: ps_2_0 and up (ps_1_x has no projected or biased texld; in a vertex shader only texldl)
+      if (in.op == Op::Tex && (ir::TexProjected(in.param2) || ir::TexBiased(in.param2)))
+        missing = !p_.IsPixel() || p_.major < 2;
+      // dsx/dsy/texldd: where the profile has gradient instructions (ps_2_a, ps_2_x with the caps, ps_3_0)
+      if ((in.op == Op::Dsx || in.op == Op::Dsy || in.op == Op::TexGrad) && (!p_.IsPixel() || !p_.gradients)) missing = true;
       if (missing) bad.push_back(in.loc);
     }
     // A uniform bound in i# (a loop count) or b# (if b#) cannot also be read as a float value.
@@ -220,7 +232,7 @@ class Selector {
     // Uniforms that live code reads get registers: explicit register(c#) first, then declaration order.
     std::vector<bool> used(f_.uniforms.size(), false);
     for (const ir::Inst& in : f_.insts)
-      if (!in.dead && (in.op == Op::Uniform || in.op == Op::Tex || in.op == Op::UniformIndexed)) used[size_t(in.param)] = true;
+      if (!in.dead && (in.op == Op::Uniform || IsSample(in.op) || in.op == Op::UniformIndexed)) used[size_t(in.param)] = true;
     for (const ir::LoopInfo& li : f_.loops)
       if (li.tripUniform >= 0) used[size_t(li.tripUniform)] = true;
     std::vector<int> order;
@@ -238,6 +250,8 @@ class Selector {
       if (plan_.boolUniform[index]) return 'b';  // if b#
       switch (u.kind) {
         case ir::Uniform::Kind::Sampler:
+        case ir::Uniform::Kind::Sampler1D:
+        case ir::Uniform::Kind::Sampler3D:
         case ir::Uniform::Kind::Sampler2D:
         case ir::Uniform::Kind::SamplerCube: return 's';
         default: return 'c';
@@ -310,9 +324,9 @@ class Selector {
 
   bool CanWriteOutput(Op op) const {
     if (p_.IsPixel() && p_.major < 3) return false;  // ps_2_x: oC#/oDepth are written by mov only
-    return op != Op::Nrm && op != Op::Pow && op != Op::Cross && op != Op::Tex;
+    return op != Op::Nrm && op != Op::Pow && op != Op::Cross && !IsSample(op);
   }
-  bool CanSat(Op op) const { return op != Op::Frc && op != Op::Tex && op != Op::Compose && op != Op::Sat; }
+  bool CanSat(Op op) const { return op != Op::Frc && !IsSample(op) && op != Op::Compose && op != Op::Sat; }
 
   uint32_t NewVReg(int width, bool vector) {
     VReg r;
@@ -338,7 +352,7 @@ class Selector {
       if (ps1_ && in.op == Op::Output) {
         // ps_1_x has no oC0: the colour is what r0 holds at the end
         ir::ValueId x = in.args[0];
-        if (Computed(f_.insts[x].op) && f_.insts[x].op != Op::Tex && uses_[x] == 1 && !IsPs1View(x) &&
+        if (Computed(f_.insts[x].op) && !IsSample(f_.insts[x].op) && uses_[x] == 1 && !IsPs1View(x) &&
             place_[x].kind == Place::None)
           place_[x] = {Place::InVReg, colorVreg_, 0};
         continue;
@@ -365,7 +379,7 @@ class Selector {
       }
       if (!Computed(in.op) || folded_[i]) continue;
       if (place_[i].kind == Place::None) {
-        bool vector = in.width > 1 || in.op == Op::Nrm || in.op == Op::Cross || in.op == Op::Tex;
+        bool vector = in.width > 1 || in.op == Op::Nrm || in.op == Op::Cross || IsSample(in.op);
         // ps_1_x: every value takes a whole register; a scalar is replicated into all four channels
         place_[i] = ps1_ ? Place{Place::InVReg, NewVReg(4, true), 0} : Place{Place::InVReg, NewVReg(in.width, vector), 0};
       }
@@ -375,7 +389,7 @@ class Selector {
           for (int k = 0; k < 2; ++k) {
             ir::ValueId part = in.args[size_t(k)];
             const ir::Inst& p = f_.insts[part];
-            bool ok = Computed(p.op) && p.op != Op::Tex && p.op != Op::Compose && !IsPs1View(part) && uses_[part] == 1 &&
+            bool ok = Computed(p.op) && !IsSample(p.op) && p.op != Op::Compose && !IsPs1View(part) && uses_[part] == 1 &&
                       place_[part].kind == Place::None && (k == 0 || p.op != Op::Dot);
             if (ok) place_[part] = {Place::InVReg, place_[i].id, k ? 3 : 0};
           }
@@ -383,7 +397,7 @@ class Selector {
         int offset = 0;
         for (ir::ValueId part : in.args) {
           const ir::Inst& p = f_.insts[part];
-          bool vectorOk = offset == 0 && p.op != Op::Nrm && p.op != Op::Cross && p.op != Op::Tex;
+          bool vectorOk = offset == 0 && p.op != Op::Nrm && p.op != Op::Cross && !IsSample(p.op);
           if (Computed(p.op) && uses_[part] == 1 && place_[part].kind == Place::None && (p.width == 1 || vectorOk) &&
               (place_[i].kind == Place::InVReg || CanWriteOutput(p.op)))
             place_[part] = {place_[i].kind, place_[i].id, place_[i].offset + offset};
@@ -397,7 +411,7 @@ class Selector {
         if (in.op == Op::Mul && IsSplat(in.args[1], 4.f)) shift = 2;
         if (in.op == Op::Mul && IsSplat(in.args[1], 0.5f)) shift = -1;
         const ir::Inst& xi = f_.insts[x];
-        bool foldable = shift && Computed(xi.op) && xi.op != Op::Tex && xi.op != Op::Compose && !IsPs1View(x) &&
+        bool foldable = shift && Computed(xi.op) && !IsSample(xi.op) && xi.op != Op::Compose && !IsPs1View(x) &&
                         place_[x].kind == Place::None && xi.width == in.width && (in.op == Op::Mul || uses_[x] == 2);
         if (foldable) {
           place_[x] = place_[i];
@@ -1003,32 +1017,43 @@ class Selector {
         Push(m, true);
         return;
       }
-      case Op::Tex: {
-        // tex2Dlod: texldl reads the level from .w, so all four lanes are the coordinate
-        bool lod = ir::TexExplicitLod(in.param2);
-        if (lod) m.op = isa::Opcode::Texldl;
-        int n = lod ? 4 : ir::TexDimension(in.param2) == 3 ? 3 : 2;
-        std::array<int8_t, 4> c{0, 1, int8_t(n >= 3 ? 2 : -1), int8_t(n == 4 ? 3 : -1)};
-        Operand coord = MakeOperand(in.args[0], c, in.loc, false);
-        // ps_2_x texld takes a plain register: no swizzle, no modifier.
-        bool plain = coord.kind != OperandKind::ConstReg && !coord.neg;
-        for (int l = 0; l < n; ++l) plain = plain && coord.lane[size_t(l)] == l;
-        if (!plain) {
-          uint32_t t = NewVReg(4, true);
-          MInst mv;
-          mv.op = isa::Opcode::Mov;
-          mv.dst = {false, t, uint8_t((1 << n) - 1)};
-          mv.srcs = {coord};
-          mv.loc = in.loc;
-          Push(mv, true);
-          coord = Operand{OperandKind::VReg, t, c, false};
-        }
-        for (int l = n; l < 4; ++l) coord.lane[size_t(l)] = -1;
+      case Op::Tex:
+      case Op::TexGrad: {
+        // texldl reads the level from .w, texldp divides by .w, texldb adds .w to the level: with a control all
+        // four lanes are the coordinate. texldd takes the gradients as two more sources (src2, src3).
+        int n = ir::TexCoordWidth(in.param2);
+        if (in.op == Op::Tex && ir::TexExplicitLod(in.param2)) m.op = isa::Opcode::Texldl;
+        if (in.op == Op::Tex && ir::TexProjected(in.param2)) m.control = 1;  // texldp
+        if (in.op == Op::Tex && ir::TexBiased(in.param2)) m.control = 2;     // texldb
+        std::array<int8_t, 4> c{0, int8_t(n >= 2 ? 1 : -1), int8_t(n >= 3 ? 2 : -1), int8_t(n == 4 ? 3 : -1)};
+        // ps_2_x texld takes a plain register: no swizzle, no modifier (the gradients of texldd too).
+        auto plainOperand = [&](ir::ValueId x) {
+          Operand o = MakeOperand(x, c, in.loc, false);
+          bool plain = o.kind != OperandKind::ConstReg && !o.neg;
+          for (int l = 0; l < n; ++l) plain = plain && o.lane[size_t(l)] == l;
+          if (!plain) {
+            uint32_t t = NewVReg(4, true);
+            MInst mv;
+            mv.op = isa::Opcode::Mov;
+            mv.dst = {false, t, uint8_t((1 << n) - 1)};
+            mv.srcs = {o};
+            mv.loc = in.loc;
+            Push(mv, true);
+            o = Operand{OperandKind::VReg, t, c, false};
+          }
+          for (int l = n; l < 4; ++l) o.lane[size_t(l)] = -1;
+          return o;
+        };
+        Operand coord = plainOperand(in.args[0]);
         Operand s;
         s.kind = OperandKind::Sampler;
         s.id = uint32_t(uniformReg_[size_t(in.param)]);
         s.lane = {0, 1, 2, 3};
         m.srcs = {coord, s};
+        if (in.op == Op::TexGrad) {
+          m.srcs.push_back(plainOperand(in.args[1]));
+          m.srcs.push_back(plainOperand(in.args[2]));
+        }
         m.dst.mask = 0xF;
         Push(m, true);
         return;
@@ -1062,7 +1087,7 @@ class Selector {
     ir::ValueId x = st.args[0];
     const ir::Inst& xi = f_.insts[x];
     bool oneInstruction = xi.op != Op::Compose && xi.op != Op::Sat && xi.op != Op::Nrm && xi.op != Op::Pow &&
-                          xi.op != Op::Cross && xi.op != Op::Tex && !(xi.op == Op::Dot && f_.insts[xi.args[0]].width == 2);
+                          xi.op != Op::Cross && !IsSample(xi.op) && !(xi.op == Op::Dot && f_.insts[xi.args[0]].width == 2);
     bool ok = Computed(xi.op) && oneInstruction && uses_[x] == 1 && place_[x].kind == Place::None && !folded_[x] &&
               xi.width == sel_.vregs[var].width && plan_.blockOf[x] == plan_.blockOf[s] && plan_.hoistTo[x] < 0 &&
               !IsPs1View(x);

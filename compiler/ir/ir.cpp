@@ -338,7 +338,13 @@ std::string Print(const Function& f) {
       case Op::Input: line += fmt::format(" {}{}", f.inputs[size_t(in.param)].semantic, f.inputs[size_t(in.param)].index); break;
       case Op::Uniform: line += fmt::format(" {}[{}]", f.uniforms[size_t(in.param)].name, in.param2); break;
       case Op::Output: line += fmt::format(" {}{}", f.outputs[size_t(in.param)].semantic, f.outputs[size_t(in.param)].index); break;
-      case Op::Tex: line += fmt::format(" {}{}", f.uniforms[size_t(in.param)].name, TexExplicitLod(in.param2) ? " lod" : ""); break;
+      case Op::Tex:
+      case Op::TexGrad:
+        line += fmt::format(" {}{}{}{}{}", f.uniforms[size_t(in.param)].name,
+                            TexDimension(in.param2) == kTex1D ? " 1d" : TexDimension(in.param2) == kTexVolume ? " 3d" : "",
+                            TexExplicitLod(in.param2) ? " lod" : "", TexProjected(in.param2) ? " proj" : "",
+                            TexBiased(in.param2) ? " bias" : "");
+        break;
       case Op::UniformIndexed:
         out += line + fmt::format(" {}[{} + %{}]{}\n", f.uniforms[size_t(in.param)].name, in.param2, in.args[0], in.partial ? " pp" : "");
         continue;
@@ -366,7 +372,7 @@ std::string Print(const Function& f) {
       case Op::LoopIndex: line += fmt::format(" #{}", in.param); break;
       default: break;
     }
-    for (size_t a = 0; a < in.args.size(); ++a) line += fmt::format("{}%{}", a || in.op == Op::Output || in.op == Op::Tex ? ", " : " ", in.args[a]);
+    for (size_t a = 0; a < in.args.size(); ++a) line += fmt::format("{}%{}", a || in.op == Op::Output || in.op == Op::Tex || in.op == Op::TexGrad ? ", " : " ", in.args[a]);
     if (in.op == Op::Swizzle) {
       line += ".";
       for (int k = 0; k < in.width; ++k) line += "xyzw"[in.swz[size_t(k)] & 3];

@@ -117,10 +117,21 @@ using ValueId = uint32_t;
 enum class FlowHint : uint8_t { None = 0, Branch = 1, Flatten = 2, Loop = 3, Unroll = 4 };
 enum class ValueKind : uint8_t { Float = 0, Int = 1, Bool = 2 };
 
-// Tex's param2: the dimension (2, 3) plus kTexLod for an explicit level of detail (tex2Dlod: texldl).
-constexpr int kTexLod = 16;
+// Tex's (and TexGrad's) param2: the dimension (kTex1D 1, kTex2D 2, kTexCube 3, kTexVolume 4) plus at most one
+// of kTexLod (tex*Dlod: texldl, arg 0 float4 with the level in w), kTexProj (tex*Dproj: texldp, arg 0 float4
+// divided by w) and kTexBias (tex*Dbias: texldb, arg 0 float4 with the bias in w).
+constexpr int kTex1D = 1, kTex2D = 2, kTexCube = 3, kTexVolume = 4;
+constexpr int kTexLod = 16, kTexProj = 32, kTexBias = 64;
 inline int TexDimension(int param2) { return param2 & (kTexLod - 1); }
 inline bool TexExplicitLod(int param2) { return (param2 & kTexLod) != 0; }
+inline bool TexProjected(int param2) { return (param2 & kTexProj) != 0; }
+inline bool TexBiased(int param2) { return (param2 & kTexBias) != 0; }
+// Coordinate components the sample reads: 4 with a control (lod, proj, bias), else 1, 2 or 3 by dimension.
+inline int TexCoordWidth(int param2) {
+  if (param2 & (kTexLod | kTexProj | kTexBias)) return 4;
+  int d = TexDimension(param2);
+  return d == kTex1D ? 1 : d == kTex2D ? 2 : 3;
+}
 
 struct Inst {
   Op op = Op::Const;
@@ -174,7 +185,7 @@ struct Uniform {
   std::string name;
   std::string typeText;  // as declared: float4x4, sampler2D, ...
   enum class Class : uint8_t { Scalar, Vector, MatrixRows, MatrixColumns, Object, Struct } cls = Class::Vector;
-  enum class Kind : uint8_t { Float, Int, Bool, Sampler2D, SamplerCube, Sampler } kind = Kind::Float;
+  enum class Kind : uint8_t { Float, Int, Bool, Sampler2D, SamplerCube, Sampler, Sampler1D, Sampler3D } kind = Kind::Float;
   int rows = 1, cols = 4, elements = 1;
   int regCount = 1;       // float4 registers (or samplers) the uniform spans
   int explicitReg = -1;   // register(c#)

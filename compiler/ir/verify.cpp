@@ -128,6 +128,8 @@ bool Verify(const Function& f, std::string& error) {
         break;
       case Op::Uniform:
       case Op::Tex:
+      case Op::TexGrad:
+        if (in.op == Op::TexGrad && (w(1) != w(0) || w(2) != w(0))) return fail("texgrad gradients differ from the coordinate's width");
         if (in.param < 0 || size_t(in.param) >= f.uniforms.size()) return fail("uniform index out of range");
         break;
       case Op::UniformIndexed:

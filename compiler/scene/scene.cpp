@@ -372,6 +372,7 @@ void ApplyStates(const driver::CompileResult::SamplerInfo* es, const TextureDesc
       else if (n == "MIPFILTER") st.mipFilter = ParseFilter(value, st.mipFilter);
       else if (n == "ADDRESSU") st.u = ParseAddress(value, st.u);
       else if (n == "ADDRESSV") st.v = ParseAddress(value, st.v);
+      else if (n == "ADDRESSW") st.w = ParseAddress(value, st.w);
     }
   if (!td.minFilter.empty()) st.minFilter = ParseFilter(td.minFilter, st.minFilter);
   if (!td.magFilter.empty()) st.magFilter = ParseFilter(td.magFilter, st.magFilter);

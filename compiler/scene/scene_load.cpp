@@ -188,7 +188,7 @@ bool LoadTexture(Loader& L, const std::string& name, const toml::node& v, const 
   d.name = name;
   d.where = L.Where(v.source());
   if (!L.String(*tt, "file", d.file) ||
-      !L.Enum(*tt, "procedural", d.procedural, {"checker", "normalmap", "cube", "constant", "normalize_cube", "pow_lut"}))
+      !L.Enum(*tt, "procedural", d.procedural, {"checker", "normalmap", "cube", "constant", "normalize_cube", "pow_lut", "gradient", "levels", "volume"}))
     return false;
   if (!d.file.empty() && !d.procedural.empty())
     return L.Fail(v.source(), fmt::format("[{}] has both 'file' and 'procedural'", table));

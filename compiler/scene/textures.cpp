@@ -12,29 +12,36 @@ namespace hlslc::scene {
 
 namespace {
 
+// Box-filtered levels down to 1x1(x1): each texel the mean of the (up to) 2x2x2 texels it covers.
 void BuildMips(vm::Texture& t) {
-  int w = t.width, h = t.height;
-  while (w > 1 || h > 1) {
-    int nw = std::max(1, w / 2), nh = std::max(1, h / 2);
+  int w = t.width, h = t.height, d = t.depth;
+  while (w > 1 || h > 1 || d > 1) {
+    int nw = std::max(1, w / 2), nh = std::max(1, h / 2), nd = std::max(1, d / 2);
     const std::vector<float>& src = t.mips.back();
-    std::vector<float> dst(size_t(t.faces) * size_t(nw) * size_t(nh) * 4);
+    std::vector<float> dst(size_t(t.faces) * size_t(nd) * size_t(nw) * size_t(nh) * 4);
+    auto at = [](int f, int z, int y, int x, int dd, int hh, int ww) {
+      return (((size_t(f) * size_t(dd) + size_t(z)) * size_t(hh) + size_t(y)) * size_t(ww) + size_t(x)) * 4;
+    };
     for (int f = 0; f < t.faces; ++f)
-      for (int y = 0; y < nh; ++y)
-        for (int x = 0; x < nw; ++x)
-          for (int c = 0; c < 4; ++c) {
-            float s = 0;
-            int n = 0;
-            for (int dy = 0; dy < 2; ++dy)
-              for (int dx = 0; dx < 2; ++dx) {
-                int sx = std::min(w - 1, 2 * x + dx), sy = std::min(h - 1, 2 * y + dy);
-                s += src[((size_t(f) * size_t(h) + size_t(sy)) * size_t(w) + size_t(sx)) * 4 + size_t(c)];
-                ++n;
-              }
-            dst[((size_t(f) * size_t(nh) + size_t(y)) * size_t(nw) + size_t(x)) * 4 + size_t(c)] = s / float(n);
-          }
+      for (int z = 0; z < nd; ++z)
+        for (int y = 0; y < nh; ++y)
+          for (int x = 0; x < nw; ++x)
+            for (int c = 0; c < 4; ++c) {
+              float s = 0;
+              int n = 0;
+              for (int dz = 0; dz < (d > 1 ? 2 : 1); ++dz)
+                for (int dy = 0; dy < 2; ++dy)
+                  for (int dx = 0; dx < 2; ++dx) {
+                    int sx = std::min(w - 1, 2 * x + dx), sy = std::min(h - 1, 2 * y + dy), sz = std::min(d - 1, 2 * z + dz);
+                    s += src[at(f, sz, sy, sx, d, h, w) + size_t(c)];
+                    ++n;
+                  }
+              dst[at(f, z, y, x, nd, nh, nw) + size_t(c)] = s / float(n);
+            }
     t.mips.push_back(std::move(dst));
     w = nw;
     h = nh;
+    d = nd;
   }
 }
 
@@ -76,16 +83,28 @@ bool MakeTexture(const TextureDesc& d, vm::Texture& t, std::string& error) {
     error = fmt::format("texture '{}': size must be from 1x1 to {}x{}", d.name, kMaxTextureSide, kMaxTextureSide);
     return false;
   }
+  // a volume is a cube of at most 32 texels a side (the memory of a 256^3 one would be 256 MB)
+  if (d.procedural == "volume") w = h = std::min({w, h, 32});
   t.width = w;
   t.height = h;
+  t.depth = d.procedural == "volume" ? w : 1;
   t.faces = d.procedural == "cube" || d.procedural == "normalize_cube" ? 6 : 1;
-  std::vector<float> level(size_t(t.faces) * size_t(w) * size_t(h) * 4);
+  const int depth = t.depth;
+  std::vector<float> level(size_t(t.faces) * size_t(depth) * size_t(w) * size_t(h) * 4);
   for (int f = 0; f < t.faces; ++f)
+    for (int z = 0; z < depth; ++z)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x) {
         float u = (float(x) + 0.5f) / float(w), v = (float(y) + 0.5f) / float(h);
+        float r = (float(z) + 0.5f) / float(depth);
         std::array<float, 4> c{0, 0, 0, 1};
-        if (d.procedural == "checker") {
+        if (d.procedural == "gradient") {
+          c = {u, v, 0, 1};  // the texel centre's coordinate: bilinear filtering reproduces (u, v) inside
+        } else if (d.procedural == "volume") {
+          c = {u, v, r, 1};  // the same in three dimensions (trilinear)
+        } else if (d.procedural == "levels") {
+          c = {0, 0, 0, 1};  // level 0; level k is filled with k / 8 below
+        } else if (d.procedural == "checker") {
           int cell = (int(u * float(d.squares)) + int(v * float(d.squares))) & 1;
           c = cell ? d.colorB : d.colorA;
         } else if (d.procedural == "normalmap") {
@@ -119,14 +138,19 @@ bool MakeTexture(const TextureDesc& d, vm::Texture& t, std::string& error) {
         } else if (d.procedural == "constant") {
           c = d.colorA;
         } else {
-          error = fmt::format("unknown procedural texture '{}' (checker, normalmap, cube, constant, normalize_cube, pow_lut)",
-                              d.procedural);
+          error = fmt::format("unknown procedural texture '{}' (checker, normalmap, cube, constant, normalize_cube, pow_lut, "
+                              "gradient, levels, volume)", d.procedural);
           return false;
         }
-        for (int k = 0; k < 4; ++k) level[((size_t(f) * size_t(h) + size_t(y)) * size_t(w) + size_t(x)) * 4 + size_t(k)] = c[size_t(k)];
+        size_t at = (((size_t(f) * size_t(depth) + size_t(z)) * size_t(h) + size_t(y)) * size_t(w) + size_t(x)) * 4;
+        for (int k = 0; k < 4; ++k) level[at + size_t(k)] = c[size_t(k)];
       }
   t.mips = {std::move(level)};
   BuildMips(t);
+  // levels: every texel of mip level k is (k / 8, k / 8, k / 8, 1), so a sample shows the level it read
+  if (d.procedural == "levels")
+    for (size_t k = 0; k < t.mips.size(); ++k)
+      for (size_t i = 0; i < t.mips[k].size(); ++i) t.mips[k][i] = i % 4 == 3 ? 1.f : float(k) / 8;
   return true;
 }
 

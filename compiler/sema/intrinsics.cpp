@@ -24,6 +24,7 @@ constexpr IntrinsicInfo kIntrinsics[] = {
 }  // namespace
 
 bool Lowerer::IsIntrinsic(const std::string& name) const {
+  if (IsTexIntrinsic(name)) return true;
   for (const auto& i : kIntrinsics)
     if (name == i.name) return true;
   return false;
@@ -63,6 +64,7 @@ Val Lowerer::Intrinsic(const std::string& name, std::vector<Val>& args, const as
 
 Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, const ast::Expr& call) {
   callFirstInst_ = func_.insts.size();
+  if (IsTexIntrinsic(name)) return TexIntrinsic(name, args, call);
   using ir::Op;
   const SourceLoc& loc = call.loc;
   int params = 0;

@@ -418,9 +418,10 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
         NotSupported(loc, fmt::format("'{}' of type '{}' used as a value", name, et.Name()));
         return Error();
       }
-      u.kind = et.samplerDim == 4 ? ir::Uniform::Kind::SamplerCube
-               : et.samplerDim == 2 ? ir::Uniform::Kind::Sampler2D
-                                    : ir::Uniform::Kind::Sampler;
+      u.kind = et.samplerDim == 4   ? ir::Uniform::Kind::SamplerCube
+               : et.samplerDim == 3 ? ir::Uniform::Kind::Sampler3D
+               : et.samplerDim == 1 ? ir::Uniform::Kind::Sampler1D
+                                    : ir::Uniform::Kind::Sampler2D;
     } else {
       u.kind = et.base == Base::Bool ? ir::Uniform::Kind::Bool
                : (et.base == Base::Int || et.base == Base::Uint) ? ir::Uniform::Kind::Int

@@ -104,6 +104,9 @@ class Lowerer {
   Val Intrinsic(const std::string& name, std::vector<Val>& args, const ast::Expr& call);
   Val IntrinsicImpl(const std::string& name, std::vector<Val>& args, const ast::Expr& call);
   size_t callFirstInst_ = 0;  // first instruction an intrinsic call created (for _pp marking)
+  // ---- intrinsics_tex.cpp: tex1D/2D/3D/CUBE and their proj/bias/lod/grad forms, ddx/ddy/fwidth ----
+  static bool IsTexIntrinsic(const std::string& name);
+  Val TexIntrinsic(const std::string& name, std::vector<Val>& args, const ast::Expr& call);
 
   // ---- value helpers ----
   ir::ValueId Materialize(const Val& v, const SourceLoc& loc);

@@ -40,8 +40,10 @@ constexpr const char* kUsage =
     "  --size WxH           the image size (scenes: their size; else 256x256)\n"
     "  --const NAME=V,...   bind a parameter by constant-table name, or by register (c0=1,2,3,4, i0=..., b0=1)\n"
     "  --const NAME=SEM     bind a standard semantic (WORLDVIEWPROJECTION, VIEWPOSITION, ...)\n"
-    "  --texture NAME=KIND  a 64x64 checker|normalmap|cube|constant texture, or FILE.png, for a sampler or texture\n"
-    "                       parameter; NAME may be a sampler register (s0=checker) for bytecode without a constant table\n"
+    "  --texture NAME=KIND[,STATE=V...]  a 64x64 checker|normalmap|cube|constant|gradient|levels texture, a 32^3\n"
+    "                       volume, or FILE.png, for a sampler or texture parameter; NAME may be a sampler register\n"
+    "                       (s0=checker) for bytecode without a constant table. States: min=, mag=, mip=\n"
+    "                       point|linear|none, address=wrap|clamp|mirror (e.g. s=levels,mip=point)\n"
     "  --probe X,Y          print the pixel as JSON: {\"x\":X,\"y\":Y,\"rgba\":[r,g,b,a]} (NaN and inf as \"nan\", \"inf\", \"-inf\")\n"
     "  --stats              print draw statistics as JSON (\"modeled\": what the render simulated)\n"
     "  --precision MODEL    the pixel shader's precision: fp32 (default) fp24 fp16 pp ref (docs/vm.md)\n"
@@ -281,6 +283,20 @@ int Render(const std::vector<std::string>& args) {
       scene::TextureDesc t;
       t.name = v.substr(0, eq);
       std::string kind = v.substr(eq + 1);
+      // ,min=point,mag=point,mip=point,address=clamp: the sampler states a scene's [textures.X] can set
+      for (size_t comma = kind.rfind(','); comma != std::string::npos; comma = kind.rfind(',')) {
+        std::string st = kind.substr(comma + 1), key = st.substr(0, st.find('=')), val;
+        if (st.find('=') != std::string::npos) val = st.substr(st.find('=') + 1);
+        kind.resize(comma);
+        if (key == "min") t.minFilter = val;
+        else if (key == "mag") t.magFilter = val;
+        else if (key == "mip") t.mipFilter = val;
+        else if (key == "address") t.addressU = t.addressV = val;
+        else {
+          std::fprintf(stderr, "hlslc render: --texture state '%s': min=, mag=, mip= or address=\n", st.c_str());
+          return 2;
+        }
+      }
       if (EndsWith(kind, ".png")) t.file = kind;
       else t.procedural = kind;
       t.width = t.height = 64;

@@ -105,8 +105,9 @@ class ShaderRunner {
 
 struct Texture {
   int width = 0, height = 0;
+  int depth = 1;                         // > 1: a volume texture (dcl_volume, tex3D)
   int faces = 1;                         // 6 for cube maps
-  std::vector<std::vector<float>> mips;  // per level: faces * w * h * 4 floats
+  std::vector<std::vector<float>> mips;  // per level: faces * d * w * h * 4 floats (each side halves, down to 1)
 };
 
 enum class Filter : uint8_t { Point, Linear, None };
@@ -114,7 +115,7 @@ enum class Address : uint8_t { Wrap, Clamp, Mirror };
 struct SamplerState {
   const Texture* texture = nullptr;
   Filter minFilter = Filter::Linear, magFilter = Filter::Linear, mipFilter = Filter::None;
-  Address u = Address::Wrap, v = Address::Wrap;
+  Address u = Address::Wrap, v = Address::Wrap, w = Address::Wrap;
 };
 
 struct Program {

@@ -1,4 +1,4 @@
-// Texture sampling: 2D and cube maps, point/linear filtering, mip selection from 2x2-quad derivatives,
+// Texture sampling: 2D, volume and cube maps, point/linear filtering, mip selection from 2x2-quad derivatives,
 // wrap/clamp/mirror addressing. Texel centres sit at (i + 0.5) / size.
 #include <algorithm>
 #include <cmath>
@@ -33,40 +33,52 @@ int Texel(int i, int n, Address a) {
   return 0;
 }
 
-template <class T> std::array<T, 4> Fetch(const Texture& t, int level, int face, int x, int y) {
-  int w = std::max(1, t.width >> level), h = std::max(1, t.height >> level);
+template <class T> std::array<T, 4> Fetch(const Texture& t, int level, int face, int x, int y, int z = 0) {
+  int w = std::max(1, t.width >> level), h = std::max(1, t.height >> level), d = std::max(1, t.depth >> level);
   const std::vector<float>& m = t.mips[size_t(level)];
-  size_t at = (size_t(face) * size_t(w) * size_t(h) + size_t(y) * size_t(w) + size_t(x)) * 4;
+  size_t at = (((size_t(face) * size_t(d) + size_t(z)) * size_t(h) + size_t(y)) * size_t(w) + size_t(x)) * 4;
   return {T(m[at]), T(m[at + 1]), T(m[at + 2]), T(m[at + 3])};
 }
 
-// Filtering runs in the engine's type T: float, or double under the double engine (fp24 and ref).
+// Filtering runs in the engine's type T: float, or double under the double engine (fp24 and ref). `r` is the
+// third coordinate of a volume texture (ignored otherwise).
 template <class T>
-std::array<T, 4> Filtered(const Texture& t, const SamplerState& s, int level, int face, T u, T v, Filter f) {
+std::array<T, 4> Filtered(const Texture& t, const SamplerState& s, int level, int face, T u, T v, T r, Filter f) {
   int w = std::max(1, t.width >> level), h = std::max(1, t.height >> level);
+  int d = t.depth > 1 ? std::max(1, t.depth >> level) : 1;
   // A NaN or infinite coordinate reads texel (0, 0) of the level, unfiltered (docs/vm.md, "Texture sampling of
   // NaN/inf"). Finite coordinates, however large, are addressed into [0, 1] below, so the texel arithmetic
   // never leaves the int range.
-  if (!std::isfinite(u) || !std::isfinite(v)) return Fetch<T>(t, level, face, 0, 0);
+  if (!std::isfinite(u) || !std::isfinite(v) || (t.depth > 1 && !std::isfinite(r))) return Fetch<T>(t, level, face, 0, 0);
   u = AddressCoord(u, face ? Address::Clamp : s.u);
   v = AddressCoord(v, face ? Address::Clamp : s.v);
-  Address au = t.faces > 1 ? Address::Clamp : s.u, av = t.faces > 1 ? Address::Clamp : s.v;
-  T x = u * T(w) - T(0.5), y = v * T(h) - T(0.5);
+  r = t.depth > 1 ? AddressCoord(r, s.w) : T(0.5);
+  Address au = t.faces > 1 ? Address::Clamp : s.u, av = t.faces > 1 ? Address::Clamp : s.v, aw = s.w;
+  T x = u * T(w) - T(0.5), y = v * T(h) - T(0.5), z = r * T(d) - T(0.5);
   if (f != Filter::Linear) {
-    return Fetch<T>(t, level, face, Texel(int(std::floor(x + T(0.5))), w, au), Texel(int(std::floor(y + T(0.5))), h, av));
+    return Fetch<T>(t, level, face, Texel(int(std::floor(x + T(0.5))), w, au), Texel(int(std::floor(y + T(0.5))), h, av),
+                    Texel(int(std::floor(z + T(0.5))), d, aw));
   }
-  int x0 = int(std::floor(x)), y0 = int(std::floor(y));
-  T fx = x - T(x0), fy = y - T(y0);
-  auto a = Fetch<T>(t, level, face, Texel(x0, w, au), Texel(y0, h, av));
-  auto b = Fetch<T>(t, level, face, Texel(x0 + 1, w, au), Texel(y0, h, av));
-  auto c = Fetch<T>(t, level, face, Texel(x0, w, au), Texel(y0 + 1, h, av));
-  auto d = Fetch<T>(t, level, face, Texel(x0 + 1, w, au), Texel(y0 + 1, h, av));
-  std::array<T, 4> r;
-  for (int k = 0; k < 4; ++k) {
-    size_t K = size_t(k);
-    r[K] = (a[K] * (1 - fx) + b[K] * fx) * (1 - fy) + (c[K] * (1 - fx) + d[K] * fx) * fy;
-  }
-  return r;
+  int x0 = int(std::floor(x)), y0 = int(std::floor(y)), z0 = int(std::floor(z));
+  T fx = x - T(x0), fy = y - T(y0), fz = z - T(z0);
+  auto plane = [&](int zi) {
+    int zt = Texel(zi, d, aw);
+    auto a = Fetch<T>(t, level, face, Texel(x0, w, au), Texel(y0, h, av), zt);
+    auto b = Fetch<T>(t, level, face, Texel(x0 + 1, w, au), Texel(y0, h, av), zt);
+    auto c = Fetch<T>(t, level, face, Texel(x0, w, au), Texel(y0 + 1, h, av), zt);
+    auto e = Fetch<T>(t, level, face, Texel(x0 + 1, w, au), Texel(y0 + 1, h, av), zt);
+    std::array<T, 4> p;
+    for (int k = 0; k < 4; ++k) {
+      size_t K = size_t(k);
+      p[K] = (a[K] * (1 - fx) + b[K] * fx) * (1 - fy) + (c[K] * (1 - fx) + e[K] * fx) * fy;
+    }
+    return p;
+  };
+  std::array<T, 4> p0 = plane(z0);
+  if (d == 1) return p0;
+  std::array<T, 4> p1 = plane(z0 + 1);
+  for (int k = 0; k < 4; ++k) p0[size_t(k)] = p0[size_t(k)] * (1 - fz) + p1[size_t(k)] * fz;
+  return p0;
 }
 
 // Cube face selection (D3D order +X -X +Y -Y +Z -Z).
@@ -132,7 +144,9 @@ void Machine::Sample(const XInst& in, const VecT<T>& coordIn, int sampler, VecT<
       };
       T dux = dd(0, true) * T(t.width), dvx = dd(1, true) * T(t.height);
       T duy = dd(0, false) * T(t.width), dvy = dd(1, false) * T(t.height);
-      T rho = std::max(std::sqrt(dux * dux + dvx * dvx), std::sqrt(duy * duy + dvy * dvy));
+      T dwx = 0, dwy = 0;
+      if (t.depth > 1) dwx = dd(2, true) * T(t.depth), dwy = dd(2, false) * T(t.depth);
+      T rho = std::max(std::sqrt(dux * dux + dvx * dvx + dwx * dwx), std::sqrt(duy * duy + dvy * dvy + dwy * dwy));
       lod = rho > 0 ? std::log2(rho) : T(-100);
       if (mode == 2) lod += coord[3][L];
     }
@@ -141,20 +155,20 @@ void Machine::Sample(const XInst& in, const VecT<T>& coordIn, int sampler, VecT<
     if (std::isnan(lod)) lod = 0;
     lod = std::clamp(lod, T(-100), T(levels));
     int face = 0;
-    T u = coord[0][L], v = coord[1][L];
+    T u = coord[0][L], v = coord[1][L], wc = coord[2][L];
     if (t.faces == 6) face = CubeFace(coord[0][L], coord[1][L], coord[2][L], u, v);
     std::array<T, 4> r;
     if (lod <= 0 || s->mipFilter == Filter::None || levels == 1) {
-      r = Filtered(t, *s, 0, face, u, v, lod <= 0 ? s->magFilter : s->minFilter);
+      r = Filtered(t, *s, 0, face, u, v, wc, lod <= 0 ? s->magFilter : s->minFilter);
     } else if (s->mipFilter == Filter::Point) {
       int lv = std::min(levels - 1, int(std::floor(lod + T(0.5))));
-      r = Filtered(t, *s, lv, face, u, v, s->minFilter);
+      r = Filtered(t, *s, lv, face, u, v, wc, s->minFilter);
     } else {
       int l0 = std::min(levels - 1, int(std::floor(lod)));
       int l1 = std::min(levels - 1, l0 + 1);
       T f = std::min(T(1), lod - T(l0));
-      auto a = Filtered(t, *s, l0, face, u, v, s->minFilter);
-      auto b = Filtered(t, *s, l1, face, u, v, s->minFilter);
+      auto a = Filtered(t, *s, l0, face, u, v, wc, s->minFilter);
+      auto b = Filtered(t, *s, l1, face, u, v, wc, s->minFilter);
       for (int k = 0; k < 4; ++k) r[size_t(k)] = a[size_t(k)] * (1 - f) + b[size_t(k)] * f;
     }
     for (int c = 0; c < 4; ++c) out[size_t(c)][L] = r[size_t(c)];

@@ -265,7 +265,8 @@ std::optional<Response> BuildScene(const json& req, const Common& c, const Limit
       sc.params.push_back(std::move(prm));
     }
   }
-  // Every sampler the source declares gets a procedural texture: checker, or a cube map for samplerCUBE.
+  // Every sampler the source declares gets a procedural texture: checker (a sampler3D samples it as a volume of
+  // depth 1), or a cube map for samplerCUBE.
   for (const auto& [name, cube] : OutlineOf(c.source, c.defines).samplers) {
     scene::TextureDesc td;
     td.name = name;

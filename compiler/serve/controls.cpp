@@ -132,7 +132,7 @@ Outline OutlineOf(const std::string& source, const std::vector<std::pair<std::st
   for (const auto& t : unit->techniques) o.techniques.push_back(t.name);
   for (const ast::VarDecl& v : unit->vars) {
     std::string t = Lower(v.typeName);
-    if (t == "sampler" || t == "sampler2d" || t == "sampler1d") o.samplers.emplace_back(v.name, false);
+    if (t == "sampler" || t == "sampler2d" || t == "sampler1d" || t == "sampler3d") o.samplers.emplace_back(v.name, false);
     else if (t == "samplercube") o.samplers.emplace_back(v.name, true);
   }
   return o;

@@ -101,6 +101,38 @@ TEST_CASE("bilinear filtering, explicit LOD, bias and projection") {
   CHECK(grad[0] == Approx(0.25f));
 }
 
+TEST_CASE("volume textures: point and trilinear filtering, w addressing, 3D mip levels") {
+  // 2x2x2 texels: red = x, green = y, blue = z of the texel; level 1 (1x1x1) is their mean
+  vm::Texture t;
+  t.width = t.height = t.depth = 2;
+  std::vector<float> l0;
+  for (int z = 0; z < 2; ++z)
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < 2; ++x) l0.insert(l0.end(), {float(x), float(y), float(z), 1});
+  t.mips = {l0, {0.5f, 0.5f, 0.5f, 1}};
+  vm::SamplerState s;
+  s.texture = &t;
+  s.minFilter = s.magFilter = vm::Filter::Point;
+  s.u = s.v = s.w = vm::Address::Clamp;
+  auto texel = Sample("texldl r0, c0, s0\nmov oC0, r0", {0.75f, 0.25f, 0.75f, 0}, s);
+  CHECK(texel == std::array<float, 4>{1, 0, 1, 1});
+  s.w = vm::Address::Wrap;  // w = 1.25 wraps to 0.25: the z = 0 slice
+  auto wrapped = Sample("texldl r0, c0, s0\nmov oC0, r0", {0.25f, 0.75f, 1.25f, 0}, s);
+  CHECK(wrapped == std::array<float, 4>{0, 1, 0, 1});
+  // trilinear: (0.5, 0.5, 0.375) is halfway in x and y, a quarter from slice 0 to slice 1 (centres 0.25, 0.75)
+  s.minFilter = s.magFilter = vm::Filter::Linear;
+  s.w = vm::Address::Clamp;
+  auto lin = Sample("texldl r0, c0, s0\nmov oC0, r0", {0.5f, 0.5f, 0.375f, 0}, s);
+  CHECK(lin[0] == Approx(0.5f));
+  CHECK(lin[1] == Approx(0.5f));
+  CHECK(lin[2] == Approx(0.25f));
+  // level 1 is the mean: a w gradient of the whole texture a pixel (2 texels: lod 1) selects it, u and v still
+  s.mipFilter = vm::Filter::Point;
+  auto grad = Sample("def c1, 0, 0, 1, 0\ndef c2, 0, 0, 0, 0\ntexldd r0, c0, s0, c1, c2\nmov oC0, r0", {0.75f, 0.75f, 0.75f, 0}, s);
+  CHECK(grad[0] == Approx(0.5f));
+  CHECK(grad[2] == Approx(0.5f));
+}
+
 TEST_CASE("dsx and dsy read the 2x2 quad") {
   vm::Program p = Load("ps_3_0\ndcl_texcoord v0\ndsx r0, v0\ndsy r1, v0\nadd oC0, r0, r1");
   vm::Machine m(p);

@@ -5,7 +5,7 @@
 // the first write to the last read covers every if/else merge; a loop's back edge is the one place a value flows
 // backwards: a value defined before a loop and read inside it stays live to the loop's end, and a variable
 // (written in several places) referenced inside a loop is live through the whole loop.
-// Pixel shaders of SM2+: texture coordinates and texture results avoid registers that a deeper texture read
+// Profiles that limit dependent reads (ps_2_0): texture coordinates and texture results avoid registers that a deeper texture read
 // tainted, so five independent taps stay first-order reads under the checker's register-level rule.
 #include <fmt/format.h>
 

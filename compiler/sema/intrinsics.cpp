@@ -1,5 +1,5 @@
 // Intrinsic functions as data (intrinsics_table.h): the core rows here, the rest of the math set in
-// intrinsics_math.cpp. Intrinsic() looks a call up, checks the argument counts, the argument rule and the profile
+// intrinsics_math.cpp, the sampling and derivative rows in intrinsics_tex.cpp. Intrinsic() looks a call up, checks the argument counts, the argument rule and the profile
 // (X3013, X4532), runs the row's lowering and makes a half call's result _pp. Each lowering builds IR from core
 // operations (vkd3d-style): lerp -> lrp, normalize(float3) -> nrm (expanded later where the profile lacks it).
 #include <fmt/format.h>
@@ -32,17 +32,13 @@ constexpr IntrinsicDef kCore[] = {
     {"rcp", 1, 1, A::Numeric, P::Any, Core},       {"reflect", 2, 2, A::Numeric, P::Any, Core},
     {"rsqrt", 1, 1, A::Numeric, P::Any, Core},     {"saturate", 1, 1, A::Numeric, P::Any, Core},
     {"sqrt", 1, 1, A::Numeric, P::Any, Core},      {"step", 2, 2, A::Numeric, P::Any, Core},
-    // texture sampling
-    {"tex2D", 2, 2, A::SamplerFirst, P::Any, Core},
-    {"tex2Dlod", 2, 2, A::SamplerFirst, P::Any, Core},
-    {"texCUBE", 2, 2, A::SamplerFirst, P::Any, Core},
 };
 }  // namespace
 
 std::span<const IntrinsicDef> CoreIntrinsics() { return kCore; }
 
 const IntrinsicDef* FindIntrinsic(std::string_view name) {
-  for (auto table : {CoreIntrinsics(), MathIntrinsics()})
+  for (auto table : {CoreIntrinsics(), MathIntrinsics(), TexIntrinsics()})
     for (const IntrinsicDef& d : table)
       if (name == d.name) return &d;
   return nullptr;
@@ -119,7 +115,6 @@ Val Lowerer::HalfResult(Val r) {
 Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, const ast::Expr& call) {
   using ir::Op;
   const SourceLoc& loc = call.loc;
-  bool isTex = name == "tex2D" || name == "texCUBE" || name == "tex2Dlod";
   auto floatType = [](Type t) {
     if (t.base != Base::Half && t.base != Base::Double) t.base = Base::Float;
     t.isConst = false;
@@ -294,30 +289,6 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
     }
     Val a = Convert(args[0], t3, loc, true), b = Convert(args[1], t3, loc, true);
     return FromValue(b_.Binary(Op::Cross, Materialize(a, loc), Materialize(b, loc), 3, loc), t3);
-  }
-  if (isTex) {
-    if (args[0].object < 0 || args[0].type.base != Base::Sampler) {
-      diags_.Error(call.args[0]->loc, 3013, fmt::format("'{}': no matching 2 parameter intrinsic function (first argument must be a sampler)", name));
-      return Error();
-    }
-    bool lod = name == "tex2Dlod";  // float4(u, v, -, level): texldl
-    // vs_3_0 samples only with texldl (there is no texld in a vertex shader): tex2D/texCUBE there is fxc's
-    // X4532, as below vs_3_0 (where code generation reports it)
-    if (!lod && req_.stage == isa::ShaderType::Vertex && req_.shaderMajor >= 3) {
-      diags_.Error(loc, 4532, "cannot map expression to vertex shader instruction set");
-      return Error();
-    }
-    int n = name == "texCUBE" ? 3 : 2;
-    Val coord = Convert(args[1], Type::Vector(Base::Float, lod ? 4 : n), call.args[1]->loc, false);
-    if (coord.IsError()) return Error();
-    ir::Inst t;
-    t.op = Op::Tex;
-    t.width = 4;
-    t.args = {Materialize(coord, loc)};
-    t.param = args[0].object;
-    t.param2 = n + (lod ? ir::kTexLod : 0);
-    t.loc = loc;
-    return FromValue(b_.Add(t), Type::Vector(Base::Float, 4));
   }
   if (name == "mul") {
     Val a = args[0], b = args[1];

@@ -1,6 +1,7 @@
 // Internal: the intrinsic functions as data. Each row gives the name, the argument counts, the argument rule,
 // the profiles that can compute it and the lowering. intrinsics.cpp holds the core rows (and looks a call up in
-// every table), intrinsics_math.cpp the rest of the math set (trigonometry, rounding, classification, ...).
+// every table), intrinsics_math.cpp the rest of the math set (trigonometry, rounding, classification, ...),
+// intrinsics_tex.cpp sampling (tex1D ... texCUBEgrad) and derivatives (ddx, ddy, fwidth).
 // A new intrinsic is one row in one of the tables plus its lowering function (docs/architecture.md, "How to add
 // ...", and "Intrinsics" for the expansions).
 #pragma once
@@ -53,6 +54,7 @@ struct IntrinsicDef {
 
 std::span<const IntrinsicDef> CoreIntrinsics();  // intrinsics.cpp
 std::span<const IntrinsicDef> MathIntrinsics();  // intrinsics_math.cpp
+std::span<const IntrinsicDef> TexIntrinsics();   // intrinsics_tex.cpp
 const IntrinsicDef* FindIntrinsic(std::string_view name);
 
 }  // namespace hlslc::sema

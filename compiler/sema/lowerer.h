@@ -106,6 +106,8 @@ class Lowerer {
   Val HalfResult(Val r);  // a half call's result: typed half, its instructions partial (out parameters too)
   size_t callFirstInst_ = 0;  // first instruction an intrinsic call created (for _pp marking)
   bool intrinsicHalf_ = false;  // the current intrinsic call computes in half (no float argument)
+  // ---- intrinsics_tex.cpp: tex1D/2D/3D/CUBE and their proj/bias/lod/grad forms, ddx/ddy/fwidth ----
+  Val TexIntrinsic(const std::string& name, std::vector<Val>& args, const ast::Expr& call);
 
   // ---- value helpers ----
   ir::ValueId Materialize(const Val& v, const SourceLoc& loc);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "vm/exec/run.h"
 
@@ -151,6 +152,7 @@ void Machine::Analyze() {
 
 void Machine::SetNumerics(Numerics n) {
   numerics_ = n;
+  constCacheKind_ = 0;  // the broadcast constants are rounded by the model: broadcast again
   // The model applies to ps_2_0 and later; vertex shaders and ps_1_x (fixed point) run fp32, or double under ref.
   bool floatPixel = p_.version.IsPixel() && p_.version.major >= 2;
   effective_ = n.precision == Precision::Ref || floatPixel ? n.precision : Precision::Fp32;
@@ -210,7 +212,12 @@ template <class T> void Machine::BroadcastConstants() {
     if constexpr (std::is_same_v<T, float>) return constF_;
     else return constD_;
   }();
+  // The values of the last broadcast are kept: a batch whose constants (and model) did not change since, as in
+  // every batch of a draw, rewrites nothing (the table holds those values already).
+  const bool sameTable = table.size() == constSlots_.size() && constCacheKind_ == (std::is_same_v<T, float> ? 1 : 2);
+  constCache_.resize(constSlots_.size());
   table.resize(constSlots_.size());
+  constCacheKind_ = std::is_same_v<T, float> ? 1 : 2;
   for (size_t i = 0; i < constSlots_.size(); ++i) {
     auto [file, idx] = constSlots_[i];
     std::array<float, 4> v{0, 0, 0, 0};
@@ -220,6 +227,8 @@ template <class T> void Machine::BroadcastConstants() {
         for (int c = 0; c < 4; ++c) v[size_t(c)] = float(constants_->i[size_t(idx)][size_t(c)]);
       if (file == File::ConstBool && idx >= 0 && size_t(idx) < constants_->b.size()) v.fill(constants_->b[size_t(idx)] ? 1.f : 0.f);
     }
+    if (sameTable && std::memcmp(&constCache_[i], &v, sizeof v) == 0) continue;  // bits, so NaNs compare too
+    constCache_[i] = v;
     for (int c = 0; c < 4; ++c) {
       T x = fixedRange_ > 0 ? std::clamp(v[size_t(c)], -1.f, 1.f) : v[size_t(c)];
       if (rounding_ == Rounding::Fp24 || rounding_ == Rounding::Fp16) x = RoundAs(x, rounding_ == Rounding::Fp24);

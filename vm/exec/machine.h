@@ -207,6 +207,10 @@ class Machine {
   std::vector<int> srcSlot_;
   AlignedVector<Vec> constF_;
   AlignedVector<VecD> constD_;
+  // What the table holds: the raw values of each slot at the last broadcast, and which table (1 float, 2
+  // double, 0 none: the model changed).
+  std::vector<std::array<float, 4>> constCache_;
+  int constCacheKind_ = 0;
   // Per instruction: the destination is not one of the sources (the result may be computed in place).
   std::vector<uint8_t> inPlace_;
   float fixedRange_ = 0;  // ps_1_x fixed-point range (0 = floating point)

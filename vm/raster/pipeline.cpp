@@ -26,6 +26,17 @@ void Target::Resize(int w, int h, std::array<float, 4> clear) {
   depth.assign(n, 1.0f);
 }
 
+DrawScratch::DrawScratch() = default;
+DrawScratch::DrawScratch(const DrawScratch&) {}
+DrawScratch::DrawScratch(DrawScratch&&) noexcept = default;
+DrawScratch& DrawScratch::operator=(const DrawScratch&) { return *this; }
+DrawScratch& DrawScratch::operator=(DrawScratch&&) noexcept = default;
+DrawScratch::~DrawScratch() = default;
+raster::Scratch& DrawScratch::Get() {
+  if (!p_) p_ = std::make_unique<raster::Scratch>();
+  return *p_;
+}
+
 namespace {
 
 bool LinkVaryings(const Program& vs, const Program& ps, std::vector<Varying>& out, std::string& error) {
@@ -134,51 +145,90 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
 
   // ---- vertex shading, kLanes vertices at a time ----
   size_t n = mesh.VertexCount();
-  ClipVertices verts;
+  Scratch& scratch = target.scratch.Get();
+  ClipVertices& verts = scratch.verts;
   verts.stride = 4 + varyings.size() * 4;
   verts.count = n;
-  verts.data.assign(n * verts.stride, 0.f);
-  Machine vm(vs, numerics);
-  std::unique_ptr<ShaderRunner> vsRunner = options.runners ? options.runners(vs, numerics) : nullptr;
-  vm.runner = vsRunner.get();
-  stats.vsPrecision = vm.EffectivePrecision();
-  vm.SetConstants(&vsc);
-  vm.SetSamplers(&vsb.samplers);
-  {
+  verts.data.resize(n * verts.stride);  // every float is written below
+  int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+  // Vertex batches over the threads: batch b always holds vertices 64b..64b+63, so which thread shades it changes
+  // no bit (nor the instruction count, a sum over batches); the error is the first failing batch's.
+  const size_t batches = (n + kLanes - 1) / kLanes;
+  const int vsThreads = std::max(1, std::min(threads, int(batches / 4)));  // a few batches each at least
+  struct VertexWorker {
+    VertexWorker(const Program& p, const Numerics& num) : vm(p, num) {}
+    Machine vm;
+    std::unique_ptr<ShaderRunner> runner;
+    size_t failedBatch = SIZE_MAX;
+    ExecStatus status = ExecStatus::Ok;
+  };
+  std::vector<std::unique_ptr<VertexWorker>> vsWorkers;
+  for (int i = 0; i < vsThreads; ++i) {
+    auto w = std::make_unique<VertexWorker>(vs, numerics);
+    w->runner = options.runners ? options.runners(vs, numerics) : nullptr;
+    Machine& vm = w->vm;
+    vm.runner = w->runner.get();
+    vm.SetConstants(&vsc);
+    vm.SetSamplers(&vsb.samplers);
     std::vector<std::pair<File, int>> set;  // every lane of the vertex inputs is set before each batch
     for (auto& [reg, attr] : inputs) set.push_back({File::Input, reg});
     vm.SetInputs(set);
+    vsWorkers.push_back(std::move(w));
   }
-  const Vec& pos = vm.Reg(posFile, posReg);
-  for (size_t base = 0; base < n; base += kLanes) {
-    vm.Reset();
-    for (auto& [reg, attr] : inputs) {
-      Vec& r = vm.Reg(File::Input, reg);
-      for (int l = 0; l < kLanes; ++l) {
-        size_t i = std::min(base + size_t(l), n - 1);
-        for (int c = 0; c < 4; ++c) r[size_t(c)][size_t(l)] = attr->data[i][size_t(c)];
+  stats.vsPrecision = vsWorkers[0]->vm.EffectivePrecision();
+  std::atomic<size_t> nextBatch{0};
+  auto shadeVertices = [&](VertexWorker& w) {
+    Machine& vm = w.vm;
+    const Vec& pos = vm.Reg(posFile, posReg);
+    std::vector<const Vec*> outs;
+    for (const Varying& v : varyings) outs.push_back(&vm.Reg(v.vsFile, v.vsIndex));
+    for (size_t b = nextBatch++; b < batches; b = nextBatch++) {
+      const size_t base = b * kLanes;
+      vm.Reset();
+      for (auto& [reg, attr] : inputs) {
+        Vec& r = vm.Reg(File::Input, reg);
+        for (int l = 0; l < kLanes; ++l) {
+          size_t i = std::min(base + size_t(l), n - 1);
+          for (int c = 0; c < 4; ++c) r[size_t(c)][size_t(l)] = attr->data[i][size_t(c)];
+        }
+      }
+      ExecStatus st = vm.Run();
+      if (st != ExecStatus::Ok) {
+        w.failedBatch = b;
+        w.status = st;
+        return;
+      }
+      for (int l = 0; l < kLanes && base + size_t(l) < n; ++l) {
+        float* cv = &verts.data[(base + size_t(l)) * verts.stride];
+        for (int c = 0; c < 4; ++c) cv[c] = pos[size_t(c)][size_t(l)];
+        for (size_t k = 0; k < varyings.size(); ++k) {
+          const bool colour = varyings[k].vsFile == File::AttrOut;
+          for (int c = 0; c < 4; ++c) {
+            float x = (*outs[k])[size_t(c)][size_t(l)];
+            if (colour) x = std::clamp(x, 0.f, 1.f);  // colours are saturated
+            cv[4 + k * 4 + size_t(c)] = x;
+          }
+        }
       }
     }
-    ExecStatus st = vm.Run();
-    if (st != ExecStatus::Ok) {
-      error = st == ExecStatus::StepLimit
-                  ? fmt::format("vertex shader exceeded the step limit ({} instructions per vertex)", vm.stepLimit)
-                  : "vertex shader execution failed";
-      return false;
-    }
-    for (int l = 0; l < kLanes && base + size_t(l) < n; ++l) {
-      float* cv = &verts.data[(base + size_t(l)) * verts.stride];
-      for (int c = 0; c < 4; ++c) cv[c] = pos[size_t(c)][size_t(l)];
-      for (size_t k = 0; k < varyings.size(); ++k)
-        for (int c = 0; c < 4; ++c) {
-          float x = vm.Reg(varyings[k].vsFile, varyings[k].vsIndex)[size_t(c)][size_t(l)];
-          if (varyings[k].vsFile == File::AttrOut) x = std::clamp(x, 0.f, 1.f);  // colours are saturated
-          cv[4 + k * 4 + size_t(c)] = x;
-        }
-    }
+  };
+  {
+    std::vector<std::thread> pool;
+    for (int i = 1; i < vsThreads; ++i) pool.emplace_back(shadeVertices, std::ref(*vsWorkers[size_t(i)]));
+    shadeVertices(*vsWorkers[0]);
+    for (std::thread& t : pool) t.join();
+  }
+  const VertexWorker* failedVs = nullptr;
+  for (auto& w : vsWorkers)
+    if (w->status != ExecStatus::Ok && (!failedVs || w->failedBatch < failedVs->failedBatch)) failedVs = w.get();
+  if (failedVs) {
+    error = failedVs->status == ExecStatus::StepLimit
+                ? fmt::format("vertex shader exceeded the step limit ({} instructions per vertex)", failedVs->vm.stepLimit)
+                : "vertex shader execution failed";
+    return false;
   }
   stats.vertices += n;
-  stats.instructions += vm.stats.instructions;
+  for (auto& w : vsWorkers) stats.instructions += w->vm.stats.instructions;
 
   // ---- primitives ----
   DrawContext ctx;
@@ -201,8 +251,8 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
       if (s >= 0 && s < 16 && psb.samplers[size_t(s)].texture) stats.filtered = true;
     }
   }
-  Setup setup;
-  if (!SetupTriangles(mesh, verts, varyings.size(), cull, target.width, target.height, setup, stats, error)) return false;
+  if (!SetupTriangles(mesh, verts, varyings.size(), cull, target.width, target.height, threads, scratch, stats, error)) return false;
+  const Setup& setup = scratch.setup;
   ctx.ps = &ps;
   ctx.constants = &psc;
   ctx.samplers = &psb.samplers;
@@ -213,7 +263,6 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
 
   // ---- tiles over threads (the image and the statistics do not depend on the thread count) ----
   const int tiles = int(setup.bins.size());
-  int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::max(1, std::min(threads, tiles));
   std::vector<std::unique_ptr<TileWorker>> workers;
   std::vector<std::unique_ptr<ShaderRunner>> psRunners;

@@ -30,11 +30,32 @@ struct Mesh {
 
 enum class Cull { None, CW, CCW };
 
+namespace raster {
+struct Scratch;
+}
+// The buffers a draw keeps for the next draw into the same target (vertices, triangles, bins; vm/raster/raster.h),
+// so that frames after the first allocate nothing and touch no fresh pages. Not copied with the target: a copy
+// starts empty (two targets never share them, so draws into different targets may run at once).
+class DrawScratch {
+ public:
+  DrawScratch();
+  DrawScratch(const DrawScratch&);
+  DrawScratch(DrawScratch&&) noexcept;
+  DrawScratch& operator=(const DrawScratch&);
+  DrawScratch& operator=(DrawScratch&&) noexcept;
+  ~DrawScratch();
+  raster::Scratch& Get();
+
+ private:
+  std::unique_ptr<raster::Scratch> p_;
+};
+
 struct Target {
   int width = 0, height = 0;
   std::vector<float> rgba;   // width * height * 4 (oC0)
   std::array<std::vector<float>, 3> extra;  // oC1..oC3, allocated when the pixel shader writes them
   std::vector<float> depth;  // width * height
+  DrawScratch scratch;
   void Resize(int w, int h, std::array<float, 4> clear);
 };
 

@@ -43,6 +43,13 @@ struct Setup {
   int tilesX = 0, tilesY = 0;
 };
 
+// The clip-space vertices of the draw: position and varyings, stride 4 + 4 * varyings floats.
+struct ClipVertices {
+  std::vector<float> data;
+  size_t stride = 0;
+  size_t count = 0;
+};
+
 // What every tile needs, read-only while tiles are rasterised.
 struct DrawContext {
   const Program* ps = nullptr;
@@ -66,17 +73,31 @@ struct TileWorker {
   int failedTile = -1;
 };
 
-// The clip-space vertices of the draw: position and varyings, stride 4 + 4 * varyings floats.
-struct ClipVertices {
-  std::vector<float> data;
-  size_t stride = 0;
-  size_t count = 0;
+// The runs of primitives SetupTriangles sets up apart (over threads) and then joins in draw order: those of
+// clipped polygons have their varyings in `vary` (offsets local to it, moved when the runs are joined), the rest
+// share the projected vertices.
+struct SetupRun {
+  std::vector<SetupTri> tris;
+  std::vector<uint8_t> clippedTri;  // per triangle: its varyings are in this run's `vary`
+  std::vector<float> vary;
+  std::vector<float> clipScreen, poly;  // a clipped polygon's vertices (scratch)
+  uint64_t triangles = 0, culled = 0, clipped = 0;
+  std::string error;
 };
 
-// Clipping, projection, culling and setup of every triangle, then binning; counts triangles, culled and
-// clipped into `stats`. False with `error` for an index out of range.
+// What a draw keeps for the next one (Target::scratch): every buffer keeps its capacity.
+struct Scratch {
+  ClipVertices verts;
+  std::vector<float> screen;  // the projected vertices
+  std::vector<SetupRun> runs;
+  Setup setup;
+};
+
+// Clipping, projection, culling and setup of every triangle, then binning, over `threads` threads (the result
+// does not depend on the count); counts triangles, culled and clipped into `stats`. False with `error` for an
+// index out of range.
 bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t varyings, Cull cull, int width, int height,
-                    Setup& out, DrawStats& stats, std::string& error);
+                    int threads, Scratch& scratch, DrawStats& stats, std::string& error);
 
 // Rasterises and shades tile `tile` (index into Setup::bins). False with worker.error when the shader fails.
 bool RasterTile(TileWorker& worker, int tile);

@@ -5,7 +5,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <thread>
 
 #include "vm/raster/raster.h"
 
@@ -26,8 +28,8 @@ void Project(const float* clip, size_t nv, int W, int H, float* out) {
 }
 
 // Sutherland-Hodgman against the D3D near plane z >= 0; vertices of `stride` floats (position, varyings).
-std::vector<float> ClipNear(const std::vector<float>& poly, size_t stride) {
-  std::vector<float> out;
+void ClipNear(const std::vector<float>& poly, size_t stride, std::vector<float>& out) {
+  out.clear();
   size_t n = poly.size() / stride;
   for (size_t i = 0; i < n; ++i) {
     const float* a = &poly[i * stride];
@@ -39,26 +41,36 @@ std::vector<float> ClipNear(const std::vector<float>& poly, size_t stride) {
       for (size_t k = 0; k < stride; ++k) out.push_back(a[k] + t * (b[k] - a[k]));
     }
   }
-  return out;
 }
 
 }  // namespace
 
-bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull cull, int W, int H, Setup& out,
-                    DrawStats& stats, std::string& error) {
-  const size_t n = verts.count, stride = verts.stride, sstride = 4 + nv * 4;
-  // Every vertex projected once (the triangles that need no clipping share them).
-  std::vector<float> screen(n * sstride);
-  for (size_t i = 0; i < n; ++i) Project(&verts.data[i * stride], nv, W, H, &screen[i * sstride]);
-  out.vary.clear();
-  out.tris.clear();
-  const size_t vstride = nv * 4;
-  out.vary.reserve(n * vstride);
-  for (size_t i = 0; i < n; ++i) out.vary.insert(out.vary.end(), &screen[i * sstride + 4], &screen[i * sstride + 4] + vstride);
-  std::vector<float> clipped;  // screen vertices of a clipped polygon
+namespace {
+
+// Runs fn(i) for i in [0, count) on `threads` threads (the calling thread one of them), items handed out in order
+// through an atomic counter.
+template <class F> void ParallelFor(int threads, size_t count, const F& fn) {
+  std::atomic<size_t> next{0};
+  auto work = [&]() {
+    for (size_t i = next++; i < count; i = next++) fn(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads && size_t(t) < count; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+}
+
+constexpr size_t kSetupRun = 2048;  // primitives per run
+
+void SetupPrimitives(const Mesh& mesh, const ClipVertices& verts, const std::vector<float>& screen, size_t nv, Cull cull,
+                     int W, int H, size_t first, size_t last, SetupRun& out) {
+  const size_t n = verts.count, stride = verts.stride, sstride = 4 + nv * 4, vstride = nv * 4;
+  std::vector<float>& clipped = out.clipScreen;  // screen vertices of a clipped polygon
+  std::vector<float>& poly = out.poly;
   const bool strip = mesh.topology == Topology::TriangleStrip;
-  for (size_t t = 0; t + 2 < mesh.indices.size(); t += strip ? 1 : 3) {
-    ++stats.triangles;
+  for (size_t prim = first; prim < last; ++prim) {
+    const size_t t = strip ? prim : prim * 3;
+    ++out.triangles;
     uint32_t idx[3];
     for (int k = 0; k < 3; ++k) {
       // strips: triangle t is (t, t+1, t+2), odd ones as (t+1, t, t+2) to keep one winding
@@ -66,8 +78,8 @@ bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull
       if (strip && (t & 1) && k < 2) at = t + size_t(1 - k);
       idx[k] = mesh.indices[at];
       if (idx[k] >= n) {
-        error = fmt::format("index {} out of range ({} vertices)", idx[k], n);
-        return false;
+        out.error = fmt::format("index {} out of range ({} vertices)", idx[k], n);
+        return;
       }
     }
     bool needsClip = false;
@@ -82,10 +94,11 @@ bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull
         vo[k] = uint32_t(idx[k] * vstride);
       }
     } else {
-      ++stats.clipped;
-      std::vector<float> poly;
+      ++out.clipped;
+      poly.clear();
       for (uint32_t i : idx) poly.insert(poly.end(), &verts.data[i * stride], &verts.data[i * stride] + stride);
-      poly = ClipNear(poly, stride);
+      ClipNear(poly, stride, out.clipScreen);
+      poly.swap(out.clipScreen);
       count = poly.size() / stride;
       if (count < 3) continue;
       clipped.assign(count * sstride, 0);
@@ -103,7 +116,7 @@ bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull
       if (area == 0 || !std::isfinite(area)) continue;
       // Screen y points down: clockwise on screen has positive area. D3DCULL_CCW culls counter-clockwise.
       if ((cull == Cull::CCW && area < 0) || (cull == Cull::CW && area > 0)) {
-        ++stats.culled;
+        ++out.culled;
         continue;
       }
       SetupTri tri;
@@ -140,18 +153,82 @@ bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull
       tri.x0 = std::max(0, int(std::floor(minx))) & ~1, tri.x1 = std::min(W - 1, int(std::ceil(maxx)));
       tri.y0 = std::max(0, int(std::floor(miny))) & ~1, tri.y1 = std::min(H - 1, int(std::ceil(maxy)));
       out.tris.push_back(tri);
+      out.clippedTri.push_back(needsClip ? 1 : 0);
     }
   }
-  // binning: each tile lists the triangles whose bounds touch it, in draw order
+}
+
+}  // namespace
+
+// Over `threads` threads, in runs of primitives joined in draw order: the triangles, their varyings, the
+// statistics, the first error and the bins are the same for every thread count.
+bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull cull, int W, int H, int threads,
+                    Scratch& scratch, DrawStats& stats, std::string& error) {
+  Setup& out = scratch.setup;
+  const size_t n = verts.count, stride = verts.stride, sstride = 4 + nv * 4;
+  const size_t vstride = nv * 4;
+  // Every vertex projected once (the triangles that need no clipping share them); every float is written.
+  std::vector<float>& screen = scratch.screen;
+  screen.resize(n * sstride);
+  out.vary.resize(n * vstride);
+  out.tris.clear();
+  constexpr size_t kVertexRun = 4096;
+  ParallelFor(threads, (n + kVertexRun - 1) / kVertexRun, [&](size_t r) {
+    for (size_t i = r * kVertexRun; i < std::min(n, (r + 1) * kVertexRun); ++i) {
+      Project(&verts.data[i * stride], nv, W, H, &screen[i * sstride]);
+      std::copy_n(&screen[i * sstride + 4], vstride, &out.vary[i * vstride]);
+    }
+  });
+  const bool strip = mesh.topology == Topology::TriangleStrip;
+  const size_t ni = mesh.indices.size();
+  const size_t prims = ni < 3 ? 0 : strip ? ni - 2 : ni / 3;
+  std::vector<SetupRun>& runs = scratch.runs;
+  runs.resize((prims + kSetupRun - 1) / kSetupRun);
+  for (SetupRun& r : runs) {
+    r.tris.clear();
+    r.clippedTri.clear();
+    r.vary.clear();
+    r.triangles = r.culled = r.clipped = 0;
+    r.error.clear();
+  }
+  ParallelFor(threads, runs.size(), [&](size_t r) {
+    SetupPrimitives(mesh, verts, screen, nv, cull, W, H, r * kSetupRun, std::min(prims, (r + 1) * kSetupRun), runs[r]);
+  });
+  size_t total = 0;
+  for (const SetupRun& r : runs) {
+    stats.triangles += r.triangles;
+    stats.culled += r.culled;
+    stats.clipped += r.clipped;
+    if (!r.error.empty()) {  // the first error in draw order; the primitives after it were not set up
+      error = r.error;
+      return false;
+    }
+    total += r.tris.size();
+  }
+  out.tris.reserve(total);
+  for (SetupRun& r : runs) {
+    const uint32_t base = uint32_t(out.vary.size());
+    for (size_t i = 0; i < r.tris.size(); ++i) {
+      SetupTri& t = r.tris[i];
+      if (r.clippedTri[i])
+        for (uint32_t& o : t.vary) o += base;
+      out.tris.push_back(t);
+    }
+    out.vary.insert(out.vary.end(), r.vary.begin(), r.vary.end());
+  }
+  // binning: each tile lists the triangles whose bounds touch it, in draw order (a row of tiles per task)
   out.tilesX = (W + kTile - 1) / kTile;
   out.tilesY = (H + kTile - 1) / kTile;
-  out.bins.assign(size_t(out.tilesX) * size_t(out.tilesY), {});
-  for (size_t i = 0; i < out.tris.size(); ++i) {
-    const SetupTri& tri = out.tris[i];
-    if (tri.x1 < tri.x0 || tri.y1 < tri.y0) continue;
-    for (int ty = tri.y0 / kTile; ty <= tri.y1 / kTile; ++ty)
+  out.bins.resize(size_t(out.tilesX) * size_t(out.tilesY));
+  for (auto& bin : out.bins) bin.clear();
+  ParallelFor(threads, size_t(out.tilesY), [&](size_t row) {
+    const int ty = int(row);
+    for (size_t i = 0; i < out.tris.size(); ++i) {
+      const SetupTri& tri = out.tris[i];
+      if (tri.x1 < tri.x0 || tri.y1 < tri.y0 || ty < tri.y0 / kTile || ty > tri.y1 / kTile) continue;
       for (int tx = tri.x0 / kTile; tx <= tri.x1 / kTile; ++tx) out.bins[size_t(ty) * size_t(out.tilesX) + size_t(tx)].push_back(uint32_t(i));
-  }
+    }
+  });
   return true;
 }
 

@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 
 #include "vm/raster/raster.h"
 
@@ -39,6 +40,8 @@ struct Batch {
   int qx[kQuads], qy[kQuads];
   uint32_t cover[kQuads];  // 4 bits: the pixels the triangle covers and that passed the early depth test
   float z[kQuads][4];
+  const SetupTri* tri[kQuads];       // the quad's triangle
+  alignas(64) float bary[3][kLanes] = {};  // the perspective weights of each lane's pixel
 };
 
 // One quad row (two pixel rows) of a triangle inside a tile, per pixel column from the triangle's first column
@@ -64,6 +67,7 @@ class Tile {
  private:
   void Triangle(const SetupTri& t, int X0, int X1, int Y0, int Y1);
   void Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const QuadRow& row, int col);
+  void Interpolate();
   bool Flush();
 
   TileWorker& w_;
@@ -193,32 +197,13 @@ void Tile::Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const QuadRow
   b_.qy[q] = qy;
   b_.cover[q] = cover;
   for (int p = 0; p < 4; ++p) b_.z[q][p] = z[p];
-  // the quad's 4 pixels in one vector of 4 floats (SSE2 and up; Highway's scalar fallback takes 4 steps):
-  // v = ((0 + b0 a0) + b1 a1) + b2 a2
-  const hn::CappedTag<float, 4> d4;
-  const size_t n4 = hn::Lanes(d4);
-  alignas(16) float bary[3][4];
+  b_.tri[q] = &t;
   for (int e = 0; e < 3; ++e) {
-    bary[e][0] = row.bary[0][e][c0];
-    bary[e][1] = row.bary[0][e][c1];
-    bary[e][2] = row.bary[1][e][c0];
-    bary[e][3] = row.bary[1][e][c1];
-  }
-  const auto zero = hn::Zero(d4);
-  const float* vary = ctx_.setup->vary.data();
-  const float *va = vary + t.vary[0], *vb = vary + t.vary[1], *vc = vary + t.vary[2];
-  for (size_t i = 0; i < 4; i += n4) {
-    const auto b0 = hn::Load(d4, bary[0] + i), b1 = hn::Load(d4, bary[1] + i), b2 = hn::Load(d4, bary[2] + i);
-    for (size_t k = 0; k < inputs_.size(); ++k) {
-      Vec& r = *inputs_[k];
-      for (int c = 0; c < 4; ++c) {
-        const size_t j = k * 4 + size_t(c);
-        auto v = hn::Add(zero, hn::Mul(b0, hn::Set(d4, va[j])));
-        v = hn::Add(v, hn::Mul(b1, hn::Set(d4, vb[j])));
-        v = hn::Add(v, hn::Mul(b2, hn::Set(d4, vc[j])));
-        hn::Store(v, d4, &r[size_t(c)][size_t(q * 4) + i]);
-      }
-    }
+    float* at = &b_.bary[e][size_t(q) * 4];
+    at[0] = row.bary[0][e][c0];
+    at[1] = row.bary[0][e][c1];
+    at[2] = row.bary[1][e][c0];
+    at[3] = row.bary[1][e][c1];
   }
   // vPos (misc 0): the pixel's integer coordinates (D3D9 samples pixel centres at integers); vFace (misc 1)
   if (ctx_.readsMisc) {
@@ -233,9 +218,45 @@ void Tile::Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const QuadRow
   if (b_.n == kQuads && !Flush()) failed_ = true;
 }
 
+// The varyings of the batch's lanes, perspective-correct: v = ((0 + b0 a0) + b1 a1) + b2 a2 per lane, with the
+// weights b of the lane's pixel and the values a of its triangle's vertices (divided by w). Runs of quads of one
+// triangle (most of a batch) go in whole vectors: a vector that starts before the run keeps the lanes of the run
+// before it; lanes after the run get values the next run (or the zeros of a partial batch) overwrites.
+void Tile::Interpolate() {
+  const hn::ScalableTag<float> df;
+  const int N = int(hn::Lanes(df));
+  const auto zero = hn::Zero(df);
+  const float* vary = ctx_.setup->vary.data();
+  for (int q = 0; q < b_.n;) {
+    int e = q + 1;
+    while (e < b_.n && b_.tri[e] == b_.tri[q]) ++e;
+    const SetupTri& t = *b_.tri[q];
+    const float *va = vary + t.vary[0], *vb = vary + t.vary[1], *vc = vary + t.vary[2];
+    const int first = 4 * q, end = 4 * e, start = first / N * N;
+    const auto keep = hn::FirstN(df, size_t(first - start));  // lanes of the run before
+    for (size_t k = 0; k < inputs_.size(); ++k) {
+      Vec& r = *inputs_[k];
+      for (int c = 0; c < 4; ++c) {
+        const size_t j = k * 4 + size_t(c);
+        const auto a0 = hn::Set(df, va[j]), a1 = hn::Set(df, vb[j]), a2 = hn::Set(df, vc[j]);
+        float* out = r[size_t(c)].data();
+        for (int i = start; i < end; i += N) {
+          auto v = hn::Add(zero, hn::Mul(hn::Load(df, &b_.bary[0][i]), a0));
+          v = hn::Add(v, hn::Mul(hn::Load(df, &b_.bary[1][i]), a1));
+          v = hn::Add(v, hn::Mul(hn::Load(df, &b_.bary[2][i]), a2));
+          if (i == start && first != start) v = hn::IfThenElse(keep, hn::Load(df, out + i), v);
+          hn::Store(v, df, out + i);
+        }
+      }
+    }
+    q = e;
+  }
+}
+
 bool Tile::Flush() {
   if (b_.n == 0) return true;
   Machine& vm = w_.vm;
+  Interpolate();
   // The inputs are not cleared by Reset (Machine::SetInputs): the lanes of a partial batch get zeros, so every
   // lane is the same whichever batches ran before (and so whichever thread ran the tile).
   if (b_.n < kQuads) {
@@ -264,21 +285,43 @@ bool Tile::Flush() {
   const size_t W = size_t(target_.width);
   float* depth = target_.depth.data();
   float* rgba = target_.rgba.data();
-  // the covered lanes that texkill kept, in lane order (draw order: two quads of a batch may share a pixel)
-  for (LaneMask m = live & ~vm.killed; m; m &= m - 1) {
-    const int lane = std::countr_zero(m);
-    const int q = lane >> 2, p = lane & 3;
-    const size_t at = size_t(b_.qy[q] + (p >> 1)) * W + size_t(b_.qx[q] + (p & 1));
-    const float z = b_.z[q][p];
-    if (!(z < depth[at])) continue;
-    depth[at] = z;
-    for (int c = 0; c < 4; ++c) rgba[at * 4 + size_t(c)] = color[size_t(c)][size_t(lane)];
+  const bool anyExtra = extra[0] || extra[1] || extra[2];
+  const LaneMask out = live & ~vm.killed;  // the covered lanes that texkill kept
+  // Quad by quad in lane order (draw order: two quads of a batch may share a pixel; the four pixels of one quad
+  // never do): the depth test of the quad's pixels, then its colours turned from the batch's SoA rows into RGBA
+  // pixels (4 lanes a vector, interleaved) and copied to the pixels that passed.
+  const hn::CappedTag<float, 4> d4;
+  const size_t n4 = hn::Lanes(d4);
+  alignas(16) float px[16];
+  for (int q = 0; q < b_.n; ++q) {
+    uint32_t m = uint32_t(out >> (4 * q)) & 0xF;
+    if (!m) continue;
+    const size_t base = size_t(b_.qy[q]) * W + size_t(b_.qx[q]);
+    const size_t at[4] = {base, base + 1, base + W, base + W + 1};
+    uint32_t pass = 0;
+    for (int p = 0; p < 4; ++p)
+      if ((m >> p) & 1 && b_.z[q][p] < depth[at[p]]) pass |= 1u << p;
+    if (!pass) continue;
+    const size_t lane0 = size_t(q) * 4;
+    for (size_t i = 0; i < 4; i += n4)
+      hn::StoreInterleaved4(hn::Load(d4, &color[0][lane0 + i]), hn::Load(d4, &color[1][lane0 + i]),
+                            hn::Load(d4, &color[2][lane0 + i]), hn::Load(d4, &color[3][lane0 + i]), d4, px + 4 * i);
+    for (int p = 0; p < 4; ++p) {
+      if (!((pass >> p) & 1)) continue;
+      depth[at[p]] = b_.z[q][p];
+      std::memcpy(&rgba[at[p] * 4], px + 4 * p, sizeof(float) * 4);
+    }
+    w_.stats.pixels += uint64_t(std::popcount(pass));
+    if (!anyExtra) continue;
     for (int rt = 0; rt < 3; ++rt) {
       if (!extra[rt]) continue;
       float* buf = target_.extra[size_t(rt)].data();
-      for (int c = 0; c < 4; ++c) buf[at * 4 + size_t(c)] = (*extra[rt])[size_t(c)][size_t(lane)];
+      for (int p = 0; p < 4; ++p) {
+        if (!((pass >> p) & 1)) continue;
+        const size_t lane = lane0 + size_t(p);
+        for (int c = 0; c < 4; ++c) buf[at[p] * 4 + size_t(c)] = (*extra[rt])[size_t(c)][lane];
+      }
     }
-    ++w_.stats.pixels;
   }
   vm.Reset();  // after the outputs are read: ready for the next batch's inputs
   b_.n = 0;

@@ -151,9 +151,12 @@ void Interpreter<T, kZ, kRound>::Materialize(const XSrc& s, int slot, V& v) {
       for (int c = 0; c < 4; ++c) raw[size_t(c)][size_t(lane)] = (idx >= 0 && idx < size) ? R(s.file, idx)[size_t(c)][size_t(lane)] : T(0);
     }
   } else {
-    raw = R(s.file, s.index);
+    // a register: the swizzled rows copied once (no copy of the whole register first)
+    const V& r = R(s.file, s.index);
+    for (int c = 0; c < 4; ++c) v[size_t(c)] = r[s.swz[size_t(c)]];
   }
-  for (int c = 0; c < 4; ++c) v[size_t(c)] = raw[s.swz[size_t(c)]];
+  if (isConst || s.relative)
+    for (int c = 0; c < 4; ++c) v[size_t(c)] = raw[s.swz[size_t(c)]];
   using isa::SrcMod;
   if (s.mod == SrcMod::None) return;
   for (int c = 0; c < 4; ++c) {

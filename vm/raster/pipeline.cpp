@@ -17,13 +17,19 @@ using namespace raster;
 void Target::Resize(int w, int h, std::array<float, 4> clear) {
   width = w;
   height = h;
-  // one pass over each buffer; the storage of the last frame is kept when the size repeats
+  // one pass over each buffer, in runs of rows over the threads of the last draw into this target (the clear is
+  // part of the frame, as a GPU's); the storage of the last frame is kept when the size repeats
   const size_t n = size_t(w) * size_t(h);
   rgba.resize(n * 4);
-  float* p = rgba.data();
-  for (size_t i = 0; i < n; ++i, p += 4)
-    for (int c = 0; c < 4; ++c) p[c] = clear[size_t(c)];
-  depth.assign(n, 1.0f);
+  depth.resize(n);
+  constexpr size_t kRun = 64 * 1024;  // pixels per task
+  raster::ParallelFor(scratch.Threads(), (n + kRun - 1) / kRun, [&](size_t r) {
+    const size_t first = r * kRun, last = std::min(n, first + kRun);
+    float* p = rgba.data() + first * 4;
+    for (size_t i = first; i < last; ++i, p += 4)
+      for (int c = 0; c < 4; ++c) p[c] = clear[size_t(c)];
+    std::fill(depth.data() + first, depth.data() + last, 1.0f);
+  });
 }
 
 DrawScratch::DrawScratch() = default;
@@ -32,6 +38,7 @@ DrawScratch::DrawScratch(DrawScratch&&) noexcept = default;
 DrawScratch& DrawScratch::operator=(const DrawScratch&) { return *this; }
 DrawScratch& DrawScratch::operator=(DrawScratch&&) noexcept = default;
 DrawScratch::~DrawScratch() = default;
+int DrawScratch::Threads() const { return p_ ? p_->threads : 1; }
 raster::Scratch& DrawScratch::Get() {
   if (!p_) p_ = std::make_unique<raster::Scratch>();
   return *p_;
@@ -145,12 +152,13 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
 
   // ---- vertex shading, kLanes vertices at a time ----
   size_t n = mesh.VertexCount();
+  int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   Scratch& scratch = target.scratch.Get();
+  scratch.threads = threads;
   ClipVertices& verts = scratch.verts;
   verts.stride = 4 + varyings.size() * 4;
   verts.count = n;
   verts.data.resize(n * verts.stride);  // every float is written below
-  int threads = options.threads > 0 ? options.threads : int(std::max(1u, std::thread::hardware_concurrency()));
   // Vertex batches over the threads: batch b always holds vertices 64b..64b+63, so which thread shades it changes
   // no bit (nor the instruction count, a sum over batches); the error is the first failing batch's.
   const size_t batches = (n + kLanes - 1) / kLanes;
@@ -274,11 +282,19 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
     }
   }
   stats.psPrecision = workers[0]->vm.EffectivePrecision();
+  // With threads, the tiles with the most triangles go first (the thread that takes the last tile then waits
+  // less); a tile's result does not depend on when or where it runs.
+  std::vector<int>& order = scratch.tileOrder;
+  order.resize(size_t(tiles));
+  for (int t = 0; t < tiles; ++t) order[size_t(t)] = t;
+  if (threads > 1)
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return setup.bins[size_t(a)].size() > setup.bins[size_t(b)].size(); });
   std::atomic<int> next{0};
   std::atomic<int> failedTile{tiles};  // the first tile (in tile order) that failed
   auto work = [&](TileWorker& w) {
-    for (int t = next++; t < tiles; t = next++) {
-      if (t > failedTile.load()) break;
+    for (int k = next++; k < tiles; k = next++) {
+      const int t = order[size_t(k)];
+      if (t > failedTile.load()) continue;
       if (setup.bins[size_t(t)].empty()) continue;
       if (!RasterTile(w, t)) {
         w.failedTile = t;

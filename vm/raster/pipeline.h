@@ -45,6 +45,7 @@ class DrawScratch {
   DrawScratch& operator=(DrawScratch&&) noexcept;
   ~DrawScratch();
   raster::Scratch& Get();
+  int Threads() const;  // the thread count of the last draw that used it (1 before any)
 
  private:
   std::unique_ptr<raster::Scratch> p_;

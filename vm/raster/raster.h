@@ -6,12 +6,27 @@
 // rasterised by one thread, its triangles in draw order, its quads batched in that order and flushed at the end
 // of the tile, so which thread takes a tile changes nothing (not even the instruction count).
 #pragma once
+#include <atomic>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "vm/raster/pipeline.h"
 
 namespace hlslc::vm::raster {
+
+// Runs fn(i) for i in [0, count) on `threads` threads (the calling thread one of them), items handed out in order
+// through an atomic counter.
+template <class F> void ParallelFor(int threads, size_t count, const F& fn) {
+  std::atomic<size_t> next{0};
+  auto work = [&]() {
+    for (size_t i = next++; i < count; i = next++) fn(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads && size_t(t) < count; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+}
 
 constexpr int kTile = 64;  // pixels per tile side (even: quads never straddle tiles)
 
@@ -87,10 +102,12 @@ struct SetupRun {
 
 // What a draw keeps for the next one (Target::scratch): every buffer keeps its capacity.
 struct Scratch {
+  int threads = 1;  // the last draw's thread count: Target::Resize clears with as many
   ClipVertices verts;
   std::vector<float> screen;  // the projected vertices
   std::vector<SetupRun> runs;
   Setup setup;
+  std::vector<int> tileOrder;
 };
 
 // Clipping, projection, culling and setup of every triangle, then binning, over `threads` threads (the result

@@ -47,19 +47,6 @@ void ClipNear(const std::vector<float>& poly, size_t stride, std::vector<float>&
 
 namespace {
 
-// Runs fn(i) for i in [0, count) on `threads` threads (the calling thread one of them), items handed out in order
-// through an atomic counter.
-template <class F> void ParallelFor(int threads, size_t count, const F& fn) {
-  std::atomic<size_t> next{0};
-  auto work = [&]() {
-    for (size_t i = next++; i < count; i = next++) fn(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads && size_t(t) < count; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-}
-
 constexpr size_t kSetupRun = 2048;  // primitives per run
 
 void SetupPrimitives(const Mesh& mesh, const ClipVertices& verts, const std::vector<float>& screen, size_t nv, Cull cull,

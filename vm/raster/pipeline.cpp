@@ -162,7 +162,10 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   // Vertex batches over the threads: batch b always holds vertices 64b..64b+63, so which thread shades it changes
   // no bit (nor the instruction count, a sum over batches); the error is the first failing batch's.
   const size_t batches = (n + kLanes - 1) / kLanes;
-  const int vsThreads = std::max(1, std::min(threads, int(batches / 4)));  // a few batches each at least
+  // (each thread at least kMinBatches: below that, starting and joining a thread costs more than it saves, most
+  // of all on a loaded machine, where the join waits for a thread the scheduler has not run yet)
+  constexpr size_t kMinBatches = 256;
+  const int vsThreads = std::max(1, std::min(threads, int(batches / kMinBatches)));
   struct VertexWorker {
     VertexWorker(const Program& p, const Numerics& num) : vm(p, num) {}
     Machine vm;

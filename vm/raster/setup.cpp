@@ -154,6 +154,10 @@ bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull
   Setup& out = scratch.setup;
   const size_t n = verts.count, stride = verts.stride, sstride = 4 + nv * 4;
   const size_t vstride = nv * 4;
+  // Threads only for big meshes (kMinPrimitives each at least): for fewer, setup takes about a millisecond and a
+  // thread's start and join cost as much, more on a loaded machine.
+  constexpr size_t kMinPrimitives = 32768;
+  threads = std::max(1, std::min(threads, int(mesh.indices.size() / 3 / kMinPrimitives)));
   // Every vertex projected once (the triangles that need no clipping share them); every float is written.
   std::vector<float>& screen = scratch.screen;
   screen.resize(n * sstride);

@@ -184,6 +184,13 @@ struct Emitter {
       in.dst.mask = p.IsPixel() ? sel.inputMask[i] : 0xF;
       in.usage = UsageOf(f.inputs[i].semantic);
       in.usageIndex = uint8_t(f.inputs[i].index);
+      in.dst.centroid = f.inputs[i].centroid;
+      in.dst.pp = f.inputs[i].partial;
+      if (type == isa::RegType::MiscType) {  // dcl vPos.xy / dcl vFace: no usage
+        in.usage = isa::DclUsage::Position;
+        in.usageIndex = 0;
+        in.dst.mask = in.dst.index == 0 ? 0x3 : 0xF;
+      }
       prog.code.push_back(in);
     }
     if (p.major >= 3 && !p.IsPixel())

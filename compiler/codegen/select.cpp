@@ -33,6 +33,8 @@ std::pair<isa::RegType, int> OutputRegister(const ir::Signature& s, const profil
 }
 
 std::pair<isa::RegType, int> InputRegister(const ir::Signature& s, const profiles::Profile& p, int sequential) {
+  if (p.IsPixel() && p.major >= 3 && s.semantic == "VPOS") return {isa::RegType::MiscType, 0};
+  if (p.IsPixel() && p.major >= 3 && s.semantic == "VFACE") return {isa::RegType::MiscType, 1};
   if (p.IsPixel() && p.major < 3) {
     if (s.semantic == "COLOR") return {isa::RegType::Input, s.index};
     return {isa::RegType::Texture, s.index};
@@ -301,7 +303,8 @@ class Selector {
     int seq = 0;
     for (size_t i = 0; i < f_.inputs.size(); ++i)
       if (inputUsed[i]) {
-        sel_.inputReg[i] = InputRegister(f_.inputs[i], p_, seq++).second;
+        sel_.inputReg[i] = InputRegister(f_.inputs[i], p_, seq).second;
+        if (InputRegister(f_.inputs[i], p_, seq).first != isa::RegType::MiscType) ++seq;  // vPos/vFace take no v#
         sel_.inputMask[i] = uint8_t((1u << f_.inputs[i].width) - 1);
       }
     sel_.outputReg.assign(f_.outputs.size(), -1);

@@ -167,6 +167,8 @@ struct Signature {
   // output struct reused as the pixel shader's input). The driver drops it after the passes, or reports X4502
   // at `loc` when a live instruction still reads it.
   bool ignoredUnlessRead = false;
+  // TEXCOORD0_centroid / COLOR0_pp: a pixel shader input declared with dcl_centroid / dcl_pp
+  bool centroid = false, partial = false;
 };
 
 // What the constant table (CTAB) and the listing's Parameters section need about a uniform.

@@ -29,7 +29,7 @@ struct Expr {
   SourceLoc loc;
   std::string op;    // operator, identifier, member name, call name, construct/cast type name
   double fval = 0;   // FloatLit
-  long long ival = 0;  // IntLit, BoolLit
+  long long ival = 0;  // IntLit, BoolLit; Cast: the array length of (float[3]) v, 0 for other casts
   bool halfLit = false;
   uint32_t height = 1;        // levels in this subtree (the parser bounds it: kMaxExprHeight)
   std::vector<ExprPtr> args;  // operands / call arguments / list elements
@@ -64,6 +64,7 @@ struct VarDecl {
   SourceLoc loc;
   int arraySize = -1;  // -1: not an array
   ExprPtr arraySizeExpr;  // the dimension when it is not a literal (arraySize is then 1 until sema evaluates it)
+  std::vector<ExprPtr> innerDims;  // float a[2][3]: the dimensions after the first ([3]), evaluated by sema
   std::string semantic;
   SourceLoc semLoc;
   std::string reg;  // register(c0)
@@ -100,6 +101,7 @@ struct Param {
   std::string name;
   SourceLoc loc;
   int arraySize = -1;
+  std::vector<ExprPtr> innerDims;  // float a[2][3]: [3]
   std::string semantic;
   SourceLoc semLoc;
   ExprPtr defaultValue;

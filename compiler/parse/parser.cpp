@@ -1,7 +1,10 @@
 // Grammar (informal):
-//   unit       := { struct | typedef | technique | declaration | function | ';' }
+//   unit       := { struct | typedef | technique | cbuffer | declaration | function | ';' }
+//   cbuffer    := cbuffer ID [ ':' register '(' REG ')' ] '{' { declaration } '}' [ ';' ]   (members are globals)
 //   declaration:= modifiers type declarator { ',' declarator } ';'
-//   declarator := ID [ '[' int ']' ] [ ':' SEMANTIC | ':' register '(' REG ')' ] [ annotations ] [ '=' init ]
+//   declarator := ID { '[' constant-expr ']' } [ ':' SEMANTIC | ':' register '(' REG ')' ] [ annotations ]
+//                 [ '=' init ]
+//   switch     := switch '(' expr ')' '{' { case expr ':' | default ':' | statement } '}'  (desugared, see Switch)
 //   function   := modifiers type ID '(' params ')' [ ':' SEMANTIC ] ( block | ';' )
 //   technique  := technique [ID] [annotations] '{' { pass } '}'
 //   pass       := pass [ID] [annotations] '{' { state-assignment } '}'
@@ -9,8 +12,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstdlib>
+#include <iterator>
 #include <map>
 #include <optional>
 #include <set>
@@ -293,27 +298,79 @@ class Parser {
       return TechniqueDecl();
     if (tok.Is("struct") && Peek(1).kind == TokenKind::Identifier && (Peek(2).Is("{"))) return StructDef();
     if (tok.Is("typedef")) return TypedefDecl();
+    if (tok.Is("cbuffer") && Peek(1).kind == TokenKind::Identifier) return CBuffer();
     return DeclOrFunction();
   }
 
+  // cbuffer Name [: register(b0)] { float4 a; float b; };  On SM1-3 (no constant buffers) fxc compiles the members
+  // as globals of the constant table; the buffer's name and register are dropped.
+  bool CBuffer() {
+    Advance();
+    Advance();
+    std::string sem, reg;
+    SourceLoc semLoc, regLoc;
+    if (!ColonSuffix(sem, semLoc, &reg, &regLoc)) return false;
+    if (!Expect("{")) return false;
+    while (!Is("}") && !AtEnd()) {
+      HandlePragmas();
+      if (Accept(";")) continue;
+      VarDecl base;
+      base.mods = Modifiers();
+      if (!Type(base.typeName, base.typeLoc)) return false;
+      std::vector<VarDecl> decls;
+      if (!Declarators(base, decls, true)) return false;
+      for (auto& d : decls) {
+        unit_.vars.push_back(std::move(d));
+        unit_.order.push_back({TopKind::Var, unit_.vars.size() - 1});
+      }
+    }
+    if (!Expect("}")) return false;
+    Accept(";");
+    return true;
+  }
+
+  // typedef [const] TYPE Name {, Name};  typedef struct [Tag] { ... } Name;  An array typedef (typedef float4
+  // A[2];) is not supported (X9001 at its dimension).
   bool TypedefDecl() {
     Advance();
     Modifiers();
     Typedef td;
-    if (!Type(td.typeName, td.loc)) return false;
-    if (Peek().kind != TokenKind::Identifier) return Unexpected();
-    td.name = Advance().text;
-    typedefs_[td.name] = td.typeName;
-    unit_.typedefs.push_back(td);
-    unit_.order.push_back({TopKind::Typedef, unit_.typedefs.size() - 1});
+    if (Is("struct") && (Is("{", 1) || (Peek(1).kind == TokenKind::Identifier && Is("{", 2)))) {
+      td.loc = Advance().loc;
+      std::string tag = Is("{") ? fmt::format("$anon{}", anonCount_++) : Advance().text;
+      if (!StructBody(tag, td.loc)) return false;
+      td.typeName = tag;
+    } else if (!Type(td.typeName, td.loc)) {
+      return false;
+    }
+    do {
+      if (Peek().kind != TokenKind::Identifier) return Unexpected();
+      Typedef one = td;
+      one.name = Advance().text;
+      if (Is("[")) {
+        diags_.Error(Peek().loc, 9001, "not supported by hlslc: an array typedef");
+        return false;
+      }
+      typedefs_[one.name] = one.typeName;
+      unit_.typedefs.push_back(one);
+      unit_.order.push_back({TopKind::Typedef, unit_.typedefs.size() - 1});
+    } while (Accept(","));
     return Expect(";");
   }
 
   bool StructDef() {
     Advance();
+    SourceLoc loc = Peek().loc;
+    std::string name = Advance().text;
+    if (!StructBody(name, loc)) return false;
+    Accept(";");
+    return true;
+  }
+  // '{' fields '}' of struct `name`
+  bool StructBody(const std::string& name, const SourceLoc& loc) {
     StructDecl s;
-    s.loc = Peek().loc;
-    s.name = Advance().text;
+    s.loc = loc;
+    s.name = name;
     structs_.insert(s.name);
     if (!Expect("{")) return false;
     while (!Is("}") && !AtEnd()) {
@@ -335,21 +392,13 @@ class Parser {
         }
         f.loc = Peek().loc;
         f.name = Advance().text;
-        if (Accept("[")) {
-          if (Peek().kind != TokenKind::IntLit) {
-            Unexpected();
-            break;
-          }
-          f.arraySize = int(std::strtol(Advance().text.c_str(), nullptr, 0));
-          if (!Expect("]")) break;
-        }
+        if (!Dims(f.arraySize, f.arraySizeExpr, f.innerDims, false)) break;
         if (!ColonSuffix(f.semantic, f.semLoc, nullptr, nullptr)) break;
         s.fields.push_back(std::move(f));
       } while (Accept(","));
       if (!Expect(";")) Sync(false);
     }
     if (!Expect("}")) return false;
-    Accept(";");
     unit_.structs.push_back(std::move(s));
     unit_.order.push_back({TopKind::Struct, unit_.structs.size() - 1});
     return true;
@@ -471,6 +520,32 @@ class Parser {
     return true;
   }
 
+  // Array dimensions: `[4]`, `[N * 2]` (a constant expression: sema evaluates it, X3058 there), `[2][3]` (the
+  // first is `first`/`firstExpr`, the rest `inner`), `[]` (first = 0, when `allowEmpty`: sized by the initializer).
+  bool Dims(int& first, ExprPtr& firstExpr, std::vector<ExprPtr>& inner, bool allowEmpty) {
+    bool any = false;
+    while (Accept("[")) {
+      if (!any && allowEmpty && Is("]")) {
+        first = 0;
+      } else {
+        auto size = Conditional();
+        if (!size) return false;
+        if (any) {
+          inner.push_back(std::move(size));
+        } else if (size->kind != ExprKind::IntLit) {
+          first = 1;
+          firstExpr = std::move(size);
+        } else {
+          first = int(std::clamp<long long>(size->ival, -1, 1 << 20));
+          if (first < 0) first = 1, firstExpr = std::move(size);  // negative: X3058 from sema
+        }
+      }
+      any = true;
+      if (!Expect("]")) return false;
+    }
+    return true;
+  }
+
   bool Declarators(const VarDecl& base, std::vector<VarDecl>& out, bool global) {
     do {
       VarDecl d;
@@ -481,22 +556,7 @@ class Parser {
       if (Peek().kind != TokenKind::Identifier) return Unexpected();
       d.loc = Peek().loc;
       d.name = Advance().text;
-      if (Accept("[")) {
-        if (Is("]")) {
-          d.arraySize = 0;
-        } else {
-          auto size = Conditional();
-          if (!size) return false;
-          if (size->kind != ExprKind::IntLit) {
-            // a constant expression (static const int N = 4; float a[N * 2];): sema evaluates it (X3058 there)
-            d.arraySize = 1;
-            d.arraySizeExpr = std::move(size);
-          } else {
-            d.arraySize = int(size->ival);
-          }
-        }
-        if (!Expect("]")) return false;
-      }
+      if (!Dims(d.arraySize, d.arraySizeExpr, d.innerDims, true)) return false;
       if (!ColonSuffix(d.semantic, d.semLoc, &d.reg, &d.regLoc)) return false;
       if (global && !Annotations(d.annotations)) return false;
       if (Accept("=")) {
@@ -543,9 +603,12 @@ class Parser {
         if (Peek().kind != TokenKind::Identifier) return Unexpected();
         p.loc = Peek().loc;
         p.name = Advance().text;
-        if (Accept("[")) {
+        while (Accept("[")) {
           if (Peek().kind != TokenKind::IntLit) return Unexpected();
-          p.arraySize = int(std::strtol(Advance().text.c_str(), nullptr, 0));
+          auto dim = Make(ExprKind::IntLit, Peek().loc);
+          dim->ival = std::clamp<long long>(std::strtoll(Advance().text.c_str(), nullptr, 0), 1, 1 << 20);
+          if (p.arraySize < 0) p.arraySize = int(dim->ival);
+          else p.innerDims.push_back(std::move(dim));
           if (!Expect("]")) return false;
         }
         if (!ColonSuffix(p.semantic, p.semLoc, nullptr, nullptr)) return false;
@@ -634,12 +697,14 @@ class Parser {
       }
       return s;
     }
+    if (Is("switch")) return Switch(std::move(s));
     if (Is("while")) {
       Advance();
       s->kind = StmtKind::While;
       if (!Expect("(")) return nullptr;
       s->expr = Expression();
       if (!s->expr || !Expect(")")) return nullptr;
+      Breakable loop(*this, false);
       auto body = Statement();
       if (!body) return nullptr;
       s->body.push_back(std::move(body));
@@ -648,6 +713,7 @@ class Parser {
     if (Is("do")) {
       Advance();
       s->kind = StmtKind::Do;
+      Breakable loop(*this, false);
       auto body = Statement();
       if (!body) return nullptr;
       s->body.push_back(std::move(body));
@@ -676,10 +742,19 @@ class Parser {
         if (!s->step) return nullptr;
       }
       if (!Expect(")")) return nullptr;
+      Breakable loop(*this, false);
       auto body = Statement();
       if (!body) return nullptr;
       s->body.push_back(std::move(body));
       return s;
+    }
+    if (Is("continue")) {
+      // A switch is lowered as a loop that runs once (Switch): a continue inside it would end the switch.
+      for (auto it = breakables_.rbegin(); it != breakables_.rend() && *it; ++it)
+        if (std::next(it) != breakables_.rend() && !*std::next(it)) {
+          diags_.Error(Peek().loc, 9001, "not supported by hlslc: 'continue' inside a switch");
+          break;
+        }
     }
     if (Is("break") || Is("continue") || Is("discard")) {
       s->kind = Is("break") ? StmtKind::Break : Is("continue") ? StmtKind::Continue : StmtKind::Discard;
@@ -719,6 +794,154 @@ class Parser {
     }
     if (StartsDecl()) return DeclStatement(std::move(s));
     return ExprStatement(std::move(s));
+  }
+
+  // The statements a break leaves, innermost last: true for a switch, false for a loop.
+  struct Breakable {
+    Parser& p;
+    Breakable(Parser& parser, bool isSwitch) : p(parser) { p.breakables_.push_back(isSwitch); }
+    ~Breakable() { p.breakables_.pop_back(); }
+  };
+  static ExprPtr Clone(const Expr& e) {
+    auto c = std::make_unique<Expr>();
+    c->kind = e.kind;
+    c->loc = e.loc;
+    c->op = e.op;
+    c->fval = e.fval;
+    c->ival = e.ival;
+    c->halfLit = e.halfLit;
+    c->height = e.height;
+    for (const auto& a : e.args) c->args.push_back(Clone(*a));
+    return c;
+  }
+  ExprPtr Binop(const char* op, ExprPtr a, ExprPtr b, SourceLoc loc) {
+    auto e = Make(ExprKind::Binary, loc, op);
+    Add(*e, std::move(a));
+    Add(*e, std::move(b));
+    return e;
+  }
+  // switch (sel) { case 1: case 2: A; break; default: B; }  is lowered here, as fxc lowers it on SM2/3 (a chain of
+  // compares), to a loop that runs once, so that break leaves it:
+  //   do { int $swN = sel; bool $swonN = false; bool $swdefN = !(sel == 1 || sel == 2);
+  //        $swonN = $swonN || $swN == 1 || $swN == 2;  if ($swonN) { A; break; }
+  //        $swonN = $swonN || $swdefN;                 if ($swonN) { B; } } while (false);   ([unroll])
+  // A section without a break falls through into the next one ($swonN stays 1). An attribute on the switch
+  // ([branch], [flatten], [forcecase], [call]) is dropped: the ifs follow the profile's and /Gf* policy.
+  StmtPtr Switch(StmtPtr s) {
+    SourceLoc loc = Advance().loc;
+    if (!Expect("(")) return nullptr;
+    auto sel = Expression();
+    if (!sel || !Expect(")")) return nullptr;
+    if (!Expect("{")) return nullptr;
+    struct Section {
+      std::vector<ExprPtr> values;
+      bool isDefault = false;
+      SourceLoc loc;
+      std::vector<StmtPtr> body;
+    };
+    std::vector<Section> sections;
+    bool haveDefault = false;
+    {
+      Breakable sw(*this, true);
+      while (!Is("}") && !AtEnd()) {
+        if (Is("case") || Is("default")) {
+          if (sections.empty() || !sections.back().body.empty()) sections.emplace_back().loc = Peek().loc;
+          if (Is("default")) {
+            if (haveDefault) {
+              diags_.Error(Peek().loc, 3000, "syntax error: more than one default label in a switch");
+              return nullptr;
+            }
+            Advance();
+            haveDefault = sections.back().isDefault = true;
+          } else {
+            Advance();
+            auto v = Conditional();
+            if (!v) return nullptr;
+            sections.back().values.push_back(std::move(v));
+          }
+          if (!Expect(":")) return nullptr;
+          continue;
+        }
+        if (sections.empty()) return Unexpected(), nullptr;
+        auto st = Statement();
+        if (!st) return nullptr;
+        sections.back().body.push_back(std::move(st));
+      }
+    }
+    if (!Expect("}")) return nullptr;
+    int id = switchCount_++;
+    std::string selName = fmt::format("$sw{}", id), onName = fmt::format("$swon{}", id),
+                defName = fmt::format("$swdef{}", id);
+    auto ident = [&](const std::string& n) { return Make(ExprKind::Ident, loc, n); };
+    auto boolLit = [&](bool v) {
+      auto e = Make(ExprKind::BoolLit, loc);
+      e->ival = v;
+      return e;
+    };
+    auto block = std::make_unique<Stmt>();
+    block->kind = StmtKind::Block;
+    block->loc = loc;
+    auto decl = [&](const char* type, const std::string& name, ExprPtr init) {
+      auto d = std::make_unique<Stmt>();
+      d->kind = StmtKind::Decl;
+      d->loc = loc;
+      VarDecl v;
+      v.typeName = type;
+      v.typeLoc = v.loc = loc;
+      v.name = name;
+      v.init = std::move(init);
+      d->decls.push_back(std::move(v));
+      block->body.push_back(std::move(d));
+    };
+    decl("int", selName, std::move(sel));
+    decl("bool", onName, boolLit(false));
+    if (haveDefault) {
+      ExprPtr any;
+      for (const Section& sec : sections)
+        for (const auto& v : sec.values) {
+          auto eq = Binop("==", ident(selName), Clone(*v), v->loc);
+          any = any ? Binop("||", std::move(any), std::move(eq), loc) : std::move(eq);
+        }
+      ExprPtr def = boolLit(true);
+      if (any) {
+        def = Make(ExprKind::Unary, loc, "!");
+        Add(*def, std::move(any));
+      }
+      decl("bool", defName, std::move(def));
+    }
+    for (Section& sec : sections) {
+      ExprPtr cond = ident(onName);
+      for (auto& v : sec.values) {
+        SourceLoc vl = v->loc;
+        cond = Binop("||", std::move(cond), Binop("==", ident(selName), std::move(v), vl), vl);
+      }
+      if (sec.isDefault) cond = Binop("||", std::move(cond), ident(defName), sec.loc);
+      auto set = std::make_unique<Stmt>();
+      set->kind = StmtKind::Expr;
+      set->loc = sec.loc;
+      auto assign = Make(ExprKind::Assign, sec.loc, "=");
+      Add(*assign, ident(onName));
+      Add(*assign, std::move(cond));
+      set->expr = std::move(assign);
+      block->body.push_back(std::move(set));
+      auto then = std::make_unique<Stmt>();
+      then->kind = StmtKind::Block;
+      then->loc = sec.loc;
+      then->body = std::move(sec.body);
+      auto iff = std::make_unique<Stmt>();
+      iff->kind = StmtKind::If;
+      iff->loc = sec.loc;
+      iff->expr = ident(onName);
+      iff->body.push_back(std::move(then));
+      block->body.push_back(std::move(iff));
+    }
+    s->kind = StmtKind::Do;
+    s->loc = loc;
+    s->expr = boolLit(false);
+    s->body.push_back(std::move(block));
+    s->attr = "unroll";
+    s->attrLoc = loc;
+    return s;
   }
 
   // `s`: a fresh node at the statement's first token (Statement's), or null to make one here.
@@ -887,13 +1110,17 @@ class Parser {
         std::string typeName;
         SourceLoc typeLoc;
         if (!Type(typeName, typeLoc)) return nullptr;
-        if (Accept("[")) {  // (float[2]) casts are not supported by sema; keep the syntax error clear
-          return Unexpected(), nullptr;
+        long long arrayLen = 0;
+        if (Accept("[")) {  // (float[3]) v: an array cast
+          if (Peek().kind != TokenKind::IntLit) return Unexpected(), nullptr;
+          arrayLen = std::clamp<long long>(std::strtoll(Advance().text.c_str(), nullptr, 0), 1, 1 << 20);
+          if (!Expect("]")) return nullptr;
         }
         if (!Expect(")")) return nullptr;
         auto operand = Unary();
         if (!operand) return nullptr;
         auto e = Make(ExprKind::Cast, Span(loc, operand->loc), typeName);
+        e->ival = arrayLen;
         Add(*e, std::move(operand));
         return e;
       }
@@ -1009,6 +1236,8 @@ class Parser {
   bool stopped_ = false;  // a limit was crossed: no more diagnostics, no more parsing
   int exprDepth_ = 0, stmtDepth_ = 0;
   bool rowMajor_ = false;
+  std::vector<bool> breakables_;
+  int switchCount_ = 0, anonCount_ = 0;
   std::set<std::string> structs_;
   std::map<std::string, std::string> typedefs_;
   TranslationUnit unit_;

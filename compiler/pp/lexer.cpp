@@ -66,6 +66,8 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
   // One pass, writing into buffers sized once (the text can only shrink). A source without a backslash has no
   // splice: it is lexed in place, and locations come from the line counted as the scan goes (no tables).
   const bool anySplice = std::memchr(src.data(), '\\', src.size()) != nullptr;
+  // A UTF-8 byte-order mark (Visual Studio writes one) is not part of the text; columns count from after it.
+  const size_t bom = src.size() >= 3 && src.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
   std::string spliced;
   std::vector<uint32_t> lineOf, colOf;
   if (anySplice) {
@@ -74,7 +76,7 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
     colOf.resize(src.size() + 1);
     size_t n = 0;
     uint32_t line = 1, col = 1;
-    for (size_t i = 0; i < src.size(); ++i) {
+    for (size_t i = bom; i < src.size(); ++i) {
       if (src[i] == '\\' && (i + 1 < src.size()) && (src[i + 1] == '\n' || (src[i + 1] == '\r' && i + 2 < src.size() && src[i + 2] == '\n'))) {
         i += src[i + 1] == '\r' ? 2 : 1;
         ++line;
@@ -102,7 +104,7 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
   // Without a splice: the physical line of the scan position and the index its line starts at (every '\n' before
   // the position has been counted; tokens never span lines).
   uint32_t curLine = 1;
-  size_t curLineStart = 0;
+  size_t curLineStart = anySplice ? 0 : bom;
   auto newline = [&](size_t at) {
     ++curLine;
     curLineStart = at + 1;
@@ -112,7 +114,7 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
   // About one token per 4-8 bytes of shader text: usually no regrowth (capped: a file of comments reserves little).
   out.reserve(std::min<size_t>(text.size() / 4 + 16, 65536));
   bool sol = true, space = false;
-  size_t i = 0;
+  size_t i = anySplice ? 0 : bom;
   auto locAt = [&](size_t a, size_t b) {
     SourceLoc l;
     l.file = l.physFile = fileId;
@@ -203,6 +205,18 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
         ++i;
       }
       t.kind = isFloat ? TokenKind::FloatLit : TokenKind::IntLit;
+    } else if (c == '<' && out.size() >= 2 && out.back().text == "include" && out[out.size() - 2].Is("#") &&
+               out[out.size() - 2].startOfLine) {
+      // #include <dir\file.fxh>: a header name, taken whole (backslashes and all) up to '>' on the line
+      size_t close = i + 1;
+      while (close < text.size() && text[close] != '>' && text[close] != '\n') ++close;
+      if (close < text.size() && text[close] == '>') {
+        i = close + 1;
+        t.kind = TokenKind::String;
+      } else {
+        t.kind = TokenKind::Punct;
+        ++i;
+      }
     } else if (c == '"') {
       ++i;
       while (i < text.size() && text[i] != '"' && text[i] != '\n') {

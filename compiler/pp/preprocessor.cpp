@@ -228,6 +228,7 @@ void Preprocessor::Directive(std::vector<Token>& line, const std::string& path, 
     bool angled = false;
     if (!arg.empty() && arg[0].kind == TokenKind::String && arg[0].text.size() >= 2) {
       file = arg[0].text.substr(1, arg[0].text.size() - 2);
+      angled = arg[0].text[0] == '<';  // a header name <dir\file.fxh>, lexed whole
     } else if (!arg.empty() && arg[0].Is("<")) {
       angled = true;
       for (size_t k = 1; k < arg.size() && !arg[k].Is(">"); ++k) file += arg[k].text;
@@ -235,6 +236,9 @@ void Preprocessor::Directive(std::vector<Token>& line, const std::string& path, 
       diags_.Error(loc, 1009, "#include expects \"FILENAME\" or <FILENAME>");
       return;
     }
+    // Windows paths: "shaders\\common.fxh" and <shaders\common.fxh> name shaders/common.fxh, as fxc reads them.
+    std::replace(file.begin(), file.end(), '\\', '/');
+    for (size_t k = file.find("//"); k != std::string::npos && k > 0; k = file.find("//")) file.erase(k, 1);
     if (depth + 1 >= kMaxIncludeDepth) {
       diags_.Error(loc, 1508, fmt::format("#include nested too deeply (limit {})", kMaxIncludeDepth));
       return;

@@ -113,13 +113,7 @@ std::optional<ir::Function> Lowerer::Run() {
     for (const ast::VarDecl& fd : sd.fields) {
       Field f;
       f.name = fd.name;
-      f.type = ResolveType(fd.typeName, fd.typeLoc, fd.packRowMajor, fd.mods);
-      if (int size = ArraySize(fd); size > 0) {
-        Type arr = Type::Make(Class::Array, f.type.base, 1, 1);
-        arr.arrayLen = size;
-        arr.elem = std::make_shared<Type>(f.type);
-        f.type = arr;
-      }
+      f.type = DeclType(fd);
       f.semantic = fd.semantic;
       f.offset = info.components;
       for (const Field& other : info.fields)
@@ -178,7 +172,16 @@ std::optional<ir::Function> Lowerer::Run() {
       NotSupported(loc, fmt::format("'{}' of type '{}' as a shader {}", owner, t.Name(), input ? "input" : "output"));
       return -1;
     }
-    auto [name, index] = SplitSemantic(semantic);
+    // TEXCOORD0_centroid, COLOR0_pp (in any case): the suffixes are modifiers of the pixel shader input's dcl
+    std::string sem = semantic;
+    bool centroid = false, partial = false;
+    for (bool more = true; more;) {
+      std::string u = Upper(sem);
+      more = false;
+      if (u.size() > 9 && u.compare(u.size() - 9, 9, "_CENTROID") == 0) sem.resize(sem.size() - 9), centroid = more = true;
+      else if (u.size() > 3 && u.compare(u.size() - 3, 3, "_PP") == 0) sem.resize(sem.size() - 3), partial = more = true;
+    }
+    auto [name, index] = SplitSemantic(sem);
     // fxc ignores a POSITION input of a pixel shader below ps_3_0 that the shader never reads (the vertex
     // shader's output struct reused as the pixel shader's input); reading it is X4502 (driver.cpp).
     const bool ignorable = input && req_.stage == isa::ShaderType::Pixel && req_.shaderMajor < 3 && name == "POSITION";
@@ -193,6 +196,7 @@ std::optional<ir::Function> Lowerer::Run() {
         return -1;
       }
     list.push_back({name, index, uint8_t(t.Components()), semLoc, ignorable});
+    if (input && req_.stage == isa::ShaderType::Pixel) list.back().centroid = centroid, list.back().partial = partial;
     return int(list.size() - 1);
   };
 
@@ -357,11 +361,39 @@ Type Lowerer::DeclType(const ast::VarDecl& d) {
   Type t = ResolveType(d.typeName, d.typeLoc, d.packRowMajor, d.mods);
   int size = ArraySize(d);
   if (t.IsError() || size <= 0) return t;
-  Type arr = Type::Make(Class::Array, t.base, 1, 1);
-  arr.arrayLen = size;
-  arr.elem = std::make_shared<Type>(t);
+  return WithDims(t, size, d.innerDims);
+}
+
+// elem[first][inner...]: float a[2][3] is an array of 2 arrays of 3 floats (the inner dimensions are constant
+// expressions too, X3058).
+Type Lowerer::WithDims(Type elem, int first, const std::vector<ast::ExprPtr>& inner) {
+  for (auto it = inner.rbegin(); it != inner.rend(); ++it) {
+    Val v = Expr(**it);
+    auto k = v.IsError() ? std::optional<float>{} : ConstScalar(v);
+    if (v.IsError()) return Type::Error();
+    if (!k || !v.type.IsNumeric() || *k != std::floor(*k) || *k < 1 || *k > 65536) {
+      diags_.Error((*it)->loc, 3058, "array dimensions must be literal scalar expressions");
+      return Type::Error();
+    }
+    elem = ArrayOf(elem, int(*k));
+  }
+  return ArrayOf(elem, first);
+}
+
+Type ArrayOf(const Type& elem, int n) {
+  Type arr = Type::Make(Class::Array, elem.base, 1, 1);
+  arr.arrayLen = n;
+  arr.elem = std::make_shared<Type>(elem);
   return arr;
 }
+
+int Elements(const Type& t) {
+  int n = 1;
+  for (const Type* x = &t; x->cls == Class::Array && x->elem; x = x->elem.get()) n *= x->arrayLen;
+  return n;
+}
+
+const Type& Innermost(const Type& t) { return t.cls == Class::Array && t.elem ? Innermost(*t.elem) : t; }
 
 Var* Lowerer::Lookup(const std::string& name) {
   for (auto it = scopes_.rbegin(); it != scopes_.rend(); ++it) {
@@ -398,8 +430,9 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
     u.typeText = d.typeText;
     u.loc = d.loc;
     u.rowMajor = rowMajor;
-    Type et = t.cls == Class::Array ? *t.elem : t;
-    u.elements = t.cls == Class::Array ? t.arrayLen : 1;
+    // float4 a[2][3] is a constant of 6 elements (the table has one dimension)
+    const Type& et = Innermost(t);
+    u.elements = Elements(t);
     u.rows = et.rows;
     u.cols = et.cols;
     switch (et.cls) {
@@ -463,8 +496,8 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
     uniformRegs_[key] = id;
     return id;
   };
-  Type et = t.cls == Class::Array ? *t.elem : t;
-  int elems = t.cls == Class::Array ? t.arrayLen : 1;
+  const Type& et = Innermost(t);
+  int elems = Elements(t);
   int stride = RegistersFor(et, rowMajor);
   for (int e = 0; e < elems; ++e) {
     int base = e * stride;
@@ -563,7 +596,7 @@ Val Lowerer::Trunc(const Val& v, const SourceLoc& loc) {
 }
 
 Val Lowerer::Convert(Val v, const Type& to, const SourceLoc& loc, bool explicitCast, const char* context) {
-  Base from = v.type.cls == Class::Array && v.type.elem ? v.type.elem->base : v.type.base;
+  Base from = Innermost(v.type).base;
   Val r = ConvertShape(std::move(v), to, loc, explicitCast, context);
   if (r.IsError() || r.type.cls == Class::Object || r.type.cls == Class::Struct || r.type.cls == Class::Void) return r;
   return ConvertBase(r, from, to, loc);
@@ -572,8 +605,7 @@ Val Lowerer::Convert(Val v, const Type& to, const SourceLoc& loc, bool explicitC
 // The base-type half of a conversion (fxc emulates int and bool on floats): to int/uint truncates toward zero,
 // to bool is != 0.
 Val Lowerer::ConvertBase(Val r, Base from, const Type& to, const SourceLoc& loc) {
-  auto elemBase = [](const Type& t) { return t.cls == Class::Array && t.elem ? t.elem->base : t.base; };
-  Base tb = elemBase(to);
+  Base tb = Innermost(to).base;
   bool fromFloat = from == Base::Float || from == Base::Half || from == Base::Double;
   Type keep = r.type;
   if ((tb == Base::Int || tb == Base::Uint) && fromFloat) {
@@ -619,6 +651,12 @@ Val Lowerer::ConvertShape(Val v, const Type& to, const SourceLoc& loc, bool expl
     if (explicitCast && from.cls == Class::Scalar) return Splat(v, to);
     if (explicitCast && int(v.comps.size()) == to.Components()) {
       r.comps = v.comps;
+      return r;
+    }
+    // (float[2]) v4: a numeric value cast to a smaller array keeps its first components, as fxc casts
+    if (explicitCast && to.cls == Class::Array && from.IsNumeric() && int(v.comps.size()) > to.Components() &&
+        Innermost(to).IsNumeric()) {
+      r.comps.assign(v.comps.begin(), v.comps.begin() + to.Components());
       return r;
     }
     return fail();
@@ -729,12 +767,7 @@ Val Lowerer::InlineCall(const ast::FuncDecl& f, const ast::Expr& call, const std
     const ast::Param& p = f.params[i];
     Type pt = ResolveType(p.typeName, p.typeLoc, p.packRowMajor, p.mods);
     if (pt.IsError()) return Error();
-    if (p.arraySize > 0) {
-      Type arr = Type::Make(Class::Array, pt.base, 1, 1);
-      arr.arrayLen = p.arraySize;
-      arr.elem = std::make_shared<Type>(pt);
-      pt = arr;
-    }
+    if (p.arraySize > 0) pt = WithDims(pt, p.arraySize, p.innerDims);
     Var var;
     var.type = pt;
     Val v;

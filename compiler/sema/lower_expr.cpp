@@ -499,6 +499,7 @@ Val Lowerer::Expr(const ast::Expr& e) {
     }
     case ExprKind::Cast: {
       Type t = ResolveType(e.op, e.loc, false, 0);
+      if (e.ival > 0 && !t.IsError()) t = ArrayOf(t, int(e.ival));  // (float[3]) v
       Val v = Expr(*e.args[0]);
       if (t.IsError() || v.IsError()) return Error();
       return Convert(v, t, e.loc, true);

@@ -67,7 +67,8 @@ class Lowerer {
   // ---- lower.cpp ----
   Type ResolveType(const std::string& name, const SourceLoc& loc, bool rowMajorDefault, uint32_t mods);
   Type DeclType(const ast::VarDecl& d);  // resolved type including the array dimension
-  int ArraySize(const ast::VarDecl& d);  // -1 not an array; a constant-expression dimension evaluated (X3058)
+  int ArraySize(const ast::VarDecl& d);
+  Type WithDims(Type elem, int first, const std::vector<ast::ExprPtr>& inner);  // -1 not an array; a constant-expression dimension evaluated (X3058)
   void DeclareLocal(const ast::VarDecl& d);
   void Statement(const ast::Stmt& s);
   Val Convert(Val v, const Type& to, const SourceLoc& loc, bool explicitCast, const char* context = nullptr);
@@ -248,5 +249,8 @@ class Lowerer {
 };
 
 int RegistersFor(const Type& t, bool rowMajor);
+Type ArrayOf(const Type& elem, int n);
+const Type& Innermost(const Type& t);
+int Elements(const Type& t);  // float a[2][3]: 6; 1 for a non-array  // the element type of an array of arrays; t itself for a non-array
 
 }  // namespace hlslc::sema

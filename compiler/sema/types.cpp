@@ -40,7 +40,12 @@ std::string Type::Name() const {
     case Class::Vector: return prefix + fmt::format("{}{}", BaseName(base), cols);
     case Class::Matrix: return prefix + fmt::format("{}{}x{}", BaseName(base), rows, cols);
     case Class::Struct: return prefix + "struct " + (st ? st->name : "?");
-    case Class::Array: return prefix + fmt::format("{}[{}]", elem ? elem->Name() : "?", arrayLen);
+    case Class::Array: {  // float[2][3]: the outer dimension first, as declared
+      std::string dims;
+      const Type* t = this;
+      for (; t->cls == Class::Array && t->elem; t = t->elem.get()) dims += fmt::format("[{}]", t->arrayLen);
+      return prefix + (t->cls == Class::Array ? std::string("?") : t->Name()) + dims;
+    }
     case Class::Object:
       if (base == Base::Sampler)
         return samplerDim == 4 ? "samplerCUBE" : samplerDim == 2 ? "sampler2D" : fmt::format("sampler{}D", samplerDim);

@@ -128,7 +128,8 @@ std::string FormatInstruction(const Instruction& inst, Version v) {
       return fmt::format("dcl{} {}", t, FormatDst(inst.dst, v));
     }
     // ps_2_x inputs (t#, v#) carry no usage; vertex inputs and SM3 registers do.
-    bool withUsage = !(v.IsPixel() && v.major < 3);
+    // vPos and vFace (MiscType) neither: `dcl vPos.xy`, `dcl vFace`.
+    bool withUsage = !(v.IsPixel() && v.major < 3) && inst.dst.type != RegType::MiscType;
     std::string usage;
     if (withUsage) {
       usage = std::string("_") + UsageName(inst.usage);

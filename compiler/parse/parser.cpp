@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <climits>
 #include <cstdlib>
 #include <iterator>
 #include <map>
@@ -536,7 +537,7 @@ class Parser {
           first = 1;
           firstExpr = std::move(size);
         } else {
-          first = int(std::clamp<long long>(size->ival, -1, 1 << 20));
+          first = int(std::clamp<long long>(size->ival, -1, INT_MAX));
           if (first < 0) first = 1, firstExpr = std::move(size);  // negative: X3058 from sema
         }
       }

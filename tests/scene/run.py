@@ -328,9 +328,9 @@ def main():
     p = r.run(d, ["render", "--ps", "p.hlsl", "-T", "ps_3_0", "--quad", "--size", "4x4", "--probe", "2,1"])
     r.check("VPOS in HLSL: no duplicate-semantic error from the quad's vertex shader",
             p.returncode == 0 and "X4502" not in p.stderr and "used more than once" not in p.stderr, p.stderr)
-    # the compiler declares VPOS as a texture coordinate (not yet vPos): the quad feeds it the texture coordinate
-    r.expect_ok("VPOS in HLSL reads what the compiler declares (texcoord)", d,
-                ["render", "--ps", "p.hlsl", "-T", "ps_3_0", "--quad", "--size", "4x4", "--probe", "2,1"], [[0.5, 0.25, 0.5, 0.25]])
+    # VPOS is vPos: the pixel's integer position (2, 1), then the texture coordinate (2/4, 1/4)
+    r.expect_ok("VPOS in HLSL reads vPos", d,
+                ["render", "--ps", "p.hlsl", "-T", "ps_3_0", "--quad", "--size", "4x4", "--probe", "2,1"], [[2, 1, 0.5, 0.25]])
     vpos = r.asm(d, "vpos", VPOS_ASM)
     r.expect_ok("vPos and vFace in ps_3_0 bytecode", d, ["render", "--ps", vpos, "--quad", "--size", "4x4", "--const", "c0=1,0,0,0",
                                                         "--probe", "3,2", "--probe", "0,0"], [[3, 2, 1, 1], [0, 0, 1, 1]])

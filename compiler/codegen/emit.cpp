@@ -325,7 +325,33 @@ std::vector<uint32_t> ConstantTable(const ir::Function& f, const Selection& sel,
     Put16(b, t + 6, uint16_t(u.cls == ir::Uniform::Class::Object ? 1 : u.cols));
     Put16(b, t + 8, uint16_t(u.elements));
   }
+  // Struct members: D3DXSHADER_STRUCTMEMBERINFO[m] (name, type info; 8 bytes) and the members' type infos
+  // (16 bytes), after the uniforms' type infos; StructMembers and StructMemberInfo of the struct's type info.
+  std::vector<std::pair<size_t, const std::string*>> memberNames;
+  for (size_t i = 0; i < n; ++i) {
+    const ir::Uniform& u = f.uniforms[size_t(binds[i].uniform)];
+    if (u.members.empty()) continue;
+    size_t t = typeAt + 16 * i, m = u.members.size();
+    Put16(b, t, 5);      // D3DXPC_STRUCT
+    Put16(b, t + 2, 0);  // D3DXPT_VOID
+    size_t infos = b.size(), types = infos + 8 * m;
+    b.resize(types + 16 * m, 0);
+    Put16(b, t + 10, uint16_t(m));
+    Put32(b, t + 12, uint32_t(infos));
+    for (size_t k = 0; k < m; ++k) {
+      const ir::Uniform::Member& mb = u.members[k];
+      size_t mt = types + 16 * k;
+      Put32(b, infos + 8 * k + 4, uint32_t(mt));
+      memberNames.push_back({infos + 8 * k, &mb.name});
+      Put16(b, mt, uint16_t(mb.cls));
+      Put16(b, mt + 2, 3);  // D3DXPT_FLOAT
+      Put16(b, mt + 4, uint16_t(mb.rows));
+      Put16(b, mt + 6, uint16_t(mb.cols));
+      Put16(b, mt + 8, uint16_t(mb.elements));
+    }
+  }
   for (size_t i = 0; i < n; ++i) Put32(b, infoAt + 20 * i, addString(f.uniforms[size_t(binds[i].uniform)].name));
+  for (auto& [at, name] : memberNames) Put32(b, at, addString(*name));
   Put32(b, 24, addString(p.name));
   Put32(b, 4, addString(kCreator));
   std::vector<uint32_t> words(1 + b.size() / 4);
@@ -369,7 +395,17 @@ Output Emit(const ir::Function& f, const Selection& sel, const profiles::Profile
     L += "//\n// Parameters:\n//\n";
     for (auto* b : byName) {
       const ir::Uniform& u = f.uniforms[size_t(b->uniform)];
-      L += fmt::format("//   {} {}{};\n", TypeText(u), u.name, u.elements > 1 ? fmt::format("[{}]", u.elements) : "");
+      std::string dims = u.elements > 1 ? fmt::format("[{}]", u.elements) : "";
+      if (!u.members.empty()) {  // as fxc prints a struct parameter
+        if (b != byName.front()) L += "//\n";
+        L += "//   struct\n//   {\n";
+        for (const ir::Uniform::Member& m : u.members)
+          L += fmt::format("//       {}{} {}{};\n", m.cls == ir::Uniform::Class::MatrixRows ? "row_major " : "", m.typeText,
+                           m.name, m.elements > 1 ? fmt::format("[{}]", m.elements) : "");
+        L += fmt::format("//\n//   }} {}{};\n", u.name, dims);
+        continue;
+      }
+      L += fmt::format("//   {} {}{};\n", TypeText(u), u.name, dims);
     }
     size_t w = 4;
     for (const RegisterBinding& b : sel.bindings) w = std::max(w, f.uniforms[size_t(b.uniform)].name.size());

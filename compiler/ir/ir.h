@@ -182,6 +182,13 @@ struct Uniform {
   int explicitReg = -1;   // register(c#)
   bool rowMajor = false;
   SourceLoc loc;
+  // A struct uniform's members (one level: numeric members), in declaration order; each starts a register.
+  struct Member {
+    std::string name, typeText;
+    Class cls = Class::Vector;
+    int rows = 1, cols = 4, elements = 1;
+  };
+  std::vector<Member> members;
 };
 
 struct Function {

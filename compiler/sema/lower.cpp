@@ -24,7 +24,7 @@ int RegistersFor(const Type& t, bool rowMajor) {
     case Class::Array: return t.arrayLen * (t.elem ? RegistersFor(*t.elem, rowMajor) : 1);
     case Class::Struct: {
       int n = 0;
-      for (const Field& f : t.st->fields) n += RegistersFor(f.type, rowMajor);
+      for (const Field& f : t.st->fields) n += RegistersFor(f.type, f.major < 0 ? rowMajor : f.major == 1);
       return n;
     }
     default: return 0;
@@ -114,6 +114,7 @@ std::optional<ir::Function> Lowerer::Run() {
       Field f;
       f.name = fd.name;
       f.type = DeclType(fd);
+      f.major = (fd.mods & ast::kRowMajor) ? 1 : (fd.mods & ast::kColumnMajor) ? 0 : fd.packRowMajor ? 1 : -1;
       f.semantic = fd.semantic;
       f.offset = info.components;
       for (const Field& other : info.fields)
@@ -443,8 +444,37 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
       default: u.cls = ir::Uniform::Class::Struct; break;
     }
     if (et.cls == Class::Struct) {
-      NotSupported(loc, fmt::format("struct uniform '{}'", name));
-      return Error();
+      // struct Light { float3 pos; float4 color; }; Light L;  each member starts a register; float members only
+      // (a struct with an int, bool, sampler or struct member is not supported)
+      const ast::StructDecl* sd = nullptr;
+      for (const auto& s : unit_.structs)
+        if (s.name == et.st->name) sd = &s;
+      u.cols = 0;
+      for (const Field& fl : et.st->fields) {
+        const Type& ft = Innermost(fl.type);
+        if (!ft.IsNumeric() || (ft.base != Base::Float && ft.base != Base::Half && ft.base != Base::Double)) {
+          NotSupported(loc, fmt::format("struct uniform '{}' with the member '{}' of type '{}' (float members only)",
+                                        name, fl.name, fl.type.Name()));
+          return Error();
+        }
+        ir::Uniform::Member m;
+        m.name = fl.name;
+        m.rows = ft.rows;
+        m.cols = ft.cols;
+        m.elements = Elements(fl.type);
+        bool memberRows = fl.major < 0 ? rowMajor : fl.major == 1;
+        m.cls = ft.cls == Class::Scalar   ? ir::Uniform::Class::Scalar
+                : ft.cls == Class::Vector ? ir::Uniform::Class::Vector
+                : memberRows              ? ir::Uniform::Class::MatrixRows
+                                          : ir::Uniform::Class::MatrixColumns;
+        if (sd)
+          for (const auto& fd : sd->fields)
+            if (fd.name == fl.name) m.typeText = fd.typeName;
+        u.cols += ft.rows * ft.cols * m.elements;  // the table's Columns of a struct: its number of values
+        u.members.push_back(std::move(m));
+      }
+      u.rows = 1;
+      u.kind = ir::Uniform::Kind::Float;
     }
     if (et.cls == Class::Object) {
       if (et.base != Base::Sampler) {
@@ -454,7 +484,7 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
       u.kind = et.samplerDim == 4 ? ir::Uniform::Kind::SamplerCube
                : et.samplerDim == 2 ? ir::Uniform::Kind::Sampler2D
                                     : ir::Uniform::Kind::Sampler;
-    } else {
+    } else if (et.cls != Class::Struct) {
       u.kind = et.base == Base::Bool ? ir::Uniform::Kind::Bool
                : (et.base == Base::Int || et.base == Base::Uint) ? ir::Uniform::Kind::Int
                                                                   : ir::Uniform::Kind::Float;
@@ -496,19 +526,32 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
     uniformRegs_[key] = id;
     return id;
   };
-  const Type& et = Innermost(t);
-  int elems = Elements(t);
-  int stride = RegistersFor(et, rowMajor);
-  for (int e = 0; e < elems; ++e) {
-    int base = e * stride;
-    if (et.cls == Class::Matrix) {
-      for (int r = 0; r < et.rows; ++r)
-        for (int c = 0; c < et.cols; ++c)
-          v.comps.push_back(rowMajor ? Comp{reg(base + r), uint8_t(c)} : Comp{reg(base + c), uint8_t(r)});
-    } else {
-      for (int c = 0; c < et.Components(); ++c) v.comps.push_back({reg(base), uint8_t(c)});
+  // The components in value order, each from its register: arrays element by element, struct members one after
+  // the other, a matrix by rows (its registers are rows or columns).
+  struct Layout {
+    const std::function<ir::ValueId(int)>& reg;
+    std::vector<Comp>& out;
+    void Put(const Type& ty, int base, bool rowMajor) {
+      if (ty.cls == Class::Array && ty.elem) {
+        int stride = RegistersFor(*ty.elem, rowMajor);
+        for (int e = 0; e < ty.arrayLen; ++e) Put(*ty.elem, base + e * stride, rowMajor);
+      } else if (ty.cls == Class::Struct && ty.st) {
+        for (const Field& fl : ty.st->fields) {
+          bool rows = fl.major < 0 ? rowMajor : fl.major == 1;
+          Put(fl.type, base, rows);
+          base += RegistersFor(fl.type, rows);
+        }
+      } else if (ty.cls == Class::Matrix) {
+        for (int r = 0; r < ty.rows; ++r)
+          for (int c = 0; c < ty.cols; ++c)
+            out.push_back(rowMajor ? Comp{reg(base + r), uint8_t(c)} : Comp{reg(base + c), uint8_t(r)});
+      } else {
+        for (int c = 0; c < ty.Components(); ++c) out.push_back({reg(base), uint8_t(c)});
+      }
     }
-  }
+  };
+  const std::function<ir::ValueId(int)> regFn = reg;
+  Layout{regFn, v.comps}.Put(t, 0, rowMajor);
   return v;
 }
 

@@ -46,6 +46,7 @@ struct Field {
   Type type;
   std::string semantic;
   int offset = 0;  // component offset in the flattened struct
+  int major = -1;  // a matrix member's layout in a uniform: 1 row_major, 0 column_major, -1 the uniform's
 };
 
 struct StructInfo {

@@ -682,6 +682,29 @@ std::optional<LValue> Lowerer::LExpr(const ast::Expr& e) {
       }
       return lv;
     }
+    case ExprKind::Cast: {
+      // fxc's cast l-values: ((float2)v).x = 1, ((float[4])v)[3] = 2, an out argument (float3)v4: the cast names
+      // the first components of the variable (a cast to the same number or fewer components); the value stored is
+      // converted to the cast's type (DXC issue #1963 lists the cases fxc accepts)
+      auto base = LExpr(*e.args[0]);
+      if (!base) return std::nullopt;
+      Type t = ResolveType(e.op, e.loc, false, 0);
+      if (e.ival > 0 && !t.IsError()) t = ArrayOf(t, int(e.ival));
+      if (t.IsError()) return std::nullopt;
+      bool numeric = (t.IsNumeric() || (t.cls == Class::Array && Innermost(t).IsNumeric())) &&
+                     (base->type.IsNumeric() || (base->type.cls == Class::Array && Innermost(base->type).IsNumeric()));
+      auto isInt = [](Base b) { return b == Base::Int || b == Base::Uint || b == Base::Bool; };
+      // a float value stored through the cast into an int or bool variable would need a second conversion
+      bool sameKind = isInt(Innermost(t).base) || !isInt(Innermost(base->type).base);
+      if (!numeric || !sameKind || t.Components() > int(base->indices.size()) || base->dynCount > 0) {
+        NotSupported(e.loc, fmt::format("a cast from '{}' to '{}' as an l-value", base->type.Name(), t.Name()));
+        return std::nullopt;
+      }
+      LValue lv = *base;
+      lv.type = t;
+      lv.indices.resize(size_t(t.Components()));
+      return lv;
+    }
     default:
       Expr(e);
       diags_.Error(e.loc, 3025, "l-value specifies const object");

@@ -18,7 +18,7 @@ using ast::StmtKind;
 namespace {
 
 const ast::Expr* RootOf(const ast::Expr* e) {
-  while (e && (e->kind == ExprKind::Member || e->kind == ExprKind::Index) && !e->args.empty()) e = e->args[0].get();
+  while (e && (e->kind == ExprKind::Member || e->kind == ExprKind::Index || e->kind == ExprKind::Cast) && !e->args.empty()) e = e->args[0].get();
   return e;
 }
 

@@ -17,6 +17,16 @@ namespace hlslc::reflect {
 
 namespace {
 
+// float4 a[2][3]: 6 elements, as the constant table counts them (literal dimensions only: a constant-expression
+// inner dimension counts as 1 here)
+int AllElements(const ast::VarDecl& v) {
+  long long n = v.arraySize;
+  if (n <= 0) return v.arraySize;
+  for (const auto& d : v.innerDims)
+    if (d && d->kind == ast::ExprKind::IntLit && d->ival > 0) n = std::min<long long>(n * d->ival, INT_MAX);
+  return int(n);
+}
+
 bool IEquals(const std::string& a, const char* b) {
   size_t n = std::char_traits<char>::length(b);
   if (a.size() != n) return false;
@@ -113,7 +123,7 @@ struct Context {
         Member m;
         m.name = f.name;
         m.semantic = f.semantic;
-        m.type = Describe(f.typeName, f.mods, f.packRowMajor, f.arraySize, depth + 1);
+        m.type = Describe(f.typeName, f.mods, f.packRowMajor, AllElements(f), depth + 1);
         // Saturating: float4 a[2000000000] inside a struct must not overflow an int.
         long long n = (long long)t.columns + (long long)m.type.rows * m.type.columns * std::max(1, m.type.elements);
         t.columns = int(std::min<long long>(n, INT_MAX));
@@ -364,7 +374,7 @@ std::optional<Reflection> FromSource(const std::string& source, const Options& o
     if (v.mods & ast::kStatic) continue;  // not a parameter: the application cannot set it
     Parameter prm;
     prm.name = v.name;
-    prm.type = cx.Describe(v.typeName, v.mods, v.packRowMajor, v.arraySize, 0);
+    prm.type = cx.Describe(v.typeName, v.mods, v.packRowMajor, AllElements(v), 0);
     prm.semantic = v.semantic;
     prm.modifiers = ModifierNames(v.mods);
     prm.annotations = Annotations(cx, v.annotations);

@@ -222,12 +222,8 @@ std::optional<ir::Function> Lowerer::Run() {
       } else {
         // a constant of the table named "$name", as fxc names it
         UniformDecl u{"$" + p.name, p.typeName, p.mods, p.packRowMajor, {}, {}, p.loc};
-        Type ut = t;
-        if (p.arraySize > 0) {
-          ut = Type::Make(Class::Array, t.base, 1, 1);
-          ut.arrayLen = p.arraySize;
-          ut.elem = std::make_shared<Type>(t);
-        }
+        Type ut = p.arraySize > 0 ? WithDims(t, p.arraySize, p.innerDims) : t;
+        if (ut.IsError()) continue;
         Val v = UniformValue(u, ut, p.loc);
         if (v.IsError()) continue;
         var.type = ut;
@@ -273,6 +269,9 @@ std::optional<ir::Function> Lowerer::Run() {
             if (fd.name == f.name) semLoc = fd.semLoc.Valid() ? fd.semLoc : fd.loc;
         bind(f.semantic, semLoc, f.type, f.offset, p.name + "." + f.name);
       }
+    } else if (p.arraySize > 0 && !p.innerDims.empty()) {
+      NotSupported(p.loc, fmt::format("the multi-dimensional array '{}' as a shader input or output", p.name));
+      continue;
     } else if (p.arraySize > 0) {
       // float4 t[4] : TEXCOORD0 is TEXCOORD0..TEXCOORD3, one register per element
       Type arr = Type::Make(Class::Array, t.base, 1, 1);

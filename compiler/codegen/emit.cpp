@@ -190,6 +190,7 @@ struct Emitter {
         in.usage = isa::DclUsage::Position;
         in.usageIndex = 0;
         in.dst.mask = in.dst.index == 0 ? 0x3 : 0xF;
+        in.dst.centroid = in.dst.pp = false;
       }
       prog.code.push_back(in);
     }

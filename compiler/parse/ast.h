@@ -29,7 +29,7 @@ struct Expr {
   SourceLoc loc;
   std::string op;    // operator, identifier, member name, call name, construct/cast type name
   double fval = 0;   // FloatLit
-  long long ival = 0;  // IntLit, BoolLit; Cast: the array length of (float[3]) v, 0 for other casts
+  long long ival = 0;  // IntLit, BoolLit; Cast: the array length of (float[3]) v (-1: not 1..2^20), 0 for other casts
   bool halfLit = false;
   uint32_t height = 1;        // levels in this subtree (the parser bounds it: kMaxExprHeight)
   std::vector<ExprPtr> args;  // operands / call arguments / list elements

@@ -1114,7 +1114,8 @@ class Parser {
         long long arrayLen = 0;
         if (Accept("[")) {  // (float[3]) v: an array cast
           if (Peek().kind != TokenKind::IntLit) return Unexpected(), nullptr;
-          arrayLen = std::clamp<long long>(std::strtoll(Advance().text.c_str(), nullptr, 0), 1, 1 << 20);
+          arrayLen = std::strtoll(Advance().text.c_str(), nullptr, 0);
+          if (arrayLen < 1 || arrayLen > (1 << 20)) arrayLen = -1;  // X3058 from sema
           if (!Expect("]")) return nullptr;
         }
         if (!Expect(")")) return nullptr;

@@ -500,6 +500,10 @@ Val Lowerer::Expr(const ast::Expr& e) {
     case ExprKind::Cast: {
       Type t = ResolveType(e.op, e.loc, false, 0);
       if (e.ival > 0 && !t.IsError()) t = ArrayOf(t, int(e.ival));  // (float[3]) v
+      if (e.ival < 0) {
+        diags_.Error(e.loc, 3058, "array dimensions must be literal scalar expressions");
+        return Error();
+      }
       Val v = Expr(*e.args[0]);
       if (t.IsError() || v.IsError()) return Error();
       return Convert(v, t, e.loc, true);
@@ -690,7 +694,8 @@ std::optional<LValue> Lowerer::LExpr(const ast::Expr& e) {
       if (!base) return std::nullopt;
       Type t = ResolveType(e.op, e.loc, false, 0);
       if (e.ival > 0 && !t.IsError()) t = ArrayOf(t, int(e.ival));
-      if (t.IsError()) return std::nullopt;
+      if (e.ival < 0) diags_.Error(e.loc, 3058, "array dimensions must be literal scalar expressions");
+      if (t.IsError() || e.ival < 0) return std::nullopt;
       bool numeric = (t.IsNumeric() || (t.cls == Class::Array && Innermost(t).IsNumeric())) &&
                      (base->type.IsNumeric() || (base->type.cls == Class::Array && Innermost(base->type).IsNumeric()));
       auto isInt = [](Base b) { return b == Base::Int || b == Base::Uint || b == Base::Bool; };

@@ -178,6 +178,8 @@ struct Signature {
   // output struct reused as the pixel shader's input). The driver drops it after the passes, or reports X4502
   // at `loc` when a live instruction still reads it.
   bool ignoredUnlessRead = false;
+  // TEXCOORD0_centroid / COLOR0_pp: a pixel shader input declared with dcl_centroid / dcl_pp
+  bool centroid = false, partial = false;
 };
 
 // What the constant table (CTAB) and the listing's Parameters section need about a uniform.
@@ -191,6 +193,13 @@ struct Uniform {
   int explicitReg = -1;   // register(c#)
   bool rowMajor = false;
   SourceLoc loc;
+  // A struct uniform's members (one level: numeric members), in declaration order; each starts a register.
+  struct Member {
+    std::string name, typeText;
+    Class cls = Class::Vector;
+    int rows = 1, cols = 4, elements = 1;
+  };
+  std::vector<Member> members;
 };
 
 struct Function {

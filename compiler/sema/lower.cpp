@@ -24,7 +24,7 @@ int RegistersFor(const Type& t, bool rowMajor) {
     case Class::Array: return t.arrayLen * (t.elem ? RegistersFor(*t.elem, rowMajor) : 1);
     case Class::Struct: {
       int n = 0;
-      for (const Field& f : t.st->fields) n += RegistersFor(f.type, rowMajor);
+      for (const Field& f : t.st->fields) n += RegistersFor(f.type, f.major < 0 ? rowMajor : f.major == 1);
       return n;
     }
     default: return 0;
@@ -113,13 +113,8 @@ std::optional<ir::Function> Lowerer::Run() {
     for (const ast::VarDecl& fd : sd.fields) {
       Field f;
       f.name = fd.name;
-      f.type = ResolveType(fd.typeName, fd.typeLoc, fd.packRowMajor, fd.mods);
-      if (int size = ArraySize(fd); size > 0) {
-        Type arr = Type::Make(Class::Array, f.type.base, 1, 1);
-        arr.arrayLen = size;
-        arr.elem = std::make_shared<Type>(f.type);
-        f.type = arr;
-      }
+      f.type = DeclType(fd);
+      f.major = (fd.mods & ast::kRowMajor) ? 1 : (fd.mods & ast::kColumnMajor) ? 0 : fd.packRowMajor ? 1 : -1;
       f.semantic = fd.semantic;
       f.offset = info.components;
       for (const Field& other : info.fields)
@@ -178,7 +173,16 @@ std::optional<ir::Function> Lowerer::Run() {
       NotSupported(loc, fmt::format("'{}' of type '{}' as a shader {}", owner, t.Name(), input ? "input" : "output"));
       return -1;
     }
-    auto [name, index] = SplitSemantic(semantic);
+    // TEXCOORD0_centroid, COLOR0_pp (in any case): the suffixes are modifiers of the pixel shader input's dcl
+    std::string sem = semantic;
+    bool centroid = false, partial = false;
+    for (bool more = true; more;) {
+      std::string u = Upper(sem);
+      more = false;
+      if (u.size() > 9 && u.compare(u.size() - 9, 9, "_CENTROID") == 0) sem.resize(sem.size() - 9), centroid = more = true;
+      else if (u.size() > 3 && u.compare(u.size() - 3, 3, "_PP") == 0) sem.resize(sem.size() - 3), partial = more = true;
+    }
+    auto [name, index] = SplitSemantic(sem);
     // fxc ignores a POSITION input of a pixel shader below ps_3_0 that the shader never reads (the vertex
     // shader's output struct reused as the pixel shader's input); reading it is X4502 (driver.cpp).
     const bool ignorable = input && req_.stage == isa::ShaderType::Pixel && req_.shaderMajor < 3 && name == "POSITION";
@@ -193,6 +197,7 @@ std::optional<ir::Function> Lowerer::Run() {
         return -1;
       }
     list.push_back({name, index, uint8_t(t.Components()), semLoc, ignorable});
+    if (input && req_.stage == isa::ShaderType::Pixel) list.back().centroid = centroid, list.back().partial = partial;
     return int(list.size() - 1);
   };
 
@@ -217,12 +222,8 @@ std::optional<ir::Function> Lowerer::Run() {
       } else {
         // a constant of the table named "$name", as fxc names it
         UniformDecl u{"$" + p.name, p.typeName, p.mods, p.packRowMajor, {}, {}, p.loc};
-        Type ut = t;
-        if (p.arraySize > 0) {
-          ut = Type::Make(Class::Array, t.base, 1, 1);
-          ut.arrayLen = p.arraySize;
-          ut.elem = std::make_shared<Type>(t);
-        }
+        Type ut = p.arraySize > 0 ? WithDims(t, p.arraySize, p.innerDims) : t;
+        if (ut.IsError()) continue;
         Val v = UniformValue(u, ut, p.loc);
         if (v.IsError()) continue;
         var.type = ut;
@@ -268,6 +269,9 @@ std::optional<ir::Function> Lowerer::Run() {
             if (fd.name == f.name) semLoc = fd.semLoc.Valid() ? fd.semLoc : fd.loc;
         bind(f.semantic, semLoc, f.type, f.offset, p.name + "." + f.name);
       }
+    } else if (p.arraySize > 0 && !p.innerDims.empty()) {
+      NotSupported(p.loc, fmt::format("the multi-dimensional array '{}' as a shader input or output", p.name));
+      continue;
     } else if (p.arraySize > 0) {
       // float4 t[4] : TEXCOORD0 is TEXCOORD0..TEXCOORD3, one register per element
       Type arr = Type::Make(Class::Array, t.base, 1, 1);
@@ -357,11 +361,39 @@ Type Lowerer::DeclType(const ast::VarDecl& d) {
   Type t = ResolveType(d.typeName, d.typeLoc, d.packRowMajor, d.mods);
   int size = ArraySize(d);
   if (t.IsError() || size <= 0) return t;
-  Type arr = Type::Make(Class::Array, t.base, 1, 1);
-  arr.arrayLen = size;
-  arr.elem = std::make_shared<Type>(t);
+  return WithDims(t, size, d.innerDims);
+}
+
+// elem[first][inner...]: float a[2][3] is an array of 2 arrays of 3 floats (the inner dimensions are constant
+// expressions too, X3058).
+Type Lowerer::WithDims(Type elem, int first, const std::vector<ast::ExprPtr>& inner) {
+  for (auto it = inner.rbegin(); it != inner.rend(); ++it) {
+    Val v = Expr(**it);
+    auto k = v.IsError() ? std::optional<float>{} : ConstScalar(v);
+    if (v.IsError()) return Type::Error();
+    if (!k || !v.type.IsNumeric() || *k != std::floor(*k) || *k < 1 || *k > 65536) {
+      diags_.Error((*it)->loc, 3058, "array dimensions must be literal scalar expressions");
+      return Type::Error();
+    }
+    elem = ArrayOf(elem, int(*k));
+  }
+  return ArrayOf(elem, first);
+}
+
+Type ArrayOf(const Type& elem, int n) {
+  Type arr = Type::Make(Class::Array, elem.base, 1, 1);
+  arr.arrayLen = n;
+  arr.elem = std::make_shared<Type>(elem);
   return arr;
 }
+
+int Elements(const Type& t) {
+  int n = 1;
+  for (const Type* x = &t; x->cls == Class::Array && x->elem; x = x->elem.get()) n *= x->arrayLen;
+  return n;
+}
+
+const Type& Innermost(const Type& t) { return t.cls == Class::Array && t.elem ? Innermost(*t.elem) : t; }
 
 Var* Lowerer::Lookup(const std::string& name) {
   for (auto it = scopes_.rbegin(); it != scopes_.rend(); ++it) {
@@ -398,8 +430,9 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
     u.typeText = d.typeText;
     u.loc = d.loc;
     u.rowMajor = rowMajor;
-    Type et = t.cls == Class::Array ? *t.elem : t;
-    u.elements = t.cls == Class::Array ? t.arrayLen : 1;
+    // float4 a[2][3] is a constant of 6 elements (the table has one dimension)
+    const Type& et = Innermost(t);
+    u.elements = Elements(t);
     u.rows = et.rows;
     u.cols = et.cols;
     switch (et.cls) {
@@ -410,8 +443,37 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
       default: u.cls = ir::Uniform::Class::Struct; break;
     }
     if (et.cls == Class::Struct) {
-      NotSupported(loc, fmt::format("struct uniform '{}'", name));
-      return Error();
+      // struct Light { float3 pos; float4 color; }; Light L;  each member starts a register; float members only
+      // (a struct with an int, bool, sampler or struct member is not supported)
+      const ast::StructDecl* sd = nullptr;
+      for (const auto& s : unit_.structs)
+        if (s.name == et.st->name) sd = &s;
+      u.cols = 0;
+      for (const Field& fl : et.st->fields) {
+        const Type& ft = Innermost(fl.type);
+        if (!ft.IsNumeric() || (ft.base != Base::Float && ft.base != Base::Half && ft.base != Base::Double)) {
+          NotSupported(loc, fmt::format("struct uniform '{}' with the member '{}' of type '{}' (float members only)",
+                                        name, fl.name, fl.type.Name()));
+          return Error();
+        }
+        ir::Uniform::Member m;
+        m.name = fl.name;
+        m.rows = ft.rows;
+        m.cols = ft.cols;
+        m.elements = Elements(fl.type);
+        bool memberRows = fl.major < 0 ? rowMajor : fl.major == 1;
+        m.cls = ft.cls == Class::Scalar   ? ir::Uniform::Class::Scalar
+                : ft.cls == Class::Vector ? ir::Uniform::Class::Vector
+                : memberRows              ? ir::Uniform::Class::MatrixRows
+                                          : ir::Uniform::Class::MatrixColumns;
+        if (sd)
+          for (const auto& fd : sd->fields)
+            if (fd.name == fl.name) m.typeText = fd.typeName;
+        u.cols += ft.rows * ft.cols * m.elements;  // the table's Columns of a struct: its number of values
+        u.members.push_back(std::move(m));
+      }
+      u.rows = 1;
+      u.kind = ir::Uniform::Kind::Float;
     }
     if (et.cls == Class::Object) {
       if (et.base != Base::Sampler) {
@@ -422,7 +484,7 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
                : et.samplerDim == 3 ? ir::Uniform::Kind::Sampler3D
                : et.samplerDim == 1 ? ir::Uniform::Kind::Sampler1D
                                     : ir::Uniform::Kind::Sampler2D;
-    } else {
+    } else if (et.cls != Class::Struct) {
       u.kind = et.base == Base::Bool ? ir::Uniform::Kind::Bool
                : (et.base == Base::Int || et.base == Base::Uint) ? ir::Uniform::Kind::Int
                                                                   : ir::Uniform::Kind::Float;
@@ -464,19 +526,32 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
     uniformRegs_[key] = id;
     return id;
   };
-  Type et = t.cls == Class::Array ? *t.elem : t;
-  int elems = t.cls == Class::Array ? t.arrayLen : 1;
-  int stride = RegistersFor(et, rowMajor);
-  for (int e = 0; e < elems; ++e) {
-    int base = e * stride;
-    if (et.cls == Class::Matrix) {
-      for (int r = 0; r < et.rows; ++r)
-        for (int c = 0; c < et.cols; ++c)
-          v.comps.push_back(rowMajor ? Comp{reg(base + r), uint8_t(c)} : Comp{reg(base + c), uint8_t(r)});
-    } else {
-      for (int c = 0; c < et.Components(); ++c) v.comps.push_back({reg(base), uint8_t(c)});
+  // The components in value order, each from its register: arrays element by element, struct members one after
+  // the other, a matrix by rows (its registers are rows or columns).
+  struct Layout {
+    const std::function<ir::ValueId(int)>& reg;
+    std::vector<Comp>& out;
+    void Put(const Type& ty, int base, bool rowMajor) {
+      if (ty.cls == Class::Array && ty.elem) {
+        int stride = RegistersFor(*ty.elem, rowMajor);
+        for (int e = 0; e < ty.arrayLen; ++e) Put(*ty.elem, base + e * stride, rowMajor);
+      } else if (ty.cls == Class::Struct && ty.st) {
+        for (const Field& fl : ty.st->fields) {
+          bool rows = fl.major < 0 ? rowMajor : fl.major == 1;
+          Put(fl.type, base, rows);
+          base += RegistersFor(fl.type, rows);
+        }
+      } else if (ty.cls == Class::Matrix) {
+        for (int r = 0; r < ty.rows; ++r)
+          for (int c = 0; c < ty.cols; ++c)
+            out.push_back(rowMajor ? Comp{reg(base + r), uint8_t(c)} : Comp{reg(base + c), uint8_t(r)});
+      } else {
+        for (int c = 0; c < ty.Components(); ++c) out.push_back({reg(base), uint8_t(c)});
+      }
     }
-  }
+  };
+  const std::function<ir::ValueId(int)> regFn = reg;
+  Layout{regFn, v.comps}.Put(t, 0, rowMajor);
   return v;
 }
 
@@ -564,7 +639,7 @@ Val Lowerer::Trunc(const Val& v, const SourceLoc& loc) {
 }
 
 Val Lowerer::Convert(Val v, const Type& to, const SourceLoc& loc, bool explicitCast, const char* context) {
-  Base from = v.type.cls == Class::Array && v.type.elem ? v.type.elem->base : v.type.base;
+  Base from = Innermost(v.type).base;
   Val r = ConvertShape(std::move(v), to, loc, explicitCast, context);
   if (r.IsError() || r.type.cls == Class::Object || r.type.cls == Class::Struct || r.type.cls == Class::Void) return r;
   return ConvertBase(r, from, to, loc);
@@ -573,8 +648,7 @@ Val Lowerer::Convert(Val v, const Type& to, const SourceLoc& loc, bool explicitC
 // The base-type half of a conversion (fxc emulates int and bool on floats): to int/uint truncates toward zero,
 // to bool is != 0.
 Val Lowerer::ConvertBase(Val r, Base from, const Type& to, const SourceLoc& loc) {
-  auto elemBase = [](const Type& t) { return t.cls == Class::Array && t.elem ? t.elem->base : t.base; };
-  Base tb = elemBase(to);
+  Base tb = Innermost(to).base;
   bool fromFloat = from == Base::Float || from == Base::Half || from == Base::Double;
   Type keep = r.type;
   if ((tb == Base::Int || tb == Base::Uint) && fromFloat) {
@@ -620,6 +694,12 @@ Val Lowerer::ConvertShape(Val v, const Type& to, const SourceLoc& loc, bool expl
     if (explicitCast && from.cls == Class::Scalar) return Splat(v, to);
     if (explicitCast && int(v.comps.size()) == to.Components()) {
       r.comps = v.comps;
+      return r;
+    }
+    // (float[2]) v4: a numeric value cast to a smaller array keeps its first components, as fxc casts
+    if (explicitCast && to.cls == Class::Array && from.IsNumeric() && int(v.comps.size()) > to.Components() &&
+        Innermost(to).IsNumeric()) {
+      r.comps.assign(v.comps.begin(), v.comps.begin() + to.Components());
       return r;
     }
     return fail();
@@ -730,12 +810,7 @@ Val Lowerer::InlineCall(const ast::FuncDecl& f, const ast::Expr& call, const std
     const ast::Param& p = f.params[i];
     Type pt = ResolveType(p.typeName, p.typeLoc, p.packRowMajor, p.mods);
     if (pt.IsError()) return Error();
-    if (p.arraySize > 0) {
-      Type arr = Type::Make(Class::Array, pt.base, 1, 1);
-      arr.arrayLen = p.arraySize;
-      arr.elem = std::make_shared<Type>(pt);
-      pt = arr;
-    }
+    if (p.arraySize > 0) pt = WithDims(pt, p.arraySize, p.innerDims);
     Var var;
     var.type = pt;
     Val v;

@@ -1,6 +1,7 @@
 // Constant folding: operations on constants become constants (ir::Evaluate holds the rules, computed the way
 // this target's code computes them), plus the algebraic identities that hold bit for bit for every input:
-// x*1 -> x, x + (-0) -> x, -(-x) -> x, sat(sat(x)) -> sat(x), and x*2 -> x+x (no constant register).
+// x*1 -> x, x + (-0) -> x, -(-x) -> x, sat(sat(x)) -> sat(x), x*2 -> x+x (no constant register), and
+// max(b, 0) -> b, min(b, 1) -> b for a value b that is exactly 0 or 1 (a comparison).
 // One identity is folded although it is exact only up to the sign of zero, as fxc folds it: x + (+0) -> x
 // (-0 + +0 is +0; every other x, NaN and infinities included, is unchanged). It is the first step of every
 // accumulation (`float4 c = 0; c += tex2D(...)`), and no D3D9 instruction tells +0 from -0 except rcp/rsq,
@@ -21,6 +22,31 @@ bool IsSplat(const ir::Function& f, ir::ValueId v, float value) {
     if (c.f[size_t(k)] != value || std::signbit(c.f[size_t(k)]) != std::signbit(value)) return false;
   return true;
 }
+
+// True when every component of v is exactly +0 or 1: comparisons (slt/sge, a cmp choosing between constants 0
+// and 1) and min/max/mul of such values (the front end's and/or of conditions and break flags).
+bool IsZeroOne(const ir::Function& f, ir::ValueId v, int depth = 0) {
+  const ir::Inst& in = f.insts[v];
+  auto constZeroOne = [&](ir::ValueId c) {
+    const ir::Inst& k = f.insts[c];
+    if (k.op != ir::Op::Const) return false;
+    for (int i = 0; i < k.width; ++i)
+      if (!((k.f[size_t(i)] == 0.0f && !std::signbit(k.f[size_t(i)])) || k.f[size_t(i)] == 1.0f)) return false;
+    return true;
+  };
+  switch (in.op) {
+    case ir::Op::Slt:
+    case ir::Op::Sge: return true;
+    case ir::Op::Const: return constZeroOne(v);
+    case ir::Op::Cmp: return constZeroOne(in.args[1]) && constZeroOne(in.args[2]);
+    case ir::Op::Swizzle: return depth < 8 && IsZeroOne(f, in.args[0], depth + 1);
+    case ir::Op::Min:
+    case ir::Op::Max:
+    case ir::Op::Mul:
+      return depth < 8 && IsZeroOne(f, in.args[0], depth + 1) && IsZeroOne(f, in.args[1], depth + 1);
+    default: return false;
+  }
+}
 }  // namespace
 
 bool ConstFold(ir::Function& f, const PassContext& ctx) {
@@ -31,6 +57,12 @@ bool ConstFold(ir::Function& f, const PassContext& ctx) {
     ir::Inst& in = f.insts[i];
     if (in.dead || in.op == ir::Op::Const) continue;
     fwd.Resolve(in);
+    // breakif 0 never leaves the loop
+    if (in.op == ir::Op::BreakIf && IsSplat(f, in.args[0], 0.0f)) {
+      in.dead = true;
+      changed = true;
+      continue;
+    }
     if (auto v = ir::Evaluate(f, in, &target)) {
       in.op = ir::Op::Const;
       in.f = *v;
@@ -59,6 +91,12 @@ bool ConstFold(ir::Function& f, const PassContext& ctx) {
       for (int k = 0; k < 2 && !in.dead; ++k)
         if ((IsSplat(f, in.args[size_t(1 - k)], -0.0f) || IsSplat(f, in.args[size_t(1 - k)], 0.0f)) &&
             replaceBy(in.args[size_t(k)]))
+          changed = true;
+    } else if (in.op == ir::Op::Max || in.op == ir::Op::Min) {
+      // max(b, 0) and min(b, 1) of a 0/1 value b are b, bit for bit (the front end's "flag or false")
+      float identity = in.op == ir::Op::Max ? 0.0f : 1.0f;
+      for (int k = 0; k < 2 && !in.dead; ++k)
+        if (IsSplat(f, in.args[size_t(1 - k)], identity) && IsZeroOne(f, in.args[size_t(k)]) && replaceBy(in.args[size_t(k)]))
           changed = true;
     } else if (in.op == ir::Op::Neg && f.insts[in.args[0]].op == ir::Op::Neg) {
       if (replaceBy(f.insts[in.args[0]].args[0])) changed = true;

@@ -35,6 +35,7 @@ bool CopyProp(ir::Function& f, const PassContext& ctx);     // forward trivial c
 bool SwizzleFold(ir::Function& f, const PassContext& ctx);  // swizzle-of-swizzle, swizzle-of-compose, compose-of-swizzles
 bool Cse(ir::Function& f, const PassContext& ctx);          // common subexpressions
 bool Dce(ir::Function& f, const PassContext& ctx);          // dead code
+bool StoreElim(ir::Function& f, const PassContext& ctx);    // stores after a break, of the value already held, never read
 bool MadFusion(ir::Function& f, const PassContext& ctx);    // a * b + c -> mad
 bool PowExpand(ir::Function& f, const PassContext& ctx);    // pow(x, small integer) -> multiplications
 bool Legalize(ir::Function& f, const PassContext& ctx);     // expand what the profile lacks (lrp, slt, nrm, ...)

@@ -234,8 +234,10 @@ int Batch(const std::vector<std::string>& args) {
       idle = stop.load() && finished == std::min(n, next.load());
     }
     for (JobOutput& r : ready) print(r);
-    if (printed == n || idle) break;
+    // drawn before the loop can end, so a batch whose jobs all finished before the first wake-up shows its
+    // line too (the final [n/n] is always drawn, then cleared with the summary)
     if (done > 0) progress.Update(done, n, (*jobs)[last].text);
+    if (printed == n || idle) break;
   }
   for (std::thread& t : pool) t.join();
   // A job that a worker started just as the batch stopped is printed too (jobs start in order: no gaps).

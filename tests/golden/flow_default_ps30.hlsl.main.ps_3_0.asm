@@ -34,17 +34,13 @@
     rep i0
     mad r1, c1, r0.x, r1
     endrep
-    mov r2, r1
-    mov r1, r2
     if b0
-    mul r1, r2, c0
+    mul r1, r1, c0
     endif
-    mov r2, r1
-    mov r1, r2
     if_lt v0.y, c3.x
-    add r3.w, r2.w, c3.y
-    mov r3.xyz, r2
-    mov r1, r3
+    add r2.w, r1.w, c3.y
+    mov r2.xyz, r1
+    mov r1, r2
     endif
     add r2.w, c3.z, -v0.x
     cmp r2.w, r2.w, c2.x, c3.y
@@ -52,4 +48,4 @@
     mov oC0.xy, r1
     mov oC0.w, r1.w
 
-// approximately 30 instruction slots used (1 texture, 29 arithmetic)
+// approximately 26 instruction slots used (1 texture, 25 arithmetic)

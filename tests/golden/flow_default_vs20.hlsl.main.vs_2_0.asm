@@ -48,13 +48,11 @@
     mad r0, c10[a0.x], r1.z, r0
     add r1.w, r1.w, c15.x
     endrep
-    mov r1, r0
-    mov r0, r1
     if b0
-    mul r0, r1, c15
+    mul r0, r0, c15
     endif
     slt r1.w, c14.x, v0.x
     lrp oD0.w, r1.w, c15.y, r0.w
     mov oD0.xyz, r0
 
-// approximately 29 instruction slots used
+// approximately 27 instruction slots used

@@ -22,29 +22,24 @@
 
     ps_3_0
     def c1, 0, 0, 0, 0
-    def c2, 4, 1, 0.5, 0
+    def c2, 4, 0.5, 0, 0
     def c3, 0.25, 0.25, 0.25, 0.25
     dcl_texcoord v0.xy
     dcl_texcoord1 v1.xy
     dcl_2d s0
     mov r0, c1
     rep i0
-    mad r2, c0, v0.x, r0
-    mov r1.w, c1.x
-    if_ge r2.w, c2.x
-    mov r0, r2
-    break
-    mov r1.w, c2.y
-    endif
-    mov r0, r2
-    break_ne r1.w, -r1.w
-    endrep
-    mov r1, r0
+    mad r1, c0, v0.x, r0
+    if_ge r1.w, c2.x
     mov r0, r1
-    if_lt v0.y, c2.z
-    texld r2, v1, s0
-    add r0, r1, r2
+    break
+    endif
+    mov r0, r1
+    endrep
+    if_lt v0.y, c2.y
+    texld r1, v1, s0
+    add r0, r0, r1
     endif
     mul oC0, r0, c3
 
-// approximately 28 instruction slots used (1 texture, 27 arithmetic)
+// approximately 21 instruction slots used (1 texture, 20 arithmetic)

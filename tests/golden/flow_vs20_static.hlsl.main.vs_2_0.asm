@@ -42,11 +42,9 @@
     mad r0, c8[a0.x], r1.z, r0
     add r1.w, r1.w, c13.x
     endrep
-    mov r1, r0
-    mov r0, r1
     if b0
-    mul r0, r1, c13
+    mul r0, r0, c13
     endif
     mov oD0, r0
 
-// approximately 24 instruction slots used
+// approximately 22 instruction slots used

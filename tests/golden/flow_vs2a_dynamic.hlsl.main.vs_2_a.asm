@@ -37,16 +37,13 @@
     endif
     mov r1, c5
     rep i0
-    add r3, r1, c4
-    mov r2.w, c5.x
-    if_lt c6.x, r3.x
-    mov r1, r3
+    add r2, r1, c4
+    if_lt c6.x, r2.x
+    mov r1, r2
     break
-    mov r2.w, c6.x
     endif
-    mov r1, r3
-    break_ne r2.w, -r2.w
+    mov r1, r2
     endrep
     mul oD0, r0, r1
 
-// approximately 32 instruction slots used
+// approximately 27 instruction slots used

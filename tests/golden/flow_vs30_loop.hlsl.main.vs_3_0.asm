@@ -39,11 +39,9 @@
     add r0, r0, c4[a0.x]
     add r1.w, r1.w, c9.x
     endrep
-    mov r1, r0
-    mov r0, r1
     if b0
-    mul r0, r1, c9
+    mul r0, r0, c9
     endif
     mov o1, r0
 
-// approximately 22 instruction slots used
+// approximately 20 instruction slots used

@@ -1,0 +1,3 @@
+// flags: /T ps_2_0 /E main
+sampler2D s;
+float4 main() : COLOR { return abs(s); }

@@ -1,0 +1,2 @@
+// flags: /T ps_1_4 /E main
+float4 main(float4 c : COLOR0) : COLOR { return rsqrt(c); }

@@ -1,0 +1,136 @@
+#!/usr/bin/env python3
+"""Intrinsic probe coverage: for every intrinsic in the tables (kCore in compiler/sema/intrinsics.cpp, kMath in
+intrinsics_math.cpp, kTex in intrinsics_tex.cpp), the profiles at which some executed probe in tests/exec calls it.
+
+A shader block counts when it has at least one probe (blocks marked `fail` are counted separately, as negative
+tests). A call is the intrinsic's name followed by `(` in the block's source, comments stripped. Profiles are
+grouped into the columns below (ps_1_x: any of ps_1_1..ps_1_4; ps_2_x: ps_2_a/ps_2_b count as ps_2_0's column).
+
+  python3 tests/exec/coverage.py              the table and the gaps (always exits 0)
+  python3 tests/exec/coverage.py --only core  one table (core, math, tex)
+  python3 tests/exec/coverage.py --check core exit 1 when an intrinsic of that table lacks a probe at
+                                              ps_2_0, ps_3_0, vs_2_0 or vs_3_0 (clip: pixel profiles only;
+                                              ddx/ddy/fwidth: ps_3_0 only; tex*: their pixel profiles only)
+"""
+import argparse, pathlib, re, sys
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parent.parent
+sys.path.insert(0, str(HERE))
+import shader_test  # noqa: E402
+
+TABLES = {"core": ("compiler/sema/intrinsics.cpp", "kCore"), "math": ("compiler/sema/intrinsics_math.cpp", "kMath"),
+          "tex": ("compiler/sema/intrinsics_tex.cpp", "kTex")}
+COLUMNS = ["ps_1_x", "ps_2_0", "ps_3_0", "vs_1_1", "vs_2_0", "vs_3_0"]
+# The non-sampling intrinsics the ps_1_x code generator maps (at ps_1_1 or ps_1_4, for some argument shape); the
+# other P::Any rows are X4532 there (tests/errors/x4532_*_ps1?). Measured with hlslc, update when codegen grows.
+PS1_MAPPED = {"dot", "lerp", "mul", "reflect", "saturate", "step", "radians", "sign", "mad", "dst", "faceforward",
+              "determinant"}
+
+
+def table_rows(path, var):
+    """(name, profile rule) of every row of `constexpr IntrinsicDef <var>[] = { ... };`."""
+    text = (ROOT / path).read_text()
+    m = re.search(r"IntrinsicDef\s+" + var + r"\[\]\s*=\s*\{(.*?)\n\};", text, re.S)
+    if not m:
+        sys.exit(f"coverage.py: table {var} not found in {path}")
+    return re.findall(r"\{\s*\"(\w+)\"\s*,[^,]*,[^,]*,[^,]*,\s*P::(\w+)", m.group(1))
+
+
+def applies(table, name, rule):
+    """The columns where the intrinsic compiles (the table's profile rule, plus the restrictions codegen enforces:
+    clip is pixel-only, sampling in a vertex shader needs vs_3_0 and tex*lod, derivatives need ps_2_a/ps_3_0)."""
+    cols = [c for c in COLUMNS if not (c == "ps_1_x" and (rule == "NoPs1" or name not in PS1_MAPPED))]
+    if name == "clip":
+        cols = [c for c in cols if c.startswith("ps")]
+    if table == "tex":
+        if name in ("ddx", "ddy", "fwidth") or name.endswith("grad"):
+            return ["ps_2_0", "ps_3_0"]  # ps_2_0's column includes ps_2_a
+        if name.endswith("lod"):
+            return ["ps_3_0", "vs_3_0"]
+        return [c for c in ("ps_1_x", "ps_2_0", "ps_3_0") if not (c == "ps_1_x" and name.endswith(("bias", "proj")))]
+    return cols
+
+
+def column(profile):
+    if profile.startswith("ps_1_"):
+        return "ps_1_x"
+    if profile.startswith("ps_2_"):
+        return "ps_2_0"
+    return profile if profile in COLUMNS else None
+
+
+def strip_comments(src):
+    return re.sub(r"//[^\n]*|/\*.*?\*/", "", src, flags=re.S)
+
+
+def scan(names):
+    """{name: {column: probe count}}, {name: set of columns with a negative (fail) block}."""
+    hits = {n: {} for n in names}
+    neg = {n: set() for n in names}
+    pats = {n: re.compile(r"(?<![\w.])" + n + r"\s*\(") for n in names}
+    for f in sorted(HERE.glob("*.shader_test")):
+        for blk in shader_test.shader_blocks(f):
+            src = strip_comments(blk["source"])
+            probes = shader_test.probe_count(blk)
+            for n, p in pats.items():
+                if not p.search(src):
+                    continue
+                for prof in blk["profiles"]:
+                    col = column(prof)
+                    if col is None:
+                        continue
+                    if blk["fail_code"]:
+                        neg[n].add(col)
+                    elif probes:
+                        hits[n][col] = hits[n].get(col, 0) + probes
+    return hits, neg
+
+
+def required(table, name):
+    """The columns where the --check gate wants a probe."""
+    if table == "tex":
+        return ["ps_3_0"] if name in ("ddx", "ddy", "fwidth") or name.endswith(("lod", "grad")) else ["ps_2_0", "ps_3_0"]
+    if name == "clip":
+        return ["ps_2_0", "ps_3_0"]
+    return ["ps_2_0", "ps_3_0", "vs_2_0", "vs_3_0"]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--only", choices=sorted(TABLES))
+    ap.add_argument("--check", choices=sorted(TABLES))
+    a = ap.parse_args()
+    missing_required = []
+    for table, (path, var) in TABLES.items():
+        if a.only and table != a.only:
+            continue
+        rows = table_rows(path, var)
+        names = [n for n, _ in rows]
+        rule = dict(rows)
+        hits, neg = scan(names)
+        print(f"== {var} ({path}): {len(names)} intrinsics; probe counts per profile, '-' none, '.' not available"
+              f" at that profile, (n:...) negative blocks")
+        print(f"{'':18}" + "".join(f"{c:>8}" for c in COLUMNS))
+        gaps = []
+        for n in names:
+            ok = applies(table, n, rule[n])
+            row = "".join(f"{hits[n].get(c, 0) or ('-' if c in ok else '.'):>8}" for c in COLUMNS)
+            negs = " (n:" + ",".join(sorted(neg[n])) + ")" if neg[n] else ""
+            print(f"{n:18}{row}{negs}")
+            miss = [c for c in ok if c not in hits[n]]
+            if miss:
+                gaps.append(f"  {n}: no probe at {', '.join(miss)}")
+            if a.check == table:
+                missing_required += [f"{n} at {c}" for c in required(table, n) if c not in hits[n]]
+        print(f"gaps ({len(gaps)} intrinsics):")
+        print("\n".join(gaps) if gaps else "  none")
+        print()
+    if missing_required:
+        print(f"--check {a.check}: missing required probes: " + "; ".join(missing_required))
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -4,6 +4,8 @@
 //                                              that is only an If/BreakIf condition: code generation emits it
 //                                              as the comparison of if_comp/break_comp/setp (fxc's if_lt a, b)
 //   cmp(a,b,c)  -> lrp(sge(a, 0), b, c)        where cmp is missing (vertex shaders)
+//   max(a,b)    -> cmp(a - b, a, b)            where max/min are missing but cmp is there (ps_1_2-ps_1_4; with
+//   min(a,b)    -> cmp(a - b, b, a)            abs -> max below, abs too: MSDN lists abs/min/max for ps_1_4)
 //   nrm(v)      -> v * rsq(dot(v, v))          where nrm is missing (vs_1_1, ps_1_x)
 //   pow(a,b)    -> exp2(b * log2(a))           where pow is missing (vs_1_1)
 //   abs(x)      -> max(x, -x)                  where abs is missing (vs_1_1)
@@ -102,6 +104,18 @@ bool Legalize(ir::Function& f, const PassContext& ctx) {
           break;
         }
         result = r.Make(ir::Op::Lrp, w, {r.Make(ir::Op::Sge, f.insts[in.args[0]].width, {in.args[0], r.Const(0, 1)}), in.args[1], in.args[2]});
+        break;
+      case ir::Op::Min:
+      case ir::Op::Max:
+        if (Has(ctx, isa::Opcode::Max) || !Has(ctx, isa::Opcode::Cmp)) {
+          rewrite = false;
+          break;
+        }
+        {
+          ir::ValueId a = in.args[0], b = in.args[1];
+          ir::ValueId d = r.Make(ir::Op::Add, w, {a, r.Make(ir::Op::Neg, f.insts[b].width, {b})});
+          result = in.op == ir::Op::Max ? r.Make(ir::Op::Cmp, w, {d, a, b}) : r.Make(ir::Op::Cmp, w, {d, b, a});
+        }
         break;
       case ir::Op::Nrm:
         if (Has(ctx, isa::Opcode::Nrm)) {

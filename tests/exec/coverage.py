@@ -24,8 +24,8 @@ TABLES = {"core": ("compiler/sema/intrinsics.cpp", "kCore"), "math": ("compiler/
 COLUMNS = ["ps_1_x", "ps_2_0", "ps_3_0", "vs_1_1", "vs_2_0", "vs_3_0"]
 # The non-sampling intrinsics the ps_1_x code generator maps (at ps_1_1 or ps_1_4, for some argument shape); the
 # other P::Any rows are X4532 there (tests/errors/x4532_*_ps1?). Measured with hlslc, update when codegen grows.
-PS1_MAPPED = {"dot", "lerp", "mul", "reflect", "saturate", "step", "radians", "sign", "mad", "dst", "faceforward",
-              "determinant"}
+PS1_MAPPED = {"abs", "clamp", "max", "min", "dot", "lerp", "mul", "reflect", "saturate", "step", "radians", "sign",
+              "mad", "dst", "faceforward", "determinant"}
 
 
 def table_rows(path, var):

@@ -183,3 +183,64 @@ TEST_CASE("the verifier rejects use before definition") {
   std::string err;
   CHECK_FALSE(ir::Verify(t.f, err));
 }
+
+TEST_CASE("store-elim: stores after a break, of the value just loaded, and loads of an only-zero flag") {
+  Fixture t;
+  t.f.vars.push_back({"flag", 1, 1, false, ir::ValueKind::Bool, {}});
+  t.f.vars.push_back({"sum", 4, 1, false, ir::ValueKind::Float, {}});
+  t.f.loops.push_back({});
+  t.f.loops[0].trip = 4;
+  auto marker = [&](ir::Op op, std::vector<ir::ValueId> args = {}, int param = 0) {
+    ir::Inst m;
+    m.op = op;
+    m.width = 1;
+    m.args = std::move(args);
+    m.param = param;
+    return t.b.Add(m);
+  };
+  auto store = [&](int var, ir::ValueId v) { return marker(ir::Op::Store, {v}, var); };
+  auto load = [&](int var, int width) {
+    ir::Inst l;
+    l.op = ir::Op::Load;
+    l.width = uint8_t(width);
+    l.param = var;
+    return t.b.Add(l);
+  };
+  ir::ValueId x = t.In();
+  ir::ValueId zero = t.b.Const({0, 0, 0, 0}, 1, {});
+  store(0, zero);                                 // flag = 0
+  store(1, x);                                    // sum = x
+  marker(ir::Op::Loop, {}, 0);
+  ir::ValueId s = load(1, 4);
+  store(1, s);                                    // sum = sum: removed
+  ir::ValueId c = t.b.Binary(ir::Op::Slt, t.b.Swizzle(s, {3}, {}), zero, 1, {});
+  marker(ir::Op::If, {c});
+  marker(ir::Op::Break);
+  store(0, t.b.Const({1, 1, 1, 1}, 1, {}));      // flag = 1 after the break: never runs
+  marker(ir::Op::EndIf);
+  store(1, t.b.Binary(ir::Op::Add, s, s, 4, {}));
+  marker(ir::Op::BreakIf, {load(0, 1)});          // flag only ever 0: the load is the constant 0
+  marker(ir::Op::EndLoop);
+  t.Out(load(1, 4));
+  std::string err;
+  REQUIRE(ir::Verify(t.f, err));
+  CHECK(opt::StoreElim(t.f, t.ctx));
+  ir::Compact(t.f);
+  REQUIRE(ir::Verify(t.f, err));
+  CHECK(opt::ConstFold(t.f, t.ctx));  // breakif 0 goes
+  ir::Compact(t.f);
+  CHECK(opt::StoreElim(t.f, t.ctx));  // flag is never loaded now: its store goes
+  opt::Dce(t.f, t.ctx);
+  ir::Compact(t.f);
+  REQUIRE(ir::Verify(t.f, err));
+  std::string ir = ir::Print(t.f);
+  INFO(ir);
+  CHECK(ir.find("store flag") == std::string::npos);
+  CHECK(ir.find("load flag") == std::string::npos);
+  CHECK(ir.find("breakif") == std::string::npos);
+  CHECK(ir.find("break\n") != std::string::npos);
+  // sum: stored before the loop and after the if; the load inside and the one after the loop stay
+  size_t stores = 0;
+  for (size_t at = ir.find("store sum"); at != std::string::npos; at = ir.find("store sum", at + 1)) ++stores;
+  CHECK(stores == 2);
+}

@@ -200,3 +200,63 @@ TEST_CASE("near-plane clipping keeps what is in front of the camera") {
   CHECK(stats.clipped == 1);
   CHECK(stats.pixels > 0);
 }
+
+namespace {
+
+// Draws a full-screen quad whose vertex shader writes oT0 = c0 (the same at every vertex) with the given ps_2_0
+// program; returns the target.
+vm::Target DrawConstantVarying(const std::string& psText, std::array<float, 4> t0, vm::DrawStats& stats) {
+  vm::Program vs = Load("vs_2_0\ndcl_position v0\nmov oPos, v0\nmov oT0, c0");
+  vm::Program ps = Load(psText);
+  vm::Mesh mesh;
+  vm::Attribute pos{isa::DclUsage::Position, 0, {}};
+  pos.data = {{-1, 1, 0.5f, 1}, {1, 1, 0.5f, 1}, {-1, -1, 0.5f, 1}, {1, -1, 0.5f, 1}};
+  mesh.attributes = {pos};
+  mesh.indices = {0, 1, 2, 3};
+  mesh.topology = vm::Topology::TriangleStrip;
+  vm::ShaderBinding vb, pb;
+  vb.program = &vs;
+  vb.constants.f = {t0};
+  pb.program = &ps;
+  for (auto& [r, v] : ps.defs) {
+    if (pb.constants.f.size() <= size_t(r)) pb.constants.f.resize(size_t(r) + 1);
+    pb.constants.f[size_t(r)] = v;
+  }
+  vm::Target target;
+  target.Resize(4, 4, {9, 9, 9, 9});
+  std::string error;
+  REQUIRE(vm::Draw(mesh, vb, pb, vm::Cull::None, target, stats, error));
+  return target;
+}
+
+}  // namespace
+
+// The rasteriser interpolates only the input components the pixel shader reads (vm/raster/pipeline.cpp
+// InputReads); these read them through a swizzle, write masks, dp3 and a copy that texkill tests.
+TEST_CASE("the components a pixel shader reads are interpolated, through swizzles, masks and texkill") {
+  const std::array<float, 4> t0 = {0.5f, 0.25f, 2.0f, -4.0f};
+  vm::DrawStats stats;
+  // a reversed swizzle: every component read, each into another
+  vm::Target a = DrawConstantVarying("ps_2_0\ndcl t0\nmov oC0, t0.wzyx", t0, stats);
+  CHECK(stats.pixels == 16);
+  CHECK(a.rgba[0] == Approx(-4.0f));
+  CHECK(a.rgba[1] == Approx(2.0f));
+  CHECK(a.rgba[2] == Approx(0.25f));
+  CHECK(a.rgba[3] == Approx(0.5f));
+  // dp3 reads .xyz (0.5 + 0.25 + 2 = 2.75); a masked mov reads the selectors of its written components only:
+  // r0.y = t0.w = -4, r0.z = the z selector of .yxzw = t0.z = 2, r0.w = t0.x = 0.5
+  vm::DrawStats s2;
+  vm::Target b = DrawConstantVarying(
+      "ps_2_0\ndef c0, 1, 1, 1, 0\ndcl t0\ndp3 r0, t0, c0\nmov r0.y, t0.w\nmov r0.z, t0.yxzw\nmov r0.w, t0.x\n"
+      "mov oC0, r0",
+      t0, s2);
+  CHECK(b.rgba[5 * 4 + 0] == Approx(2.75f));
+  CHECK(b.rgba[5 * 4 + 1] == Approx(-4.0f));
+  CHECK(b.rgba[5 * 4 + 2] == Approx(2.0f));
+  CHECK(b.rgba[5 * 4 + 3] == Approx(0.5f));
+  // texkill of a full copy: t0.w < 0 kills every pixel, nothing is written
+  vm::DrawStats s3;
+  vm::Target c = DrawConstantVarying("ps_2_0\ndef c0, 1, 1, 1, 1\ndcl t0\nmov r0, t0\ntexkill r0\nmov oC0, c0", t0, s3);
+  CHECK(s3.pixels == 0);
+  CHECK(c.rgba[0] == 9.0f);
+}

@@ -91,6 +91,45 @@ bool LinkVaryings(const Program& vs, const Program& ps, std::vector<Varying>& ou
   return true;
 }
 
+// The components of input register (file, index) that the pixel shader can read: per source operand, the
+// swizzle's selectors for the components the operation uses (the write mask's for component-wise operations,
+// .xyz for dp3 and nrm's sum, every selector otherwise). All four when the analysis cannot tell: ps_1_x (texture
+// instructions read t# implicitly), relative addressing of an input file, and an input as a destination
+// (texkill). The rasteriser interpolates only these components: the others hold stale values nothing reads.
+uint8_t InputReads(const Program& ps, File file, int index) {
+  if (ps.version.major < 2) return 0xF;
+  const auto isInput = [](File f) { return f == File::Input || f == File::Texture; };
+  uint8_t reads = 0;
+  for (const XInst& x : ps.code) {
+    if (x.dst.file == file && x.dst.index == index) return 0xF;
+    if (x.predicated && isInput(x.pred.file)) return 0xF;
+    for (int k = 0; k < x.nsrc && k < 4; ++k) {
+      const XSrc& s = x.src[size_t(k)];
+      if (s.relative && isInput(s.file)) return 0xF;
+      if (s.file != file) continue;
+      // m4x4 .. m3x2 read rows index .. index + 3 of their second source
+      const bool matrix = k == 1 && (x.op == isa::Opcode::M4x4 || x.op == isa::Opcode::M4x3 || x.op == isa::Opcode::M3x4 ||
+                                     x.op == isa::Opcode::M3x3 || x.op == isa::Opcode::M3x2);
+      if (matrix ? (index < s.index || index > s.index + 3) : s.index != index) continue;
+      uint8_t used = 0xF;  // the components of the operand the operation reads
+      switch (x.op) {
+        case isa::Opcode::Mov: case isa::Opcode::Add: case isa::Opcode::Sub: case isa::Opcode::Mul:
+        case isa::Opcode::Mad: case isa::Opcode::Min: case isa::Opcode::Max: case isa::Opcode::Slt:
+        case isa::Opcode::Sge: case isa::Opcode::Cmp: case isa::Opcode::Lrp: case isa::Opcode::Frc:
+        case isa::Opcode::Abs: case isa::Opcode::Dsx: case isa::Opcode::Dsy:
+          used = x.dst.mask;
+          break;
+        case isa::Opcode::Dp3: used = 0x7; break;
+        case isa::Opcode::Nrm: used = uint8_t(0x7 | x.dst.mask); break;
+        default: break;
+      }
+      for (int c = 0; c < 4; ++c)
+        if ((used >> c) & 1) reads = uint8_t(reads | (1 << (s.swz[size_t(c)] & 3)));
+    }
+  }
+  return reads;
+}
+
 int PositionRegister(const Program& vs, File& f) {
   if (vs.version.major >= 3) {
     for (const auto& d : vs.decls)
@@ -113,6 +152,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   const Program& ps = *psb.program;
   std::vector<Varying> varyings;
   if (!LinkVaryings(vs, ps, varyings, error)) return false;
+  for (Varying& v : varyings) v.psReads = InputReads(ps, v.psFile, v.psIndex);
   File posFile;
   int posReg = PositionRegister(vs, posFile);
   if (posReg < 0) {

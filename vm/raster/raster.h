@@ -36,6 +36,7 @@ struct Varying {
   int vsIndex;
   File psFile;
   int psIndex;
+  uint8_t psReads = 0xF;  // the components the pixel shader can read (the others are not interpolated)
 };
 
 // A triangle ready to rasterise: vertices a, b, c in clockwise screen order, edge functions in the exact form

@@ -57,7 +57,13 @@ struct QuadRow {
 class Tile {
  public:
   Tile(TileWorker& w) : w_(w), ctx_(w.ctx), target_(*ctx_.target) {
-    for (const Varying& v : *ctx_.varyings) inputs_.push_back(&w_.vm.Reg(v.psFile, v.psIndex));
+    for (size_t k = 0; k < ctx_.varyings->size(); ++k) {
+      const Varying& v = (*ctx_.varyings)[k];
+      Vec* r = &w_.vm.Reg(v.psFile, v.psIndex);
+      inputs_.push_back(r);
+      for (int c = 0; c < 4; ++c)
+        if ((v.psReads >> c) & 1) comps_.push_back({(*r)[size_t(c)].data(), k * 4 + size_t(c)});
+    }
     vpos_ = &w_.vm.Reg(File::Misc, 0);
     vface_ = &w_.vm.Reg(File::Misc, 1);
     colorFile_ = ctx_.ps->version.major == 1 ? File::Temp : File::ColorOut;  // ps_1_x: the colour is r0
@@ -74,6 +80,13 @@ class Tile {
   const DrawContext& ctx_;
   Target& target_;
   std::vector<Vec*> inputs_;
+  // the input components the pixel shader reads (Varying::psReads): the row to interpolate into and the
+  // component's offset in a vertex's varyings
+  struct Comp {
+    float* out;
+    size_t at;
+  };
+  std::vector<Comp> comps_;
   Vec *vpos_, *vface_;
   File colorFile_;
   Batch b_;
@@ -221,7 +234,8 @@ void Tile::Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const QuadRow
 // The varyings of the batch's lanes, perspective-correct: v = ((0 + b0 a0) + b1 a1) + b2 a2 per lane, with the
 // weights b of the lane's pixel and the values a of its triangle's vertices (divided by w). Runs of quads of one
 // triangle (most of a batch) go in whole vectors: a vector that starts before the run keeps the lanes of the run
-// before it; lanes after the run get values the next run (or the zeros of a partial batch) overwrites.
+// before it; lanes after the run get values the next run (or the zeros of a partial batch) overwrites. Only the
+// components the pixel shader reads (Varying::psReads; the Phong shader's t0-t2 .xyz) are interpolated.
 void Tile::Interpolate() {
   const hn::ScalableTag<float> df;
   const int N = int(hn::Lanes(df));
@@ -234,19 +248,16 @@ void Tile::Interpolate() {
     const float *va = vary + t.vary[0], *vb = vary + t.vary[1], *vc = vary + t.vary[2];
     const int first = 4 * q, end = 4 * e, start = first / N * N;
     const auto keep = hn::FirstN(df, size_t(first - start));  // lanes of the run before
-    for (size_t k = 0; k < inputs_.size(); ++k) {
-      Vec& r = *inputs_[k];
-      for (int c = 0; c < 4; ++c) {
-        const size_t j = k * 4 + size_t(c);
-        const auto a0 = hn::Set(df, va[j]), a1 = hn::Set(df, vb[j]), a2 = hn::Set(df, vc[j]);
-        float* out = r[size_t(c)].data();
-        for (int i = start; i < end; i += N) {
-          auto v = hn::Add(zero, hn::Mul(hn::Load(df, &b_.bary[0][i]), a0));
-          v = hn::Add(v, hn::Mul(hn::Load(df, &b_.bary[1][i]), a1));
-          v = hn::Add(v, hn::Mul(hn::Load(df, &b_.bary[2][i]), a2));
-          if (i == start && first != start) v = hn::IfThenElse(keep, hn::Load(df, out + i), v);
-          hn::Store(v, df, out + i);
-        }
+    for (const Comp& comp : comps_) {
+      const size_t j = comp.at;
+      const auto a0 = hn::Set(df, va[j]), a1 = hn::Set(df, vb[j]), a2 = hn::Set(df, vc[j]);
+      float* out = comp.out;
+      for (int i = start; i < end; i += N) {
+        auto v = hn::Add(zero, hn::Mul(hn::Load(df, &b_.bary[0][i]), a0));
+        v = hn::Add(v, hn::Mul(hn::Load(df, &b_.bary[1][i]), a1));
+        v = hn::Add(v, hn::Mul(hn::Load(df, &b_.bary[2][i]), a2));
+        if (i == start && first != start) v = hn::IfThenElse(keep, hn::Load(df, out + i), v);
+        hn::Store(v, df, out + i);
       }
     }
     q = e;

@@ -3,9 +3,9 @@
 //   - an If on a bool uniform that is read only as conditions is `if b#` in every profile with flow control;
 //     any other condition is `if_comp` where the profile has dynamic flow control, else predication (setp +
 //     (p0)) for branches without nested flow control or discard, else it cannot be expressed;
-//   - a Loop is `rep i#`, or `loop aL, i#` when a constant array is indexed by its counter and the trip count
-//     is a constant (vertex shaders: c# is relatively addressable; pixel shaders index only v#); a constant trip
-//     count lives in a `defi`, a run-time one is the int uniform's i# register (.x = the count);
+//   - a Loop is `rep i#`, or `loop aL, i#` when a constant array is indexed by its counter (vertex shaders: c# is
+//     relatively addressable; pixel shaders index only v#); a constant trip count lives in a `defi`, a run-time
+//     one is the int uniform's i# register (.x = the count; .y/.z = 0/1 as D3DX sets them, for loop aL);
 //   - a gradient texture read (texld) with a computed coordinate inside divergent flow control (a dynamic or
 //     predicated if, a loop with a break) is moved before the outermost divergent construct when its coordinate
 //     is computed before it (warning X4121, as fxc), else it is an error.
@@ -173,10 +173,12 @@ bool PlanFlow(const ir::Function& f, const profiles::Profile& p, DiagEngine& dia
     }
     if (in.op == Op::LoopIndex) {
       const ir::LoopInfo& li = f.loops[size_t(in.param)];
-      // loop aL, i# takes start and step from i#.y/.z: only a constant trip count (a defi hlslc writes) has them
-      // for sure; a run-time count comes from the application's i# with only .x defined, so it is a rep with
-      // the counter in a temporary (and mova a0 for the indexing)
-      bool alRange = li.start >= 0 && li.start <= 255 && li.step >= -128 && li.step <= 127 && li.tripUniform < 0;
+      // loop aL, i# takes start and step from i#.y/.z: a constant trip count has them in the defi hlslc writes;
+      // a run-time count (always start 0, step 1) is a scalar int uniform's own i#, which D3DX sets to
+      // (n, 0, 1, 0) (ID3DXConstantTable fills the components a parameter does not cover with 0, 0, 1, 0), so
+      // its .y/.z are the start and step, as fxc's `loop aL, i#` over an int uniform assumes
+      bool alRange = li.start >= 0 && li.start <= 255 && li.step >= -128 && li.step <= 127 &&
+                     (li.tripUniform < 0 || (li.start == 0 && li.step == 1));
       for (ir::ValueId u : users[i]) {
         const ir::Inst& ui = f.insts[u];
         // aL addresses c# in vertex shaders, inside its own loop only (aL is the innermost loop's counter)

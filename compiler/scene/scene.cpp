@@ -250,7 +250,9 @@ bool Upload(const isa::ConstantInfo& c, std::vector<float> values, const std::st
     for (int r = 0; r < regsPerElem; ++r) {
       int reg = int(e) * regsPerElem + r;
       if (reg >= c.registerCount) return true;  // the compiler allocates only the part the code reads
-      std::array<float, 4> v{0, 0, 0, 0};
+      // an int4 register's components the parameter does not cover are (0, 0, 1, 0), as ID3DXConstantTable
+      // sets them: `int n` is (n, 0, 1, 0), the start 0 and step 1 of a `loop aL, i#` over it
+      std::array<float, 4> v{0, 0, c.registerSet == 1 ? 1.0f : 0.0f, 0};
       for (size_t k = 0; k < 4; ++k) {
         size_t i = c.cls == 3 ? k : size_t(r), j = c.cls == 3 ? size_t(r) : k;
         if (i < R && j < C) v[k] = values[e * perElem + i * stride + j];

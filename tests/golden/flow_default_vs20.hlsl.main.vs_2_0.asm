@@ -40,14 +40,11 @@
     dp4 oPos.z, r0, c2
     dp4 oPos.w, r0, c3
     mov r0, c14
-    mov r1.w, c14.x
-    rep i0
-    mova a0.x, r1.w
-    dp3 r1.z, v1, c6[a0.x]
-    max r1.z, r1.z, c14.x
-    mad r0, c10[a0.x], r1.z, r0
-    add r1.w, r1.w, c15.x
-    endrep
+    loop aL, i0
+    dp3 r1.w, v1, c6[aL]
+    max r1.w, r1.w, c14.x
+    mad r0, c10[aL], r1.w, r0
+    endloop
     mov r1, r0
     mov r0, r1
     if b0
@@ -57,4 +54,4 @@
     lrp oD0.w, r1.w, c15.y, r0.w
     mov oD0.xyz, r0
 
-// approximately 29 instruction slots used
+// approximately 26 instruction slots used

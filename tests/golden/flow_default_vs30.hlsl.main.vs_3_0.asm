@@ -44,14 +44,11 @@
     loop aL, i1
     mad r2, c4[aL], v0.x, r2
     endloop
-    mov r1.z, c24.x
-    rep i0
-    mova a0.x, r1.z
-    dp3 r1.y, v1, c8[a0.x]
-    max r1.y, r1.y, c24.x
-    mad r2, c16[a0.x], r1.y, r2
-    add r1.z, r1.z, c25.x
-    endrep
+    loop aL, i0
+    dp3 r1.z, v1, c8[aL]
+    max r1.z, r1.z, c24.x
+    mad r2, c16[aL], r1.z, r2
+    endloop
     mov r0.z, r1.w
     mov r3, r0
     mov r4, c24
@@ -66,4 +63,4 @@
     mov o1, r2
     mov o2.x, r5.x
 
-// approximately 37 instruction slots used
+// approximately 34 instruction slots used

@@ -34,14 +34,11 @@
     dp4 oPos.z, v0, c2
     dp4 oPos.w, v0, c3
     mov r0, c12
-    mov r1.w, c12.x
-    rep i0
-    mova a0.x, r1.w
-    dp3 r1.z, v1, c4[a0.x]
-    max r1.z, r1.z, c12.x
-    mad r0, c8[a0.x], r1.z, r0
-    add r1.w, r1.w, c13.x
-    endrep
+    loop aL, i0
+    dp3 r1.w, v1, c4[aL]
+    max r1.w, r1.w, c12.x
+    mad r0, c8[aL], r1.w, r0
+    endloop
     mov r1, r0
     mov r0, r1
     if b0
@@ -49,4 +46,4 @@
     endif
     mov oD0, r0
 
-// approximately 24 instruction slots used
+// approximately 21 instruction slots used

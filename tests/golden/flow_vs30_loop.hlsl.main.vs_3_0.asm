@@ -33,12 +33,9 @@
     dp4 o0.z, v0, c2
     dp4 o0.w, v0, c3
     mov r0, c8
-    mov r1.w, c8.x
-    rep i0
-    mova a0.x, r1.w
-    add r0, r0, c4[a0.x]
-    add r1.w, r1.w, c9.x
-    endrep
+    loop aL, i0
+    add r0, r0, c4[aL]
+    endloop
     mov r1, r0
     mov r0, r1
     if b0
@@ -46,4 +43,4 @@
     endif
     mov o1, r0
 
-// approximately 22 instruction slots used
+// approximately 19 instruction slots used

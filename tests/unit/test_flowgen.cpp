@@ -134,7 +134,7 @@ bool Has(const std::string& listing, const std::string& text) { return listing.f
 
 }  // namespace
 
-TEST_CASE("vs_2_0: rep i# over an int uniform, the counter indexes a constant array through mova a0") {
+TEST_CASE("vs_2_0: loop aL, i# over an int uniform, the counter indexes a constant array through aL") {
   Ir b;
   int n = b.Uniform("Count", ir::Uniform::Kind::Int);
   int a = b.Uniform("Values", ir::Uniform::Kind::Float, 4, 4);
@@ -152,13 +152,14 @@ TEST_CASE("vs_2_0: rep i# over an int uniform, the counter indexes a constant ar
   b.Add(Op::Output, 4, {b.Add(Op::Load, 4, {}, sum)}, 0);
   Built out = Build(b, "vs_2_0");
   INFO(out.out.listing);
-  CHECK(Has(out.out.listing, "rep i0"));
-  CHECK(Has(out.out.listing, "mova a0.x"));
-  CHECK(Has(out.out.listing, "[a0.x]"));
+  // the uniform's own i0: D3DX sets an int parameter's register to (n, 0, 1, 0), the start and step of loop aL
+  CHECK(Has(out.out.listing, "loop aL, i0"));
+  CHECK(Has(out.out.listing, "c0[aL]"));
+  CHECK(!Has(out.out.listing, "mova"));
   std::vector<std::array<float, 4>> values{{1, 2, 3, 4}, {10, 20, 30, 40}, {100, 200, 300, 400}, {-1, -2, -3, -4}};
   for (int count : {0, 1, 3, 4}) {
     vm::Constants k;
-    k.i = {{count, 0, 0, 0}};
+    k.i = {{count, 0, 1, 0}};
     k.f.assign(4, {});
     for (int r = 0; r < 4; ++r) k.f[size_t(r)] = values[size_t(r)];  // Values in c0..c3 (Count is i0)
     auto r = Run(out, k, [](int) { return std::array<float, 4>{0, 0, 0, 1}; });

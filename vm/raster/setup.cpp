@@ -167,7 +167,8 @@ bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull
   ParallelFor(threads, (n + kVertexRun - 1) / kVertexRun, [&](size_t r) {
     for (size_t i = r * kVertexRun; i < std::min(n, (r + 1) * kVertexRun); ++i) {
       Project(&verts.data[i * stride], nv, W, H, &screen[i * sstride]);
-      std::copy_n(&screen[i * sstride + 4], vstride, &out.vary[i * vstride]);
+      // data() + offset: with no varyings (vstride 0) out.vary is empty and operator[] would bind to null
+      if (vstride) std::copy_n(screen.data() + i * sstride + 4, vstride, out.vary.data() + i * vstride);
     }
   });
   const bool strip = mesh.topology == Topology::TriangleStrip;

@@ -107,7 +107,11 @@ Val Lowerer::TexIntrinsic(const std::string& name, std::vector<Val>& args, const
     x = Convert(args[0], x.type, loc, true);
     if (name == "ddx") return Map(Op::Dsx, x, loc);
     if (name == "ddy") return Map(Op::Dsy, x, loc);
-    return Map2(Op::Add, Map(Op::Abs, Map(Op::Dsx, x, loc), loc), Map(Op::Abs, Map(Op::Dsy, x, loc), loc), loc);
+    // one statement per instruction: argument evaluation order is unspecified (gcc and clang differ), and the
+    // listing must not depend on the compiler hlslc was built with
+    Val dx = Map(Op::Abs, Map(Op::Dsx, x, loc), loc);
+    Val dy = Map(Op::Abs, Map(Op::Dsy, x, loc), loc);
+    return Map2(Op::Add, dx, dy, loc);
   }
   TexForm form;
   ParseTex(name, form);

@@ -30,8 +30,8 @@
     mov r3.xy, t0.zwzw
     texldd r3, r3, s0, r0, r1
     add r2, r2, r3
-    abs r1.xy, r1
     abs r0.xy, r0
+    abs r1.xy, r1
     add r0.xy, r0, r1
     mov r0.z, c1.x
     mov r0.w, c1.x

@@ -259,4 +259,9 @@ TEST_CASE("the components a pixel shader reads are interpolated, through swizzle
   vm::Target c = DrawConstantVarying("ps_2_0\ndef c0, 1, 1, 1, 1\ndcl t0\nmov r0, t0\ntexkill r0\nmov oC0, c0", t0, s3);
   CHECK(s3.pixels == 0);
   CHECK(c.rgba[0] == 9.0f);
+  // texkill of the input register itself (ps_2_0 allows texkill t0; the loader once rejected it as a write)
+  vm::DrawStats s4;
+  vm::Target d = DrawConstantVarying("ps_2_0\ndef c0, 1, 1, 1, 1\ndcl t0\ntexkill t0\nmov oC0, c0", t0, s4);
+  CHECK(s4.pixels == 0);
+  CHECK(d.rgba[0] == 9.0f);
 }

@@ -197,7 +197,16 @@ std::optional<Program> Decode(std::span<const uint32_t> tokens, DecodeError& err
       OperandCounts(*info, v, dsts, srcs);
       if (dsts) {
         inst.hasDst = true;
-        ok = ReadDst(r, limit, v, inst.dst, false);
+        // texkill's "destination" is the register it tests: r# or t# in ps_2_x, r# or v# in ps_3_0 (MSDocs
+        // texkill - ps: "texkill t0" is allowed)
+        bool kill = inst.op == Opcode::Texkill && v.major >= 2;
+        ok = ReadDst(r, limit, v, inst.dst, kill);
+        bool killable = inst.dst.type == RegType::Temp ||
+                        (RegTypeAllowed(inst.dst.type, v, false) &&
+                         (inst.dst.type == RegType::Texture || inst.dst.type == RegType::Input));
+        if (ok && kill && !killable)
+          ok = r.Fail(at, fmt::format("register type {} cannot be tested by texkill in {}", uint32_t(inst.dst.type), v.Name()));
+        if (ok && kill && inst.dst.mask == 0) ok = r.Fail(at, "destination write mask is empty");
       }
       if (ok && inst.predicated) ok = ReadSrc(r, limit, v, inst.predicate);
       for (int i = 0; ok && i < srcs; ++i) {

@@ -38,7 +38,10 @@ TEST_CASE("the loader rejects registers that have no storage as sources", "[vm][
 }
 
 TEST_CASE("the loader accepts dcl only for inputs, outputs, samplers and vPos/vFace", "[vm][load]") {
-  CHECK(LoadError("ps_3_0\ndcl_texcoord0 c247\nmov oC0, c0\n").find("declares a register") != std::string::npos);
+  // the decoder rejects it first (a dcl of c#/b#/... has no listing form that assembles back to it: fuzz_asm)
+  CHECK(LoadError("ps_3_0\ndcl_texcoord0 c247\nmov oC0, c0\n").find("register type 2 cannot be declared in ps_3_0") !=
+        std::string::npos);
+  CHECK(LoadError("ps_2_0\ndcl_texcoord b0.w\nmov oC0, c0\n").find("cannot be declared") != std::string::npos);
   CHECK(LoadError("ps_3_0\ndcl_texcoord0 v0\ndcl vPos.xy\nmov oC0, v0\n").empty());
   CHECK(LoadError("vs_3_0\ndcl_position v0\ndcl_position o0\nmov o0, v0\n").empty());
 }

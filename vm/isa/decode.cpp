@@ -179,6 +179,14 @@ std::optional<Program> Decode(std::span<const uint32_t> tokens, DecodeError& err
       if (ok) {
         inst.hasDst = true;
         ok = ReadDst(r, limit, v, inst.dst, true);
+        // Only inputs (v#, ps t#), samplers, vs_3_0 outputs and the ps_3_0 misc registers are declared: a dcl of
+        // another type (`dcl_texcoord b0` from fuzz_asm) has no listing form that assembles back to it.
+        bool ps = v.type == ShaderType::Pixel;
+        RegType dt2 = inst.dst.type;
+        bool declarable = dt2 == RegType::Input || dt2 == RegType::Sampler || (ps && dt2 == RegType::Texture) ||
+                          (!ps && dt2 == RegType::Output && v.major >= 3) || (ps && dt2 == RegType::MiscType);
+        if (ok && !declarable)
+          ok = r.Fail(at, fmt::format("register type {} cannot be declared in {}", uint32_t(dt2), v.Name()));
         if (ok && inst.dst.type == RegType::Sampler) {
           inst.samplerType = SamplerType((dt >> 27) & 0xF);
         } else if (ok) {

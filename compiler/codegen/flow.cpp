@@ -41,8 +41,7 @@ Comparison ConditionOf(const ir::Function& f, ir::ValueId cond) {
   Comparison c;
   c.a = cond;
   const ir::Inst& in = f.insts[cond];
-  if ((in.op == Op::Slt || in.op == Op::Sge) && in.width == 1 && f.insts[in.args[0]].width == 1 &&
-      f.insts[in.args[1]].width == 1) {
+  if (ir::IsBranchComparison(f, cond)) {
     c.control = in.op == Op::Slt ? 4 : 3;
     c.a = in.args[0];
     c.b = in.args[1];

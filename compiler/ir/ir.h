@@ -253,6 +253,11 @@ std::string Print(const Function& f);
 bool Verify(const Function& f, std::string& error);
 // True when `f` has no markers, Load/Store or LoopIndex (the form the straight-line codegen consumes).
 bool IsStraightLine(const Function& f);
+// True when `v` is a scalar slt/sge of two scalars: the comparison a D3D9 if_comp/break_comp/setp can test
+// directly (`if_lt a, b`). legalize keeps such a comparison when an If/BreakIf is its only user even where the
+// profile has no slt (the instruction is never emitted: codegen/flow.cpp's ConditionOf folds it into the
+// branch), so the two must agree on this one rule.
+bool IsBranchComparison(const Function& f, ValueId v);
 // Control-flow markers and memory operations: passes keep them and their relative order (never DCE/CSE them,
 // except that an unused Load may be removed).
 bool IsMarker(Op op);       // If, Else, EndIf, Loop, EndLoop, Break, BreakIf

@@ -16,6 +16,12 @@ struct Open {
 
 }  // namespace
 
+bool IsBranchComparison(const Function& f, ValueId v) {
+  const Inst& in = f.insts[v];
+  return (in.op == Op::Slt || in.op == Op::Sge) && in.width == 1 && f.insts[in.args[0]].width == 1 &&
+         f.insts[in.args[1]].width == 1;
+}
+
 bool IsStraightLine(const Function& f) {
   for (const Inst& in : f.insts) {
     if (in.dead) continue;

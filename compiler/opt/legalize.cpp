@@ -61,10 +61,7 @@ bool Legalize(ir::Function& f, const PassContext& ctx) {
   for (size_t i = 0; i < n; ++i) {
     const ir::Inst& in = f.insts[i];
     if (in.dead || (in.op != ir::Op::If && in.op != ir::Op::BreakIf)) continue;
-    const ir::Inst& c = f.insts[in.args[0]];
-    if ((c.op == ir::Op::Slt || c.op == ir::Op::Sge) && uses[in.args[0]] == 1 && c.width == 1 &&
-        f.insts[c.args[0]].width == 1 && f.insts[c.args[1]].width == 1)
-      onlyCondition[in.args[0]] = true;
+    if (uses[in.args[0]] == 1 && ir::IsBranchComparison(f, in.args[0])) onlyCondition[in.args[0]] = true;
   }
   Forwarder fwd(n);
   for (size_t i = 0; i < n; ++i) {

@@ -729,14 +729,19 @@ void Lowerer::Store(const LValue& lv, const Val& v, const SourceLoc& loc) {
     if (jr.seen.emplace(lv.var, jr.saved.size()).second) jr.saved.push_back({lv.var, {lv.var->comps, lv.var->object}});
   }
   if (lv.dynCount > 0) {
-    // element j = (index == j) ? v : element j, for every element
+    // element j = (index names j) ? v : element j, for every element. With s_j = (index >= j - 0.5) (the
+    // comparisons a run-time read builds too, so CSE shares them), element j is named when s_j and not s_j+1:
+    // eq_0 = 1 - s_1, eq_j = s_j - s_j+1, eq_last = s_last. An index out of range names the nearest element, as
+    // a read clamps it (ir.h VARIABLES); one comparison and one subtraction per element instead of two
+    // comparisons and a product.
     Val idx;
     idx.type = Type::Scalar(Base::Float);
     idx.comps = {lv.dynIndex};
+    std::vector<Val> ge(size_t(lv.dynCount));
+    for (int j = 1; j < lv.dynCount; ++j) ge[size_t(j)] = Map2(ir::Op::Sge, idx, ConstVal(float(j) - 0.5f, loc), loc);
     for (int j = 0; j < lv.dynCount; ++j) {
-      Val lo = Map2(ir::Op::Sge, idx, ConstVal(float(j) - 0.5f, loc), loc);
-      Val hi = Map2(ir::Op::Slt, idx, ConstVal(float(j) + 0.5f, loc), loc);
-      Val eq = Map2(ir::Op::Mul, lo, hi, loc);
+      Val eq = j == 0 ? ConstVal(1.f, loc) : ge[size_t(j)];
+      if (j + 1 < lv.dynCount) eq = Map2(ir::Op::Add, eq, Map(ir::Op::Neg, ge[size_t(j + 1)], loc), loc);
       Val old;
       old.type = lv.type;
       for (int c : lv.dynOffsets) old.comps.push_back(lv.var->comps[size_t(lv.dynAll[size_t(j * lv.dynStride + c)])]);

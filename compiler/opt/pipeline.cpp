@@ -163,7 +163,8 @@ bool RunPipeline(ir::Function& f, const PassContext& ctx, int optLevel, std::str
   static constexpr Step kSteps[] = {
       {"const-fold", ConstFold, false},     {"copy-prop", CopyProp, false}, {"cse", Cse, false},
       {"swizzle-fold", SwizzleFold, false}, {"pow-expand", PowExpand, false}, {"legalize", Legalize, true},
-      {"const-fold", ConstFold, false},     {"cse", Cse, false},            {"swizzle-fold", SwizzleFold, false},
+      {"select-fold", SelectFold, true},    {"const-fold", ConstFold, false}, {"cse", Cse, false},
+      {"swizzle-fold", SwizzleFold, false},
       {"copy-prop", CopyProp, false},       {"store-elim", StoreElim, false}, {"dce", Dce, true},
       {"mad-fusion", MadFusion, false},
       {"cse", Cse, false},                  {"dce", Dce, true},

@@ -24,40 +24,40 @@
     add r0.y, r0.y, -r0.x
     cmp r0.z, r0.z, r0.y, -r0.y
     add r0.y, r0.w, c0.z
-    cmp r0.y, r0.y, c0.w, c1.x
-    add r0.x, c0.w, -r0.y
-    lrp r1, r0.x, c2, c1
-    add r0.x, r0.w, c3.x
-    cmp r0.x, r0.x, c0.w, c1.x
-    add r2.w, r0.y, -r0.x
-    lrp r2, r2.w, c2, c4
+    cmp r0.x, r0.y, c0.w, c1.x
+    add r1.w, c0.w, -r0.x
+    lrp r1, r1.w, c2, c1
+    add r2.w, r0.w, c3.x
+    cmp r2.z, r2.w, c0.w, c1.x
+    add r0.x, r0.x, -r2.z
+    lrp r3, r0.x, c2, c4
     add r0.w, r0.w, c3.y
-    cmp r0.w, r0.w, c0.w, c1.x
-    add r3.w, r0.x, -r0.w
-    lrp r3, r3.w, c2, c5
-    lrp r4, r0.w, c2, c6
-    add r5.w, r0.z, c0.z
-    cmp r5.w, r5.w, c0.w, c1.x
-    add r5.z, c0.w, -r5.w
-    lrp r5.z, r5.z, c3.z, r1.y
-    add r5.y, r0.z, c3.x
-    cmp r5.y, r5.y, c0.w, c1.x
-    add r5.x, r5.w, -r5.y
-    lrp r5.x, r5.x, c3.z, r2.y
+    cmp r0.x, r0.w, c0.w, c1.x
+    add r0.x, r2.z, -r0.x
+    lrp r4, r0.x, c2, c5
+    cmp r5, r0.w, c2, c6
+    add r0.x, r0.z, c0.z
+    cmp r2.z, r0.x, c0.w, c1.x
+    add r2.y, c0.w, -r2.z
+    lrp r2.y, r2.y, c3.z, r1.y
+    add r2.x, r0.z, c3.x
+    cmp r6.w, r2.x, c0.w, c1.x
+    add r2.z, r2.z, -r6.w
+    lrp r2.z, r2.z, c3.z, r3.y
     add r0.z, r0.z, c3.y
-    cmp r0.z, r0.z, c0.w, c1.x
-    add r6.w, r5.y, -r0.z
-    lrp r6.w, r6.w, c3.z, r3.y
-    lrp r6.z, r0.z, c3.z, r4.y
-    lrp r0.y, r0.y, r2.z, r1.z
-    lrp r0.y, r0.x, r3.z, r0.y
-    lrp r0.w, r0.w, r4.z, r0.y
-    lrp r0.y, r5.w, r5.x, r5.z
-    lrp r0.y, r5.y, r6.w, r0.y
-    lrp r0.z, r0.z, r6.z, r0.y
+    cmp r6.z, r0.z, c0.w, c1.x
+    add r6.w, r6.w, -r6.z
+    lrp r6.w, r6.w, c3.z, r4.y
+    cmp r6.z, r0.z, c3.z, r5.y
+    cmp r0.y, r0.y, r3.z, r1.z
+    cmp r0.y, r2.w, r4.z, r0.y
+    cmp r0.w, r0.w, r5.z, r0.y
+    cmp r0.y, r0.x, r2.z, r2.y
+    cmp r0.y, r2.x, r6.w, r0.y
+    cmp r0.z, r0.z, r6.z, r0.y
     add oC0.z, r0.w, r0.z
     mov oC0.x, r1.x
-    mov oC0.y, r5.x
-    mov oC0.w, r4.w
+    mov oC0.y, r2.z
+    mov oC0.w, r5.w
 
-// approximately 60 instruction slots used
+// approximately 52 instruction slots used

@@ -43,9 +43,8 @@
     mov r1, r2
     endif
     add r2.w, c3.z, -v0.x
-    cmp r2.w, r2.w, c2.x, c3.y
-    lrp oC0.z, r2.w, r0.y, r1.z
+    cmp oC0.z, r2.w, r1.z, r0.y
     mov oC0.xy, r1
     mov oC0.w, r1.w
 
-// approximately 26 instruction slots used (1 texture, 25 arithmetic)
+// approximately 24 instruction slots used (1 texture, 23 arithmetic)

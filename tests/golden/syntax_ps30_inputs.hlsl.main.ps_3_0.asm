@@ -5,7 +5,7 @@
 //
 
     ps_3_0
-    def c0, 0.00999999978, 0.00999999978, 0, 1
+    def c0, 0.00999999978, 0.00999999978, 0, 0
     dcl vPos.xy
     dcl vFace
     dcl_color_centroid v0
@@ -18,7 +18,6 @@
     mad r0, v0, v1, r0
     mad r1.xy, vPos, c0, r0
     mov r1.zw, r0
-    cmp r0.w, -vFace.x, c0.z, c0.w
-    lrp oC0, r0.w, r1, -r1
+    cmp oC0, -vFace.x, -r1, r1
 
-// approximately 8 instruction slots used
+// approximately 6 instruction slots used

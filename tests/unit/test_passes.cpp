@@ -244,3 +244,35 @@ TEST_CASE("store-elim: stores after a break, of the value just loaded, and loads
   for (size_t at = ir.find("store sum"); at != std::string::npos; at = ir.find("store sum", at + 1)) ++stores;
   CHECK(stores == 2);
 }
+
+TEST_CASE("select-fold: lrp of a 0/1 cmp weight becomes cmp (ps_2_0+), both weight orders; not at ps_1_4 or vs") {
+  Fixture t;
+  ir::ValueId x = t.In();
+  ir::ValueId d = t.b.Swizzle(x, {0}, {});
+  ir::ValueId a = t.b.Swizzle(x, {1, 1, 1, 1}, {});
+  ir::ValueId bb = t.b.Swizzle(x, {2, 2, 2, 2}, {});
+  ir::ValueId zero = t.b.Const({0, 0, 0, 0}, 1, {}), one = t.b.Const({1, 0, 0, 0}, 1, {});
+  ir::ValueId w01 = t.b.Ternary(ir::Op::Cmp, d, zero, one, 1, {});  // d >= 0 ? 0 : 1
+  ir::ValueId w10 = t.b.Ternary(ir::Op::Cmp, d, one, zero, 1, {});  // d >= 0 ? 1 : 0
+  ir::ValueId l1 = t.b.Ternary(ir::Op::Lrp, w01, a, bb, 4, {});     // d >= 0 ? bb : a
+  ir::ValueId l2 = t.b.Ternary(ir::Op::Lrp, w10, a, bb, 4, {});     // d >= 0 ? a : bb
+  t.Out(t.b.Binary(ir::Op::Add, l1, l2, 4, {}));
+  ir::Function before = t.f;
+  CHECK(opt::SelectFold(t.f, t.ctx));
+  opt::Dce(t.f, t.ctx);
+  ir::Compact(t.f);
+  std::string err;
+  REQUIRE(ir::Verify(t.f, err));
+  std::string ir = ir::Print(t.f);
+  INFO(ir);
+  CHECK(ir.find("lrp") == std::string::npos);
+  CHECK(ir.find("const") == std::string::npos);  // the 0/1 weights died with their lrps
+  CHECK(ir.find("= cmp %1, %3, %2") != std::string::npos);  // d >= 0 ? bb : a
+  CHECK(ir.find("= cmp %1, %2, %3") != std::string::npos);  // d >= 0 ? a : bb
+  for (const char* name : {"ps_1_4", "vs_2_0"}) {
+    const profiles::Profile& p = *profiles::FindProfile(name);
+    opt::PassContext ctx{p, p.Version()};
+    ir::Function g = before;
+    CHECK_FALSE(opt::SelectFold(g, ctx));
+  }
+}

@@ -1,0 +1,50 @@
+// Select folding: `lrp(cmp(d, 0, 1), a, b)` -> `cmp(d, b, a)` (and `lrp(cmp(d, 1, 0), a, b)` -> `cmp(d, a, b)`).
+// A flattened if/else, a `?:` and a comparison the profile has no slt/sge for all reach the pixel shader as a 0/1
+// weight from `cmp` that an `lrp` then applies. `cmp` selects directly: one instruction fewer when the weight has
+// no other user, and an exact selection either way (lrp's `b + w * (a - b)` at w = 1 rounds a, and an infinite or
+// NaN operand on the side not taken leaks through 0 * inf). The value is the one HLSL defines for the if/else.
+// Runs after legalize (which builds those cmps) on pixel shaders from ps_2_0 (cmp costs one slot there; vertex
+// shaders have no cmp; ps_1_x's cmp/cnd have their own slot and range rules).
+#include <cmath>
+
+#include "compiler/opt/pass.h"
+
+namespace hlslc::opt {
+
+namespace {
+
+// The value every component of constant `v` holds, if they are all the same.
+bool SplatConst(const ir::Function& f, ir::ValueId v, float& out) {
+  const ir::Inst& c = f.insts[v];
+  if (c.op != ir::Op::Const) return false;
+  for (int i = 1; i < c.width; ++i)
+    if (c.f[size_t(i)] != c.f[0]) return false;
+  out = c.f[0];
+  return true;
+}
+
+}  // namespace
+
+bool SelectFold(ir::Function& f, const PassContext& ctx) {
+  if (!ctx.profile.IsPixel() || ctx.profile.major < 2) return false;
+  bool changed = false;
+  for (ir::Inst& in : f.insts) {
+    if (in.dead || in.op != ir::Op::Lrp) continue;
+    const ir::Inst& w = f.insts[in.args[0]];
+    if (w.dead || w.op != ir::Op::Cmp) continue;
+    float ge = 0, lt = 0;  // the weight where d >= 0, and where d < 0 (or NaN)
+    if (!SplatConst(f, w.args[1], ge) || !SplatConst(f, w.args[2], lt)) continue;
+    const ir::ValueId d = w.args[0];
+    const int dw = f.insts[d].width;
+    if (dw != 1 && dw != in.width) continue;  // component-wise: d as wide as the result or a scalar
+    const ir::ValueId a = in.args[1], b = in.args[2];
+    if (ge == 0.f && lt == 1.f && !std::signbit(ge)) in.args = {d, b, a};
+    else if (ge == 1.f && lt == 0.f && !std::signbit(lt)) in.args = {d, a, b};
+    else continue;
+    in.op = ir::Op::Cmp;
+    changed = true;
+  }
+  return changed;
+}
+
+}  // namespace hlslc::opt

@@ -1,10 +1,12 @@
 // Multiply-add fusion: add(mul(a, b), c) -> mad(a, b, c) when the product has no other use;
-// add(neg(mul(a, b)), c) -> mad(neg(a), b, c).
+// add(neg(mul(a, b)), c) -> mad(neg(a), b, c); add(add(a, a), c) -> mad(a, 2, c) (const-fold's x * 2).
 #include "compiler/opt/pass.h"
 
 namespace hlslc::opt {
 
-bool MadFusion(ir::Function& f, const PassContext&) {
+bool MadFusion(ir::Function& f, const PassContext& ctx) {
+  // ps_1_x constants lie in [-1, 1]: no 2 there (x + x stays an add)
+  const bool twoOk = !(ctx.profile.IsPixel() && ctx.profile.major == 1);
   bool changed = false;
   std::vector<int> uses = ir::UseCounts(f);
   for (size_t i = 0; i < f.insts.size(); ++i) {
@@ -18,8 +20,19 @@ bool MadFusion(ir::Function& f, const PassContext&) {
         m = f.insts[m].args[0];
       }
       const ir::Inst& mul = f.insts[m];
-      if (mul.op != ir::Op::Mul || uses[m] != 1 || mul.width != in.width) continue;
+      // x + x is const-fold's form of x * 2 (no constant register needed): (x + x) + c is mad(x, 2, c), exactly
+      // (the doubling is exact, so the one rounding is the same)
+      const bool doubled = twoOk && mul.op == ir::Op::Add && mul.args[0] == mul.args[1];
+      if ((mul.op != ir::Op::Mul && !doubled) || uses[m] != 1 || mul.width != in.width) continue;
       ir::ValueId a = mul.args[0], b = mul.args[1];
+      if (doubled) {
+        ir::Inst two;
+        two.op = ir::Op::Const;
+        two.width = 1;
+        two.f = {2, 2, 2, 2};
+        two.loc = mul.loc;
+        b = Append(f, two);
+      }
       if (negated) {
         a = AppendOp(f, ir::Op::Neg, f.insts[a].width, {a}, mul.loc);
       }

@@ -39,6 +39,7 @@ bool StoreElim(ir::Function& f, const PassContext& ctx);    // stores after a br
 bool MadFusion(ir::Function& f, const PassContext& ctx);    // a * b + c -> mad
 bool PowExpand(ir::Function& f, const PassContext& ctx);    // pow(x, small integer) -> multiplications
 bool Legalize(ir::Function& f, const PassContext& ctx);     // expand what the profile lacks (lrp, slt, nrm, ...)
+bool IndexFold(ir::Function& f, const PassContext& ctx);    // c[a0.x + n] of index x + k -> c[a0.x + n + k]
 bool SelectFold(ir::Function& f, const PassContext& ctx);   // lrp(cmp(d, 0, 1), a, b) -> cmp(d, b, a) (ps_2_0+)
 
 // Use replacement in O(1): a pass that walks the list forwards records "value `from` is now `to`" and calls

@@ -162,6 +162,7 @@ bool RunPipeline(ir::Function& f, const PassContext& ctx, int optLevel, std::str
   };
   static constexpr Step kSteps[] = {
       {"const-fold", ConstFold, false},     {"copy-prop", CopyProp, false}, {"cse", Cse, false},
+      {"index-fold", IndexFold, false},
       {"swizzle-fold", SwizzleFold, false}, {"pow-expand", PowExpand, false}, {"legalize", Legalize, true},
       {"select-fold", SelectFold, true},    {"const-fold", ConstFold, false}, {"cse", Cse, false},
       {"swizzle-fold", SwizzleFold, false},

@@ -276,3 +276,60 @@ TEST_CASE("select-fold: lrp of a 0/1 cmp weight becomes cmp (ps_2_0+), both weig
     CHECK_FALSE(opt::SelectFold(g, ctx));
   }
 }
+
+TEST_CASE("index-fold: constant terms of a relative index move into the register offset") {
+  Fixture t;
+  ir::Uniform u;
+  u.name = "Bones";
+  u.regCount = 12;
+  u.elements = 3;
+  t.f.uniforms.push_back(u);
+  ir::ValueId x = t.b.Swizzle(t.In(), {0}, {});
+  auto indexed = [&](ir::ValueId idx) {
+    ir::Inst in;
+    in.op = ir::Op::UniformIndexed;
+    in.width = 4;
+    in.param = 0;
+    in.args = {idx};
+    return t.b.Add(in);
+  };
+  auto k = [&](float v) { return t.b.Const({v, v, v, v}, 1, {}); };
+  ir::ValueId r1 = indexed(t.b.Binary(ir::Op::Add, x, k(2), 1, {}));                                   // x + 2
+  ir::ValueId r2 = indexed(t.b.Binary(ir::Op::Mul, t.b.Binary(ir::Op::Add, x, k(1), 1, {}), k(4), 1, {}));  // (x + 1) * 4
+  ir::ValueId r3 = indexed(t.b.Binary(ir::Op::Add, t.b.Binary(ir::Op::Add, x, k(3), 1, {}), k(-1), 1, {}));  // x + 3 - 1
+  ir::ValueId r4 = indexed(t.b.Binary(ir::Op::Add, x, k(12), 1, {}));  // out of the uniform: stays
+  t.Out(t.b.Binary(ir::Op::Add, t.b.Binary(ir::Op::Add, r1, r2, 4, {}), t.b.Binary(ir::Op::Add, r3, r4, 4, {}), 4, {}));
+  CHECK(opt::IndexFold(t.f, t.ctx));
+  opt::Cse(t.f, t.ctx);
+  opt::Dce(t.f, t.ctx);
+  ir::Compact(t.f);
+  std::string err;
+  REQUIRE(ir::Verify(t.f, err));
+  std::vector<std::pair<int, ir::Op>> got;  // (offset, op of the index)
+  for (const ir::Inst& in : t.f.insts)
+    if (in.op == ir::Op::UniformIndexed) got.push_back({in.param2, t.f.insts[in.args[0]].op});
+  INFO(ir::Print(t.f));
+  REQUIRE(got.size() == 3);                        // x + 2 and x + 3 - 1 became the same read (CSE)
+  CHECK(got[0] == std::pair{2, ir::Op::Swizzle});  // x, offset 2
+  CHECK(got[1] == std::pair{4, ir::Op::Mul});      // x * 4, offset 4
+  CHECK(got[2] == std::pair{0, ir::Op::Add});      // x + 12 kept: offset 12 is outside the 12 registers
+}
+
+TEST_CASE("mad-fusion: (x + x) + c is mad(x, 2, c), but not at ps_1_x (constants in [-1, 1])") {
+  for (const char* name : {"ps_2_0", "ps_1_4"}) {
+    Fixture t;
+    const profiles::Profile& p = *profiles::FindProfile(name);
+    opt::PassContext ctx{p, p.Version()};
+    ir::ValueId x = t.In();
+    ir::ValueId d = t.b.Binary(ir::Op::Add, x, x, 4, {});
+    t.Out(t.b.Binary(ir::Op::Add, d, t.b.Const({-1, -1, -1, -1}, 4, {}), 4, {}));
+    bool ps1 = std::string(name) == "ps_1_4";
+    CHECK(opt::MadFusion(t.f, ctx) == !ps1);
+    ir::Compact(t.f);
+    std::string err;
+    REQUIRE(ir::Verify(t.f, err));
+    std::string ir = ir::Print(t.f);
+    INFO(ir);
+    CHECK((ir.find("mad %0, %") != std::string::npos) == !ps1);
+  }
+}

@@ -220,7 +220,11 @@ class Parser {
     if (!IsTypeName(tok)) return Unexpected();
     Advance();
     name = tok.text;
-    if (auto it = typedefs_.find(name); it != typedefs_.end()) name = it->second;
+    typeDims_.clear();
+    if (auto it = typedefs_.find(name); it != typedefs_.end()) {
+      if (auto d = typedefDims_.find(name); d != typedefDims_.end()) typeDims_ = d->second;
+      name = it->second;
+    }
     if ((name == "vector" || name == "matrix") && Accept("<")) {
       std::string base = Peek().text;
       if (!IsBuiltinTypeName(base)) return Unexpected();
@@ -330,8 +334,9 @@ class Parser {
     return true;
   }
 
-  // typedef [const] TYPE Name {, Name};  typedef struct [Tag] { ... } Name;  An array typedef (typedef float4
-  // A[2];) is not supported (X9001 at its dimension).
+  // typedef [const] TYPE Name {, Name};  typedef struct [Tag] { ... } Name;  typedef float4 Quad[4];  An array
+  // typedef keeps the token positions of its dimensions (its own, then those of the typedef it names); a
+  // declaration of that type parses them again after its own (TypedefDims): `Quad q[2]` is float4 q[2][4].
   bool TypedefDecl() {
     Advance();
     Modifiers();
@@ -344,14 +349,22 @@ class Parser {
     } else if (!Type(td.typeName, td.loc)) {
       return false;
     }
+    std::vector<size_t> baseDims = typeDims_;
     do {
       if (Peek().kind != TokenKind::Identifier) return Unexpected();
       Typedef one = td;
       one.name = Advance().text;
+      std::vector<size_t> dims;
       if (Is("[")) {
-        diags_.Error(Peek().loc, 9001, "not supported by hlslc: an array typedef");
-        return false;
+        dims.push_back(pos_);
+        int first = -1;
+        ExprPtr firstExpr;
+        std::vector<ExprPtr> inner;
+        if (!Dims(first, firstExpr, inner, false)) return false;
       }
+      dims.insert(dims.end(), baseDims.begin(), baseDims.end());
+      if (dims.empty()) typedefDims_.erase(one.name);
+      else typedefDims_[one.name] = std::move(dims);
       typedefs_[one.name] = one.typeName;
       unit_.typedefs.push_back(one);
       unit_.order.push_back({TopKind::Typedef, unit_.typedefs.size() - 1});
@@ -381,6 +394,7 @@ class Parser {
         Sync(false);
         continue;
       }
+      const std::vector<size_t> fieldDims = typeDims_;
       do {
         VarDecl f;
         f.mods = base.mods;
@@ -394,6 +408,7 @@ class Parser {
         f.loc = Peek().loc;
         f.name = Advance().text;
         if (!Dims(f.arraySize, f.arraySizeExpr, f.innerDims, false)) break;
+        if (!TypedefDims(fieldDims, f.arraySize, f.arraySizeExpr, f.innerDims)) break;
         if (!ColonSuffix(f.semantic, f.semLoc, nullptr, nullptr)) break;
         s.fields.push_back(std::move(f));
       } while (Accept(","));
@@ -547,7 +562,35 @@ class Parser {
     return true;
   }
 
+  // The dimensions an array typedef adds after a declarator's own (`dims`: Type's typeDims_ for that declaration),
+  // parsed again from their tokens.
+  bool TypedefDims(const std::vector<size_t>& dims, int& first, ExprPtr& firstExpr, std::vector<ExprPtr>& inner) {
+    for (size_t at : dims) {
+      size_t save = pos_;
+      pos_ = at;
+      int f = -1;
+      ExprPtr fe;
+      std::vector<ExprPtr> in;
+      bool ok = Dims(f, fe, in, false);
+      pos_ = save;
+      if (!ok) return false;
+      if (first < 0) {
+        first = f;
+        firstExpr = std::move(fe);
+      } else {
+        if (!fe) {
+          fe = Make(ExprKind::IntLit, t_[at].loc);
+          fe->ival = f;
+        }
+        inner.push_back(std::move(fe));
+      }
+      for (auto& e : in) inner.push_back(std::move(e));
+    }
+    return true;
+  }
+
   bool Declarators(const VarDecl& base, std::vector<VarDecl>& out, bool global) {
+    const std::vector<size_t> tdDims = typeDims_;
     do {
       VarDecl d;
       d.mods = base.mods;
@@ -558,6 +601,7 @@ class Parser {
       d.loc = Peek().loc;
       d.name = Advance().text;
       if (!Dims(d.arraySize, d.arraySizeExpr, d.innerDims, true)) return false;
+      if (!TypedefDims(tdDims, d.arraySize, d.arraySizeExpr, d.innerDims)) return false;
       if (!ColonSuffix(d.semantic, d.semLoc, &d.reg, &d.regLoc)) return false;
       if (global && !Annotations(d.annotations)) return false;
       if (Accept("=")) {
@@ -601,16 +645,28 @@ class Parser {
         p.mods = Modifiers();
         p.packRowMajor = rowMajor_;
         if (!Type(p.typeName, p.typeLoc)) return false;
+        const std::vector<size_t> paramDims = typeDims_;
         if (Peek().kind != TokenKind::Identifier) return Unexpected();
         p.loc = Peek().loc;
         p.name = Advance().text;
-        while (Accept("[")) {
-          if (Peek().kind != TokenKind::IntLit) return Unexpected();
-          auto dim = Make(ExprKind::IntLit, Peek().loc);
-          dim->ival = std::clamp<long long>(std::strtoll(Advance().text.c_str(), nullptr, 0), 1, 1 << 20);
-          if (p.arraySize < 0) p.arraySize = int(dim->ival);
-          else p.innerDims.push_back(std::move(dim));
-          if (!Expect("]")) return false;
+        auto literalDims = [&]() {
+          while (Accept("[")) {
+            if (Peek().kind != TokenKind::IntLit) return Unexpected();
+            auto dim = Make(ExprKind::IntLit, Peek().loc);
+            dim->ival = std::clamp<long long>(std::strtoll(Advance().text.c_str(), nullptr, 0), 1, 1 << 20);
+            if (p.arraySize < 0) p.arraySize = int(dim->ival);
+            else p.innerDims.push_back(std::move(dim));
+            if (!Expect("]")) return false;
+          }
+          return true;
+        };
+        if (!literalDims()) return false;
+        for (size_t at : paramDims) {  // a parameter of an array typedef's type: its literal dimensions
+          size_t save = pos_;
+          pos_ = at;
+          bool ok = literalDims();
+          pos_ = save;
+          if (!ok) return false;
         }
         if (!ColonSuffix(p.semantic, p.semLoc, nullptr, nullptr)) return false;
         if (Accept("=")) {
@@ -749,14 +805,6 @@ class Parser {
       s->body.push_back(std::move(body));
       return s;
     }
-    if (Is("continue")) {
-      // A switch is lowered as a loop that runs once (Switch): a continue inside it would end the switch.
-      for (auto it = breakables_.rbegin(); it != breakables_.rend() && *it; ++it)
-        if (std::next(it) != breakables_.rend() && !*std::next(it)) {
-          diags_.Error(Peek().loc, 9001, "not supported by hlslc: 'continue' inside a switch");
-          break;
-        }
-    }
     if (Is("break") || Is("continue") || Is("discard")) {
       s->kind = Is("break") ? StmtKind::Break : Is("continue") ? StmtKind::Continue : StmtKind::Discard;
       Advance();
@@ -828,6 +876,11 @@ class Parser {
   //        $swonN = $swonN || $swdefN;                 if ($swonN) { B; } } while (false);   ([unroll])
   // A section without a break falls through into the next one ($swonN stays 1). An attribute on the switch
   // ([branch], [flatten], [forcecase], [call]) is dropped: the ifs follow the profile's and /Gf* policy.
+  // A continue in a section (not in a loop of its own) continues the enclosing loop: it becomes
+  // `{ $swcN = true; break; }` and `if ($swcN) continue;` follows the switch.
+  // The common switch, where every section but the last ends in its only break (or a return) and none falls
+  // through, is an if / else-if chain instead, as fxc compiles it: `int $swN = sel; if ($swN == 1 || $swN == 2)
+  // { A } else if (...) { ... } else { default }` (the same code as the chain written by hand).
   StmtPtr Switch(StmtPtr s) {
     SourceLoc loc = Advance().loc;
     if (!Expect("(")) return nullptr;
@@ -872,7 +925,7 @@ class Parser {
     if (!Expect("}")) return nullptr;
     int id = switchCount_++;
     std::string selName = fmt::format("$sw{}", id), onName = fmt::format("$swon{}", id),
-                defName = fmt::format("$swdef{}", id);
+                defName = fmt::format("$swdef{}", id), contName = fmt::format("$swc{}", id);
     auto ident = [&](const std::string& n) { return Make(ExprKind::Ident, loc, n); };
     auto boolLit = [&](bool v) {
       auto e = Make(ExprKind::BoolLit, loc);
@@ -882,7 +935,7 @@ class Parser {
     auto block = std::make_unique<Stmt>();
     block->kind = StmtKind::Block;
     block->loc = loc;
-    auto decl = [&](const char* type, const std::string& name, ExprPtr init) {
+    auto makeDecl = [&](const char* type, const std::string& name, ExprPtr init) {
       auto d = std::make_unique<Stmt>();
       d->kind = StmtKind::Decl;
       d->loc = loc;
@@ -892,9 +945,55 @@ class Parser {
       v.name = name;
       v.init = std::move(init);
       d->decls.push_back(std::move(v));
-      block->body.push_back(std::move(d));
+      return d;
+    };
+    auto decl = [&](const char* type, const std::string& name, ExprPtr init) {
+      block->body.push_back(makeDecl(type, name, std::move(init)));
     };
     decl("int", selName, std::move(sel));
+    if (IfChainSwitch(sections.size(), [&](size_t i) -> std::vector<StmtPtr>& { return sections[i].body; })) {
+      // if / else-if chain: the default section (wherever it is) is the last else
+      StmtPtr chain;
+      std::vector<size_t> order;
+      for (size_t i = 0; i < sections.size(); ++i)
+        if (!sections[i].isDefault) order.push_back(i);
+      for (size_t i = 0; i < sections.size(); ++i)
+        if (sections[i].isDefault) order.push_back(i);
+      for (size_t k = order.size(); k-- > 0;) {
+        Section& sec = sections[order[k]];
+        auto then = std::make_unique<Stmt>();
+        then->kind = StmtKind::Block;
+        then->loc = sec.loc;
+        then->body = std::move(sec.body);
+        if (!then->body.empty() && then->body.back()->kind == StmtKind::Break) then->body.pop_back();
+        if (sec.isDefault) {
+          chain = std::move(then);
+          continue;
+        }
+        ExprPtr cond;
+        for (auto& v : sec.values) {
+          SourceLoc vl = v->loc;
+          auto eq = Binop("==", ident(selName), std::move(v), vl);
+          cond = cond ? Binop("||", std::move(cond), std::move(eq), vl) : std::move(eq);
+        }
+        auto iff = std::make_unique<Stmt>();
+        iff->kind = StmtKind::If;
+        iff->loc = sec.loc;
+        iff->expr = std::move(cond);
+        iff->body.push_back(std::move(then));
+        if (chain) iff->body.push_back(std::move(chain));
+        chain = std::move(iff);
+      }
+      if (chain) block->body.push_back(std::move(chain));
+      s->kind = StmtKind::Block;
+      s->loc = loc;
+      s->body.push_back(std::move(block));
+      return s;
+    }
+    SourceLoc contLoc;
+    bool anyContinue = false;
+    for (Section& sec : sections)
+      for (auto& st : sec.body) anyContinue |= ContinueToFlag(st, contName, contLoc, anyContinue);
     decl("bool", onName, boolLit(false));
     if (haveDefault) {
       ExprPtr any;
@@ -942,7 +1041,73 @@ class Parser {
     s->body.push_back(std::move(block));
     s->attr = "unroll";
     s->attrLoc = loc;
-    return s;
+    if (!anyContinue) return s;
+    auto outer = std::make_unique<Stmt>();
+    outer->kind = StmtKind::Block;
+    outer->loc = loc;
+    outer->body.push_back(makeDecl("bool", contName, boolLit(false)));
+    outer->body.push_back(std::move(s));
+    auto cont = std::make_unique<Stmt>();
+    cont->kind = StmtKind::Continue;
+    cont->loc = contLoc;
+    auto iff = std::make_unique<Stmt>();
+    iff->kind = StmtKind::If;
+    iff->loc = contLoc;
+    iff->expr = Make(ExprKind::Ident, contLoc, contName);
+    iff->body.push_back(std::move(cont));
+    outer->body.push_back(std::move(iff));
+    return outer;
+  }
+
+  // Whether a switch's sections (`count`, `body(i)`) can be an if / else-if chain: no section falls through
+  // (each but the last ends in a break or a return) and no other break leaves the switch.
+  template <class Body>
+  static bool IfChainSwitch(size_t count, Body body) {
+    for (size_t i = 0; i < count; ++i) {
+      std::vector<StmtPtr>& b = body(i);
+      bool ends = !b.empty() && (b.back()->kind == StmtKind::Break || b.back()->kind == StmtKind::Return);
+      if (!ends && i + 1 < count) return false;
+      for (size_t k = 0; k < b.size(); ++k)
+        if ((k + 1 < b.size() || b[k]->kind != StmtKind::Break) && HasSwitchBreak(*b[k])) return false;
+    }
+    return true;
+  }
+  // A break in `s` that would leave the switch `s` is in (not one of a loop inside it).
+  static bool HasSwitchBreak(const Stmt& s) {
+    if (s.kind == StmtKind::Break) return true;
+    if (s.kind != StmtKind::Block && s.kind != StmtKind::If) return false;
+    for (const auto& b : s.body)
+      if (b && HasSwitchBreak(*b)) return true;
+    return false;
+  }
+  // Rewrites each continue of the switch (not one of a loop inside it) in `s` as `{ flag = true; break; }`;
+  // true when there was one (`loc`: the first one's place).
+  bool ContinueToFlag(StmtPtr& s, const std::string& flag, SourceLoc& loc, bool seen) {
+    if (!s) return false;
+    if (s->kind == StmtKind::Continue) {
+      if (!seen) loc = s->loc;
+      SourceLoc at = s->loc;
+      auto set = std::make_unique<Stmt>();
+      set->kind = StmtKind::Expr;
+      set->loc = at;
+      auto assign = Make(ExprKind::Assign, at, "=");
+      Add(*assign, Make(ExprKind::Ident, at, flag));
+      auto t = Make(ExprKind::BoolLit, at);
+      t->ival = 1;
+      Add(*assign, std::move(t));
+      set->expr = std::move(assign);
+      auto brk = std::make_unique<Stmt>();
+      brk->kind = StmtKind::Break;
+      brk->loc = at;
+      s->kind = StmtKind::Block;
+      s->body.push_back(std::move(set));
+      s->body.push_back(std::move(brk));
+      return true;
+    }
+    if (s->kind != StmtKind::Block && s->kind != StmtKind::If) return false;
+    bool any = false;
+    for (auto& b : s->body) any |= ContinueToFlag(b, flag, loc, seen || any);
+    return any;
   }
 
   // `s`: a fresh node at the statement's first token (Statement's), or null to make one here.
@@ -1242,6 +1407,8 @@ class Parser {
   int switchCount_ = 0, anonCount_ = 0;
   std::set<std::string> structs_;
   std::map<std::string, std::string> typedefs_;
+  std::map<std::string, std::vector<size_t>> typedefDims_;  // array typedefs: where their dimensions' tokens start
+  std::vector<size_t> typeDims_;  // the last Type()'s typedef dimensions (empty: not an array typedef)
   TranslationUnit unit_;
 };
 

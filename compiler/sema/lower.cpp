@@ -267,23 +267,31 @@ std::optional<ir::Function> Lowerer::Run() {
         if (sd)
           for (const auto& fd : sd->fields)
             if (fd.name == f.name) semLoc = fd.semLoc.Valid() ? fd.semLoc : fd.loc;
+        if (f.type.cls == Class::Array && Innermost(f.type).IsNumeric()) {
+          // a member float2 t[2][2] : TEXCOORD0 takes TEXCOORD0..3, element by element (row by row)
+          const Type& et = Innermost(f.type);
+          auto [semName, semIndex] = SplitSemantic(f.semantic);
+          for (int k = 0; k < Elements(f.type); ++k)
+            bind(f.semantic.empty() ? f.semantic : fmt::format("{}{}", semName, semIndex + k), semLoc, et,
+                 f.offset + k * et.Components(), fmt::format("{}.{}[{}]", p.name, f.name, k));
+          continue;
+        }
         bind(f.semantic, semLoc, f.type, f.offset, p.name + "." + f.name);
       }
-    } else if (p.arraySize > 0 && !p.innerDims.empty()) {
-      NotSupported(p.loc, fmt::format("the multi-dimensional array '{}' as a shader input or output", p.name));
-      continue;
     } else if (p.arraySize > 0) {
-      // float4 t[4] : TEXCOORD0 is TEXCOORD0..TEXCOORD3, one register per element
-      Type arr = Type::Make(Class::Array, t.base, 1, 1);
-      arr.arrayLen = p.arraySize;
-      arr.elem = std::make_shared<Type>(t);
+      // float4 t[4] : TEXCOORD0 is TEXCOORD0..TEXCOORD3, one register per element; float2 t[2][2] : TEXCOORD0 is
+      // TEXCOORD0..3, row by row (t[0][0], t[0][1], t[1][0], t[1][1])
+      Type arr = WithDims(t, p.arraySize, p.innerDims);
+      if (arr.IsError()) continue;
       var.type = arr;
       var.comps = Splat(ConstVal(0, p.loc), arr).comps;
       ob.type = arr;
       auto [semName, semIndex] = SplitSemantic(p.semantic);
-      for (int k = 0; k < p.arraySize; ++k)
+      int inner = Elements(arr) / p.arraySize;
+      for (int k = 0; k < Elements(arr); ++k)
         bind(fmt::format("{}{}", semName, semIndex + k), p.semLoc.Valid() ? p.semLoc : p.loc, t, k * t.Components(),
-             fmt::format("{}[{}]", p.name, k));
+             p.innerDims.empty() ? fmt::format("{}[{}]", p.name, k)
+                                 : fmt::format("{}[{}][{}]", p.name, k / inner, k % inner));
     } else {
       bind(p.semantic, p.semLoc.Valid() ? p.semLoc : p.loc, t, 0, p.name);
     }
@@ -318,6 +326,19 @@ std::optional<ir::Function> Lowerer::Run() {
           if (sd)
             for (const auto& fd : sd->fields)
               if (fd.name == f.name) semLoc = fd.semLoc.Valid() ? fd.semLoc : fd.loc;
+          if (f.type.cls == Class::Array && Innermost(f.type).IsNumeric() && !f.semantic.empty()) {
+            // an array member: one output a element, the semantic's index counting up (row by row)
+            const Type& et = Innermost(f.type);
+            auto [semName, semIndex] = SplitSemantic(f.semantic);
+            for (int k = 0; k < Elements(f.type); ++k) {
+              int idx = addSignature(false, fmt::format("{}{}", semName, semIndex + k), semLoc, et, semLoc,
+                                     fmt::format("{}[{}]", f.name, k));
+              if (idx < 0) continue;
+              auto first = frame.ret.comps.begin() + f.offset + k * et.Components();
+              emitOutput(idx, std::vector<Comp>(first, first + et.Components()), semLoc);
+            }
+            continue;
+          }
           int idx = addSignature(false, f.semantic, semLoc, f.type, semLoc, f.name);
           if (idx < 0) continue;
           std::vector<Comp> comps(frame.ret.comps.begin() + f.offset,

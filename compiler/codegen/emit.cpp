@@ -343,6 +343,14 @@ std::vector<uint32_t> ConstantTable(const ir::Function& f, const Selection& sel,
       case ir::Uniform::Kind::Sampler1D: type = 11; break;
       case ir::Uniform::Kind::Sampler3D: type = 13; break;
     }
+    // An untyped `sampler` takes its type from what samples it, as its dcl does (Wine's d3dcompiler constant-table
+    // test, checked against the native compiler: `sampler m` read by tex3D is D3DXPT_SAMPLER3D; read by tex2D,
+    // SAMPLER2D)
+    if (u.cls == ir::Uniform::Class::Object && type == 12) {
+      isa::SamplerType st = SamplerDeclType(f, binds[i].uniform);
+      if (st == isa::SamplerType::Volume) type = 13;
+      if (st == isa::SamplerType::Cube) type = 14;
+    }
     Put16(b, t, cls);
     Put16(b, t + 2, type);
     Put16(b, t + 4, uint16_t(u.cls == ir::Uniform::Class::Object ? 1 : u.rows));

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <functional>
 
 #include "compiler/codegen/codegen.h"
 
@@ -360,27 +361,36 @@ std::vector<uint32_t> ConstantTable(const ir::Function& f, const Selection& sel,
   // Struct members: D3DXSHADER_STRUCTMEMBERINFO[m] (name, type info; 8 bytes) and the members' type infos
   // (16 bytes), after the uniforms' type infos; StructMembers and StructMemberInfo of the struct's type info.
   std::vector<std::pair<size_t, const std::string*>> memberNames;
+  // the members of a struct type info at `t`: their infos and type infos appended; a struct member's own members
+  // after them (recursively)
+  std::function<void(size_t, const std::vector<ir::Uniform::Member>&)> writeMembers =
+      [&](size_t t, const std::vector<ir::Uniform::Member>& ms) {
+        size_t m = ms.size();
+        Put16(b, t, 5);      // D3DXPC_STRUCT
+        Put16(b, t + 2, 0);  // D3DXPT_VOID
+        size_t infos = b.size(), types = infos + 8 * m;
+        b.resize(types + 16 * m, 0);
+        Put16(b, t + 10, uint16_t(m));
+        Put32(b, t + 12, uint32_t(infos));
+        for (size_t k = 0; k < m; ++k) {
+          const ir::Uniform::Member& mb = ms[k];
+          size_t mt = types + 16 * k;
+          Put32(b, infos + 8 * k + 4, uint32_t(mt));
+          memberNames.push_back({infos + 8 * k, &mb.name});
+          Put16(b, mt + 4, uint16_t(mb.rows));
+          Put16(b, mt + 6, uint16_t(mb.cols));
+          Put16(b, mt + 8, uint16_t(mb.elements));
+          if (!mb.members.empty()) {
+            writeMembers(mt, mb.members);
+          } else {
+            Put16(b, mt, uint16_t(mb.cls));
+            Put16(b, mt + 2, uint16_t(mb.type));  // D3DXPT_FLOAT / INT / BOOL
+          }
+        }
+      };
   for (size_t i = 0; i < n; ++i) {
     const ir::Uniform& u = f.uniforms[size_t(binds[i].uniform)];
-    if (u.members.empty()) continue;
-    size_t t = typeAt + 16 * i, m = u.members.size();
-    Put16(b, t, 5);      // D3DXPC_STRUCT
-    Put16(b, t + 2, 0);  // D3DXPT_VOID
-    size_t infos = b.size(), types = infos + 8 * m;
-    b.resize(types + 16 * m, 0);
-    Put16(b, t + 10, uint16_t(m));
-    Put32(b, t + 12, uint32_t(infos));
-    for (size_t k = 0; k < m; ++k) {
-      const ir::Uniform::Member& mb = u.members[k];
-      size_t mt = types + 16 * k;
-      Put32(b, infos + 8 * k + 4, uint32_t(mt));
-      memberNames.push_back({infos + 8 * k, &mb.name});
-      Put16(b, mt, uint16_t(mb.cls));
-      Put16(b, mt + 2, 3);  // D3DXPT_FLOAT
-      Put16(b, mt + 4, uint16_t(mb.rows));
-      Put16(b, mt + 6, uint16_t(mb.cols));
-      Put16(b, mt + 8, uint16_t(mb.elements));
-    }
+    if (!u.members.empty()) writeMembers(typeAt + 16 * i, u.members);
   }
   for (size_t i = 0; i < n; ++i) Put32(b, infoAt + 20 * i, addString(f.uniforms[size_t(binds[i].uniform)].name));
   for (auto& [at, name] : memberNames) Put32(b, at, addString(*name));

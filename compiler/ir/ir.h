@@ -193,11 +193,14 @@ struct Uniform {
   int explicitReg = -1;   // register(c#)
   bool rowMajor = false;
   SourceLoc loc;
-  // A struct uniform's members (one level: numeric members), in declaration order; each starts a register.
+  // A struct uniform's members, in declaration order; each (numeric) member starts a register. A member of a
+  // struct type has its own members (cls Struct). `type` is the table's D3DXPT: FLOAT 3, INT 2, BOOL 1, VOID 0.
   struct Member {
     std::string name, typeText;
     Class cls = Class::Vector;
     int rows = 1, cols = 4, elements = 1;
+    int type = 3;
+    std::vector<Member> members;
   };
   std::vector<Member> members;
 };

@@ -1,5 +1,6 @@
 // Lowering, part 1: the entry point's signature, declarations, statements, conversions and inlined calls.
 #include <fmt/format.h>
+#include <functional>
 
 #include <algorithm>
 #include <cctype>
@@ -464,35 +465,54 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
       default: u.cls = ir::Uniform::Class::Struct; break;
     }
     if (et.cls == Class::Struct) {
-      // struct Light { float3 pos; float4 color; }; Light L;  each member starts a register; float members only
-      // (a struct with an int, bool, sampler or struct member is not supported)
-      const ast::StructDecl* sd = nullptr;
-      for (const auto& s : unit_.structs)
-        if (s.name == et.st->name) sd = &s;
-      u.cols = 0;
-      for (const Field& fl : et.st->fields) {
-        const Type& ft = Innermost(fl.type);
-        if (!ft.IsNumeric() || (ft.base != Base::Float && ft.base != Base::Half && ft.base != Base::Double)) {
-          NotSupported(loc, fmt::format("struct uniform '{}' with the member '{}' of type '{}' (float members only)",
-                                        name, fl.name, fl.type.Name()));
-          return Error();
-        }
-        ir::Uniform::Member m;
-        m.name = fl.name;
-        m.rows = ft.rows;
-        m.cols = ft.cols;
-        m.elements = Elements(fl.type);
-        bool memberRows = fl.major < 0 ? rowMajor : fl.major == 1;
-        m.cls = ft.cls == Class::Scalar   ? ir::Uniform::Class::Scalar
-                : ft.cls == Class::Vector ? ir::Uniform::Class::Vector
-                : memberRows              ? ir::Uniform::Class::MatrixRows
-                                          : ir::Uniform::Class::MatrixColumns;
-        if (sd)
-          for (const auto& fd : sd->fields)
-            if (fd.name == fl.name) m.typeText = fd.typeName;
-        u.cols += ft.rows * ft.cols * m.elements;  // the table's Columns of a struct: its number of values
-        u.members.push_back(std::move(m));
-      }
+      // struct Light { float3 pos; float4 color; }; Light L;  each member starts a register (the table's Columns
+      // of a struct: its number of values). int and bool members are values in the float registers (the table
+      // types them INT / BOOL); a struct member has its own members. A sampler member is X9001.
+      bool ok = true;
+      std::function<int(const StructInfo&, std::vector<ir::Uniform::Member>&, bool)> members =
+          [&](const StructInfo& st, std::vector<ir::Uniform::Member>& out, bool rows) {
+            const ast::StructDecl* sd = nullptr;
+            for (const auto& s : unit_.structs)
+              if (s.name == st.name) sd = &s;
+            int values = 0;
+            for (const Field& fl : st.fields) {
+              const Type& ft = Innermost(fl.type);
+              ir::Uniform::Member m;
+              m.name = fl.name;
+              m.elements = Elements(fl.type);
+              if (sd)
+                for (const auto& fd : sd->fields)
+                  if (fd.name == fl.name) m.typeText = fd.typeName;
+              bool memberRows = fl.major < 0 ? rows : fl.major == 1;
+              if (ft.cls == Class::Struct && ft.st) {
+                m.cls = ir::Uniform::Class::Struct;
+                m.type = 0;
+                m.rows = 1;
+                m.cols = members(*ft.st, m.members, memberRows);
+                values += m.cols * m.elements;
+                out.push_back(std::move(m));
+                continue;
+              }
+              if (!ft.IsNumeric()) {
+                NotSupported(loc, fmt::format("struct uniform '{}' with the member '{}' of type '{}'", name, fl.name,
+                                              fl.type.Name()));
+                ok = false;
+                continue;
+              }
+              m.rows = ft.rows;
+              m.cols = ft.cols;
+              m.type = ft.base == Base::Bool ? 1 : (ft.base == Base::Int || ft.base == Base::Uint) ? 2 : 3;
+              m.cls = ft.cls == Class::Scalar   ? ir::Uniform::Class::Scalar
+                      : ft.cls == Class::Vector ? ir::Uniform::Class::Vector
+                      : memberRows              ? ir::Uniform::Class::MatrixRows
+                                                : ir::Uniform::Class::MatrixColumns;
+              values += ft.rows * ft.cols * m.elements;
+              out.push_back(std::move(m));
+            }
+            return values;
+          };
+      u.cols = members(*et.st, u.members, rowMajor);
+      if (!ok) return Error();
       u.rows = 1;
       u.kind = ir::Uniform::Kind::Float;
     }

@@ -1,4 +1,6 @@
 // Lowering, part 2: expressions, l-values and the value helpers.
+#include <map>
+#include <functional>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -783,16 +785,36 @@ Val Lowerer::DynamicIndex(const ast::Expr& e, const Val& base, const Val& idxIn)
       };
       Val r;
       r.type = et;
-      if (et.cls == Class::Matrix) {
-        std::vector<ir::ValueId> regs;
-        for (int q = 0; q < stride; ++q) regs.push_back(reg(q));
-        for (int row = 0; row < et.rows; ++row)
-          for (int c = 0; c < et.cols; ++c)
-            r.comps.push_back(rowMajor ? Comp{regs[size_t(row)], uint8_t(c)} : Comp{regs[size_t(c)], uint8_t(row)});
-      } else if (et.IsNumeric()) {
-        ir::ValueId id = reg(0);
-        for (int c = 0; c < et.Components(); ++c) r.comps.push_back({id, uint8_t(c)});
-      } else {
+      // the element's components from its registers c[a0.x + base + q], in value order (as UniformValue lays
+      // a uniform out): a struct element (Lights[i].color) member by member, each member from its own register
+      std::map<int, ir::ValueId> regs;
+      auto regAt = [&](int q) {
+        auto f = regs.find(q);
+        return f != regs.end() ? f->second : regs[q] = reg(q);
+      };
+      bool ok = true;
+      std::function<void(const Type&, int, bool)> put = [&](const Type& ty, int at, bool rows) {
+        if (ty.cls == Class::Array && ty.elem) {
+          int es = RegistersFor(*ty.elem, rows);
+          for (int k = 0; k < ty.arrayLen; ++k) put(*ty.elem, at + k * es, rows);
+        } else if (ty.cls == Class::Struct && ty.st) {
+          for (const Field& fl : ty.st->fields) {
+            bool fr = fl.major < 0 ? rows : fl.major == 1;
+            put(fl.type, at, fr);
+            at += RegistersFor(fl.type, fr);
+          }
+        } else if (ty.cls == Class::Matrix) {
+          for (int row = 0; row < ty.rows; ++row)
+            for (int c = 0; c < ty.cols; ++c)
+              r.comps.push_back(rows ? Comp{regAt(at + row), uint8_t(c)} : Comp{regAt(at + c), uint8_t(row)});
+        } else if (ty.IsNumeric()) {
+          for (int c = 0; c < ty.Components(); ++c) r.comps.push_back({regAt(at), uint8_t(c)});
+        } else {
+          ok = false;
+        }
+      };
+      put(et, 0, rowMajor);
+      if (!ok) {
         NotSupported(e.loc, fmt::format("indexing an array of '{}' with a run-time index", et.Name()));
         return Error();
       }

@@ -419,8 +419,12 @@ class Selector {
         if (in.op == Op::Mul && IsSplat(in.args[1], 4.f)) shift = 2;
         if (in.op == Op::Mul && IsSplat(in.args[1], 0.5f)) shift = -1;
         const ir::Inst& xi = f_.insts[x];
+        // x must be computed by an instruction of its own: when x is itself a shift that will fold into the
+        // instruction before it (t = y * 4; t + t), this one is a real instruction (add r, t, t) and x folds
+        // (mul_x4): one instruction carries one modifier
         bool foldable = shift && Computed(xi.op) && !IsSample(xi.op) && xi.op != Op::Compose && !IsPs1View(x) &&
-                        place_[x].kind == Place::None && xi.width == in.width && (in.op == Op::Mul || uses_[x] == 2);
+                        place_[x].kind == Place::None && xi.width == in.width && (in.op == Op::Mul || uses_[x] == 2) &&
+                        !WillShiftFold(x, 0);
         if (foldable) {
           place_[x] = place_[i];
           shiftFolded_[i] = true;
@@ -507,6 +511,21 @@ class Selector {
       ph.hasDst = false;
       Push(ph, true);
     }
+  }
+
+  // ps_1_x: whether `v` (x + x, x * 4, x * 0.5) folds into the instruction computing its x as a result modifier:
+  // it does when that x is not such a shift folding in turn (the folds alternate along a chain of shifts).
+  bool IsShiftOp(ir::ValueId v) const {
+    const ir::Inst& in = f_.insts[v];
+    return (in.op == Op::Add && in.args.size() == 2 && in.args[1] == in.args[0]) ||
+           (in.op == Op::Mul && in.args.size() == 2 && (IsSplat(in.args[1], 4.f) || IsSplat(in.args[1], 0.5f)));
+  }
+  bool WillShiftFold(ir::ValueId v, int depth) const {
+    if (depth > 64 || !IsShiftOp(v)) return false;
+    ir::ValueId x = f_.insts[v].args[0];
+    const ir::Inst& xi = f_.insts[x];
+    if (!Computed(xi.op) || IsSample(xi.op) || xi.op == Op::Compose || IsPs1View(x)) return false;
+    return !WillShiftFold(x, depth + 1);
   }
 
   // ---- operands ----

@@ -239,6 +239,13 @@ Val Hyperbolic(IntrinsicCall& c) {
 Val Scale(IntrinsicCall& c) {  // degrees, radians
   B b{c.L, c.call.loc};
   Val x = AsFloat(c.L, c.args[0], b.loc);
+  if (c.name == "degrees" && c.L.req_.stage == isa::ShaderType::Pixel && c.L.req_.shaderMajor < 2) {
+    // ps_1_x constants hold -1..1: 180/pi = 0.895246... * 64, through result modifiers (codegen folds the
+    // shifts): mul_x4 r, x, c(0.8952); add_x4 r, r, r; add r, r, r
+    Val t = b.Mul(b.Mul(x, b.K(0.895246565f)), b.K(4.f));
+    t = b.Mul(b.Add(t, t), b.K(4.f));
+    return Typed(b.Add(t, t), x.type);
+  }
   return Typed(b.Mul(x, b.K(c.name == "degrees" ? 57.2957802f : 0.0174532924f)), x.type);
 }
 

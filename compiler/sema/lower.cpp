@@ -1,5 +1,6 @@
 // Lowering, part 1: the entry point's signature, declarations, statements, conversions and inlined calls.
 #include <fmt/format.h>
+#include <functional>
 
 #include <algorithm>
 #include <cctype>
@@ -267,23 +268,31 @@ std::optional<ir::Function> Lowerer::Run() {
         if (sd)
           for (const auto& fd : sd->fields)
             if (fd.name == f.name) semLoc = fd.semLoc.Valid() ? fd.semLoc : fd.loc;
+        if (f.type.cls == Class::Array && Innermost(f.type).IsNumeric()) {
+          // a member float2 t[2][2] : TEXCOORD0 takes TEXCOORD0..3, element by element (row by row)
+          const Type& et = Innermost(f.type);
+          auto [semName, semIndex] = SplitSemantic(f.semantic);
+          for (int k = 0; k < Elements(f.type); ++k)
+            bind(f.semantic.empty() ? f.semantic : fmt::format("{}{}", semName, semIndex + k), semLoc, et,
+                 f.offset + k * et.Components(), fmt::format("{}.{}[{}]", p.name, f.name, k));
+          continue;
+        }
         bind(f.semantic, semLoc, f.type, f.offset, p.name + "." + f.name);
       }
-    } else if (p.arraySize > 0 && !p.innerDims.empty()) {
-      NotSupported(p.loc, fmt::format("the multi-dimensional array '{}' as a shader input or output", p.name));
-      continue;
     } else if (p.arraySize > 0) {
-      // float4 t[4] : TEXCOORD0 is TEXCOORD0..TEXCOORD3, one register per element
-      Type arr = Type::Make(Class::Array, t.base, 1, 1);
-      arr.arrayLen = p.arraySize;
-      arr.elem = std::make_shared<Type>(t);
+      // float4 t[4] : TEXCOORD0 is TEXCOORD0..TEXCOORD3, one register per element; float2 t[2][2] : TEXCOORD0 is
+      // TEXCOORD0..3, row by row (t[0][0], t[0][1], t[1][0], t[1][1])
+      Type arr = WithDims(t, p.arraySize, p.innerDims);
+      if (arr.IsError()) continue;
       var.type = arr;
       var.comps = Splat(ConstVal(0, p.loc), arr).comps;
       ob.type = arr;
       auto [semName, semIndex] = SplitSemantic(p.semantic);
-      for (int k = 0; k < p.arraySize; ++k)
+      int inner = Elements(arr) / p.arraySize;
+      for (int k = 0; k < Elements(arr); ++k)
         bind(fmt::format("{}{}", semName, semIndex + k), p.semLoc.Valid() ? p.semLoc : p.loc, t, k * t.Components(),
-             fmt::format("{}[{}]", p.name, k));
+             p.innerDims.empty() ? fmt::format("{}[{}]", p.name, k)
+                                 : fmt::format("{}[{}][{}]", p.name, k / inner, k % inner));
     } else {
       bind(p.semantic, p.semLoc.Valid() ? p.semLoc : p.loc, t, 0, p.name);
     }
@@ -318,6 +327,19 @@ std::optional<ir::Function> Lowerer::Run() {
           if (sd)
             for (const auto& fd : sd->fields)
               if (fd.name == f.name) semLoc = fd.semLoc.Valid() ? fd.semLoc : fd.loc;
+          if (f.type.cls == Class::Array && Innermost(f.type).IsNumeric() && !f.semantic.empty()) {
+            // an array member: one output a element, the semantic's index counting up (row by row)
+            const Type& et = Innermost(f.type);
+            auto [semName, semIndex] = SplitSemantic(f.semantic);
+            for (int k = 0; k < Elements(f.type); ++k) {
+              int idx = addSignature(false, fmt::format("{}{}", semName, semIndex + k), semLoc, et, semLoc,
+                                     fmt::format("{}[{}]", f.name, k));
+              if (idx < 0) continue;
+              auto first = frame.ret.comps.begin() + f.offset + k * et.Components();
+              emitOutput(idx, std::vector<Comp>(first, first + et.Components()), semLoc);
+            }
+            continue;
+          }
           int idx = addSignature(false, f.semantic, semLoc, f.type, semLoc, f.name);
           if (idx < 0) continue;
           std::vector<Comp> comps(frame.ret.comps.begin() + f.offset,
@@ -443,35 +465,54 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
       default: u.cls = ir::Uniform::Class::Struct; break;
     }
     if (et.cls == Class::Struct) {
-      // struct Light { float3 pos; float4 color; }; Light L;  each member starts a register; float members only
-      // (a struct with an int, bool, sampler or struct member is not supported)
-      const ast::StructDecl* sd = nullptr;
-      for (const auto& s : unit_.structs)
-        if (s.name == et.st->name) sd = &s;
-      u.cols = 0;
-      for (const Field& fl : et.st->fields) {
-        const Type& ft = Innermost(fl.type);
-        if (!ft.IsNumeric() || (ft.base != Base::Float && ft.base != Base::Half && ft.base != Base::Double)) {
-          NotSupported(loc, fmt::format("struct uniform '{}' with the member '{}' of type '{}' (float members only)",
-                                        name, fl.name, fl.type.Name()));
-          return Error();
-        }
-        ir::Uniform::Member m;
-        m.name = fl.name;
-        m.rows = ft.rows;
-        m.cols = ft.cols;
-        m.elements = Elements(fl.type);
-        bool memberRows = fl.major < 0 ? rowMajor : fl.major == 1;
-        m.cls = ft.cls == Class::Scalar   ? ir::Uniform::Class::Scalar
-                : ft.cls == Class::Vector ? ir::Uniform::Class::Vector
-                : memberRows              ? ir::Uniform::Class::MatrixRows
-                                          : ir::Uniform::Class::MatrixColumns;
-        if (sd)
-          for (const auto& fd : sd->fields)
-            if (fd.name == fl.name) m.typeText = fd.typeName;
-        u.cols += ft.rows * ft.cols * m.elements;  // the table's Columns of a struct: its number of values
-        u.members.push_back(std::move(m));
-      }
+      // struct Light { float3 pos; float4 color; }; Light L;  each member starts a register (the table's Columns
+      // of a struct: its number of values). int and bool members are values in the float registers (the table
+      // types them INT / BOOL); a struct member has its own members. A sampler member is X9001.
+      bool ok = true;
+      std::function<int(const StructInfo&, std::vector<ir::Uniform::Member>&, bool)> members =
+          [&](const StructInfo& st, std::vector<ir::Uniform::Member>& out, bool rows) {
+            const ast::StructDecl* sd = nullptr;
+            for (const auto& s : unit_.structs)
+              if (s.name == st.name) sd = &s;
+            int values = 0;
+            for (const Field& fl : st.fields) {
+              const Type& ft = Innermost(fl.type);
+              ir::Uniform::Member m;
+              m.name = fl.name;
+              m.elements = Elements(fl.type);
+              if (sd)
+                for (const auto& fd : sd->fields)
+                  if (fd.name == fl.name) m.typeText = fd.typeName;
+              bool memberRows = fl.major < 0 ? rows : fl.major == 1;
+              if (ft.cls == Class::Struct && ft.st) {
+                m.cls = ir::Uniform::Class::Struct;
+                m.type = 0;
+                m.rows = 1;
+                m.cols = members(*ft.st, m.members, memberRows);
+                values += m.cols * m.elements;
+                out.push_back(std::move(m));
+                continue;
+              }
+              if (!ft.IsNumeric()) {
+                NotSupported(loc, fmt::format("struct uniform '{}' with the member '{}' of type '{}'", name, fl.name,
+                                              fl.type.Name()));
+                ok = false;
+                continue;
+              }
+              m.rows = ft.rows;
+              m.cols = ft.cols;
+              m.type = ft.base == Base::Bool ? 1 : (ft.base == Base::Int || ft.base == Base::Uint) ? 2 : 3;
+              m.cls = ft.cls == Class::Scalar   ? ir::Uniform::Class::Scalar
+                      : ft.cls == Class::Vector ? ir::Uniform::Class::Vector
+                      : memberRows              ? ir::Uniform::Class::MatrixRows
+                                                : ir::Uniform::Class::MatrixColumns;
+              values += ft.rows * ft.cols * m.elements;
+              out.push_back(std::move(m));
+            }
+            return values;
+          };
+      u.cols = members(*et.st, u.members, rowMajor);
+      if (!ok) return Error();
       u.rows = 1;
       u.kind = ir::Uniform::Kind::Float;
     }

@@ -248,7 +248,14 @@ Val Lowerer::Binary(const std::string& op, Val a, Val b, const SourceLoc& loc) {
   else if (op == ">") r = Map2(Op::Slt, b, a, loc);
   else if (op == "<=") r = Map2(Op::Sge, b, a, loc);
   else if (op == ">=") r = Map2(Op::Sge, a, b, loc);
-  else if (op == "==") r = Map2(Op::Mul, Map2(Op::Sge, a, b, loc), Map2(Op::Sge, b, a, loc), loc);
+  else if ((op == "==" || op == "!=") && (t.base == Base::Int || t.base == Base::Uint || t.base == Base::Bool)) {
+    // integer-valued operands: a == b exactly when (a - b)^2 <= 0 (the square of a non-zero integer is at least
+    // 1, or +inf), one comparison instead of two and a product: add, mul, cmp at ps_2_0 (and select-fold then
+    // folds an lrp on it into the cmp) where the two-comparison form takes add, cmp, add, cmp, mul
+    Val d = Map2(Op::Add, a, Map(Op::Neg, b, loc), loc);
+    Val negSq = Map(Op::Neg, Map2(Op::Mul, d, d, loc), loc);
+    r = Map2(op == "==" ? Op::Sge : Op::Slt, negSq, ConstVal(0.f, loc), loc);
+  } else if (op == "==") r = Map2(Op::Mul, Map2(Op::Sge, a, b, loc), Map2(Op::Sge, b, a, loc), loc);
   else if (op == "!=") r = Map2(Op::Add, Map2(Op::Slt, a, b, loc), Map2(Op::Slt, b, a, loc), loc);
   else if (op == "&&") r = Map2(Op::Mul, Bool(a, loc), Bool(b, loc), loc);
   else if (op == "||") r = Map(Op::Sat, Map2(Op::Add, Bool(a, loc), Bool(b, loc), loc), loc);

@@ -19,37 +19,25 @@
 //
 
     ps_3_0
-    def c2, 1, 0, -1, -2
-    def c3, 2, -3, 3, 0
-    def c4, 0.5, 0.5, 0.5, 0.5
-    def c5, 1, 0, 1, 1
+    def c2, -1, -2, -3, 0
+    def c3, 0.5, 0.5, 0.5, 0.5
+    def c4, 1, 0, 1, 1
     dcl_texcoord v0.xy
-    cmp r0.w, c0.x, c2.x, c2.y
-    cmp r0.z, -c0.x, c2.x, c2.y
-    mul r0.w, r0.w, r0.z
-    add r0.z, c0.x, c2.z
-    cmp r0.z, r0.z, c2.x, c2.y
-    add r0.y, c2.x, -c0.x
-    cmp r0.y, r0.y, c2.x, c2.y
-    mul r0.z, r0.z, r0.y
+    mul r0.w, c0.x, c0.x
+    add r0.z, c0.x, c2.x
+    mul r0.z, r0.z, r0.z
     mul r1, c1, v0.x
-    add r0.y, c0.x, c2.w
-    cmp r0.y, r0.y, c2.x, c2.y
-    add r0.x, c3.x, -c0.x
-    cmp r0.x, r0.x, c2.x, c2.y
-    mul r0.y, r0.y, r0.x
-    add r0.x, c0.x, c3.y
-    cmp r0.x, r0.x, c2.x, c2.y
-    add r2.w, c3.z, -c0.x
-    cmp r2.w, r2.w, c2.x, c2.y
-    mul r0.x, r0.x, r2.w
-    mul r2, c1.zyxw, c4
-    lrp r2, r0.x, r2, c5
+    add r0.y, c0.x, c2.y
+    mul r0.y, r0.y, r0.y
+    add r0.x, c0.x, c2.z
+    mul r0.x, r0.x, r0.x
+    mul r2, c1.zyxw, c3
+    cmp r2, -r0.x, r2, c4
     mov r3.xy, v0
-    mov r3.z, c2.y
-    mov r3.w, c2.x
-    lrp r2, r0.y, r3, r2
-    lrp r1, r0.z, r1, r2
-    lrp oC0, r0.w, c1, r1
+    mov r3.z, c4.y
+    mov r3.w, c4.x
+    cmp r2, -r0.y, r3, r2
+    cmp r1, -r0.z, r1, r2
+    cmp oC0, -r0.w, c1, r1
 
-// approximately 31 instruction slots used
+// approximately 16 instruction slots used

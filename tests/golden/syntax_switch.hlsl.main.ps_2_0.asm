@@ -17,44 +17,38 @@
 //
 
     ps_2_0
-    def c1, 1, 0, -1, -2
-    def c2, 2, 0, 0, 0
-    def c3, 0, 0, 0, 0
-    def c4, 1, 1, 1, 1
+    def c1, -1, 1, 0, -2
+    def c2, 0, 0, 0, 0
+    def c3, 1, 1, 1, 1
     dcl v0
-    cmp r0.w, c0.x, c1.x, c1.y
-    cmp r0.z, -c0.x, c1.x, c1.y
-    mul r0.w, r0.w, r0.z
-    add r0.z, c0.x, c1.z
-    cmp r0.z, r0.z, c1.x, c1.y
-    add r0.y, c1.x, -c0.x
-    cmp r0.y, r0.y, c1.x, c1.y
-    mul r0.z, r0.z, r0.y
+    mul r0.w, c0.x, c0.x
+    add r0.z, c0.x, c1.x
+    mul r0.z, r0.z, r0.z
+    cmp r0.w, -r0.w, c1.y, c1.z
+    cmp r0.z, -r0.z, c1.y, c1.z
     add_sat r0.y, r0.w, r0.z
     add r0.x, c0.x, c1.w
-    cmp r0.x, r0.x, c1.x, c1.y
-    add r1.w, c2.x, -c0.x
-    cmp r1.w, r1.w, c1.x, c1.y
-    mul r0.x, r0.x, r1.w
+    mul r0.x, r0.x, r0.x
+    cmp r0.x, -r0.x, c1.y, c1.z
     add_sat r0.y, r0.y, r0.x
     abs r0.y, r0.y
     mov_sat r0.w, r0.w
-    lrp r1, r0.w, v0, c3
-    max r2.w, r0.w, c1.y
-    add r2.z, c1.x, -r2.w
+    lrp r1, r0.w, v0, c2
+    max r2.w, r0.w, c1.z
+    add r2.z, c1.y, -r2.w
     add_sat r0.w, r0.w, r0.z
-    lrp r3.x, r0.w, c1.x, r1.x
+    lrp r3.x, r0.w, c1.y, r1.x
     add_sat r0.w, r0.w, r0.x
     add r4, v0, v0
     mov r3.yzw, r1
     mad r3, r0.w, r4, r3
     max r0.z, r0.w, r2.w
-    add r0.z, c1.x, -r0.z
-    cmp r0.y, -r0.y, c1.x, c1.y
+    add r0.z, c1.y, -r0.z
+    cmp r0.y, -r0.y, c1.y, c1.z
     add_sat r0.w, r0.w, r0.y
-    lrp r4, r0.w, c4, r3
+    lrp r4, r0.w, c3, r3
     lrp r0, r0.z, r4, r3
     lrp r0, r2.z, r0, r1
     mov oC0, r0
 
-// approximately 39 instruction slots used
+// approximately 34 instruction slots used

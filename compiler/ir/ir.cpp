@@ -250,7 +250,9 @@ std::optional<std::array<float, 4>> EvaluateOn(const Function& f, const Inst& in
         v = t.slt ? (a >= b ? 1.f : 0.f) : (a + -b >= 0 ? 1.f : 0.f);
         break;
       case Op::Mad: v = a * b + c; break;
-      case Op::Lrp: v = a * (b - c) + c; break;  // lrp, or legalize's mad(a, b - c, c): the same operations
+      case Op::Lrp:  // lrp, or legalize's mad(a, b - c, c): the same operations; select-fold's cmp picks
+        v = t.selectExact && (a == 0.f || a == 1.f) ? (a == 0.f ? c : b) : a * (b - c) + c;
+        break;
       case Op::Cmp:  // where cmp is missing: lrp(sge(a, 0), b, c)
         if (t.cmp) {
           v = a >= 0 ? b : c;
@@ -309,6 +311,7 @@ std::optional<std::array<float, 4>> Evaluate(const Function& f, const Inst& inst
     case Op::Cmp: split(&EvalTarget::cmp); break;
     case Op::Nrm: split(&EvalTarget::nrm); break;
     case Op::Abs: split(&EvalTarget::abs); break;
+    case Op::Lrp: split(&EvalTarget::selectExact); break;
     case Op::Pow:
       split(&EvalTarget::pow);
       split(&EvalTarget::abs);

@@ -238,6 +238,9 @@ class Builder {
 struct EvalTarget {
   bool slt = true, cmp = true, nrm = true, pow = true, abs = true;  // the instruction exists
   bool powExpand = true;                                            // pow-expand runs (not ps_1_x, not /Od)
+  // select-fold runs (pixel shaders from ps_2_0): an lrp on a 0/1 weight is an exact pick there (cmp), elsewhere
+  // the lrp arithmetic w * (b - c) + c (which rounds b, and turns an infinite side into NaN)
+  bool selectExact = true;
 };
 
 // Evaluates an operation whose arguments are all constants (the constant-folding rules, shared by the builder

@@ -35,6 +35,7 @@ ir::EvalTarget EvalTargetOf(const PassContext& ctx) {
   t.pow = has(isa::Opcode::Pow);
   t.abs = has(isa::Opcode::Abs);
   t.powExpand = !(ctx.profile.IsPixel() && ctx.profile.major == 1);  // as PowExpand
+  t.selectExact = ctx.profile.IsPixel() && ctx.profile.major >= 2;    // as SelectFold
   return t;
 }
 

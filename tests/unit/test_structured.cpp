@@ -323,7 +323,7 @@ float4 main() : COLOR { float4 r = 0; for (int i = 0; i < 3; i++) { if (c.x > i)
   CHECK(ir::IsStraightLine(*l.f));
 }
 
-TEST_CASE("flattened: a float4 if/else is one 4-wide lrp, also at ps_3_0") {
+TEST_CASE("flattened: a float4 if/else is one 4-wide cmp (select-fold), also at ps_3_0") {
   const char* src = R"(
 float4 main(float2 uv : TEXCOORD0) : COLOR {
   float4 r;
@@ -337,8 +337,10 @@ float4 main(float2 uv : TEXCOORD0) : COLOR {
     const std::string& l = c.result.shaders[0].listing;
     INFO(l);
     size_t n = 0;
-    for (size_t p = l.find("lrp"); p != std::string::npos; p = l.find("lrp", p + 1)) ++n;
-    CHECK(n == 1);
+    for (size_t p = l.find("cmp r"); p != std::string::npos; p = l.find("cmp r", p + 1)) ++n;
+    for (size_t p = l.find("cmp oC0"); p != std::string::npos; p = l.find("cmp oC0", p + 1)) ++n;
+    CHECK(n == 1);                                  // the one select (the condition is folded into it)
+    CHECK(l.find("lrp") == std::string::npos);
   }
 }
 

@@ -59,6 +59,7 @@ void Machine::Analyze() {
   for (const XInst& in : code)
     if (IsFlow(in.op) || in.predicated) straight = false;
   if (p_.version.IsPixel() && p_.version.major == 1) straight = false;  // texture ops read their destination
+  straight_ = straight;
   for (size_t pc = 0; pc < code.size(); ++pc) {
     const XInst& in = code[pc];
     bool matrix = in.op == isa::Opcode::M4x4 || in.op == isa::Opcode::M4x3 || in.op == isa::Opcode::M3x4 ||
@@ -153,6 +154,7 @@ void Machine::Analyze() {
 void Machine::SetNumerics(Numerics n) {
   numerics_ = n;
   constCacheKind_ = 0;  // the broadcast constants are rounded by the model: broadcast again
+  planTag_ = nullptr;   // the planned steps depend on the model (rounding, math mode): plan again
   // The model applies to ps_2_0 and later; vertex shaders and ps_1_x (fixed point) run fp32, or double under ref.
   bool floatPixel = p_.version.IsPixel() && p_.version.major >= 2;
   effective_ = n.precision == Precision::Ref || floatPixel ? n.precision : Precision::Fp32;

@@ -93,6 +93,18 @@ struct XInst {
 
 enum class ExecStatus { Ok, StepLimit, CallDepth, BadProgram };
 
+// One instruction of the float engine resolved for one Machine (vm/exec/plan-inl.h): a handler specialised for
+// the opcode and operand form, with the component rows of its operands (the swizzle applied) as pointers into
+// the Machine's registers and broadcast constants. fn == nullptr: the instruction takes the generic path.
+struct PlanStep {
+  void (*fn)(const PlanStep&) = nullptr;
+  float* o[4] = {};            // the destination's rows (the write mask's components)
+  const float* s[3][4] = {};   // per source, the row read for each component
+  uint32_t andBits[3] = {~0u, ~0u, ~0u}, xorBits[3] = {};  // the source modifier as bit operations (neg, abs)
+  uint8_t mask = 0;
+  bool round = false;  // the model rounds the result (fp16, _pp under pp)
+};
+
 class Machine;
 // The seam where a batch is executed: Machine::Run hands the batch to the runner when one is set (vm/jit
 // compiles the program to native code behind it), else it interprets. A runner reads and writes the registers
@@ -214,6 +226,15 @@ class Machine {
   int constCacheKind_ = 0;
   // Per instruction: the destination is not one of the sources (the result may be computed in place).
   std::vector<uint8_t> inPlace_;
+  // No flow control, no predication, not ps_1_x: every instruction runs over the whole batch.
+  bool straight_ = false;
+  // The planned steps (one per instruction) and what they were built for: the interpreter instantiation (a tag
+  // per SIMD target and engine variant; SetNumerics clears it) and the register and constant storage.
+  std::vector<PlanStep> plan_;
+  bool planSteps_ = true;  // false: every instruction takes the generic path (tests compare the two)
+  const void* planTag_ = nullptr;
+  const void* planRegs_ = nullptr;
+  const void* planConsts_ = nullptr;
   float fixedRange_ = 0;  // ps_1_x fixed-point range (0 = floating point)
   Numerics numerics_;
   Precision effective_ = Precision::Fp32;

@@ -79,6 +79,8 @@ template <class T> struct Src {
   const T* c[4];
 };
 
+#include "vm/exec/plan-inl.h"
+
 template <class T, bool kZ, bool kRound> class Interpreter {
  public:
   using V = VecT<T>;
@@ -86,6 +88,16 @@ template <class T, bool kZ, bool kRound> class Interpreter {
   ExecStatus Run();
 
  private:
+  // The float engine plans its steps (plan-inl.h); ZeroTimesInf::Zero and the double engine take the generic path.
+  static constexpr bool kPlanned = std::is_same_v<T, float> && !kZ;
+  static inline const char kPlanTag = 0;  // one address per SIMD target and instantiation
+  const PlanStep* Plan();
+  void RunStep(const PlanStep& st, const XDst& dst) {
+    st.fn(st);
+    if constexpr (kRound)
+      if (st.round) RoundWritten(R(dst.file, dst.index), dst.mask, kAll);
+  }
+  ExecStatus Exec(const XInst& in, int pc, LaneMask m);
   V& R(File f, int index) {
     size_t at = size_t(M.base_[size_t(f)] + index);
     if constexpr (std::is_same_v<T, float>) return M.regs_[at];
@@ -254,6 +266,30 @@ void Interpreter<T, kZ, kRound>::RoundWritten(V& r, uint8_t writeMask, LaneMask 
     if (!(writeMask & (1 << c))) continue;
     for (int lane = 0; lane < kLanes; ++lane)
       if (mask & (LaneMask(1) << lane)) r[size_t(c)][size_t(lane)] = RoundAs(r[size_t(c)][size_t(lane)], fp24);
+  }
+}
+
+// The planned steps of this Machine for this instantiation, built on the first Run (and again after SetNumerics
+// or when the register or constant storage moved).
+template <class T, bool kZ, bool kRound> const PlanStep* Interpreter<T, kZ, kRound>::Plan() {
+  if constexpr (!kPlanned) {
+    return nullptr;
+  } else {
+    if (!M.planSteps_) return nullptr;
+    if (M.planTag_ != &kPlanTag || M.planRegs_ != M.regs_.data() || M.planConsts_ != M.constF_.data() ||
+        M.plan_.size() != M.p_.code.size()) {
+      const auto& code = M.p_.code;
+      M.plan_.assign(code.size(), PlanStep{});
+      for (size_t pc = 0; pc < code.size(); ++pc) {
+        const XDst& d = code[pc].dst;
+        const bool round = kRound && M.rounding_ != Machine::Rounding::None && (M.rounding_ != Machine::Rounding::Pp || d.pp);
+        M.plan_[pc] = PlanInstruction(M, code[pc], int(pc), round);
+      }
+      M.planTag_ = &kPlanTag;
+      M.planRegs_ = M.regs_.data();
+      M.planConsts_ = M.constF_.data();
+    }
+    return M.plan_.data();
   }
 }
 

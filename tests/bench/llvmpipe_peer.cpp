@@ -2,7 +2,8 @@
 // shared/reference/performance-anchors.md rendered in one run by Mesa's llvmpipe (an off-screen OSMesa context,
 // the article's Phong shaders translated to GLSL by hand below) and by the hlslc VM, frames alternating between
 // the two so that the machine's load hits both; prints one JSON line with both timings and their ratio.
-//   build/tests/hlslc_peer_bench [scene.toml] [--frames N] [--threads T] [--size WxH] [--out DIR]
+//   build/tests/hlslc_peer_bench [scene.toml] [--frames N] [--threads T] [--size WxH] [--out DIR] [--jit]
+// (--jit: the VM's shaders on the LLVM JIT, vm/jit; only in a build with -DHLSLC_JIT=ON)
 // The scene (default samples/bench/phong1024.toml) goes through the project's scene library: the VM renders it
 // with scene::Render, and GL gets the same mesh (scene::MakeMesh), the same matrices and constants
 // (scene::SemanticValue and the scene's [params]), the same culling, clear colour and size.
@@ -27,6 +28,11 @@
 #include <vector>
 
 #include "compiler/scene/scene.h"
+#ifdef HLSLC_PEER_JIT
+#include <memory>
+
+#include "vm/jit/jit.h"
+#endif
 
 using namespace hlslc;
 using Clock = std::chrono::steady_clock;
@@ -86,6 +92,7 @@ struct Options {
   std::string scene;
   int frames = 11, threads = 1, width = 0, height = 0;
   std::string out;
+  bool jit = false;
 };
 
 bool ParseOptions(int argc, char** argv, Options& o, std::string& error) {
@@ -123,12 +130,19 @@ bool ParseOptions(int argc, char** argv, Options& o, std::string& error) {
         error = "--size takes WxH (each side 1 to " + std::to_string(scene::kMaxImageSide) + ")";
         return false;
       }
+    } else if (a == "--jit") {
+#ifdef HLSLC_PEER_JIT
+      o.jit = true;
+#else
+      error = "--jit: this hlslc_peer_bench was built without the JIT (-DHLSLC_JIT=ON)";
+      return false;
+#endif
     } else if (a == "--out") {
       const char* v = value("--out");
       if (!v) return false;
       o.out = v;
     } else if (a == "-h" || a == "--help") {
-      error = "usage: hlslc_peer_bench [scene.toml] [--frames N] [--threads T] [--size WxH] [--out DIR]";
+      error = "usage: hlslc_peer_bench [scene.toml] [--frames N] [--threads T] [--size WxH] [--out DIR] [--jit]";
       return false;
     } else if (!a.empty() && a[0] != '-') {
       o.scene = a;
@@ -470,6 +484,17 @@ int main(int argc, char** argv) {
   }
   sc.frames = 1;
   sc.threads = o.threads;  // vm::DrawOptions::threads, as `hlslc render --threads T` passes it
+#ifdef HLSLC_PEER_JIT
+  std::unique_ptr<vm::jit::Engine> jit;
+  if (o.jit) {  // as `hlslc render --jit`: both shaders on the JIT (the first frame below compiles them)
+    jit = vm::jit::Engine::Create(error);
+    if (!jit) {
+      std::fprintf(stderr, "%s\n", error.c_str());
+      return 1;
+    }
+    sc.engine = jit.get();
+  }
+#endif
 
   // A first, untimed frame on each side: llvmpipe JIT-compiles its shader variants on the first draw; it also
   // gives the fragment counts and the images.
@@ -516,7 +541,8 @@ int main(int argc, char** argv) {
   j["hlslc"] = {{"frame_ms", vmFrame},
                 {"fragments", vmFrags},
                 {"ns_per_fragment", perFragment(vmFrame, vmFrags)},
-                {"threads", sc.threads}};
+                {"threads", sc.threads},
+                {"engine", o.jit ? "jit" : "interpreter"}};
   j["ratio"] = glFrame > 0 ? vmFrame / glFrame : 0.0;
   j["ratio_per_fragment"] = glFrags && vmFrags ? perFragment(vmFrame, vmFrags) / perFragment(glFrame, glFrags) : 0.0;
   j["image"] = {{"max_abs_diff", cmp.maxAbs},
@@ -529,7 +555,8 @@ int main(int argc, char** argv) {
                   {"frames", o.frames},
                   {"threads", o.threads},
                   {"size", std::to_string(sc.width) + "x" + std::to_string(sc.height)},
-                  {"out", o.out}};
+                  {"out", o.out},
+                  {"jit", o.jit}};
   std::printf("%s\n", j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace).c_str());
   return 0;
 }

@@ -177,10 +177,8 @@ void Machine::SetInputs(const std::vector<std::pair<File, int>>& regs) {
 }
 
 void Machine::Reset() {
+  // (the double registers need no clearing: Interpret widens every register the program touches into them)
   for (int r : resetRows_) regs_[size_t(r / 4)][size_t(r % 4)].fill(0);
-  if (!regsD_.empty())
-    for (VecD& v : regsD_)
-      for (auto& l : v) l.fill(0);
   killed = 0;
 }
 
@@ -252,15 +250,17 @@ ExecStatus Machine::Interpret() {
     return RunFloat(*this, rounding_ != Rounding::None, z);
   }
   // The double engine: widen (exact), run, narrow (fp24 values are floats; ref rounds to nearest float).
+  // Only the registers the program touches (usedSlots_): no other is read or written by it, and their double
+  // copies stay the zeros SetNumerics gave them.
   BroadcastConstants<double>();
-  for (size_t i = 0; i < regs_.size(); ++i)
+  for (int i : usedSlots_)
     for (int c = 0; c < 4; ++c)
-      for (int l = 0; l < kLanes; ++l) regsD_[i][size_t(c)][size_t(l)] = regs_[i][size_t(c)][size_t(l)];
+      for (int l = 0; l < kLanes; ++l) regsD_[size_t(i)][size_t(c)][size_t(l)] = regs_[size_t(i)][size_t(c)][size_t(l)];
   if (rounding_ != Rounding::None) RoundInputs<double>();
   ExecStatus st = RunDouble(*this, z);
-  for (size_t i = 0; i < regs_.size(); ++i)
+  for (int i : usedSlots_)
     for (int c = 0; c < 4; ++c)
-      for (int l = 0; l < kLanes; ++l) regs_[i][size_t(c)][size_t(l)] = RoundFp32(regsD_[i][size_t(c)][size_t(l)]);
+      for (int l = 0; l < kLanes; ++l) regs_[size_t(i)][size_t(c)][size_t(l)] = RoundFp32(regsD_[size_t(i)][size_t(c)][size_t(l)]);
   return st;
 }
 

@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   std::printf("JIT:         frame %8.1f ms %7.1f ns/fragment, draw %8.1f ms %7.1f ns/fragment (first frame, compiling: %.1f ms)\n",
               fj, fj * 1e6 / px, dj, dj * 1e6 / px, firstJit);
   std::printf("ratio JIT / interpreter: frame %.3f, draw %.3f; images %s\n", fj / fi, dj / di, same ? "identical" : "DIFFER");
-  // The pixel shader alone, over as many 16-lane batches as the frame shades: interpolated-looking inputs, the
+  // The pixel shader alone, over as many 64-lane batches as the frame has fragments: interpolated-looking inputs, the
   // constants 0.5 (no texture), the same Machine for both engines.
   std::string lerr;
   auto prog = vm::Load(ri.psTokens, lerr);

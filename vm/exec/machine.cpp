@@ -59,6 +59,7 @@ void Machine::Analyze() {
   for (const XInst& in : code)
     if (IsFlow(in.op) || in.predicated) straight = false;
   if (p_.version.IsPixel() && p_.version.major == 1) straight = false;  // texture ops read their destination
+  straight_ = straight;
   for (size_t pc = 0; pc < code.size(); ++pc) {
     const XInst& in = code[pc];
     bool matrix = in.op == isa::Opcode::M4x4 || in.op == isa::Opcode::M4x3 || in.op == isa::Opcode::M3x4 ||
@@ -153,6 +154,7 @@ void Machine::Analyze() {
 void Machine::SetNumerics(Numerics n) {
   numerics_ = n;
   constCacheKind_ = 0;  // the broadcast constants are rounded by the model: broadcast again
+  planTag_ = nullptr;   // the planned steps depend on the model (rounding, math mode): plan again
   // The model applies to ps_2_0 and later; vertex shaders and ps_1_x (fixed point) run fp32, or double under ref.
   bool floatPixel = p_.version.IsPixel() && p_.version.major >= 2;
   effective_ = n.precision == Precision::Ref || floatPixel ? n.precision : Precision::Fp32;
@@ -175,10 +177,8 @@ void Machine::SetInputs(const std::vector<std::pair<File, int>>& regs) {
 }
 
 void Machine::Reset() {
+  // (the double registers need no clearing: Interpret widens every register the program touches into them)
   for (int r : resetRows_) regs_[size_t(r / 4)][size_t(r % 4)].fill(0);
-  if (!regsD_.empty())
-    for (VecD& v : regsD_)
-      for (auto& l : v) l.fill(0);
   killed = 0;
 }
 
@@ -250,15 +250,17 @@ ExecStatus Machine::Interpret() {
     return RunFloat(*this, rounding_ != Rounding::None, z);
   }
   // The double engine: widen (exact), run, narrow (fp24 values are floats; ref rounds to nearest float).
+  // Only the registers the program touches (usedSlots_): no other is read or written by it, and their double
+  // copies stay the zeros SetNumerics gave them.
   BroadcastConstants<double>();
-  for (size_t i = 0; i < regs_.size(); ++i)
+  for (int i : usedSlots_)
     for (int c = 0; c < 4; ++c)
-      for (int l = 0; l < kLanes; ++l) regsD_[i][size_t(c)][size_t(l)] = regs_[i][size_t(c)][size_t(l)];
+      for (int l = 0; l < kLanes; ++l) regsD_[size_t(i)][size_t(c)][size_t(l)] = regs_[size_t(i)][size_t(c)][size_t(l)];
   if (rounding_ != Rounding::None) RoundInputs<double>();
   ExecStatus st = RunDouble(*this, z);
-  for (size_t i = 0; i < regs_.size(); ++i)
+  for (int i : usedSlots_)
     for (int c = 0; c < 4; ++c)
-      for (int l = 0; l < kLanes; ++l) regs_[i][size_t(c)][size_t(l)] = RoundFp32(regsD_[i][size_t(c)][size_t(l)]);
+      for (int l = 0; l < kLanes; ++l) regs_[size_t(i)][size_t(c)][size_t(l)] = RoundFp32(regsD_[size_t(i)][size_t(c)][size_t(l)]);
   return st;
 }
 

@@ -598,10 +598,11 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
   options.threads = sc.threads;
   if (sc.engine)  // vm/jit: a runner per Machine of the draw (compiled programs are shared, stateless)
     options.runners = [engine = sc.engine](const vm::Program& p, const vm::Numerics& n) { return engine->Prepare(p, n); };
+  options.clear = sc.clear;  // the draw clears the target tile by tile (the same pixels as Target::Resize's clear)
   for (int f = 0; f < std::max(1, sc.frames); ++f) {
     auto start = std::chrono::steady_clock::now();
     out.stats = {};
-    out.target.Resize(sc.width, sc.height, sc.clear);
+    out.target.SetSize(sc.width, sc.height);
     if (!vm::Draw(mesh, vb, pb, quad ? vm::Cull::None : sc.cull, out.target, out.stats, error, options)) return false;
     out.frameSeconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }

@@ -265,3 +265,70 @@ TEST_CASE("the components a pixel shader reads are interpolated, through swizzle
   CHECK(s4.pixels == 0);
   CHECK(d.rgba[0] == 9.0f);
 }
+
+// DrawOptions::clear clears each tile as the draw rasterises it: the same pixels as Target::Resize's clear before
+// the draw, on a 70x66 target (two tiles each way, the second ones partial) with a rectangle that crosses the
+// tile boundaries: screen x from 10.5 to 68.5 and y from 20.5 to past the bottom (pixel centres are integers),
+// so columns 11..68 of rows 21..65 are drawn and everything else keeps the clear.
+TEST_CASE("a clearing draw gives the pixels of a clear before the draw, also when the draw fails") {
+  const int W = 70, H = 66;
+  const float left = 10.5f / 35 - 1, right = 68.5f / 35 - 1, top = 1 - 20.5f / 33, bottom = 1 - 70.0f / 33;
+  vm::Program vs = Load("vs_2_0\ndcl_position v0\nmov oPos, v0");
+  vm::Program ps = Load("ps_2_0\ndef c0, 1, 0.5, 0.25, 1\nmov oC0, c0");
+  vm::Mesh mesh;
+  vm::Attribute pos{isa::DclUsage::Position, 0, {}};
+  pos.data = {{left, top, 0.5f, 1}, {right, top, 0.5f, 1}, {left, bottom, 0.5f, 1}, {right, bottom, 0.5f, 1}};
+  mesh.attributes = {pos};
+  mesh.indices = {0, 1, 2, 3};
+  mesh.topology = vm::Topology::TriangleStrip;
+  vm::ShaderBinding vb, pb;
+  vb.program = &vs;
+  pb.program = &ps;
+  const std::array<float, 4> clear = {0.25f, 0.5f, 0.75f, 0.125f};
+  for (int threads : {1, 2}) {
+    INFO("threads " << threads);
+    vm::DrawOptions o;
+    o.threads = threads;
+    o.clear = clear;
+    vm::Target target;
+    target.Resize(W, H, {7, 7, 7, 7});  // what the clear replaces
+    for (float& d : target.depth) d = 0.25f;  // in front of the rectangle: the clear must reset it
+    vm::DrawStats stats;
+    std::string error;
+    REQUIRE(vm::Draw(mesh, vb, pb, vm::Cull::None, target, stats, error, o));
+    CHECK(stats.pixels == uint64_t(58 * 45));
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x) {
+        const bool in = x >= 11 && x <= 68 && y >= 21 && y <= 65;
+        const size_t at = size_t(y * W + x);
+        const std::array<float, 4> want = in ? std::array<float, 4>{1, 0.5f, 0.25f, 1} : clear;
+        INFO("pixel " << x << ", " << y);
+        for (size_t c = 0; c < 4; ++c) REQUIRE(target.rgba[at * 4 + c] == want[c]);
+        if (in)
+          REQUIRE(target.depth[at] == Approx(0.5f));
+        else
+          REQUIRE(target.depth[at] == 1.0f);
+      }
+    // the same draw after Target::Resize's clear: the same bits
+    vm::Target eager;
+    eager.Resize(W, H, clear);
+    vm::DrawStats s2;
+    vm::DrawOptions plain;
+    plain.threads = threads;
+    REQUIRE(vm::Draw(mesh, vb, pb, vm::Cull::None, eager, s2, error, plain));
+    CHECK(eager.rgba == target.rgba);
+    CHECK(eager.depth == target.depth);
+    // a clearing draw that fails (a pixel shader over the step limit) leaves every pixel cleared
+    vm::Program slow = Load(
+        "ps_3_0\ndef c0, 1, 0, 0, 1\ndefi i0, 255, 0, 0, 0\nmov r0, c0.y\n"
+        "rep i0\nrep i0\nrep i0\nadd r0, r0, c0.x\nendrep\nendrep\nendrep\nmov oC0, r0");
+    vm::ShaderBinding sb;
+    sb.program = &slow;
+    vm::DrawStats s3;
+    CHECK_FALSE(vm::Draw(mesh, vb, sb, vm::Cull::None, target, s3, error, o));
+    for (size_t i = 0; i < target.depth.size(); ++i) {
+      REQUIRE(target.depth[i] == 1.0f);
+      for (size_t c = 0; c < 4; ++c) REQUIRE(target.rgba[i * 4 + c] == clear[c]);
+    }
+  }
+}

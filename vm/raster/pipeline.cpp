@@ -32,6 +32,14 @@ void Target::Resize(int w, int h, std::array<float, 4> clear) {
   });
 }
 
+void Target::SetSize(int w, int h) {
+  width = w;
+  height = h;
+  const size_t n = size_t(w) * size_t(h);
+  rgba.resize(n * 4);
+  depth.resize(n);
+}
+
 DrawScratch::DrawScratch() = default;
 DrawScratch::DrawScratch(const DrawScratch&) {}
 DrawScratch::DrawScratch(DrawScratch&&) noexcept = default;
@@ -143,10 +151,25 @@ int PositionRegister(const Program& vs, File& f) {
   return 0;
 }
 
-}  // namespace
+// The tiles of a clearing draw that it did not reach (it failed before or among them): cleared here.
+void ClearTilesLeft(Target& target, const std::array<float, 4>& clear, const std::vector<uint8_t>& done) {
+  const int tilesX = (target.width + kTile - 1) / kTile, tilesY = (target.height + kTile - 1) / kTile;
+  const size_t W = size_t(target.width);
+  for (int ty = 0; ty < tilesY; ++ty)
+    for (int tx = 0; tx < tilesX; ++tx) {
+      if (done[size_t(ty * tilesX + tx)]) continue;
+      const int x0 = tx * kTile, x1 = std::min(target.width, x0 + kTile);
+      for (int y = ty * kTile; y < std::min(target.height, (ty + 1) * kTile); ++y)
+        for (int x = x0; x < x1; ++x) {
+          const size_t at = size_t(y) * W + size_t(x);
+          for (size_t c = 0; c < 4; ++c) target.rgba[at * 4 + c] = clear[c];
+          target.depth[at] = 1.0f;
+        }
+    }
+}
 
-bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, Target& target, DrawStats& stats,
-          std::string& error, const DrawOptions& options) {
+bool DrawTiles(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, Target& target, DrawStats& stats,
+               std::string& error, const DrawOptions& options) {
   const Numerics& numerics = options.numerics;
   const Program& vs = *vsb.program;
   const Program& ps = *psb.program;
@@ -311,14 +334,17 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   ctx.varyings = &varyings;
   ctx.setup = &setup;
   ctx.target = &target;
+  ctx.clear = options.clear ? &*options.clear : nullptr;
 
   // ---- tiles over threads (the image and the statistics do not depend on the thread count) ----
   const int tiles = int(setup.bins.size());
   threads = std::max(1, std::min(threads, tiles));
   std::vector<std::unique_ptr<TileWorker>> workers;
   std::vector<std::unique_ptr<ShaderRunner>> psRunners;
+  while (scratch.tileBuffers.size() < size_t(threads)) scratch.tileBuffers.push_back(std::make_unique<TileBuffers>());
   for (int i = 0; i < threads; ++i) {
     workers.push_back(std::make_unique<TileWorker>(ctx));
+    workers.back()->buffers = scratch.tileBuffers[size_t(i)].get();
     if (options.runners) {
       psRunners.push_back(options.runners(ps, numerics));
       workers.back()->vm.runner = psRunners.back().get();
@@ -326,31 +352,20 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   }
   stats.psPrecision = workers[0]->vm.EffectivePrecision();
   // With threads, the tiles with the most triangles go first (the thread that takes the last tile then waits
-  // less); a tile's result does not depend on when or where it runs.
+  // less); a tile's result does not depend on when or where it runs. Empty tiles only when the draw clears.
   std::vector<int>& order = scratch.tileOrder;
-  order.resize(size_t(tiles));
-  for (int t = 0; t < tiles; ++t) order[size_t(t)] = t;
+  order.clear();
+  for (int t = 0; t < tiles; ++t)
+    if (ctx.clear || !setup.bins[size_t(t)].empty()) order.push_back(t);
   if (threads > 1)
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return setup.bins[size_t(a)].size() > setup.bins[size_t(b)].size(); });
-  std::atomic<int> next{0};
-  std::atomic<int> failedTile{tiles};  // the first tile (in tile order) that failed
-  auto work = [&](TileWorker& w) {
-    for (int k = next++; k < tiles; k = next++) {
-      const int t = order[size_t(k)];
-      if (t > failedTile.load()) continue;
-      if (setup.bins[size_t(t)].empty()) continue;
-      if (!RasterTile(w, t)) {
-        w.failedTile = t;
-        int cur = failedTile.load();
-        while (t < cur && !failedTile.compare_exchange_weak(cur, t)) {
-        }
-        break;
-      }
-    }
-  };
+  TileSchedule schedule;
+  schedule.order = &order;
+  schedule.done = &scratch.tileDone;
+  schedule.failedTile = tiles;
   std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(work, std::ref(*workers[size_t(i)]));
-  work(*workers[0]);
+  for (int i = 1; i < threads; ++i) pool.emplace_back([&, i] { RasterTiles(*workers[size_t(i)], schedule); });
+  RasterTiles(*workers[0], schedule);
   for (std::thread& t : pool) t.join();
   // the error of the first failing tile in tile order (the same whatever thread ran it)
   const TileWorker* failed = nullptr;
@@ -367,6 +382,18 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
     stats.depthTested = stats.depthTested || w->stats.depthTested;
   }
   return true;
+}
+
+}  // namespace
+
+bool Draw(const Mesh& mesh, ShaderBinding& vs, ShaderBinding& ps, Cull cull, Target& target, DrawStats& stats,
+          std::string& error, const DrawOptions& options) {
+  Scratch& scratch = target.scratch.Get();
+  const size_t tiles = size_t((target.width + kTile - 1) / kTile) * size_t((target.height + kTile - 1) / kTile);
+  scratch.tileDone.assign(tiles, 0);
+  const bool ok = DrawTiles(mesh, vs, ps, cull, target, stats, error, options);
+  if (options.clear) ClearTilesLeft(target, *options.clear, scratch.tileDone);
+  return ok;
 }
 
 namespace raster {

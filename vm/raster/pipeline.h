@@ -5,6 +5,7 @@
 #pragma once
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -57,7 +58,11 @@ struct Target {
   std::array<std::vector<float>, 3> extra;  // oC1..oC3, allocated when the pixel shader writes them
   std::vector<float> depth;  // width * height
   DrawScratch scratch;
+  // Sizes the buffers and clears them (colour to `clear`, depth to 1); the storage is kept when the size repeats.
   void Resize(int w, int h, std::array<float, 4> clear);
+  // Sizes the buffers without clearing them, for a draw with DrawOptions::clear (which clears each tile as it
+  // rasterises it); until such a draw the pixels are unspecified.
+  void SetSize(int w, int h);
 };
 
 struct ShaderBinding {
@@ -85,6 +90,11 @@ struct DrawOptions {
   // Where shaders run (the seam for vm/jit): when set, each Machine of the draw (the vertex stage, one per
   // thread for the pixel stage) gets a runner made here for its program (null: the interpreter).
   std::function<std::unique_ptr<ShaderRunner>(const Program&, const Numerics&)> runners;
+  // Clear the target first, colour to this and depth to 1: the same pixels as Target::Resize's clear before the
+  // draw, but each tile is cleared in the tile buffer that rasterises it (docs/vm.md "Threads and the batch
+  // layout"), so the clear costs no pass of its own over the target. Also when the draw fails: every pixel is
+  // then cleared or drawn.
+  std::optional<std::array<float, 4>> clear;
 };
 
 // Draws; returns false with `error` when the shaders and the mesh do not fit together or execution fails.

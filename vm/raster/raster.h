@@ -6,7 +6,9 @@
 // rasterised by one thread, its triangles in draw order, its quads batched in that order and flushed at the end
 // of the tile, so which thread takes a tile changes nothing (not even the instruction count).
 #pragma once
+#include <array>
 #include <atomic>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -77,12 +79,24 @@ struct DrawContext {
   Target* target = nullptr;
   std::array<bool, 4> writesColor{};
   bool readsMisc = false;  // the pixel shader reads vPos or vFace (the tile sets them only then)
+  // DrawOptions::clear: each tile starts from this colour and depth 1 instead of the target's pixels (null:
+  // from the target's pixels)
+  const std::array<float, 4>* clear = nullptr;
+};
+
+// A tile's depth and colour while one thread rasterises it (kept in Scratch, one per thread): quad (i, j) of the
+// tile is quad i + j * kTile / 2; depth holds its four pixels (p = x + 2y, the batch's lane order), colour four
+// rows of them, one per channel (the pixel shader's SoA layout). Written to the target when the tile is done.
+struct TileBuffers {
+  AlignedVector<float> depth = AlignedVector<float>(size_t(kTile) * kTile);
+  AlignedVector<float> color = AlignedVector<float>(size_t(kTile) * kTile * 4);
 };
 
 // One thread's pixel stage: its own machine and statistics.
 struct TileWorker {
   explicit TileWorker(const DrawContext& c);
   const DrawContext& ctx;
+  TileBuffers* buffers = nullptr;
   Machine vm;
   DrawStats stats;
   std::string error;
@@ -109,6 +123,8 @@ struct Scratch {
   std::vector<SetupRun> runs;
   Setup setup;
   std::vector<int> tileOrder;
+  std::vector<uint8_t> tileDone;  // per tile: its pixels are final (DrawOptions::clear: cleared at least)
+  std::vector<std::unique_ptr<TileBuffers>> tileBuffers;  // one per thread
 };
 
 // Clipping, projection, culling and setup of every triangle, then binning, over `threads` threads (the result
@@ -117,7 +133,17 @@ struct Scratch {
 bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t varyings, Cull cull, int width, int height,
                     int threads, Scratch& scratch, DrawStats& stats, std::string& error);
 
-// Rasterises and shades tile `tile` (index into Setup::bins). False with worker.error when the shader fails.
-bool RasterTile(TileWorker& worker, int tile);
+// The tiles of a draw handed out to the threads: the indices (into Setup::bins) in `order`, through an atomic
+// counter. A tile that fails stops the tiles after it in tile order (failedTile: the first that failed).
+struct TileSchedule {
+  const std::vector<int>* order = nullptr;
+  std::vector<uint8_t>* done = nullptr;  // set per tile when its pixels are written (Scratch::tileDone)
+  std::atomic<int> next{0};
+  std::atomic<int> failedTile{0};
+};
+
+// Rasterises and shades the tiles of the schedule until none is left; a failing tile sets worker.error and
+// worker.failedTile and ends this worker's share.
+void RasterTiles(TileWorker& worker, TileSchedule& schedule);
 
 }  // namespace hlslc::vm::raster

@@ -15,6 +15,7 @@
 #define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_SSE4 | HWY_AVX3_DL)
 #endif
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 #include <fmt/format.h>
@@ -38,6 +39,7 @@ constexpr int kQuads = kLanes / 4;
 struct Batch {
   int n = 0;
   int qx[kQuads], qy[kQuads];
+  int qi[kQuads];          // the quad's index in the tile buffers (TileBuffers)
   uint32_t cover[kQuads];  // 4 bits: the pixels the triangle covers and that passed the early depth test
   float z[kQuads][4];
   const SetupTri* tri[kQuads];       // the quad's triangle
@@ -56,7 +58,8 @@ struct QuadRow {
 
 class Tile {
  public:
-  Tile(TileWorker& w) : w_(w), ctx_(w.ctx), target_(*ctx_.target) {
+  Tile(TileWorker& w)
+      : w_(w), ctx_(w.ctx), target_(*ctx_.target), tz_(w.buffers->depth.data()), tc_(w.buffers->color.data()) {
     for (size_t k = 0; k < ctx_.varyings->size(); ++k) {
       const Varying& v = (*ctx_.varyings)[k];
       Vec* r = &w_.vm.Reg(v.psFile, v.psIndex);
@@ -68,6 +71,8 @@ class Tile {
     vface_ = &w_.vm.Reg(File::Misc, 1);
     colorFile_ = ctx_.ps->version.major == 1 ? File::Temp : File::ColorOut;  // ps_1_x: the colour is r0
   }
+  // Rasterises tile `tile` into the tile buffers and writes them to the target (also when the shader fails:
+  // the tile's pixels are then final either way). False with the worker's error when the shader fails.
   bool Run(int tile);
 
  private:
@@ -75,10 +80,17 @@ class Tile {
   void Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const QuadRow& row, int col);
   void Interpolate();
   bool Flush();
+  void ClearBuffers();
+  void LoadBuffers();
+  void WriteBack();
+  void FillTarget();
 
   TileWorker& w_;
   const DrawContext& ctx_;
   Target& target_;
+  float* tz_;  // the tile's depth and colour (TileBuffers)
+  float* tc_;
+  int X0_ = 0, Y0_ = 0, w_px_ = 0, h_px_ = 0;  // the tile's first pixel and its size inside the target
   std::vector<Vec*> inputs_;
   // the input components the pixel shader reads (Varying::psReads): the row to interpolate into and the
   // component's offset in a vertex's varyings
@@ -97,14 +109,125 @@ class Tile {
 bool Tile::Run(int tile) {
   const Setup& s = *ctx_.setup;
   int tx = tile % s.tilesX, ty = tile / s.tilesX;
-  int X0 = tx * kTile, Y0 = ty * kTile;
-  int X1 = std::min(target_.width, X0 + kTile) - 1, Y1 = std::min(target_.height, Y0 + kTile) - 1;
-  b_.n = 0;
-  for (uint32_t i : s.bins[size_t(tile)]) {
-    Triangle(s.tris[i], X0, X1, Y0, Y1);
-    if (failed_) return false;
+  X0_ = tx * kTile;
+  Y0_ = ty * kTile;
+  const int X1 = std::min(target_.width, X0_ + kTile) - 1, Y1 = std::min(target_.height, Y0_ + kTile) - 1;
+  w_px_ = X1 - X0_ + 1;
+  h_px_ = Y1 - Y0_ + 1;
+  const std::vector<uint32_t>& bin = s.bins[size_t(tile)];
+  if (bin.empty()) {  // (the schedule hands out an empty tile only when the draw clears)
+    if (ctx_.clear) FillTarget();
+    return true;
   }
-  return Flush();
+  if (ctx_.clear)
+    ClearBuffers();
+  else
+    LoadBuffers();
+  b_.n = 0;
+  failed_ = false;
+  for (uint32_t i : bin) {
+    Triangle(s.tris[i], X0_, X1, Y0_, Y1);
+    if (failed_) break;
+  }
+  const bool ok = !failed_ && Flush();
+  WriteBack();
+  return ok;
+}
+
+// ---- the tile buffers (TileBuffers: quad (i, j) of the tile at i + j * kTile / 2; depth as its four pixels,
+// colour as four channel rows of its four pixels) ----
+
+constexpr size_t kQuadsPerRow = kTile / 2;
+
+// n floats from src to dst (dst 16-byte aligned from some element on: every pixel of an RGBA row is) with
+// streaming stores where dst is aligned: the target is written once a frame and not read during the draw.
+void PutRow(float* dst, const float* src, size_t n) {
+  const hn::CappedTag<float, 4> d4;
+  const size_t n4 = hn::Lanes(d4);
+  size_t i = 0;
+  for (; i < n && (reinterpret_cast<uintptr_t>(dst + i) % 16) != 0; ++i) dst[i] = src[i];
+  for (; i + 4 <= n; i += 4)
+    for (size_t k = 0; k < 4; k += n4) hn::Stream(hn::LoadU(d4, src + i + k), d4, dst + i + k);
+  for (; i < n; ++i) dst[i] = src[i];
+}
+
+void Tile::ClearBuffers() {
+  const std::array<float, 4>& clear = *ctx_.clear;
+  alignas(64) float quad[16];
+  for (size_t c = 0; c < 4; ++c)
+    for (size_t p = 0; p < 4; ++p) quad[c * 4 + p] = clear[c];
+  const size_t rows = size_t(h_px_ + 1) / 2, cols = size_t(w_px_ + 1) / 2;
+  for (size_t qr = 0; qr < rows; ++qr) {
+    for (size_t qc = 0; qc < cols; ++qc) {
+      const size_t qi = qr * kQuadsPerRow + qc;
+      std::memcpy(tc_ + qi * 16, quad, sizeof quad);
+      for (size_t p = 0; p < 4; ++p) tz_[qi * 4 + p] = 1.0f;
+    }
+  }
+}
+
+void Tile::LoadBuffers() {
+  const size_t W = size_t(target_.width);
+  if (w_px_ < kTile || h_px_ < kTile) {  // pixels outside the target: never covered, defined anyway
+    std::fill_n(tz_, size_t(kTile * kTile), 0.f);
+    std::fill_n(tc_, size_t(kTile * kTile * 4), 0.f);
+  }
+  for (int ly = 0; ly < h_px_; ++ly) {
+    const size_t at = size_t(Y0_ + ly) * W + size_t(X0_);
+    const float* d = target_.depth.data() + at;
+    const float* c = target_.rgba.data() + at * 4;
+    for (int lx = 0; lx < w_px_; ++lx) {
+      const size_t qi = size_t(ly / 2) * kQuadsPerRow + size_t(lx / 2), p = size_t((lx & 1) + 2 * (ly & 1));
+      tz_[qi * 4 + p] = d[lx];
+      for (size_t k = 0; k < 4; ++k) tc_[qi * 16 + k * 4 + p] = c[size_t(lx) * 4 + k];
+    }
+  }
+}
+
+void Tile::WriteBack() {
+  const size_t W = size_t(target_.width), w = size_t(w_px_);
+  const hn::CappedTag<float, 4> d4;
+  const size_t n4 = hn::Lanes(d4);
+  alignas(64) float rowC[2][kTile * 4];
+  alignas(64) float rowD[2][kTile];
+  for (int ly = 0; ly < h_px_; ly += 2) {
+    const size_t qr = size_t(ly / 2);
+    for (size_t qc = 0; qc < (w + 1) / 2; ++qc) {
+      const size_t qi = qr * kQuadsPerRow + qc;
+      const float* q = tc_ + qi * 16;
+      alignas(16) float px[16];  // the quad's four pixels, RGBA
+      for (size_t i = 0; i < 4; i += n4)
+        hn::StoreInterleaved4(hn::Load(d4, q + i), hn::Load(d4, q + 4 + i), hn::Load(d4, q + 8 + i), hn::Load(d4, q + 12 + i),
+                              d4, px + 4 * i);
+      std::memcpy(&rowC[0][qc * 8], px, sizeof(float) * 8);
+      std::memcpy(&rowC[1][qc * 8], px + 8, sizeof(float) * 8);
+      rowD[0][qc * 2] = tz_[qi * 4];
+      rowD[0][qc * 2 + 1] = tz_[qi * 4 + 1];
+      rowD[1][qc * 2] = tz_[qi * 4 + 2];
+      rowD[1][qc * 2 + 1] = tz_[qi * 4 + 3];
+    }
+    for (int r = 0; r < 2 && ly + r < h_px_; ++r) {
+      const size_t at = size_t(Y0_ + ly + r) * W + size_t(X0_);
+      PutRow(target_.rgba.data() + at * 4, rowC[r], w * 4);
+      PutRow(target_.depth.data() + at, rowD[r], w);
+    }
+  }
+}
+
+void Tile::FillTarget() {
+  const std::array<float, 4>& clear = *ctx_.clear;
+  const size_t W = size_t(target_.width), w = size_t(w_px_);
+  alignas(64) float rowC[kTile * 4];
+  alignas(64) float rowD[kTile];
+  for (size_t i = 0; i < w; ++i) {
+    for (size_t c = 0; c < 4; ++c) rowC[i * 4 + c] = clear[c];
+    rowD[i] = 1.0f;
+  }
+  for (int ly = 0; ly < h_px_; ++ly) {
+    const size_t at = size_t(Y0_ + ly) * W + size_t(X0_);
+    PutRow(target_.rgba.data() + at * 4, rowC, w * 4);
+    PutRow(target_.depth.data() + at, rowD, w);
+  }
 }
 
 // Coverage: the edge function w_e = ex * (y - py) - ey * (x - px) of each edge, in double, exactly the
@@ -195,19 +318,16 @@ void Tile::Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const QuadRow
   // Early depth rejection: a pixel that fails the test now fails it after shading too (depth only decreases
   // and nothing else writes it), so it is shaded only as a helper of its quad, and a quad of such pixels not
   // at all. The test after shading decides.
-  const size_t W = size_t(target_.width);
-  const float* depth = &target_.depth[size_t(qy) * W + size_t(qx)];
-  // (without branches: an uncovered pixel, whose depth may lie outside the target, compares its z with itself)
+  const int qi = ((qy - Y0_) >> 1) * int(kQuadsPerRow) + ((qx - X0_) >> 1);
+  const float* depth = tz_ + size_t(qi) * 4;  // (the tile buffer: uncovered pixels compare too, then drop out)
   uint32_t pass = 0;
-  for (int p = 0; p < 4; ++p) {
-    const float* at = (cover >> p) & 1 ? depth + size_t(p >> 1) * W + size_t(p & 1) : &z[p];
-    pass |= uint32_t(z[p] < *at) << p;
-  }
+  for (int p = 0; p < 4; ++p) pass |= uint32_t(z[p] < depth[p]) << p;
   cover &= pass;
   if (!cover) return;
   const int q = b_.n++;
   b_.qx[q] = qx;
   b_.qy[q] = qy;
+  b_.qi[q] = qi;
   b_.cover[q] = cover;
   for (int p = 0; p < 4; ++p) b_.z[q][p] = z[p];
   b_.tri[q] = &t;
@@ -294,36 +414,37 @@ bool Tile::Flush() {
   for (int rt = 1; rt <= 3; ++rt)
     if (ctx_.writesColor[size_t(rt)]) extra[rt - 1] = &vm.Reg(File::ColorOut, rt);
   const size_t W = size_t(target_.width);
-  float* depth = target_.depth.data();
-  float* rgba = target_.rgba.data();
   const bool anyExtra = extra[0] || extra[1] || extra[2];
   const LaneMask out = live & ~vm.killed;  // the covered lanes that texkill kept
   // Quad by quad in lane order (draw order: two quads of a batch may share a pixel; the four pixels of one quad
-  // never do): the depth test of the quad's pixels, then its colours turned from the batch's SoA rows into RGBA
-  // pixels (4 lanes a vector, interleaved) and copied to the pixels that passed.
+  // never do): the depth test of the quad's pixels against the tile buffer, then its colours (the batch's SoA
+  // rows, the buffer's layout) blended into the buffer where the test passed.
   const hn::CappedTag<float, 4> d4;
   const size_t n4 = hn::Lanes(d4);
-  alignas(16) float px[16];
+  const uint32_t laneBits = (1u << n4) - 1;
   for (int q = 0; q < b_.n; ++q) {
-    uint32_t m = uint32_t(out >> (4 * q)) & 0xF;
+    const uint32_t m = uint32_t(out >> (4 * q)) & 0xF;
     if (!m) continue;
-    const size_t base = size_t(b_.qy[q]) * W + size_t(b_.qx[q]);
-    const size_t at[4] = {base, base + 1, base + W, base + W + 1};
-    uint32_t pass = 0;
-    for (int p = 0; p < 4; ++p)
-      if ((m >> p) & 1 && b_.z[q][p] < depth[at[p]]) pass |= 1u << p;
-    if (!pass) continue;
     const size_t lane0 = size_t(q) * 4;
-    for (size_t i = 0; i < 4; i += n4)
-      hn::StoreInterleaved4(hn::Load(d4, &color[0][lane0 + i]), hn::Load(d4, &color[1][lane0 + i]),
-                            hn::Load(d4, &color[2][lane0 + i]), hn::Load(d4, &color[3][lane0 + i]), d4, px + 4 * i);
-    for (int p = 0; p < 4; ++p) {
-      if (!((pass >> p) & 1)) continue;
-      depth[at[p]] = b_.z[q][p];
-      std::memcpy(&rgba[at[p] * 4], px + 4 * p, sizeof(float) * 4);
+    float* tz = tz_ + size_t(b_.qi[q]) * 4;
+    float* tc = tc_ + size_t(b_.qi[q]) * 16;
+    uint32_t pass = 0;
+    for (size_t i = 0; i < 4; i += n4) {
+      const uint8_t bits = uint8_t((m >> i) & laneBits);
+      const auto z = hn::Load(d4, &b_.z[q][i]), old = hn::Load(d4, tz + i);
+      const auto ok = hn::And(hn::LoadMaskBits(d4, &bits), hn::Lt(z, old));
+      uint8_t okBits[8] = {};
+      hn::StoreMaskBits(d4, ok, okBits);
+      pass |= uint32_t(okBits[0]) << i;
+      hn::Store(hn::IfThenElse(ok, z, old), d4, tz + i);
+      for (size_t c = 0; c < 4; ++c)
+        hn::Store(hn::IfThenElse(ok, hn::Load(d4, &color[c][lane0 + i]), hn::Load(d4, tc + c * 4 + i)), d4, tc + c * 4 + i);
     }
+    if (!pass) continue;
     w_.stats.pixels += uint64_t(std::popcount(pass));
     if (!anyExtra) continue;
+    const size_t base = size_t(b_.qy[q]) * W + size_t(b_.qx[q]);
+    const size_t at[4] = {base, base + 1, base + W, base + W + 1};
     for (int rt = 0; rt < 3; ++rt) {
       if (!extra[rt]) continue;
       float* buf = target_.extra[size_t(rt)].data();
@@ -341,7 +462,24 @@ bool Tile::Flush() {
 
 }  // namespace
 
-bool RasterTileTarget(TileWorker& worker, int tile) { return Tile(worker).Run(tile); }
+void RasterTilesTarget(TileWorker& worker, TileSchedule& schedule) {
+  Tile tile(worker);
+  const int tiles = int(schedule.order->size());
+  for (int k = schedule.next++; k < tiles; k = schedule.next++) {
+    const int t = (*schedule.order)[size_t(k)];
+    if (t > schedule.failedTile.load()) continue;  // after the first failing tile (the caller clears it)
+    const bool ok = tile.Run(t);
+    (*schedule.done)[size_t(t)] = 1;
+    if (!ok) {
+      worker.failedTile = t;
+      int cur = schedule.failedTile.load();
+      while (t < cur && !schedule.failedTile.compare_exchange_weak(cur, t)) {
+      }
+      break;
+    }
+  }
+  hwy::FlushStream();  // the streaming stores are visible before the thread is joined
+}
 
 }  // namespace HWY_NAMESPACE
 }  // namespace hlslc::vm::raster
@@ -349,7 +487,7 @@ HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
 namespace hlslc::vm::raster {
-HWY_EXPORT(RasterTileTarget);
-bool RasterTile(TileWorker& worker, int tile) { return HWY_DYNAMIC_DISPATCH(RasterTileTarget)(worker, tile); }
+HWY_EXPORT(RasterTilesTarget);
+void RasterTiles(TileWorker& worker, TileSchedule& schedule) { HWY_DYNAMIC_DISPATCH(RasterTilesTarget)(worker, schedule); }
 }  // namespace hlslc::vm::raster
 #endif

@@ -3,6 +3,7 @@
 
 #include "vm/isa/assemble.h"
 #include "vm/raster/pipeline.h"
+#include "vm/raster/raster.h"
 
 using namespace hlslc;
 
@@ -331,4 +332,16 @@ TEST_CASE("a clearing draw gives the pixels of a clear before the draw, also whe
       for (size_t c = 0; c < 4; ++c) REQUIRE(target.rgba[i * 4 + c] == clear[c]);
     }
   }
+}
+
+// The draw's thread pool (vm/raster/raster.h, internal): every item of every run is done exactly once, whether
+// or not the pool threads wake in time to join a run, over many runs in a row (each its own generation).
+TEST_CASE("the draw's thread pool runs every item once per run") {
+  vm::raster::ThreadPool pool;
+  std::vector<int> hits(1000);
+  for (int run = 0; run < 300; ++run) {
+    const int threads = 1 + run % 3;
+    vm::raster::ParallelFor(pool, threads, hits.size(), [&](size_t i) { ++hits[i]; });
+  }
+  for (int h : hits) REQUIRE(h == 300);
 }

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <memory>
+#include <chrono>
 #include <thread>
 
 #include "vm/raster/raster.h"
@@ -23,7 +24,8 @@ void Target::Resize(int w, int h, std::array<float, 4> clear) {
   rgba.resize(n * 4);
   depth.resize(n);
   constexpr size_t kRun = 64 * 1024;  // pixels per task
-  raster::ParallelFor(scratch.Threads(), (n + kRun - 1) / kRun, [&](size_t r) {
+  const int threads = scratch.Threads();
+  raster::ParallelFor(scratch.Get().pool, threads, (n + kRun - 1) / kRun, [&](size_t r) {
     const size_t first = r * kRun, last = std::min(n, first + kRun);
     float* p = rgba.data() + first * 4;
     for (size_t i = first; i < last; ++i, p += 4)
@@ -227,7 +229,7 @@ bool DrawTiles(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cu
   const size_t batches = (n + kLanes - 1) / kLanes;
   // (each thread at least kMinBatches: below that, starting and joining a thread costs more than it saves, most
   // of all on a loaded machine, where the join waits for a thread the scheduler has not run yet)
-  constexpr size_t kMinBatches = 256;
+  constexpr size_t kMinBatches = 64;
   const int vsThreads = std::max(1, std::min(threads, int(batches / kMinBatches)));
   struct VertexWorker {
     VertexWorker(const Program& p, const Numerics& num) : vm(p, num) {}
@@ -286,12 +288,10 @@ bool DrawTiles(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cu
       }
     }
   };
-  {
-    std::vector<std::thread> pool;
-    for (int i = 1; i < vsThreads; ++i) pool.emplace_back(shadeVertices, std::ref(*vsWorkers[size_t(i)]));
+  if (vsThreads > 1)
+    scratch.pool.Run(vsThreads, [&](int i) { shadeVertices(*vsWorkers[size_t(i)]); });
+  else
     shadeVertices(*vsWorkers[0]);
-    for (std::thread& t : pool) t.join();
-  }
   const VertexWorker* failedVs = nullptr;
   for (auto& w : vsWorkers)
     if (w->status != ExecStatus::Ok && (!failedVs || w->failedBatch < failedVs->failedBatch)) failedVs = w.get();
@@ -363,10 +363,10 @@ bool DrawTiles(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cu
   schedule.order = &order;
   schedule.done = &scratch.tileDone;
   schedule.failedTile = tiles;
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back([&, i] { RasterTiles(*workers[size_t(i)], schedule); });
-  RasterTiles(*workers[0], schedule);
-  for (std::thread& t : pool) t.join();
+  if (threads > 1)
+    scratch.pool.Run(threads, [&](int i) { RasterTiles(*workers[size_t(i)], schedule); });
+  else
+    RasterTiles(*workers[0], schedule);
   // the error of the first failing tile in tile order (the same whatever thread ran it)
   const TileWorker* failed = nullptr;
   for (auto& w : workers)
@@ -397,6 +397,63 @@ bool Draw(const Mesh& mesh, ShaderBinding& vs, ShaderBinding& ps, Cull cull, Tar
 }
 
 namespace raster {
+
+ThreadPool::~ThreadPool() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    quit_ = true;
+    generation_.fetch_add(1);
+  }
+  wake_.notify_all();
+  for (std::thread& t : threads_) t.join();
+}
+
+// A pool thread joins a run only while it is open: a thread that wakes after the calling thread has finished
+// its share (so every item was taken: fn hands out items, not fixed shares) skips the run instead of making the
+// caller wait for it; on a loaded machine a thread may get its turn long after the work is done.
+void ThreadPool::Run(int n, const std::function<void(int)>& fn) {
+  while (int(threads_.size()) < n - 1) {
+    const int index = int(threads_.size()) + 1;
+    threads_.emplace_back([this, index] { Worker(index); });
+  }
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    job_ = &fn;
+    width_ = n;
+    const uint64_t g = generation_.load() + 1;
+    open_.store(g);
+    generation_.store(g, std::memory_order_release);
+  }
+  wake_.notify_all();
+  fn(0);
+  open_.store(0);
+  while (active_.load() != 0) std::this_thread::yield();
+}
+
+void ThreadPool::Worker(int index) {
+  uint64_t seen = 0;
+  for (;;) {
+    // a little spinning first: the next stage of a draw usually follows within microseconds
+    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(50);
+    while (generation_.load(std::memory_order_acquire) == seen && std::chrono::steady_clock::now() < until)
+      std::this_thread::yield();
+    const std::function<void(int)>* job;
+    int width;
+    {
+      std::unique_lock<std::mutex> lock(m_);
+      wake_.wait(lock, [&] { return generation_.load() != seen; });
+      seen = generation_.load();
+      if (quit_) return;
+      job = job_;
+      width = width_;
+    }
+    if (index >= width) continue;
+    active_.fetch_add(1);
+    if (open_.load() == seen) (*job)(index);
+    active_.fetch_sub(1);
+  }
+}
+
 TileWorker::TileWorker(const DrawContext& c) : ctx(c), vm(*c.ps, c.numerics) {
   vm.SetConstants(c.constants);
   vm.SetSamplers(c.samplers);

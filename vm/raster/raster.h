@@ -8,6 +8,9 @@
 #pragma once
 #include <array>
 #include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
 #include <memory>
 #include <string>
 #include <thread>
@@ -17,17 +20,44 @@
 
 namespace hlslc::vm::raster {
 
-// Runs fn(i) for i in [0, count) on `threads` threads (the calling thread one of them), items handed out in order
-// through an atomic counter.
-template <class F> void ParallelFor(int threads, size_t count, const F& fn) {
+// Threads a target keeps for its draws (Scratch::pool), so that a threaded stage costs a wake-up, not a thread's
+// start and join. Run(n, fn) calls fn(i) for i in [0, n) at once, fn(0) on the calling thread and the others on
+// the pool's threads (started when first needed) as far as they wake before fn(0) returns (fn must hand out work
+// items, not fixed shares: a pool thread that comes late skips the run), and returns when all that joined have
+// returned. Between runs the threads spin for 50 us (the stages of one draw follow each other within
+// microseconds), then sleep.
+class ThreadPool {
+ public:
+  ThreadPool() = default;
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+  ~ThreadPool();
+  void Run(int n, const std::function<void(int)>& fn);
+
+ private:
+  void Worker(int index);
+  std::mutex m_;
+  std::condition_variable wake_;
+  std::vector<std::thread> threads_;
+  const std::function<void(int)>* job_ = nullptr;
+  int width_ = 0;                      // the run's n
+  std::atomic<uint64_t> generation_{0};  // one per run
+  std::atomic<uint64_t> open_{0};        // the run pool threads may still join (0: none)
+  std::atomic<int> active_{0};           // pool threads inside fn
+  bool quit_ = false;
+};
+
+// Runs fn(i) for i in [0, count) on `threads` threads of the pool (the calling thread one of them), items handed
+// out in order through an atomic counter.
+template <class F> void ParallelFor(ThreadPool& pool, int threads, size_t count, const F& fn) {
+  if (threads <= 1 || count <= 1) {
+    for (size_t i = 0; i < count; ++i) fn(i);
+    return;
+  }
   std::atomic<size_t> next{0};
-  auto work = [&]() {
+  pool.Run(int(std::min(size_t(threads), count)), [&](int) {
     for (size_t i = next++; i < count; i = next++) fn(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads && size_t(t) < count; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  });
 }
 
 constexpr int kTile = 64;  // pixels per tile side (even: quads never straddle tiles)
@@ -118,6 +148,7 @@ struct SetupRun {
 // What a draw keeps for the next one (Target::scratch): every buffer keeps its capacity.
 struct Scratch {
   int threads = 1;  // the last draw's thread count: Target::Resize clears with as many
+  ThreadPool pool;
   ClipVertices verts;
   std::vector<float> screen;  // the projected vertices
   std::vector<SetupRun> runs;

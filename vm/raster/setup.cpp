@@ -156,7 +156,7 @@ bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull
   const size_t vstride = nv * 4;
   // Threads only for big meshes (kMinPrimitives each at least): for fewer, setup takes about a millisecond and a
   // thread's start and join cost as much, more on a loaded machine.
-  constexpr size_t kMinPrimitives = 32768;
+  constexpr size_t kMinPrimitives = 4096;
   threads = std::max(1, std::min(threads, int(mesh.indices.size() / 3 / kMinPrimitives)));
   // Every vertex projected once (the triangles that need no clipping share them); every float is written.
   std::vector<float>& screen = scratch.screen;
@@ -164,7 +164,7 @@ bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull
   out.vary.resize(n * vstride);
   out.tris.clear();
   constexpr size_t kVertexRun = 4096;
-  ParallelFor(threads, (n + kVertexRun - 1) / kVertexRun, [&](size_t r) {
+  ParallelFor(scratch.pool, threads, (n + kVertexRun - 1) / kVertexRun, [&](size_t r) {
     for (size_t i = r * kVertexRun; i < std::min(n, (r + 1) * kVertexRun); ++i) {
       Project(&verts.data[i * stride], nv, W, H, &screen[i * sstride]);
       // data() + offset: with no varyings (vstride 0) out.vary is empty and operator[] would bind to null
@@ -183,7 +183,7 @@ bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull
     r.triangles = r.culled = r.clipped = 0;
     r.error.clear();
   }
-  ParallelFor(threads, runs.size(), [&](size_t r) {
+  ParallelFor(scratch.pool, threads, runs.size(), [&](size_t r) {
     SetupPrimitives(mesh, verts, screen, nv, cull, W, H, r * kSetupRun, std::min(prims, (r + 1) * kSetupRun), runs[r]);
   });
   size_t total = 0;
@@ -213,7 +213,7 @@ bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull
   out.tilesY = (H + kTile - 1) / kTile;
   out.bins.resize(size_t(out.tilesX) * size_t(out.tilesY));
   for (auto& bin : out.bins) bin.clear();
-  ParallelFor(threads, size_t(out.tilesY), [&](size_t row) {
+  ParallelFor(scratch.pool, threads, size_t(out.tilesY), [&](size_t row) {
     const int ty = int(row);
     for (size_t i = 0; i < out.tris.size(); ++i) {
       const SetupTri& tri = out.tris[i];

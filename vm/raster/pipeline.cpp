@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <memory>
+#include <chrono>
 #include <thread>
 
 #include "vm/raster/raster.h"
@@ -23,13 +24,22 @@ void Target::Resize(int w, int h, std::array<float, 4> clear) {
   rgba.resize(n * 4);
   depth.resize(n);
   constexpr size_t kRun = 64 * 1024;  // pixels per task
-  raster::ParallelFor(scratch.Threads(), (n + kRun - 1) / kRun, [&](size_t r) {
+  const int threads = scratch.Threads();
+  raster::ParallelFor(scratch.Get().pool, threads, (n + kRun - 1) / kRun, [&](size_t r) {
     const size_t first = r * kRun, last = std::min(n, first + kRun);
     float* p = rgba.data() + first * 4;
     for (size_t i = first; i < last; ++i, p += 4)
       for (int c = 0; c < 4; ++c) p[c] = clear[size_t(c)];
     std::fill(depth.data() + first, depth.data() + last, 1.0f);
   });
+}
+
+void Target::SetSize(int w, int h) {
+  width = w;
+  height = h;
+  const size_t n = size_t(w) * size_t(h);
+  rgba.resize(n * 4);
+  depth.resize(n);
 }
 
 DrawScratch::DrawScratch() = default;
@@ -143,10 +153,25 @@ int PositionRegister(const Program& vs, File& f) {
   return 0;
 }
 
-}  // namespace
+// The tiles of a clearing draw that it did not reach (it failed before or among them): cleared here.
+void ClearTilesLeft(Target& target, const std::array<float, 4>& clear, const std::vector<uint8_t>& done) {
+  const int tilesX = (target.width + kTile - 1) / kTile, tilesY = (target.height + kTile - 1) / kTile;
+  const size_t W = size_t(target.width);
+  for (int ty = 0; ty < tilesY; ++ty)
+    for (int tx = 0; tx < tilesX; ++tx) {
+      if (done[size_t(ty * tilesX + tx)]) continue;
+      const int x0 = tx * kTile, x1 = std::min(target.width, x0 + kTile);
+      for (int y = ty * kTile; y < std::min(target.height, (ty + 1) * kTile); ++y)
+        for (int x = x0; x < x1; ++x) {
+          const size_t at = size_t(y) * W + size_t(x);
+          for (size_t c = 0; c < 4; ++c) target.rgba[at * 4 + c] = clear[c];
+          target.depth[at] = 1.0f;
+        }
+    }
+}
 
-bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, Target& target, DrawStats& stats,
-          std::string& error, const DrawOptions& options) {
+bool DrawTiles(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, Target& target, DrawStats& stats,
+               std::string& error, const DrawOptions& options) {
   const Numerics& numerics = options.numerics;
   const Program& vs = *vsb.program;
   const Program& ps = *psb.program;
@@ -204,7 +229,7 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   const size_t batches = (n + kLanes - 1) / kLanes;
   // (each thread at least kMinBatches: below that, starting and joining a thread costs more than it saves, most
   // of all on a loaded machine, where the join waits for a thread the scheduler has not run yet)
-  constexpr size_t kMinBatches = 256;
+  constexpr size_t kMinBatches = 64;
   const int vsThreads = std::max(1, std::min(threads, int(batches / kMinBatches)));
   struct VertexWorker {
     VertexWorker(const Program& p, const Numerics& num) : vm(p, num) {}
@@ -263,12 +288,10 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
       }
     }
   };
-  {
-    std::vector<std::thread> pool;
-    for (int i = 1; i < vsThreads; ++i) pool.emplace_back(shadeVertices, std::ref(*vsWorkers[size_t(i)]));
+  if (vsThreads > 1)
+    scratch.pool.Run(vsThreads, [&](int i) { shadeVertices(*vsWorkers[size_t(i)]); });
+  else
     shadeVertices(*vsWorkers[0]);
-    for (std::thread& t : pool) t.join();
-  }
   const VertexWorker* failedVs = nullptr;
   for (auto& w : vsWorkers)
     if (w->status != ExecStatus::Ok && (!failedVs || w->failedBatch < failedVs->failedBatch)) failedVs = w.get();
@@ -311,14 +334,17 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   ctx.varyings = &varyings;
   ctx.setup = &setup;
   ctx.target = &target;
+  ctx.clear = options.clear ? &*options.clear : nullptr;
 
   // ---- tiles over threads (the image and the statistics do not depend on the thread count) ----
   const int tiles = int(setup.bins.size());
   threads = std::max(1, std::min(threads, tiles));
   std::vector<std::unique_ptr<TileWorker>> workers;
   std::vector<std::unique_ptr<ShaderRunner>> psRunners;
+  while (scratch.tileBuffers.size() < size_t(threads)) scratch.tileBuffers.push_back(std::make_unique<TileBuffers>());
   for (int i = 0; i < threads; ++i) {
     workers.push_back(std::make_unique<TileWorker>(ctx));
+    workers.back()->buffers = scratch.tileBuffers[size_t(i)].get();
     if (options.runners) {
       psRunners.push_back(options.runners(ps, numerics));
       workers.back()->vm.runner = psRunners.back().get();
@@ -326,32 +352,21 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   }
   stats.psPrecision = workers[0]->vm.EffectivePrecision();
   // With threads, the tiles with the most triangles go first (the thread that takes the last tile then waits
-  // less); a tile's result does not depend on when or where it runs.
+  // less); a tile's result does not depend on when or where it runs. Empty tiles only when the draw clears.
   std::vector<int>& order = scratch.tileOrder;
-  order.resize(size_t(tiles));
-  for (int t = 0; t < tiles; ++t) order[size_t(t)] = t;
+  order.clear();
+  for (int t = 0; t < tiles; ++t)
+    if (ctx.clear || !setup.bins[size_t(t)].empty()) order.push_back(t);
   if (threads > 1)
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return setup.bins[size_t(a)].size() > setup.bins[size_t(b)].size(); });
-  std::atomic<int> next{0};
-  std::atomic<int> failedTile{tiles};  // the first tile (in tile order) that failed
-  auto work = [&](TileWorker& w) {
-    for (int k = next++; k < tiles; k = next++) {
-      const int t = order[size_t(k)];
-      if (t > failedTile.load()) continue;
-      if (setup.bins[size_t(t)].empty()) continue;
-      if (!RasterTile(w, t)) {
-        w.failedTile = t;
-        int cur = failedTile.load();
-        while (t < cur && !failedTile.compare_exchange_weak(cur, t)) {
-        }
-        break;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < threads; ++i) pool.emplace_back(work, std::ref(*workers[size_t(i)]));
-  work(*workers[0]);
-  for (std::thread& t : pool) t.join();
+  TileSchedule schedule;
+  schedule.order = &order;
+  schedule.done = &scratch.tileDone;
+  schedule.failedTile = tiles;
+  if (threads > 1)
+    scratch.pool.Run(threads, [&](int i) { RasterTiles(*workers[size_t(i)], schedule); });
+  else
+    RasterTiles(*workers[0], schedule);
   // the error of the first failing tile in tile order (the same whatever thread ran it)
   const TileWorker* failed = nullptr;
   for (auto& w : workers)
@@ -369,7 +384,76 @@ bool Draw(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cull, T
   return true;
 }
 
+}  // namespace
+
+bool Draw(const Mesh& mesh, ShaderBinding& vs, ShaderBinding& ps, Cull cull, Target& target, DrawStats& stats,
+          std::string& error, const DrawOptions& options) {
+  Scratch& scratch = target.scratch.Get();
+  const size_t tiles = size_t((target.width + kTile - 1) / kTile) * size_t((target.height + kTile - 1) / kTile);
+  scratch.tileDone.assign(tiles, 0);
+  const bool ok = DrawTiles(mesh, vs, ps, cull, target, stats, error, options);
+  if (options.clear) ClearTilesLeft(target, *options.clear, scratch.tileDone);
+  return ok;
+}
+
 namespace raster {
+
+ThreadPool::~ThreadPool() {
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    quit_ = true;
+    generation_.fetch_add(1);
+  }
+  wake_.notify_all();
+  for (std::thread& t : threads_) t.join();
+}
+
+// A pool thread joins a run only while it is open: a thread that wakes after the calling thread has finished
+// its share (so every item was taken: fn hands out items, not fixed shares) skips the run instead of making the
+// caller wait for it; on a loaded machine a thread may get its turn long after the work is done.
+void ThreadPool::Run(int n, const std::function<void(int)>& fn) {
+  while (int(threads_.size()) < n - 1) {
+    const int index = int(threads_.size()) + 1;
+    threads_.emplace_back([this, index] { Worker(index); });
+  }
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    job_ = &fn;
+    width_ = n;
+    const uint64_t g = generation_.load() + 1;
+    open_.store(g);
+    generation_.store(g, std::memory_order_release);
+  }
+  wake_.notify_all();
+  fn(0);
+  open_.store(0);
+  while (active_.load() != 0) std::this_thread::yield();
+}
+
+void ThreadPool::Worker(int index) {
+  uint64_t seen = 0;
+  for (;;) {
+    // a little spinning first: the next stage of a draw usually follows within microseconds
+    const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(50);
+    while (generation_.load(std::memory_order_acquire) == seen && std::chrono::steady_clock::now() < until)
+      std::this_thread::yield();
+    const std::function<void(int)>* job;
+    int width;
+    {
+      std::unique_lock<std::mutex> lock(m_);
+      wake_.wait(lock, [&] { return generation_.load() != seen; });
+      seen = generation_.load();
+      if (quit_) return;
+      job = job_;
+      width = width_;
+    }
+    if (index >= width) continue;
+    active_.fetch_add(1);
+    if (open_.load() == seen) (*job)(index);
+    active_.fetch_sub(1);
+  }
+}
+
 TileWorker::TileWorker(const DrawContext& c) : ctx(c), vm(*c.ps, c.numerics) {
   vm.SetConstants(c.constants);
   vm.SetSamplers(c.samplers);

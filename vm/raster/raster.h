@@ -6,7 +6,12 @@
 // rasterised by one thread, its triangles in draw order, its quads batched in that order and flushed at the end
 // of the tile, so which thread takes a tile changes nothing (not even the instruction count).
 #pragma once
+#include <array>
 #include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
+#include <memory>
 #include <string>
 #include <thread>
 #include <vector>
@@ -15,17 +20,44 @@
 
 namespace hlslc::vm::raster {
 
-// Runs fn(i) for i in [0, count) on `threads` threads (the calling thread one of them), items handed out in order
-// through an atomic counter.
-template <class F> void ParallelFor(int threads, size_t count, const F& fn) {
+// Threads a target keeps for its draws (Scratch::pool), so that a threaded stage costs a wake-up, not a thread's
+// start and join. Run(n, fn) calls fn(i) for i in [0, n) at once, fn(0) on the calling thread and the others on
+// the pool's threads (started when first needed) as far as they wake before fn(0) returns (fn must hand out work
+// items, not fixed shares: a pool thread that comes late skips the run), and returns when all that joined have
+// returned. Between runs the threads spin for 50 us (the stages of one draw follow each other within
+// microseconds), then sleep.
+class ThreadPool {
+ public:
+  ThreadPool() = default;
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+  ~ThreadPool();
+  void Run(int n, const std::function<void(int)>& fn);
+
+ private:
+  void Worker(int index);
+  std::mutex m_;
+  std::condition_variable wake_;
+  std::vector<std::thread> threads_;
+  const std::function<void(int)>* job_ = nullptr;
+  int width_ = 0;                      // the run's n
+  std::atomic<uint64_t> generation_{0};  // one per run
+  std::atomic<uint64_t> open_{0};        // the run pool threads may still join (0: none)
+  std::atomic<int> active_{0};           // pool threads inside fn
+  bool quit_ = false;
+};
+
+// Runs fn(i) for i in [0, count) on `threads` threads of the pool (the calling thread one of them), items handed
+// out in order through an atomic counter.
+template <class F> void ParallelFor(ThreadPool& pool, int threads, size_t count, const F& fn) {
+  if (threads <= 1 || count <= 1) {
+    for (size_t i = 0; i < count; ++i) fn(i);
+    return;
+  }
   std::atomic<size_t> next{0};
-  auto work = [&]() {
+  pool.Run(int(std::min(size_t(threads), count)), [&](int) {
     for (size_t i = next++; i < count; i = next++) fn(i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads && size_t(t) < count; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  });
 }
 
 constexpr int kTile = 64;  // pixels per tile side (even: quads never straddle tiles)
@@ -77,12 +109,24 @@ struct DrawContext {
   Target* target = nullptr;
   std::array<bool, 4> writesColor{};
   bool readsMisc = false;  // the pixel shader reads vPos or vFace (the tile sets them only then)
+  // DrawOptions::clear: each tile starts from this colour and depth 1 instead of the target's pixels (null:
+  // from the target's pixels)
+  const std::array<float, 4>* clear = nullptr;
+};
+
+// A tile's depth and colour while one thread rasterises it (kept in Scratch, one per thread): quad (i, j) of the
+// tile is quad i + j * kTile / 2; depth holds its four pixels (p = x + 2y, the batch's lane order), colour four
+// rows of them, one per channel (the pixel shader's SoA layout). Written to the target when the tile is done.
+struct TileBuffers {
+  AlignedVector<float> depth = AlignedVector<float>(size_t(kTile) * kTile);
+  AlignedVector<float> color = AlignedVector<float>(size_t(kTile) * kTile * 4);
 };
 
 // One thread's pixel stage: its own machine and statistics.
 struct TileWorker {
   explicit TileWorker(const DrawContext& c);
   const DrawContext& ctx;
+  TileBuffers* buffers = nullptr;
   Machine vm;
   DrawStats stats;
   std::string error;
@@ -104,11 +148,14 @@ struct SetupRun {
 // What a draw keeps for the next one (Target::scratch): every buffer keeps its capacity.
 struct Scratch {
   int threads = 1;  // the last draw's thread count: Target::Resize clears with as many
+  ThreadPool pool;
   ClipVertices verts;
   std::vector<float> screen;  // the projected vertices
   std::vector<SetupRun> runs;
   Setup setup;
   std::vector<int> tileOrder;
+  std::vector<uint8_t> tileDone;  // per tile: its pixels are final (DrawOptions::clear: cleared at least)
+  std::vector<std::unique_ptr<TileBuffers>> tileBuffers;  // one per thread
 };
 
 // Clipping, projection, culling and setup of every triangle, then binning, over `threads` threads (the result
@@ -117,7 +164,17 @@ struct Scratch {
 bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t varyings, Cull cull, int width, int height,
                     int threads, Scratch& scratch, DrawStats& stats, std::string& error);
 
-// Rasterises and shades tile `tile` (index into Setup::bins). False with worker.error when the shader fails.
-bool RasterTile(TileWorker& worker, int tile);
+// The tiles of a draw handed out to the threads: the indices (into Setup::bins) in `order`, through an atomic
+// counter. A tile that fails stops the tiles after it in tile order (failedTile: the first that failed).
+struct TileSchedule {
+  const std::vector<int>* order = nullptr;
+  std::vector<uint8_t>* done = nullptr;  // set per tile when its pixels are written (Scratch::tileDone)
+  std::atomic<int> next{0};
+  std::atomic<int> failedTile{0};
+};
+
+// Rasterises and shades the tiles of the schedule until none is left; a failing tile sets worker.error and
+// worker.failedTile and ends this worker's share.
+void RasterTiles(TileWorker& worker, TileSchedule& schedule);
 
 }  // namespace hlslc::vm::raster

@@ -9,6 +9,7 @@
 //   - a gradient texture read (texld) with a computed coordinate inside divergent flow control (a dynamic or
 //     predicated if, a loop with a break) is moved before the outermost divergent construct when its coordinate
 //     is computed before it (warning X4121, as fxc), else it is an error.
+#include <span>
 #include "compiler/codegen/flow.h"
 
 #include <fmt/format.h>
@@ -66,13 +67,27 @@ bool PlanFlow(const ir::Function& f, const profiles::Profile& p, DiagEngine& dia
   plan.boolUniform.assign(f.uniforms.size(), false);
   bool ok = true;
 
-  // Users of each value, and the open markers at each instruction.
-  std::vector<std::vector<ir::ValueId>> users(n);
+  // Users of each value, in instruction order: users(v) = userList[userStart[v] .. userStart[v + 1]) (two arrays,
+  // not a vector per value).
+  std::vector<uint32_t> userStart(n + 1, 0);
   for (size_t i = 0; i < n; ++i) {
     if (f.insts[i].dead) continue;
-    for (ir::ValueId a : f.insts[i].args) users[a].push_back(ir::ValueId(i));
+    for (ir::ValueId a : f.insts[i].args) ++userStart[a + 1];
   }
-  std::vector<std::vector<int>> open(n);  // markers enclosing instruction i (outermost first)
+  for (size_t v = 0; v < n; ++v) userStart[v + 1] += userStart[v];
+  std::vector<ir::ValueId> userList(userStart[n]);
+  {
+    std::vector<uint32_t> fill(userStart.begin(), userStart.end() - 1);
+    for (size_t i = 0; i < n; ++i) {
+      if (f.insts[i].dead) continue;
+      for (ir::ValueId a : f.insts[i].args) userList[fill[a]++] = ir::ValueId(i);
+    }
+  }
+  auto users = [&](ir::ValueId v) {
+    return std::span<const ir::ValueId>(userList.data() + userStart[v], userStart[v + 1] - userStart[v]);
+  };
+  // The open markers at each instruction: plan.blockOf chains them (the innermost first; a marker's own blockOf
+  // is the marker enclosing it), so no list per instruction.
   std::vector<int> stack;
   std::vector<int> matchOf(n, -1);         // If/Loop -> EndIf/EndLoop
   for (size_t i = 0; i < n; ++i) {
@@ -84,7 +99,6 @@ bool PlanFlow(const ir::Function& f, const profiles::Profile& p, DiagEngine& dia
         stack.pop_back();
       }
     }
-    open[i] = stack;
     if (!stack.empty()) plan.blockOf[i] = stack.back(), plan.outerOf[i] = stack.front();
     for (auto it = stack.rbegin(); it != stack.rend(); ++it)
       if (f.insts[size_t(*it)].op == Op::Loop) {
@@ -106,7 +120,7 @@ bool PlanFlow(const ir::Function& f, const profiles::Profile& p, DiagEngine& dia
     while (!work.empty()) {
       ir::ValueId v = work.back();
       work.pop_back();
-      for (ir::ValueId u : users[v]) {
+      for (ir::ValueId u : users(v)) {
         const ir::Inst& ui = f.insts[u];
         if (ui.op == Op::If) continue;
         if (ui.op == Op::Swizzle && BoolUniformOf(f, u) == in.param) {
@@ -179,7 +193,7 @@ bool PlanFlow(const ir::Function& f, const profiles::Profile& p, DiagEngine& dia
       // its .y/.z are the start and step, as fxc's `loop aL, i#` over an int uniform assumes
       bool alRange = li.start >= 0 && li.start <= 255 && li.step >= -128 && li.step <= 127 &&
                      (li.tripUniform < 0 || (li.start == 0 && li.step == 1));
-      for (ir::ValueId u : users[i]) {
+      for (ir::ValueId u : users(ir::ValueId(i))) {
         const ir::Inst& ui = f.insts[u];
         // aL addresses c# in vertex shaders, inside its own loop only (aL is the innermost loop's counter)
         bool viaAL = ui.op == Op::UniformIndexed && ui.args[0] == ir::ValueId(i) && !p.IsPixel() && p.major >= 2 &&
@@ -215,12 +229,9 @@ bool PlanFlow(const ir::Function& f, const profiles::Profile& p, DiagEngine& dia
       // texld/texldp/texldb and dsx/dsy take gradients from the 2x2 quad; texldl and texldd (explicit) do not
       bool gradient = (in.op == Op::Tex && !ir::TexExplicitLod(in.param2)) || in.op == Op::Dsx || in.op == Op::Dsy;
       if (in.dead || !gradient) continue;
-      int outer = -1;
-      for (int m : open[i])
-        if (divergent[size_t(m)]) {
-          outer = m;
-          break;
-        }
+      int outer = -1;  // the outermost divergent marker enclosing i
+      for (int m = plan.blockOf[i]; m >= 0; m = plan.blockOf[size_t(m)])
+        if (divergent[size_t(m)]) outer = m;
       if (outer < 0) continue;
       ir::ValueId c = in.args[0];
       bool identity = true;

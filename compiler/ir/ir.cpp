@@ -18,27 +18,6 @@ const char* OpName(Op op) {
   return kNames[size_t(op)];
 }
 
-int OpArity(Op op) {
-  static constexpr int kArity[] = {
-#define IR_OP(name, text, arity) arity,
-#include "compiler/ir/ir_ops.def"
-#undef IR_OP
-  };
-  return kArity[size_t(op)];
-}
-
-bool IsMarker(Op op) {
-  switch (op) {
-    case Op::If: case Op::Else: case Op::EndIf: case Op::Loop: case Op::EndLoop: case Op::Break: case Op::BreakIf:
-      return true;
-    default: return false;
-  }
-}
-
-bool HasSideEffect(Op op) { return IsMarker(op) || op == Op::Store || op == Op::Output || op == Op::Kill; }
-
-bool HasValue(Op op) { return !HasSideEffect(op); }
-
 ValueId Builder::Add(Inst inst) {
   if (auto folded = Evaluate(f_, inst)) {
     Inst c;

@@ -7,6 +7,8 @@
 #pragma once
 #include <array>
 #include <cstdint>
+#include <cstring>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,10 +24,130 @@ enum class Op : uint8_t {
 #undef IR_OP
 };
 const char* OpName(Op op);
-int OpArity(Op op);
-bool HasValue(Op op);  // false for Output and Kill
+// Inline: the verifier and every pass ask these of each instruction.
+inline int OpArity(Op op) {
+  static constexpr int8_t kArity[] = {
+#define IR_OP(name, text, arity) arity,
+#include "compiler/ir/ir_ops.def"
+#undef IR_OP
+  };
+  return kArity[size_t(op)];
+}
+// Control-flow markers and memory operations: passes keep them and their relative order (never DCE/CSE them,
+// except that an unused Load may be removed).
+inline bool IsMarker(Op op) {  // If, Else, EndIf, Loop, EndLoop, Break, BreakIf
+  switch (op) {
+    case Op::If: case Op::Else: case Op::EndIf: case Op::Loop: case Op::EndLoop: case Op::Break: case Op::BreakIf:
+      return true;
+    default: return false;
+  }
+}
+inline bool HasSideEffect(Op op) {  // markers, Store, Output, Kill
+  return IsMarker(op) || op == Op::Store || op == Op::Output || op == Op::Kill;
+}
+inline bool HasValue(Op op) { return !HasSideEffect(op); }  // false for markers, Store, Output and Kill
 
 using ValueId = uint32_t;
+
+// An instruction's arguments: the subset of std::vector's interface the compiler uses, with up to four values
+// stored in place (every well-formed instruction has at most four: a Compose's parts are at least one component
+// wide and it is at most four wide) and more on the heap. Building, copying and moving an instruction then
+// allocates nothing: one std::vector per instruction was a third of the compiler's allocations.
+class ArgList {
+ public:
+  using value_type = ValueId;
+  using iterator = ValueId*;
+  using const_iterator = const ValueId*;
+  ArgList() = default;
+  ArgList(std::initializer_list<ValueId> l) { Assign(l.begin(), l.size()); }
+  ArgList(const std::vector<ValueId>& v) { Assign(v.data(), v.size()); }  // NOLINT: converts as before
+  ArgList(const ArgList& o) { Assign(o.data(), o.size_); }
+  ArgList(ArgList&& o) noexcept { Steal(o); }
+  ArgList& operator=(const ArgList& o) {
+    if (this != &o) Assign(o.data(), o.size_);
+    return *this;
+  }
+  ArgList& operator=(ArgList&& o) noexcept {
+    if (this != &o) {
+      Free();
+      Steal(o);
+    }
+    return *this;
+  }
+  ArgList& operator=(std::initializer_list<ValueId> l) {
+    Assign(l.begin(), l.size());
+    return *this;
+  }
+  ArgList& operator=(const std::vector<ValueId>& v) {
+    Assign(v.data(), v.size());
+    return *this;
+  }
+  ~ArgList() { Free(); }
+
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  ValueId* data() { return heap_ ? heap_ : inline_; }
+  const ValueId* data() const { return heap_ ? heap_ : inline_; }
+  ValueId* begin() { return data(); }
+  ValueId* end() { return data() + size_; }
+  const ValueId* begin() const { return data(); }
+  const ValueId* end() const { return data() + size_; }
+  ValueId& operator[](size_t i) { return data()[i]; }
+  const ValueId& operator[](size_t i) const { return data()[i]; }
+  ValueId& front() { return data()[0]; }
+  ValueId& back() { return data()[size_ - 1]; }
+  const ValueId& front() const { return data()[0]; }
+  const ValueId& back() const { return data()[size_ - 1]; }
+  void clear() { size_ = 0; }
+  void push_back(ValueId v) {
+    if (size_ == cap_) Grow(size_t(cap_) * 2);
+    data()[size_++] = v;
+  }
+  iterator erase(const_iterator first, const_iterator last) {
+    ValueId* d = data();
+    size_t a = size_t(first - d), b = size_t(last - d);
+    std::memmove(d + a, d + b, (size_ - b) * sizeof(ValueId));
+    size_ -= uint32_t(b - a);
+    return d + a;
+  }
+  iterator erase(const_iterator at) { return erase(at, at + 1); }
+  bool operator==(const ArgList& o) const {
+    return size_ == o.size_ && (size_ == 0 || std::memcmp(data(), o.data(), size_ * sizeof(ValueId)) == 0);
+  }
+
+ private:
+  static constexpr uint32_t kInline = 4;
+  void Assign(const ValueId* p, size_t n) {
+    if (n > cap_) Grow(n);
+    if (n) std::memmove(data(), p, n * sizeof(ValueId));
+    size_ = uint32_t(n);
+  }
+  void Grow(size_t n) {
+    auto* h = new ValueId[n];
+    if (size_) std::memcpy(h, data(), size_ * sizeof(ValueId));
+    delete[] heap_;
+    heap_ = h;
+    cap_ = uint32_t(n);
+  }
+  void Free() {
+    delete[] heap_;
+    heap_ = nullptr;
+    cap_ = kInline;
+    size_ = 0;
+  }
+  void Steal(ArgList& o) {
+    size_ = o.size_;
+    cap_ = o.cap_;
+    heap_ = o.heap_;
+    if (!heap_ && size_) std::memcpy(inline_, o.inline_, size_ * sizeof(ValueId));
+    o.heap_ = nullptr;
+    o.cap_ = kInline;
+    o.size_ = 0;
+  }
+  uint32_t size_ = 0, cap_ = kInline;
+  ValueId inline_[kInline] = {};
+  ValueId* heap_ = nullptr;
+};
 
 // ============================================================================================================
 // Structure (the contract between the front end, the passes and code generation; Verify() enforces it)
@@ -136,7 +258,7 @@ inline int TexCoordWidth(int param2) {
 struct Inst {
   Op op = Op::Const;
   uint8_t width = 4;
-  std::vector<ValueId> args;
+  ArgList args;
   std::array<float, 4> f{};       // Const
   std::array<uint8_t, 4> swz{};   // Swizzle
   int param = 0, param2 = 0;
@@ -253,10 +375,7 @@ std::string Print(const Function& f);
 bool Verify(const Function& f, std::string& error);
 // True when `f` has no markers, Load/Store or LoopIndex (the form the straight-line codegen consumes).
 bool IsStraightLine(const Function& f);
-// Control-flow markers and memory operations: passes keep them and their relative order (never DCE/CSE them,
-// except that an unused Load may be removed).
-bool IsMarker(Op op);       // If, Else, EndIf, Loop, EndLoop, Break, BreakIf
-bool HasSideEffect(Op op);  // markers, Store, Output, Kill
+// IsMarker, HasSideEffect: at the top of this file (inline).
 // For each instruction, the index of the marker that opens its block (-1 = root block); for an If the matching
 // Else (or -1) and EndIf, for a Loop the matching EndLoop (`match`). Valid only on IR that passed Verify.
 struct BlockMap {

@@ -5,8 +5,9 @@
 // --stages adds the split of a compile over its stages (µs per compile: preprocess, parse, sema = LowerEntry,
 // opt = the pass pipeline, codegen = Select + register allocation, emit = program, bytecode and listing, check =
 // the profile checker; rest = everything else, e.g. freeing the AST).
-// --lines compiles a generated shader of 1x, 4x and 16x copies of phong.fx's pixel shader (each copy its own
-// function, all called from the entry point) and prints µs per source line: flat when the compiler is linear.
+// --lines compiles a generated shader of 1x, 4x, 16x, 64x and 256x copies of phong.fx's pixel shader (each copy
+// its own function, all called from the entry point; 256 copies are about 2,800 lines and 2,600 statements) and
+// prints µs per source line: flat when the compiler is linear.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -109,7 +110,7 @@ int main(int argc, char** argv) {
   }
   if (lines) {
     std::printf("\n%-8s %8s %12s %10s\n", "copies", "lines", "us/compile", "us/line");
-    for (int k : {1, 4, 16}) {
+    for (int k : {1, 4, 16, 64, 256}) {
       std::string src = Copies(k);
       size_t lineCount = size_t(std::count(src.begin(), src.end(), '\n'));
       int reps = std::max(1, n / k);

@@ -175,6 +175,8 @@ struct Emitter {
   isa::Program Build() const {
     isa::Program prog;
     prog.version = v;
+    prog.code.reserve(sel.defs.size() + sel.defis.size() + f.inputs.size() + f.outputs.size() + sel.bindings.size() +
+                      sel.code.size() + 1);
     for (const ConstDef& d : sel.defs) {
       isa::Instruction in;
       in.op = isa::Opcode::Def;

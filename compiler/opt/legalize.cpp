@@ -26,7 +26,7 @@ struct Rewriter {
   ir::Function& f;
   SourceLoc loc;
   bool partial = false;  // the expanded instruction's precision, given to every instruction of the expansion
-  ir::ValueId Make(ir::Op op, int width, std::vector<ir::ValueId> args) {
+  ir::ValueId Make(ir::Op op, int width, ir::ArgList args) {
     ir::ValueId v = AppendOp(f, op, width, std::move(args), loc);
     f.insts[v].partial = partial;
     return v;

@@ -28,6 +28,10 @@ struct PassContext {
   const profiles::Profile& profile;
   isa::Version version;
   Target target = {};
+  // EvalTargetOf's answer, filled once by RunPipeline (constant folding asks for it in every run; it looks five
+  // opcodes up in the ISA table). Unset: EvalTargetOf computes it.
+  bool evalSet = false;
+  ir::EvalTarget eval = {};
 };
 
 bool ConstFold(ir::Function& f, const PassContext& ctx);    // constants and algebraic identities
@@ -87,7 +91,7 @@ class Forwarder {
 // call ir::Compact-based reordering through Reorder() below.
 ir::ValueId Append(ir::Function& f, ir::Inst inst);
 // Appends `op(args)` of the given width at `loc`.
-ir::ValueId AppendOp(ir::Function& f, ir::Op op, int width, std::vector<ir::ValueId> args, const SourceLoc& loc);
+ir::ValueId AppendOp(ir::Function& f, ir::Op op, int width, ir::ArgList args, const SourceLoc& loc);
 // Restores definition-before-use order after Append (a stable topological sort).
 void Reorder(ir::Function& f);
 

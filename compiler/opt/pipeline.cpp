@@ -14,7 +14,7 @@ ir::ValueId Append(ir::Function& f, ir::Inst inst) {
   return ir::ValueId(f.insts.size() - 1);
 }
 
-ir::ValueId AppendOp(ir::Function& f, ir::Op op, int width, std::vector<ir::ValueId> args, const SourceLoc& loc) {
+ir::ValueId AppendOp(ir::Function& f, ir::Op op, int width, ir::ArgList args, const SourceLoc& loc) {
   ir::Inst in;
   in.op = op;
   in.width = uint8_t(width);
@@ -24,6 +24,7 @@ ir::ValueId AppendOp(ir::Function& f, ir::Op op, int width, std::vector<ir::Valu
 }
 
 ir::EvalTarget EvalTargetOf(const PassContext& ctx) {
+  if (ctx.evalSet) return ctx.eval;
   auto has = [&](isa::Opcode op) {
     const isa::OpInfo* info = isa::FindOp(uint16_t(op));
     return info && isa::Available(*info, ctx.version);
@@ -153,7 +154,10 @@ void Reorder(ir::Function& f) {
   f.insts = std::move(out);
 }
 
-bool RunPipeline(ir::Function& f, const PassContext& ctx, int optLevel, std::string* trace, std::string& error) {
+bool RunPipeline(ir::Function& f, const PassContext& outer, int optLevel, std::string* trace, std::string& error) {
+  PassContext ctx = outer;
+  ctx.eval = EvalTargetOf(outer);
+  ctx.evalSet = true;
   using Pass = bool (*)(ir::Function&, const PassContext&);
   struct Step {
     const char* name;

@@ -30,7 +30,7 @@ bool SwizzleFold(ir::Function& f, const PassContext&) {
       ir::Inst op = f.insts[x];
       std::array<uint8_t, 4> swz = f.insts[i].swz;
       int width = f.insts[i].width;
-      std::vector<ir::ValueId> args;
+      ir::ArgList args;
       for (ir::ValueId a : op.args) {
         if (f.insts[a].width == 1) {
           args.push_back(a);
@@ -81,7 +81,7 @@ bool SwizzleFold(ir::Function& f, const PassContext&) {
           changed = true;
         } else if (picks.size() == size_t(in.width)) {
           // whole parts in order: compose(a, b, c, d).xyz -> compose(a, b, c)
-          std::vector<ir::ValueId> parts;
+          ir::ArgList parts;
           size_t k = 0;
           bool whole = true;
           while (whole && k < picks.size()) {

@@ -107,6 +107,8 @@ class Parser {
   void Add(Expr& parent, ExprPtr child) {
     if (child->height + 1 > parent.height) parent.height = child->height + 1;
     if (parent.height > kMaxExprHeight) TooDeep(parent.loc, "expression", int(kMaxExprHeight));
+    // Room for a binary or ternary node's operands at once (growing 1 -> 2 was a second allocation per node).
+    if (parent.args.capacity() == 0) parent.args.reserve(parent.kind == ExprKind::Ternary ? 3 : 2);
     parent.args.push_back(std::move(child));
   }
 

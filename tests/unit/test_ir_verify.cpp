@@ -222,3 +222,39 @@ TEST_CASE("verify and evaluate: sincos is (cos, sin) of a scalar, with 0 or 2 fl
   fold.args = {a};
   CHECK_FALSE(ir::Evaluate(s.f, fold));
 }
+
+TEST_CASE("ir::ArgList: in place up to four values, on the heap beyond, with std::vector's semantics") {
+  ir::ArgList a{7, 8};
+  REQUIRE(a.size() == 2);
+  CHECK(a[0] == 7);
+  CHECK(a[1] == 8);
+  a.push_back(9);
+  a.push_back(10);
+  a.push_back(11);  // the fifth value moves the list to the heap
+  a.push_back(12);
+  REQUIRE(a.size() == 6);
+  std::vector<ir::ValueId> seen(a.begin(), a.end());
+  CHECK(seen == std::vector<ir::ValueId>{7, 8, 9, 10, 11, 12});
+  ir::ArgList copy = a;  // a copy owns its own storage
+  copy[0] = 1;
+  CHECK(a[0] == 7);
+  CHECK(copy == ir::ArgList{1, 8, 9, 10, 11, 12});
+  ir::ArgList moved = std::move(a);
+  CHECK(a.empty());  // NOLINT(bugprone-use-after-move): moved-from is empty, as the passes expect
+  CHECK(moved.size() == 6);
+  moved.erase(moved.begin() + 1, moved.begin() + 4);  // drop 8, 9, 10
+  CHECK(moved == ir::ArgList{7, 11, 12});
+  moved.erase(moved.begin());
+  CHECK(moved == ir::ArgList{11, 12});
+  moved = std::vector<ir::ValueId>{3, 2, 1};
+  CHECK(moved.back() == 1);
+  ir::ArgList small{5};
+  ir::ArgList small2 = std::move(small);  // in-place values are copied over
+  CHECK(small2 == ir::ArgList{5});
+  CHECK(small.empty());  // NOLINT(bugprone-use-after-move)
+  const ir::ArgList& alias = small2;
+  small2 = alias;  // self-assignment keeps the values
+  CHECK(small2.size() == 1);
+  small2.clear();
+  CHECK(small2.empty());
+}

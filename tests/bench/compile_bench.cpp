@@ -1,13 +1,14 @@
 // Benchmark (not a test): microseconds per in-process compile of each sample entry point, with the
 // preprocess-only time of the same file measured in the same run as the baseline.
-//   build/tests/hlslc_compile_bench [iterations] [filter] [--stages] [--lines]
+//   build/tests/hlslc_compile_bench [iterations] [filter] [--stages] [--lines] [--copies K]
 // With a filter ("phong.fx:PS", "phong", "PS") only the matching cases run: for callgrind, one shader at a time.
 // --stages adds the split of a compile over its stages (µs per compile: preprocess, parse, sema = LowerEntry,
 // opt = the pass pipeline, codegen = Select + register allocation, emit = program, bytecode and listing, check =
 // the profile checker; rest = everything else, e.g. freeing the AST).
 // --lines compiles a generated shader of 1x, 4x, 16x, 64x and 256x copies of phong.fx's pixel shader (each copy
 // its own function, all called from the entry point; 256 copies are about 2,800 lines and 2,600 statements) and
-// prints µs per source line: flat when the compiler is linear.
+// prints µs per source line: flat when the compiler is linear. --copies K runs only K copies (with --lines), for
+// callgrind: instructions per line do not move with the machine's load.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -78,10 +79,12 @@ int main(int argc, char** argv) {
   int n = 300;
   const char* filter = nullptr;
   bool stages = false, lines = false;
+  int onlyCopies = 0;
   int positional = 0;
   for (int a = 1; a < argc; ++a) {
     if (std::strcmp(argv[a], "--stages") == 0) stages = true;
     else if (std::strcmp(argv[a], "--lines") == 0) lines = true;
+    else if (std::strcmp(argv[a], "--copies") == 0 && a + 1 < argc) onlyCopies = std::atoi(argv[++a]);
     else if (positional++ == 0) n = std::max(1, std::atoi(argv[a]));
     else filter = argv[a];
   }
@@ -111,6 +114,7 @@ int main(int argc, char** argv) {
   if (lines) {
     std::printf("\n%-8s %8s %12s %10s\n", "copies", "lines", "us/compile", "us/line");
     for (int k : {1, 4, 16, 64, 256}) {
+      if (onlyCopies > 0 && k != onlyCopies) continue;
       std::string src = Copies(k);
       size_t lineCount = size_t(std::count(src.begin(), src.end(), '\n'));
       int reps = std::max(1, n / k);

@@ -1,5 +1,7 @@
 // The pass pipeline: one ordered list, gated by optimisation level and profile, with the IR verifier after
 // every pass that changed the IR. /Od runs only what code generation needs (legalisation, DCE).
+// A pass that already ran on the current IR without changing it is not run again (passes are functions of the
+// IR and the context).
 #include <fmt/format.h>
 
 #include <functional>
@@ -180,11 +182,28 @@ bool RunPipeline(ir::Function& f, const PassContext& outer, int optLevel, std::s
   // The step that changed the IR last. When it runs again and changes nothing, every step has seen this IR since
   // and left it as it was (passes are functions of the IR): the rest of the round would change nothing either.
   int lastChange = -1;
+  // The IR's version (counts the pass runs that changed it) and, per pass function, the version it last ran on
+  // without a change: a pass that finds the IR it left alone would leave it alone again (cse, const-fold, dce
+  // and others appear more than once in the list).
+  uint32_t version = 0;
+  std::pair<Pass, uint32_t> idle[std::size(kSteps)] = {};
+  size_t idleCount = 0;
+  auto idleSlot = [&](Pass pass) -> uint32_t* {
+    for (size_t j = 0; j < idleCount; ++j)
+      if (idle[j].first == pass) return &idle[j].second;
+    idle[idleCount] = {pass, UINT32_MAX};
+    return &idle[idleCount++].second;
+  };
   for (int round = 0; round < 4; ++round) {
     bool any = false;
     for (int k = 0; k < int(std::size(kSteps)); ++k) {
       const Step& s = kSteps[k];
       if (optLevel == 0 && !s.always) continue;
+      uint32_t* idleAt = idleSlot(s.pass);
+      if (*idleAt == version) {  // as if it ran and changed nothing
+        if (lastChange == k) return true;
+        continue;
+      }
       size_t before = f.insts.size();
       bool changed = s.pass(f, ctx);
       ir::Compact(f);
@@ -196,7 +215,12 @@ bool RunPipeline(ir::Function& f, const PassContext& outer, int optLevel, std::s
       }
       if (changed && trace) *trace += fmt::format("; IR after {}\n{}", s.name, ir::Print(f));
       if (!changed && f.insts.size() == before && lastChange == k) return true;
-      if (changed || f.insts.size() != before) lastChange = k;
+      if (changed || f.insts.size() != before) {
+        lastChange = k;
+        ++version;
+      } else {
+        *idleAt = version;
+      }
       any = any || changed;
     }
     if (!any) break;

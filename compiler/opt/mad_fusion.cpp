@@ -1,12 +1,36 @@
 // Multiply-add fusion: add(mul(a, b), c) -> mad(a, b, c) when the product has no other use;
 // add(neg(mul(a, b)), c) -> mad(neg(a), b, c); add(add(a, a), c) -> mad(a, 2, c) (const-fold's x * 2).
+#include <algorithm>
+
 #include "compiler/opt/pass.h"
 
 namespace hlslc::opt {
 
+namespace {
+
+// Whether one more literal register surely fits the profile's float constants: an upper bound of the registers
+// in use (every numeric uniform's registers, plus the end of the highest explicit register(c#), plus one per
+// literal constant, as if none shared a `def`) leaves one free. x + x needs no constant register, mad(x, 2, c)
+// does: a shader whose uniforms and literals fill c# keeps the adds (else /O fails with X4559 where /Od
+// compiles).
+bool LiteralRegisterFree(const ir::Function& f, const profiles::Profile& p) {
+  long used = 0, explicitEnd = 0;
+  for (const ir::Uniform& u : f.uniforms) {
+    if (u.cls == ir::Uniform::Class::Object) continue;
+    used += u.regCount;
+    if (u.explicitReg >= 0) explicitEnd = std::max(explicitEnd, long(u.explicitReg) + u.regCount);
+  }
+  used += explicitEnd;
+  for (const ir::Inst& in : f.insts)
+    if (!in.dead && in.op == ir::Op::Const) ++used;
+  return used + 1 <= long(p.floatConsts);
+}
+
+}  // namespace
+
 bool MadFusion(ir::Function& f, const PassContext& ctx) {
-  // ps_1_x constants lie in [-1, 1]: no 2 there (x + x stays an add)
-  const bool twoOk = !(ctx.profile.IsPixel() && ctx.profile.major == 1);
+  // ps_1_x constants lie in [-1, 1]: no 2 there (x + x stays an add); nor where c# may be full
+  const bool twoOk = !(ctx.profile.IsPixel() && ctx.profile.major == 1) && LiteralRegisterFree(f, ctx.profile);
   bool changed = false;
   std::vector<int> uses = ir::UseCounts(f);
   for (size_t i = 0; i < f.insts.size(); ++i) {

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cstdint>
+#include <iterator>
+
 namespace hlslc::isa {
 
 namespace {
@@ -11,11 +14,27 @@ constexpr OpInfo kOps[] = {
 #include "vm/isa/opcodes.def"
 #undef OP
 };
+
+// FindOp's index for the opcode tokens below 128 (all but the 0xFFxx specials): the first table entry with each
+// code, as the linear search finds it. Built at compile time; decode, disassembly, the checker and the passes
+// look opcodes up per instruction.
+struct OpIndex {
+  int16_t at[128];
+};
+constexpr OpIndex MakeOpIndex() {
+  OpIndex x{};
+  for (int16_t& v : x.at) v = -1;
+  for (size_t i = 0; i < std::size(kOps); ++i)
+    if (kOps[i].code < 128 && x.at[kOps[i].code] < 0) x.at[kOps[i].code] = int16_t(i);
+  return x;
+}
+constexpr OpIndex kOpIndex = MakeOpIndex();
 }  // namespace
 
 std::span<const OpInfo> AllOps() { return kOps; }
 
 const OpInfo* FindOp(uint16_t code) {
+  if (code < 128) return kOpIndex.at[code] < 0 ? nullptr : &kOps[kOpIndex.at[code]];
   for (const OpInfo& info : kOps)
     if (info.code == code) return &info;
   return nullptr;

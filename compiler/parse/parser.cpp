@@ -809,6 +809,11 @@ class Parser {
     }
     if (Is("break") || Is("continue") || Is("discard")) {
       s->kind = Is("break") ? StmtKind::Break : Is("continue") ? StmtKind::Continue : StmtKind::Discard;
+      // fxc checks this where it reads the statement, so a break or continue in code that never runs (`if (false)
+      // continue;`) is an error too: break needs an enclosing loop or switch, continue an enclosing loop
+      const bool inLoop = std::find(breakables_.begin(), breakables_.end(), false) != breakables_.end();
+      if ((s->kind == StmtKind::Break && breakables_.empty()) || (s->kind == StmtKind::Continue && !inLoop))
+        diags_.Error(s->loc, 3518, fmt::format("{} must be inside a loop", s->kind == StmtKind::Break ? "break" : "continue"));
       Advance();
       if (!Expect(";")) return nullptr;
       return s;

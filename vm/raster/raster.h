@@ -152,6 +152,7 @@ struct Scratch {
   ClipVertices verts;
   std::vector<float> screen;  // the projected vertices
   std::vector<SetupRun> runs;
+  std::vector<size_t> runTriBase, runVaryBase;  // where each run's triangles and varyings go when joined
   Setup setup;
   std::vector<int> tileOrder;
   std::vector<uint8_t> tileDone;  // per tile: its pixels are final (DrawOptions::clear: cleared at least)

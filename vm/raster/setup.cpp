@@ -162,7 +162,6 @@ bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull
   std::vector<float>& screen = scratch.screen;
   screen.resize(n * sstride);
   out.vary.resize(n * vstride);
-  out.tris.clear();
   constexpr size_t kVertexRun = 4096;
   ParallelFor(scratch.pool, threads, (n + kVertexRun - 1) / kVertexRun, [&](size_t r) {
     for (size_t i = r * kVertexRun; i < std::min(n, (r + 1) * kVertexRun); ++i) {
@@ -186,28 +185,43 @@ bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull
   ParallelFor(scratch.pool, threads, runs.size(), [&](size_t r) {
     SetupPrimitives(mesh, verts, screen, nv, cull, W, H, r * kSetupRun, std::min(prims, (r + 1) * kSetupRun), runs[r]);
   });
-  size_t total = 0;
-  for (const SetupRun& r : runs) {
+  // The runs joined in draw order, each copied by one thread to its fixed place (the offsets are prefix sums of
+  // the runs' sizes, so the result is the same for any thread count); out.tris is resized, not cleared, so that
+  // frames after the first write the triangles once instead of zeroing them first.
+  size_t total = 0, totalVary = 0;
+  std::vector<size_t>& triBase = scratch.runTriBase;
+  std::vector<size_t>& varyBase = scratch.runVaryBase;
+  triBase.resize(runs.size());
+  varyBase.resize(runs.size());
+  const size_t vary0 = out.vary.size();
+  for (size_t k = 0; k < runs.size(); ++k) {
+    const SetupRun& r = runs[k];
     stats.triangles += r.triangles;
     stats.culled += r.culled;
     stats.clipped += r.clipped;
     if (!r.error.empty()) {  // the first error in draw order; the primitives after it were not set up
       error = r.error;
+      out.tris.clear();
       return false;
     }
+    triBase[k] = total;
+    varyBase[k] = vary0 + totalVary;
     total += r.tris.size();
+    totalVary += r.vary.size();
   }
-  out.tris.reserve(total);
-  for (SetupRun& r : runs) {
-    const uint32_t base = uint32_t(out.vary.size());
+  out.tris.resize(total);
+  out.vary.resize(vary0 + totalVary);
+  ParallelFor(scratch.pool, threads, runs.size(), [&](size_t k) {
+    const SetupRun& r = runs[k];
+    const uint32_t base = uint32_t(varyBase[k]);
+    SetupTri* dst = out.tris.data() + triBase[k];
     for (size_t i = 0; i < r.tris.size(); ++i) {
-      SetupTri& t = r.tris[i];
+      dst[i] = r.tris[i];
       if (r.clippedTri[i])
-        for (uint32_t& o : t.vary) o += base;
-      out.tris.push_back(t);
+        for (uint32_t& o : dst[i].vary) o += base;
     }
-    out.vary.insert(out.vary.end(), r.vary.begin(), r.vary.end());
-  }
+    std::copy(r.vary.begin(), r.vary.end(), out.vary.begin() + std::ptrdiff_t(varyBase[k]));
+  });
   // binning: each tile lists the triangles whose bounds touch it, in draw order (a row of tiles per task)
   out.tilesX = (W + kTile - 1) / kTile;
   out.tilesY = (H + kTile - 1) / kTile;

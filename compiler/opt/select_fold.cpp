@@ -1,4 +1,5 @@
-// Select folding: `lrp(cmp(d, 0, 1), a, b)` -> `cmp(d, b, a)` (and `lrp(cmp(d, 1, 0), a, b)` -> `cmp(d, a, b)`).
+// Select folding: `lrp(cmp(d, 0, 1), a, b)` -> `cmp(d, b, a)` (and `lrp(cmp(d, 1, 0), a, b)` -> `cmp(d, a, b)`;
+// a weight `1 - cmp(d, x, y)` is `cmp(d, 1 - x, 1 - y)`).
 // A flattened if/else, a `?:` and a comparison the profile has no slt/sge for all reach the pixel shader as a 0/1
 // weight from `cmp` that an `lrp` then applies. `cmp` selects directly: one instruction fewer when the weight has
 // no other user, and an exact selection either way (lrp's `b + w * (a - b)` at w = 1 rounds a, and an infinite or
@@ -30,10 +31,30 @@ bool SelectFold(ir::Function& f, const PassContext& ctx) {
   bool changed = false;
   for (ir::Inst& in : f.insts) {
     if (in.dead || in.op != ir::Op::Lrp) continue;
-    const ir::Inst& w = f.insts[in.args[0]];
+    // the weight: cmp(d, ge, lt), or 1 - cmp(d, ge, lt) (a negated condition: the "no exit yet" guard of a
+    // flattened break or return), which is cmp(d, 1 - ge, 1 - lt)
+    const ir::Inst* wp = &f.insts[in.args[0]];
+    bool inverted = false;
+    if (wp->op == ir::Op::Add) {
+      for (int k = 0; k < 2 && !inverted; ++k) {
+        float one = 0;
+        const ir::Inst& neg = f.insts[wp->args[size_t(1 - k)]];
+        if (SplatConst(f, wp->args[size_t(k)], one) && one == 1.f && neg.op == ir::Op::Neg &&
+            f.insts[neg.args[0]].op == ir::Op::Cmp && f.insts[neg.args[0]].width == wp->width) {
+          wp = &f.insts[neg.args[0]];
+          inverted = true;
+        }
+      }
+    }
+    const ir::Inst& w = *wp;
     if (w.dead || w.op != ir::Op::Cmp) continue;
     float ge = 0, lt = 0;  // the weight where d >= 0, and where d < 0 (or NaN)
     if (!SplatConst(f, w.args[1], ge) || !SplatConst(f, w.args[2], lt)) continue;
+    if (inverted) {
+      if (!((ge == 0.f || ge == 1.f) && (lt == 0.f || lt == 1.f))) continue;
+      ge = ge == 0.f ? 1.f : 0.f;  // 1 - 0 = +0 and 1 - 1 = +0: no signed zeros
+      lt = lt == 0.f ? 1.f : 0.f;
+    }
     const ir::ValueId d = w.args[0];
     const int dw = f.insts[d].width;
     if (dw != 1 && dw != in.width) continue;  // component-wise: d as wide as the result or a scalar

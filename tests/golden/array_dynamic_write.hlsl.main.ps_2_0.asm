@@ -25,8 +25,7 @@
     cmp r0.z, r0.z, r0.y, -r0.y
     add r0.y, r0.w, c0.z
     cmp r0.x, r0.y, c0.w, c1.x
-    add r1.w, c0.w, -r0.x
-    lrp r1, r1.w, c2, c1
+    cmp r1, r0.y, c1, c2
     add r2.w, r0.w, c3.x
     cmp r2.z, r2.w, c0.w, c1.x
     add r0.x, r0.x, -r2.z
@@ -38,8 +37,7 @@
     cmp r5, r0.w, c2, c6
     add r0.x, r0.z, c0.z
     cmp r2.z, r0.x, c0.w, c1.x
-    add r2.y, c0.w, -r2.z
-    lrp r2.y, r2.y, c3.z, r1.y
+    cmp r2.y, r0.x, r1.y, c3.z
     add r2.x, r0.z, c3.x
     cmp r6.w, r2.x, c0.w, c1.x
     add r2.z, r2.z, -r6.w
@@ -61,4 +59,4 @@
     mov r0.w, r5.w
     mov oC0, r0
 
-// approximately 53 instruction slots used
+// approximately 49 instruction slots used

@@ -333,3 +333,24 @@ TEST_CASE("mad-fusion: (x + x) + c is mad(x, 2, c), but not at ps_1_x (constants
     CHECK((ir.find("mad %0, %") != std::string::npos) == !ps1);
   }
 }
+
+TEST_CASE("select-fold: a weight 1 - cmp(d, 1, 0) (a negated guard) is cmp(d, 0, 1)") {
+  Fixture t;
+  ir::ValueId x = t.In();
+  ir::ValueId d = t.b.Swizzle(x, {0}, {});
+  ir::ValueId a = t.b.Swizzle(x, {1, 1, 1, 1}, {});
+  ir::ValueId bb = t.b.Swizzle(x, {2, 2, 2, 2}, {});
+  ir::ValueId zero = t.b.Const({0, 0, 0, 0}, 1, {}), one = t.b.Const({1, 0, 0, 0}, 1, {});
+  ir::ValueId s = t.b.Ternary(ir::Op::Cmp, d, one, zero, 1, {});                                   // d >= 0 ? 1 : 0
+  ir::ValueId w = t.b.Binary(ir::Op::Add, one, t.b.Unary(ir::Op::Neg, s, 1, {}), 1, {});          // d >= 0 ? 0 : 1
+  t.Out(t.b.Ternary(ir::Op::Lrp, w, a, bb, 4, {}));                                               // d >= 0 ? bb : a
+  CHECK(opt::SelectFold(t.f, t.ctx));
+  opt::Dce(t.f, t.ctx);
+  ir::Compact(t.f);
+  std::string err;
+  REQUIRE(ir::Verify(t.f, err));
+  std::string ir = ir::Print(t.f);
+  INFO(ir);
+  CHECK(ir.find("lrp") == std::string::npos);
+  CHECK(ir.find("= cmp %1, %3, %2") != std::string::npos);
+}

@@ -321,8 +321,8 @@ struct Uniform {
     std::string name, typeText;
     Class cls = Class::Vector;
     int rows = 1, cols = 4, elements = 1;
-    int type = 3;
-    std::vector<Member> members;
+    int type = 3;                  // D3DXPARAMETER_TYPE as the CTAB stores it: 0 void (a struct), 1 bool, 2 int, 3 float
+    std::vector<Member> members;   // a struct member's own members
   };
   std::vector<Member> members;
 };

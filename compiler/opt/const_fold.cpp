@@ -14,15 +14,6 @@
 namespace hlslc::opt {
 
 namespace {
-// A constant whose every component is exactly `value`, sign of zero included.
-bool IsSplat(const ir::Function& f, ir::ValueId v, float value) {
-  const ir::Inst& c = f.insts[v];
-  if (c.op != ir::Op::Const) return false;
-  for (int k = 0; k < c.width; ++k)
-    if (c.f[size_t(k)] != value || std::signbit(c.f[size_t(k)]) != std::signbit(value)) return false;
-  return true;
-}
-
 // True when every component of v is exactly +0 or 1: comparisons (slt/sge, a cmp choosing between constants 0
 // and 1) and min/max/mul of such values (the front end's and/or of conditions and break flags).
 bool IsZeroOne(const ir::Function& f, ir::ValueId v, int depth = 0) {

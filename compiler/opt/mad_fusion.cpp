@@ -30,7 +30,12 @@ bool LiteralRegisterFree(const ir::Function& f, const profiles::Profile& p) {
 
 bool MadFusion(ir::Function& f, const PassContext& ctx) {
   // ps_1_x constants lie in [-1, 1]: no 2 there (x + x stays an add); nor where c# may be full
-  const bool twoOk = !(ctx.profile.IsPixel() && ctx.profile.major == 1) && LiteralRegisterFree(f, ctx.profile);
+  const bool ps1 = ctx.profile.IsPixel() && ctx.profile.major == 1;
+  int twoFree = -1;  // LiteralRegisterFree, computed at the first x + x candidate (a scan of the function)
+  auto twoOk = [&] {
+    if (twoFree < 0) twoFree = !ps1 && LiteralRegisterFree(f, ctx.profile) ? 1 : 0;
+    return twoFree == 1;
+  };
   bool changed = false;
   std::vector<int> uses = ir::UseCounts(f);
   for (size_t i = 0; i < f.insts.size(); ++i) {
@@ -46,7 +51,8 @@ bool MadFusion(ir::Function& f, const PassContext& ctx) {
       const ir::Inst& mul = f.insts[m];
       // x + x is const-fold's form of x * 2 (no constant register needed): (x + x) + c is mad(x, 2, c), exactly
       // (the doubling is exact, so the one rounding is the same)
-      const bool doubled = twoOk && mul.op == ir::Op::Add && mul.args[0] == mul.args[1];
+      const bool doubled = mul.op == ir::Op::Add && mul.args[0] == mul.args[1] && uses[m] == 1 &&
+                           mul.width == in.width && twoOk();
       if ((mul.op != ir::Op::Mul && !doubled) || uses[m] != 1 || mul.width != in.width) continue;
       ir::ValueId a = mul.args[0], b = mul.args[1];
       if (doubled) {

@@ -96,6 +96,8 @@ ir::ValueId Append(ir::Function& f, ir::Inst inst);
 ir::ValueId AppendOp(ir::Function& f, ir::Op op, int width, ir::ArgList args, const SourceLoc& loc);
 // Restores definition-before-use order after Append (a stable topological sort).
 void Reorder(ir::Function& f);
+// True when `v` is a constant whose every component is exactly `value`, sign of zero included.
+bool IsSplat(const ir::Function& f, ir::ValueId v, float value);
 
 // How this target computes the profile-dependent operations (what legalize and pow-expand will emit), for
 // ir::Evaluate: folded constants are the bits the emitted code computes.

@@ -4,6 +4,7 @@
 // IR and the context).
 #include <fmt/format.h>
 
+#include <cmath>
 #include <functional>
 #include <iterator>
 
@@ -23,6 +24,14 @@ ir::ValueId AppendOp(ir::Function& f, ir::Op op, int width, ir::ArgList args, co
   in.args = std::move(args);
   in.loc = loc;
   return Append(f, std::move(in));
+}
+
+bool IsSplat(const ir::Function& f, ir::ValueId v, float value) {
+  const ir::Inst& c = f.insts[v];
+  if (c.op != ir::Op::Const) return false;
+  for (int k = 0; k < c.width; ++k)
+    if (c.f[size_t(k)] != value || std::signbit(c.f[size_t(k)]) != std::signbit(value)) return false;
+  return true;
 }
 
 ir::EvalTarget EvalTargetOf(const PassContext& ctx) {

@@ -6,21 +6,17 @@
 // NaN operand on the side not taken leaks through 0 * inf). The value is the one HLSL defines for the if/else.
 // Runs after legalize (which builds those cmps) on pixel shaders from ps_2_0 (cmp costs one slot there; vertex
 // shaders have no cmp; ps_1_x's cmp/cnd have their own slot and range rules).
-#include <cmath>
-
 #include "compiler/opt/pass.h"
 
 namespace hlslc::opt {
 
 namespace {
 
-// The value every component of constant `v` holds, if they are all the same.
-bool SplatConst(const ir::Function& f, ir::ValueId v, float& out) {
-  const ir::Inst& c = f.insts[v];
-  if (c.op != ir::Op::Const) return false;
-  for (int i = 1; i < c.width; ++i)
-    if (c.f[size_t(i)] != c.f[0]) return false;
-  out = c.f[0];
+// A constant +0 or 1 in every component: its value in `out`.
+bool ZeroOne(const ir::Function& f, ir::ValueId v, float& out) {
+  if (IsSplat(f, v, 0.f)) out = 0.f;
+  else if (IsSplat(f, v, 1.f)) out = 1.f;
+  else return false;
   return true;
 }
 
@@ -37,9 +33,8 @@ bool SelectFold(ir::Function& f, const PassContext& ctx) {
     bool inverted = false;
     if (wp->op == ir::Op::Add) {
       for (int k = 0; k < 2 && !inverted; ++k) {
-        float one = 0;
         const ir::Inst& neg = f.insts[wp->args[size_t(1 - k)]];
-        if (SplatConst(f, wp->args[size_t(k)], one) && one == 1.f && neg.op == ir::Op::Neg &&
+        if (IsSplat(f, wp->args[size_t(k)], 1.f) && neg.op == ir::Op::Neg &&
             f.insts[neg.args[0]].op == ir::Op::Cmp && f.insts[neg.args[0]].width == wp->width) {
           wp = &f.insts[neg.args[0]];
           inverted = true;
@@ -49,19 +44,14 @@ bool SelectFold(ir::Function& f, const PassContext& ctx) {
     const ir::Inst& w = *wp;
     if (w.dead || w.op != ir::Op::Cmp) continue;
     float ge = 0, lt = 0;  // the weight where d >= 0, and where d < 0 (or NaN)
-    if (!SplatConst(f, w.args[1], ge) || !SplatConst(f, w.args[2], lt)) continue;
-    if (inverted) {
-      if (!((ge == 0.f || ge == 1.f) && (lt == 0.f || lt == 1.f))) continue;
-      ge = ge == 0.f ? 1.f : 0.f;  // 1 - 0 = +0 and 1 - 1 = +0: no signed zeros
-      lt = lt == 0.f ? 1.f : 0.f;
-    }
+    if (!ZeroOne(f, w.args[1], ge) || !ZeroOne(f, w.args[2], lt) || ge == lt) continue;
+    if (inverted) ge = 1.f - ge, lt = 1.f - lt;  // 1 - 1 = +0: no signed zeros
     const ir::ValueId d = w.args[0];
     const int dw = f.insts[d].width;
     if (dw != 1 && dw != in.width) continue;  // component-wise: d as wide as the result or a scalar
     const ir::ValueId a = in.args[1], b = in.args[2];
-    if (ge == 0.f && lt == 1.f && !std::signbit(ge)) in.args = {d, b, a};
-    else if (ge == 1.f && lt == 0.f && !std::signbit(lt)) in.args = {d, a, b};
-    else continue;
+    if (ge == 0.f) in.args = {d, b, a};  // d >= 0 picks b (weight 0)
+    else in.args = {d, a, b};
     in.op = ir::Op::Cmp;
     changed = true;
   }

@@ -17,7 +17,7 @@ add_library(hlslc_ir STATIC ir/ir.cpp ir/verify.cpp)
 hlslc_headers(hlslc_ir compiler/ir)
 target_link_libraries(hlslc_ir PUBLIC hlslc_support hlslc_isa)
 
-add_library(hlslc_sema STATIC sema/types.cpp sema/lower.cpp sema/lower_expr.cpp sema/intrinsics.cpp sema/intrinsics_math.cpp sema/intrinsics_tex.cpp sema/structured.cpp
+add_library(hlslc_sema STATIC sema/types.cpp sema/lower.cpp sema/lower_flow.cpp sema/lower_expr.cpp sema/intrinsics.cpp sema/intrinsics_math.cpp sema/intrinsics_tex.cpp sema/structured.cpp
             sema/flow_choice.cpp)
 hlslc_headers(hlslc_sema compiler/sema)
 target_link_libraries(hlslc_sema PUBLIC hlslc_parse hlslc_ir)

@@ -45,6 +45,8 @@ bool PowExpand(ir::Function& f, const PassContext& ctx);    // pow(x, small inte
 bool Legalize(ir::Function& f, const PassContext& ctx);     // expand what the profile lacks (lrp, slt, nrm, ...)
 bool IndexFold(ir::Function& f, const PassContext& ctx);    // c[a0.x + n] of index x + k -> c[a0.x + n + k]
 bool SelectFold(ir::Function& f, const PassContext& ctx);   // lrp(cmp(d, 0, 1), a, b) -> cmp(d, b, a) (ps_2_0+)
+// Ifs that do not stay flow control (FlowHint::Flatten; every If without keepFlowControl) -> straight-line selects
+bool Flatten(ir::Function& f, const PassContext& ctx);
 
 // Use replacement in O(1): a pass that walks the list forwards records "value `from` is now `to`" and calls
 // Resolve(inst) on each instruction before it looks at it (SSA: every use of a value comes after it, so the

@@ -1003,7 +1003,8 @@ void Lowerer::Statement(const ast::Stmt& s) {
         diags_.Error(s.loc, 3518, fmt::format("{} must be inside a loop", s.kind == StmtKind::Break ? "break" : "continue"));
         return;
       }
-      if (fr.loops.back().structured && conditions_.size() == fr.loops.back().condBase) {
+      if (fr.loops.back().structured && conditions_.size() == fr.loops.back().condBase &&
+          flatDepth_ == fr.loops.back().flatBase) {
         StructuredBreak(s);
         return;
       }
@@ -1031,10 +1032,12 @@ void Lowerer::Statement(const ast::Stmt& s) {
       Val cond = Bool(c, s.expr->loc);
       std::function<void()> thenFn = [&] { Statement(*s.body[0]); };
       std::function<void()> elseFn = [&] { Statement(*s.body[1]); };
-      if (KeepIf(s, cond)) {
+      bool keep = KeepIf(s, cond);
+      if (keep || req_.flattenPass) {
         WriteSet w;
         for (const auto& b : s.body) CollectWrites(*b, w);
-        StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc);
+        StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc,
+                     keep ? ir::FlowHint::Branch : ir::FlowHint::Flatten);
         return;
       }
       FlatIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, s.expr->loc);

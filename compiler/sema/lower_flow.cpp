@@ -71,7 +71,7 @@ bool Lowerer::Dead() {
   return false;
 }
 
-void Lowerer::Guarded(const SourceLoc& loc, const std::function<void()>& fn, const WriteSet* writes) {
+void Lowerer::Guarded(const SourceLoc& loc, const std::function<void()>& fn, const WriteSet* writes, bool keepable) {
   if (Dead()) return;
   Frame& fr = frames_.back();
   std::vector<Comp> key = ExitKey();
@@ -87,8 +87,9 @@ void Lowerer::Guarded(const SourceLoc& loc, const std::function<void()>& fn, con
     frames_.back().guardKey = key;
     fn();
   };
-  if (StructuredGuards() && writes) {
-    StructuredIf(alive, body, nullptr, *writes, loc);
+  bool keep = StructuredGuards() && keepable;
+  if ((keep || req_.flattenPass) && writes) {
+    StructuredIf(alive, body, nullptr, *writes, loc, keep ? ir::FlowHint::Branch : ir::FlowHint::Flatten);
   } else {
     const Var* only = nullptr;
     int runtime = 0;
@@ -116,7 +117,7 @@ void Lowerer::StatementList(const std::vector<ast::StmtPtr>& body, size_t from) 
     if (i + 1 == body.size() || Dead()) return;
     if (ExitKey() != before) {  // an exit may have happened: the rest runs only where it did not
       WriteSet rest;
-      if (StructuredGuards())
+      if (StructuredGuards() || req_.flattenPass)
         for (size_t k = i + 1; k < body.size(); ++k) CollectWrites(*body[k], rest);
       Guarded(body[i + 1]->loc, [&] { StatementList(body, i + 1); }, &rest);
       return;
@@ -297,7 +298,13 @@ void Lowerer::Loop(const ast::Stmt& s) {
     if (!(s.kind == StmtKind::Do && first) && s.expr) {
       // The condition is evaluated where the loop is still running; once it is false there, the loop is done.
       Val c;
-      Guarded(s.expr->loc, [&] { c = Expr(*s.expr); });
+      WriteSet cw;
+      if (req_.flattenPass) CollectWrites(*s.expr, cw);
+      if (req_.flattenPass && cw.names.empty() && !cw.callsUser) {
+        c = Expr(*s.expr);  // a condition without side effects: its value matters only where the loop runs
+      } else {
+        Guarded(s.expr->loc, [&] { c = Expr(*s.expr); });
+      }
       if (dropped()) break;
       if (Dead()) break;
       if (c.IsError() || c.comps.empty()) break;
@@ -314,9 +321,16 @@ void Lowerer::Loop(const ast::Stmt& s) {
         Val stop = cop == ir::Op::Slt || cop == ir::Op::Sge  // a comparison is 0 or 1: 1 - c
                        ? Map2(ir::Op::Add, ConstVal(1, s.expr->loc), Map(ir::Op::Neg, c, s.expr->loc), s.expr->loc)
                        : Map2(ir::Op::Sge, ConstVal(0, s.expr->loc), Map(ir::Op::Abs, c, s.expr->loc), s.expr->loc);
-        Guarded(s.expr->loc, [&] {
-          FlatIf(stop, [&] { SetFlag(frames_.back().loops.back().brk, s.expr->loc); }, nullptr, s.expr->loc);
-        });
+        auto setBrk = [&] { SetFlag(frames_.back().loops.back().brk, s.expr->loc); };
+        if (req_.flattenPass) {
+          WriteSet bw;
+          bw.names = {"$brk"};
+          Guarded(
+              s.expr->loc,
+              [&] { StructuredIf(stop, setBrk, nullptr, bw, s.expr->loc, ir::FlowHint::Flatten); }, &bw, false);
+        } else {
+          Guarded(s.expr->loc, [&] { FlatIf(stop, setBrk, nullptr, s.expr->loc); });
+        }
         if (Dead()) break;
       }
     }
@@ -334,7 +348,9 @@ void Lowerer::Loop(const ast::Stmt& s) {
     scopes_.emplace_back();
     frames_.back().loops.back().cont = HiddenVar("$cont", Type::Scalar(Base::Bool), s.loc);
     frames_.back().loops.back().uncertain = frames_.back().loops.back().uncertain || mayNotRun();
-    Guarded(s.loc, [&] { Statement(*s.body[0]); });
+    WriteSet bodyWrites;
+    if (req_.flattenPass) CollectWrites(*s.body[0], bodyWrites);
+    Guarded(s.loc, [&] { Statement(*s.body[0]); }, req_.flattenPass ? &bodyWrites : nullptr, false);
     frames_.back().loops.back().cont = nullptr;
     scopes_.pop_back();
     if (dropped()) break;
@@ -357,7 +373,9 @@ void Lowerer::Loop(const ast::Stmt& s) {
           var->comps = old.first;
           var->object = old.second;
         }
-        Guarded(s.step->loc, [&] { Expr(*s.step); });
+        WriteSet stepWrites;
+        if (req_.flattenPass) CollectWrites(*s.step, stepWrites);
+        Guarded(s.step->loc, [&] { Expr(*s.step); }, req_.flattenPass ? &stepWrites : nullptr, false);
       } else {
         // the journals open around the loop must still see these writes
         for (auto& [var, old] : probe.saved)

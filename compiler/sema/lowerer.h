@@ -155,6 +155,7 @@ class Lowerer {
     bool structured = false;       // an ir Loop (keepFlowControl), not unrolled
     std::vector<Mirror> mirrors;   // its variables, stored before a Break
     size_t condBase = 0;           // conditions_ open at the loop (more: inside a flattened if)
+    int flatBase = 0;              // flatDepth_ at the loop (more: inside an If [Flatten])
     // An unrolled iteration that runs only where no break or return happened yet (a run-time exit): a constant
     // array index out of bounds there (X3504 elsewhere) means the iteration cannot run, so the loop ends before
     // it (fxc bounds `for (i = 0; i < N; i++) K[i]` by K's size); `outOfBounds` is set by the index.
@@ -218,7 +219,9 @@ class Lowerer {
   Val ExitFlag(const SourceLoc& loc);   // OR of those flags (0/1 scalar)
   bool Dead();                          // an exit certainly happened (the flags are the constant 1)
   // fn under "no exit yet"; with `writes` and StructuredGuards() (/Gfp, dynamic flow control), as a structured if
-  void Guarded(const SourceLoc& loc, const std::function<void()>& fn, const WriteSet* writes = nullptr);
+  // (with EntryRequest::flattenPass and `writes`, an If [Flatten]; `keepable` false: never a kept if)
+  void Guarded(const SourceLoc& loc, const std::function<void()>& fn, const WriteSet* writes = nullptr,
+               bool keepable = true);
   void StatementList(const std::vector<ast::StmtPtr>& body, size_t from);
   void Loop(const ast::Stmt& s);
   Var* HiddenVar(const std::string& name, const Type& t, const SourceLoc& loc);
@@ -234,8 +237,9 @@ class Lowerer {
   void Marker(ir::Op op, std::vector<ir::ValueId> args, int param, const SourceLoc& loc);
   void CloseBlock(size_t openedAt);
   bool CheckMirrored(const Journal& j, const std::vector<Mirror>& ms, const SourceLoc& loc);
+  // hint Flatten (EntryRequest::flattenPass): an if opt::Flatten turns into selects
   void StructuredIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
-                    const WriteSet& writes, const SourceLoc& loc);
+                    const WriteSet& writes, const SourceLoc& loc, ir::FlowHint hint = ir::FlowHint::Branch);
   bool StructuredLoop(const ast::Stmt& s);
   void StructuredBreak(const ast::Stmt& s);
   bool WantsStructuredLoop(const ast::Stmt& s);
@@ -250,6 +254,7 @@ class Lowerer {
   std::vector<const ast::Stmt*> keptLoops_, unrollFailed_;
   std::unordered_map<const Var*, int> irVarOf_;
   int structDepth_ = 0;
+  int flatDepth_ = 0;  // open If [Flatten] blocks (a break inside one sets the flag: no Break marker)
 };
 
 int RegistersFor(const Type& t, bool rowMajor);

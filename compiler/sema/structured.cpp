@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstring>
 #include <optional>
 
 #include "compiler/sema/intrinsics_table.h"
@@ -82,14 +83,17 @@ std::vector<Lowerer::Mirror> Lowerer::Track(const WriteSet& w) {
     auto it = irVarOf_.find(v);
     if (it != irVarOf_.end() && func_.vars[size_t(it->second)].width == uint8_t(std::min(n, 4)) &&
         func_.vars[size_t(it->second)].elements == (n + 3) / 4 &&
-        func_.vars[size_t(it->second)].partial == (v->type.base == Base::Half)) {
+        func_.vars[size_t(it->second)].partial ==
+            (v->type.base == Base::Half ||
+             (v->type.cls == Class::Array && v->type.elem && v->type.elem->base == Base::Half))) {
       m.irVar = it->second;
     } else {
       ir::VarInfo info;
       info.name = v->name.empty() ? "$t" : v->name;
       info.width = uint8_t(std::min(n, 4));
       info.elements = (n + 3) / 4;
-      info.partial = v->type.base == Base::Half;
+      info.partial = v->type.base == Base::Half ||
+                     (v->type.cls == Class::Array && v->type.elem && v->type.elem->base == Base::Half);
       func_.vars.push_back(info);
       m.irVar = int(func_.vars.size() - 1);
       irVarOf_[v] = m.irVar;
@@ -174,20 +178,25 @@ bool Lowerer::CheckMirrored(const Journal& j, const std::vector<Mirror>& ms, con
 }
 
 void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
-                           const WriteSet& writes, const SourceLoc& loc) {
+                           const WriteSet& writes, const SourceLoc& loc, ir::FlowHint hint) {
   std::vector<Mirror> ms = Track(writes);
+  const int flat = hint == ir::FlowHint::Flatten ? 1 : 0;
   StoreMirrors(ms, loc);
   std::vector<std::vector<Comp>> before;
   for (const Mirror& m : ms) before.push_back(m.var->comps);
   ir::ValueId c = Materialize(cond, loc);
   journals_.emplace_back();
   size_t opened = func_.insts.size();
-  Marker(ir::Op::If, {c}, int(ir::FlowHint::Branch), loc);
+  const size_t ifAt = opened;
+  Marker(ir::Op::If, {c}, int(hint), loc);
   ++structDepth_;
+  flatDepth_ += flat;
   scopes_.emplace_back();
   thenFn();
   scopes_.pop_back();
   StoreMirrors(ms, loc);
+  std::vector<std::vector<Comp>> thenEnd, elseEnd = before;
+  for (const Mirror& m : ms) thenEnd.push_back(m.var->comps);
   for (size_t k = 0; k < ms.size(); ++k) ms[k].var->comps = before[k];
   CloseBlock(opened);
   if (elseFn) {
@@ -197,11 +206,13 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
     (*elseFn)();
     scopes_.pop_back();
     StoreMirrors(ms, loc);
+    for (size_t k = 0; k < ms.size(); ++k) elseEnd[k] = ms[k].var->comps;
     for (size_t k = 0; k < ms.size(); ++k) ms[k].var->comps = before[k];
     CloseBlock(opened);
   }
   Marker(ir::Op::EndIf, {}, 0, loc);
   --structDepth_;
+  flatDepth_ -= flat;
   Journal j = std::move(journals_.back());
   journals_.pop_back();
   // restore what the branches wrote (the journal's values are the ones before the if), then reload the mirrors
@@ -211,6 +222,22 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
   }
   CheckMirrored(j, ms, loc);
   LoadMirrors(ms, loc);
+  if (flat) {
+    // a component both branches leave with the same value keeps it (a constant stays one for indexing and
+    // unrolling, as the journal merge kept it): a value from before the If, or two literals of the same bits
+    for (size_t k = 0; k < ms.size(); ++k) {
+      std::vector<Comp>& comps = ms[k].var->comps;
+      for (size_t q = 0; q < comps.size() && q < thenEnd[k].size() && q < elseEnd[k].size(); ++q) {
+        Comp a = thenEnd[k][q], b = elseEnd[k][q];
+        if (a == b && a.id < ifAt) {
+          comps[q] = a;
+        } else if (func_.insts[a.id].op == ir::Op::Const && func_.insts[b.id].op == ir::Op::Const &&
+                   std::memcmp(&func_.insts[a.id].f[a.c], &func_.insts[b.id].f[b.c], sizeof(float)) == 0) {
+          comps[q] = {b_.Const({func_.insts[a.id].f[a.c], 0, 0, 0}, 1, loc), 0};
+        }
+      }
+    }
+  }
   // the outer journals must see that these variables changed
   for (const Mirror& m : ms)
     for (size_t q = size_t(std::max(m.var->born, 0)); q < journals_.size(); ++q) {
@@ -333,6 +360,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   ctx.structured = true;
   ctx.mirrors = ms;
   ctx.condBase = conditions_.size();
+  ctx.flatBase = flatDepth_;
   fr.loops.push_back(ctx);
   if (counted) {
     Var var;

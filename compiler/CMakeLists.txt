@@ -23,7 +23,7 @@ hlslc_headers(hlslc_sema compiler/sema)
 target_link_libraries(hlslc_sema PUBLIC hlslc_parse hlslc_ir)
 
 add_library(hlslc_opt STATIC opt/const_fold.cpp opt/copy_prop.cpp opt/swizzle_fold.cpp opt/cse.cpp opt/dce.cpp opt/store_elim.cpp
-            opt/mad_fusion.cpp opt/pow_expand.cpp opt/legalize.cpp opt/select_fold.cpp opt/index_fold.cpp opt/pipeline.cpp opt/target.cpp)
+            opt/mad_fusion.cpp opt/pow_expand.cpp opt/legalize.cpp opt/select_fold.cpp opt/index_fold.cpp opt/promote.cpp opt/pipeline.cpp opt/target.cpp)
 hlslc_headers(hlslc_opt compiler/opt)
 target_link_libraries(hlslc_opt PUBLIC hlslc_ir hlslc_profiles)
 

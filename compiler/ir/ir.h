@@ -193,9 +193,10 @@ class ArgList {
 // Loads are ordered side effects: passes keep their relative order and never CSE two Loads across a Store of
 // the same var. A Load of a never-stored element reads 0. An index is an integer-valued float (the front end
 // truncates it); out of range: the element is clamped to [0, elements).
-// Passes: `Promote` (mem2reg) replaces Loads/Stores of straight-line code with SSA values; dynamic indices are
-// lowered to select chains (fxc's way for temporaries) before codegen, so CODEGEN SEES ONLY CONSTANT-ELEMENT
-// Load/Store, and only when keepFlowControl is on (each (var, element) becomes a temp register).
+// Passes: `Promote` (opt/promote.cpp, mem2reg) replaces the Loads/Stores of code without markers with SSA values
+// (a run-time index becomes fxc's select chain over the elements); structured code keeps them, and there CODEGEN
+// SEES ONLY CONSTANT-ELEMENT Load/Store (each (var, element) becomes a temp register): the front end emits no
+// run-time-index Load/Store inside kept flow control.
 //
 // RELATIVE ADDRESSING OF UNIFORMS. UniformIndexed: param = uniform, param2 = constant register offset n inside
 // it, arg 0 = scalar index in registers (element index * registers per element, integer-valued). Value = the

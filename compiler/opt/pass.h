@@ -45,6 +45,7 @@ bool PowExpand(ir::Function& f, const PassContext& ctx);    // pow(x, small inte
 bool Legalize(ir::Function& f, const PassContext& ctx);     // expand what the profile lacks (lrp, slt, nrm, ...)
 bool IndexFold(ir::Function& f, const PassContext& ctx);    // c[a0.x + n] of index x + k -> c[a0.x + n + k]
 bool SelectFold(ir::Function& f, const PassContext& ctx);   // lrp(cmp(d, 0, 1), a, b) -> cmp(d, b, a) (ps_2_0+)
+bool Promote(ir::Function& f, const PassContext& ctx);      // mem2reg of code without control flow (Load/Store -> values)
 
 // Use replacement in O(1): a pass that walks the list forwards records "value `from` is now `to`" and calls
 // Resolve(inst) on each instruction before it looks at it (SSA: every use of a value comes after it, so the

@@ -45,6 +45,7 @@ bool PowExpand(ir::Function& f, const PassContext& ctx);    // pow(x, small inte
 bool Legalize(ir::Function& f, const PassContext& ctx);     // expand what the profile lacks (lrp, slt, nrm, ...)
 bool IndexFold(ir::Function& f, const PassContext& ctx);    // c[a0.x + n] of index x + k -> c[a0.x + n + k]
 bool SelectFold(ir::Function& f, const PassContext& ctx);   // lrp(cmp(d, 0, 1), a, b) -> cmp(d, b, a) (ps_2_0+)
+bool Promote(ir::Function& f, const PassContext& ctx);      // mem2reg of code without control flow (Load/Store -> values)
 // Ifs that do not stay flow control (FlowHint::Flatten; every If without keepFlowControl) -> straight-line selects
 bool Flatten(ir::Function& f, const PassContext& ctx);
 

@@ -233,11 +233,18 @@ ValueId Flattener::Merge(const Key& k, ValueId t, ValueId e, const Region& r, co
     tc[size_t(q)] = Underlying({t, uint8_t(g_.insts[t].width == 1 ? 0 : q)});
     ec[size_t(q)] = Underlying({e, uint8_t(g_.insts[e].width == 1 ? 0 : q)});
   }
+  // equal: the same component, or two literals with the same bits (lrp(c, 0, 0) is 0)
+  auto same = [&](C a, C b) {
+    if (a == b) return true;
+    const ir::Inst& x = g_.insts[a.id];
+    const ir::Inst& y = g_.insts[b.id];
+    return x.op == Op::Const && y.op == Op::Const && std::memcmp(&x.f[a.c], &y.f[b.c], sizeof(float)) == 0;
+  };
   if (r.monotone >= 0 && !r.hasElse) {
     // then = lrp/mad(alive', d, else) with alive' a later "1 - flag" guard inside this one: already merged
     bool merged = true;
     for (int q = 0; q < w && merged; ++q) {
-      if (tc[size_t(q)] == ec[size_t(q)]) continue;
+      if (same(tc[size_t(q)], ec[size_t(q)])) continue;
       const ir::Inst& ti = g_.insts[tc[size_t(q)].id];
       merged = (ti.op == Op::Mad || ti.op == Op::Lrp) && ti.args[0] >= r.start;
       if (!merged) break;
@@ -248,13 +255,6 @@ ValueId Flattener::Merge(const Key& k, ValueId t, ValueId e, const Region& r, co
     }
     if (merged) return t;
   }
-  // equal: the same component, or two literals with the same bits (lrp(c, 0, 0) is 0)
-  auto same = [&](C a, C b) {
-    if (a == b) return true;
-    const ir::Inst& x = g_.insts[a.id];
-    const ir::Inst& y = g_.insts[b.id];
-    return x.op == Op::Const && y.op == Op::Const && std::memcmp(&x.f[a.c], &y.f[b.c], sizeof(float)) == 0;
-  };
   std::vector<size_t> diff;
   size_t differ = 0;
   for (size_t q = 0; q < size_t(w); ++q) {
@@ -262,9 +262,17 @@ ValueId Flattener::Merge(const Key& k, ValueId t, ValueId e, const Region& r, co
     if (!same(tc[q], ec[q])) ++differ;
   }
   if (differ == 0) return e;
-  // one vector lrp when all four components of a 4-wide element differ; otherwise one per scalar (a narrower
-  // vector lrp could end up at an offset inside a later compose, which needs a swizzle ps_2_0 lacks)
-  size_t group = w == 4 && diff.size() == 4 ? 4 : 1;
+  // one vector lrp when the four components of a 4-wide element all differ in value, or when both sides are
+  // whole 4-wide values (nothing to compose: one instruction however many components differ; the IR's Loads and
+  // Stores do not keep a literal's identity the way the front end's variables did, so "written" cannot be told
+  // from "unchanged" for a literal). Otherwise one per scalar (a narrower vector lrp could end up at an offset
+  // inside a later compose, which needs a swizzle ps_2_0 lacks).
+  auto whole = [&](const std::vector<C>& v) {
+    for (size_t q = 0; q < v.size(); ++q)
+      if (v[q].id != v[0].id || v[q].c != q) return false;
+    return g_.insts[v[0].id].width == 4;
+  };
+  size_t group = w == 4 && diff.size() == 4 && (differ == 4 || (whole(tc) && whole(ec))) ? 4 : 1;
   if (group == 1)
     diff.erase(std::remove_if(diff.begin(), diff.end(), [&](size_t q) { return same(tc[q], ec[q]); }), diff.end());
   std::vector<C> res = ec;

@@ -48,6 +48,8 @@ bool SwizzleFold(ir::Function& f, const PassContext&) {
       in.op = op.op;
       in.args = args;
       in.loc = op.loc;
+      in.partial = op.partial;  // a half operation stays _pp
+      in.kind = op.kind;
       f.insts[x].dead = true;
       changed = appended = true;
       continue;

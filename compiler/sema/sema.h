@@ -32,7 +32,7 @@ struct EntryRequest {
   FlowPolicy flowPolicy = FlowPolicy::Prefer;  // the driver passes the command line's (/Gfa, none, /Gfp)
   // The ifs flow_choice.cpp does not keep (and the guards after an exit) become If [FlowHint::Flatten] markers that
   // opt::Flatten turns into selects, instead of the front end's own journal merge (FlatIf). --flatten-pass.
-  bool flattenPass = false;
+  bool flattenPass = true;
   bool dynamicFlow = true;       // opt::Target::dynamicFlow: false (vs_2_0 static flow control) keeps only ifs on
                                  // bool uniforms and counted loops without break/return; the rest is flattened
 };

@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cstring>
 #include <optional>
 
 #include "compiler/sema/intrinsics_table.h"
@@ -223,19 +222,12 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
   CheckMirrored(j, ms, loc);
   LoadMirrors(ms, loc);
   if (flat) {
-    // a component both branches leave with the same value keeps it (a constant stays one for indexing and
-    // unrolling, as the journal merge kept it): a value from before the If, or two literals of the same bits
+    // a component neither branch changed keeps its value (a constant stays one for indexing and unrolling, as the
+    // journal merge kept it; the write set is a syntactic over-approximation)
     for (size_t k = 0; k < ms.size(); ++k) {
       std::vector<Comp>& comps = ms[k].var->comps;
-      for (size_t q = 0; q < comps.size() && q < thenEnd[k].size() && q < elseEnd[k].size(); ++q) {
-        Comp a = thenEnd[k][q], b = elseEnd[k][q];
-        if (a == b && a.id < ifAt) {
-          comps[q] = a;
-        } else if (func_.insts[a.id].op == ir::Op::Const && func_.insts[b.id].op == ir::Op::Const &&
-                   std::memcmp(&func_.insts[a.id].f[a.c], &func_.insts[b.id].f[b.c], sizeof(float)) == 0) {
-          comps[q] = {b_.Const({func_.insts[a.id].f[a.c], 0, 0, 0}, 1, loc), 0};
-        }
-      }
+      for (size_t q = 0; q < comps.size() && q < thenEnd[k].size() && q < elseEnd[k].size(); ++q)
+        if (thenEnd[k][q] == elseEnd[k][q] && thenEnd[k][q].id < ifAt) comps[q] = thenEnd[k][q];
     }
   }
   // the outer journals must see that these variables changed

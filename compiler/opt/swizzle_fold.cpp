@@ -1,7 +1,7 @@
 // Swizzle merging: x.yzx.zy -> x.xz; compose(a, b, c).y -> b; compose(a, b, c).xy -> compose(a, b) (parts
 // whole and in order); compose(x.x, x.y, x.z) -> x.xyz; and swizzles sink into single-use component-wise
 // operations: (a * b).xyz -> a.xyz * b.xyz, so a float4 result truncated to float3 is computed as float3 and
-// can be fused (mad) and written straight to a float3 output.
+// can be fused (mad) and written straight to a float3 output; compose(a, compose(b, c)) -> compose(a, b, c).
 #include "compiler/opt/pass.h"
 
 namespace hlslc::opt {
@@ -103,6 +103,22 @@ bool SwizzleFold(ir::Function& f, const PassContext&) {
         }
       }
     } else if (in.op == ir::Op::Compose) {
+      // A compose of composes is one compose of their parts: compose(a, compose(b, c), d) -> compose(a, b, c, d)
+      // (the inner one would be built in a temporary and copied; a flattened if's merge leaves such nests).
+      bool nested = false;
+      for (ir::ValueId part : in.args) nested = nested || f.insts[part].op == ir::Op::Compose;
+      if (nested) {
+        ir::ArgList parts;
+        for (ir::ValueId part : in.args) {
+          if (f.insts[part].op != ir::Op::Compose) {
+            parts.push_back(part);
+            continue;
+          }
+          for (ir::ValueId q : f.insts[part].args) parts.push_back(q);
+        }
+        in.args = parts;
+        changed = true;
+      }
       // All parts are swizzles (or whole copies) of one value -> a single swizzle.
       ir::ValueId base = UINT32_MAX;
       std::vector<uint8_t> comps;

@@ -95,7 +95,6 @@ bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, con
                    : opt.preferFlowControl || opt.disableOptimizations ? sema::FlowPolicy::Prefer
                                                                          : sema::FlowPolicy::Default;
   req.dynamicFlow = target.dynamicFlow;
-  req.flattenPass = opt.flattenPass;
   StageClock clock(opt.stageTimes);
   auto fn = sema::LowerEntry(unit, req, diags);
   clock.Lap(&StageTimes::sema);

@@ -37,7 +37,6 @@ struct CompileOptions {
   bool stripReflection = false;   // /Qstrip_reflect: no constant table (CTAB) in the bytecode
   bool upgradePs1x = false;       // /Gec: ps_1_x targets compile as ps_2_0 (fxc's backwards-compatibility mode)
   bool traceIncludes = false;     // /Vi: CompileResult::includeTrace lists every #include
-  bool flattenPass = true;        // flattened ifs go through opt::Flatten (sema::EntryRequest); --no-flatten-pass: the journal merge
   std::string commandLine;      // echoed in the listing header
   std::function<std::optional<std::string>(const std::string&)> readFile;
   // Profile lookup (fit --caps passes the device's view of each profile); default profiles::FindProfile.

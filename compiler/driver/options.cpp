@@ -126,8 +126,6 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
       if (a == "--help") cl.help = true;
       else if (a == "--version") cl.version = true;
       else if (a == "--dump-ir") cl.compile.traceIr = true;
-      else if (a == "--flatten-pass") cl.compile.flattenPass = true;  // hidden: the IR flatten pass (docs/architecture.md)
-      else if (a == "--no-flatten-pass") cl.compile.flattenPass = false;  // hidden: the front end's journal merge
       else if (a.rfind("--diagnostics-format=", 0) == 0) {
         std::string f = a.substr(21);
         if (f == "fxc" || f == "msvc") cl.diagFormat = DiagFormat::Fxc;

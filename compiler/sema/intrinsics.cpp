@@ -180,13 +180,7 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
     Val x = args[0];
     x.type = floatType(x.type);
     if (x.comps.empty()) return Error();
-    // in a flattened branch only where the branch runs: x * cond is 0 (not < 0) elsewhere
-    if (!conditions_.empty()) {
-      Val c;
-      c.type = Type::Scalar(Base::Float);
-      c.comps = {{conditions_.back(), 0}};
-      x = Map2(Op::Mul, x, c, loc);
-    }
+    // in an If [Flatten], opt::Flatten multiplies x by the branch's condition (0, not < 0, where it does not run)
     // texkill tests the four components of a register: a shorter value repeats its last component
     for (size_t k = 0; k < x.comps.size(); k += 4) {
       std::vector<Comp> part(x.comps.begin() + long(k), x.comps.begin() + long(std::min(k + 4, x.comps.size())));

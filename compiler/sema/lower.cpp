@@ -904,7 +904,6 @@ void Lowerer::BeginFrame(const Type& retType, const SourceLoc& loc) {
   frames_.push_back({});
   Frame& fr = frames_.back();
   fr.retType = retType;
-  fr.condBase = conditions_.size();
   fr.structBase = structDepth_;
   fr.retFlag = HiddenVar("$retf", Type::Scalar(Base::Bool), loc);
   if (retType.cls != Class::Void && !retType.IsError() && retType.Components() > 0)
@@ -974,7 +973,7 @@ void Lowerer::Statement(const ast::Stmt& s) {
         return;
       }
       if (fr.retFlag) SetFlag(fr.retFlag, s.loc);
-      if (conditions_.size() == fr.condBase && fr.loops.empty() && structDepth_ == fr.structBase) fr.returned = true;
+      if (fr.loops.empty() && structDepth_ == fr.structBase) fr.returned = true;
       return;
     }
     case StmtKind::Discard: {
@@ -982,12 +981,8 @@ void Lowerer::Statement(const ast::Stmt& s) {
         diags_.Error(s.loc, 3537, "discard is only valid in pixel shaders");
         return;
       }
-      ir::ValueId v;
-      if (conditions_.empty()) {
-        v = b_.Const({-1, 0, 0, 0}, 1, s.loc);
-      } else {
-        v = b_.Unary(ir::Op::Neg, conditions_.back(), 1, s.loc);
-      }
+      // in an If [Flatten], opt::Flatten makes it the kill of -(the branch's condition)
+      ir::ValueId v = b_.Const({-1, 0, 0, 0}, 1, s.loc);
       ir::Inst k;
       k.op = ir::Op::Kill;
       k.width = 1;
@@ -1003,8 +998,7 @@ void Lowerer::Statement(const ast::Stmt& s) {
         diags_.Error(s.loc, 3518, fmt::format("{} must be inside a loop", s.kind == StmtKind::Break ? "break" : "continue"));
         return;
       }
-      if (fr.loops.back().structured && conditions_.size() == fr.loops.back().condBase &&
-          flatDepth_ == fr.loops.back().flatBase) {
+      if (fr.loops.back().structured && flatDepth_ == fr.loops.back().flatBase) {
         StructuredBreak(s);
         return;
       }
@@ -1032,15 +1026,11 @@ void Lowerer::Statement(const ast::Stmt& s) {
       Val cond = Bool(c, s.expr->loc);
       std::function<void()> thenFn = [&] { Statement(*s.body[0]); };
       std::function<void()> elseFn = [&] { Statement(*s.body[1]); };
-      bool keep = KeepIf(s, cond);
-      if (keep || req_.flattenPass) {
-        WriteSet w;
-        for (const auto& b : s.body) CollectWrites(*b, w);
-        StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc,
-                     keep ? ir::FlowHint::Branch : ir::FlowHint::Flatten);
-        return;
-      }
-      FlatIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, s.expr->loc);
+      // kept: D3D9 flow control; else an If [Flatten] that opt::Flatten turns into selects
+      WriteSet w;
+      for (const auto& b : s.body) CollectWrites(*b, w);
+      StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc,
+                   KeepIf(s, cond) ? ir::FlowHint::Branch : ir::FlowHint::Flatten);
       return;
     }
     case StmtKind::For:

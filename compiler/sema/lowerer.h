@@ -29,15 +29,14 @@ struct Var {
   std::vector<Comp> comps;
   bool isConst = false;
   int object = -1;
-  // Where the variable lives, for flattened if/else: `born` is the number of branch journals open when it was
-  // declared (journals opened later record its writes), `level` its scope (statics last) and `name` order the
-  // merges as the scopes list them.
+  // Where the variable lives: `born` is the number of branch journals open when it was declared (journals
+  // opened later record its writes), `level` its scope (statics last), `name` its name (IR variable names).
   int born = 0;
   int level = 0;
   std::string name;
 };
 
-// The values of the variables a flattened branch writes, as they were before the branch (first write only).
+// The values of the variables a branch writes, as they were before the branch (first write only).
 struct Journal {
   std::vector<std::pair<Var*, std::pair<std::vector<Comp>, int>>> saved;  // var -> (comps, object) before
   std::unordered_map<const Var*, size_t> seen;
@@ -144,7 +143,7 @@ class Lowerer {
   std::vector<const ast::FuncDecl*> callStack_;
   // Exits in flattened code (break, continue, early return): each is a hidden 0/1 variable ("$brk", "$cont",
   // "$retf") that the exit sets; the statements after an exit that may have happened run guarded by "no exit
-  // yet" (a flattened if), so the journal merges them like any other variable.
+  // yet" (an If [Flatten]), so opt::Flatten merges them like any other variable.
   struct Mirror {
     Var* var = nullptr;
     int irVar = -1;  // ir::Function::vars index
@@ -154,7 +153,6 @@ class Lowerer {
     Var* cont = nullptr;  // of the current iteration
     bool structured = false;       // an ir Loop (keepFlowControl), not unrolled
     std::vector<Mirror> mirrors;   // its variables, stored before a Break
-    size_t condBase = 0;           // conditions_ open at the loop (more: inside a flattened if)
     int flatBase = 0;              // flatDepth_ at the loop (more: inside an If [Flatten])
     // An unrolled iteration that runs only where no break or return happened yet (a run-time exit): a constant
     // array index out of bounds there (X3504 elsewhere) means the iteration cannot run, so the loop ends before
@@ -188,14 +186,12 @@ class Lowerer {
     Var* retFlag = nullptr;  // "$retf"
     std::vector<LoopCtx> loops;
     std::vector<Comp> guardKey;  // the exit flags' values under which the current statements already run
-    size_t condBase = 0;         // conditions_ open when the function was entered
     int structBase = 0;          // structDepth_ when the function was entered
   };
   void BeginFrame(const Type& retType, const SourceLoc& loc);  // pushes a frame and its hidden variables
   Frame EndFrame(const std::string& name, const SourceLoc& loc);  // pops it; ret/returned from the variables
   std::deque<Frame> frames_;  // a deque: references to a frame stay valid while calls push more frames
-  std::vector<ir::ValueId> conditions_;  // active if-conditions (0/1 scalars), innermost last
-  std::vector<Journal> journals_;        // open flattened branches, innermost last
+  std::vector<Journal> journals_;  // open branches (StructuredIf restores what they wrote), innermost last
   void Declared(Var& v, const std::string& name, int level) {
     v.born = int(journals_.size());
     v.level = level;
@@ -203,25 +199,14 @@ class Lowerer {
   }
   int loopDepth_ = 0;
 
-  // ---- flattened control flow (lower.cpp) ----
-  // Runs `thenFn` (and `elseFn`) as a flattened branch on the 0/1 scalar `cond`: both run on the variables in
-  // place and every variable a branch writes is merged with lrp (a float4 written whole stays one 4-wide lrp).
-  void FlatIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
-              const SourceLoc& loc);
-  // Guarded's FlatIf on "1 - flag" (flag the only exit that may have happened): the flag's merge is its value in
-  // the branch, as flags only go from 0 to 1 (lrp(1 - f, g, f) = g for 0/1 values with g >= f)
-  const Var* guardFlag_ = nullptr;
-  // Guarded's "1 - flag" conditions (value -> flag): a value merged under one made inside a branch on an earlier
-  // "1 - flag" of the same flag is already that branch's merge (the later flag is >= the earlier one)
-  std::unordered_map<ir::ValueId, const Var*> aliveOf_;
+  // ---- flattened control flow (lower_flow.cpp) ----
   Comp Underlying(Comp c);               // through swizzles and composes to the computed component
   std::vector<Comp> ExitKey();          // current values of the exit flags that stop the innermost statements
   Val ExitFlag(const SourceLoc& loc);   // OR of those flags (0/1 scalar)
   bool Dead();                          // an exit certainly happened (the flags are the constant 1)
-  // fn under "no exit yet"; with `writes` and StructuredGuards() (/Gfp, dynamic flow control), as a structured if
-  // (with EntryRequest::flattenPass and `writes`, an If [Flatten]; `keepable` false: never a kept if)
-  void Guarded(const SourceLoc& loc, const std::function<void()>& fn, const WriteSet* writes = nullptr,
-               bool keepable = true);
+  // fn under "no exit yet": an If [Flatten] on 1 - exit flag over the variables `writes` names; a kept If where
+  // StructuredGuards() (/Gfp, dynamic flow control) and `keepable` (not the guards inside an unrolled loop)
+  void Guarded(const SourceLoc& loc, const std::function<void()>& fn, const WriteSet& writes, bool keepable = true);
   void StatementList(const std::vector<ast::StmtPtr>& body, size_t from);
   void Loop(const ast::Stmt& s);
   Var* HiddenVar(const std::string& name, const Type& t, const SourceLoc& loc);
@@ -237,7 +222,7 @@ class Lowerer {
   void Marker(ir::Op op, std::vector<ir::ValueId> args, int param, const SourceLoc& loc);
   void CloseBlock(size_t openedAt);
   bool CheckMirrored(const Journal& j, const std::vector<Mirror>& ms, const SourceLoc& loc);
-  // hint Flatten (EntryRequest::flattenPass): an if opt::Flatten turns into selects
+  // hint Branch: kept as D3D9 flow control; Flatten: opt::Flatten turns it into selects
   void StructuredIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
                     const WriteSet& writes, const SourceLoc& loc, ir::FlowHint hint = ir::FlowHint::Branch);
   bool StructuredLoop(const ast::Stmt& s);

@@ -1,5 +1,6 @@
 // Semantic analysis and lowering: resolves names and types with HLSL's rules, inlines user functions, unrolls
-// constant loops, flattens if/else into selects, and produces the IR of one entry point.
+// constant loops, and produces the IR of one entry point: an if/else that does not stay flow control is an
+// If [FlowHint::Flatten] that opt::Flatten turns into selects.
 #pragma once
 #include <optional>
 #include <string>
@@ -30,9 +31,6 @@ struct EntryRequest {
   bool keepFlowControl = false;  // opt::Target::keepFlowControl: the profile has flow control; `flowPolicy` says
                                  // which ifs and loops become If/Loop (ir.h "Structure")
   FlowPolicy flowPolicy = FlowPolicy::Prefer;  // the driver passes the command line's (/Gfa, none, /Gfp)
-  // The ifs flow_choice.cpp does not keep (and the guards after an exit) become If [FlowHint::Flatten] markers that
-  // opt::Flatten turns into selects, instead of the front end's own journal merge (FlatIf). --flatten-pass.
-  bool flattenPass = true;
   bool dynamicFlow = true;       // opt::Target::dynamicFlow: false (vs_2_0 static flow control) keeps only ifs on
                                  // bool uniforms and counted loops without break/return; the rest is flattened
 };

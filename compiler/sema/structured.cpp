@@ -351,7 +351,6 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   ctx.brk = HiddenVar("$brk", Type::Scalar(Base::Bool), s.loc);
   ctx.structured = true;
   ctx.mirrors = ms;
-  ctx.condBase = conditions_.size();
   ctx.flatBase = flatDepth_;
   fr.loops.push_back(ctx);
   if (counted) {

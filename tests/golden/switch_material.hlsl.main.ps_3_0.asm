@@ -19,9 +19,10 @@
 //
 
     ps_3_0
-    def c2, -1, -2, -3, 0
-    def c3, 0.5, 0.5, 0.5, 0.5
-    def c4, 1, 0, 1, 1
+    def c2, -1, -2, 0, 1
+    def c3, -3, 0, 0, 0
+    def c4, 0.5, 0.5, 0.5, 0.5
+    def c5, 1, 0, 1, 1
     dcl_texcoord v0.xy
     mul r0.w, c0.x, c0.x
     add r0.z, c0.x, c2.x
@@ -29,14 +30,14 @@
     mul r1, c1, v0.x
     add r0.y, c0.x, c2.y
     mul r0.y, r0.y, r0.y
-    add r0.x, c0.x, c2.z
+    mov r2.xy, v0
+    mov r2.z, c2.z
+    mov r2.w, c2.w
+    add r0.x, c0.x, c3.x
     mul r0.x, r0.x, r0.x
-    mul r2, c1.zyxw, c3
-    cmp r2, -r0.x, r2, c4
-    mov r3.xy, v0
-    mov r3.z, c4.y
-    mov r3.w, c4.x
-    cmp r2, -r0.y, r3, r2
+    mul r3, c1.zyxw, c4
+    cmp r3, -r0.x, r3, c5
+    cmp r2, -r0.y, r2, r3
     cmp r1, -r0.z, r1, r2
     cmp oC0, -r0.w, c1, r1
 

@@ -38,9 +38,9 @@
     add r2.z, c1.y, -r2.w
     add_sat r0.w, r0.w, r0.z
     lrp r3.x, r0.w, c1.y, r1.x
+    mov r3.yzw, r1
     add_sat r0.w, r0.w, r0.x
     add r4, v0, v0
-    mov r3.yzw, r1
     mad r3, r0.w, r4, r3
     max r0.z, r0.w, r2.w
     add r0.z, c1.y, -r0.z

@@ -168,7 +168,9 @@ class ArgList {
 // There are no phi nodes.
 //
 // IF. `If c`: arg 0 is a scalar (width 1); the then-block runs when c != 0 (the front end passes 0/1 bools, so
-// codegen may emit `if_ne c, 0`, `if b#` for a bool uniform, or predication). param = FlowHint.
+// codegen may emit `if_ne c, 0`, `if b#` for a bool uniform, or predication). param = FlowHint: Branch (the
+// front end's flow choice keeps it) or Flatten (opt::Flatten, first in the pipeline, turns it into selects; it
+// turns every If into selects where keepFlowControl is off). Codegen sees only Ifs that stay.
 //
 // LOOP. `Loop`: param = index into `Function::loops` (LoopInfo). The body runs at most `LoopInfo::trip` times
 // (a constant, or an int uniform read at run time: rep i# / loop aL, i#); a Break or a true BreakIf leaves the
@@ -183,8 +185,9 @@ class ArgList {
 // (or function), as fxc does; the return value is a variable Loaded at the end. Outputs (Op::Output) appear only
 // in the root block, after all control flow, once per output register.
 //
-// DISCARD. Op::Kill (discard when any component < 0) may appear in any block of a pixel shader. In flattened
-// code the front end passes -cond (cond = the 0/1 scalar under which the discard runs), as today.
+// DISCARD. Op::Kill (discard when any component < 0) may appear in any block of a pixel shader. The front end
+// passes -1 for discard and x for clip(x); inside an If [Flatten] opt::Flatten makes them -C and x * C (C = the
+// 0/1 conjunction of the enclosing flattened conditions).
 //
 // VARIABLES. `Function::vars` lists mutable variables (VarInfo): `elements` vectors of `width` components each
 // (elements > 1 for a local array). Load(var) [param2 = constant element, optional arg 0 = scalar index added to
@@ -211,9 +214,10 @@ class ArgList {
 // (float, int = integer-valued float, bool = 0/1 float); it is informational for passes (all arithmetic is float).
 //
 // STRAIGHT-LINE FORM. With `opt::Target::keepFlowControl` false (the profiles without flow control: ps_1_x,
-// ps_2_0, vs_1_1), sema unrolls and flattens everything: the function is one root block with no markers, no
-// Load/Store and no LoopIndex. Elsewhere sema keeps the ifs and loops its flow choice keeps (sema/flow_choice.cpp,
-// docs/flow-control.md) and codegen/flow.cpp emits them. UniformIndexed can remain in straight-line form (vs_1_1
+// ps_2_0, vs_1_1), sema unrolls every loop and opt::Flatten + opt::Promote remove every If and every Load/Store:
+// after them the function is one root block with no markers, no Load/Store and no LoopIndex. Elsewhere the ifs
+// and loops the flow choice keeps (sema/flow_choice.cpp, docs/flow-control.md) stay and codegen/flow.cpp emits
+// them. UniformIndexed can remain in straight-line form (vs_1_1
 // `mova`); codegen reports X4511 where a profile cannot index. IsStraightLine() tests this form.
 //
 // PASSES ON STRUCTURED IR. A pass that appends instructions and calls opt::Reorder must give each appended

@@ -201,6 +201,14 @@ float4 c;
 float4 main() : COLOR { float4 r = 0; for (int i = 0; i < 3; i++) { if (c.x > i) r += 1; } return r; })";
   Lowered l = Lower(loop, false, "ps_2_0");
   REQUIRE(l.f);
+  // the front end leaves the flattened ifs as If [Flatten] markers; flatten and promote make it straight-line
+  CHECK(!ir::IsStraightLine(*l.f));
+  for (const ir::Inst& in : l.f->insts)
+    if (in.op == ir::Op::If) CHECK(in.param == int(ir::FlowHint::Flatten));
+  const profiles::Profile& p = *profiles::FindProfile("ps_2_0");
+  opt::PassContext ctx{p, p.Version(), opt::TargetFor(p)};
+  std::string error;
+  REQUIRE(opt::RunPipeline(*l.f, ctx, 0, nullptr, error));
   CHECK(ir::IsStraightLine(*l.f));
 }
 
@@ -338,10 +346,14 @@ float4 main(float4 p : POSITION) : POSITION {
   REQUIRE(l.f);
   REQUIRE(Check(*l.f) == "ok");
   CHECK(Count(*l.f, ir::Op::Loop) == 1);
-  CHECK(Count(*l.f, ir::Op::If) == 1);  // on the bool uniform; the computed conditions are flattened
+  int kept = 0, flat = 0;
+  for (const ir::Inst& in : l.f->insts)
+    if (in.op == ir::Op::If) (in.param == int(ir::FlowHint::Flatten) ? flat : kept) += 1;
+  CHECK(kept == 1);  // on the bool uniform; the computed conditions are If [Flatten] (opt::Flatten's)
+  CHECK(flat == 2);
   CHECK(Count(*l.f, ir::Op::BreakIf) == 0);
   for (const ir::Inst& in : l.f->insts)
-    if (in.op == ir::Op::If) {
+    if (in.op == ir::Op::If && in.param != int(ir::FlowHint::Flatten)) {
       ir::ValueId c = in.args[0];
       while (l.f->insts[c].op == ir::Op::Swizzle) c = l.f->insts[c].args[0];
       CHECK(l.f->insts[c].op == ir::Op::Uniform);

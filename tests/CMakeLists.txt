@@ -55,8 +55,10 @@ else()
 endif()
 endif()
 add_test(NAME exec COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exec/run.py --hlslc $<TARGET_FILE:hlslc>)
-# Every core intrinsic (kCore) has an executed probe in tests/exec at ps_2_0, ps_3_0, vs_2_0 and vs_3_0 (issue 8).
-add_test(NAME intrinsic_coverage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exec/coverage.py --check core)
+# Every intrinsic (kCore, kMath, kTex) has an executed probe in tests/exec at ps_2_0, ps_3_0, vs_2_0 and vs_3_0
+# where it applies, and a negative test (X4532) at every profile that cannot do it (issue 8).
+add_test(NAME intrinsic_coverage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exec/coverage.py --check all
+         --check-restrictions)
 # --threads 2 and 3 give the bytes of --threads 1 for every sample under every model (docs/vm.md "Threads").
 add_test(NAME threads COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/threads/run.py --hlslc $<TARGET_FILE:hlslc>)
 # Issue 7's probes (flow control, int/bool, functions, relative addressing at every profile, vertex shaders too):

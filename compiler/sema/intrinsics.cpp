@@ -177,6 +177,14 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
       diags_.Error(loc, 4532, "cannot map expression to vertex shader instruction set");
       return Error();
     }
+    // ps_1_1-1_3 texkill tests a texture register (t#) only, and the kill is emitted on a temporary: X4532 there
+    // (fxc's texkill of a texture coordinate read as it is, `clip(t)` -> `texkill t0`, is not reproduced)
+    if (req_.shaderMajor < 2 && req_.profile < "ps_1_4") {
+      diags_.Error(loc, 4532, fmt::format("cannot map expression to pixel shader instruction set: clip needs "
+                                          "ps_1_4 or later here ({} texkill tests only a t# register)",
+                                          req_.profile));
+      return Error();
+    }
     Val x = args[0];
     x.type = floatType(x.type);
     if (x.comps.empty()) return Error();

@@ -10,7 +10,18 @@ grouped into the columns below (ps_1_x: any of ps_1_1..ps_1_4; ps_2_x: ps_2_a/ps
   python3 tests/exec/coverage.py --only core  one table (core, math, tex)
   python3 tests/exec/coverage.py --check core exit 1 when an intrinsic of that table lacks a probe at
                                               ps_2_0, ps_3_0, vs_2_0 or vs_3_0 (clip: pixel profiles only;
-                                              ddx/ddy/fwidth: ps_3_0 only; tex*: their pixel profiles only)
+                                              ddx/ddy/fwidth: ps_3_0 only; tex*: their pixel profiles only);
+                                              --check all: every table
+  python3 tests/exec/coverage.py --check-restrictions
+                                              exit 1 when a profile restriction has no negative test: every
+                                              column where an intrinsic is not available ('.' in the table), and
+                                              ps_2_0 itself for tex*grad, ddx, ddy and fwidth (ps_2_a has them)
+  python3 tests/exec/coverage.py --markdown   the tables as markdown, each cell naming the test files (the
+                                              Coverage section of docs/language.md)
+
+Negative tests are `fail` blocks of tests/exec/*.shader_test (at each of their profiles) and tests/errors/*.hlsl
+(at the profile of their `// flags: /T ...` line): an errors file counts for the one table intrinsic it calls, or,
+when it calls several, for those its name spells (x4532_tex2dlod_ps20: tex2Dlod).
 """
 import argparse, pathlib, re, sys
 
@@ -25,7 +36,12 @@ COLUMNS = ["ps_1_x", "ps_2_0", "ps_3_0", "vs_1_1", "vs_2_0", "vs_3_0"]
 # The non-sampling intrinsics the ps_1_x code generator maps (at ps_1_1 or ps_1_4, for some argument shape); the
 # other P::Any rows are X4532 there (tests/errors/x4532_*_ps1?). Measured with hlslc, update when codegen grows.
 PS1_MAPPED = {"abs", "clamp", "max", "min", "dot", "lerp", "mul", "reflect", "saturate", "step", "radians", "sign",
-              "mad", "dst", "faceforward", "determinant"}
+              "mad", "dst", "faceforward", "determinant", "degrees",
+              "any", "clip"}
+# Of those, the ones ps_1_1 cannot do (any needs cmp, ps_1_2 and later; clip a texkill of a temporary, ps_1_4):
+# each needs a negative
+# test at ps_1_1 itself.
+PS14_ONLY = {"any", "clip"}
 
 
 def table_rows(path, var):
@@ -42,7 +58,7 @@ def applies(table, name, rule):
     clip is pixel-only, sampling in a vertex shader needs vs_3_0 and tex*lod, derivatives need ps_2_a/ps_3_0)."""
     cols = [c for c in COLUMNS if not (c == "ps_1_x" and (rule == "NoPs1" or name not in PS1_MAPPED))]
     if name == "clip":
-        cols = [c for c in cols if c.startswith("ps")]
+        cols = [c for c in cols if c.startswith("ps")]  # ps_1_x: ps_1_4 only (PS14_ONLY)
     if table == "tex":
         if name in ("ddx", "ddy", "fwidth") or name.endswith("grad"):
             return ["ps_2_0", "ps_3_0"]  # ps_2_0's column includes ps_2_a
@@ -65,9 +81,12 @@ def strip_comments(src):
 
 
 def scan(names):
-    """{name: {column: probe count}}, {name: set of columns with a negative (fail) block}."""
+    """{name: {column: probe count}}, {name: {column: set of negative tests}}, {name: {column: set of files}},
+    {name: set of exact profiles with a negative test}."""
     hits = {n: {} for n in names}
-    neg = {n: set() for n in names}
+    neg = {n: {} for n in names}
+    files = {n: {} for n in names}
+    negprof = {n: set() for n in names}
     pats = {n: re.compile(r"(?<![\w.])" + n + r"\s*\(") for n in names}
     for f in sorted(HERE.glob("*.shader_test")):
         for blk in shader_test.shader_blocks(f):
@@ -81,10 +100,37 @@ def scan(names):
                     if col is None:
                         continue
                     if blk["fail_code"]:
-                        neg[n].add(col)
+                        neg[n].setdefault(col, set()).add(f"exec/{f.name}#{blk['index']}")
+                        negprof[n].add(prof)
                     elif probes:
                         hits[n][col] = hits[n].get(col, 0) + probes
-    return hits, neg
+                        files[n].setdefault(col, set()).add(f"exec/{f.name}")
+    for f in sorted((ROOT / "tests/errors").glob("*.hlsl")):
+        text = f.read_text(errors="replace")
+        m = re.search(r"/T\s+(\w+)", text.splitlines()[0] if text else "")
+        if not m:
+            continue
+        src = strip_comments(text)
+        called = [n for n, p in pats.items() if p.search(src)]
+        tokens = set(f.stem.lower().split("_"))
+        if len(called) > 1:
+            called = [n for n in called if n.lower() in tokens]
+        for n in called:
+            col = column(m.group(1))
+            if col:
+                neg[n].setdefault(col, set()).add(f"errors/{f.name}")
+                negprof[n].add(m.group(1))
+    return hits, neg, files, negprof
+
+
+def restrictions(table, name, rule):
+    """The (column, exact profile or None) pairs where the intrinsic is not available: each needs a negative test."""
+    out = [(c, None) for c in COLUMNS if c not in applies(table, name, rule)]
+    if table == "tex" and (name in ("ddx", "ddy", "fwidth") or name.endswith("grad")):
+        out.append(("ps_2_0", "ps_2_0"))
+    if name in PS14_ONLY:
+        out.append(("ps_1_x", "ps_1_1"))
+    return out
 
 
 def required(table, name):
@@ -99,16 +145,25 @@ def required(table, name):
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--only", choices=sorted(TABLES))
-    ap.add_argument("--check", choices=sorted(TABLES))
+    ap.add_argument("--check", choices=sorted(TABLES) + ["all"])
+    ap.add_argument("--check-restrictions", action="store_true")
+    ap.add_argument("--markdown", action="store_true")
     a = ap.parse_args()
-    missing_required = []
+    missing_required, missing_neg = [], []
     for table, (path, var) in TABLES.items():
         if a.only and table != a.only:
             continue
         rows = table_rows(path, var)
         names = [n for n, _ in rows]
         rule = dict(rows)
-        hits, neg = scan(names)
+        hits, neg, files, negprof = scan(names)
+        for n in names:
+            for col, prof in restrictions(table, n, rule[n]):
+                if (prof is None and col not in neg[n]) or (prof is not None and prof not in negprof[n]):
+                    missing_neg.append(f"{n} at {prof or col}")
+        if a.markdown:
+            markdown(table, var, path, names, rule, hits, neg, files)
+            continue
         print(f"== {var} ({path}): {len(names)} intrinsics; probe counts per profile, '-' none, '.' not available"
               f" at that profile, (n:...) negative blocks")
         print(f"{'':18}" + "".join(f"{c:>8}" for c in COLUMNS))
@@ -116,20 +171,53 @@ def main():
         for n in names:
             ok = applies(table, n, rule[n])
             row = "".join(f"{hits[n].get(c, 0) or ('-' if c in ok else '.'):>8}" for c in COLUMNS)
-            negs = " (n:" + ",".join(sorted(neg[n])) + ")" if neg[n] else ""
+            negs = " (n:" + ",".join(c for c in COLUMNS if c in neg[n]) + ")" if neg[n] else ""
             print(f"{n:18}{row}{negs}")
             miss = [c for c in ok if c not in hits[n]]
             if miss:
                 gaps.append(f"  {n}: no probe at {', '.join(miss)}")
-            if a.check == table:
+            if a.check in (table, "all"):
                 missing_required += [f"{n} at {c}" for c in required(table, n) if c not in hits[n]]
         print(f"gaps ({len(gaps)} intrinsics):")
         print("\n".join(gaps) if gaps else "  none")
         print()
+    if a.markdown:
+        return 0
+    status = 0
     if missing_required:
         print(f"--check {a.check}: missing required probes: " + "; ".join(missing_required))
-        return 1
-    return 0
+        status = 1
+    if missing_neg and (a.check_restrictions or not a.check):
+        print(f"restrictions without a negative test ({len(missing_neg)}): " + "; ".join(missing_neg))
+        status = 1 if a.check_restrictions else status
+    return status
+
+
+def short(f):
+    """exec/intrinsics_math.shader_test -> intrinsics_math; errors/x4532_sin_ps11.hlsl -> x4532_sin_ps11."""
+    base = f.split("/", 1)[1]
+    return base.replace(".shader_test", "").replace(".hlsl", "")
+
+
+def markdown(table, var, path, names, rule, hits, neg, files):
+    print(f"**{var}** (`{path}`)\n")
+    print("| intrinsic | " + " | ".join(COLUMNS) + " |")
+    print("|---|" + "---|" * len(COLUMNS))
+    for n in names:
+        ok = applies(table, n, rule[n])
+        cells = []
+        for c in COLUMNS:
+            pos = ", ".join(sorted(short(f) for f in files[n].get(c, ())))
+            negs = ", ".join(sorted(short(f) for f in neg[n].get(c, ())))
+            if c in ok:
+                cell = pos or "**none**"
+                if negs:
+                    cell += f"; fails: {negs}"
+            else:
+                cell = f"fails: {negs}" if negs else "**no negative**"
+            cells.append(cell)
+        print(f"| {n} | " + " | ".join(cells) + " |")
+    print()
 
 
 if __name__ == "__main__":

@@ -237,7 +237,13 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
     return result;
   }
   ShaderResult r;
-  bool ok = CompileOne(unit, opt.entry, *prof, none, nullptr, opt, diags, r, trace);
+  const std::vector<ast::ExprPtr>* args = nullptr;
+  if (opt.passState.size() == 3) {
+    size_t t = size_t(opt.passState[0]), p = size_t(opt.passState[1]), s = size_t(opt.passState[2]);
+    if (t < unit.techniques.size() && p < unit.techniques[t].passes.size() && s < unit.techniques[t].passes[p].states.size())
+      args = &unit.techniques[t].passes[p].states[s].compileArgs;
+  }
+  bool ok = CompileOne(unit, opt.entry, *prof, none, args, opt, diags, r, trace);
   // A shader that compiled but does not fit its profile is kept (the fit report shows its counts).
   if (ok || !r.listing.empty()) result.shaders.push_back(std::move(r));
   result.ok = !diags.HasErrors();

@@ -42,6 +42,10 @@ struct CompileOptions {
   // Profile lookup (fit --caps passes the device's view of each profile); default profiles::FindProfile.
   std::function<const profiles::Profile*(const std::string&)> profileFor;
   StageTimes* stageTimes = nullptr;  // the benchmark's per-stage split (null: not measured)
+  // A shader profile target compiled as an effect pass compiles it: `entry` with the uniform arguments of state
+  // `passState[2]` of pass `passState[1]` of technique `passState[0]` (`compile vs_2_0 VS(2, Tint)`), as fit
+  // does for each pass. Empty: no arguments (a `uniform` entry parameter is a constant `$name`).
+  std::vector<int> passState;
 };
 
 struct ShaderResult {

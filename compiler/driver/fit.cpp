@@ -20,13 +20,31 @@ std::string Lower(std::string s) {
   return s;
 }
 
+// An argument of `compile vs_2_0 VS(2, Tint)` as written (identifiers and literals; anything else `...`), for
+// the report's label.
+std::string ArgText(const ast::Expr& e) {
+  switch (e.kind) {
+    case ast::ExprKind::Ident: return e.op;
+    case ast::ExprKind::IntLit: return std::to_string(e.ival);
+    case ast::ExprKind::BoolLit: return e.ival ? "true" : "false";
+    case ast::ExprKind::FloatLit: return fmt::format("{}", e.fval);
+    case ast::ExprKind::Unary:
+      if (e.args.size() == 1 && e.op == "-") return "-" + ArgText(*e.args[0]);
+      return "...";
+    default: return "...";
+  }
+}
+
 struct Target {
   std::string label, entry;
   isa::ShaderType stage;
+  std::vector<int> passState;
+  std::string args;  // technique, pass, state of a `compile` with uniform arguments (CompileOptions)
 };
 
-// The shaders an effect compiles (technique/pass order, each entry and stage once); `functions` gets the names
-// of the functions the file defines.
+// The shaders an effect compiles (technique/pass order, each entry and stage once, but every `compile` that
+// passes uniform arguments on its own: `VS(1, GlowColor)` and `VS(2, Tint)` are two shaders, each compiled with
+// its arguments); `functions` gets the names of the functions the file defines.
 std::vector<Target> EffectTargets(const std::string& source, const CompileOptions& opt,
                                   std::vector<std::string>& functions) {
   SourceManager sm;
@@ -37,20 +55,32 @@ std::vector<Target> EffectTargets(const std::string& source, const CompileOption
   ast::TranslationUnit unit = Parse(tokens, diags);
   for (const ast::FuncDecl& f : unit.funcs) functions.push_back(f.name);
   std::vector<Target> out;
-  for (const ast::Technique& t : unit.techniques)
-    for (const ast::Pass& p : t.passes)
-      for (const ast::StateAssign& s : p.states) {
+  for (size_t ti = 0; ti < unit.techniques.size(); ++ti) {
+    const ast::Technique& t = unit.techniques[ti];
+    for (size_t pi = 0; pi < t.passes.size(); ++pi) {
+      const ast::Pass& p = t.passes[pi];
+      for (size_t si = 0; si < p.states.size(); ++si) {
+        const ast::StateAssign& s = p.states[si];
         if (!s.isCompile) continue;
         std::string n = Lower(s.name);
         if (n != "vertexshader" && n != "pixelshader") continue;
         isa::ShaderType stage = n == "vertexshader" ? isa::ShaderType::Vertex : isa::ShaderType::Pixel;
         bool seen = false;
-        for (const Target& x : out) seen = seen || (x.entry == s.func && x.stage == stage);
-        if (seen) continue;
-        out.push_back({fmt::format("technique {}, pass {}, {}", t.name.empty() ? "<unnamed>" : t.name,
-                                   p.name.empty() ? "<unnamed>" : p.name, s.name),
-                       s.func, stage});
+        for (const Target& x : out) seen = seen || (x.entry == s.func && x.stage == stage && x.passState.empty());
+        if (seen && s.compileArgs.empty()) continue;
+        Target tg{fmt::format("technique {}, pass {}, {}", t.name.empty() ? "<unnamed>" : t.name,
+                              p.name.empty() ? "<unnamed>" : p.name, s.name),
+                  s.func, stage, {}, {}};
+        if (!s.compileArgs.empty()) {
+          tg.passState = {int(ti), int(pi), int(si)};
+          std::vector<std::string> args;
+          for (const auto& a : s.compileArgs) args.push_back(ArgText(*a));
+          tg.args = fmt::format("({})", fmt::join(args, ", "));
+        }
+        out.push_back(std::move(tg));
       }
+    }
+  }
   return out;
 }
 
@@ -138,7 +168,7 @@ std::vector<FitEntry> Fit(const std::string& source, const FitOptions& fo, std::
       }
     }
     for (auto st : stages)
-      targets.push_back({st == isa::ShaderType::Vertex ? "vertex shader" : "pixel shader", entry, st});
+      targets.push_back({st == isa::ShaderType::Vertex ? "vertex shader" : "pixel shader", entry, st, {}, {}});
   }
   // Profiles as the device sees them (caps), kept alive for the rows.
   std::deque<profiles::Profile> view;
@@ -160,6 +190,7 @@ std::vector<FitEntry> Fit(const std::string& source, const FitOptions& fo, std::
   for (const Target& t : targets) {
     FitEntry e;
     e.label = t.label;
+    e.args = t.args;
     e.entry = t.entry;
     e.stage = t.stage;
     for (const profiles::Profile& p : view) {
@@ -184,6 +215,7 @@ std::vector<FitEntry> Fit(const std::string& source, const FitOptions& fo, std::
       CompileOptions o = fo.compile;
       o.target = p.name;
       o.entry = t.entry;
+      o.passState = t.passState;
       o.profileFor = [&view](const std::string& name) -> const profiles::Profile* {
         for (const profiles::Profile& q : view)
           if (q.name == name) return &q;
@@ -216,6 +248,7 @@ std::string FormatFit(const std::string& file, const std::vector<FitEntry>& entr
       entry["file"] = file;
       entry["shader"] = e.label;
       entry["entry"] = e.entry;
+      if (!e.args.empty()) entry["arguments"] = e.args;
       entry["stage"] = e.stage == isa::ShaderType::Pixel ? "pixel" : "vertex";
       entry["lowest"] = e.lowest.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(e.lowest);
       nlohmann::ordered_json rows = nlohmann::ordered_json::array();
@@ -260,7 +293,7 @@ std::string FormatFit(const std::string& file, const std::vector<FitEntry>& entr
   }
   std::string s;
   for (const FitEntry& e : entries) {
-    s += fmt::format("{}: {}{}{}\n", file, e.label, e.label == e.entry ? "" : ": " + e.entry,
+    s += fmt::format("{}: {}{}{}\n", file, e.label, e.label == e.entry ? "" : ": " + e.entry + e.args,
                      caps ? fmt::format(" (on {})", caps->name) : "");
     s += fmt::format("  {:<8} {:<4} {:<14} {:<12} {:<10} {:<7} {:<9} {}\n", "profile", "fits", "slots", "arithmetic",
                      "texture", "temps", "constants", "first reason");

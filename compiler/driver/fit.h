@@ -25,6 +25,7 @@ struct FitRow {
 struct FitEntry {
   std::string label;  // "technique Phong, pass P0, PixelShader" or the entry name
   std::string entry;
+  std::string args;  // the pass's uniform arguments as written, "(1, GlowColor)"; empty without
   isa::ShaderType stage = isa::ShaderType::Pixel;
   std::vector<FitRow> rows;
   std::string lowest;  // lowest hardware profile that fits ("" = none)

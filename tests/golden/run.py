@@ -210,6 +210,8 @@ def main():
     fits.append((["fit", "tests/fit/taps.hlsl", "-E", "main", "--stage", "ps"], ROOT / "tests/fit/taps.hlsl.fit"))
     fits.append((["fit", "tests/fit/taps.hlsl", "-E", "warped", "--stage", "ps"], ROOT / "tests/fit/taps.hlsl.warped.fit"))
     fits.append((["fit", "samples/phong.fx", "--caps", "profiles/caps/ati_radeon_9700.toml"], ROOT / "tests/fit/phong.radeon9700.fit"))
+    # an effect whose passes pass uniform arguments: each compile with its own arguments (issue 8)
+    fits.append((["fit", "tests/reflect/variants.fx"], ROOT / "tests/fit/variants.fx.fit"))
     fits.append((["fit", "--profiles"], ROOT / "tests/fit/profiles.txt"))
     for args, golden in fits:
         count += 1

@@ -59,6 +59,8 @@ add_test(NAME exec COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exe
 # where it applies, and a negative test (X4532) at every profile that cannot do it (issue 8).
 add_test(NAME intrinsic_coverage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exec/coverage.py --check all
          --check-restrictions)
+# The syntax coverage table of docs/language.md: every test it cites exists and contains the row's text.
+add_test(NAME language_coverage COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/exec/coverage.py --check-docs)
 # --threads 2 and 3 give the bytes of --threads 1 for every sample under every model (docs/vm.md "Threads").
 add_test(NAME threads COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/threads/run.py --hlslc $<TARGET_FILE:hlslc>)
 # Issue 7's probes (flow control, int/bool, functions, relative addressing at every profile, vertex shaders too):

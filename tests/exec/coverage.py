@@ -18,6 +18,9 @@ grouped into the columns below (ps_1_x: any of ps_1_1..ps_1_4; ps_2_x: ps_2_a/ps
                                               ps_2_0 itself for tex*grad, ddx, ddy and fwidth (ps_2_a has them)
   python3 tests/exec/coverage.py --markdown   the tables as markdown, each cell naming the test files (the
                                               Coverage section of docs/language.md)
+  python3 tests/exec/coverage.py --check-docs exit 1 when a test the syntax coverage table of docs/language.md
+                                              cites (between <!-- coverage-syntax --> markers) is missing or
+                                              does not contain the row's text (one of its `code` spans)
 
 Negative tests are `fail` blocks of tests/exec/*.shader_test (at each of their profiles) and tests/errors/*.hlsl
 (at the profile of their `// flags: /T ...` line): an errors file counts for the one table intrinsic it calls, or,
@@ -148,7 +151,10 @@ def main():
     ap.add_argument("--check", choices=sorted(TABLES) + ["all"])
     ap.add_argument("--check-restrictions", action="store_true")
     ap.add_argument("--markdown", action="store_true")
+    ap.add_argument("--check-docs", action="store_true")
     a = ap.parse_args()
+    if a.check_docs:
+        return check_docs()
     missing_required, missing_neg = [], []
     for table, (path, var) in TABLES.items():
         if a.only and table != a.only:
@@ -191,6 +197,59 @@ def main():
         print(f"restrictions without a negative test ({len(missing_neg)}): " + "; ".join(missing_neg))
         status = 1 if a.check_restrictions else status
     return status
+
+
+REF = re.compile(r"\b(exec7?|golden|errors|reflect|unit|cli|fit)/([\w.]+?)(?:#(\d+)(?:-(\d+))?)?(?=[,;\s|)]|$)")
+
+
+def ref_texts(kind, name, first, last):
+    """The texts a reference names: exec blocks' sources, or a file's content. None when it does not exist."""
+    if kind in ("exec", "exec7"):
+        f = ROOT / "tests" / kind / f"{name}.shader_test"
+        if not f.exists():
+            return None
+        blocks = shader_test.shader_blocks(f)
+        if first is None:
+            return [f.read_text()]
+        lo, hi = int(first), int(last or first)
+        if hi > len(blocks) or lo < 1:
+            return None
+        return [blocks[i - 1]["source"] for i in range(lo, hi + 1)]
+    f = ROOT / "tests" / kind / name
+    return [f.read_text(errors="replace")] if f.exists() else None
+
+
+def check_docs():
+    text = (ROOT / "docs/language.md").read_text()
+    m = re.search(r"<!-- coverage-syntax -->(.*?)<!-- /coverage-syntax -->", text, re.S)
+    if not m:
+        print("docs/language.md: no <!-- coverage-syntax --> section")
+        return 1
+    bad, rows = [], 0
+    for line in m.group(1).splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) < 3 or set(cells[0]) <= set("-: ") or cells[0] == "Item":
+            continue
+        rows += 1
+        want = re.findall(r"`([^`]+)`", cells[2])
+        want = ["\ufeff" if w == "U+FEFF" else w for w in want]
+        refs = REF.findall(cells[1])
+        if not refs:
+            bad.append(f"{cells[0]}: cites no test")
+        for kind, name, first, last in refs:
+            label = f"{kind}/{name}" + (f"#{first}" if first else "") + (f"-{last}" if last else "")
+            texts = ref_texts(kind, name, first or None, last or None)
+            if texts is None:
+                bad.append(f"{cells[0]}: {label} does not exist")
+                continue
+            for t in texts:
+                if want and not any(w in t for w in want):
+                    bad.append(f"{cells[0]}: {label} contains none of {want}")
+                    break
+    for b in bad:
+        print("docs/language.md coverage:", b)
+    print(f"{rows} rows checked, {len(bad)} problems")
+    return 1 if bad else 0
 
 
 def short(f):

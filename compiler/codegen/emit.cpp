@@ -13,13 +13,21 @@ namespace {
 
 // dcl_2d / dcl_cube / dcl_volume of a sampler: by its type; an untyped `sampler` by what samples it (D3D9 has
 // no 1D texture type: sampler1D is a 2D texture of height 1).
-isa::SamplerType SamplerDeclType(const ir::Function& f, int uniform) {
+// `member`: the sampler member of a struct uniform's sampler part (ir::Uniform::samplerMembers).
+isa::SamplerType SamplerDeclType(const ir::Function& f, int uniform, int member = 0) {
   const ir::Uniform& u = f.uniforms[size_t(uniform)];
-  if (u.kind == ir::Uniform::Kind::SamplerCube) return isa::SamplerType::Cube;
-  if (u.kind == ir::Uniform::Kind::Sampler3D) return isa::SamplerType::Volume;
-  if (u.typeText == "sampler" || u.typeText == "SamplerState")
+  ir::Uniform::Kind kind = u.kind;
+  const std::string* typeText = &u.typeText;
+  if (size_t(member) < u.samplerMembers.size()) {
+    kind = u.samplerMembers[size_t(member)].kind;
+    typeText = &u.samplerMembers[size_t(member)].typeText;
+  }
+  if (kind == ir::Uniform::Kind::SamplerCube) return isa::SamplerType::Cube;
+  if (kind == ir::Uniform::Kind::Sampler3D) return isa::SamplerType::Volume;
+  if (*typeText == "sampler" || *typeText == "SamplerState")
     for (const ir::Inst& in : f.insts)
-      if (!in.dead && (in.op == ir::Op::Tex || in.op == ir::Op::TexGrad) && in.param == uniform) {
+      if (!in.dead && (in.op == ir::Op::Tex || in.op == ir::Op::TexGrad) && in.param == uniform &&
+          ir::TexSamplerMember(in.param2) == member) {
         int d = ir::TexDimension(in.param2);
         if (d == ir::kTexCube) return isa::SamplerType::Cube;
         if (d == ir::kTexVolume) return isa::SamplerType::Volume;
@@ -233,13 +241,16 @@ struct Emitter {
       }
     for (const RegisterBinding& b : sel.bindings) {
       if (b.set != 's' || ps1) continue;
-      isa::Instruction in;
-      in.op = isa::Opcode::Dcl;
-      in.hasDst = true;
-      in.dst.type = isa::RegType::Sampler;
-      in.dst.index = uint16_t(b.reg);
-      in.samplerType = SamplerDeclType(f, b.uniform);
-      prog.code.push_back(in);
+      // a struct uniform's sampler part declares each of its members' samplers (the others one)
+      for (int k = 0; k < std::max(1, int(f.uniforms[size_t(b.uniform)].samplerMembers.size())); ++k) {
+        isa::Instruction in;
+        in.op = isa::Opcode::Dcl;
+        in.hasDst = true;
+        in.dst.type = isa::RegType::Sampler;
+        in.dst.index = uint16_t(b.reg + k);
+        in.samplerType = SamplerDeclType(f, b.uniform, k);
+        prog.code.push_back(in);
+      }
     }
     for (const MInst& m : sel.code) {
       isa::Instruction in;
@@ -437,8 +448,11 @@ Output Emit(const ir::Function& f, const Selection& sel, const profiles::Profile
       return f.uniforms[size_t(a->uniform)].name < f.uniforms[size_t(b->uniform)].name;
     });
     L += "//\n// Parameters:\n//\n";
-    for (auto* b : byName) {
+    for (size_t i = 0; i < byName.size(); ++i) {
+      const RegisterBinding* b = byName[i];
       const ir::Uniform& u = f.uniforms[size_t(b->uniform)];
+      // a struct with sampler members is two bindings (c# and s#) of one parameter: listed once
+      if (i > 0 && f.uniforms[size_t(byName[i - 1]->uniform)].name == u.name) continue;
       std::string dims = u.elements > 1 ? fmt::format("[{}]", u.elements) : "";
       if (!u.members.empty()) {  // as fxc prints a struct parameter
         if (b != byName.front()) L += "//\n";

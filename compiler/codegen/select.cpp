@@ -1083,7 +1083,7 @@ class Selector {
         Operand coord = plainOperand(in.args[0]);
         Operand s;
         s.kind = OperandKind::Sampler;
-        s.id = uint32_t(uniformReg_[size_t(in.param)]);
+        s.id = uint32_t(uniformReg_[size_t(in.param)] + ir::TexSamplerMember(in.param2));  // a struct's sampler k
         s.lane = {0, 1, 2, 3};
         m.srcs = {coord, s};
         if (in.op == Op::TexGrad) {

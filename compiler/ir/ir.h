@@ -244,7 +244,10 @@ enum class ValueKind : uint8_t { Float = 0, Int = 1, Bool = 2 };
 // divided by w) and kTexBias (tex*Dbias: texldb, arg 0 float4 with the bias in w).
 constexpr int kTex1D = 1, kTex2D = 2, kTexCube = 3, kTexVolume = 4;
 constexpr int kTexLod = 16, kTexProj = 32, kTexBias = 64;
+// Above the flags: which sampler member of a struct uniform's sampler part (Uniform::samplerMembers) is read.
+constexpr int kTexSamplerShift = 8;
 inline int TexDimension(int param2) { return param2 & (kTexLod - 1); }
+inline int TexSamplerMember(int param2) { return param2 >> kTexSamplerShift; }
 inline bool TexExplicitLod(int param2) { return (param2 & kTexLod) != 0; }
 inline bool TexProjected(int param2) { return (param2 & kTexProj) != 0; }
 inline bool TexBiased(int param2) { return (param2 & kTexBias) != 0; }
@@ -325,6 +328,15 @@ struct Uniform {
     std::vector<Member> members;   // a struct member's own members
   };
   std::vector<Member> members;
+  // The sampler members of a struct uniform (struct Mat { float4 tint; sampler2D tex; }; Mat m;) are a uniform of
+  // their own, of the same name and struct type, in the SAMPLER register set: regCount samplers, one per member
+  // in member order (nested structs' too), each with its kind and type text. A Tex reads member k through
+  // TexSamplerMember(param2) == k. Empty for every other uniform.
+  struct SamplerMember {
+    Kind kind = Kind::Sampler2D;
+    std::string typeText;
+  };
+  std::vector<SamplerMember> samplerMembers;
 };
 
 struct Function {

@@ -304,6 +304,10 @@ bool Bind(const Scene& sc, const std::vector<Param>& params, const Defaults& def
       if (c.name != prm.name) continue;
       bound[t] = true;
       if (c.registerSet == 3) {
+        // a struct uniform with sampler members has a numeric entry of the same name too: the values are its
+        bool numeric = std::any_of(table.begin(), table.end(),
+                                   [&](const isa::ConstantInfo& o) { return o.name == c.name && o.registerSet != 3; });
+        if (numeric) continue;
         error = Located(prm.where, fmt::format("parameter '{}' is a sampler: bind it with a [textures.{}] table", prm.name, prm.name));
         return false;
       }

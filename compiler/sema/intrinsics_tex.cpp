@@ -124,7 +124,15 @@ Val Lowerer::TexIntrinsic(const std::string& name, std::vector<Val>& args, const
                                                       "argument must be a sampler)", name, args.size()));
     return Error();
   }
-  const ir::Uniform& u = func_.uniforms[size_t(args[0].object)];
+  const int part = args[0].object & ((1 << kObjectMemberShift) - 1);
+  ir::Uniform u = func_.uniforms[size_t(part)];
+  // member bits only mean something on a struct uniform's sampler part (a plain sampler has one register)
+  const int member = u.samplerMembers.empty() ? 0 : args[0].object >> kObjectMemberShift;
+  if (!u.samplerMembers.empty()) {  // a struct uniform's sampler member: its own type
+    if (size_t(member) >= u.samplerMembers.size()) return noMatch("");
+    u.kind = u.samplerMembers[size_t(member)].kind;
+    u.typeText = u.samplerMembers[size_t(member)].typeText;
+  }
   if (!SamplerFits(u, form.dim)) return noMatch(fmt::format(" ('{}' argument)", u.typeText));
   for (size_t i = 1; i < args.size(); ++i)
     if (!args[i].type.IsNumeric() || args[i].comps.empty())
@@ -147,8 +155,8 @@ Val Lowerer::TexIntrinsic(const std::string& name, std::vector<Val>& args, const
   t.op = grad ? Op::TexGrad : Op::Tex;
   t.width = 4;
   t.args = ops;
-  t.param = args[0].object;
-  t.param2 = param2;
+  t.param = part;
+  t.param2 = param2 | (member << ir::kTexSamplerShift);
   t.loc = loc;
   return FromValue(b_.Add(t), Type::Vector(Base::Float, 4));
 }

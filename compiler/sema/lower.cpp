@@ -16,6 +16,13 @@ namespace hlslc::sema {
 using ast::ExprKind;
 using ast::StmtKind;
 
+static ir::Uniform::Kind SamplerKind(const Type& t) {
+  return t.samplerDim == 4   ? ir::Uniform::Kind::SamplerCube
+         : t.samplerDim == 3 ? ir::Uniform::Kind::Sampler3D
+         : t.samplerDim == 1 ? ir::Uniform::Kind::Sampler1D
+                             : ir::Uniform::Kind::Sampler2D;
+}
+
 int RegistersFor(const Type& t, bool rowMajor) {
   switch (t.cls) {
     case Class::Scalar:
@@ -25,7 +32,9 @@ int RegistersFor(const Type& t, bool rowMajor) {
     case Class::Array: return t.arrayLen * (t.elem ? RegistersFor(*t.elem, rowMajor) : 1);
     case Class::Struct: {
       int n = 0;
-      for (const Field& f : t.st->fields) n += RegistersFor(f.type, f.major < 0 ? rowMajor : f.major == 1);
+      // a sampler member takes no float register: it is in the sampler part (ir::Uniform::samplerMembers)
+      for (const Field& f : t.st->fields)
+        if (Innermost(f.type).cls != Class::Object) n += RegistersFor(f.type, f.major < 0 ? rowMajor : f.major == 1);
       return n;
     }
     default: return 0;
@@ -467,8 +476,10 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
     if (et.cls == Class::Struct) {
       // struct Light { float3 pos; float4 color; }; Light L;  each member starts a register (the table's Columns
       // of a struct: its number of values). int and bool members are values in the float registers (the table
-      // types them INT / BOOL); a struct member has its own members. A sampler member is X9001.
+      // types them INT / BOOL); a struct member has its own members. A sampler member takes no float register:
+      // the struct's sampler members are a second uniform of the same name in the sampler registers (below).
       bool ok = true;
+      std::vector<ir::Uniform::SamplerMember> samplers;
       std::function<int(const StructInfo&, std::vector<ir::Uniform::Member>&, bool)> members =
           [&](const StructInfo& st, std::vector<ir::Uniform::Member>& out, bool rows) {
             const ast::StructDecl* sd = nullptr;
@@ -493,9 +504,28 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
                 out.push_back(std::move(m));
                 continue;
               }
+              if (ft.cls == Class::Object && ft.base == Base::Sampler && fl.type.cls != Class::Array &&
+                  t.cls != Class::Array) {
+                ir::Uniform::SamplerMember sm;
+                sm.kind = SamplerKind(ft);
+                sm.typeText = m.typeText.empty() ? ft.Name() : m.typeText;
+                samplers.push_back(sm);
+                m.cls = ir::Uniform::Class::Object;
+                m.type = sm.kind == ir::Uniform::Kind::SamplerCube ? 14
+                         : sm.kind == ir::Uniform::Kind::Sampler3D ? 13
+                         : sm.kind == ir::Uniform::Kind::Sampler1D ? 11
+                         : sm.kind == ir::Uniform::Kind::Sampler   ? 10
+                                                                   : 12;
+                m.rows = m.cols = 1;
+                values += 1;  // the type's Columns count it as one component, as vkd3d's writer does
+                out.push_back(std::move(m));
+                continue;
+              }
               if (!ft.IsNumeric()) {
-                NotSupported(loc, fmt::format("struct uniform '{}' with the member '{}' of type '{}'", name, fl.name,
-                                              fl.type.Name()));
+                NotSupported(loc, fmt::format("struct uniform '{}' with the member '{}' of type '{}'{}", name, fl.name,
+                                              fl.type.Name(), ft.cls == Class::Object && ft.base == Base::Sampler
+                                                                  ? " (a sampler array, or in an array of structs)"
+                                                                  : ""));
                 ok = false;
                 continue;
               }
@@ -515,22 +545,25 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
       if (!ok) return Error();
       u.rows = 1;
       u.kind = ir::Uniform::Kind::Float;
+      if (!samplers.empty() && req_.shaderMajor < 2) {
+        NotSupported(loc, fmt::format("struct uniform '{}' with sampler members in {}", name, req_.profile));
+        return Error();
+      }
+      u.samplerMembers = std::move(samplers);
     }
     if (et.cls == Class::Object) {
       if (et.base != Base::Sampler) {
         NotSupported(loc, fmt::format("'{}' of type '{}' used as a value", name, et.Name()));
         return Error();
       }
-      u.kind = et.samplerDim == 4   ? ir::Uniform::Kind::SamplerCube
-               : et.samplerDim == 3 ? ir::Uniform::Kind::Sampler3D
-               : et.samplerDim == 1 ? ir::Uniform::Kind::Sampler1D
-                                    : ir::Uniform::Kind::Sampler2D;
+      u.kind = SamplerKind(et);
     } else if (et.cls != Class::Struct) {
       u.kind = et.base == Base::Bool ? ir::Uniform::Kind::Bool
                : (et.base == Base::Int || et.base == Base::Uint) ? ir::Uniform::Kind::Int
                                                                   : ir::Uniform::Kind::Float;
     }
     u.regCount = RegistersFor(t, rowMajor);
+    char regKind = 0;
     if (!d.reg.empty()) {
       char kind = char(std::tolower(static_cast<unsigned char>(d.reg[0])));
       int n = std::atoi(d.reg.c_str() + 1);
@@ -538,11 +571,23 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
       if (!ok || (kind != 'c' && kind != 's' && kind != 'i' && kind != 'b'))
         diags_.Error(d.regLoc, 3530, fmt::format("invalid register specification '{}'", d.reg));
       else
-        u.explicitReg = n;
+        u.explicitReg = n, regKind = kind;
+    }
+    // A struct's sampler members: the uniform after it (samplerMembers set there, cleared here), the numeric
+    // part keeps register(c#), the sampler part register(s#).
+    ir::Uniform su;
+    if (!u.samplerMembers.empty()) {
+      su = u;
+      su.kind = u.samplerMembers[0].kind;
+      su.regCount = int(u.samplerMembers.size());
+      su.explicitReg = regKind == 's' ? u.explicitReg : -1;
+      u.samplerMembers.clear();
+      if (regKind == 's') u.explicitReg = -1;
     }
     func_.uniforms.push_back(u);
     index = int(func_.uniforms.size() - 1);
     uniformIndex_[name] = index;
+    if (!su.samplerMembers.empty()) func_.uniforms.push_back(std::move(su));
   } else {
     index = idxIt->second;
   }
@@ -553,6 +598,10 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
     v.object = index;
     return v;
   }
+  // a struct with sampler members carries its sampler part (Member picks a member: SamplerObject)
+  if (size_t(index + 1) < func_.uniforms.size() && !func_.uniforms[size_t(index + 1)].samplerMembers.empty() &&
+      func_.uniforms[size_t(index + 1)].name == name)
+    v.object = index + 1;
   auto reg = [&](int r) {
     auto key = std::make_pair(index, r);
     auto f = uniformRegs_.find(key);
@@ -578,6 +627,7 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
         for (int e = 0; e < ty.arrayLen; ++e) Put(*ty.elem, base + e * stride, rowMajor);
       } else if (ty.cls == Class::Struct && ty.st) {
         for (const Field& fl : ty.st->fields) {
+          if (Innermost(fl.type).cls == Class::Object) continue;  // no components, no float register
           bool rows = fl.major < 0 ? rowMajor : fl.major == 1;
           Put(fl.type, base, rows);
           base += RegistersFor(fl.type, rows);
@@ -730,6 +780,7 @@ Val Lowerer::ConvertShape(Val v, const Type& to, const SourceLoc& loc, bool expl
   if (from.cls == Class::Struct || to.cls == Class::Struct || from.cls == Class::Array || to.cls == Class::Array) {
     if (from.SameAs(to)) {
       r.comps = v.comps;
+      r.object = v.object;  // a struct uniform's sampler part (its sampler members)
       return r;
     }
     if (explicitCast && from.cls == Class::Scalar) return Splat(v, to);

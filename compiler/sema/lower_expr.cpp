@@ -271,6 +271,14 @@ Val Lowerer::Binary(const std::string& op, Val a, Val b, const SourceLoc& loc) {
 
 // ---- member access: struct fields and swizzles ----
 
+int SamplerLeaves(const Type& t) {
+  if (t.cls == Class::Object) return t.base == Base::Sampler ? 1 : 0;
+  if (t.cls != Class::Struct || !t.st) return 0;
+  int n = 0;
+  for (const Field& f : t.st->fields) n += SamplerLeaves(f.type);
+  return n;
+}
+
 Val Lowerer::Member(Val base, const std::string& name, const SourceLoc& loc, std::vector<int>* picked) {
   if (base.IsError()) return Error();
   const Type& t = base.type;
@@ -282,11 +290,17 @@ Val Lowerer::Member(Val base, const std::string& name, const SourceLoc& loc, std
     return r;
   };
   if (t.cls == Class::Struct) {
+    int samplersBefore = 0;  // the struct uniform's sampler members before this one (Val::object)
     for (const Field& f : t.st->fields) {
-      if (f.name != name) continue;
+      if (f.name != name) {
+        samplersBefore += SamplerLeaves(f.type);
+        continue;
+      }
       std::vector<int> idx;
       for (int k = 0; k < f.type.Components(); ++k) idx.push_back(f.offset + k);
-      return pick(idx, f.type);
+      Val r = pick(idx, f.type);
+      if (base.object >= 0 && SamplerLeaves(f.type) > 0) r.object = base.object + (samplersBefore << kObjectMemberShift);
+      return r;
     }
     diags_.Error(loc, 3018, fmt::format("invalid subscript '{}'", name));
     return Error();

@@ -20,9 +20,15 @@ struct Comp {
 struct Val {
   Type type;
   std::vector<Comp> comps;  // flattened scalars (matrices row by row)
-  int object = -1;          // sampler: uniform index
+  int object = -1;          // sampler: uniform index; a struct uniform with sampler members (or a member struct
+                            // of one): its sampler part, plus (k << kObjectMemberShift) for its first sampler k
   bool IsError() const { return type.IsError(); }
 };
+
+// Val::object of a sampler member k of a struct uniform's sampler part: part + (k << kObjectMemberShift)
+constexpr int kObjectMemberShift = 16;
+// The number of sampler members (at any depth) in a struct type, as ir::Uniform::samplerMembers counts them.
+int SamplerLeaves(const Type& t);
 
 struct Var {
   Type type;

@@ -251,6 +251,12 @@ class Writer {
       for (const reflect::Member& m : in.members) {
         TypeDesc md;
         if (!Describe(m.type, m.name, m.semantic, loc, md)) return false;
+        // a struct's value is its numbers one after the other: an object member (a sampler with its states)
+        // would need a value layout the sources do not describe
+        if (md.cls == kClassObject) {
+          Unsupported(loc, fmt::format("a struct parameter with the object member '{}' in an effect binary", m.name));
+          return false;
+        }
         out.members.push_back(std::move(md));
       }
       return true;

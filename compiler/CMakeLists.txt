@@ -9,7 +9,7 @@ add_library(hlslc_pp STATIC pp/lexer.cpp pp/preprocessor.cpp)
 hlslc_headers(hlslc_pp compiler/pp)
 target_link_libraries(hlslc_pp PUBLIC hlslc_support)
 
-add_library(hlslc_parse STATIC parse/parser.cpp parse/literals.cpp)
+add_library(hlslc_parse STATIC parse/parser.cpp parse/literals.cpp parse/switch_lower.cpp)
 hlslc_headers(hlslc_parse compiler/parse)
 target_link_libraries(hlslc_parse PUBLIC hlslc_pp)
 

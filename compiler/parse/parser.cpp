@@ -10,6 +10,8 @@
 //   pass       := pass [ID] [annotations] '{' { state-assignment } '}'
 #include "compiler/parse/parser.h"
 
+#include "compiler/parse/switch_lower.h"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -858,49 +860,16 @@ class Parser {
     Breakable(Parser& parser, bool isSwitch) : p(parser) { p.breakables_.push_back(isSwitch); }
     ~Breakable() { p.breakables_.pop_back(); }
   };
-  static ExprPtr Clone(const Expr& e) {
-    auto c = std::make_unique<Expr>();
-    c->kind = e.kind;
-    c->loc = e.loc;
-    c->op = e.op;
-    c->fval = e.fval;
-    c->ival = e.ival;
-    c->halfLit = e.halfLit;
-    c->height = e.height;
-    for (const auto& a : e.args) c->args.push_back(Clone(*a));
-    return c;
-  }
-  ExprPtr Binop(const char* op, ExprPtr a, ExprPtr b, SourceLoc loc) {
-    auto e = Make(ExprKind::Binary, loc, op);
-    Add(*e, std::move(a));
-    Add(*e, std::move(b));
-    return e;
-  }
-  // switch (sel) { case 1: case 2: A; break; default: B; }  is lowered here, as fxc lowers it on SM2/3 (a chain of
-  // compares), to a loop that runs once, so that break leaves it:
-  //   do { int $swN = sel; bool $swonN = false; bool $swdefN = !(sel == 1 || sel == 2);
-  //        $swonN = $swonN || $swN == 1 || $swN == 2;  if ($swonN) { A; break; }
-  //        $swonN = $swonN || $swdefN;                 if ($swonN) { B; } } while (false);   ([unroll])
-  // A section without a break falls through into the next one ($swonN stays 1). An attribute on the switch
-  // ([branch], [flatten], [forcecase], [call]) is dropped: the ifs follow the profile's and /Gf* policy.
-  // A continue in a section (not in a loop of its own) continues the enclosing loop: it becomes
-  // `{ $swcN = true; break; }` and `if ($swcN) continue;` follows the switch.
-  // The common switch, where every section but the last ends in its only break (or a return) and none falls
-  // through, is an if / else-if chain instead, as fxc compiles it: `int $swN = sel; if ($swN == 1 || $swN == 2)
-  // { A } else if (...) { ... } else { default }` (the same code as the chain written by hand).
+  // switch (sel) { case 1: case 2: A; break; default: B; }: the sections are read here and lowered to ifs (or a
+  // loop that runs once) by parse_detail::LowerSwitch (switch_lower.cpp, where the forms are described). An
+  // attribute on the switch ([branch], [flatten], [forcecase], [call]) is dropped.
   StmtPtr Switch(StmtPtr s) {
     SourceLoc loc = Advance().loc;
     if (!Expect("(")) return nullptr;
     auto sel = Expression();
     if (!sel || !Expect(")")) return nullptr;
     if (!Expect("{")) return nullptr;
-    struct Section {
-      std::vector<ExprPtr> values;
-      bool isDefault = false;
-      SourceLoc loc;
-      std::vector<StmtPtr> body;
-    };
-    std::vector<Section> sections;
+    std::vector<parse_detail::SwitchSection> sections;
     bool haveDefault = false;
     {
       Breakable sw(*this, true);
@@ -930,191 +899,13 @@ class Parser {
       }
     }
     if (!Expect("}")) return nullptr;
-    int id = switchCount_++;
-    std::string selName = fmt::format("$sw{}", id), onName = fmt::format("$swon{}", id),
-                defName = fmt::format("$swdef{}", id), contName = fmt::format("$swc{}", id);
-    auto ident = [&](const std::string& n) { return Make(ExprKind::Ident, loc, n); };
-    auto boolLit = [&](bool v) {
-      auto e = Make(ExprKind::BoolLit, loc);
-      e->ival = v;
-      return e;
-    };
-    auto block = std::make_unique<Stmt>();
-    block->kind = StmtKind::Block;
-    block->loc = loc;
-    auto makeDecl = [&](const char* type, const std::string& name, ExprPtr init) {
-      auto d = std::make_unique<Stmt>();
-      d->kind = StmtKind::Decl;
-      d->loc = loc;
-      VarDecl v;
-      v.typeName = type;
-      v.typeLoc = v.loc = loc;
-      v.name = name;
-      v.init = std::move(init);
-      d->decls.push_back(std::move(v));
-      return d;
-    };
-    auto decl = [&](const char* type, const std::string& name, ExprPtr init) {
-      block->body.push_back(makeDecl(type, name, std::move(init)));
-    };
-    decl("int", selName, std::move(sel));
-    if (IfChainSwitch(sections.size(), [&](size_t i) -> std::vector<StmtPtr>& { return sections[i].body; })) {
-      // if / else-if chain: the default section (wherever it is) is the last else
-      StmtPtr chain;
-      std::vector<size_t> order;
-      for (size_t i = 0; i < sections.size(); ++i)
-        if (!sections[i].isDefault) order.push_back(i);
-      for (size_t i = 0; i < sections.size(); ++i)
-        if (sections[i].isDefault) order.push_back(i);
-      for (size_t k = order.size(); k-- > 0;) {
-        Section& sec = sections[order[k]];
-        auto then = std::make_unique<Stmt>();
-        then->kind = StmtKind::Block;
-        then->loc = sec.loc;
-        then->body = std::move(sec.body);
-        if (!then->body.empty() && then->body.back()->kind == StmtKind::Break) then->body.pop_back();
-        if (sec.isDefault) {
-          chain = std::move(then);
-          continue;
-        }
-        ExprPtr cond;
-        for (auto& v : sec.values) {
-          SourceLoc vl = v->loc;
-          auto eq = Binop("==", ident(selName), std::move(v), vl);
-          cond = cond ? Binop("||", std::move(cond), std::move(eq), vl) : std::move(eq);
-        }
-        auto iff = std::make_unique<Stmt>();
-        iff->kind = StmtKind::If;
-        iff->loc = sec.loc;
-        iff->expr = std::move(cond);
-        iff->body.push_back(std::move(then));
-        if (chain) iff->body.push_back(std::move(chain));
-        chain = std::move(iff);
-      }
-      if (chain) block->body.push_back(std::move(chain));
-      s->kind = StmtKind::Block;
-      s->loc = loc;
-      s->body.push_back(std::move(block));
-      return s;
-    }
-    SourceLoc contLoc;
-    bool anyContinue = false;
-    for (Section& sec : sections)
-      for (auto& st : sec.body) anyContinue |= ContinueToFlag(st, contName, contLoc, anyContinue);
-    decl("bool", onName, boolLit(false));
-    if (haveDefault) {
-      ExprPtr any;
-      for (const Section& sec : sections)
-        for (const auto& v : sec.values) {
-          auto eq = Binop("==", ident(selName), Clone(*v), v->loc);
-          any = any ? Binop("||", std::move(any), std::move(eq), loc) : std::move(eq);
-        }
-      ExprPtr def = boolLit(true);
-      if (any) {
-        def = Make(ExprKind::Unary, loc, "!");
-        Add(*def, std::move(any));
-      }
-      decl("bool", defName, std::move(def));
-    }
-    for (Section& sec : sections) {
-      ExprPtr cond = ident(onName);
-      for (auto& v : sec.values) {
-        SourceLoc vl = v->loc;
-        cond = Binop("||", std::move(cond), Binop("==", ident(selName), std::move(v), vl), vl);
-      }
-      if (sec.isDefault) cond = Binop("||", std::move(cond), ident(defName), sec.loc);
-      auto set = std::make_unique<Stmt>();
-      set->kind = StmtKind::Expr;
-      set->loc = sec.loc;
-      auto assign = Make(ExprKind::Assign, sec.loc, "=");
-      Add(*assign, ident(onName));
-      Add(*assign, std::move(cond));
-      set->expr = std::move(assign);
-      block->body.push_back(std::move(set));
-      auto then = std::make_unique<Stmt>();
-      then->kind = StmtKind::Block;
-      then->loc = sec.loc;
-      then->body = std::move(sec.body);
-      auto iff = std::make_unique<Stmt>();
-      iff->kind = StmtKind::If;
-      iff->loc = sec.loc;
-      iff->expr = ident(onName);
-      iff->body.push_back(std::move(then));
-      block->body.push_back(std::move(iff));
-    }
-    s->kind = StmtKind::Do;
-    s->loc = loc;
-    s->expr = boolLit(false);
-    s->body.push_back(std::move(block));
-    s->attr = "unroll";
-    s->attrLoc = loc;
-    if (!anyContinue) return s;
-    auto outer = std::make_unique<Stmt>();
-    outer->kind = StmtKind::Block;
-    outer->loc = loc;
-    outer->body.push_back(makeDecl("bool", contName, boolLit(false)));
-    outer->body.push_back(std::move(s));
-    auto cont = std::make_unique<Stmt>();
-    cont->kind = StmtKind::Continue;
-    cont->loc = contLoc;
-    auto iff = std::make_unique<Stmt>();
-    iff->kind = StmtKind::If;
-    iff->loc = contLoc;
-    iff->expr = Make(ExprKind::Ident, contLoc, contName);
-    iff->body.push_back(std::move(cont));
-    outer->body.push_back(std::move(iff));
-    return outer;
-  }
-
-  // Whether a switch's sections (`count`, `body(i)`) can be an if / else-if chain: no section falls through
-  // (each but the last ends in a break or a return) and no other break leaves the switch.
-  template <class Body>
-  static bool IfChainSwitch(size_t count, Body body) {
-    for (size_t i = 0; i < count; ++i) {
-      std::vector<StmtPtr>& b = body(i);
-      bool ends = !b.empty() && (b.back()->kind == StmtKind::Break || b.back()->kind == StmtKind::Return);
-      if (!ends && i + 1 < count) return false;
-      for (size_t k = 0; k < b.size(); ++k)
-        if ((k + 1 < b.size() || b[k]->kind != StmtKind::Break) && HasSwitchBreak(*b[k])) return false;
-    }
-    return true;
-  }
-  // A break in `s` that would leave the switch `s` is in (not one of a loop inside it).
-  static bool HasSwitchBreak(const Stmt& s) {
-    if (s.kind == StmtKind::Break) return true;
-    if (s.kind != StmtKind::Block && s.kind != StmtKind::If) return false;
-    for (const auto& b : s.body)
-      if (b && HasSwitchBreak(*b)) return true;
-    return false;
-  }
-  // Rewrites each continue of the switch (not one of a loop inside it) in `s` as `{ flag = true; break; }`;
-  // true when there was one (`loc`: the first one's place).
-  bool ContinueToFlag(StmtPtr& s, const std::string& flag, SourceLoc& loc, bool seen) {
-    if (!s) return false;
-    if (s->kind == StmtKind::Continue) {
-      if (!seen) loc = s->loc;
-      SourceLoc at = s->loc;
-      auto set = std::make_unique<Stmt>();
-      set->kind = StmtKind::Expr;
-      set->loc = at;
-      auto assign = Make(ExprKind::Assign, at, "=");
-      Add(*assign, Make(ExprKind::Ident, at, flag));
-      auto t = Make(ExprKind::BoolLit, at);
-      t->ival = 1;
-      Add(*assign, std::move(t));
-      set->expr = std::move(assign);
-      auto brk = std::make_unique<Stmt>();
-      brk->kind = StmtKind::Break;
-      brk->loc = at;
-      s->kind = StmtKind::Block;
-      s->body.push_back(std::move(set));
-      s->body.push_back(std::move(brk));
-      return true;
-    }
-    if (s->kind != StmtKind::Block && s->kind != StmtKind::If) return false;
-    bool any = false;
-    for (auto& b : s->body) any |= ContinueToFlag(b, flag, loc, seen || any);
-    return any;
+    parse_detail::SwitchParts parts;
+    parts.selector = std::move(sel);
+    parts.sections = std::move(sections);
+    parts.haveDefault = haveDefault;
+    parts.loc = loc;
+    parts.id = switchCount_++;
+    return parse_detail::LowerSwitch(std::move(parts), std::move(s));
   }
 
   // `s`: a fresh node at the statement's first token (Statement's), or null to make one here.

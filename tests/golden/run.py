@@ -170,6 +170,21 @@ def main():
             if rc4 or rc5 or body(dis2) != body(out):
                 failures.append(f"{stem}: asm -> bin -> asm round trip differs\n{err4}")
 
+    # a switch and its twin X_ifchain.hlsl (the if / else-if chain it lowers to, written by hand): the same slots
+    slots = {}
+    for line in (ROOT / "tests/golden/samples.list").read_text().splitlines():
+        if line.strip() and not line.startswith("#"):
+            src, entry, profile = line.split()[:3]
+            asm = ROOT / f"{src}.{entry if entry != '-' else 'all'}.{profile}.asm"
+            found = [l for l in asm.read_text().splitlines() if "instruction slots used" in l] if asm.exists() else []
+            slots[(src, entry, profile)] = found[-1] if found else None
+    for (src, entry, profile), used in slots.items():
+        if not src.endswith("_ifchain.hlsl"):
+            continue
+        twin = (src.replace("_ifchain.hlsl", ".hlsl"), entry, profile)
+        if twin in slots and slots[twin] != used:
+            failures.append(f"{src} {profile}: '{used}', but its switch {twin[0]}: '{slots[twin]}'")
+
     # effect binaries: /T fx_2_0 /Fo, then `hlslc disasm` of the .fxo must equal <input>.fxo.txt
     for line in (ROOT / "tests/golden/effects.list").read_text().splitlines():
         src = line.split("#", 1)[0].strip()

@@ -17,38 +17,20 @@
 //
 
     ps_2_0
-    def c1, -1, 1, 0, -2
-    def c2, 0, 0, 0, 0
+    def c1, -1, -2, 0, 0
+    def c2, 1, 0, 0, 0
     def c3, 1, 1, 1, 1
     dcl v0
     mul r0.w, c0.x, c0.x
     add r0.z, c0.x, c1.x
     mul r0.z, r0.z, r0.z
-    cmp r0.w, -r0.w, c1.y, c1.z
-    cmp r0.z, -r0.z, c1.y, c1.z
-    add_sat r0.y, r0.w, r0.z
-    add r0.x, c0.x, c1.w
-    mul r0.x, r0.x, r0.x
-    cmp r0.x, -r0.x, c1.y, c1.z
-    add_sat r0.y, r0.y, r0.x
-    abs r0.y, r0.y
-    mov_sat r0.w, r0.w
-    lrp r1, r0.w, v0, c2
-    max r2.w, r0.w, c1.z
-    add r2.z, c1.y, -r2.w
-    add_sat r0.w, r0.w, r0.z
-    lrp r3.x, r0.w, c1.y, r1.x
-    add_sat r0.w, r0.w, r0.x
-    add r4, v0, v0
-    mov r3.yzw, r1
-    mad r3, r0.w, r4, r3
-    max r0.z, r0.w, r2.w
-    add r0.z, c1.y, -r0.z
-    cmp r0.y, -r0.y, c1.y, c1.z
-    add_sat r0.w, r0.w, r0.y
-    lrp r4, r0.w, c3, r3
-    lrp r0, r0.z, r4, r3
-    lrp r0, r2.z, r0, r1
+    add r1, v0, v0
+    add r2, c2, r1
+    add r0.y, c0.x, c1.y
+    mul r0.y, r0.y, r0.y
+    cmp r1, -r0.y, r1, c3
+    cmp r1, -r0.z, r2, r1
+    cmp r0, -r0.w, v0, r1
     mov oC0, r0
 
-// approximately 34 instruction slots used
+// approximately 11 instruction slots used

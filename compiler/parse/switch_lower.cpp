@@ -12,9 +12,11 @@
 // 2. Otherwise (a break inside an if of a section, or too much to copy) a loop that runs once, so that break
 //    leaves it:
 //      do { int $swN = sel; bool $swonN = false; bool $swdefN = !(sel == 1 || sel == 2);
-//           $swonN = $swonN || $swN == 1 || $swN == 2;  if ($swonN) { A; break; }
-//           $swonN = $swonN || $swdefN;                 if ($swonN) { B; } } while (false);   ([unroll])
-//    A section without a break falls through into the next one ($swonN stays 1). A continue in a section (not
+//           bool $swdoneN = false;
+//           $swonN = $swonN || $swN == 1 || $swN == 2;  if ($swonN && !$swdoneN) { A; $swdoneN = true; }
+//           $swonN = $swonN || $swdefN;                 if ($swonN && !$swdoneN) { B; } } while (false);
+//    ([unroll]). A section's last `break` sets $swdoneN (the sections stay a flat sequence); a break elsewhere
+//    leaves the loop. A section without a break falls through into the next one ($swonN stays 1). A continue in a section (not
 //    in a loop of its own) continues the enclosing loop: it becomes `{ $swcN = true; break; }` and
 //    `if ($swcN) continue;` follows the switch.
 // An attribute on the switch ([branch], [flatten], [forcecase], [call]) is dropped by the parser: the ifs follow
@@ -37,6 +39,9 @@ namespace {
 // random switches (fallthrough, nested switches, returns) this is 22% fewer ps_3_0 slots than before it (the
 // loop form for every fallthrough), the same values, 4 of them worse (by at most 13%).
 constexpr size_t kMaxCopiedNodes = 4096, kCopySlack = 16;
+// The chain nests one if per section: past this many sections (the parser's statement nesting limit is 1024)
+// the loop form, whose sections are a flat sequence, keeps every later recursion shallow.
+constexpr size_t kMaxChainSections = 512;
 
 ExprPtr Make(ExprKind k, SourceLoc loc, std::string op = {}) {
   auto e = std::make_unique<Expr>();
@@ -162,6 +167,7 @@ bool Ends(const std::vector<StmtPtr>& b) {
 // Form 1 is possible: every break that leaves the switch is the last statement of its section, and the copies
 // fallthrough needs stay within the bound.
 bool IfChainSwitch(const std::vector<SwitchSection>& sections) {
+  if (sections.size() > kMaxChainSections) return false;
   for (const SwitchSection& sec : sections) {
     const auto& b = sec.body;
     for (size_t k = 0; k < b.size(); ++k)
@@ -301,6 +307,13 @@ StmtPtr LowerSwitch(SwitchParts parts, StmtPtr s) {
   for (SwitchSection& sec : sections)
     for (auto& st : sec.body) anyContinue |= ContinueToFlag(st, contName, contLoc, anyContinue);
   decl("bool", onName, BoolLit(false, loc));
+  // A section's last statement `break` sets $swdoneN instead, and every section's if tests it: the sections stay
+  // a flat sequence (a real break guards the rest of the loop body, one more nesting level per section).
+  const std::string doneName = fmt::format("$swdone{}", id);
+  bool anyDone = false;
+  for (const SwitchSection& sec : sections)
+    anyDone = anyDone || (!sec.body.empty() && sec.body.back()->kind == StmtKind::Break);
+  if (anyDone) decl("bool", doneName, BoolLit(false, loc));
   if (parts.haveDefault) {
     std::vector<ExprPtr> eqs;
     for (const SwitchSection& sec : sections)
@@ -331,10 +344,23 @@ StmtPtr LowerSwitch(SwitchParts parts, StmtPtr s) {
     block->body.push_back(std::move(set));
     auto then = Block(sec.loc);
     then->body = std::move(sec.body);
+    if (!then->body.empty() && then->body.back()->kind == StmtKind::Break) {
+      SourceLoc at = then->body.back()->loc;
+      then->body.back()->kind = StmtKind::Expr;
+      auto done = Make(ExprKind::Assign, at, "=");
+      Add(*done, Make(ExprKind::Ident, at, doneName));
+      Add(*done, BoolLit(true, at));
+      then->body.back()->expr = std::move(done);
+    }
     auto iff = std::make_unique<Stmt>();
     iff->kind = StmtKind::If;
     iff->loc = sec.loc;
     iff->expr = ident(onName);
+    if (anyDone) {
+      auto notDone = Make(ExprKind::Unary, sec.loc, "!");
+      Add(*notDone, ident(doneName));
+      iff->expr = Binop("&&", std::move(iff->expr), std::move(notDone), sec.loc);
+    }
     iff->body.push_back(std::move(then));
     block->body.push_back(std::move(iff));
   }

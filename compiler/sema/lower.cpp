@@ -480,6 +480,7 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
       // the struct's sampler members are a second uniform of the same name in the sampler registers (below).
       bool ok = true;
       std::vector<ir::Uniform::SamplerMember> samplers;
+      int inArray = 0;  // members of an array member's struct: a sampler there would be one per element
       std::function<int(const StructInfo&, std::vector<ir::Uniform::Member>&, bool)> members =
           [&](const StructInfo& st, std::vector<ir::Uniform::Member>& out, bool rows) {
             const ast::StructDecl* sd = nullptr;
@@ -499,13 +500,15 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
                 m.cls = ir::Uniform::Class::Struct;
                 m.type = 0;
                 m.rows = 1;
+                inArray += m.elements > 1;
                 m.cols = members(*ft.st, m.members, memberRows);
+                inArray -= m.elements > 1;
                 values += m.cols * m.elements;
                 out.push_back(std::move(m));
                 continue;
               }
               if (ft.cls == Class::Object && ft.base == Base::Sampler && fl.type.cls != Class::Array &&
-                  t.cls != Class::Array) {
+                  t.cls != Class::Array && inArray == 0) {
                 ir::Uniform::SamplerMember sm;
                 sm.kind = SamplerKind(ft);
                 sm.typeText = m.typeText.empty() ? ft.Name() : m.typeText;
@@ -598,7 +601,7 @@ Val Lowerer::UniformValue(const UniformDecl& d, const Type& t, const SourceLoc& 
     v.object = index;
     return v;
   }
-  // a struct with sampler members carries its sampler part (Member picks a member: SamplerObject)
+  // a struct with sampler members carries its sampler part in Val::object (Member adds the member's index)
   if (size_t(index + 1) < func_.uniforms.size() && !func_.uniforms[size_t(index + 1)].samplerMembers.empty() &&
       func_.uniforms[size_t(index + 1)].name == name)
     v.object = index + 1;

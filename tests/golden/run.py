@@ -170,6 +170,21 @@ def main():
             if rc4 or rc5 or body(dis2) != body(out):
                 failures.append(f"{stem}: asm -> bin -> asm round trip differs\n{err4}")
 
+    # a switch and its twin X_ifchain.hlsl (the if / else-if chain it lowers to, written by hand): the same slots
+    slots = {}
+    for line in (ROOT / "tests/golden/samples.list").read_text().splitlines():
+        if line.strip() and not line.startswith("#"):
+            src, entry, profile = line.split()[:3]
+            asm = ROOT / f"{src}.{entry if entry != '-' else 'all'}.{profile}.asm"
+            found = [l for l in asm.read_text().splitlines() if "instruction slots used" in l] if asm.exists() else []
+            slots[(src, entry, profile)] = found[-1] if found else None
+    for (src, entry, profile), used in slots.items():
+        if not src.endswith("_ifchain.hlsl"):
+            continue
+        twin = (src.replace("_ifchain.hlsl", ".hlsl"), entry, profile)
+        if twin in slots and slots[twin] != used:
+            failures.append(f"{src} {profile}: '{used}', but its switch {twin[0]}: '{slots[twin]}'")
+
     # effect binaries: /T fx_2_0 /Fo, then `hlslc disasm` of the .fxo must equal <input>.fxo.txt
     for line in (ROOT / "tests/golden/effects.list").read_text().splitlines():
         src = line.split("#", 1)[0].strip()
@@ -210,6 +225,8 @@ def main():
     fits.append((["fit", "tests/fit/taps.hlsl", "-E", "main", "--stage", "ps"], ROOT / "tests/fit/taps.hlsl.fit"))
     fits.append((["fit", "tests/fit/taps.hlsl", "-E", "warped", "--stage", "ps"], ROOT / "tests/fit/taps.hlsl.warped.fit"))
     fits.append((["fit", "samples/phong.fx", "--caps", "profiles/caps/ati_radeon_9700.toml"], ROOT / "tests/fit/phong.radeon9700.fit"))
+    # an effect whose passes pass uniform arguments: each compile with its own arguments (issue 8)
+    fits.append((["fit", "tests/reflect/variants.fx"], ROOT / "tests/fit/variants.fx.fit"))
     fits.append((["fit", "--profiles"], ROOT / "tests/fit/profiles.txt"))
     for args, golden in fits:
         count += 1

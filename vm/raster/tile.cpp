@@ -186,8 +186,10 @@ void Tile::LoadBuffers() {
 
 void Tile::WriteBack() {
   const size_t W = size_t(target_.width), w = size_t(w_px_);
-  const hn::CappedTag<float, 4> d4;
-  const size_t n4 = hn::Lanes(d4);
+  // (each pixel row of a quad interleaved straight into its row: no staging of the quad's 16 floats, whose
+  // halves read back as wider loads would stall store forwarding)
+  const hn::CappedTag<float, 2> d2;
+  const size_t n2 = hn::Lanes(d2);
   alignas(64) float rowC[2][kTile * 4];
   alignas(64) float rowD[2][kTile];
   for (int ly = 0; ly < h_px_; ly += 2) {
@@ -195,12 +197,12 @@ void Tile::WriteBack() {
     for (size_t qc = 0; qc < (w + 1) / 2; ++qc) {
       const size_t qi = qr * kQuadsPerRow + qc;
       const float* q = tc_ + qi * 16;
-      alignas(16) float px[16];  // the quad's four pixels, RGBA
-      for (size_t i = 0; i < 4; i += n4)
-        hn::StoreInterleaved4(hn::Load(d4, q + i), hn::Load(d4, q + 4 + i), hn::Load(d4, q + 8 + i), hn::Load(d4, q + 12 + i),
-                              d4, px + 4 * i);
-      std::memcpy(&rowC[0][qc * 8], px, sizeof(float) * 8);
-      std::memcpy(&rowC[1][qc * 8], px + 8, sizeof(float) * 8);
+      for (size_t r = 0; r < 2; ++r)
+        for (size_t i = 0; i < 2; i += n2) {
+          const size_t p = 2 * r + i;
+          hn::StoreInterleaved4(hn::Load(d2, q + p), hn::Load(d2, q + 4 + p), hn::Load(d2, q + 8 + p), hn::Load(d2, q + 12 + p),
+                                d2, &rowC[r][qc * 8 + 4 * i]);
+        }
       rowD[0][qc * 2] = tz_[qi * 4];
       rowD[0][qc * 2 + 1] = tz_[qi * 4 + 1];
       rowD[1][qc * 2] = tz_[qi * 4 + 2];

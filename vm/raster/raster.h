@@ -73,12 +73,13 @@ struct Varying {
 
 // A triangle ready to rasterise: vertices a, b, c in clockwise screen order, edge functions in the exact form
 // edge(p, q, x, y) = double(q.x - p.x) * (y - p.y) - double(q.y - p.y) * (x - p.x) for the edges (b, c), (c, a),
-// (a, b), and the pixel bounds (x0, y0 even).
+// (a, b), each evaluated from its lesser vertex and negated when the triangle walks it the other way (ex, ey then
+// carry the sign; setup.cpp), and the pixel bounds (x0, y0 even).
 struct SetupTri {
   float x[3], y[3], z[3], invW[3];
   uint32_t vary[3];  // offsets of the vertices' varyings (divided by w) in Setup::vary
   double area;
-  double ex[3], ey[3], px[3], py[3];  // per edge: double(q.x - p.x), double(q.y - p.y), p.x, p.y
+  double ex[3], ey[3], px[3], py[3];  // per edge: ±double(q.x - p.x), ±double(q.y - p.y), p.x, p.y (p the lesser)
   bool topLeft[3];
   int x0, x1, y0, y1;
   float face;  // vFace: +1 front (clockwise on screen), -1 back

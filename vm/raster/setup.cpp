@@ -1,7 +1,7 @@
 // Triangle setup: assembly (lists, strips), near-plane clipping (Sutherland-Hodgman against z >= 0 in clip
 // space), perspective divide, the viewport (D3D9: pixel centres at integer coordinates), back-face culling, the
-// edge functions with the top-left rule, the bounds, and binning into tiles. The arithmetic is the reference
-// pipeline's, operation for operation, so the coverage and the interpolation weights are the same bits.
+// edge functions with the top-left rule (watertight: a shared edge is evaluated the same way from both of its
+// triangles), the bounds, and binning into tiles.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -122,15 +122,23 @@ void SetupPrimitives(const Mesh& mesh, const ClipVertices& verts, const std::vec
       // edges (b, c), (c, a), (a, b). Top-left rule: a pixel centre exactly on an edge belongs to the triangle
       // when the edge is a top edge (horizontal, walked rightwards in this clockwise order) or a left edge
       // (walked upwards; y points down).
+      // Watertight: an edge is evaluated from its lesser vertex (by y, then x) whichever way the triangle walks
+      // it, and negated for the other way (negation commutes with rounding), so the two triangles of a shared
+      // edge get exactly opposite values at every pixel and the top-left rule gives each pixel on it to one of
+      // them; evaluated from each triangle's own first vertex, the roundings differed and a pixel within a
+      // rounding of the edge could be covered twice or not at all.
       const float* e[3][2] = {{b, c}, {c, a}, {a, b}};
       for (int j = 0; j < 3; ++j) {
         const float *p = e[j][0], *q = e[j][1];
-        tri.ex[j] = double(q[0] - p[0]);
-        tri.ey[j] = double(q[1] - p[1]);
-        tri.px[j] = p[0];
-        tri.py[j] = p[1];
         double dx = q[0] - p[0], dy = q[1] - p[1];
         tri.topLeft[j] = (dy == 0 && dx > 0) || dy < 0;
+        const bool flip = q[1] < p[1] || (q[1] == p[1] && q[0] < p[0]);
+        if (flip) std::swap(p, q);
+        const double sign = flip ? -1.0 : 1.0;
+        tri.ex[j] = sign * double(q[0] - p[0]);
+        tri.ey[j] = sign * double(q[1] - p[1]);
+        tri.px[j] = p[0];
+        tri.py[j] = p[1];
       }
       // Bounds clamped to the viewport before the conversion to int: huge screen coordinates are finite floats
       // far outside the int range.

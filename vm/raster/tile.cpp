@@ -6,9 +6,9 @@
 // Coverage is exact: per edge (p, q) of the triangle, w = double(q.x - p.x) * (y - p.y) - double(q.y - p.y) *
 // (x - p.x) (raster.h), the two products each rounded once, then their difference, evaluated for a pixel row of
 // the triangle's columns at once in double vectors; a pixel is covered when w > 0 for all three edges, or w == 0
-// on an edge that is a top or left edge (the tie rule; setup.cpp). Perspective weights: one reciprocal per pixel,
-// 1 / (sum_e w_e / w(vertex e)), times each w_e; z = (sum_e w_e z_e) * (1 / area); both in double, rounded to
-// float once (docs/vm.md "The pipeline").
+// on an edge that is a top or left edge (the tie rule; setup.cpp). z and the varyings come from plane equations
+// set up in double once per triangle and tile and evaluated in float (PlaneSetup, Interpolate; docs/vm.md "The
+// pipeline").
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "vm/raster/tile.cpp"
 #ifndef HWY_DISABLED_TARGETS
@@ -42,17 +42,16 @@ struct Batch {
   int qi[kQuads];          // the quad's index in the tile buffers (TileBuffers)
   uint32_t cover[kQuads];  // 4 bits: the pixels the triangle covers and that passed the early depth test
   float z[kQuads][4];
-  const SetupTri* tri[kQuads];       // the quad's triangle
-  alignas(64) float bary[3][kLanes] = {};  // the perspective weights of each lane's pixel
+  int slot[kQuads];        // the quad's triangle: its planes in Tile::planes_ (one slot per run of a triangle)
+  // each lane's pixel relative to its triangle's reference point (Planes): small integers, exact
+  alignas(64) float dx[kLanes] = {}, dy[kLanes] = {};
+  int slots = 0;
 };
 
-// One quad row (two pixel rows) of a triangle inside a tile, per pixel column from the triangle's first column
-// (at most kTile columns: a multiple of every vector length): the edge functions, then the perspective weights
-// and z of the columns that have covered quads.
+// One quad row (two pixel rows) of a triangle inside a tile: the coverage per pixel column from the triangle's
+// first column (at most kTile columns).
+using q4 = hn::CappedTag<float, 4>;
 struct QuadRow {
-  alignas(64) double w[2][3][kTile];
-  alignas(64) float bary[2][3][kTile];
-  alignas(64) float z[2][kTile];
   uint64_t cover[2];  // bit i: pixel column i of the row is covered (and inside the target)
 };
 
@@ -70,6 +69,9 @@ class Tile {
     vpos_ = &w_.vm.Reg(File::Misc, 0);
     vface_ = &w_.vm.Reg(File::Misc, 1);
     colorFile_ = ctx_.ps->version.major == 1 ? File::Temp : File::ColorOut;  // ps_1_x: the colour is r0
+    planeStride_ = 3 * (1 + comps_.size());
+    planes_.assign(size_t(kQuads) * planeStride_, 0.f);
+    cur_.assign(planeStride_, 0.f);
   }
   // Rasterises tile `tile` into the tile buffers and writes them to the target (also when the shader fails:
   // the tile's pixels are then final either way). False with the worker's error when the shader fails.
@@ -77,7 +79,8 @@ class Tile {
 
  private:
   void Triangle(const SetupTri& t, int X0, int X1, int Y0, int Y1);
-  void Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const QuadRow& row, int col);
+  void Planes(const SetupTri& t, float* out) const;
+  void Emit(const SetupTri& t, int qx, int qy, uint32_t cover);
   void Interpolate();
   bool Flush();
   void ClearBuffers();
@@ -103,6 +106,15 @@ class Tile {
   File colorFile_;
   Batch b_;
   QuadRow row_;
+  // The planes of the batch's triangles, kPlaneStride floats a slot: per plane (c, a, b) with f(x, y) = (c + a *
+  // (x - rx)) + b * (y - ry) about the triangle's reference point (rx, ry) in the tile, first 1/w, then each
+  // component of comps_ divided by w. The current triangle's are in cur_ (planesReady_: computed).
+  size_t planeStride_ = 0;
+  std::vector<float> planes_, cur_;
+  bool planesReady_ = false;
+  const SetupTri* slotTri_ = nullptr;  // the triangle of the batch's last slot
+  int rx_ = 0, ry_ = 0;                // the current triangle's reference point (integers)
+  float zPlane_[3] = {};               // its z plane
   bool failed_ = false;
 };
 
@@ -124,6 +136,8 @@ bool Tile::Run(int tile) {
   else
     LoadBuffers();
   b_.n = 0;
+  b_.slots = 0;
+  slotTri_ = nullptr;
   failed_ = false;
   for (uint32_t i : bin) {
     Triangle(s.tris[i], X0_, X1, Y0_, Y1);
@@ -232,35 +246,70 @@ void Tile::FillTarget() {
   }
 }
 
+// The planes f(x, y) = (c + a * (x - rx)) + b * (y - ry) through the values f0, f1, f2 at a triangle's vertices,
+// about the reference point (rx, ry): the coefficients computed in double from the vertices' float coordinates
+// (one reciprocal of the determinant per triangle) and rounded to float once.
+struct PlaneSetup {
+  double dx1, dy1, dx2, dy2, inv, ox, oy;  // edges from vertex 0, 1 / det, (rx, ry) - vertex 0
+  PlaneSetup(const SetupTri& t, int rx, int ry) {
+    const double x0 = t.x[0], y0 = t.y[0];
+    dx1 = double(t.x[1]) - x0, dy1 = double(t.y[1]) - y0, dx2 = double(t.x[2]) - x0, dy2 = double(t.y[2]) - y0;
+    const double det = dx1 * dy2 - dx2 * dy1;
+    inv = det != 0 ? 1 / det : 0;
+    ox = double(rx) - x0;
+    oy = double(ry) - y0;
+  }
+  void Plane(double f0, double f1, double f2, float* out) const {
+    const double d1 = f1 - f0, d2 = f2 - f0;
+    const double a = (d1 * dy2 - d2 * dy1) * inv, b = (d2 * dx1 - d1 * dx2) * inv;
+    out[0] = float(f0 + a * ox + b * oy);
+    out[1] = float(a);
+    out[2] = float(b);
+  }
+};
+
+void Tile::Planes(const SetupTri& t, float* out) const {
+  const PlaneSetup ps(t, rx_, ry_);
+  ps.Plane(t.invW[0], t.invW[1], t.invW[2], out);
+  const float* vary = ctx_.setup->vary.data();
+  const float *va = vary + t.vary[0], *vb = vary + t.vary[1], *vc = vary + t.vary[2];
+  for (size_t k = 0; k < comps_.size(); ++k) {
+    const size_t j = comps_[k].at;
+    ps.Plane(va[j], vb[j], vc[j], out + 3 * (k + 1));
+  }
+}
+
 // Coverage: the edge function w_e = ex * (y - py) - ey * (x - px) of each edge, in double, exactly the
 // reference expression (the two products rounded once each, then the difference; no FMA), for a whole pixel row
 // of the triangle's columns in vectors; a pixel is covered when every w_e > 0, or w_e == 0 on a top or left edge.
-// The perspective weights and z follow for the columns of covered quads only: with D = sum w_e / w_e(vertex)
-// (the 1/w of the vertices), the weight of vertex e is w_e / D (one reciprocal per pixel) and z = (sum w_e z_e)
-// / area, in double and rounded to float once (docs/vm.md "The pipeline": as accurate as the per-weight
-// divisions l_e = w_e / area, l_e / sum l_e / w_e they replace).
+// z follows per covered quad (Emit) from the triangle's z plane in float (PlaneSetup: (c + a dx) + b dy, with dx,
+// dy the pixel's integer offsets from the reference point); the varyings are interpolated when the batch is
+// flushed (Interpolate).
 void Tile::Triangle(const SetupTri& t, int X0, int X1, int Y0, int Y1) {
   const int x0 = std::max(t.x0, X0), x1 = std::min(t.x1, X1);
   const int y0 = std::max(t.y0, Y0), y1 = std::min(t.y1, Y1);
   if (x0 > x1 || y0 > y1) return;
   const int W = target_.width, H = target_.height;
   const hn::ScalableTag<double> d;
-  const hn::Rebind<float, hn::ScalableTag<double>> df;
   const int N = int(hn::Lanes(d));
   const int cols = (x1 - x0) / 2 * 2 + 2;  // whole quads: at most kTile (x0 is even, the tile kTile wide)
   const int padded = (cols + N - 1) / N * N;
+  rx_ = x0;
+  ry_ = y0;
+  planesReady_ = false;
   // ey * (x - px) per column: the second product of the edge function
   alignas(64) double colTerm[3][kTile];
-  for (int e = 0; e < 3; ++e)
-    for (int i = 0; i < padded; ++i) colTerm[e][i] = t.ey[e] * (double(x0 + i) - t.px[e]);
+  const auto iotaD = hn::Iota(d, double(x0));
+  for (int e = 0; e < 3; ++e) {
+    const auto ey = hn::Set(d, t.ey[e]), px = hn::Set(d, t.px[e]);
+    for (int i = 0; i < padded; i += N) hn::Store(hn::Mul(ey, hn::Sub(hn::Add(iotaD, hn::Set(d, double(i))), px)), d, colTerm[e] + i);
+  }
   const int inside = std::min(cols, W - x0);  // columns inside the target
   const uint64_t colValid = inside >= 64 ? ~uint64_t(0) : (uint64_t(1) << inside) - 1;
   const auto zero = hn::Zero(d);
   const auto tl0 = hn::FirstN(d, t.topLeft[0] ? size_t(N) : 0), tl1 = hn::FirstN(d, t.topLeft[1] ? size_t(N) : 0),
              tl2 = hn::FirstN(d, t.topLeft[2] ? size_t(N) : 0);
-  const auto iw0 = hn::Set(d, double(t.invW[0])), iw1 = hn::Set(d, double(t.invW[1])), iw2 = hn::Set(d, double(t.invW[2]));
-  const auto z0 = hn::Set(d, double(t.z[0])), z1 = hn::Set(d, double(t.z[1])), z2 = hn::Set(d, double(t.z[2]));
-  const auto one = hn::Set(d, 1.0), invArea = hn::Set(d, 1.0 / t.area), guard = hn::Set(d, 1e-30 * t.area);
+  PlaneSetup(t, rx_, ry_).Plane(t.z[0], t.z[1], t.z[2], zPlane_);
   QuadRow& row = row_;
   for (int qy = y0; qy <= y1; qy += 2) {
     for (int r = 0; r < 2; ++r) {
@@ -273,9 +322,6 @@ void Tile::Triangle(const SetupTri& t, int X0, int X1, int Y0, int Y1) {
       for (int i = 0; i < padded; i += N) {
         const auto w0 = hn::Sub(r0, hn::Load(d, colTerm[0] + i)), w1 = hn::Sub(r1, hn::Load(d, colTerm[1] + i)),
                    w2 = hn::Sub(r2, hn::Load(d, colTerm[2] + i));
-        hn::Store(w0, d, row.w[r][0] + i);
-        hn::Store(w1, d, row.w[r][1] + i);
-        hn::Store(w2, d, row.w[r][2] + i);
         const auto in0 = hn::Or(hn::Gt(w0, zero), hn::And(hn::Eq(w0, zero), tl0));
         const auto in1 = hn::Or(hn::Gt(w1, zero), hn::And(hn::Eq(w1, zero), tl1));
         const auto in2 = hn::Or(hn::Gt(w2, zero), hn::And(hn::Eq(w2, zero), tl2));
@@ -288,58 +334,58 @@ void Tile::Triangle(const SetupTri& t, int X0, int X1, int Y0, int Y1) {
     const uint64_t any = row.cover[0] | row.cover[1];
     if (!any) continue;
     const uint64_t quads = (any | (any >> 1)) & 0x5555555555555555ull;  // bit 2j: quad j has a covered pixel
-    // the weights of the columns from the first covered quad to the last, whole vectors
-    const int first = std::countr_zero(quads) / N * N, last = 63 - std::countl_zero(quads) + 2;
-    for (int r = 0; r < 2; ++r) {
-      for (int i = first; i < last; i += N) {
-        const auto w0 = hn::Load(d, row.w[r][0] + i), w1 = hn::Load(d, row.w[r][1] + i), w2 = hn::Load(d, row.w[r][2] + i);
-        auto D = hn::Add(hn::Add(hn::Mul(w0, iw0), hn::Mul(w1, iw1)), hn::Mul(w2, iw2));
-        D = hn::IfThenElse(hn::Eq(D, zero), guard, D);
-        const auto rcp = hn::Div(one, D);
-        hn::Store(hn::DemoteTo(df, hn::Mul(w0, rcp)), df, row.bary[r][0] + i);
-        hn::Store(hn::DemoteTo(df, hn::Mul(w1, rcp)), df, row.bary[r][1] + i);
-        hn::Store(hn::DemoteTo(df, hn::Mul(w2, rcp)), df, row.bary[r][2] + i);
-        const auto z = hn::Mul(hn::Add(hn::Add(hn::Mul(w0, z0), hn::Mul(w1, z1)), hn::Mul(w2, z2)), invArea);
-        hn::Store(hn::DemoteTo(df, z), df, row.z[r] + i);
-      }
-    }
     for (uint64_t q = quads; q; q &= q - 1) {
       const int col = std::countr_zero(q);
       const uint32_t cover = uint32_t((row.cover[0] >> col) & 3) | uint32_t(((row.cover[1] >> col) & 3) << 2);
-      Emit(t, x0 + col, qy, cover, row, col);
+      Emit(t, x0 + col, qy, cover);
       if (failed_) return;
     }
   }
 }
 
-void Tile::Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const QuadRow& row, int col) {
+void Tile::Emit(const SetupTri& t, int qx, int qy, uint32_t cover) {
   ++w_.stats.quads;
   w_.stats.depthTested = true;  // every covered pixel goes through the z test
-  const size_t c0 = size_t(col), c1 = size_t(col + 1);
-  alignas(16) const float z[4] = {row.z[0][c0], row.z[0][c1], row.z[1][c0], row.z[1][c1]};
-  // Early depth rejection: a pixel that fails the test now fails it after shading too (depth only decreases
-  // and nothing else writes it), so it is shaded only as a helper of its quad, and a quad of such pixels not
-  // at all. The test after shading decides.
+  // z of the quad's pixels from the triangle's z plane, (c + a dx) + b dy with the pixels' integer offsets
+  // from the reference point; early depth rejection: a pixel that fails the test now fails it after shading too
+  // (depth only decreases and nothing else writes it), so it is shaded only as a helper of its quad, and a quad
+  // of such pixels not at all. The test after shading decides.
   const int qi = ((qy - Y0_) >> 1) * int(kQuadsPerRow) + ((qx - X0_) >> 1);
   const float* depth = tz_ + size_t(qi) * 4;  // (the tile buffer: uncovered pixels compare too, then drop out)
+  const q4 d4;
+  const size_t n4 = hn::Lanes(d4);
+  const auto zc = hn::Set(d4, zPlane_[0]), za = hn::Set(d4, zPlane_[1]), zb = hn::Set(d4, zPlane_[2]);
+  const float dx = float(qx - rx_), dy = float(qy - ry_);
+  alignas(16) const float qdx[4] = {dx, dx + 1, dx, dx + 1}, qdy[4] = {dy, dy, dy + 1, dy + 1};
+  alignas(16) float z[4];
   uint32_t pass = 0;
-  for (int p = 0; p < 4; ++p) pass |= uint32_t(z[p] < depth[p]) << p;
+  for (size_t i = 0; i < 4; i += n4) {
+    const auto zv = hn::Add(hn::Add(zc, hn::Mul(za, hn::Load(d4, qdx + i))), hn::Mul(zb, hn::Load(d4, qdy + i)));
+    hn::Store(zv, d4, z + i);
+    uint8_t bits[8] = {};
+    hn::StoreMaskBits(d4, hn::Lt(zv, hn::Load(d4, depth + i)), bits);
+    pass |= uint32_t(bits[0]) << i;
+  }
   cover &= pass;
   if (!cover) return;
+  if (slotTri_ != &t) {  // the first quad of this triangle in the batch: a slot for its planes
+    if (!planesReady_) {
+      Planes(t, cur_.data());
+      planesReady_ = true;
+    }
+    std::copy(cur_.begin(), cur_.end(), planes_.begin() + std::ptrdiff_t(size_t(b_.slots) * planeStride_));
+    ++b_.slots;
+    slotTri_ = &t;
+  }
   const int q = b_.n++;
   b_.qx[q] = qx;
   b_.qy[q] = qy;
   b_.qi[q] = qi;
   b_.cover[q] = cover;
   for (int p = 0; p < 4; ++p) b_.z[q][p] = z[p];
-  b_.tri[q] = &t;
-  for (int e = 0; e < 3; ++e) {
-    float* at = &b_.bary[e][size_t(q) * 4];
-    at[0] = row.bary[0][e][c0];
-    at[1] = row.bary[0][e][c1];
-    at[2] = row.bary[1][e][c0];
-    at[3] = row.bary[1][e][c1];
-  }
+  b_.slot[q] = b_.slots - 1;
+  std::memcpy(&b_.dx[size_t(q) * 4], qdx, sizeof qdx);
+  std::memcpy(&b_.dy[size_t(q) * 4], qdy, sizeof qdy);
   // vPos (misc 0): the pixel's integer coordinates (D3D9 samples pixel centres at integers); vFace (misc 1)
   if (ctx_.readsMisc) {
     for (int p = 0; p < 4; ++p) {
@@ -353,31 +399,38 @@ void Tile::Emit(const SetupTri& t, int qx, int qy, uint32_t cover, const QuadRow
   if (b_.n == kQuads && !Flush()) failed_ = true;
 }
 
-// The varyings of the batch's lanes, perspective-correct: v = ((0 + b0 a0) + b1 a1) + b2 a2 per lane, with the
-// weights b of the lane's pixel and the values a of its triangle's vertices (divided by w). Runs of quads of one
-// triangle (most of a batch) go in whole vectors: a vector that starts before the run keeps the lanes of the run
-// before it; lanes after the run get values the next run (or the zeros of a partial batch) overwrites. Only the
-// components the pixel shader reads (Varying::psReads; the Phong shader's t0-t2 .xyz) are interpolated.
+// The varyings of the batch's lanes, perspective-correct from the planes of the lane's triangle (Planes): with
+// q = (c + a dx) + b dy of the 1/w plane (a zero q, only outside the triangle, taken as 1e-30) and r = 1 / q,
+// each component is ((c + a dx) + b dy) * r of its plane of the values divided by w, in float. Runs of quads of
+// one triangle (most of a batch) go in whole vectors: a vector that starts before the run keeps the lanes of the
+// run before it; lanes after the run get values the next run (or the zeros of a partial batch) overwrites. Only
+// the components the pixel shader reads (Varying::psReads; the Phong shader's t0-t2 .xyz) are interpolated.
 void Tile::Interpolate() {
   const hn::ScalableTag<float> df;
   const int N = int(hn::Lanes(df));
-  const auto zero = hn::Zero(df);
-  const float* vary = ctx_.setup->vary.data();
+  const auto zero = hn::Zero(df), one = hn::Set(df, 1.f), guard = hn::Set(df, 1e-30f);
+  alignas(64) float rcp[kLanes];
   for (int q = 0; q < b_.n;) {
     int e = q + 1;
-    while (e < b_.n && b_.tri[e] == b_.tri[q]) ++e;
-    const SetupTri& t = *b_.tri[q];
-    const float *va = vary + t.vary[0], *vb = vary + t.vary[1], *vc = vary + t.vary[2];
+    while (e < b_.n && b_.slot[e] == b_.slot[q]) ++e;
+    const float* pl = planes_.data() + size_t(b_.slot[q]) * planeStride_;
     const int first = 4 * q, end = 4 * e, start = first / N * N;
     const auto keep = hn::FirstN(df, size_t(first - start));  // lanes of the run before
-    for (const Comp& comp : comps_) {
-      const size_t j = comp.at;
-      const auto a0 = hn::Set(df, va[j]), a1 = hn::Set(df, vb[j]), a2 = hn::Set(df, vc[j]);
-      float* out = comp.out;
+    {
+      const auto c = hn::Set(df, pl[0]), a = hn::Set(df, pl[1]), b = hn::Set(df, pl[2]);
       for (int i = start; i < end; i += N) {
-        auto v = hn::Add(zero, hn::Mul(hn::Load(df, &b_.bary[0][i]), a0));
-        v = hn::Add(v, hn::Mul(hn::Load(df, &b_.bary[1][i]), a1));
-        v = hn::Add(v, hn::Mul(hn::Load(df, &b_.bary[2][i]), a2));
+        auto iw = hn::Add(hn::Add(c, hn::Mul(a, hn::Load(df, &b_.dx[i]))), hn::Mul(b, hn::Load(df, &b_.dy[i])));
+        iw = hn::IfThenElse(hn::Eq(iw, zero), guard, iw);
+        hn::Store(hn::Div(one, iw), df, rcp + i);
+      }
+    }
+    for (size_t k = 0; k < comps_.size(); ++k) {
+      const float* cp = pl + 3 * (k + 1);
+      const auto c = hn::Set(df, cp[0]), a = hn::Set(df, cp[1]), b = hn::Set(df, cp[2]);
+      float* out = comps_[k].out;
+      for (int i = start; i < end; i += N) {
+        const auto p = hn::Add(hn::Add(c, hn::Mul(a, hn::Load(df, &b_.dx[i]))), hn::Mul(b, hn::Load(df, &b_.dy[i])));
+        auto v = hn::Mul(p, hn::Load(df, rcp + i));
         if (i == start && first != start) v = hn::IfThenElse(keep, hn::Load(df, out + i), v);
         hn::Store(v, df, out + i);
       }
@@ -409,6 +462,8 @@ bool Tile::Flush() {
                    ? fmt::format("pixel shader exceeded the step limit ({} instructions per pixel)", vm.stepLimit)
                    : "pixel shader execution failed";
     b_.n = 0;
+    b_.slots = 0;
+    slotTri_ = nullptr;
     return false;
   }
   const Vec& color = vm.Reg(colorFile_, 0);
@@ -459,6 +514,8 @@ bool Tile::Flush() {
   }
   vm.Reset();  // after the outputs are read: ready for the next batch's inputs
   b_.n = 0;
+  b_.slots = 0;
+  slotTri_ = nullptr;
   return true;
 }
 

@@ -352,16 +352,21 @@ void Tile::Emit(const SetupTri& t, int qx, int qy, uint32_t cover) {
   // of such pixels not at all. The test after shading decides.
   const int qi = ((qy - Y0_) >> 1) * int(kQuadsPerRow) + ((qx - X0_) >> 1);
   const float* depth = tz_ + size_t(qi) * 4;  // (the tile buffer: uncovered pixels compare too, then drop out)
+  // (the offsets as vectors from constants: a vector load of a quad's four scalars just stored would stall store
+  // forwarding)
   const q4 d4;
   const size_t n4 = hn::Lanes(d4);
+  alignas(16) static constexpr float kOffX[4] = {0, 1, 0, 1}, kOffY[4] = {0, 0, 1, 1};
   const auto zc = hn::Set(d4, zPlane_[0]), za = hn::Set(d4, zPlane_[1]), zb = hn::Set(d4, zPlane_[2]);
-  const float dx = float(qx - rx_), dy = float(qy - ry_);
-  alignas(16) const float qdx[4] = {dx, dx + 1, dx, dx + 1}, qdy[4] = {dy, dy, dy + 1, dy + 1};
-  alignas(16) float z[4];
+  const auto dx = hn::Set(d4, float(qx - rx_)), dy = hn::Set(d4, float(qy - ry_));
+  const int q = b_.n;  // the quad's place in the batch if it survives the early depth test
   uint32_t pass = 0;
   for (size_t i = 0; i < 4; i += n4) {
-    const auto zv = hn::Add(hn::Add(zc, hn::Mul(za, hn::Load(d4, qdx + i))), hn::Mul(zb, hn::Load(d4, qdy + i)));
-    hn::Store(zv, d4, z + i);
+    const auto qdx = hn::Add(dx, hn::Load(d4, kOffX + i)), qdy = hn::Add(dy, hn::Load(d4, kOffY + i));
+    const auto zv = hn::Add(hn::Add(zc, hn::Mul(za, qdx)), hn::Mul(zb, qdy));
+    hn::StoreU(zv, d4, &b_.z[q][i]);
+    hn::StoreU(qdx, d4, &b_.dx[size_t(q) * 4 + i]);
+    hn::StoreU(qdy, d4, &b_.dy[size_t(q) * 4 + i]);
     uint8_t bits[8] = {};
     hn::StoreMaskBits(d4, hn::Lt(zv, hn::Load(d4, depth + i)), bits);
     pass |= uint32_t(bits[0]) << i;
@@ -377,15 +382,12 @@ void Tile::Emit(const SetupTri& t, int qx, int qy, uint32_t cover) {
     ++b_.slots;
     slotTri_ = &t;
   }
-  const int q = b_.n++;
+  ++b_.n;
   b_.qx[q] = qx;
   b_.qy[q] = qy;
   b_.qi[q] = qi;
   b_.cover[q] = cover;
-  for (int p = 0; p < 4; ++p) b_.z[q][p] = z[p];
   b_.slot[q] = b_.slots - 1;
-  std::memcpy(&b_.dx[size_t(q) * 4], qdx, sizeof qdx);
-  std::memcpy(&b_.dy[size_t(q) * 4], qdy, sizeof qdy);
   // vPos (misc 0): the pixel's integer coordinates (D3D9 samples pixel centres at integers); vFace (misc 1)
   if (ctx_.readsMisc) {
     for (int p = 0; p < 4; ++p) {

@@ -279,9 +279,36 @@ void Tile::Planes(const SetupTri& t, float* out) const {
   }
 }
 
+// The coverage bits of a pixel row: per edge e, with R_e = ex * (y - py) (one per row) and C_e = ey * (x - px)
+// (per column, colTerm), the edge function is w_e = R_e - C_e, and since a difference of finite doubles is
+// positive exactly when R_e > C_e and zero exactly when they are equal, "w_e > 0, or w_e == 0 on a top or left
+// edge" (kTL bit e) is R_e > C_e, or R_e >= C_e: one compare per edge instead of the subtraction and three
+// compares, the same bits.
+template <int kTL> uint64_t RowCover(const double (&colTerm)[3][kTile], double R0, double R1, double R2, int padded) {
+  const hn::ScalableTag<double> d;
+  const int N = int(hn::Lanes(d));
+  const auto r0 = hn::Set(d, R0), r1 = hn::Set(d, R1), r2 = hn::Set(d, R2);
+  uint64_t bits = 0;
+  for (int i = 0; i < padded; i += N) {
+    const auto c0 = hn::Load(d, colTerm[0] + i), c1 = hn::Load(d, colTerm[1] + i), c2 = hn::Load(d, colTerm[2] + i);
+    const auto in0 = (kTL & 1) ? hn::Ge(r0, c0) : hn::Gt(r0, c0);
+    const auto in1 = (kTL & 2) ? hn::Ge(r1, c1) : hn::Gt(r1, c1);
+    const auto in2 = (kTL & 4) ? hn::Ge(r2, c2) : hn::Gt(r2, c2);
+    uint8_t m[8] = {};
+    hn::StoreMaskBits(d, hn::And(in0, hn::And(in1, in2)), m);
+    bits |= uint64_t(m[0]) << i;
+  }
+  return bits;
+}
+
+using RowCoverFn = uint64_t (*)(const double (&)[3][kTile], double, double, double, int);
+constexpr RowCoverFn kRowCover[8] = {RowCover<0>, RowCover<1>, RowCover<2>, RowCover<3>,
+                                     RowCover<4>, RowCover<5>, RowCover<6>, RowCover<7>};
+
 // Coverage: the edge function w_e = ex * (y - py) - ey * (x - px) of each edge, in double, exactly the
 // reference expression (the two products rounded once each, then the difference; no FMA), for a whole pixel row
-// of the triangle's columns in vectors; a pixel is covered when every w_e > 0, or w_e == 0 on a top or left edge.
+// of the triangle's columns in vectors (RowCover); a pixel is covered when every w_e > 0, or w_e == 0 on a top
+// or left edge.
 // z follows per covered quad (Emit) from the triangle's z plane in float (PlaneSetup: (c + a dx) + b dy, with dx,
 // dy the pixel's integer offsets from the reference point); the varyings are interpolated when the batch is
 // flushed (Interpolate).
@@ -306,9 +333,7 @@ void Tile::Triangle(const SetupTri& t, int X0, int X1, int Y0, int Y1) {
   }
   const int inside = std::min(cols, W - x0);  // columns inside the target
   const uint64_t colValid = inside >= 64 ? ~uint64_t(0) : (uint64_t(1) << inside) - 1;
-  const auto zero = hn::Zero(d);
-  const auto tl0 = hn::FirstN(d, t.topLeft[0] ? size_t(N) : 0), tl1 = hn::FirstN(d, t.topLeft[1] ? size_t(N) : 0),
-             tl2 = hn::FirstN(d, t.topLeft[2] ? size_t(N) : 0);
+  const RowCoverFn rowCover = kRowCover[(t.topLeft[0] ? 1 : 0) | (t.topLeft[1] ? 2 : 0) | (t.topLeft[2] ? 4 : 0)];
   PlaneSetup(t, rx_, ry_).Plane(t.z[0], t.z[1], t.z[2], zPlane_);
   QuadRow& row = row_;
   for (int qy = y0; qy <= y1; qy += 2) {
@@ -316,19 +341,8 @@ void Tile::Triangle(const SetupTri& t, int X0, int X1, int Y0, int Y1) {
       // a row below the target is covered nowhere but gives its quads' helper pixels their values
       const int y = qy + r;
       // ex * (y - py): the first product, one per row
-      const auto r0 = hn::Set(d, t.ex[0] * (double(y) - t.py[0])), r1 = hn::Set(d, t.ex[1] * (double(y) - t.py[1])),
-                 r2 = hn::Set(d, t.ex[2] * (double(y) - t.py[2]));
-      uint64_t bits = 0;
-      for (int i = 0; i < padded; i += N) {
-        const auto w0 = hn::Sub(r0, hn::Load(d, colTerm[0] + i)), w1 = hn::Sub(r1, hn::Load(d, colTerm[1] + i)),
-                   w2 = hn::Sub(r2, hn::Load(d, colTerm[2] + i));
-        const auto in0 = hn::Or(hn::Gt(w0, zero), hn::And(hn::Eq(w0, zero), tl0));
-        const auto in1 = hn::Or(hn::Gt(w1, zero), hn::And(hn::Eq(w1, zero), tl1));
-        const auto in2 = hn::Or(hn::Gt(w2, zero), hn::And(hn::Eq(w2, zero), tl2));
-        uint8_t m[8] = {};
-        hn::StoreMaskBits(d, hn::And(in0, hn::And(in1, in2)), m);
-        bits |= uint64_t(m[0]) << i;
-      }
+      const uint64_t bits = rowCover(colTerm, t.ex[0] * (double(y) - t.py[0]), t.ex[1] * (double(y) - t.py[1]),
+                                     t.ex[2] * (double(y) - t.py[2]), padded);
       row.cover[r] = y < H ? bits & colValid : 0;
     }
     const uint64_t any = row.cover[0] | row.cover[1];

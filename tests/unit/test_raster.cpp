@@ -345,3 +345,71 @@ TEST_CASE("the draw's thread pool runs every item once per run") {
   }
   for (int h : hits) REQUIRE(h == 300);
 }
+
+namespace {
+
+// Draws a kN x kN grid of clip-space points (each cell cut into two triangles) on a 64x64 target, every triangle
+// with its own three vertices (the same positions as its neighbours') and a z below the one drawn before it, so
+// that a pixel covered twice passes the depth test twice: returns the depth passes.
+uint64_t GridPasses(const std::vector<std::array<float, 2>>& grid, int kN) {
+  vm::Program vs = Load("vs_2_0\ndcl_position v0\nmov oPos, v0");
+  vm::Program ps = Load("ps_2_0\ndef c0, 1, 0.5, 0.25, 1\nmov oC0, c0");
+  vm::Mesh mesh;
+  vm::Attribute pos{isa::DclUsage::Position, 0, {}};
+  int tri = 0;
+  auto add = [&](int a, int b, int c) {
+    const float z = 0.9f - 0.004f * float(tri++);
+    for (int k : {a, b, c}) {
+      mesh.indices.push_back(uint32_t(pos.data.size()));
+      pos.data.push_back({grid[size_t(k)][0], grid[size_t(k)][1], z, 1});
+    }
+  };
+  for (int j = 0; j + 1 < kN; ++j)
+    for (int i = 0; i + 1 < kN; ++i) {
+      const int v = j * kN + i;
+      add(v, v + 1, v + kN + 1);
+      add(v, v + kN + 1, v + kN);
+    }
+  mesh.attributes = {pos};
+  vm::ShaderBinding vb, pb;
+  vb.program = &vs;
+  pb.program = &ps;
+  vm::Target target;
+  target.Resize(64, 64, {0, 0, 0, 0});
+  vm::DrawStats stats;
+  std::string error;
+  REQUIRE(vm::Draw(mesh, vb, pb, vm::Cull::None, target, stats, error));
+  CHECK(stats.triangles == uint64_t(2 * (kN - 1) * (kN - 1)));
+  return stats.pixels;
+}
+
+}  // namespace
+
+TEST_CASE("coverage is watertight: triangulations of the whole target cover every pixel exactly once") {
+  // Both grids reach beyond the viewport on every side (the outer edges touch no pixel centre), so exactly the
+  // 64 * 64 pixels are covered once each when no shared edge covers a pixel twice or leaves it out.
+  // Aligned: points every 8 pixels from screen -8 to 72 (clip x = X / 32 - 1, exact), so the horizontal, vertical
+  // and diagonal edges run through pixel centres: the top-left rule decides every one of those pixels.
+  std::vector<std::array<float, 2>> aligned;
+  for (int j = 0; j < 11; ++j)
+    for (int i = 0; i < 11; ++i) aligned.push_back({float(8 * i - 8) / 32 - 1, float(8 * j - 8) / 32 - 1});
+  CHECK(GridPasses(aligned, 11) == 64 * 64);
+  // Jittered: 10x10 points over [-1.5, 1.5]^2, the interior ones moved by up to 0.3 of a cell both ways (a fixed
+  // pseudo-random sequence: screen coordinates with many mantissa bits, whose edge functions round).
+  constexpr int kN = 10;
+  std::vector<std::array<float, 2>> jittered;
+  uint32_t seed = 12345;
+  auto jitter = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return (float(seed >> 8) / float(1u << 24) - 0.5f) * 0.6f;
+  };
+  const float cell = 3.0f / float(kN - 1);
+  for (int j = 0; j < kN; ++j)
+    for (int i = 0; i < kN; ++i) {
+      float x = -1.5f + cell * float(i), y = -1.5f + cell * float(j);
+      if (i > 0 && i < kN - 1) x += jitter() * cell;
+      if (j > 0 && j < kN - 1) y += jitter() * cell;
+      jittered.push_back({x, y});
+    }
+  CHECK(GridPasses(jittered, kN) == 64 * 64);
+}

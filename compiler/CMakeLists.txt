@@ -17,12 +17,12 @@ add_library(hlslc_ir STATIC ir/ir.cpp ir/verify.cpp)
 hlslc_headers(hlslc_ir compiler/ir)
 target_link_libraries(hlslc_ir PUBLIC hlslc_support hlslc_isa)
 
-add_library(hlslc_sema STATIC sema/types.cpp sema/lower.cpp sema/lower_flow.cpp sema/lower_expr.cpp sema/intrinsics.cpp sema/intrinsics_math.cpp sema/intrinsics_tex.cpp sema/structured.cpp
+add_library(hlslc_sema STATIC sema/types.cpp sema/lower.cpp sema/lower_flow.cpp sema/lower_expr.cpp sema/intrinsics.cpp sema/intrinsics_math.cpp sema/intrinsics_tex.cpp sema/structured.cpp sema/unroll_loop.cpp
             sema/flow_choice.cpp)
 hlslc_headers(hlslc_sema compiler/sema)
 target_link_libraries(hlslc_sema PUBLIC hlslc_parse hlslc_ir)
 
-add_library(hlslc_opt STATIC opt/const_fold.cpp opt/copy_prop.cpp opt/swizzle_fold.cpp opt/cse.cpp opt/dce.cpp opt/store_elim.cpp
+add_library(hlslc_opt STATIC opt/unroll.cpp opt/const_fold.cpp opt/copy_prop.cpp opt/swizzle_fold.cpp opt/cse.cpp opt/dce.cpp opt/store_elim.cpp
             opt/mad_fusion.cpp opt/pow_expand.cpp opt/legalize.cpp opt/select_fold.cpp opt/index_fold.cpp opt/pipeline.cpp opt/target.cpp)
 hlslc_headers(hlslc_opt compiler/opt)
 target_link_libraries(hlslc_opt PUBLIC hlslc_ir hlslc_profiles)

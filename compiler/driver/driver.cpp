@@ -95,16 +95,20 @@ bool CompileWith(const ast::TranslationUnit& unit, const std::string& entry, con
                    : opt.preferFlowControl || opt.disableOptimizations ? sema::FlowPolicy::Prefer
                                                                          : sema::FlowPolicy::Default;
   req.dynamicFlow = target.dynamicFlow;
+  req.unrollPass = opt.unrollPass;
   StageClock clock(opt.stageTimes);
   auto fn = sema::LowerEntry(unit, req, diags);
   clock.Lap(&StageTimes::sema);
   if (!fn) return false;
   opt::PassContext ctx{profile, profile.Version(), target};
+  ctx.diags = &diags;  // a pass's located diagnostics (opt::Unroll's X3511)
   std::string error;
+  int errorsBefore = diags.ErrorCount();
   if (!opt::RunPipeline(*fn, ctx, opt.optLevel, trace, error)) {
     diags.Error(requestLoc, 8000, "internal compiler error: IR verification failed " + error);
     return false;
   }
+  if (diags.ErrorCount() != errorsBefore) return false;
   clock.Lap(&StageTimes::opt);
   if (!DropIgnoredInputs(*fn, profile.name, diags)) return false;
   // A profile without flow control (opt::Target::keepFlowControl off) gets straight-line IR (ir.h "Structure").

@@ -30,6 +30,8 @@ struct CompileOptions {
   bool warningsAsErrors = false;
   bool preprocessOnly = false;  // /P
   bool traceIr = false;         // --dump-ir
+  // --unroll-pass (hidden): counted loops are unrolled by opt::Unroll, not by the front end (sema::EntryRequest)
+  bool unrollPass = false;
   bool partialPrecision = false;  // /Gpp: _pp on every pixel shader instruction
   bool preferFlowControl = false; // /Gfp: every if and loop the profile can keep stays flow control
   bool avoidFlowControl = false;  // /Gfa: only [branch]/[loop] and loops that cannot be unrolled stay flow control

@@ -168,7 +168,9 @@ class ArgList {
 // There are no phi nodes.
 //
 // IF. `If c`: arg 0 is a scalar (width 1); the then-block runs when c != 0 (the front end passes 0/1 bools, so
-// codegen may emit `if_ne c, 0`, `if b#` for a bool uniform, or predication). param = FlowHint.
+// codegen may emit `if_ne c, 0`, `if b#` for a bool uniform, or predication). param = FlowHint. An If with hint
+// Flatten inside a Loop with hint Unroll has a condition that is constant once the loop is unrolled (opt::Unroll
+// keeps only the taken block).
 //
 // LOOP. `Loop`: param = index into `Function::loops` (LoopInfo). The body runs at most `LoopInfo::trip` times
 // (a constant, or an int uniform read at run time: rep i# / loop aL, i#); a Break or a true BreakIf leaves the
@@ -177,6 +179,8 @@ class ArgList {
 // body (fxc's `rep` + `break_comp` pattern); LoopInfo::boundOnly says the trip is only the bound.
 // LoopIndex(loop) (width 1, arity 0) is the loop's counter `start + k * step` in iteration k (aL); it may be
 // used only inside that loop (it is defined by the Loop marker, so it dominates the whole body).
+// LoopInfo::hint Unroll (sema's counted loops with a constant trip, EntryRequest::unrollPass), and every loop of a
+// target without flow control: opt::Unroll replaces the loop by `trip` copies of its body, LoopIndex by constants.
 //
 // NO CONTINUE, NO RETURN OPS. D3D9 has no `continue`, and the front end gives every function one exit: `continue`
 // and an early `return` inside control flow become a flag variable plus an If guarding the rest of the iteration
@@ -237,6 +241,12 @@ class ArgList {
 //     output COLOR0, %11
 
 enum class FlowHint : uint8_t { None = 0, Branch = 1, Flatten = 2, Loop = 3, Unroll = 4 };
+// Lrp's param: 0 the arithmetic lrp. kLrpPick: a select of an element by an index (arg 0 a 0/1 weight), which at a
+// constant weight is the picked operand exactly (sema picks the element of a constant index). kLrpSelect: a ?:
+// (arg 0 a 0/1 condition), the picked operand at a constant weight unless both operands are constants too (then
+// it folds through the arithmetic, as sema folds a literal ?:). The front end marks only the ones whose weight
+// becomes constant when opt::Unroll unrolls the loop (sema/unroll_loop.cpp); at run time all three are lrp.
+constexpr int kLrpPick = 1, kLrpSelect = 2;
 enum class ValueKind : uint8_t { Float = 0, Int = 1, Bool = 2 };
 
 // Tex's (and TexGrad's) param2: the dimension (kTex1D 1, kTex2D 2, kTexCube 3, kTexVolume 4) plus at most one

@@ -7,6 +7,10 @@
 // accumulation (`float4 c = 0; c += tex2D(...)`), and no D3D9 instruction tells +0 from -0 except rcp/rsq,
 // whose result for 0 is infinity of the zero's sign (docs/vm.md, "Signed zeros").
 // Not folded, because it is not exact: x*0 -> 0 (inf*0 and NaN*0 are NaN, a negative x gives -0).
+// Also: a Lrp the front end marked as a select (ir::kLrpPick, kLrpSelect) on a constant 0/1 weight is its picked
+// operand; UniformIndexed at a constant index is the register (Uniform); a Load/Store at a constant index is of
+// that element (clamped, as the index is).
+#include <algorithm>
 #include <cmath>
 
 #include "compiler/opt/pass.h"
@@ -51,6 +55,41 @@ bool ConstFold(ir::Function& f, const PassContext& ctx) {
     // breakif 0 never leaves the loop
     if (in.op == ir::Op::BreakIf && IsSplat(f, in.args[0], 0.0f)) {
       in.dead = true;
+      changed = true;
+      continue;
+    }
+    // a select the front end marked (ir::kLrpPick, kLrpSelect) on a constant 0/1 weight is the picked operand
+    if (in.op == ir::Op::Lrp && in.param != 0 && f.insts[in.args[0]].op == ir::Op::Const &&
+        !(in.param == ir::kLrpSelect && f.insts[in.args[1]].op == ir::Op::Const &&
+          f.insts[in.args[2]].op == ir::Op::Const)) {
+      const ir::Inst& w = f.insts[in.args[0]];
+      bool uniform = w.f[0] == 0 || w.f[0] == 1;
+      for (int k = 1; k < w.width; ++k) uniform = uniform && w.f[size_t(k)] == w.f[0];
+      ir::ValueId pick = w.f[0] == 1 ? in.args[1] : in.args[2];
+      if (uniform && f.insts[pick].width == in.width) {
+        fwd.Replace(ir::ValueId(i), pick);
+        in.dead = true;
+        changed = true;
+        continue;
+      }
+    }
+    // a uniform register at a constant index, a variable's element at a constant index
+    if (in.op == ir::Op::UniformIndexed && f.insts[in.args[0]].op == ir::Op::Const) {
+      float x = f.insts[in.args[0]].f[0];
+      int reg = in.param2 + int(x);
+      if (x == std::floor(x) && reg >= 0 && reg < f.uniforms[size_t(in.param)].regCount) {
+        in.op = ir::Op::Uniform;
+        in.param2 = reg;
+        in.args.clear();
+        changed = true;
+        continue;
+      }
+    }
+    if (((in.op == ir::Op::Load && in.args.size() == 1) || (in.op == ir::Op::Store && in.args.size() == 2)) &&
+        f.insts[in.args.back()].op == ir::Op::Const) {
+      int e = in.param2 + int(f.insts[in.args.back()].f[0]);
+      in.param2 = std::clamp(e, 0, f.vars[size_t(in.param)].elements - 1);
+      in.args.erase(in.args.end() - 1);
       changed = true;
       continue;
     }

@@ -28,12 +28,16 @@ struct PassContext {
   const profiles::Profile& profile;
   isa::Version version;
   Target target = {};
+  // Where a pass reports a located diagnostic (opt::Unroll: X3511); the driver fails the compile when the pipeline
+  // added an error. Null (unit tests): the pass leaves the construct as it is.
+  DiagEngine* diags = nullptr;
   // EvalTargetOf's answer, filled once by RunPipeline (constant folding asks for it in every run; it looks five
   // opcodes up in the ISA table). Unset: EvalTargetOf computes it.
   bool evalSet = false;
   ir::EvalTarget eval = {};
 };
 
+bool Unroll(ir::Function& f, const PassContext& ctx);       // Loop (hint Unroll, or any without flow control) -> copies
 bool ConstFold(ir::Function& f, const PassContext& ctx);    // constants and algebraic identities
 bool CopyProp(ir::Function& f, const PassContext& ctx);     // forward trivial copies (identity swizzles, 1-part composes)
 bool SwizzleFold(ir::Function& f, const PassContext& ctx);  // swizzle-of-swizzle, swizzle-of-compose, compose-of-swizzles

@@ -177,6 +177,7 @@ bool RunPipeline(ir::Function& f, const PassContext& outer, int optLevel, std::s
     bool always;
   };
   static constexpr Step kSteps[] = {
+      {"unroll", Unroll, true},
       {"const-fold", ConstFold, false},     {"copy-prop", CopyProp, false}, {"cse", Cse, false},
       {"index-fold", IndexFold, false},
       {"swizzle-fold", SwizzleFold, false}, {"pow-expand", PowExpand, false}, {"legalize", Legalize, true},

@@ -83,12 +83,25 @@ void Lowerer::UnrollFailed(const ast::Stmt& s) {
 // one more statement.
 std::optional<ir::Function> LowerEntry(const ast::TranslationUnit& unit, const EntryRequest& request,
                                        DiagEngine& diags) {
-  std::vector<const ast::Stmt*> kept;
+  std::vector<const ast::Stmt*> kept, oldUnroll;
+  EntryRequest req = request;
   for (;;) {
     DiagEngine trial = diags.Fork();
-    Lowerer l(unit, request, trial);
+    Lowerer l(unit, req, trial);
     l.KeepLoops(kept);
+    l.OldUnroll(oldUnroll);
     std::optional<ir::Function> fn = l.Run();
+    // EntryRequest::unrollPass (unroll_loop.cpp): a loop left to opt::Unroll whose lowering took a decision sema's
+    // unrolling may take otherwise goes back to sema's unrolling; after an error, every loop does (so the
+    // diagnostics are sema's own). Ends: each retry adds a loop or turns the pass off.
+    if (req.unrollPass && l.UsedUnrollPass() && trial.HasErrors()) {
+      req.unrollPass = false;
+      continue;
+    }
+    if (req.unrollPass && !l.UnrollRejected().empty()) {
+      oldUnroll.insert(oldUnroll.end(), l.UnrollRejected().begin(), l.UnrollRejected().end());
+      continue;
+    }
     bool retry = trial.HasErrors() && !l.UnrollFailures().empty();
     for (const Diagnostic& d : trial.All())
       if (d.severity == Severity::Error && d.code != 3511) retry = false;

@@ -1023,7 +1023,7 @@ void Lowerer::Statement(const ast::Stmt& s) {
           return;
         }
       }
-      if (auto k = ConstScalar(c)) {
+      if (auto k = ConstScalar(c, true)) {
         if (*k != 0) Statement(*s.body[0]);
         else if (s.body.size() > 1) Statement(*s.body[1]);
         return;
@@ -1037,6 +1037,12 @@ void Lowerer::Statement(const ast::Stmt& s) {
         StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc);
         return;
       }
+      if (cond.comps.size() == 1 && CounterOnly(cond.comps[0].id)) {  // constant once opt::Unroll unrolls the loop
+        WriteSet w;
+        for (const auto& b : s.body) CollectWrites(*b, w);
+        StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc, ir::FlowHint::Flatten);
+        return;
+      }
       FlatIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, s.expr->loc);
       return;
     }
@@ -1045,6 +1051,10 @@ void Lowerer::Statement(const ast::Stmt& s) {
     case StmtKind::Do:
       if (KeepLoop(s)) {
         StructuredLoop(s);
+        return;
+      }
+      if (UnrollInPass(s)) {  // unrolled by opt::Unroll (unroll_loop.cpp)
+        StructuredLoop(s, true);
         return;
       }
       Loop(s);

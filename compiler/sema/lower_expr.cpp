@@ -69,10 +69,13 @@ Val Lowerer::ConstVec(const std::vector<float>& v, const SourceLoc& loc) {
   return FromValue(b_.Const(a, int(v.size()), loc), Type::Vector(Base::Float, int(v.size())));
 }
 
-std::optional<float> Lowerer::ConstScalar(const Val& v) {
+std::optional<float> Lowerer::ConstScalar(const Val& v, bool counterOk) {
   if (v.comps.size() != 1) return std::nullopt;
   const ir::Inst& in = func_.insts[v.comps[0].id];
-  if (in.op != ir::Op::Const) return std::nullopt;
+  if (in.op != ir::Op::Const) {
+    if (!unrollStack_.empty()) UnrollDecision(v.comps[0].id, counterOk);
+    return std::nullopt;
+  }
   return in.f[v.comps[0].c];
 }
 
@@ -436,8 +439,9 @@ Val Lowerer::Expr(const ast::Expr& e) {
           if (func_.insts[q.id].op != Op::Const) return false;
         return true;
       };
-      auto k = ConstScalar(c);
+      auto k = ConstScalar(c, true);
       if (k && !(allConst(a) && allConst(b) && a.type.IsNumeric() && b.type.IsNumeric())) return *k != 0 ? a : b;
+      size_t selectFrom = func_.insts.size();
       bool ok;
       Type t = CommonType(a.type, b.type, e.loc, ok);
       if (!ok) return Error();
@@ -450,6 +454,7 @@ Val Lowerer::Expr(const ast::Expr& e) {
       }
       Val r = Map3(Op::Lrp, cond, a, b, e.loc);
       r.type = t;
+      if (!unrollStack_.empty()) MarkSelects(selectFrom, ir::kLrpSelect);  // a counter-only condition
       return r;
     }
     case ExprKind::Call: {
@@ -525,7 +530,7 @@ Val Lowerer::Expr(const ast::Expr& e) {
       Val base = Expr(*e.args[0]);
       Val idx = Expr(*e.args[1]);
       if (base.IsError() || idx.IsError()) return Error();
-      auto k = ConstScalar(idx);
+      auto k = ConstScalar(idx, true);
       if (!k) return DynamicIndex(e, base, idx);
       int i = int(*k);
       const Type& t = base.type;
@@ -632,7 +637,7 @@ std::optional<LValue> Lowerer::LExpr(const ast::Expr& e) {
       auto base = LExpr(*e.args[0]);
       if (!base) return std::nullopt;
       Val idx = Expr(*e.args[1]);
-      auto k = ConstScalar(idx);
+      auto k = idx.IsError() ? std::optional<float>{} : ConstScalar(idx, true);
       if (!k) {
         // a write through a run-time index: every element that index may name is written (select), as fxc
         // lowers temporary arrays; the l-value records the index for Store
@@ -648,6 +653,7 @@ std::optional<LValue> Lowerer::LExpr(const ast::Expr& e) {
           return std::nullopt;
         }
         if (idx.IsError() || idx.comps.empty() || !idx.type.IsNumeric()) return std::nullopt;
+        if (CounterOnly(idx.comps[0].id)) CounterInRange(idx.comps[0], 0, count);  // sema's X3504 otherwise
         if (base->dynCount > 0) {
           NotSupported(e.loc, "a write through two run-time indices");
           return std::nullopt;
@@ -743,6 +749,7 @@ void Lowerer::Store(const LValue& lv, const Val& v, const SourceLoc& loc) {
     // eq_0 = 1 - s_1, eq_j = s_j - s_j+1, eq_last = s_last. An index out of range names the nearest element, as
     // a read clamps it (ir.h VARIABLES); one comparison and one subtraction per element instead of two
     // comparisons and a product.
+    size_t selectFrom = func_.insts.size();
     Val idx;
     idx.type = Type::Scalar(Base::Float);
     idx.comps = {lv.dynIndex};
@@ -758,6 +765,7 @@ void Lowerer::Store(const LValue& lv, const Val& v, const SourceLoc& loc) {
       for (size_t k = 0; k < lv.dynOffsets.size(); ++k)
         lv.var->comps[size_t(lv.dynAll[size_t(j * lv.dynStride + lv.dynOffsets[k])])] = nv.comps[k];
     }
+    if (!unrollStack_.empty()) MarkSelects(selectFrom, ir::kLrpPick);  // a counter-only index
     return;
   }
   for (size_t k = 0; k < lv.indices.size(); ++k) lv.var->comps[size_t(lv.indices[k])] = v.comps[k];
@@ -781,6 +789,7 @@ Val Lowerer::DynamicIndex(const ast::Expr& e, const Val& base, const Val& idxIn)
       bool rowMajor = (d.mods & ast::kRowMajor) || (!(d.mods & ast::kColumnMajor) && (d.packRowMajor || req_.rowMajorDefault));
       const Type& et = *t.elem;
       int stride = RegistersFor(et, rowMajor);
+      if (CounterOnly(idx.comps[0].id)) CounterInRange(idx.comps[0], 0, t.arrayLen);  // sema's X3504 otherwise
       Val ii = idx.type.base == Base::Int || idx.type.base == Base::Uint || idx.type.base == Base::Bool ? idx : Trunc(idx, loc);
       Val regIdx = stride == 1 ? ii : Map2(ir::Op::Mul, ii, ConstVal(float(stride), loc), loc);
       ir::ValueId ri = Materialize(regIdx, loc);
@@ -853,12 +862,15 @@ Val Lowerer::DynamicIndex(const ast::Expr& e, const Val& base, const Val& idxIn)
     v.comps.assign(base.comps.begin() + j * n, base.comps.begin() + (j + 1) * n);
     return v;
   };
+  if (CounterOnly(idx.comps[0].id)) CounterInRange(idx.comps[0], 0, count);  // sema's X3504 otherwise
+  size_t selectFrom = func_.insts.size();
   Val r = element(0);
   for (int j = 1; j < count; ++j) {
     Val sel = Map2(ir::Op::Sge, idx, ConstVal(float(j) - 0.5f, loc), loc);  // index >= j (integer-valued index)
     r = Map3(ir::Op::Lrp, sel, element(j), r, loc);
     r.type = rt;
   }
+  if (!unrollStack_.empty()) MarkSelects(selectFrom, ir::kLrpPick);  // a counter-only index
   return r;
 }
 

@@ -43,6 +43,17 @@ struct Journal {
   std::unordered_map<const Var*, size_t> seen;
 };
 
+// for (int i = A; i < N; i++) with A constant, N constant or an int uniform, and a step of i++ / ++i / i += k
+// (structured.cpp)
+struct CounterLoop {
+  std::string var;
+  int start = 0, step = 1;
+  int trip = -1;                     // constant trip count
+  const ast::Expr* bound = nullptr;  // i < bound
+  bool inclusive = false;
+};
+std::optional<CounterLoop> MatchCounter(const ast::Stmt& s);
+
 struct LValue {
   Var* var = nullptr;
   std::vector<int> indices;  // components of var written
@@ -63,6 +74,11 @@ class Lowerer {
   // and the ones this run could not unroll (X3511) that the profile can keep.
   void KeepLoops(std::vector<const ast::Stmt*> loops) { keptLoops_ = std::move(loops); }
   const std::vector<const ast::Stmt*>& UnrollFailures() const { return unrollFailed_; }
+  // EntryRequest::unrollPass (unroll_loop.cpp): the loops left to sema's unrolling (found in earlier runs), whether
+  // this run emitted a loop for opt::Unroll, and the ones it found it cannot (a decision that may differ)
+  void OldUnroll(std::vector<const ast::Stmt*> loops) { oldUnroll_ = std::move(loops); }
+  bool UsedUnrollPass() const { return usedUnrollPass_; }
+  const std::vector<const ast::Stmt*>& UnrollRejected() const { return unrollRejected_; }
 
   // ---- lower.cpp ----
   Type ResolveType(const std::string& name, const SourceLoc& loc, bool rowMajorDefault, uint32_t mods);
@@ -117,7 +133,10 @@ class Lowerer {
   Val Splat(const Val& scalar, const Type& t);
   Val ConstVal(float f, const SourceLoc& loc, Base b = Base::Float);
   Val ConstVec(const std::vector<float>& v, const SourceLoc& loc);
-  std::optional<float> ConstScalar(const Val& v);
+  // nullopt for a value that is not a constant. Inside a loop left to opt::Unroll, a value that would be a constant
+  // in sema's unrolling (it depends on the counter or on a variable the loop writes) rejects the loop, unless
+  // `counterOk` (the caller handles a counter-only value: unroll_loop.cpp)
+  std::optional<float> ConstScalar(const Val& v, bool counterOk = false);
   template <class F>
   Val Chunked(std::initializer_list<const Val*> ops, const Type& t, F&& one);
   Val Map(ir::Op op, const Val& a, const SourceLoc& loc);  // component-wise unary
@@ -152,7 +171,8 @@ class Lowerer {
   struct LoopCtx {
     Var* brk = nullptr;
     Var* cont = nullptr;  // of the current iteration
-    bool structured = false;       // an ir Loop (keepFlowControl), not unrolled
+    bool structured = false;       // an ir Loop (keepFlowControl, or opt::Unroll's), not unrolled here
+    bool unroll = false;           // LoopInfo::hint Unroll: opt::Unroll unrolls it
     std::vector<Mirror> mirrors;   // its variables, stored before a Break
     size_t condBase = 0;           // conditions_ open at the loop (more: inside a flattened if)
     // An unrolled iteration that runs only where no break or return happened yet (a run-time exit): a constant
@@ -235,8 +255,8 @@ class Lowerer {
   void CloseBlock(size_t openedAt);
   bool CheckMirrored(const Journal& j, const std::vector<Mirror>& ms, const SourceLoc& loc);
   void StructuredIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
-                    const WriteSet& writes, const SourceLoc& loc);
-  bool StructuredLoop(const ast::Stmt& s);
+                    const WriteSet& writes, const SourceLoc& loc, ir::FlowHint hint = ir::FlowHint::Branch);
+  bool StructuredLoop(const ast::Stmt& s, bool unroll = false);
   void StructuredBreak(const ast::Stmt& s);
   bool WantsStructuredLoop(const ast::Stmt& s);
   bool IsBoolUniform(const Val& v);
@@ -248,6 +268,28 @@ class Lowerer {
   bool StructuredGuards() const;                     // exit guards ("no exit yet") as structured ifs
   void UnrollFailed(const ast::Stmt& s);             // X3511 on s: remember it when the profile can keep it
   std::vector<const ast::Stmt*> keptLoops_, unrollFailed_;
+
+  // ---- loops left to opt::Unroll (unroll_loop.cpp; EntryRequest::unrollPass) ----
+  // A counted loop with a constant trip and no break/continue/return becomes Loop (hint Unroll) ... EndLoop; the
+  // decisions sema's unrolling takes on the counter's constant value are taken on counter-only values instead:
+  // an if becomes a structured If (hint Flatten) that opt::Unroll folds, ?: and run-time index selects are Lrps
+  // marked as selects (ir::kLrpPick, kLrpSelect), a uniform index a UniformIndexed that opt::Unroll folds.
+  bool UnrollInPass(const ast::Stmt& s);
+  enum : int { kDepCounter = 1, kDepLoad = 2, kDepOther = 4 };
+  int LoopDependence(ir::ValueId v);      // kDep* bits: what v depends on inside the outermost such loop
+  bool CounterOnly(ir::ValueId v) { return !unrollStack_.empty() && LoopDependence(v) == kDepCounter; }
+  void UnrollDecision(ir::ValueId v, bool counterOk);  // ConstScalar's hook
+  void RejectUnroll();                                  // the outermost such loop goes to sema's unrolling
+  // true when the counter-only scalar v is an integer in [lo, hi) in every iteration (else the loop is rejected)
+  bool CounterInRange(Comp v, int lo, int hi);
+  void MarkSelects(size_t from, int kind);  // Lrps from `from` on whose weight is counter-only get param `kind`
+  struct UnrollFrame {
+    const ast::Stmt* stmt;
+    size_t start;  // the Loop marker: values before it are loop-invariant
+  };
+  std::vector<UnrollFrame> unrollStack_;
+  std::vector<const ast::Stmt*> oldUnroll_, unrollRejected_;
+  bool usedUnrollPass_ = false;
   std::unordered_map<const Var*, int> irVarOf_;
   int structDepth_ = 0;
 };

@@ -174,7 +174,7 @@ bool Lowerer::CheckMirrored(const Journal& j, const std::vector<Mirror>& ms, con
 }
 
 void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
-                           const WriteSet& writes, const SourceLoc& loc) {
+                           const WriteSet& writes, const SourceLoc& loc, ir::FlowHint hint) {
   std::vector<Mirror> ms = Track(writes);
   StoreMirrors(ms, loc);
   std::vector<std::vector<Comp>> before;
@@ -182,7 +182,7 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
   ir::ValueId c = Materialize(cond, loc);
   journals_.emplace_back();
   size_t opened = func_.insts.size();
-  Marker(ir::Op::If, {c}, int(ir::FlowHint::Branch), loc);
+  Marker(ir::Op::If, {c}, int(hint), loc);
   ++structDepth_;
   scopes_.emplace_back();
   thenFn();
@@ -224,21 +224,14 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
 
 namespace {
 
-// for (int i = A; i < N; i++) with A constant, N constant or an int uniform, and a step of i++ / ++i / i += k
-struct CounterLoop {
-  std::string var;
-  int start = 0, step = 1;
-  int trip = -1;                 // constant trip count
-  const ast::Expr* bound = nullptr;  // i < bound
-  bool inclusive = false;
-};
-
 std::optional<float> Literal(const ast::Expr& e) {
   if (e.kind == ExprKind::IntLit) return float(e.ival);
   if (e.kind == ExprKind::Unary && e.op == "-" && !e.args.empty() && e.args[0]->kind == ExprKind::IntLit)
     return -float(e.args[0]->ival);
   return std::nullopt;
 }
+
+}  // namespace
 
 std::optional<CounterLoop> MatchCounter(const ast::Stmt& s) {
   if (s.kind != StmtKind::For || !s.init || !s.expr || !s.step) return std::nullopt;
@@ -276,9 +269,7 @@ std::optional<CounterLoop> MatchCounter(const ast::Stmt& s) {
   return c;
 }
 
-}  // namespace
-
-bool Lowerer::StructuredLoop(const ast::Stmt& s) {
+bool Lowerer::StructuredLoop(const ast::Stmt& s, bool unroll) {
   std::optional<CounterLoop> counter = MatchCounter(s);
   WriteSet body;
   if (!s.body.empty() && s.body[0]) CollectWrites(*s.body[0], body);
@@ -288,7 +279,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   // the trip count: constant, an int uniform (i#), or only a bound (the condition is tested in the body)
   ir::LoopInfo info;
   info.loc = s.loc;
-  info.hint = s.attr == "loop" ? ir::FlowHint::Loop : ir::FlowHint::None;
+  info.hint = unroll ? ir::FlowHint::Unroll : s.attr == "loop" ? ir::FlowHint::Loop : ir::FlowHint::None;
   int uniformTrip = -1;
   if (counter && !counter->inclusive && counter->trip < 0 && counter->start == 0 && counter->step == 1 &&
       counter->bound->kind == ExprKind::Ident && !Lookup(counter->bound->op)) {
@@ -302,7 +293,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
     }
   }
   bool counted = counter && (counter->trip >= 0 || uniformTrip >= 0);
-  if (counted && counter->trip > 255) counted = false;
+  if (counted && counter->trip > 255 && !unroll) counted = false;  // an unrolled loop's count is opt::Unroll's
   if (counted) {
     if (counter->trip >= 0) info.trip = counter->trip;
     info.start = counter->start;
@@ -325,12 +316,14 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   size_t opened = func_.insts.size();
   Marker(ir::Op::Loop, {}, loopId, s.loc);
   ++structDepth_;
+  if (unroll) unrollStack_.push_back({&s, opened});
   LoadMirrors(ms, s.loc);
   Frame& fr = frames_.back();
   Comp retAtTop = fr.retFlag ? fr.retFlag->comps[0] : Comp{0, 0};
   LoopCtx ctx;
   ctx.brk = HiddenVar("$brk", Type::Scalar(Base::Bool), s.loc);
   ctx.structured = true;
+  ctx.unroll = unroll;
   ctx.mirrors = ms;
   ctx.condBase = conditions_.size();
   fr.loops.push_back(ctx);
@@ -401,6 +394,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   }
   Marker(ir::Op::EndLoop, {}, 0, s.loc);
   --structDepth_;
+  if (unroll) unrollStack_.pop_back();
   CloseBlock(opened);
   frames_.back().loops.pop_back();
   Journal j = std::move(journals_.back());

@@ -1,0 +1,199 @@
+// Loop unrolling: a Loop whose LoopInfo::hint is Unroll (the front end's counted loops, sema/unroll_loop.cpp), and
+// every Loop on a target without flow control, is replaced by `trip` copies of its body, LoopIndex by the constant
+// `start + k * step` of copy k. Loads and Stores of the loop's variables stay (promote turns them into values).
+// While copying, what the constant counter decides is folded at once, as the front end's own unrolling folds it:
+//   - an operation whose arguments are all constants becomes a constant (ir::Evaluate, this target's rules);
+//   - an If on a constant condition keeps only the taken block (the front end's If hint Flatten on a counter-only
+//     condition, but any If);
+//   - a Lrp marked ir::kLrpPick / ir::kLrpSelect on a constant 0/1 weight is the picked operand;
+//   - UniformIndexed at a constant index is the Uniform register; Load/Store at a constant index the element.
+// A loop that cannot be unrolled is left as it is: a run-time trip count (an int uniform), a bound-only loop or one
+// with a Break/BreakIf of its own, and a count above 1024, which is X3511 (fxc's limit, as the front end's).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "compiler/opt/pass.h"
+
+namespace hlslc::opt {
+
+namespace {
+
+constexpr int kMaxUnroll = 1024;
+constexpr ir::ValueId kNone = ~ir::ValueId(0);
+
+class Unroller {
+ public:
+  Unroller(ir::Function& f, const PassContext& ctx) : f_(f), ctx_(ctx), bm_(ir::MapBlocks(f)) {
+    eval_ = EvalTargetOf(ctx);
+    map_.assign(f.insts.size(), kNone);
+    index_.assign(f.loops.size(), kNone);
+    loopMap_.assign(f.loops.size(), -1);
+    out_.insts.reserve(f.insts.size() * 2);
+  }
+
+  // Whether the Loop marker at `i` is unrolled here (reports X3511 for a count past the limit).
+  bool Wanted(size_t i) {
+    const ir::LoopInfo& l = f_.loops[size_t(f_.insts[i].param)];
+    if (!(l.hint == ir::FlowHint::Unroll || !ctx_.target.keepFlowControl)) return false;
+    if (l.tripUniform >= 0 || l.boundOnly) return false;
+    for (size_t j = i + 1; j < size_t(bm_.match[i]); ++j) {
+      const ir::Inst& in = f_.insts[j];
+      if (in.dead || (in.op != ir::Op::Break && in.op != ir::Op::BreakIf)) continue;
+      int p = bm_.parent[j];
+      while (p >= 0 && f_.insts[size_t(p)].op != ir::Op::Loop) p = bm_.parent[size_t(p)];
+      if (p == int(i)) return false;  // a break of this loop: not a fixed count of copies
+    }
+    if (l.trip > kMaxUnroll) {
+      if (ctx_.diags)
+        ctx_.diags->Error(l.loc, 3511,
+                          fmt::format("unable to unroll loop, loop does not appear to terminate in a timely manner "
+                                      "({} iterations)",
+                                      kMaxUnroll));
+      return false;
+    }
+    return true;
+  }
+
+  void Copy(size_t from, size_t to) {
+    for (size_t i = from; i < to; ++i) {
+      const ir::Inst& in = f_.insts[i];
+      if (in.dead) continue;
+      if (in.op == ir::Op::Loop && Wanted(i)) {
+        const ir::LoopInfo& l = f_.loops[size_t(in.param)];
+        size_t end = size_t(bm_.match[i]);
+        for (int k = 0; k < l.trip; ++k) {
+          ir::Inst c;
+          c.op = ir::Op::Const;
+          c.width = 1;
+          c.kind = ir::ValueKind::Int;
+          c.f = {float(l.start + k * l.step), 0, 0, 0};
+          c.loc = l.loc;
+          index_[size_t(in.param)] = Emit(std::move(c));
+          Copy(i + 1, end);
+        }
+        index_[size_t(in.param)] = kNone;
+        i = end;
+        changed_ = true;
+        continue;
+      }
+      if (in.op == ir::Op::If) {
+        const ir::Inst& c = out_.insts[map_[in.args[0]]];
+        if (c.op == ir::Op::Const) {
+          int els = bm_.elseOf[i];
+          size_t end = size_t(bm_.match[i]);
+          if (c.f[0] != 0) Copy(i + 1, els >= 0 ? size_t(els) : end);
+          else if (els >= 0) Copy(size_t(els) + 1, end);
+          i = end;
+          changed_ = true;
+          continue;
+        }
+      }
+      ir::Inst n = in;
+      for (ir::ValueId& a : n.args) a = map_[a];
+      if (n.op == ir::Op::Loop) {  // a loop kept inside a copied body: its own LoopInfo per copy
+        loopMap_[size_t(in.param)] = int(loops_.size());
+        loops_.push_back(f_.loops[size_t(in.param)]);
+        n.param = loopMap_[size_t(in.param)];
+      } else if (n.op == ir::Op::LoopIndex) {
+        if (index_[size_t(in.param)] != kNone) {
+          map_[i] = index_[size_t(in.param)];
+          continue;
+        }
+        n.param = loopMap_[size_t(in.param)];
+      }
+      ir::ValueId folded = Fold(n);
+      if (folded != kNone) {
+        map_[i] = folded;
+        continue;
+      }
+      map_[i] = Emit(std::move(n));
+    }
+  }
+
+  void Finish() {
+    out_.stage = f_.stage;
+    f_.insts = std::move(out_.insts);
+    f_.loops = std::move(loops_);
+  }
+  bool Changed() const { return changed_; }
+
+ private:
+  ir::ValueId Emit(ir::Inst in) {
+    out_.insts.push_back(std::move(in));
+    return ir::ValueId(out_.insts.size() - 1);
+  }
+  bool IsConst(ir::ValueId v) const { return out_.insts[v].op == ir::Op::Const; }
+  // The folds that make a copy equal the front end's unrolling (see the top of the file); kNone: emit `n` as it
+  // is (possibly rewritten in place).
+  ir::ValueId Fold(ir::Inst& n) {
+    if (n.op == ir::Op::Lrp && n.param != 0 && IsConst(n.args[0])) {
+      const ir::Inst& w = out_.insts[n.args[0]];
+      bool allConst = IsConst(n.args[1]) && IsConst(n.args[2]);
+      bool uniform = true;
+      for (int k = 1; k < w.width; ++k) uniform = uniform && w.f[size_t(k)] == w.f[0];
+      if (uniform && (w.f[0] == 0 || w.f[0] == 1) && !(n.param == ir::kLrpSelect && allConst)) {
+        ir::ValueId pick = w.f[0] == 1 ? n.args[1] : n.args[2];
+        if (out_.insts[pick].width == n.width) return pick;
+      }
+    }
+    if (n.op == ir::Op::UniformIndexed && IsConst(n.args[0])) {
+      float x = out_.insts[n.args[0]].f[0];
+      int reg = n.param2 + int(x);
+      if (x == std::floor(x) && reg >= 0 && reg < f_.uniforms[size_t(n.param)].regCount) {
+        n.op = ir::Op::Uniform;
+        n.param2 = reg;
+        n.args.clear();
+      }
+      return kNone;
+    }
+    if ((n.op == ir::Op::Load && n.args.size() == 1) || (n.op == ir::Op::Store && n.args.size() == 2)) {
+      ir::ValueId idx = n.args.back();
+      if (IsConst(idx)) {
+        int e = n.param2 + int(out_.insts[idx].f[0]);
+        n.param2 = std::clamp(e, 0, f_.vars[size_t(n.param)].elements - 1);
+        n.args.erase(n.args.end() - 1);
+      }
+      return kNone;
+    }
+    if (ir::HasValue(n.op) && !n.args.empty()) {
+      if (auto v = ir::Evaluate(out_, n, &eval_)) {
+        n.op = ir::Op::Const;
+        n.f = *v;
+        n.args.clear();
+      }
+    }
+    return kNone;
+  }
+
+  ir::Function& f_;
+  const PassContext& ctx_;
+  ir::BlockMap bm_;
+  ir::EvalTarget eval_;
+  ir::Function out_;
+  std::vector<ir::ValueId> map_;    // old value -> new value (the current copy's, inside a body)
+  std::vector<ir::ValueId> index_;  // per old loop being unrolled: the current copy's counter constant
+  std::vector<int> loopMap_;        // per old loop kept: its LoopInfo in the current copy
+  std::vector<ir::LoopInfo> loops_;
+  bool changed_ = false;
+};
+
+}  // namespace
+
+bool Unroll(ir::Function& f, const PassContext& ctx) {
+  bool any = false;
+  for (const ir::Inst& in : f.insts)
+    if (!in.dead && in.op == ir::Op::Loop) {
+      const ir::LoopInfo& l = f.loops[size_t(in.param)];
+      any = any || ((l.hint == ir::FlowHint::Unroll || !ctx.target.keepFlowControl) && l.tripUniform < 0 && !l.boundOnly);
+    }
+  if (!any) return false;
+  Unroller u(f, ctx);
+  u.Copy(0, f.insts.size());
+  if (!u.Changed()) return false;
+  u.Finish();
+  return true;
+}
+
+}  // namespace hlslc::opt

@@ -1,0 +1,263 @@
+// opt::Unroll on hand-built structured IR and on the front end's loops (EntryRequest::unrollPass): the unrolled
+// function is run in the reference interpreter (ir_interp.h) against the looped one, and both against values
+// worked out by hand.
+#include <catch2/catch.hpp>
+
+#include "compiler/opt/pass.h"
+#include "compiler/parse/parser.h"
+#include "compiler/pp/preprocessor.h"
+#include "compiler/sema/sema.h"
+#include "ir_builder.h"
+#include "ir_interp.h"
+
+using namespace hlslc;
+using irtest::Interp;
+using irtest::V4;
+using test::Append;
+
+namespace {
+
+int Count(const ir::Function& f, ir::Op op) {
+  int n = 0;
+  for (const ir::Inst& in : f.insts) n += in.op == op && !in.dead;
+  return n;
+}
+
+std::string Check(const ir::Function& f) {
+  std::string e;
+  return ir::Verify(f, e) ? std::string("ok") : e;
+}
+
+ir::Function Base() {
+  ir::Function f;
+  f.stage = isa::ShaderType::Pixel;
+  ir::Uniform k;
+  k.name = "K";
+  k.elements = 4;
+  k.regCount = 4;
+  f.uniforms.push_back(k);
+  f.outputs.push_back({"COLOR", 0, 4, {}});
+  ir::VarInfo acc;
+  acc.name = "acc";
+  acc.width = 1;
+  f.vars.push_back(acc);
+  return f;
+}
+
+ir::ValueId Const1(ir::Function& f, float v) {
+  ir::ValueId c = Append(f, ir::Op::Const, 1);
+  f.insts[c].f = {v, 0, 0, 0};
+  return c;
+}
+
+void OutputScalar(ir::Function& f, ir::ValueId r) {
+  ir::ValueId v = Append(f, ir::Op::Compose, 4, {r, r, r, r});
+  Append(f, ir::Op::Output, 4, {v}, 0);
+}
+
+// acc = 0; loop (i = start + k * step, trip times) { acc += K[i].x * i; if (i >= 2) acc += 100; } output acc
+ir::Function CountedLoop(ir::FlowHint hint, int trip, int start = 0, int step = 1) {
+  ir::Function f = Base();
+  ir::LoopInfo l;
+  l.trip = trip;
+  l.start = start;
+  l.step = step;
+  l.usesIndex = true;
+  l.hint = hint;
+  f.loops.push_back(l);
+  Append(f, ir::Op::Store, 1, {Const1(f, 0)}, 0);
+  Append(f, ir::Op::Loop, 1, {}, 0);
+  ir::ValueId i = Append(f, ir::Op::LoopIndex, 1, {}, 0);
+  ir::ValueId u = Append(f, ir::Op::UniformIndexed, 4, {i}, 0, 0);
+  ir::ValueId ux = Append(f, ir::Op::Swizzle, 1, {u});
+  ir::ValueId a = Append(f, ir::Op::Load, 1, {}, 0);
+  ir::ValueId m = Append(f, ir::Op::Mul, 1, {ux, i});
+  Append(f, ir::Op::Store, 1, {Append(f, ir::Op::Add, 1, {a, m})}, 0);
+  ir::ValueId c = Append(f, ir::Op::Sge, 1, {i, Const1(f, 2)});
+  Append(f, ir::Op::If, 1, {c}, int(ir::FlowHint::Flatten));
+  ir::ValueId b = Append(f, ir::Op::Load, 1, {}, 0);
+  Append(f, ir::Op::Store, 1, {Append(f, ir::Op::Add, 1, {b, Const1(f, 100)})}, 0);
+  Append(f, ir::Op::EndIf, 1);
+  Append(f, ir::Op::EndLoop, 1);
+  OutputScalar(f, Append(f, ir::Op::Load, 1, {}, 0));
+  return f;
+}
+
+struct Ctx {
+  SourceManager sm;
+  DiagEngine diags{sm};
+  const profiles::Profile& p;
+  opt::PassContext ctx;
+  explicit Ctx(const char* profile, bool keep)
+      : p(*profiles::FindProfile(profile)), ctx{p, p.Version()} {
+    ctx.target.keepFlowControl = keep;
+    ctx.diags = &diags;
+  }
+};
+
+float RunK(const ir::Function& f) {
+  Interp it{f, {}, {}};
+  it.uniforms["K"] = {{1, 0, 0, 0}, {10, 0, 0, 0}, {1000, 0, 0, 0}, {100000, 0, 0, 0}};
+  it.Run();
+  return it.outputs[0][0];
+}
+
+}  // namespace
+
+TEST_CASE("unroll: a counted loop becomes its copies, the counter constants, the folds sema's unrolling makes") {
+  ir::Function looped = CountedLoop(ir::FlowHint::Unroll, 4);
+  REQUIRE(Check(looped) == "ok");
+  // by hand: K[i].x * i = 0, 10, 2000, 300000; i >= 2 twice: + 200
+  CHECK(RunK(looped) == 302210.f);
+  ir::Function f = looped;
+  Ctx c("ps_3_0", true);
+  REQUIRE(opt::Unroll(f, c.ctx));
+  REQUIRE(Check(f) == "ok");
+  CHECK(Count(f, ir::Op::Loop) == 0);
+  CHECK(Count(f, ir::Op::LoopIndex) == 0);
+  CHECK(Count(f, ir::Op::If) == 0);              // i >= 2 folded in every copy: two taken, two dropped
+  CHECK(Count(f, ir::Op::UniformIndexed) == 0);  // K[0..3] are registers
+  CHECK(Count(f, ir::Op::Uniform) == 4);
+  CHECK(Count(f, ir::Op::Store) == 1 + 4 + 2);  // Loads and Stores stay for promote
+  CHECK(f.loops.empty());
+  CHECK(RunK(f) == 302210.f);
+  CHECK_FALSE(opt::Unroll(f, c.ctx));  // nothing left
+}
+
+TEST_CASE("unroll: start and step, a trip of zero, and which loops are left") {
+  // i = 1, 3: K[1] * 1 + K[3] * 3 + 100 (i = 3 >= 2)
+  ir::Function f = CountedLoop(ir::FlowHint::Unroll, 2, 1, 2);
+  float want = 10.f * 1 + 100000.f * 3 + 100;
+  CHECK(RunK(f) == want);
+  Ctx c("ps_3_0", true);
+  REQUIRE(opt::Unroll(f, c.ctx));
+  CHECK(Check(f) == "ok");
+  CHECK(RunK(f) == want);
+
+  ir::Function zero = CountedLoop(ir::FlowHint::Unroll, 0);
+  REQUIRE(opt::Unroll(zero, c.ctx));
+  CHECK(Check(zero) == "ok");
+  CHECK(RunK(zero) == 0.f);
+
+  // without the hint a loop stays where the target keeps flow control; without flow control every counted loop goes
+  ir::Function kept = CountedLoop(ir::FlowHint::None, 4);
+  CHECK_FALSE(opt::Unroll(kept, c.ctx));
+  Ctx straight("ps_2_0", false);
+  REQUIRE(opt::Unroll(kept, straight.ctx));
+  CHECK(Count(kept, ir::Op::Loop) == 0);
+  CHECK(RunK(kept) == 302210.f);
+}
+
+TEST_CASE("unroll: a loop kept inside an unrolled one gets a LoopInfo per copy") {
+  // acc = 0; unroll i in 0..2 { loop j in 0..3 { acc += K[j].x * i } }  = (1 + 10 + 1000) * (0 + 1 + 2)
+  ir::Function f = Base();
+  ir::LoopInfo outer;
+  outer.trip = 3;
+  outer.usesIndex = true;
+  outer.hint = ir::FlowHint::Unroll;
+  ir::LoopInfo inner;
+  inner.trip = 3;
+  inner.usesIndex = true;
+  f.loops = {outer, inner};
+  Append(f, ir::Op::Store, 1, {Const1(f, 0)}, 0);
+  Append(f, ir::Op::Loop, 1, {}, 0);
+  ir::ValueId i = Append(f, ir::Op::LoopIndex, 1, {}, 0);
+  Append(f, ir::Op::Loop, 1, {}, 1);
+  ir::ValueId j = Append(f, ir::Op::LoopIndex, 1, {}, 1);
+  ir::ValueId u = Append(f, ir::Op::Swizzle, 1, {Append(f, ir::Op::UniformIndexed, 4, {j}, 0, 0)});
+  ir::ValueId a = Append(f, ir::Op::Load, 1, {}, 0);
+  Append(f, ir::Op::Store, 1, {Append(f, ir::Op::Mad, 1, {u, i, a})}, 0);
+  Append(f, ir::Op::EndLoop, 1);
+  Append(f, ir::Op::EndLoop, 1);
+  OutputScalar(f, Append(f, ir::Op::Load, 1, {}, 0));
+  REQUIRE(Check(f) == "ok");
+  CHECK(RunK(f) == 1011.f * 3);
+  Ctx c("ps_3_0", true);
+  REQUIRE(opt::Unroll(f, c.ctx));
+  REQUIRE(Check(f) == "ok");
+  CHECK(Count(f, ir::Op::Loop) == 3);
+  CHECK(f.loops.size() == 3);
+  CHECK(Count(f, ir::Op::UniformIndexed) == 3);  // the inner counter is still a run-time index
+  CHECK(RunK(f) == 1011.f * 3);
+}
+
+TEST_CASE("unroll: a loop with its own break, or past 1024 iterations (X3511), is left") {
+  ir::Function f = Base();
+  ir::LoopInfo l;
+  l.trip = 4;
+  l.usesIndex = true;
+  l.hint = ir::FlowHint::Unroll;
+  f.loops.push_back(l);
+  Append(f, ir::Op::Store, 1, {Const1(f, 0)}, 0);
+  Append(f, ir::Op::Loop, 1, {}, 0);
+  ir::ValueId i = Append(f, ir::Op::LoopIndex, 1, {}, 0);
+  Append(f, ir::Op::Store, 1, {i}, 0);
+  Append(f, ir::Op::BreakIf, 1, {Append(f, ir::Op::Sge, 1, {i, Const1(f, 1)})});
+  Append(f, ir::Op::EndLoop, 1);
+  OutputScalar(f, Append(f, ir::Op::Load, 1, {}, 0));
+  REQUIRE(Check(f) == "ok");
+  Ctx c("ps_3_0", true);
+  CHECK_FALSE(opt::Unroll(f, c.ctx));
+  CHECK(RunK(f) == 1.f);
+
+  ir::Function big = CountedLoop(ir::FlowHint::Unroll, 1025);
+  CHECK_FALSE(opt::Unroll(big, c.ctx));
+  CHECK(c.diags.FormatAll(DiagFormat::Fxc, false).find("X3511") != std::string::npos);
+  Ctx d("ps_3_0", true);
+  ir::Function limit = CountedLoop(ir::FlowHint::Unroll, 1024);
+  CHECK(opt::Unroll(limit, d.ctx));
+  CHECK_FALSE(d.diags.HasErrors());
+}
+
+TEST_CASE("unroll: marked selects pick, constant indices name the element (also in const-fold)") {
+  // a[4] (float) written at LoopIndex, read back with a select on the counter
+  ir::Function f = Base();
+  f.vars[0].elements = 4;
+  ir::LoopInfo l;
+  l.trip = 4;
+  l.usesIndex = true;
+  l.hint = ir::FlowHint::Unroll;
+  f.loops.push_back(l);
+  ir::ValueId big = Const1(f, 1e30f);
+  ir::ValueId tiny = Const1(f, 1.f);
+  Append(f, ir::Op::Loop, 1, {}, 0);
+  ir::ValueId i = Append(f, ir::Op::LoopIndex, 1, {}, 0);
+  ir::ValueId w = Append(f, ir::Op::Sge, 1, {i, Const1(f, 1.5f)});       // i >= 2
+  ir::ValueId pick = Append(f, ir::Op::Lrp, 1, {w, big, tiny}, ir::kLrpPick);
+  ir::ValueId v = Append(f, ir::Op::Add, 1, {pick, i});
+  Append(f, ir::Op::Store, 1, {v, i}, 0);  // a[i] = (i >= 2 ? 1e30 : 1) + i
+  Append(f, ir::Op::EndLoop, 1);
+  ir::Inst ld;
+  ld.op = ir::Op::Load;
+  ld.width = 1;
+  ld.param2 = 1;  // a[1]
+  ir::ValueId a1 = ir::ValueId(f.insts.size());
+  f.insts.push_back(ld);
+  OutputScalar(f, a1);
+  REQUIRE(Check(f) == "ok");
+  Ctx c("vs_2_0", true);
+  REQUIRE(opt::Unroll(f, c.ctx));
+  REQUIRE(Check(f) == "ok");
+  CHECK(Count(f, ir::Op::Lrp) == 0);  // the arithmetic lrp would give 1e30 * 0 + ... = not the exact pick
+  for (const ir::Inst& in : f.insts)
+    if (in.op == ir::Op::Store) CHECK(in.args.size() == 1);
+  CHECK(RunK(f) == 2.f);  // a[1] = 1 + 1
+
+  // const-fold: the same folds on IR whose weights and indices became constants later
+  ir::Function g = Base();
+  g.vars[0].elements = 2;
+  ir::ValueId one = Const1(g, 1);
+  ir::ValueId x = Append(g, ir::Op::Swizzle, 1, {Append(g, ir::Op::Uniform, 4, {}, 0, 1)});
+  ir::ValueId y = Append(g, ir::Op::Swizzle, 1, {Append(g, ir::Op::UniformIndexed, 4, {one}, 0, 2)});  // K[3]
+  ir::ValueId s = Append(g, ir::Op::Lrp, 1, {one, x, y}, ir::kLrpSelect);
+  Append(g, ir::Op::Store, 1, {s, one}, 0);
+  ir::ValueId back = Append(g, ir::Op::Load, 1, {}, 0, 1);
+  OutputScalar(g, back);
+  REQUIRE(Check(g) == "ok");
+  REQUIRE(opt::ConstFold(g, c.ctx));
+  ir::Compact(g);
+  REQUIRE(Check(g) == "ok");
+  CHECK(Count(g, ir::Op::Lrp) == 0);
+  CHECK(Count(g, ir::Op::UniformIndexed) == 0);
+  CHECK(RunK(g) == 10.f);  // the select picks K[1].x
+}

@@ -30,8 +30,9 @@ struct CompileOptions {
   bool warningsAsErrors = false;
   bool preprocessOnly = false;  // /P
   bool traceIr = false;         // --dump-ir
-  // --unroll-pass (hidden): counted loops are unrolled by opt::Unroll, not by the front end (sema::EntryRequest)
-  bool unrollPass = false;
+  // Counted loops with a constant trip and no break/continue/return are unrolled by opt::Unroll rather than by the
+  // front end (sema::EntryRequest::unrollPass); --sema-unroll (hidden, for comparisons) turns it off
+  bool unrollPass = true;
   bool partialPrecision = false;  // /Gpp: _pp on every pixel shader instruction
   bool preferFlowControl = false; // /Gfp: every if and loop the profile can keep stays flow control
   bool avoidFlowControl = false;  // /Gfa: only [branch]/[loop] and loops that cannot be unrolled stay flow control

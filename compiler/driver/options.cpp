@@ -126,7 +126,7 @@ CommandLine ParseCommandLine(const std::vector<std::string>& rawArgs) {
       if (a == "--help") cl.help = true;
       else if (a == "--version") cl.version = true;
       else if (a == "--dump-ir") cl.compile.traceIr = true;
-      else if (a == "--unroll-pass") cl.compile.unrollPass = true;  // hidden: docs/architecture.md "Passes"
+      else if (a == "--sema-unroll") cl.compile.unrollPass = false;  // hidden: docs/architecture.md "Passes"
       else if (a.rfind("--diagnostics-format=", 0) == 0) {
         std::string f = a.substr(21);
         if (f == "fxc" || f == "msvc") cl.diagFormat = DiagFormat::Fxc;

@@ -354,6 +354,7 @@ std::string Print(const Function& f) {
                                    : fmt::format(" #{} trip={}", in.param, l.trip);
         if (l.usesIndex) line += fmt::format(" index={}+k*{}", l.start, l.step);
         if (l.boundOnly) line += " bound";
+        if (l.hint == FlowHint::Unroll) line += " unroll";
         break;
       }
       case Op::LoopIndex: line += fmt::format(" #{}", in.param); break;

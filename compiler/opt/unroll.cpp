@@ -1,6 +1,7 @@
 // Loop unrolling: a Loop whose LoopInfo::hint is Unroll (the front end's counted loops, sema/unroll_loop.cpp), and
 // every Loop on a target without flow control, is replaced by `trip` copies of its body, LoopIndex by the constant
-// `start + k * step` of copy k. Loads and Stores of the loop's variables stay (promote turns them into values).
+// `start + k * step` of copy k. Loads and Stores of the loop's variables stay for promote, which makes values of
+// them in straight-line code; between markers (a function that keeps other flow control) they are forwarded here.
 // While copying, what the constant counter decides is folded at once, as the front end's own unrolling folds it:
 //   - an operation whose arguments are all constants becomes a constant (ir::Evaluate, this target's rules);
 //   - an If on a constant condition keeps only the taken block (the front end's If hint Flatten on a counter-only
@@ -179,6 +180,67 @@ class Unroller {
   bool changed_ = false;
 };
 
+// The copies Load at their top what the previous copy Stored at its end. Where the copies end up in a block that
+// also holds flow control, promote (straight-line code only) leaves them, so here, inside each run of
+// instructions without a marker: a constant-element Load after a Store of that element reads the stored value, a
+// Store overwritten before any Load of its variable goes, and so does a Store outside every loop that no later Load
+// of its variable can read.
+void ForwardInSegments(ir::Function& f) {
+  Forwarder fwd(f.insts.size());
+  std::vector<std::vector<ir::ValueId>> cur(f.vars.size());  // per var, element: value stored in this run, or kNone
+  std::vector<std::vector<int>> pending(f.vars.size());      // the Store of it not read yet in this run, or -1
+  auto reset = [&] {
+    for (size_t v = 0; v < f.vars.size(); ++v) {
+      cur[v].assign(size_t(std::max(1, f.vars[v].elements)), kNone);
+      pending[v].assign(size_t(std::max(1, f.vars[v].elements)), -1);
+    }
+  };
+  auto read = [&](size_t v) { std::fill(pending[v].begin(), pending[v].end(), -1); };
+  reset();
+  for (size_t i = 0; i < f.insts.size(); ++i) {
+    ir::Inst& in = f.insts[i];
+    if (in.dead) continue;
+    fwd.Resolve(in);
+    if (ir::IsMarker(in.op)) {
+      reset();
+      continue;
+    }
+    if (in.op == ir::Op::Load) {
+      size_t v = size_t(in.param);
+      if (in.args.empty() && cur[v][size_t(in.param2)] != kNone) {
+        fwd.Replace(ir::ValueId(i), cur[v][size_t(in.param2)]);
+        in.dead = true;
+      } else {
+        read(v);
+      }
+    } else if (in.op == ir::Op::Store) {
+      size_t v = size_t(in.param);
+      if (in.args.size() == 1) {
+        size_t e = size_t(in.param2);
+        if (pending[v][e] >= 0) f.insts[size_t(pending[v][e])].dead = true;  // overwritten unread
+        cur[v][e] = in.args[0];
+        pending[v][e] = int(i);
+      } else {  // a run-time index: any element may change
+        std::fill(cur[v].begin(), cur[v].end(), kNone);
+        read(v);
+      }
+    }
+  }
+  fwd.Finish(f);
+  // a Store outside every loop after the last Load of its variable is never read
+  std::vector<long> lastLoad(f.vars.size(), -1);
+  for (size_t i = 0; i < f.insts.size(); ++i)
+    if (!f.insts[i].dead && f.insts[i].op == ir::Op::Load) lastLoad[size_t(f.insts[i].param)] = long(i);
+  int loops = 0;
+  for (size_t i = 0; i < f.insts.size(); ++i) {
+    ir::Inst& in = f.insts[i];
+    if (in.dead) continue;
+    if (in.op == ir::Op::Loop) ++loops;
+    if (in.op == ir::Op::EndLoop) --loops;
+    if (in.op == ir::Op::Store && loops == 0 && long(i) > lastLoad[size_t(in.param)]) in.dead = true;
+  }
+}
+
 }  // namespace
 
 bool Unroll(ir::Function& f, const PassContext& ctx) {
@@ -193,6 +255,14 @@ bool Unroll(ir::Function& f, const PassContext& ctx) {
   u.Copy(0, f.insts.size());
   if (!u.Changed()) return false;
   u.Finish();
+  ForwardInSegments(f);
+  // The forwarded values are the composes the front end stores (a float4 with one component written: its other
+  // components swizzled from the Load); the front end's own unrolling kept components apart. Its folds run here
+  // too, so /Od, which runs neither, gets the code the front end's unrolling gave it.
+  ir::Compact(f);
+  SwizzleFold(f, ctx);
+  ir::Compact(f);
+  CopyProp(f, ctx);
   return true;
 }
 

@@ -290,6 +290,7 @@ class Lowerer {
   std::vector<UnrollFrame> unrollStack_;
   std::vector<const ast::Stmt*> oldUnroll_, unrollRejected_;
   bool usedUnrollPass_ = false;
+  int unrollTrip_ = 0;  // UnrollInPass's trip count, for StructuredLoop
   std::unordered_map<const Var*, int> irVarOf_;
   int structDepth_ = 0;
 };

@@ -271,6 +271,7 @@ std::optional<CounterLoop> MatchCounter(const ast::Stmt& s) {
 
 bool Lowerer::StructuredLoop(const ast::Stmt& s, bool unroll) {
   std::optional<CounterLoop> counter = MatchCounter(s);
+  if (unroll && counter) counter->trip = unrollTrip_;  // UnrollInPass's count (a bound that folds)
   WriteSet body;
   if (!s.body.empty() && s.body[0]) CollectWrites(*s.body[0], body);
   if (counter)

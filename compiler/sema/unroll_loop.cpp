@@ -26,7 +26,7 @@ bool Lowerer::UnrollInPass(const ast::Stmt& s) {
   if (!req_.unrollPass || s.attr == "loop" || s.body.empty() || !s.body[0]) return false;
   if (std::find(oldUnroll_.begin(), oldUnroll_.end(), &s) != oldUnroll_.end()) return false;
   std::optional<CounterLoop> c = MatchCounter(s);
-  if (!c || c->trip <= 0) return false;
+  if (!c) return false;
   int limit = s.attr == "unroll" && s.attrArg > 0 ? s.attrArg : 1024;  // past it sema reports X3511
   if (c->trip > limit) return false;
   WriteSet w;
@@ -37,6 +37,38 @@ bool Lowerer::UnrollInPass(const ast::Stmt& s) {
   for (const Frame& f : frames_)
     for (const LoopCtx& l : f.loops)
       if (!l.structured) return false;
+  int trip = c->trip;
+  if (trip < 0 && !UniformTripCount(s)) {
+    // a bound that folds (static const int N, N * 2): sema compares the counter with it in every iteration, so the
+    // body must not write anything it names; evaluated once, here, on the values before the loop
+    std::vector<const ast::Expr*> work{c->bound};
+    while (!work.empty()) {
+      const ast::Expr* e = work.back();
+      work.pop_back();
+      if (e->kind == ast::ExprKind::Ident || e->kind == ast::ExprKind::Call)
+        for (const std::string& n : w.names)
+          if (n == e->op) return false;
+      if (e->kind == ast::ExprKind::Call) return false;
+      for (const auto& a : e->args)
+        if (a) work.push_back(a.get());
+    }
+    if (w.callsUser) return false;  // a callee may write a static the bound reads
+    journals_.emplace_back();
+    Val b = Expr(*c->bound);
+    Journal j = std::move(journals_.back());
+    journals_.pop_back();
+    for (auto& [var, old] : j.saved) {
+      var->comps = old.first;
+      var->object = old.second;
+    }
+    std::optional<float> k = b.IsError() || !b.type.IsNumeric() ? std::nullopt : ConstScalar(b);
+    if (!k) return false;
+    trip = 0;
+    for (long v = c->start; c->inclusive ? float(v) <= *k : float(v) < *k; v += c->step)
+      if (++trip > limit) return false;
+  }
+  if (trip <= 0) return false;
+  unrollTrip_ = trip;
   usedUnrollPass_ = true;
   return true;
 }

@@ -3,6 +3,7 @@
 // worked out by hand.
 #include <catch2/catch.hpp>
 
+#include "compiler/driver/driver.h"
 #include "compiler/opt/pass.h"
 #include "compiler/parse/parser.h"
 #include "compiler/pp/preprocessor.h"
@@ -95,6 +96,31 @@ struct Ctx {
   }
 };
 
+struct Listing {
+  bool ok = false;
+  std::string text, diags;
+  bool unrolledByPass = false;  // the lowering held a Loop with hint Unroll
+};
+
+Listing CompileWith(const std::string& src, const char* profile, bool unrollPass) {
+  SourceManager sm;
+  DiagEngine diags(sm);
+  driver::CompileOptions o;
+  o.file = "t.hlsl";
+  o.target = profile;
+  o.unrollPass = unrollPass;
+  o.traceIr = true;
+  driver::CompileResult r = driver::Compile(src, o, sm, diags);
+  Listing l;
+  l.ok = r.ok && !r.shaders.empty();
+  if (l.ok) l.text = r.shaders[0].listing;
+  l.diags = diags.FormatAll(DiagFormat::Fxc, false);
+  size_t low = r.irTrace.find("; IR after lowering");
+  size_t next = r.irTrace.find("; IR after ", low + 1);
+  l.unrolledByPass = low != std::string::npos && r.irTrace.substr(low, next - low).find(" unroll\n") != std::string::npos;
+  return l;
+}
+
 float RunK(const ir::Function& f) {
   Interp it{f, {}, {}};
   it.uniforms["K"] = {{1, 0, 0, 0}, {10, 0, 0, 0}, {1000, 0, 0, 0}, {100000, 0, 0, 0}};
@@ -118,7 +144,8 @@ TEST_CASE("unroll: a counted loop becomes its copies, the counter constants, the
   CHECK(Count(f, ir::Op::If) == 0);              // i >= 2 folded in every copy: two taken, two dropped
   CHECK(Count(f, ir::Op::UniformIndexed) == 0);  // K[0..3] are registers
   CHECK(Count(f, ir::Op::Uniform) == 4);
-  CHECK(Count(f, ir::Op::Store) == 1 + 4 + 2);  // Loads and Stores stay for promote
+  CHECK(Count(f, ir::Op::Store) == 0);  // forwarded: one run of code without markers
+  CHECK(Count(f, ir::Op::Load) == 0);
   CHECK(f.loops.empty());
   CHECK(RunK(f) == 302210.f);
   CHECK_FALSE(opt::Unroll(f, c.ctx));  // nothing left
@@ -260,4 +287,91 @@ TEST_CASE("unroll: marked selects pick, constant indices name the element (also 
   CHECK(Count(g, ir::Op::Lrp) == 0);
   CHECK(Count(g, ir::Op::UniformIndexed) == 0);
   CHECK(RunK(g) == 10.f);  // the select picks K[1].x
+}
+
+TEST_CASE("unroll: the pass gives the listings the front end's unrolling gives") {
+  struct Case {
+    const char* src;
+    std::vector<const char*> profiles;
+  };
+  const Case cases[] = {
+      // a constant array walked by the counter, an if and a ?: on the counter
+      {R"(float4 K[4];
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float4 r = 0;
+  for (int i = 0; i < 4; i++) {
+    r += K[i] * uv.x;
+    if (i == 2) r.y += 1;
+    r.z += i < 2 ? uv.y : 3;
+  }
+  return r;
+})",
+       {"ps_2_0", "ps_3_0"}},
+      // a local array written and read at the counter, a static const bound, a step of 2
+      {R"(static const int N = 4;
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float a[N];
+  for (int i = 0; i < N; i++) a[i] = uv.x * i + uv.y;
+  float s = 0;
+  for (int j = 0; j < N; j += 2) s += a[N - 1 - j] * (j + 1);
+  return float4(s, a[1], 0, 1);
+})",
+       {"ps_2_0", "ps_3_0"}},
+      // nested loops over a uniform array in a vertex shader, [unroll(n)]
+      {R"(float4 M[6];
+float4 main(float4 p : POSITION) : POSITION {
+  float4 r = 0;
+  [unroll(3)] for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 2; j++) r += M[i * 2 + j] * p[j];
+  return r;
+})",
+       {"vs_1_1", "vs_2_0", "vs_3_0"}},
+  };
+  for (const Case& c : cases)
+    for (const char* profile : c.profiles) {
+      INFO(profile << "\n" << c.src);
+      Listing pass = CompileWith(c.src, profile, true);
+      Listing sema = CompileWith(c.src, profile, false);
+      INFO(pass.diags << sema.diags);
+      REQUIRE(pass.ok);
+      REQUIRE(sema.ok);
+      CHECK(pass.unrolledByPass);
+      CHECK_FALSE(sema.unrolledByPass);
+      CHECK(pass.text == sema.text);
+    }
+}
+
+TEST_CASE("unroll: loops the pass cannot take stay sema's, with sema's diagnostics") {
+  // a break, a bound the body writes, an index out of bounds in some iteration (X3504), too many iterations
+  const char* brk = R"(float4 K[4];
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float4 r = 0;
+  for (int i = 0; i < 4; i++) { if (r.x > uv.x) break; r += K[i]; }
+  return r;
+})";
+  Listing l = CompileWith(brk, "ps_2_0", true);
+  CHECK(l.ok);
+  CHECK_FALSE(l.unrolledByPass);
+  const char* oob = R"(float4 K[4];
+float4 main() : COLOR {
+  float4 r = 0;
+  for (int i = 0; i < 5; i++) r += K[i];
+  return r;
+})";
+  Listing a = CompileWith(oob, "ps_2_0", true);
+  Listing b = CompileWith(oob, "ps_2_0", false);
+  CHECK_FALSE(a.ok);
+  CHECK(a.diags.find("X3504") != std::string::npos);
+  CHECK(a.diags == b.diags);
+  const char* many = R"(float4 K[4];
+float4 main() : COLOR {
+  float4 r = 0;
+  [unroll(4)] for (int i = 0; i < 8; i++) r += K[i % 4];
+  return r;
+})";
+  Listing m = CompileWith(many, "ps_2_0", true);
+  Listing n = CompileWith(many, "ps_2_0", false);
+  CHECK_FALSE(m.ok);
+  CHECK(m.diags.find("X3511") != std::string::npos);
+  CHECK(m.diags == n.diags);
 }

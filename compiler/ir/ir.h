@@ -215,9 +215,9 @@ class ArgList {
 // (float, int = integer-valued float, bool = 0/1 float); it is informational for passes (all arithmetic is float).
 //
 // STRAIGHT-LINE FORM. With `opt::Target::keepFlowControl` false (the profiles without flow control: ps_1_x,
-// ps_2_0, vs_1_1), sema unrolls and flattens everything: the function is one root block with no markers, no
-// Load/Store and no LoopIndex. Elsewhere sema keeps the ifs and loops its flow choice keeps (sema/flow_choice.cpp,
-// docs/flow-control.md) and codegen/flow.cpp emits them. UniformIndexed can remain in straight-line form (vs_1_1
+// ps_2_0, vs_1_1), the function is one root block with no markers, no Load/Store and no LoopIndex once opt::Unroll
+// (the counted loops sema leaves to it) and promote have run; sema flattens every if and unrolls the other loops.
+// Elsewhere sema keeps the ifs and loops its flow choice keeps (sema/flow_choice.cpp, docs/flow-control.md) and codegen/flow.cpp emits them. UniformIndexed can remain in straight-line form (vs_1_1
 // `mova`); codegen reports X4511 where a profile cannot index. IsStraightLine() tests this form.
 //
 // PASSES ON STRUCTURED IR. A pass that appends instructions and calls opt::Reorder must give each appended

@@ -1,5 +1,6 @@
 // Semantic analysis and lowering: resolves names and types with HLSL's rules, inlines user functions, unrolls
-// constant loops, flattens if/else into selects, and produces the IR of one entry point.
+// constant loops (the counted ones it leaves to opt::Unroll: EntryRequest::unrollPass), flattens if/else into
+// selects, and produces the IR of one entry point.
 #pragma once
 #include <optional>
 #include <string>

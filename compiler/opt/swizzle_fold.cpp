@@ -120,6 +120,27 @@ bool SwizzleFold(ir::Function& f, const PassContext&) {
         in.args = {base};
         for (size_t k = 0; k < comps.size(); ++k) in.swz[k] = comps[k];
         changed = true;
+      } else if (!ok) {
+        // the same scalar part twice in a row -> one replicate swizzle of it (compose(a, s, s) = compose(a, s.xx)),
+        // as the front end composes repeated components: one write of both components
+        for (size_t k = 0; k + 1 < f.insts[i].args.size(); ++k) {  // f.insts[i]: Append may move the list
+          ir::ValueId part = f.insts[i].args[k];
+          if (f.insts[part].width != 1 || f.insts[i].args[k + 1] != part) continue;
+          size_t run = 1;
+          while (k + run < f.insts[i].args.size() && f.insts[i].args[k + run] == part) ++run;
+          ir::Inst sw;
+          sw.op = ir::Op::Swizzle;
+          sw.width = uint8_t(run);
+          sw.args = {part};
+          sw.partial = f.insts[part].partial;
+          sw.kind = f.insts[part].kind;
+          sw.loc = f.insts[i].loc;
+          ir::ValueId id = Append(f, std::move(sw));
+          ir::Inst& c = f.insts[i];
+          c.args.erase(c.args.begin() + k + 1, c.args.begin() + k + run);
+          c.args[k] = id;
+          changed = appended = true;
+        }
       }
     }
   }

@@ -655,6 +655,25 @@ std::optional<LValue> Lowerer::LExpr(const ast::Expr& e) {
         if (idx.IsError() || idx.comps.empty() || !idx.type.IsNumeric()) return std::nullopt;
         if (CounterOnly(idx.comps[0].id)) CounterInRange(idx.comps[0], 0, count);  // sema's X3504 otherwise
         if (base->dynCount > 0) {
+          // a[i][j] with both indices computed from counters of loops opt::Unroll unrolls (a constant pair in
+          // every copy): one index i * count + j over the elements of the whole array
+          bool whole = int(base->dynOffsets.size()) == base->dynStride && count * n == base->dynStride;
+          for (int c = 0; whole && c < base->dynStride; ++c) whole = base->dynOffsets[size_t(c)] == c;
+          if (whole && CounterOnly(base->dynIndex.id) && CounterOnly(idx.comps[0].id)) {
+            Val outer;
+            outer.type = Type::Scalar(Base::Float);
+            outer.comps = {base->dynIndex};
+            Val inner = idx;
+            inner.comps.resize(1);
+            inner.type = Type::Scalar(Base::Float);
+            Val flat = Map2(ir::Op::Add, Map2(ir::Op::Mul, outer, ConstVal(float(count), e.loc), e.loc), inner, e.loc);
+            for (int c = 0; c < n; ++c) lv.indices.push_back(base->indices[size_t(c)]), lv.dynOffsets.push_back(c);
+            lv.dynIndex = flat.comps[0];
+            lv.dynCount = base->dynCount * count;
+            lv.dynStride = n;
+            lv.dynAll = base->dynAll;
+            return lv;
+          }
           NotSupported(e.loc, "a write through two run-time indices");
           return std::nullopt;
         }
@@ -852,16 +871,32 @@ Val Lowerer::DynamicIndex(const ast::Expr& e, const Val& base, const Val& idxIn)
     diags_.Error(e.loc, 3121, "array, matrix, vector, or indexable object type expected in index expression");
     return Error();
   }
-  if (int(base.comps.size()) != t.Components() || n <= 0 || !rt.IsNumeric()) {
-    NotSupported(e.loc, "indexing this type with a run-time index");
-    return Error();
-  }
   auto element = [&](int j) {
     Val v;
     v.type = rt;
     v.comps.assign(base.comps.begin() + j * n, base.comps.begin() + (j + 1) * n);
     return v;
   };
+  if (int(base.comps.size()) == t.Components() && n > 0 && rt.cls == Class::Array && Innermost(rt).IsNumeric() &&
+      CounterOnly(idx.comps[0].id)) {
+    // an array of arrays at an index computed from counters of loops opt::Unroll unrolls: the same select, one
+    // scalar lrp per component, each a pick once the loop is unrolled (a[k][0] in a nested loop)
+    CounterInRange(idx.comps[0], 0, count);
+    size_t from = func_.insts.size();
+    Val r = element(0);
+    for (int j = 1; j < count; ++j) {
+      ir::ValueId sel = Materialize(Map2(ir::Op::Sge, idx, ConstVal(float(j) - 0.5f, loc), loc), loc);
+      Val ej = element(j);
+      for (size_t q = 0; q < r.comps.size(); ++q)
+        r.comps[q] = {b_.Ternary(ir::Op::Lrp, sel, MaterializeComps({ej.comps[q]}, loc), MaterializeComps({r.comps[q]}, loc), 1, loc), 0};
+    }
+    MarkSelects(from, ir::kLrpPick);
+    return r;
+  }
+  if (int(base.comps.size()) != t.Components() || n <= 0 || !rt.IsNumeric()) {
+    NotSupported(e.loc, "indexing this type with a run-time index");
+    return Error();
+  }
   if (CounterOnly(idx.comps[0].id)) CounterInRange(idx.comps[0], 0, count);  // sema's X3504 otherwise
   size_t selectFrom = func_.insts.size();
   Val r = element(0);

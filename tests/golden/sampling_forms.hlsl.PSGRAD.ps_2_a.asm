@@ -33,9 +33,8 @@
     abs r0.xy, r0
     abs r1.xy, r1
     add r0.xy, r0, r1
-    mov r0.z, c1.x
-    mov r0.w, c1.x
+    mov r0.zw, c1.x
     add r0, r2, r0
     mov oC0, r0
 
-// approximately 21 instruction slots used (6 texture, 15 arithmetic)
+// approximately 20 instruction slots used (6 texture, 14 arithmetic)

@@ -25,7 +25,7 @@
 //
 
     vs_3_0
-    def c1, 0, 2, 0, 0
+    def c1, 0, 0, 2, 0
     dcl_position v0
     dcl_texcoord v1
     dcl_color o0
@@ -35,11 +35,10 @@
     dcl_volume s2
     dcl_cube s3
     mov r0.xy, v1
-    mov r0.z, c1.x
-    mov r0.w, c1.x
+    mov r0.zw, c1.x
     texldl r0, r0, s1
     mov r1.xyz, v0
-    mov r1.w, c1.y
+    mov r1.w, c1.z
     texldl r1, r1, s3
     add r0, r0, r1
     mov r1, c0
@@ -50,4 +49,4 @@
     texldl r0, r0, s2
     add o1, v0, r0
 
-// approximately 19 instruction slots used
+// approximately 18 instruction slots used

@@ -317,6 +317,17 @@ float4 main(float2 uv : TEXCOORD0) : COLOR {
   return float4(s, a[1], 0, 1);
 })",
        {"ps_2_0", "ps_3_0"}},
+      // an array of arrays written at two counters and read at one (a[i][j], a[k][0])
+      {R"(float4 K[6];
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float a[3][2];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 2; j++) a[i][j] = K[i * 2 + j].x * uv.x + j;
+  float4 r = 0;
+  for (int k = 0; k < 3; k++) r += float4(a[k][0], a[k][1], a[2 - k][1], 1);
+  return r;
+})",
+       {"ps_2_0", "ps_3_0"}},
       // nested loops over a uniform array in a vertex shader, [unroll(n)]
       {R"(float4 M[6];
 float4 main(float4 p : POSITION) : POSITION {
@@ -374,4 +385,26 @@ float4 main() : COLOR {
   CHECK_FALSE(m.ok);
   CHECK(m.diags.find("X3511") != std::string::npos);
   CHECK(m.diags == n.diags);
+}
+
+TEST_CASE("swizzle-fold: a scalar repeated in a compose is one replicate swizzle (as the front end composes it)") {
+  ir::Function f;
+  f.inputs.push_back({"TEXCOORD", 0, 4, {}});
+  f.outputs.push_back({"COLOR", 0, 4, {}});
+  ir::ValueId in = Append(f, ir::Op::Input, 4);
+  ir::ValueId x = Append(f, ir::Op::Swizzle, 1, {in});
+  ir::ValueId y = Append(f, ir::Op::Swizzle, 1, {in});
+  f.insts[y].swz = {1, 0, 0, 0};
+  ir::ValueId s = Append(f, ir::Op::Add, 1, {x, y});
+  ir::ValueId c = Append(f, ir::Op::Compose, 4, {x, s, s, y});
+  Append(f, ir::Op::Output, 4, {c}, 0);
+  REQUIRE(Check(f) == "ok");
+  const profiles::Profile& p = *profiles::FindProfile("ps_2_0");
+  opt::PassContext ctx{p, p.Version()};
+  REQUIRE(opt::SwizzleFold(f, ctx));
+  ir::Compact(f);
+  REQUIRE(Check(f) == "ok");
+  CHECK(ir::Print(f) ==
+        "%0:4 = input TEXCOORD0\n%1:1 = swizzle %0.x\n%2:1 = swizzle %0.y\n%3:1 = add %1, %2\n"
+        "%4:2 = swizzle %3.xx\n%5:4 = compose %1, %4, %2\noutput COLOR0, %5\n");
 }

@@ -172,7 +172,6 @@ class Lowerer {
     Var* brk = nullptr;
     Var* cont = nullptr;  // of the current iteration
     bool structured = false;       // an ir Loop (keepFlowControl, or opt::Unroll's), not unrolled here
-    bool unroll = false;           // LoopInfo::hint Unroll: opt::Unroll unrolls it
     std::vector<Mirror> mirrors;   // its variables, stored before a Break
     size_t condBase = 0;           // conditions_ open at the loop (more: inside a flattened if)
     // An unrolled iteration that runs only where no break or return happened yet (a run-time exit): a constant

@@ -324,7 +324,6 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s, bool unroll) {
   LoopCtx ctx;
   ctx.brk = HiddenVar("$brk", Type::Scalar(Base::Bool), s.loc);
   ctx.structured = true;
-  ctx.unroll = unroll;
   ctx.mirrors = ms;
   ctx.condBase = conditions_.size();
   fr.loops.push_back(ctx);

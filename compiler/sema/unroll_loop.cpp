@@ -48,7 +48,9 @@ bool Lowerer::UnrollInPass(const ast::Stmt& s) {
       if (e->kind == ast::ExprKind::Ident || e->kind == ast::ExprKind::Call)
         for (const std::string& n : w.names)
           if (n == e->op) return false;
-      if (e->kind == ast::ExprKind::Call) return false;
+      if (e->kind == ast::ExprKind::Call || e->kind == ast::ExprKind::Assign || e->kind == ast::ExprKind::PreIncDec ||
+          e->kind == ast::ExprKind::PostIncDec)
+        return false;  // evaluated in every iteration by sema: its effects too
       for (const auto& a : e->args)
         if (a) work.push_back(a.get());
     }

@@ -30,7 +30,7 @@ struct CompileOptions {
   bool warningsAsErrors = false;
   bool preprocessOnly = false;  // /P
   bool traceIr = false;         // --dump-ir
-  // Counted loops with a constant trip and no break/continue/return are unrolled by opt::Unroll rather than by the
+  // Counted loops with a constant trip and no continue/return are unrolled by opt::Unroll rather than by the
   // front end (sema::EntryRequest::unrollPass); --sema-unroll (hidden, for comparisons) turns it off
   bool unrollPass = true;
   bool partialPrecision = false;  // /Gpp: _pp on every pixel shader instruction

@@ -101,6 +101,18 @@ bool SwizzleFold(ir::Function& f, const PassContext&) {
         }
       }
     } else if (in.op == ir::Op::Compose) {
+      // A part that is itself a compose -> its parts (compose(a, compose(b, c)) = compose(a, b, c)).
+      for (size_t k = 0; k < in.args.size(); ++k) {
+        const ir::Inst& part = f.insts[in.args[k]];
+        if (part.op != ir::Op::Compose || part.dead) continue;
+        ir::ArgList flat;
+        for (size_t q = 0; q < k; ++q) flat.push_back(in.args[q]);
+        for (ir::ValueId a : part.args) flat.push_back(a);
+        for (size_t q = k + 1; q < in.args.size(); ++q) flat.push_back(in.args[q]);
+        in.args = std::move(flat);
+        changed = true;
+        k = size_t(-1);  // again from the first part (the inner parts may be composes too)
+      }
       // All parts are swizzles (or whole copies) of one value -> a single swizzle.
       ir::ValueId base = UINT32_MAX;
       std::vector<uint8_t> comps;

@@ -8,8 +8,10 @@
 //     condition, but any If);
 //   - a Lrp marked ir::kLrpPick / ir::kLrpSelect on a constant 0/1 weight is the picked operand;
 //   - UniformIndexed at a constant index is the Uniform register; Load/Store at a constant index the element.
-// A loop that cannot be unrolled is left as it is: a run-time trip count (an int uniform), a bound-only loop or one
-// with a Break/BreakIf of its own, and a count above 1024, which is X3511 (fxc's limit, as the front end's).
+// A Break of the loop that every copy reaches where it is (not inside an If kept as an If, a BreakIf on a constant)
+// ends the copies there. A loop that cannot be unrolled is left as it is: a run-time trip count (an int uniform),
+// a bound-only loop, a Break of its own under a run-time condition, and a count above 1024, which is X3511
+// (fxc's limit, as the front end's).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -31,6 +33,8 @@ class Unroller {
     map_.assign(f.insts.size(), kNone);
     index_.assign(f.loops.size(), kNone);
     loopMap_.assign(f.loops.size(), -1);
+    loopDepth_.assign(f.loops.size(), 0);
+    noUnroll_.assign(f.loops.size(), false);
     out_.insts.reserve(f.insts.size() * 2);
   }
 
@@ -38,14 +42,7 @@ class Unroller {
   bool Wanted(size_t i) {
     const ir::LoopInfo& l = f_.loops[size_t(f_.insts[i].param)];
     if (!(l.hint == ir::FlowHint::Unroll || !ctx_.target.keepFlowControl)) return false;
-    if (l.tripUniform >= 0 || l.boundOnly) return false;
-    for (size_t j = i + 1; j < size_t(bm_.match[i]); ++j) {
-      const ir::Inst& in = f_.insts[j];
-      if (in.dead || (in.op != ir::Op::Break && in.op != ir::Op::BreakIf)) continue;
-      int p = bm_.parent[j];
-      while (p >= 0 && f_.insts[size_t(p)].op != ir::Op::Loop) p = bm_.parent[size_t(p)];
-      if (p == int(i)) return false;  // a break of this loop: not a fixed count of copies
-    }
+    if (l.tripUniform >= 0 || l.boundOnly || noUnroll_[size_t(f_.insts[i].param)]) return false;
     if (l.trip > kMaxUnroll) {
       if (ctx_.diags)
         ctx_.diags->Error(l.loc, 3511,
@@ -57,14 +54,20 @@ class Unroller {
     return true;
   }
 
-  void Copy(size_t from, size_t to) {
+  // Done: the range is copied. Broke: a Break of the loop being unrolled was reached in every case (a constant
+  // condition), so its copies end here. Bail: a Break of that loop under a run-time condition: it is not unrolled.
+  enum class Result { Done, Broke, Bail };
+  Result Copy(size_t from, size_t to) {
     for (size_t i = from; i < to; ++i) {
       const ir::Inst& in = f_.insts[i];
       if (in.dead) continue;
       if (in.op == ir::Op::Loop && Wanted(i)) {
         const ir::LoopInfo& l = f_.loops[size_t(in.param)];
         size_t end = size_t(bm_.match[i]);
-        for (int k = 0; k < l.trip; ++k) {
+        size_t mark = out_.insts.size(), loopsMark = loops_.size();
+        int depth = keptDepth_;
+        Result r = Result::Done;
+        for (int k = 0; k < l.trip && r == Result::Done; ++k) {
           ir::Inst c;
           c.op = ir::Op::Const;
           c.width = 1;
@@ -72,23 +75,47 @@ class Unroller {
           c.f = {float(l.start + k * l.step), 0, 0, 0};
           c.loc = l.loc;
           index_[size_t(in.param)] = Emit(std::move(c));
-          Copy(i + 1, end);
+          loopDepth_[size_t(in.param)] = depth;
+          r = Copy(i + 1, end);
         }
         index_[size_t(in.param)] = kNone;
-        i = end;
-        changed_ = true;
-        continue;
+        if (r != Result::Bail) {
+          i = end;
+          changed_ = true;
+          continue;
+        }
+        // copied as a loop after all (the copies made so far go)
+        out_.insts.resize(mark);
+        loops_.resize(loopsMark);
+        keptDepth_ = depth;
+        noUnroll_[size_t(in.param)] = true;
       }
       if (in.op == ir::Op::If) {
         const ir::Inst& c = out_.insts[map_[in.args[0]]];
         if (c.op == ir::Op::Const) {
           int els = bm_.elseOf[i];
           size_t end = size_t(bm_.match[i]);
-          if (c.f[0] != 0) Copy(i + 1, els >= 0 ? size_t(els) : end);
-          else if (els >= 0) Copy(size_t(els) + 1, end);
+          Result r = Result::Done;
+          if (c.f[0] != 0) r = Copy(i + 1, els >= 0 ? size_t(els) : end);
+          else if (els >= 0) r = Copy(size_t(els) + 1, end);
+          if (r != Result::Done) return r;
           i = end;
           changed_ = true;
           continue;
+        }
+        ++keptDepth_;
+      }
+      if (in.op == ir::Op::EndIf) --keptDepth_;
+      if (in.op == ir::Op::Break || in.op == ir::Op::BreakIf) {
+        int p = bm_.parent[i];
+        while (p >= 0 && f_.insts[size_t(p)].op != ir::Op::Loop) p = bm_.parent[size_t(p)];
+        size_t loop = size_t(f_.insts[size_t(p)].param);
+        if (index_[loop] != kNone) {  // a break of a loop being unrolled
+          if (in.op == ir::Op::BreakIf && out_.insts[map_[in.args[0]]].op == ir::Op::Const &&
+              out_.insts[map_[in.args[0]]].f[0] == 0)
+            continue;  // breakif 0
+          bool always = in.op == ir::Op::Break || out_.insts[map_[in.args[0]]].op == ir::Op::Const;
+          return always && keptDepth_ == loopDepth_[loop] ? Result::Broke : Result::Bail;
         }
       }
       ir::Inst n = in;
@@ -111,6 +138,7 @@ class Unroller {
       }
       map_[i] = Emit(std::move(n));
     }
+    return Result::Done;
   }
 
   void Finish() {
@@ -177,6 +205,9 @@ class Unroller {
   std::vector<ir::ValueId> index_;  // per old loop being unrolled: the current copy's counter constant
   std::vector<int> loopMap_;        // per old loop kept: its LoopInfo in the current copy
   std::vector<ir::LoopInfo> loops_;
+  std::vector<int> loopDepth_;   // per old loop being unrolled: keptDepth_ where its copies start
+  std::vector<bool> noUnroll_;   // loops found to break at run time
+  int keptDepth_ = 0;            // Ifs copied as Ifs (not folded) open at this point of the copy
   bool changed_ = false;
 };
 

@@ -1040,6 +1040,7 @@ void Lowerer::Statement(const ast::Stmt& s) {
       if (cond.comps.size() == 1 && CounterOnly(cond.comps[0].id)) {  // constant once opt::Unroll unrolls the loop
         WriteSet w;
         for (const auto& b : s.body) CollectWrites(*b, w);
+        std::erase(w.names, std::string("$brk"));  // a break in it is a Break (StructuredIf, hint Flatten)
         StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc, ir::FlowHint::Flatten);
         return;
       }

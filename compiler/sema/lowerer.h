@@ -269,7 +269,7 @@ class Lowerer {
   std::vector<const ast::Stmt*> keptLoops_, unrollFailed_;
 
   // ---- loops left to opt::Unroll (unroll_loop.cpp; EntryRequest::unrollPass) ----
-  // A counted loop with a constant trip and no break/continue/return becomes Loop (hint Unroll) ... EndLoop; the
+  // A counted loop with a constant trip and no continue/return becomes Loop (hint Unroll) ... EndLoop; the
   // decisions sema's unrolling takes on the counter's constant value are taken on counter-only values instead:
   // an if becomes a structured If (hint Flatten) that opt::Unroll folds, ?: and run-time index selects are Lrps
   // marked as selects (ir::kLrpPick, kLrpSelect), a uniform index a UniformIndexed that opt::Unroll folds.

@@ -31,7 +31,7 @@ struct EntryRequest {
   bool keepFlowControl = false;  // opt::Target::keepFlowControl: the profile has flow control; `flowPolicy` says
                                  // which ifs and loops become If/Loop (ir.h "Structure")
   FlowPolicy flowPolicy = FlowPolicy::Prefer;  // the driver passes the command line's (/Gfa, none, /Gfp)
-  // Counted loops with a constant trip and no break/continue/return are emitted as Loop (hint Unroll) for
+  // Counted loops with a constant trip, no continue/return and breaks only on the counter are Loop (hint Unroll) for
   // opt::Unroll instead of being unrolled here (docs/architecture.md "Flattened control flow")
   bool unrollPass = false;
   bool dynamicFlow = true;       // opt::Target::dynamicFlow: false (vs_2_0 static flow control) keeps only ifs on

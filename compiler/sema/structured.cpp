@@ -209,6 +209,10 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
     var->comps = old.first;
     var->object = old.second;
   }
+  // an if on a counter-only condition in a loop opt::Unroll unrolls: a break in it is the Break marker, and the
+  // flag only makes the rest of the branch dead (it is 0 again here), so it is not mirrored
+  if (hint == ir::FlowHint::Flatten && !frames_.back().loops.empty())
+    std::erase_if(j.saved, [&](const auto& p) { return p.first == frames_.back().loops.back().brk; });
   CheckMirrored(j, ms, loc);
   LoadMirrors(ms, loc);
   // the outer journals must see that these variables changed
@@ -309,6 +313,8 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s, bool unroll) {
   WriteSet all = body;
   if (s.expr && !counted) CollectWrites(*s.expr, all);
   if (s.step && !counted) CollectWrites(*s.step, all);
+  // a break in this loop sets this loop's flag (made below), not an enclosing loop's "$brk" that Track would find
+  if (unroll) std::erase(all.names, std::string("$brk"));
   std::vector<Mirror> ms = Track(all);
   StoreMirrors(ms, s.loc);
   func_.loops.push_back(info);
@@ -378,6 +384,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s, bool unroll) {
     }
   }
   StoreMirrors(ms, s.loc);
+  if (unroll && !certain && !dynamic.empty()) RejectUnroll();  // a run-time break: sema unrolls it (unroll_loop.cpp)
   if (certain) {
     Marker(ir::Op::Break, {}, 0, s.loc);
   } else if (!dynamic.empty()) {

@@ -208,7 +208,7 @@ TEST_CASE("unroll: a loop kept inside an unrolled one gets a LoopInfo per copy")
   CHECK(RunK(f) == 1011.f * 3);
 }
 
-TEST_CASE("unroll: a loop with its own break, or past 1024 iterations (X3511), is left") {
+TEST_CASE("unroll: a break on a constant ends the copies; on a run-time value, or past 1024 iterations (X3511), the loop is left") {
   ir::Function f = Base();
   ir::LoopInfo l;
   l.trip = 4;
@@ -224,8 +224,29 @@ TEST_CASE("unroll: a loop with its own break, or past 1024 iterations (X3511), i
   OutputScalar(f, Append(f, ir::Op::Load, 1, {}, 0));
   REQUIRE(Check(f) == "ok");
   Ctx c("ps_3_0", true);
-  CHECK_FALSE(opt::Unroll(f, c.ctx));
+  ir::Function g = f;
+  REQUIRE(opt::Unroll(g, c.ctx));  // breakif i >= 1 is constant in every copy: the copies end after i = 1
+  REQUIRE(Check(g) == "ok");
+  CHECK(Count(g, ir::Op::Loop) == 0);
   CHECK(RunK(f) == 1.f);
+  CHECK(RunK(g) == 1.f);
+  // the same break on a run-time value: left as a loop
+  f.inputs.push_back({"TEXCOORD", 0, 4, {}});
+  ir::Inst input;
+  input.op = ir::Op::Input;
+  input.width = 4;
+  f.insts.insert(f.insts.begin(), input);
+  for (size_t k = 1; k < f.insts.size(); ++k)
+    for (ir::ValueId& a : f.insts[k].args) ++a;
+  for (ir::Inst& in : f.insts)
+    if (in.op == ir::Op::BreakIf) {
+      ir::ValueId x = Append(f, ir::Op::Swizzle, 1, {0});
+      in.args = {x};
+    }
+  opt::Reorder(f);
+  REQUIRE(Check(f) == "ok");
+  CHECK_FALSE(opt::Unroll(f, c.ctx));
+  CHECK(Count(f, ir::Op::Loop) == 1);
 
   ir::Function big = CountedLoop(ir::FlowHint::Unroll, 1025);
   CHECK_FALSE(opt::Unroll(big, c.ctx));
@@ -328,6 +349,22 @@ float4 main(float2 uv : TEXCOORD0) : COLOR {
   return r;
 })",
        {"ps_2_0", "ps_3_0"}},
+      // breaks on the counters: the copies end there (j >= i: a triangle of the nested loop)
+      {R"(float4 K[8];
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float4 r = 0;
+  for (int i = 0; i < 8; i++) {
+    r.x += uv.x;
+    if (i == 3) break;
+    r += K[i];
+    for (int j = 0; j < 4; j++) {
+      if (j >= i) break;
+      r.y += K[j].y * uv.y;
+    }
+  }
+  return r;
+})",
+       {"ps_2_0", "ps_3_0"}},
       // nested loops over a uniform array in a vertex shader, [unroll(n)]
       {R"(float4 M[6];
 float4 main(float4 p : POSITION) : POSITION {
@@ -407,4 +444,29 @@ TEST_CASE("swizzle-fold: a scalar repeated in a compose is one replicate swizzle
   CHECK(ir::Print(f) ==
         "%0:4 = input TEXCOORD0\n%1:1 = swizzle %0.x\n%2:1 = swizzle %0.y\n%3:1 = add %1, %2\n"
         "%4:2 = swizzle %3.xx\n%5:4 = compose %1, %4, %2\noutput COLOR0, %5\n");
+}
+
+TEST_CASE("swizzle-fold: a compose of a compose is one compose of the parts") {
+  ir::Function f;
+  f.inputs.push_back({"TEXCOORD", 0, 4, {}});
+  f.outputs.push_back({"COLOR", 0, 4, {}});
+  ir::ValueId in = Append(f, ir::Op::Input, 4);
+  ir::ValueId x = Append(f, ir::Op::Swizzle, 1, {in});
+  ir::ValueId s = Append(f, ir::Op::Add, 1, {x, x});
+  ir::ValueId m = Append(f, ir::Op::Mul, 1, {x, x});
+  ir::ValueId zw = Append(f, ir::Op::Swizzle, 2, {in});
+  f.insts[zw].swz = {2, 3, 0, 0};
+  ir::ValueId inner = Append(f, ir::Op::Compose, 3, {m, zw});
+  ir::ValueId c = Append(f, ir::Op::Compose, 4, {s, inner});
+  Append(f, ir::Op::Output, 4, {c}, 0);
+  REQUIRE(Check(f) == "ok");
+  const profiles::Profile& p = *profiles::FindProfile("ps_2_0");
+  opt::PassContext ctx{p, p.Version()};
+  REQUIRE(opt::SwizzleFold(f, ctx));
+  opt::Dce(f, ctx);
+  ir::Compact(f);
+  REQUIRE(Check(f) == "ok");
+  CHECK(ir::Print(f) ==
+        "%0:4 = input TEXCOORD0\n%1:1 = swizzle %0.x\n%2:1 = add %1, %1\n%3:1 = mul %1, %1\n%4:2 = swizzle %0.zw\n"
+        "%5:4 = compose %2, %3, %4\noutput COLOR0, %5\n");
 }

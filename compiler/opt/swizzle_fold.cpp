@@ -1,7 +1,7 @@
 // Swizzle merging: x.yzx.zy -> x.xz; compose(a, b, c).y -> b; compose(a, b, c).xy -> compose(a, b) (parts
 // whole and in order); compose(x.x, x.y, x.z) -> x.xyz; and swizzles sink into single-use component-wise
 // operations: (a * b).xyz -> a.xyz * b.xyz, so a float4 result truncated to float3 is computed as float3 and
-// can be fused (mad) and written straight to a float3 output.
+// can be fused (mad) and written straight to a float3 output; compose(a, compose(b, c)) -> compose(a, b, c).
 #include "compiler/opt/pass.h"
 
 namespace hlslc::opt {
@@ -48,6 +48,8 @@ bool SwizzleFold(ir::Function& f, const PassContext&) {
       in.op = op.op;
       in.args = args;
       in.loc = op.loc;
+      in.partial = op.partial;  // a half operation stays _pp
+      in.kind = op.kind;
       f.insts[x].dead = true;
       changed = appended = true;
       continue;
@@ -101,17 +103,21 @@ bool SwizzleFold(ir::Function& f, const PassContext&) {
         }
       }
     } else if (in.op == ir::Op::Compose) {
-      // A part that is itself a compose -> its parts (compose(a, compose(b, c)) = compose(a, b, c)).
-      for (size_t k = 0; k < in.args.size(); ++k) {
-        const ir::Inst& part = f.insts[in.args[k]];
-        if (part.op != ir::Op::Compose || part.dead) continue;
-        ir::ArgList flat;
-        for (size_t q = 0; q < k; ++q) flat.push_back(in.args[q]);
-        for (ir::ValueId a : part.args) flat.push_back(a);
-        for (size_t q = k + 1; q < in.args.size(); ++q) flat.push_back(in.args[q]);
-        in.args = std::move(flat);
+      // A compose of composes is one compose of their parts: compose(a, compose(b, c), d) -> compose(a, b, c, d)
+      // (the inner one would be built in a temporary and copied; a flattened if's merge leaves such nests).
+      bool nested = false;
+      for (ir::ValueId part : in.args) nested = nested || f.insts[part].op == ir::Op::Compose;
+      if (nested) {
+        ir::ArgList parts;
+        for (ir::ValueId part : in.args) {
+          if (f.insts[part].op != ir::Op::Compose) {
+            parts.push_back(part);
+            continue;
+          }
+          for (ir::ValueId q : f.insts[part].args) parts.push_back(q);
+        }
+        in.args = parts;
         changed = true;
-        k = size_t(-1);  // again from the first part (the inner parts may be composes too)
       }
       // All parts are swizzles (or whole copies) of one value -> a single swizzle.
       ir::ValueId base = UINT32_MAX;
@@ -133,19 +139,25 @@ bool SwizzleFold(ir::Function& f, const PassContext&) {
         for (size_t k = 0; k < comps.size(); ++k) in.swz[k] = comps[k];
         changed = true;
       } else if (!ok) {
-        // the same scalar part twice in a row -> one replicate swizzle of it (compose(a, s, s) = compose(a, s.xx)),
-        // as the front end composes repeated components: one write of both components
+        // adjacent parts reading one value -> one swizzle of it: compose(a.x, a.y, b) = compose(a.xy, b), and the
+        // same scalar twice, compose(a, s, s) = compose(a, s.xx), as the front end composes components (one write
+        // of them; a flattened nest of composes leaves them apart)
+        auto baseOf = [&](ir::ValueId part) { return f.insts[part].op == ir::Op::Swizzle ? f.insts[part].args[0] : part; };
         for (size_t k = 0; k + 1 < f.insts[i].args.size(); ++k) {  // f.insts[i]: Append may move the list
-          ir::ValueId part = f.insts[i].args[k];
-          if (f.insts[part].width != 1 || f.insts[i].args[k + 1] != part) continue;
+          ir::ValueId b0 = baseOf(f.insts[i].args[k]);
           size_t run = 1;
-          while (k + run < f.insts[i].args.size() && f.insts[i].args[k + run] == part) ++run;
+          while (k + run < f.insts[i].args.size() && baseOf(f.insts[i].args[k + run]) == b0) ++run;
+          if (run < 2) continue;
           ir::Inst sw;
           sw.op = ir::Op::Swizzle;
-          sw.width = uint8_t(run);
-          sw.args = {part};
-          sw.partial = f.insts[part].partial;
-          sw.kind = f.insts[part].kind;
+          sw.width = 0;
+          for (size_t q = 0; q < run; ++q) {
+            const ir::Inst& p = f.insts[f.insts[i].args[k + q]];
+            for (int c = 0; c < p.width; ++c) sw.swz[sw.width++] = p.op == ir::Op::Swizzle ? p.swz[size_t(c)] : uint8_t(c);
+          }
+          sw.args = {b0};
+          sw.partial = f.insts[b0].partial;
+          sw.kind = f.insts[b0].kind;
           sw.loc = f.insts[i].loc;
           ir::ValueId id = Append(f, std::move(sw));
           ir::Inst& c = f.insts[i];

@@ -877,22 +877,6 @@ Val Lowerer::DynamicIndex(const ast::Expr& e, const Val& base, const Val& idxIn)
     v.comps.assign(base.comps.begin() + j * n, base.comps.begin() + (j + 1) * n);
     return v;
   };
-  if (int(base.comps.size()) == t.Components() && n > 0 && rt.cls == Class::Array && Innermost(rt).IsNumeric() &&
-      CounterOnly(idx.comps[0].id)) {
-    // an array of arrays at an index computed from counters of loops opt::Unroll unrolls: the same select, one
-    // scalar lrp per component, each a pick once the loop is unrolled (a[k][0] in a nested loop)
-    CounterInRange(idx.comps[0], 0, count);
-    size_t from = func_.insts.size();
-    Val r = element(0);
-    for (int j = 1; j < count; ++j) {
-      ir::ValueId sel = Materialize(Map2(ir::Op::Sge, idx, ConstVal(float(j) - 0.5f, loc), loc), loc);
-      Val ej = element(j);
-      for (size_t q = 0; q < r.comps.size(); ++q)
-        r.comps[q] = {b_.Ternary(ir::Op::Lrp, sel, MaterializeComps({ej.comps[q]}, loc), MaterializeComps({r.comps[q]}, loc), 1, loc), 0};
-    }
-    MarkSelects(from, ir::kLrpPick);
-    return r;
-  }
   if (int(base.comps.size()) != t.Components() || n <= 0 || !rt.IsNumeric()) {
     NotSupported(e.loc, "indexing this type with a run-time index");
     return Error();

@@ -1,6 +1,7 @@
 // Semantic analysis and lowering: resolves names and types with HLSL's rules, inlines user functions, unrolls
-// constant loops (the counted ones it leaves to opt::Unroll: EntryRequest::unrollPass), flattens if/else into
-// selects, and produces the IR of one entry point.
+// constant loops (the counted ones it leaves to opt::Unroll: EntryRequest::unrollPass), and produces the IR of one
+// entry point: an if/else that does not stay flow control is an If [FlowHint::Flatten] that opt::Flatten turns
+// into selects.
 #pragma once
 #include <optional>
 #include <string>

@@ -82,14 +82,17 @@ std::vector<Lowerer::Mirror> Lowerer::Track(const WriteSet& w) {
     auto it = irVarOf_.find(v);
     if (it != irVarOf_.end() && func_.vars[size_t(it->second)].width == uint8_t(std::min(n, 4)) &&
         func_.vars[size_t(it->second)].elements == (n + 3) / 4 &&
-        func_.vars[size_t(it->second)].partial == (v->type.base == Base::Half)) {
+        func_.vars[size_t(it->second)].partial ==
+            (v->type.base == Base::Half ||
+             (v->type.cls == Class::Array && v->type.elem && v->type.elem->base == Base::Half))) {
       m.irVar = it->second;
     } else {
       ir::VarInfo info;
       info.name = v->name.empty() ? "$t" : v->name;
       info.width = uint8_t(std::min(n, 4));
       info.elements = (n + 3) / 4;
-      info.partial = v->type.base == Base::Half;
+      info.partial = v->type.base == Base::Half ||
+                     (v->type.cls == Class::Array && v->type.elem && v->type.elem->base == Base::Half);
       func_.vars.push_back(info);
       m.irVar = int(func_.vars.size() - 1);
       irVarOf_[v] = m.irVar;
@@ -176,18 +179,25 @@ bool Lowerer::CheckMirrored(const Journal& j, const std::vector<Mirror>& ms, con
 void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
                            const WriteSet& writes, const SourceLoc& loc, ir::FlowHint hint) {
   std::vector<Mirror> ms = Track(writes);
+  const int flat = hint == ir::FlowHint::Flatten ? 1 : 0;
+  const bool counterIf = counterIf_;  // a break in it is a Break (unroll_loop.cpp), not the flattened flag
+  counterIf_ = false;
   StoreMirrors(ms, loc);
   std::vector<std::vector<Comp>> before;
   for (const Mirror& m : ms) before.push_back(m.var->comps);
   ir::ValueId c = Materialize(cond, loc);
   journals_.emplace_back();
   size_t opened = func_.insts.size();
+  const size_t ifAt = opened;
   Marker(ir::Op::If, {c}, int(hint), loc);
   ++structDepth_;
+  if (!counterIf) flatDepth_ += flat;
   scopes_.emplace_back();
   thenFn();
   scopes_.pop_back();
   StoreMirrors(ms, loc);
+  std::vector<std::vector<Comp>> thenEnd, elseEnd = before;
+  for (const Mirror& m : ms) thenEnd.push_back(m.var->comps);
   for (size_t k = 0; k < ms.size(); ++k) ms[k].var->comps = before[k];
   CloseBlock(opened);
   if (elseFn) {
@@ -197,11 +207,13 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
     (*elseFn)();
     scopes_.pop_back();
     StoreMirrors(ms, loc);
+    for (size_t k = 0; k < ms.size(); ++k) elseEnd[k] = ms[k].var->comps;
     for (size_t k = 0; k < ms.size(); ++k) ms[k].var->comps = before[k];
     CloseBlock(opened);
   }
   Marker(ir::Op::EndIf, {}, 0, loc);
   --structDepth_;
+  if (!counterIf) flatDepth_ -= flat;
   Journal j = std::move(journals_.back());
   journals_.pop_back();
   // restore what the branches wrote (the journal's values are the ones before the if), then reload the mirrors
@@ -211,10 +223,19 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
   }
   // an if on a counter-only condition in a loop opt::Unroll unrolls: a break in it is the Break marker, and the
   // flag only makes the rest of the branch dead (it is 0 again here), so it is not mirrored
-  if (hint == ir::FlowHint::Flatten && !frames_.back().loops.empty())
+  if (counterIf && !frames_.back().loops.empty())
     std::erase_if(j.saved, [&](const auto& p) { return p.first == frames_.back().loops.back().brk; });
   CheckMirrored(j, ms, loc);
   LoadMirrors(ms, loc);
+  if (flat) {
+    // a component neither branch changed keeps its value (a constant stays one for indexing and unrolling, as the
+    // journal merge kept it; the write set is a syntactic over-approximation)
+    for (size_t k = 0; k < ms.size(); ++k) {
+      std::vector<Comp>& comps = ms[k].var->comps;
+      for (size_t q = 0; q < comps.size() && q < thenEnd[k].size() && q < elseEnd[k].size(); ++q)
+        if (thenEnd[k][q] == elseEnd[k][q] && thenEnd[k][q].id < ifAt) comps[q] = thenEnd[k][q];
+    }
+  }
   // the outer journals must see that these variables changed
   for (const Mirror& m : ms)
     for (size_t q = size_t(std::max(m.var->born, 0)); q < journals_.size(); ++q) {
@@ -331,7 +352,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s, bool unroll) {
   ctx.brk = HiddenVar("$brk", Type::Scalar(Base::Bool), s.loc);
   ctx.structured = true;
   ctx.mirrors = ms;
-  ctx.condBase = conditions_.size();
+  ctx.flatBase = flatDepth_;
   fr.loops.push_back(ctx);
   if (counted) {
     Var var;

@@ -34,7 +34,6 @@
     sincos r2.xy, r0.w
     mov oC0.x, r0.y
     mov oC0.y, r1.x
-    mov oC0.z, r2.y
-    mov oC0.w, r2.x
+    mov oC0.zw, r2.xyyx
 
-// approximately 38 instruction slots used
+// approximately 37 instruction slots used

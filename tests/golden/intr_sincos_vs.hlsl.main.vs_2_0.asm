@@ -41,9 +41,8 @@
     frc r0.w, r0.w
     mad r0.w, r0.w, c5.z, c5.w
     sincos r1.xy, r0.w, c6, c7
-    mov oD0.x, r1.x
-    mov oD0.y, r1.y
+    mov oD0.xy, r1
     mov oD0.z, c8.y
     mov oD0.w, c7.z
 
-// approximately 35 instruction slots used
+// approximately 34 instruction slots used

@@ -1,6 +1,7 @@
-// A small reference interpreter of structured IR (ir.h "Structure"), independent of codegen and the VM: the unit
-// tests run lowered or hand-built IR with it (test_structured.cpp, test_unroll.cpp).
+// A small reference interpreter of the IR for the unit tests (test_structured.cpp, test_flatten.cpp):
+// structured blocks, variables, loops, Kill; independent of codegen and the VM.
 #pragma once
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -10,7 +11,7 @@
 
 #include "compiler/ir/ir.h"
 
-namespace hlslc::irtest {
+namespace hlslc::interp {
 
 using V4 = std::array<float, 4>;
 
@@ -20,6 +21,7 @@ struct Interp {
   std::vector<V4> inputs;
   std::map<std::string, std::vector<V4>> uniforms;
   std::vector<V4> outputs = std::vector<V4>(8, V4{});
+  bool killed = false;  // a Kill saw a component below 0
   int steps = 0;
 
   V4 Uni(int u, int reg) {
@@ -91,6 +93,9 @@ struct Interp {
           break;
         }
         case ir::Op::Output: outputs[size_t(in.param)] = val[in.args[0]]; break;
+        case ir::Op::Kill:
+          for (int k = 0; k < f.insts[in.args[0]].width; ++k) killed = killed || at(in.args[0], k) < 0;
+          break;
         case ir::Op::If:
           if (val[in.args[0]][0] == 0) {
             int e = bm.elseOf[pc];
@@ -135,4 +140,4 @@ struct Interp {
   }
 };
 
-}  // namespace hlslc::irtest
+}  // namespace hlslc::interp

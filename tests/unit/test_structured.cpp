@@ -1,6 +1,6 @@
 // The front end's structured IR (EntryRequest::keepFlowControl, ir.h "Structure"): shaders lowered with real
 // If/Loop, checked by the verifier, run through the pass pipeline, and executed by a small reference interpreter
-// of the IR (ir_interp.h, independent of codegen and the VM). Expected values worked out by hand.
+// of the IR written here (independent of codegen and the VM). Expected values worked out by hand.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -9,16 +9,17 @@
 
 #include "compiler/opt/pass.h"
 #include "helpers.h"
+#include "ir_interp.h"
 #include "compiler/parse/parser.h"
 #include "compiler/pp/preprocessor.h"
 #include "compiler/sema/sema.h"
-#include "ir_interp.h"
 
 using namespace hlslc;
-using irtest::Interp;
-using irtest::V4;
 
 namespace {
+
+using V4 = std::array<float, 4>;
+using hlslc::interp::Interp;
 
 struct Lowered {
   std::optional<ir::Function> f;
@@ -200,6 +201,14 @@ float4 c;
 float4 main() : COLOR { float4 r = 0; for (int i = 0; i < 3; i++) { if (c.x > i) r += 1; } return r; })";
   Lowered l = Lower(loop, false, "ps_2_0");
   REQUIRE(l.f);
+  // the front end leaves the flattened ifs as If [Flatten] markers; flatten and promote make it straight-line
+  CHECK(!ir::IsStraightLine(*l.f));
+  for (const ir::Inst& in : l.f->insts)
+    if (in.op == ir::Op::If) CHECK(in.param == int(ir::FlowHint::Flatten));
+  const profiles::Profile& p = *profiles::FindProfile("ps_2_0");
+  opt::PassContext ctx{p, p.Version(), opt::TargetFor(p)};
+  std::string error;
+  REQUIRE(opt::RunPipeline(*l.f, ctx, 0, nullptr, error));
   CHECK(ir::IsStraightLine(*l.f));
 }
 
@@ -337,10 +346,14 @@ float4 main(float4 p : POSITION) : POSITION {
   REQUIRE(l.f);
   REQUIRE(Check(*l.f) == "ok");
   CHECK(Count(*l.f, ir::Op::Loop) == 1);
-  CHECK(Count(*l.f, ir::Op::If) == 1);  // on the bool uniform; the computed conditions are flattened
+  int kept = 0, flat = 0;
+  for (const ir::Inst& in : l.f->insts)
+    if (in.op == ir::Op::If) (in.param == int(ir::FlowHint::Flatten) ? flat : kept) += 1;
+  CHECK(kept == 1);  // on the bool uniform; the computed conditions are If [Flatten] (opt::Flatten's)
+  CHECK(flat == 2);
   CHECK(Count(*l.f, ir::Op::BreakIf) == 0);
   for (const ir::Inst& in : l.f->insts)
-    if (in.op == ir::Op::If) {
+    if (in.op == ir::Op::If && in.param != int(ir::FlowHint::Flatten)) {
       ir::ValueId c = in.args[0];
       while (l.f->insts[c].op == ir::Op::Swizzle) c = l.f->insts[c].args[0];
       CHECK(l.f->insts[c].op == ir::Op::Uniform);

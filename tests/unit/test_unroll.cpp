@@ -12,8 +12,8 @@
 #include "ir_interp.h"
 
 using namespace hlslc;
-using irtest::Interp;
-using irtest::V4;
+using interp::Interp;
+using interp::V4;
 using test::Append;
 
 namespace {
@@ -338,17 +338,6 @@ float4 main(float2 uv : TEXCOORD0) : COLOR {
   return float4(s, a[1], 0, 1);
 })",
        {"ps_2_0", "ps_3_0"}},
-      // an array of arrays written at two counters and read at one (a[i][j], a[k][0])
-      {R"(float4 K[6];
-float4 main(float2 uv : TEXCOORD0) : COLOR {
-  float a[3][2];
-  for (int i = 0; i < 3; i++)
-    for (int j = 0; j < 2; j++) a[i][j] = K[i * 2 + j].x * uv.x + j;
-  float4 r = 0;
-  for (int k = 0; k < 3; k++) r += float4(a[k][0], a[k][1], a[2 - k][1], 1);
-  return r;
-})",
-       {"ps_2_0", "ps_3_0"}},
       // breaks on the counters: the copies end there (j >= i: a triangle of the nested loop)
       {R"(float4 K[8];
 float4 main(float2 uv : TEXCOORD0) : COLOR {
@@ -400,6 +389,21 @@ float4 main(float2 uv : TEXCOORD0) : COLOR {
   Listing l = CompileWith(brk, "ps_2_0", true);
   CHECK(l.ok);
   CHECK_FALSE(l.unrolledByPass);
+  // an array of arrays read at a counter (a[k][0]): sema's select (the pass's form cost a mov more)
+  const char* nested = R"(float4 K[6];
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float a[3][2];
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 2; j++) a[i][j] = K[i * 2 + j].x * uv.x + j;
+  float4 r = 0;
+  for (int k = 0; k < 3; k++) r += float4(a[k][0], a[k][1], a[2 - k][1], 1);
+  return r;
+})";
+  Listing na = CompileWith(nested, "ps_2_0", true);
+  Listing nb = CompileWith(nested, "ps_2_0", false);
+  CHECK(na.ok);
+  CHECK_FALSE(na.unrolledByPass);
+  CHECK(na.text == nb.text);
   const char* oob = R"(float4 K[4];
 float4 main() : COLOR {
   float4 r = 0;

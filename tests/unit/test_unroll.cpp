@@ -428,6 +428,35 @@ float4 main() : COLOR {
   CHECK(m.diags == n.diags);
 }
 
+TEST_CASE("swizzle-fold: adjacent compose parts of one value are one swizzle of it") {
+  ir::Function f;
+  f.inputs.push_back({"TEXCOORD", 0, 4, {}});
+  f.outputs.push_back({"COLOR", 0, 4, {}});
+  ir::ValueId in = Append(f, ir::Op::Input, 4);
+  ir::ValueId x = Append(f, ir::Op::Swizzle, 1, {in});
+  ir::ValueId y = Append(f, ir::Op::Swizzle, 1, {in});
+  f.insts[y].swz = {1, 0, 0, 0};
+  ir::ValueId m = Append(f, ir::Op::Mul, 2, {in, in});
+  ir::ValueId c = Append(f, ir::Op::Compose, 4, {x, y, m});  // compose(in.x, in.y, m) -> compose(in.xy, m)
+  Append(f, ir::Op::Output, 4, {c}, 0);
+  f.insts[m].width = 2;
+  ir::ValueId mx = Append(f, ir::Op::Swizzle, 2, {in});
+  f.insts[m].args = {mx, mx};
+  opt::Reorder(f);
+  REQUIRE(Check(f) == "ok");
+  const profiles::Profile& p = *profiles::FindProfile("ps_2_0");
+  opt::PassContext ctx{p, p.Version()};
+  REQUIRE(opt::SwizzleFold(f, ctx));
+  opt::Dce(f, ctx);
+  ir::Compact(f);
+  REQUIRE(Check(f) == "ok");
+  std::string text = ir::Print(f);
+  CHECK(text.find("swizzle %0.xy\n") != std::string::npos);
+  CHECK(Count(f, ir::Op::Compose) == 1);
+  for (const ir::Inst& i : f.insts)
+    if (i.op == ir::Op::Compose) CHECK(i.args.size() == 2);
+}
+
 TEST_CASE("swizzle-fold: a scalar repeated in a compose is one replicate swizzle (as the front end composes it)") {
   ir::Function f;
   f.inputs.push_back({"TEXCOORD", 0, 4, {}});

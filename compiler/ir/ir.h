@@ -169,8 +169,9 @@ class ArgList {
 //
 // IF. `If c`: arg 0 is a scalar (width 1); the then-block runs when c != 0 (the front end passes 0/1 bools, so
 // codegen may emit `if_ne c, 0`, `if b#` for a bool uniform, or predication). param = FlowHint: Branch (the
-// front end's flow choice keeps it) or Flatten (opt::Flatten, first in the pipeline, turns it into selects; it
-// turns every If into selects where keepFlowControl is off). Codegen sees only Ifs that stay.
+// front end's flow choice keeps it) or Flatten (opt::Flatten, first in the pipeline after opt::Unroll, turns it
+// into selects; it turns every If into selects where keepFlowControl is off). Codegen sees only Ifs that stay.
+// opt::Unroll keeps only the taken block of an If whose condition is a constant in a copy.
 //
 // LOOP. `Loop`: param = index into `Function::loops` (LoopInfo). The body runs at most `LoopInfo::trip` times
 // (a constant, or an int uniform read at run time: rep i# / loop aL, i#); a Break or a true BreakIf leaves the
@@ -179,6 +180,8 @@ class ArgList {
 // body (fxc's `rep` + `break_comp` pattern); LoopInfo::boundOnly says the trip is only the bound.
 // LoopIndex(loop) (width 1, arity 0) is the loop's counter `start + k * step` in iteration k (aL); it may be
 // used only inside that loop (it is defined by the Loop marker, so it dominates the whole body).
+// LoopInfo::hint Unroll (sema's counted loops with a constant trip, EntryRequest::unrollPass), and every loop of a
+// target without flow control: opt::Unroll replaces the loop by `trip` copies of its body, LoopIndex by constants.
 //
 // NO CONTINUE, NO RETURN OPS. D3D9 has no `continue`, and the front end gives every function one exit: `continue`
 // and an early `return` inside control flow become a flag variable plus an If guarding the rest of the iteration
@@ -214,10 +217,10 @@ class ArgList {
 // (float, int = integer-valued float, bool = 0/1 float); it is informational for passes (all arithmetic is float).
 //
 // STRAIGHT-LINE FORM. With `opt::Target::keepFlowControl` false (the profiles without flow control: ps_1_x,
-// ps_2_0, vs_1_1), sema unrolls every loop and opt::Flatten + opt::Promote remove every If and every Load/Store:
-// after them the function is one root block with no markers, no Load/Store and no LoopIndex. Elsewhere the ifs
-// and loops the flow choice keeps (sema/flow_choice.cpp, docs/flow-control.md) stay and codegen/flow.cpp emits
-// them. UniformIndexed can remain in straight-line form (vs_1_1
+// ps_2_0, vs_1_1), sema unrolls every loop it does not leave to opt::Unroll, and opt::Unroll, opt::Flatten and
+// opt::Promote remove every Loop, If and Load/Store: after them the function is one root block with no markers, no
+// Load/Store and no LoopIndex. Elsewhere the ifs and loops the flow choice keeps (sema/flow_choice.cpp,
+// docs/flow-control.md) stay and codegen/flow.cpp emits them. UniformIndexed can remain in straight-line form (vs_1_1
 // `mova`); codegen reports X4511 where a profile cannot index. IsStraightLine() tests this form.
 //
 // PASSES ON STRUCTURED IR. A pass that appends instructions and calls opt::Reorder must give each appended
@@ -242,6 +245,12 @@ class ArgList {
 //     output COLOR0, %11
 
 enum class FlowHint : uint8_t { None = 0, Branch = 1, Flatten = 2, Loop = 3, Unroll = 4 };
+// Lrp's param: 0 the arithmetic lrp. kLrpPick: a select of an element by an index (arg 0 a 0/1 weight), which at a
+// constant weight is the picked operand exactly (sema picks the element of a constant index). kLrpSelect: a ?:
+// (arg 0 a 0/1 condition), the picked operand at a constant weight unless both operands are constants too (then
+// it folds through the arithmetic, as sema folds a literal ?:). The front end marks only the ones whose weight
+// becomes constant when opt::Unroll unrolls the loop (sema/unroll_loop.cpp); at run time all three are lrp.
+constexpr int kLrpPick = 1, kLrpSelect = 2;
 enum class ValueKind : uint8_t { Float = 0, Int = 1, Bool = 2 };
 
 // Tex's (and TexGrad's) param2: the dimension (kTex1D 1, kTex2D 2, kTexCube 3, kTexVolume 4) plus at most one

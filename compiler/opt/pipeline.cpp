@@ -177,6 +177,7 @@ bool RunPipeline(ir::Function& f, const PassContext& outer, int optLevel, std::s
     bool always;
   };
   static constexpr Step kSteps[] = {
+      {"unroll", Unroll, true},
       {"flatten", Flatten, true},
       {"promote", Promote, true},
       {"const-fold", ConstFold, false},     {"copy-prop", CopyProp, false}, {"cse", Cse, false},

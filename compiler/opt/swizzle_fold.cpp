@@ -138,6 +138,33 @@ bool SwizzleFold(ir::Function& f, const PassContext&) {
         in.args = {base};
         for (size_t k = 0; k < comps.size(); ++k) in.swz[k] = comps[k];
         changed = true;
+      } else if (!ok) {
+        // adjacent parts reading one value -> one swizzle of it: compose(a.x, a.y, b) = compose(a.xy, b), and the
+        // same scalar twice, compose(a, s, s) = compose(a, s.xx), as the front end composes components (one write
+        // of them; a flattened nest of composes leaves them apart)
+        auto baseOf = [&](ir::ValueId part) { return f.insts[part].op == ir::Op::Swizzle ? f.insts[part].args[0] : part; };
+        for (size_t k = 0; k + 1 < f.insts[i].args.size(); ++k) {  // f.insts[i]: Append may move the list
+          ir::ValueId b0 = baseOf(f.insts[i].args[k]);
+          size_t run = 1;
+          while (k + run < f.insts[i].args.size() && baseOf(f.insts[i].args[k + run]) == b0) ++run;
+          if (run < 2) continue;
+          ir::Inst sw;
+          sw.op = ir::Op::Swizzle;
+          sw.width = 0;
+          for (size_t q = 0; q < run; ++q) {
+            const ir::Inst& p = f.insts[f.insts[i].args[k + q]];
+            for (int c = 0; c < p.width; ++c) sw.swz[sw.width++] = p.op == ir::Op::Swizzle ? p.swz[size_t(c)] : uint8_t(c);
+          }
+          sw.args = {b0};
+          sw.partial = f.insts[b0].partial;
+          sw.kind = f.insts[b0].kind;
+          sw.loc = f.insts[i].loc;
+          ir::ValueId id = Append(f, std::move(sw));
+          ir::Inst& c = f.insts[i];
+          c.args.erase(c.args.begin() + k + 1, c.args.begin() + k + run);
+          c.args[k] = id;
+          changed = appended = true;
+        }
       }
     }
   }

@@ -1072,7 +1072,7 @@ void Lowerer::Statement(const ast::Stmt& s) {
           return;
         }
       }
-      if (auto k = ConstScalar(c)) {
+      if (auto k = ConstScalar(c, true)) {
         if (*k != 0) Statement(*s.body[0]);
         else if (s.body.size() > 1) Statement(*s.body[1]);
         return;
@@ -1080,11 +1080,17 @@ void Lowerer::Statement(const ast::Stmt& s) {
       Val cond = Bool(c, s.expr->loc);
       std::function<void()> thenFn = [&] { Statement(*s.body[0]); };
       std::function<void()> elseFn = [&] { Statement(*s.body[1]); };
-      // kept: D3D9 flow control; else an If [Flatten] that opt::Flatten turns into selects
+      // kept: D3D9 flow control; else an If [Flatten] that opt::Flatten turns into selects, or that opt::Unroll
+      // folds (a condition computed from the counters of loops it unrolls: a break in it is a Break there)
       WriteSet w;
       for (const auto& b : s.body) CollectWrites(*b, w);
+      bool keep = KeepIf(s, cond);
+      if (!keep && cond.comps.size() == 1 && CounterOnly(cond.comps[0].id)) {
+        std::erase(w.names, std::string("$brk"));
+        counterIf_ = true;
+      }
       StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc,
-                   KeepIf(s, cond) ? ir::FlowHint::Branch : ir::FlowHint::Flatten);
+                   keep ? ir::FlowHint::Branch : ir::FlowHint::Flatten);
       return;
     }
     case StmtKind::For:
@@ -1092,6 +1098,10 @@ void Lowerer::Statement(const ast::Stmt& s) {
     case StmtKind::Do:
       if (KeepLoop(s)) {
         StructuredLoop(s);
+        return;
+      }
+      if (UnrollInPass(s)) {  // unrolled by opt::Unroll (unroll_loop.cpp)
+        StructuredLoop(s, true);
         return;
       }
       Loop(s);

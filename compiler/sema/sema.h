@@ -1,6 +1,7 @@
 // Semantic analysis and lowering: resolves names and types with HLSL's rules, inlines user functions, unrolls
-// constant loops, and produces the IR of one entry point: an if/else that does not stay flow control is an
-// If [FlowHint::Flatten] that opt::Flatten turns into selects.
+// constant loops (the counted ones it leaves to opt::Unroll: EntryRequest::unrollPass), and produces the IR of one
+// entry point: an if/else that does not stay flow control is an If [FlowHint::Flatten] that opt::Flatten turns
+// into selects.
 #pragma once
 #include <optional>
 #include <string>
@@ -31,6 +32,9 @@ struct EntryRequest {
   bool keepFlowControl = false;  // opt::Target::keepFlowControl: the profile has flow control; `flowPolicy` says
                                  // which ifs and loops become If/Loop (ir.h "Structure")
   FlowPolicy flowPolicy = FlowPolicy::Prefer;  // the driver passes the command line's (/Gfa, none, /Gfp)
+  // Counted loops with a constant trip, no continue/return and breaks only on the counter are Loop (hint Unroll) for
+  // opt::Unroll instead of being unrolled here (docs/architecture.md "Flattened control flow")
+  bool unrollPass = false;
   bool dynamicFlow = true;       // opt::Target::dynamicFlow: false (vs_2_0 static flow control) keeps only ifs on
                                  // bool uniforms and counted loops without break/return; the rest is flattened
 };

@@ -180,6 +180,8 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
                            const WriteSet& writes, const SourceLoc& loc, ir::FlowHint hint) {
   std::vector<Mirror> ms = Track(writes);
   const int flat = hint == ir::FlowHint::Flatten ? 1 : 0;
+  const bool counterIf = counterIf_;  // a break in it is a Break (unroll_loop.cpp), not the flattened flag
+  counterIf_ = false;
   StoreMirrors(ms, loc);
   std::vector<std::vector<Comp>> before;
   for (const Mirror& m : ms) before.push_back(m.var->comps);
@@ -189,7 +191,7 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
   const size_t ifAt = opened;
   Marker(ir::Op::If, {c}, int(hint), loc);
   ++structDepth_;
-  flatDepth_ += flat;
+  if (!counterIf) flatDepth_ += flat;
   scopes_.emplace_back();
   thenFn();
   scopes_.pop_back();
@@ -211,7 +213,7 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
   }
   Marker(ir::Op::EndIf, {}, 0, loc);
   --structDepth_;
-  flatDepth_ -= flat;
+  if (!counterIf) flatDepth_ -= flat;
   Journal j = std::move(journals_.back());
   journals_.pop_back();
   // restore what the branches wrote (the journal's values are the ones before the if), then reload the mirrors
@@ -219,6 +221,10 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
     var->comps = old.first;
     var->object = old.second;
   }
+  // an if on a counter-only condition in a loop opt::Unroll unrolls: a break in it is the Break marker, and the
+  // flag only makes the rest of the branch dead (it is 0 again here), so it is not mirrored
+  if (counterIf && !frames_.back().loops.empty())
+    std::erase_if(j.saved, [&](const auto& p) { return p.first == frames_.back().loops.back().brk; });
   CheckMirrored(j, ms, loc);
   LoadMirrors(ms, loc);
   if (flat) {
@@ -243,21 +249,14 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
 
 namespace {
 
-// for (int i = A; i < N; i++) with A constant, N constant or an int uniform, and a step of i++ / ++i / i += k
-struct CounterLoop {
-  std::string var;
-  int start = 0, step = 1;
-  int trip = -1;                 // constant trip count
-  const ast::Expr* bound = nullptr;  // i < bound
-  bool inclusive = false;
-};
-
 std::optional<float> Literal(const ast::Expr& e) {
   if (e.kind == ExprKind::IntLit) return float(e.ival);
   if (e.kind == ExprKind::Unary && e.op == "-" && !e.args.empty() && e.args[0]->kind == ExprKind::IntLit)
     return -float(e.args[0]->ival);
   return std::nullopt;
 }
+
+}  // namespace
 
 std::optional<CounterLoop> MatchCounter(const ast::Stmt& s) {
   if (s.kind != StmtKind::For || !s.init || !s.expr || !s.step) return std::nullopt;
@@ -295,10 +294,9 @@ std::optional<CounterLoop> MatchCounter(const ast::Stmt& s) {
   return c;
 }
 
-}  // namespace
-
-bool Lowerer::StructuredLoop(const ast::Stmt& s) {
+bool Lowerer::StructuredLoop(const ast::Stmt& s, bool unroll) {
   std::optional<CounterLoop> counter = MatchCounter(s);
+  if (unroll && counter) counter->trip = unrollTrip_;  // UnrollInPass's count (a bound that folds)
   WriteSet body;
   if (!s.body.empty() && s.body[0]) CollectWrites(*s.body[0], body);
   if (counter)
@@ -307,7 +305,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   // the trip count: constant, an int uniform (i#), or only a bound (the condition is tested in the body)
   ir::LoopInfo info;
   info.loc = s.loc;
-  info.hint = s.attr == "loop" ? ir::FlowHint::Loop : ir::FlowHint::None;
+  info.hint = unroll ? ir::FlowHint::Unroll : s.attr == "loop" ? ir::FlowHint::Loop : ir::FlowHint::None;
   int uniformTrip = -1;
   if (counter && !counter->inclusive && counter->trip < 0 && counter->start == 0 && counter->step == 1 &&
       counter->bound->kind == ExprKind::Ident && !Lookup(counter->bound->op)) {
@@ -321,7 +319,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
     }
   }
   bool counted = counter && (counter->trip >= 0 || uniformTrip >= 0);
-  if (counted && counter->trip > 255) counted = false;
+  if (counted && counter->trip > 255 && !unroll) counted = false;  // an unrolled loop's count is opt::Unroll's
   if (counted) {
     if (counter->trip >= 0) info.trip = counter->trip;
     info.start = counter->start;
@@ -336,6 +334,8 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   WriteSet all = body;
   if (s.expr && !counted) CollectWrites(*s.expr, all);
   if (s.step && !counted) CollectWrites(*s.step, all);
+  // a break in this loop sets this loop's flag (made below), not an enclosing loop's "$brk" that Track would find
+  if (unroll) std::erase(all.names, std::string("$brk"));
   std::vector<Mirror> ms = Track(all);
   StoreMirrors(ms, s.loc);
   func_.loops.push_back(info);
@@ -344,6 +344,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   size_t opened = func_.insts.size();
   Marker(ir::Op::Loop, {}, loopId, s.loc);
   ++structDepth_;
+  if (unroll) unrollStack_.push_back({&s, opened});
   LoadMirrors(ms, s.loc);
   Frame& fr = frames_.back();
   Comp retAtTop = fr.retFlag ? fr.retFlag->comps[0] : Comp{0, 0};
@@ -404,6 +405,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
     }
   }
   StoreMirrors(ms, s.loc);
+  if (unroll && !certain && !dynamic.empty()) RejectUnroll();  // a run-time break: sema unrolls it (unroll_loop.cpp)
   if (certain) {
     Marker(ir::Op::Break, {}, 0, s.loc);
   } else if (!dynamic.empty()) {
@@ -420,6 +422,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s) {
   }
   Marker(ir::Op::EndLoop, {}, 0, s.loc);
   --structDepth_;
+  if (unroll) unrollStack_.pop_back();
   CloseBlock(opened);
   frames_.back().loops.pop_back();
   Journal j = std::move(journals_.back());

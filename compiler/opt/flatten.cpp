@@ -300,9 +300,15 @@ ValueId Flattener::Merge(const Key& k, ValueId t, ValueId e, const Region& r, co
       else if (argComp(1) == ev[j]) dc.push_back(raw(0));
       else break;
     }
+    // ... unless the else value is zero: then the then value is d (0 + d folds to d, up to the sign of zero, as
+    // const-fold's x + 0), and lrp(c, d, 0) is one select (select-fold's cmp) where the mad needs c's 0/1 first
+    bool zeroElse = true;
+    for (const C& q : ev)
+      zeroElse = zeroElse && g_.insts[q.id].op == Op::Const && g_.insts[q.id].f[q.c] == 0.0f;
     ValueId ee = Materialize(ev, loc);
-    ValueId m = dc.size() == n ? b_.Ternary(Op::Mad, c, Materialize(dc, loc), ee, int(n), loc)
-                               : b_.Ternary(Op::Lrp, c, Materialize(tv, loc), ee, int(n), loc);
+    ValueId m = dc.size() == n && !zeroElse ? b_.Ternary(Op::Mad, c, Materialize(dc, loc), ee, int(n), loc)
+                : dc.size() == n            ? b_.Ternary(Op::Lrp, c, Materialize(dc, loc), ee, int(n), loc)
+                                            : b_.Ternary(Op::Lrp, c, Materialize(tv, loc), ee, int(n), loc);
     if (vi.partial && g_.insts[m].op != Op::Const) g_.insts[m].partial = true;
     for (size_t j = 0; j < n; ++j) res[diff[gi + j]] = {m, uint8_t(n == 1 ? 0 : j)};
   }

@@ -101,6 +101,8 @@ class Flattener {
   ir::Function& f_;
   const PassContext& ctx_;
   ir::BlockMap bm_;
+  std::vector<std::vector<Key>> regionWrites_;  // per If/Loop marker (WritesIn)
+  std::vector<bool> regionBreaks_;
   ir::Function g_;
   ir::Builder b_{g_};
   std::vector<ValueId> map_;
@@ -152,26 +154,49 @@ void Flattener::StoreTo(const Key& k, ValueId v, const SourceLoc& loc) {
 
 // The elements stored between `from` and `to` (input indices); *breaks: a Break/BreakIf leaves a loop that
 // encloses the range (such a block cannot be flattened).
-std::vector<Flattener::Key> Flattener::WritesIn(size_t from, size_t to, bool* breaks) {
-  std::vector<Key> out;
-  int loops = 0;
-  for (size_t i = from; i < to; ++i) {
-    const ir::Inst& in = f_.insts[i];
-    if (in.dead) continue;
-    if (in.op == Op::Loop) ++loops;
-    else if (in.op == Op::EndLoop) --loops;
-    else if ((in.op == Op::Break || in.op == Op::BreakIf) && loops == 0 && breaks) *breaks = true;
-    else if (in.op == Op::Store) {
-      if (in.args.size() > 1) {
-        for (int e = 0; e < f_.vars[size_t(in.param)].elements; ++e) out.push_back({in.param, e});
-      } else {
-        out.push_back({in.param, in.param2});
+// The elements stored between an If or Loop marker and its end, and whether a Break/BreakIf that is not inside a
+// nested loop lies there: computed for every marker in one walk on first use (asking per marker, each scan to
+// its end, was quadratic in the nesting: a loop with thousands of `if (c) break;` guards nests that deep).
+std::vector<Flattener::Key> Flattener::WritesIn(size_t from, size_t, bool* breaks) {
+  if (regionWrites_.empty()) {
+    regionWrites_.assign(f_.insts.size(), {});
+    regionBreaks_.assign(f_.insts.size(), false);
+    struct Open {
+      size_t marker;
+      bool loop, breaks = false;
+      std::vector<Key> keys;
+    };
+    std::vector<Open> open;
+    for (size_t i = 0; i < f_.insts.size(); ++i) {
+      const ir::Inst& in = f_.insts[i];
+      if (in.dead) continue;
+      if (in.op == Op::If || in.op == Op::Loop) {
+        open.push_back({i, in.op == Op::Loop, false, {}});
+      } else if ((in.op == Op::EndIf || in.op == Op::EndLoop) && !open.empty()) {
+        Open o = std::move(open.back());
+        open.pop_back();
+        std::sort(o.keys.begin(), o.keys.end());
+        o.keys.erase(std::unique(o.keys.begin(), o.keys.end()), o.keys.end());
+        if (!open.empty()) {
+          open.back().keys.insert(open.back().keys.end(), o.keys.begin(), o.keys.end());
+          if (!o.loop && o.breaks) open.back().breaks = true;
+        }
+        regionBreaks_[o.marker] = o.breaks;
+        regionWrites_[o.marker] = std::move(o.keys);
+      } else if ((in.op == Op::Break || in.op == Op::BreakIf) && !open.empty()) {
+        open.back().breaks = true;
+      } else if (in.op == Op::Store && !open.empty()) {
+        if (in.args.size() > 1) {
+          for (int e = 0; e < f_.vars[size_t(in.param)].elements; ++e) open.back().keys.push_back({in.param, e});
+        } else {
+          open.back().keys.push_back({in.param, in.param2});
+        }
       }
     }
   }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
+  const size_t marker = from - 1;  // callers pass the marker's successor
+  if (breaks && regionBreaks_[marker]) *breaks = true;
+  return regionWrites_[marker];
 }
 
 ValueId Flattener::CurrentConj() const {

@@ -428,6 +428,7 @@ const Type& Innermost(const Type& t) { return t.cls == Class::Array && t.elem ? 
 
 Var* Lowerer::Lookup(const std::string& name) {
   for (auto it = scopes_.rbegin(); it != scopes_.rend(); ++it) {
+    if (it->empty()) continue;  // the scopes of nested guards and branches are mostly empty
     auto f = it->find(name);
     if (f != it->end()) return &f->second;
   }

@@ -80,6 +80,21 @@ void Lowerer::Guarded(const SourceLoc& loc, const std::function<void()>& fn, con
     fn();
     return;
   }
+  // Each guard nests the rest of its block one level deeper (here and in the recursion that lowers it): past
+  // 1024 levels, as the parser's limit on nested blocks, X3095 instead of a stack overflow (a loop body of
+  // thousands of `if (c) break;`).
+  if (guardDepth_ >= 1024) {
+    if (!guardTooDeep_)
+      diags_.Error(loc, 3095, "statements nested too deeply: more than 1024 break, continue or return statements "
+                              "guard the rest of one block");
+    guardTooDeep_ = true;
+    return;
+  }
+  struct DepthGuard {
+    int& d;
+    explicit DepthGuard(int& x) : d(x) { ++d; }
+    ~DepthGuard() { --d; }
+  } depth(guardDepth_);
   Val alive = Map2(ir::Op::Add, ConstVal(1, loc), Map(ir::Op::Neg, exited, loc), loc);
   alive.type = Type::Scalar(Base::Bool);
   std::vector<Comp> saved = fr.guardKey;
@@ -100,8 +115,15 @@ void Lowerer::StatementList(const std::vector<ast::StmtPtr>& body, size_t from) 
     Statement(*body[i]);
     if (i + 1 == body.size() || Dead()) return;
     if (ExitKey() != before) {  // an exit may have happened: the rest runs only where it did not
-      WriteSet rest;
-      for (size_t k = i + 1; k < body.size(); ++k) CollectWrites(*body[k], rest);
+      auto cached = listWrites_.find(&body);
+      if (cached == listWrites_.end()) {
+        WriteSet all;
+        for (const auto& b : body) CollectWrites(*b, all);
+        std::sort(all.names.begin(), all.names.end());
+        all.names.erase(std::unique(all.names.begin(), all.names.end()), all.names.end());
+        cached = listWrites_.emplace(&body, std::move(all)).first;
+      }
+      const WriteSet rest = cached->second;  // a copy: the guarded statements may add lists to the cache
       Guarded(body[i + 1]->loc, [&] { StatementList(body, i + 1); }, rest);
       return;
     }

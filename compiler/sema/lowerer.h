@@ -202,6 +202,12 @@ class Lowerer {
     std::vector<std::string> names;
     bool callsUser = false;
   };
+  // The names every statement list assigns (CollectWrites, deduplicated), once per list: the guards after each
+  // exit in a list mirror the writes of the whole list (an over-approximation, as CollectWrites is), so n exits
+  // in a list cost one scan of it, not n.
+  std::unordered_map<const std::vector<ast::StmtPtr>*, WriteSet> listWrites_;
+  int guardDepth_ = 0;        // Guarded blocks open now (X3095 past 1024)
+  bool guardTooDeep_ = false;  // reported once
   // inlining state of the innermost function
   struct Frame {
     Val ret;

@@ -54,3 +54,13 @@ TEST_CASE("the assembler rejects register numbers beyond 2047 and misplaced co-i
   CHECK(AsmError("ps_2_0\nmov r0, c0\n+mov r0.w, c1\nmov oC0, r0\n").find("co-issue") != std::string::npos);
   CHECK(AsmError("ps_1_1\nmov r0.rgb, v0\n+mov r0.a, v1\n").empty());
 }
+
+TEST_CASE("the assembler takes a comparison suffix only on if, break and setp", "[isa][asm]") {
+  // found by fuzz_asm: `mad_gt` assembled with the comparison in the token's control field, which the
+  // disassembly does not show, so asm -> disasm -> asm changed the bytes
+  CHECK(AsmError("ps_3_0\nmad_gt r0, c0, c0, c0\nmov oC0, r0\n").find("takes no comparison") != std::string::npos);
+  CHECK(AsmError("ps_3_0\nmov_pp_eq r0, c0\nmov oC0, r0\n").find("takes no comparison") != std::string::npos);
+  CHECK(AsmError("ps_3_0\ndef c0, 1, 1, 1, 1\nif_gt c0.x, c0.y\nmov r0, c0\nendif\nmov oC0, c0\n").empty());
+  CHECK(AsmError("ps_3_0\ndef c0, 1, 1, 1, 1\nrep i0\nbreak_le c0.x, c0.y\nendrep\nmov oC0, c0\n").empty());
+  CHECK(AsmError("ps_3_0\ndef c0, 1, 1, 1, 1\nsetp_ne p0, c0, c0\nmov oC0, c0\n").empty());
+}

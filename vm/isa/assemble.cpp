@@ -385,11 +385,15 @@ std::optional<Program> Assemble(const std::string& text, AsmError& error) {
       p = q == std::string::npos ? mods.size() : q;
     }
     Dst dmods;
+    std::string cmpSuffix;  // a comparison (_gt ... _le): only if_comp, break_comp and setp_comp have one
     for (const std::string& sfx : suffixes) {
       bool cmp = false;
       for (int k = 1; k <= 6; ++k)
         if (sfx == kCmp[k]) inst.control = uint8_t(k), cmp = true;
-      if (cmp) continue;
+      if (cmp) {
+        cmpSuffix = sfx;
+        continue;
+      }
       if (sfx == "sat") dmods.sat = true;
       else if (sfx == "pp") dmods.pp = true;
       else if (sfx == "centroid") dmods.centroid = true;
@@ -406,6 +410,10 @@ std::optional<Program> Assemble(const std::string& text, AsmError& error) {
     else if (name == "break") info = FindOp(uint16_t(inst.control ? Opcode::Breakc : Opcode::Break));
     else info = FindMnemonic(name);
     if (!info) return fail(fmt::format("unknown instruction '{}'", op));
+    if (!cmpSuffix.empty() && info->op != Opcode::Ifc && info->op != Opcode::Breakc && info->op != Opcode::Setp)
+      return fail(fmt::format("'{}' takes no comparison: '_{}' (the token's control field would hold it, and the "
+                              "disassembly could not show it)",
+                              name, cmpSuffix));
     inst.op = info->op;
     if (!Available(*info, prog.version)) return fail(fmt::format("'{}' is not available in {}", name, prog.version.Name()));
     int dsts, srcs;

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <optional>
+#include <set>
+#include <string_view>
 
 #include "compiler/sema/intrinsics_table.h"
 #include "compiler/sema/lowerer.h"
@@ -99,7 +101,11 @@ std::vector<Lowerer::Mirror> Lowerer::Track(const WriteSet& w) {
     }
     out.push_back(m);
   };
-  for (const std::string& n : w.names) add(Lookup(n));
+  // w.names repeats a name once per write (every break of a body adds "$brk"): look each name up once, as a
+  // guard nest of n breaks tracks the n names of the rest at a scope depth of n (n^3 lookups before)
+  std::set<std::string_view> seen;
+  for (const std::string& n : w.names)
+    if (seen.insert(n).second) add(Lookup(n));
   if (w.callsUser)
     for (auto& [name, v] : statics_)
       if (!v.isConst) add(&v);

@@ -67,6 +67,9 @@ seed() {
   # The runaway-macro case expands 10^7 tokens before X1510: half a second per compilation, a timeout under the
   # sanitizers at the ~15 compilations the target runs per input.
   rm -f "$S"/fuzz_compile/x1510_runaway_macro.hlsl
+  # Likewise the 1,040 nested exit guards before X3095 (0.13 s at one profile in a release build; past the 10 s
+  # timeout at the target's every-profile compile under the sanitizers).
+  rm -f "$S"/fuzz_compile/x3095_guards_too_deep.hlsl
   python3 - "$S"/fuzz_compile tests/exec/*.shader_test <<'PY'
 import pathlib, sys
 out = pathlib.Path(sys.argv[1])

@@ -95,6 +95,25 @@ ValueId Builder::Compose(const std::vector<ValueId>& parts, const SourceLoc& loc
   return Add(i);
 }
 
+ValueId Builder::Gather(const std::vector<CompRef>& comps, const SourceLoc& loc) {
+  bool allConst = !comps.empty();
+  for (const CompRef& c : comps) allConst = allConst && f_.insts[c.id].op == Op::Const;
+  if (allConst) {
+    std::array<float, 4> v{};
+    for (size_t k = 0; k < comps.size() && k < 4; ++k) v[k] = f_.insts[comps[k].id].f[comps[k].c];
+    return Const(v, int(comps.size()), loc);
+  }
+  std::vector<ValueId> parts;
+  for (size_t i = 0; i < comps.size();) {
+    size_t j = i;
+    std::vector<uint8_t> swz;
+    while (j < comps.size() && comps[j].id == comps[i].id && swz.size() < 4) swz.push_back(comps[j++].c);
+    parts.push_back(Swizzle(comps[i].id, swz, loc));
+    i = j;
+  }
+  return Compose(parts, loc);
+}
+
 namespace {
 float Comp(const Inst& c, int k) { return c.width == 1 ? c.f[0] : c.f[size_t(k)]; }
 

@@ -49,6 +49,13 @@ inline bool HasValue(Op op) { return !HasSideEffect(op); }  // false for markers
 
 using ValueId = uint32_t;
 
+// One component of a value: the front end keeps variables as lists of these, and the flatten pass merges them.
+struct CompRef {
+  ValueId id;
+  uint8_t c;
+  bool operator==(const CompRef& o) const { return id == o.id && c == o.c; }
+};
+
 // An instruction's arguments: the subset of std::vector's interface the compiler uses, with up to four values
 // stored in place (every well-formed instruction has at most four: a Compose's parts are at least one component
 // wide and it is at most four wide) and more on the heap. Building, copying and moving an instruction then
@@ -374,6 +381,9 @@ class Builder {
   ValueId Ternary(Op op, ValueId a, ValueId b, ValueId c, int width, const SourceLoc& loc);
   ValueId Swizzle(ValueId a, const std::vector<uint8_t>& comps, const SourceLoc& loc);
   ValueId Compose(const std::vector<ValueId>& parts, const SourceLoc& loc);
+  // The value made of `comps` in order: all literals fold to one constant, runs of components of one value are
+  // one swizzle each, composed.
+  ValueId Gather(const std::vector<CompRef>& comps, const SourceLoc& loc);
   Function& Func() { return f_; }
 
  private:

@@ -29,11 +29,7 @@ using ir::Op;
 using ir::ValueId;
 constexpr ValueId kNone = ~ValueId(0);
 
-struct C {  // one component of a value
-  ValueId id;
-  uint8_t c;
-  bool operator==(const C& o) const { return id == o.id && c == o.c; }
-};
+using C = ir::CompRef;  // one component of a value
 
 bool IsFlagName(const std::string& n) {
   return n.rfind("$brk", 0) == 0 || n.rfind("$cont", 0) == 0 || n.rfind("$retf", 0) == 0;
@@ -223,25 +219,7 @@ C Flattener::Underlying(C c) const {
   }
 }
 
-// As the front end's MaterializeComps: literals fold, runs of one value become one swizzle.
-ValueId Flattener::Materialize(const std::vector<C>& comps, const SourceLoc& loc) {
-  bool allConst = true;
-  for (const C& c : comps) allConst = allConst && g_.insts[c.id].op == Op::Const;
-  if (allConst) {
-    std::array<float, 4> v{};
-    for (size_t k = 0; k < comps.size() && k < 4; ++k) v[k] = g_.insts[comps[k].id].f[comps[k].c];
-    return b_.Const(v, int(comps.size()), loc);
-  }
-  std::vector<ValueId> parts;
-  for (size_t i = 0; i < comps.size();) {
-    size_t j = i;
-    std::vector<uint8_t> swz;
-    while (j < comps.size() && comps[j].id == comps[i].id && swz.size() < 4) swz.push_back(comps[j++].c);
-    parts.push_back(b_.Swizzle(comps[i].id, swz, loc));
-    i = j;
-  }
-  return b_.Compose(parts, loc);
-}
+ValueId Flattener::Materialize(const std::vector<C>& comps, const SourceLoc& loc) { return b_.Gather(comps, loc); }
 
 // The value of element `k` after the If: `t` where the branch ran (the then-block's value), else `e`.
 ValueId Flattener::Merge(const Key& k, ValueId t, ValueId e, const Region& r, const SourceLoc& loc) {

@@ -35,6 +35,15 @@ struct Expr {
   std::vector<ExprPtr> args;  // operands / call arguments / list elements
 };
 
+// A new expression node without operands (the parser and the switch lowering build every node through this).
+inline ExprPtr MakeExpr(ExprKind k, SourceLoc loc, std::string op = {}) {
+  auto e = std::make_unique<Expr>();
+  e->kind = k;
+  e->loc = std::move(loc);
+  e->op = std::move(op);
+  return e;
+}
+
 struct Annotation {
   std::string type, name;
   SourceLoc loc;

@@ -930,13 +930,7 @@ class Parser {
   }
 
   // ---- expressions ----
-  ExprPtr Make(ExprKind k, SourceLoc loc, std::string op = {}) {
-    auto e = std::make_unique<Expr>();
-    e->kind = k;
-    e->loc = loc;
-    e->op = std::move(op);
-    return e;
-  }
+  ExprPtr Make(ExprKind k, SourceLoc loc, std::string op = {}) { return ast::MakeExpr(k, std::move(loc), std::move(op)); }
   static SourceLoc Span(SourceLoc a, const SourceLoc& b) {
     if (a.line == b.line && a.file == b.file && b.endCol > a.endCol) a.endCol = b.endCol;
     return a;

@@ -43,19 +43,12 @@ constexpr size_t kMaxCopiedNodes = 4096, kCopySlack = 16;
 // the loop form, whose sections are a flat sequence, keeps every later recursion shallow.
 constexpr size_t kMaxChainSections = 512;
 
-ExprPtr Make(ExprKind k, SourceLoc loc, std::string op = {}) {
-  auto e = std::make_unique<Expr>();
-  e->kind = k;
-  e->loc = loc;
-  e->op = std::move(op);
-  return e;
-}
 void Add(Expr& parent, ExprPtr child) {
   parent.height = std::max(parent.height, child->height + 1);
   parent.args.push_back(std::move(child));
 }
 ExprPtr Binop(const char* op, ExprPtr a, ExprPtr b, SourceLoc loc) {
-  auto e = Make(ExprKind::Binary, loc, op);
+  auto e = MakeExpr(ExprKind::Binary, loc, op);
   Add(*e, std::move(a));
   Add(*e, std::move(b));
   return e;
@@ -67,7 +60,7 @@ ExprPtr AnyOf(std::vector<ExprPtr>& terms, size_t lo, size_t hi, SourceLoc loc) 
   return Binop("||", AnyOf(terms, lo, mid, loc), AnyOf(terms, mid, hi, loc), loc);
 }
 ExprPtr BoolLit(bool v, SourceLoc loc) {
-  auto e = Make(ExprKind::BoolLit, loc);
+  auto e = MakeExpr(ExprKind::BoolLit, loc);
   e->ival = v;
   return e;
 }
@@ -197,8 +190,8 @@ bool ContinueToFlag(StmtPtr& s, const std::string& flag, SourceLoc& loc, bool se
     auto set = std::make_unique<Stmt>();
     set->kind = StmtKind::Expr;
     set->loc = at;
-    auto assign = Make(ExprKind::Assign, at, "=");
-    Add(*assign, Make(ExprKind::Ident, at, flag));
+    auto assign = MakeExpr(ExprKind::Assign, at, "=");
+    Add(*assign, MakeExpr(ExprKind::Ident, at, flag));
     Add(*assign, BoolLit(true, at));
     set->expr = std::move(assign);
     auto brk = std::make_unique<Stmt>();
@@ -230,7 +223,7 @@ StmtPtr LowerSwitch(SwitchParts parts, StmtPtr s) {
   const int id = parts.id;
   std::string selName = fmt::format("$sw{}", id), onName = fmt::format("$swon{}", id),
               defName = fmt::format("$swdef{}", id), contName = fmt::format("$swc{}", id);
-  auto ident = [&](const std::string& n) { return Make(ExprKind::Ident, loc, n); };
+  auto ident = [&](const std::string& n) { return MakeExpr(ExprKind::Ident, loc, n); };
   auto block = Block(loc);
   auto makeDecl = [&](const char* type, const std::string& name, ExprPtr init) {
     auto d = std::make_unique<Stmt>();
@@ -320,7 +313,7 @@ StmtPtr LowerSwitch(SwitchParts parts, StmtPtr s) {
       for (const auto& v : sec.values) eqs.push_back(Binop("==", ident(selName), Clone(*v), v->loc));
     ExprPtr def = BoolLit(true, loc);
     if (!eqs.empty()) {
-      def = Make(ExprKind::Unary, loc, "!");
+      def = MakeExpr(ExprKind::Unary, loc, "!");
       Add(*def, AnyOf(eqs, 0, eqs.size(), loc));
     }
     decl("bool", defName, std::move(def));
@@ -337,7 +330,7 @@ StmtPtr LowerSwitch(SwitchParts parts, StmtPtr s) {
     auto set = std::make_unique<Stmt>();
     set->kind = StmtKind::Expr;
     set->loc = sec.loc;
-    auto assign = Make(ExprKind::Assign, sec.loc, "=");
+    auto assign = MakeExpr(ExprKind::Assign, sec.loc, "=");
     Add(*assign, ident(onName));
     Add(*assign, std::move(cond));
     set->expr = std::move(assign);
@@ -347,8 +340,8 @@ StmtPtr LowerSwitch(SwitchParts parts, StmtPtr s) {
     if (!then->body.empty() && then->body.back()->kind == StmtKind::Break) {
       SourceLoc at = then->body.back()->loc;
       then->body.back()->kind = StmtKind::Expr;
-      auto done = Make(ExprKind::Assign, at, "=");
-      Add(*done, Make(ExprKind::Ident, at, doneName));
+      auto done = MakeExpr(ExprKind::Assign, at, "=");
+      Add(*done, MakeExpr(ExprKind::Ident, at, doneName));
       Add(*done, BoolLit(true, at));
       then->body.back()->expr = std::move(done);
     }
@@ -357,7 +350,7 @@ StmtPtr LowerSwitch(SwitchParts parts, StmtPtr s) {
     iff->loc = sec.loc;
     iff->expr = ident(onName);
     if (anyDone) {
-      auto notDone = Make(ExprKind::Unary, sec.loc, "!");
+      auto notDone = MakeExpr(ExprKind::Unary, sec.loc, "!");
       Add(*notDone, ident(doneName));
       iff->expr = Binop("&&", std::move(iff->expr), std::move(notDone), sec.loc);
     }
@@ -380,7 +373,7 @@ StmtPtr LowerSwitch(SwitchParts parts, StmtPtr s) {
   auto iff = std::make_unique<Stmt>();
   iff->kind = StmtKind::If;
   iff->loc = contLoc;
-  iff->expr = Make(ExprKind::Ident, contLoc, contName);
+  iff->expr = MakeExpr(ExprKind::Ident, contLoc, contName);
   iff->body.push_back(std::move(cont));
   outer->body.push_back(std::move(iff));
   return outer;

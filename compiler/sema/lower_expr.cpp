@@ -16,24 +16,7 @@ using ast::ExprKind;
 // ---- value helpers ----
 
 ir::ValueId Lowerer::MaterializeComps(const std::vector<Comp>& comps, const SourceLoc& loc) {
-  // Group runs of components that come from the same value into one swizzle each.
-  std::vector<ir::ValueId> parts;
-  size_t i = 0;
-  bool allConst = true;
-  for (const Comp& c : comps) allConst = allConst && func_.insts[c.id].op == ir::Op::Const;
-  if (allConst && !comps.empty()) {
-    std::array<float, 4> v{};
-    for (size_t k = 0; k < comps.size() && k < 4; ++k) v[k] = func_.insts[comps[k].id].f[comps[k].c];
-    return b_.Const(v, int(comps.size()), loc);
-  }
-  while (i < comps.size()) {
-    size_t j = i;
-    std::vector<uint8_t> swz;
-    while (j < comps.size() && comps[j].id == comps[i].id && swz.size() < 4) swz.push_back(comps[j++].c);
-    parts.push_back(b_.Swizzle(comps[i].id, swz, loc));
-    i = j;
-  }
-  return b_.Compose(parts, loc);
+  return b_.Gather(comps, loc);
 }
 
 ir::ValueId Lowerer::Materialize(const Val& v, const SourceLoc& loc) { return MaterializeComps(v.comps, loc); }

@@ -11,11 +11,7 @@
 
 namespace hlslc::sema {
 
-struct Comp {
-  ir::ValueId id;
-  uint8_t c;
-  bool operator==(const Comp& o) const { return id == o.id && c == o.c; }
-};
+using Comp = ir::CompRef;
 
 struct Val {
   Type type;

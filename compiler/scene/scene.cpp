@@ -487,25 +487,10 @@ bool RenderScene(const Scene& sc, RenderResult& out, std::string& error) {
   Defaults defaults;
   const FileReader read = sc.readFile ? sc.readFile : FileReader(ReadFile);
   if (!sc.effect.empty()) {
-    auto src = read(sc.effect);
-    if (!src) {
-      error = fmt::format("cannot open '{}': {}", sc.effect, std::strerror(errno));
-      return false;
-    }
-    SourceManager sm;
-    DiagEngine diags(sm);
-    driver::CompileOptions o;
-    o.file = sc.effect;
-    o.target = "fx_2_0";
-    o.readFile = read;
-    o.defines = sc.defines;
-    driver::CompileResult r = driver::Compile(*src, o, sm, diags);
-    out.diagnostics += diags.FormatAll(DiagFormat::Fxc, false);
-    if (!r.ok) {
-      error = fmt::format("cannot compile '{}'", sc.effect);
-      return false;
-    }
-    CollectDefaults(sc.effect, *src, read, defaults);
+    std::string src;
+    driver::CompileResult r;
+    if (!CompileEffect(sc, src, r, out.diagnostics, error)) return false;
+    CollectDefaults(sc.effect, src, read, defaults);
     effectSamplers = r.samplers;
     // Parameters with a standard semantic bind themselves unless the scene names them.
     for (const auto& [name, semantic] : r.parameterSemantics) {
@@ -635,6 +620,31 @@ Scene WithVariant(const Scene& sc, const Variant& v) {
   s.variants.clear();
   s.reference.clear();
   return s;
+}
+
+bool CompileEffect(const Scene& sc, std::string& source, driver::CompileResult& result, std::string& diagnostics,
+                   std::string& error) {
+  const FileReader read = sc.readFile ? sc.readFile : FileReader(ReadFile);
+  auto src = read(sc.effect);
+  if (!src) {
+    error = fmt::format("cannot open '{}': {}", sc.effect, std::strerror(errno));
+    return false;
+  }
+  SourceManager sm;
+  DiagEngine diags(sm);
+  driver::CompileOptions o;
+  o.file = sc.effect;
+  o.target = "fx_2_0";
+  o.readFile = read;
+  o.defines = sc.defines;
+  result = driver::Compile(*src, o, sm, diags);
+  diagnostics += diags.FormatAll(DiagFormat::Fxc, false);
+  source = std::move(*src);
+  if (!result.ok) {
+    error = fmt::format("cannot compile '{}'", sc.effect);
+    return false;
+  }
+  return true;
 }
 
 bool Render(const Scene& sc, RenderResult& out, std::string& error) {

@@ -11,6 +11,10 @@
 #include "vm/exec/numerics.h"
 #include "vm/raster/pipeline.h"
 
+namespace hlslc::driver {
+struct CompileResult;
+}
+
 namespace hlslc::scene {
 
 // Limits (docs/scenes.md): a scene beyond them is an error that names the limit, before anything is allocated.
@@ -134,6 +138,12 @@ struct RenderResult {
 };
 
 bool Render(const Scene& scene, RenderResult& out, std::string& error);
+
+// Compiles the scene's effect as fx_2_0 with its defines, through its reader (else the file system) into `result`,
+// its text into `source`. The compiler's messages are appended to `diagnostics` in either case; false with
+// `error` ("cannot open 'x': reason", "cannot compile 'x'") when the effect cannot be read or does not compile.
+bool CompileEffect(const Scene& scene, std::string& source, driver::CompileResult& result, std::string& diagnostics,
+                   std::string& error);
 
 // The pieces of a render that another renderer needs to draw the same scene (the peer benchmark,
 // tests/bench/llvmpipe_peer.cpp): the value of a standard semantic (WORLD, VIEWPOSITION, WORLDVIEWPROJECTION,

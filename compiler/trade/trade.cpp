@@ -21,23 +21,10 @@ constexpr vm::Precision kModels[] = {vm::Precision::Fp32, vm::Precision::Fp24, v
 
 // The techniques of the scene's effect, in file order.
 bool Techniques(const scene::Scene& sc, std::vector<std::string>& out, std::string& error) {
-  // The scene's own reader when it has one (sources held in memory, as the playground's), else the file system.
-  const scene::FileReader read = sc.readFile ? sc.readFile : scene::FileReader(ReadFile);
-  auto src = read(sc.effect);
-  if (!src) {
-    error = fmt::format("error: cannot open '{}'", sc.effect);
-    return false;
-  }
-  SourceManager sm;
-  DiagEngine diags(sm);
-  driver::CompileOptions o;
-  o.file = sc.effect;
-  o.target = "fx_2_0";
-  o.readFile = read;
-  o.defines = sc.defines;
-  driver::CompileResult r = driver::Compile(*src, o, sm, diags);
-  if (!r.ok) {
-    error = fmt::format("{}error: cannot compile '{}'", diags.FormatAll(DiagFormat::Fxc, false), sc.effect);
+  std::string src, diagnostics;
+  driver::CompileResult r;
+  if (!scene::CompileEffect(sc, src, r, diagnostics, error)) {
+    error = diagnostics + "error: " + error;
     return false;
   }
   for (const auto& s : r.shaders)

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <set>
 
@@ -130,8 +131,17 @@ CheckResult Check(const isa::Program& prog, const Profile& p) {
     return r;
   }
   int phase = 0;
-  std::map<int, int> texOrder;  // temp register -> order of the texture result it depends on (-1 none)
+  // Dependent reads, per component of each temporary: the order of the texture read its contents depend on
+  // (-1 none). A write replaces the components it writes (docs/isa-and-profiles.md "Dependent reads").
+  std::map<int, std::array<int, 4>> texOrder;
   std::set<int> written;
+  std::vector<int> samplerDims;  // s# -> coordinate components a texld reads (2d 2, cube/volume 3; 4 unknown)
+  for (const isa::Instruction& in : prog.code)
+    if (in.op == isa::Opcode::Dcl && in.dst.type == isa::RegType::Sampler) {
+      if (in.dst.index >= samplerDims.size()) samplerDims.resize(size_t(in.dst.index) + 1, 4);
+      samplerDims[in.dst.index] = in.samplerType == isa::SamplerType::Tex2D ? 2
+                                  : in.samplerType == isa::SamplerType::Unknown ? 4 : 3;
+    }
   const std::vector<bool> cubes = CubeSamplers(prog);
   int maxR = -1, maxC = -1, maxI = -1, maxB = -1, maxV = -1, maxT = -1, maxS = -1;
   for (size_t k = 0; k < prog.code.size(); ++k) {
@@ -259,28 +269,54 @@ CheckResult Check(const isa::Program& prog, const Profile& p) {
     }
     // ---- dependent texture reads (ps_2_0: at most third order) ----
     if (p.IsPixel() && p.major >= 2) {
-      auto orderOf = [&](const isa::Src& s) {
+      // the order of what `s` reads through its swizzle in the components of `mask` (bit k: swizzle slot k)
+      auto orderOf = [&](const isa::Src& s, unsigned mask) {
         if (s.type != isa::RegType::Temp) return -1;
         auto it = texOrder.find(s.index);
-        return it == texOrder.end() ? -1 : it->second;
+        if (it == texOrder.end()) return -1;
+        int o = -1;
+        for (int slot = 0; slot < 4; ++slot)
+          if (mask & (1u << slot)) o = std::max(o, it->second[size_t((s.swizzle >> (2 * slot)) & 3)]);
+        return o;
       };
       if (info->kind == isa::OpKind::Texture && in.op != Opcode::Texkill && !in.srcs.empty()) {
+        // the coordinate components the read uses: the sampler's dimension, .w for texldp/texldb; texldd's
+        // gradients and texldl's lod as well
+        int dims = 4;
+        if (in.srcs.size() > 1 && in.srcs[1].type == isa::RegType::Sampler && in.srcs[1].index < samplerDims.size())
+          dims = samplerDims[in.srcs[1].index];
+        unsigned used = (1u << dims) - 1;
+        if (in.control != 0 || in.op == Opcode::Texldl) used |= 8u;
         int order = 0;
         const isa::Src& c = in.srcs[0];
-        if (c.type == isa::RegType::Temp) order = std::max(1, orderOf(c) + 1);
-        if (written.count(in.dst.index)) {
-          auto it = texOrder.find(in.dst.index);
-          order = std::max(order, it == texOrder.end() ? 1 : it->second + 1);
-        }
+        if (c.type == isa::RegType::Temp) order = std::max(1, orderOf(c, used) + 1);
+        for (size_t g = 2; g < in.srcs.size(); ++g)
+          if (in.srcs[g].type == isa::RegType::Temp) order = std::max(order, std::max(1, orderOf(in.srcs[g], used) + 1));
+        if (written.count(in.dst.index)) order = std::max(order, 1);  // "dst was previously written": first order
         u.dependentReadOrder = std::max(u.dependentReadOrder, order);
         if (p.dependentReadOrder >= 0 && order > p.dependentReadOrder)
           add(4563, at, fmt::format("'{}' is a dependent texture read of order {}. Max. allowed by the target ({}) is {}.",
                                     isa::FormatInstruction(in, v), order, p.name, p.dependentReadOrder));
-        texOrder[in.dst.index] = order;
+        texOrder[in.dst.index] = {order, order, order, order};
       } else if (in.hasDst && in.dst.type == isa::RegType::Temp) {
-        int o = -1;
-        for (const isa::Src& s : in.srcs) o = std::max(o, orderOf(s));
-        if (o >= 0) texOrder[in.dst.index] = std::max(o, texOrder.count(in.dst.index) ? texOrder[in.dst.index] : -1);
+        // component-wise instructions read swizzle slot k for destination component k; the others (dp3, dp4,
+        // nrm, crs, the scalar ones, ...) may read any slot of their sources
+        const bool perComponent = in.op == Opcode::Mov || in.op == Opcode::Add || in.op == Opcode::Mul ||
+                                  in.op == Opcode::Mad || in.op == Opcode::Min || in.op == Opcode::Max ||
+                                  in.op == Opcode::Slt || in.op == Opcode::Sge || in.op == Opcode::Cmp ||
+                                  in.op == Opcode::Lrp || in.op == Opcode::Frc || in.op == Opcode::Abs;
+        std::array<int, 4> before{-1, -1, -1, -1};
+        if (auto it = texOrder.find(in.dst.index); it != texOrder.end()) before = it->second;
+        std::array<int, 4> after = before;
+        bool any = false;
+        for (int c = 0; c < 4; ++c) {
+          if (!(in.dst.mask & (1u << c))) continue;
+          int o = -1;
+          for (const isa::Src& s : in.srcs) o = std::max(o, orderOf(s, perComponent ? 1u << c : 0xFu));
+          after[size_t(c)] = in.predicated ? std::max(o, before[size_t(c)]) : o;  // (p0) keeps old values
+          any = any || o >= 0 || before[size_t(c)] >= 0;
+        }
+        if (any) texOrder[in.dst.index] = after;
       }
       if (in.hasDst && in.dst.type == isa::RegType::Temp) written.insert(in.dst.index);
     }

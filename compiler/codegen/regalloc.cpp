@@ -21,11 +21,11 @@ namespace hlslc::codegen {
 
 namespace {
 
-// Dependent texture reads as the profile checker counts them (profiles/check.cpp): per register, the deepest
-// texture read whose result (or anything computed from it) was ever written there. `order[v]` is the order the
-// value v has by data dependence alone (-1: no texture read feeds it; a texld: 1 + its coordinate's order, at
-// least 1 for a temporary coordinate, 0 for t#), `feedsTex[v]` whether v flows into a texture coordinate.
-// The allocator then places v only where the register's taint does not raise that order.
+// Dependent texture reads as the profile checker counts them (profiles/check.cpp: per component, by what was
+// last written there). `order[v]` is the order the value v has by data dependence (-1: no texture read feeds
+// it; a texld: 1 + its coordinate's order, at least 1 for a temporary coordinate, 0 for t#), `feedsTex[v]`
+// whether v flows into a texture coordinate. The allocator keeps an order-0 read that feeds a coordinate out of
+// registers written before (where it would become first order).
 struct DependentReads {
   std::vector<int> order;
   std::vector<bool> feedsTex, isTex;
@@ -232,26 +232,21 @@ void AllocateRegisters(Selection& sel) {
       index(b.reg, true);
     }
   };
-  // Dependent reads (ps_2_x/ps_3_0), in the checker's terms: taint[r] = -1 while r was never written, else the
-  // deepest texture order ever held in r, at least 0. A texld into a written register counts taint + 1; a
-  // coordinate read from r counts max(1, taint + 1).
+  // Dependent reads (ps_2_0, ps_2_x without the caps bit), in the checker's terms (profiles/check.cpp): a
+  // component's order is that of the value last written there, so placement raises an order in one case only:
+  // a texld into a register written before is at least first order ("dst was previously written"). A read of
+  // order 0 (from t#) whose result feeds a coordinate therefore goes to a register not written before.
   DependentReads dep;
   if (sel.registerLevelDependentReads) dep = MeasureDependentReads(sel);
-  std::vector<int> taint;
-  auto taintOf = [&](int r) { return size_t(r) < taint.size() ? taint[size_t(r)] : -1; };
+  std::vector<bool> everWritten;
   auto taintAllows = [&](int r, uint32_t v) {
-    if (!sel.registerLevelDependentReads) return true;
-    int t = taintOf(r), k = dep.order[v];
-    // a texld: keep its order (one that feeds no coordinate may become first order)
-    if (dep.isTex[v]) return t < (k == 0 && !dep.feedsTex[v] ? 1 : k);
-    return !dep.feedsTex[v] || t <= std::max(k, 0);
+    if (!sel.registerLevelDependentReads || !dep.isTex[v] || dep.order[v] != 0 || !dep.feedsTex[v]) return true;
+    return size_t(r) >= everWritten.size() || !everWritten[size_t(r)];
   };
-  auto placed = [&](int r, uint32_t v) {
+  auto placed = [&](int r, uint32_t) {
     if (!sel.registerLevelDependentReads) return;
-    int t = taintOf(r), k = dep.order[v];
-    if (dep.isTex[v] && t >= 0) k = std::max(k, t + 1);
-    if (taint.size() <= size_t(r)) taint.resize(size_t(r) + 1, -1);
-    taint[size_t(r)] = std::max({t, k, 0});
+    if (everWritten.size() <= size_t(r)) everWritten.resize(size_t(r) + 1, false);
+    everWritten[size_t(r)] = true;
   };
   int maxReg = -1;
   for (uint32_t v : order) {

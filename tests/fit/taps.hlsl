@@ -1,7 +1,8 @@
 // Five taps of one texture around the interpolated coordinate (a blur kernel): every coordinate is computed from
 // t0 and a constant, never from a texture read, so at ps_2_0 these are first-order dependent reads (the fit
-// report says "order 1/3"), and the allocator must not reuse a sampled register for the next coordinate.
-// The sixth read takes its coordinate from a sample: order 2.
+// report says "order 1/3"); the allocator may reuse a sampled register for the next coordinate, whose
+// components the read uses are then written anew (the checker counts per component: 2 temps).
+// The sixth read takes its coordinate from a sample that is itself not dependent: first order too.
 sampler2D Image;
 sampler2D Offsets;
 float2 TapOffset[5];

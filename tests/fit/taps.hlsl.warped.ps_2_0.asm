@@ -30,19 +30,19 @@
     add r1.xy, t0, c1
     texld r1, r1, s0
     add r0, r0, r1
-    add r2.xy, t0, c2
-    texld r2, r2, s0
-    add r0, r0, r2
-    add r3.xy, t0, c3
-    texld r3, r3, s0
-    add r0, r0, r3
-    add r4.xy, t0, c4
-    texld r4, r4, s0
-    add r0, r0, r4
-    texld r5, t0, s1
-    add r5.xy, t0, r5
-    texld r5, r5, s0
-    mad r0, r0, c5, r5
+    add r1.xy, t0, c2
+    texld r1, r1, s0
+    add r0, r0, r1
+    add r1.xy, t0, c3
+    texld r1, r1, s0
+    add r0, r0, r1
+    add r1.xy, t0, c4
+    texld r1, r1, s0
+    add r0, r0, r1
+    texld r2, t0, s1
+    add r1.xy, t0, r2
+    texld r1, r1, s0
+    mad r0, r0, c5, r1
     mov oC0, r0
 
 // approximately 19 instruction slots used (7 texture, 12 arithmetic)

@@ -40,10 +40,10 @@
     texldp r1, t0, s1
     texldp r2, t1, s2
     mad r0, r1, r2, r0
-    mov r3.xyz, t1
-    mov r3.w, c0.y
-    texldb r3, r3, s3
-    add r0, r0, r3
+    mov r1.xyz, t1
+    mov r1.w, c0.y
+    texldb r1, r1, s3
+    add r0, r0, r1
     mov oC0, r0
 
 // approximately 14 instruction slots used (7 texture, 7 arithmetic)

@@ -98,6 +98,34 @@ TEST_CASE("mad-fusion: a*b + c") {
   CHECK(ir::Print(t.f) == "%0:4 = input TEXCOORD0\n%1:4 = mad %0, %0, %0\noutput COLOR0, %1\n");
 }
 
+TEST_CASE("mad-fusion: c + compose(a*b, 0) is compose(mad(a, b, c.x), c.y)") {
+  // a blur tap's coordinate, uv + float2(k * texel.x, 0)
+  Fixture t;
+  ir::ValueId x = t.In();
+  ir::ValueId uv = t.b.Swizzle(x, {0, 1}, {});
+  ir::ValueId m = t.b.Binary(ir::Op::Mul, t.b.Swizzle(x, {2}, {}), t.b.Swizzle(x, {3}, {}), 1, {});
+  ir::ValueId zero = t.b.Const({0, 0, 0, 0}, 1, {});
+  ir::ValueId c = t.b.Binary(ir::Op::Add, uv, t.b.Compose({m, zero}, {}), 2, {});
+  t.Out(t.b.Swizzle(c, {0, 1, 1, 1}, {}));
+  CHECK(opt::MadFusion(t.f, t.ctx));
+  opt::Dce(t.f, t.ctx);
+  ir::Compact(t.f);
+  std::string err;
+  CHECK(ir::Verify(t.f, err));
+  const std::string ir = ir::Print(t.f);
+  INFO(ir);
+  CHECK(ir.find("= mad ") != std::string::npos);
+  CHECK(ir.find("= add ") == std::string::npos);
+  CHECK(ir.find("= mul ") == std::string::npos);
+  // two products are not fused (two adds would replace one)
+  Fixture u;
+  ir::ValueId y = u.In();
+  ir::ValueId m1 = u.b.Binary(ir::Op::Mul, u.b.Swizzle(y, {2}, {}), u.b.Swizzle(y, {3}, {}), 1, {});
+  ir::ValueId m2 = u.b.Binary(ir::Op::Mul, u.b.Swizzle(y, {1}, {}), u.b.Swizzle(y, {3}, {}), 1, {});
+  u.Out(u.b.Swizzle(u.b.Binary(ir::Op::Add, u.b.Swizzle(y, {0, 1}, {}), u.b.Compose({m1, m2}, {}), 2, {}), {0, 1, 1, 1}, {}));
+  CHECK(!opt::MadFusion(u.f, u.ctx));
+}
+
 TEST_CASE("pow-expand: x^8 is three multiplications") {
   Fixture t;
   ir::ValueId x = t.b.Swizzle(t.In(), {0}, {});

@@ -139,6 +139,23 @@ TEST_CASE("read ports, swizzles, modifiers, dependent reads, availability") {
   CHECK(third.Fits());
   CHECK(third.usage.dependentReadOrder == 3);
   CHECK(Has(CheckAsm(chain + "texld r4, r3, s0\n", ps20), 4563, "order 4. Max. allowed by the target (ps_2_0) is 3."));
+  // Per component, by what was last written (docs/isa-and-profiles.md "Dependent reads"): a coordinate computed
+  // into a register that held a first-order result in components the read does not use stays first order; the
+  // components a read uses count (a cube coordinate reads .z too); a full clean write clears a register.
+  const std::string reuse = "ps_2_0\ndcl t0\ndcl_2d s0\ndcl_cube s1\ntexld r0, t0, s0\nadd r1.xy, t0, r0\n"
+                            "texld r1, r1, s0\nadd r1.xy, t0, c0\n";
+  auto flat = CheckAsm(reuse + "texld r2, r1, s0\n", ps20);
+  CHECK(flat.Fits());
+  CHECK(flat.usage.dependentReadOrder == 1);
+  CHECK(CheckAsm(reuse + "texld r2, r1, s1\n", ps20).usage.dependentReadOrder == 2);
+  CHECK(CheckAsm(reuse + "mov r1, c1\ntexld r2, r1, s1\n", ps20).usage.dependentReadOrder == 1);
+  // a component-wise instruction carries the order of the component it reads; dp3 reads three
+  const std::string one = "ps_2_0\ndcl t0\ndcl_2d s0\ntexld r0, t0, s0\nadd r1.xy, t0, r0\ntexld r1, r1, s0\n";
+  CHECK(CheckAsm(one + "mov r2.xy, t0\nmov r2.zw, r1\ntexld r3, r2, s0\n", ps20).usage.dependentReadOrder == 1);
+  CHECK(CheckAsm(one + "mov r2.xy, t0\nmov r2.zw, r1\ndp3 r2.x, r2, c0\ntexld r3, r2, s0\n", ps20).usage.dependentReadOrder == 2);
+  CHECK(CheckAsm(one + "mov r2, t0\nmov r2.y, r1.z\ntexld r3, r2, s0\n", ps20).usage.dependentReadOrder == 2);
+  // rewriting a texld's destination: first order at least ("dst was previously written")
+  CHECK(CheckAsm("ps_2_0\ndcl t0\ndcl_2d s0\nmov r0, c0\ntexld r0, t0, s0\n", ps20).usage.dependentReadOrder == 1);
   std::string chain2x = "ps_2_x" + chain.substr(6);
   CHECK(CheckAsm(chain2x + "texld r4, r3, s0\n", *profiles::FindProfile("ps_2_b")).Fits());
   CHECK(Has(CheckAsm("ps_2_x\nsetp_gt p0, r0, r1\n", *profiles::FindProfile("ps_2_b")), 4532, "no predication"));

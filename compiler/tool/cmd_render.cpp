@@ -161,6 +161,7 @@ int JitCheck(const scene::Scene& sc, vm::jit::Engine& engine) {
   j["nan_payloads_differing"] = nanPayload;
   j["instructions"] = {a.stats.instructions, b.stats.instructions};
   j["jit_programs"] = engine.prepared;
+  j["jit_fragment_stages"] = engine.fragmentStages;  // draws x threads that ran the fused fragment stage
   j["interpreter_programs"] = engine.fallbacks;
   std::printf("%s\n", j.dump().c_str());
   return same ? 0 : 1;

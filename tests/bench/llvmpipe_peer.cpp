@@ -3,7 +3,9 @@
 // the article's Phong shaders translated to GLSL by hand below) and by the hlslc VM, frames alternating between
 // the two so that the machine's load hits both; prints one JSON line with both timings and their ratio.
 //   build/tests/hlslc_peer_bench [scene.toml] [--frames N] [--threads T] [--size WxH] [--out DIR] [--jit]
-// (--jit: the VM's shaders on the LLVM JIT, vm/jit; only in a build with -DHLSLC_JIT=ON)
+//                                [--jit-unfused]
+// (--jit: the VM's shaders on the LLVM JIT, vm/jit; only in a build with -DHLSLC_JIT=ON; --jit-unfused: the
+// same without the fused fragment stage, vm::jit::Engine::fragments, for comparisons)
 // The scene (default samples/bench/phong1024.toml) goes through the project's scene library: the VM renders it
 // with scene::Render, and GL gets the same mesh (scene::MakeMesh), the same matrices and constants
 // (scene::SemanticValue and the scene's [params]), the same culling, clear colour and size.
@@ -92,7 +94,7 @@ struct Options {
   std::string scene;
   int frames = 11, threads = 1, width = 0, height = 0;
   std::string out;
-  bool jit = false;
+  bool jit = false, unfused = false;
 };
 
 bool ParseOptions(int argc, char** argv, Options& o, std::string& error) {
@@ -130,11 +132,12 @@ bool ParseOptions(int argc, char** argv, Options& o, std::string& error) {
         error = "--size takes WxH (each side 1 to " + std::to_string(scene::kMaxImageSide) + ")";
         return false;
       }
-    } else if (a == "--jit") {
+    } else if (a == "--jit" || a == "--jit-unfused") {
 #ifdef HLSLC_PEER_JIT
       o.jit = true;
+      o.unfused = o.unfused || a == "--jit-unfused";
 #else
-      error = "--jit: this hlslc_peer_bench was built without the JIT (-DHLSLC_JIT=ON)";
+      error = a + ": this hlslc_peer_bench was built without the JIT (-DHLSLC_JIT=ON)";
       return false;
 #endif
     } else if (a == "--out") {
@@ -142,7 +145,7 @@ bool ParseOptions(int argc, char** argv, Options& o, std::string& error) {
       if (!v) return false;
       o.out = v;
     } else if (a == "-h" || a == "--help") {
-      error = "usage: hlslc_peer_bench [scene.toml] [--frames N] [--threads T] [--size WxH] [--out DIR] [--jit]";
+      error = "usage: hlslc_peer_bench [scene.toml] [--frames N] [--threads T] [--size WxH] [--out DIR] [--jit] [--jit-unfused]";
       return false;
     } else if (!a.empty() && a[0] != '-') {
       o.scene = a;
@@ -492,6 +495,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", error.c_str());
       return 1;
     }
+    jit->fragments = !o.unfused;
     sc.engine = jit.get();
   }
 #endif
@@ -542,7 +546,7 @@ int main(int argc, char** argv) {
                 {"fragments", vmFrags},
                 {"ns_per_fragment", perFragment(vmFrame, vmFrags)},
                 {"threads", sc.threads},
-                {"engine", o.jit ? "jit" : "interpreter"}};
+                {"engine", o.jit ? (o.unfused ? "jit-unfused" : "jit") : "interpreter"}};
   j["ratio"] = glFrame > 0 ? vmFrame / glFrame : 0.0;
   j["ratio_per_fragment"] = glFrags && vmFrags ? perFragment(vmFrame, vmFrags) / perFragment(glFrame, glFrags) : 0.0;
   j["image"] = {{"max_abs_diff", cmp.maxAbs},

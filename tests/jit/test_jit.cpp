@@ -261,3 +261,173 @@ TEST_CASE("models other than fp32 and ps_1_x are left to the interpreter", "[jit
   why.clear();
   CHECK(Jit().Prepare(Load("vs_2_0\ndcl_position v0\nmov oPos, v0\n"), vm::Numerics{vm::Precision::Fp16}, why) != nullptr);
 }
+
+// The fused fragment stage (vm/exec/engine.h FragmentLayout/FragmentBatch, vm/raster/tile.cpp's seam): a batch
+// put together by hand (quads of three triangles, one chunk of one triangle, chunks of several, a partial batch,
+// two quads on the same pixels, a 1/w plane that is zero, NaN and tied depths, helper and killed lanes) against
+// the operations written out here: the planes' values `((c + a dx) + b dy) * (1 / q)`, the shader's
+// effect, then quad by quad the depth test `z < old` and the writes.
+namespace {
+
+struct FragmentCase {
+  static constexpr int kQuads = vm::kLanes / 4, kStride = 3 * (1 + 7);  // 1/w, t0.xyz, t1.xyzw
+  int n = 0;
+  alignas(64) int32_t slot[kQuads] = {};
+  alignas(64) float planes[kQuads * kStride] = {};
+  alignas(64) float dx[vm::kLanes] = {}, dy[vm::kLanes] = {};
+  alignas(64) float z[kQuads * 4] = {};
+  alignas(64) int32_t qi[kQuads] = {};
+  uint64_t live = 0;
+  alignas(64) float depth[64 * 64] = {};
+  alignas(64) float color[64 * 64 * 4] = {};
+};
+
+std::unique_ptr<FragmentCase> MakeFragmentCase() {
+  auto f = std::make_unique<FragmentCase>();
+  f->n = 11;
+  const int slots[11] = {0, 0, 0, 0, 1, 1, 2, 2, 2, 2, 2};  // quads 0-3 one triangle; 4-7 two; 8-10 partial
+  const int qis[11] = {0, 1, 2, 3, 40, 41, 41, 42, 7, 8, 9};  // quads 5 and 6 on the same pixels
+  for (int q = 0; q < f->n; ++q) {
+    f->slot[q] = slots[q];
+    f->qi[q] = qis[q];
+  }
+  for (int s = 0; s < 3; ++s)
+    for (int k = 0; k < FragmentCase::kStride; ++k)
+      f->planes[s * FragmentCase::kStride + k] = kSpecial[size_t(s * 11 + k * 3) % 6 + 2] * (0.25f + 0.125f * float(k % 5));
+  // slot 1: 1/w is 0 everywhere (the 1e-30 guard); slot 2's t1.y plane has a NaN, its t1.x plane is negative
+  // (texkill) on part of the quads
+  for (int k = 0; k < 3; ++k) f->planes[FragmentCase::kStride + k] = 0.f;
+  f->planes[2 * FragmentCase::kStride + 3 * 6 + 1] = kNaN;
+  f->planes[2 * FragmentCase::kStride + 3 * 5] = -0.5f;
+  f->planes[2 * FragmentCase::kStride + 3 * 5 + 1] = 0.75f;
+  for (int l = 0; l < vm::kLanes; ++l) {
+    f->dx[l] = float((l / 4) % 3 * 2 + (l & 1));
+    f->dy[l] = float((l / 4) / 3 * 2 + ((l >> 1) & 1));
+  }
+  for (int i = 0; i < 64 * 64; ++i) f->depth[i] = 0.5f;
+  for (int i = 0; i < 64 * 64 * 4; ++i) f->color[i] = -7.f;
+  const float zs[] = {0.25f, 0.5f, 0.75f, kNaN, 0.1f, 0.4999f, -0.f, 0.3f};
+  for (int i = 0; i < FragmentCase::kQuads * 4; ++i) f->z[i] = zs[size_t(i * 3) % 8];
+  f->live = ((uint64_t(1) << 44) - 1) & ~uint64_t(0xF000A5);  // 11 quads; quad 5 and a few pixels are helpers
+  return f;
+}
+
+vm::FragmentBatch BatchOf(FragmentCase& f) {
+  vm::FragmentBatch b{};
+  b.n = f.n;
+  b.slot = f.slot;
+  b.planes = f.planes;
+  b.dx = f.dx;
+  b.dy = f.dy;
+  b.z = f.z;
+  b.qi = f.qi;
+  b.live = f.live;
+  b.depth = f.depth;
+  b.color = f.color;
+  return b;
+}
+
+// The interpolated components of each lane (0 past the batch's quads).
+std::array<std::array<float, 7>, vm::kLanes> Interpolated(const FragmentCase& f) {
+  std::array<std::array<float, 7>, vm::kLanes> v{};
+  for (int l = 0; l < 4 * f.n; ++l) {
+    const float* P = f.planes + f.slot[l / 4] * FragmentCase::kStride;
+    auto at = [&](int k) { return (P[3 * k] + P[3 * k + 1] * f.dx[l]) + P[3 * k + 2] * f.dy[l]; };
+    float iw = at(0);
+    if (iw == 0) iw = 1e-30f;
+    const float r = 1 / iw;
+    for (int k = 0; k < 7; ++k) v[size_t(l)][size_t(k)] = at(k + 1) * r;
+  }
+  return v;
+}
+
+// The same batch worked out here; `effect` maps a lane's interpolated (t0, t1) to its colour, or false (killed).
+template <class Effect> uint64_t Reference(FragmentCase& f, const Effect& effect) {
+  uint64_t pixels = 0;
+  const auto v = Interpolated(f);
+  for (int q = 0; q < f.n; ++q) {
+    for (int p = 0; p < 4; ++p) {
+      const int l = 4 * q + p;
+      const float* in = v[size_t(l)].data();
+      std::array<float, 4> c{};
+      const bool kept = effect(in, c);
+      if (!((f.live >> l) & 1) || !kept) continue;
+      float& d = f.depth[f.qi[q] * 4 + p];
+      if (!(f.z[l] < d)) continue;
+      d = f.z[l];
+      for (int k = 0; k < 4; ++k) f.color[f.qi[q] * 16 + k * 4 + p] = c[size_t(k)];
+      ++pixels;
+    }
+  }
+  return pixels;
+}
+
+template <class Effect> void FusedAgainstReference(const std::string& text, const std::vector<vm::FragmentLayout::Comp>& comps,
+                                                   const Effect& effect) {
+  vm::Program p = Load(text);
+  vm::Constants k = ConstantsFor(p, 0);
+  vm::Machine m(p);
+  m.SetConstants(&k);
+  std::string why;
+  auto runner = Jit().Prepare(p, vm::Numerics{}, why);
+  INFO("JIT: " << why);
+  REQUIRE(runner);
+  vm::FragmentLayout layout;
+  layout.comps = comps;
+  layout.planeStride = FragmentCase::kStride;
+  REQUIRE(runner->PrepareFragments(layout));
+  auto got = MakeFragmentCase(), want = MakeFragmentCase();
+  vm::FragmentBatch b = BatchOf(*got);
+  REQUIRE(runner->RunFragments(m, b) == vm::ExecStatus::Ok);
+  const uint64_t pixels = Reference(*want, effect);
+  CHECK(pixels > 10);
+  CHECK(b.pixels == pixels);
+  size_t bad = 0;
+  for (int i = 0; i < 64 * 64; ++i) bad += Bits(got->depth[i]) != Bits(want->depth[i]);
+  for (int i = 0; i < 64 * 64 * 4; ++i) bad += !SameFloat(got->color[i], want->color[i]);
+  CHECK(bad == 0);
+  // the interpreter over the same inputs: the same step count, and the colours of the written pixels
+  vm::Machine mi(p);
+  mi.SetConstants(&k);
+  const auto v = Interpolated(*want);
+  for (size_t c = 0; c < comps.size(); ++c)
+    for (int l = 0; l < vm::kLanes; ++l) mi.Reg(comps[c].file, comps[c].index)[size_t(comps[c].comp)][size_t(l)] = v[size_t(l)][c];
+  REQUIRE(mi.Run() == vm::ExecStatus::Ok);
+  CHECK(m.stats.instructions == mi.stats.instructions);
+  for (int q = 0; q < want->n; ++q)
+    for (int px = 0; px < 4; ++px) {
+      const int l = 4 * q + px;
+      if (!((want->live >> l) & 1) || ((mi.killed >> l) & 1)) continue;
+      std::array<float, 4> c{};
+      effect(v[size_t(l)].data(), c);
+      for (int ch = 0; ch < 4; ++ch) CHECK(SameFloat(mi.Reg(vm::File::ColorOut, 0)[size_t(ch)][size_t(l)], c[size_t(ch)]));
+    }
+  // a layout whose stride does not fit its components gets no fused function
+  layout.planeStride += 3;
+  CHECK_FALSE(runner->PrepareFragments(layout));
+}
+
+}  // namespace
+
+TEST_CASE("the fused fragment stage interpolates, shades, tests depth and writes as worked out", "[jit]") {
+  using C = vm::FragmentLayout::Comp;
+  const std::vector<C> ps2 = {{vm::File::Texture, 0, 0}, {vm::File::Texture, 0, 1}, {vm::File::Texture, 0, 2},
+                              {vm::File::Texture, 1, 0}, {vm::File::Texture, 1, 1}, {vm::File::Texture, 1, 2},
+                              {vm::File::Texture, 1, 3}};
+  // straight-line (chunks of the host's vector width): oC0 = (t0.xyz, t1.x + t1.w), texkill t1
+  FusedAgainstReference("ps_2_0\ndcl t0.xyz\ndcl t1\ntexkill t1\nmov r0, t0\nadd r0.w, t1.x, t1.w\nmov oC0, r0\n", ps2,
+                        [](const float* in, std::array<float, 4>& c) {
+                          c = {in[0], in[1], in[2], in[3] + in[6]};
+                          return !(in[3] < 0 || in[4] < 0 || in[5] < 0 || in[6] < 0);
+                        });
+  // flow control (the whole batch at once): oC0 = t0.x < 0.5 ? (t0.xyz, t1.w) : t1
+  std::vector<C> ps3 = ps2;
+  for (C& c : ps3) c.file = vm::File::Input;
+  FusedAgainstReference("ps_3_0\ndef c0, 0.5, 0, 0, 0\ndcl_texcoord0 v0.xyz\ndcl_texcoord1 v1\nmov r0, v1\n"
+                        "if_lt v0.x, c0.x\nmov r0.xyz, v0\nendif\nmov oC0, r0\n",
+                        ps3, [](const float* in, std::array<float, 4>& c) {
+                          c = {in[3], in[4], in[5], in[6]};
+                          if (in[0] < 0.5f) c = {in[0], in[1], in[2], in[6]};
+                          return true;
+                        });
+}

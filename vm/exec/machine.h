@@ -109,10 +109,17 @@ class Machine;
 // The seam where a batch is executed: Machine::Run hands the batch to the runner when one is set (vm/jit
 // compiles the program to native code behind it), else it interprets. A runner reads and writes the registers
 // in the layout above and must give the interpreter's results bit for bit.
+struct FragmentLayout;
+struct FragmentBatch;
 class ShaderRunner {
  public:
   virtual ~ShaderRunner() = default;
   virtual ExecStatus Run(Machine& m) = 0;
+  // The fused fragment stage (vm/exec/engine.h FragmentLayout; vm/raster/tile.cpp calls it instead of its own
+  // interpolation, Run and depth and colour writes): false when this runner has none for the layout. Called
+  // once per draw and thread (concurrently from the draw's threads), before any RunFragments.
+  virtual bool PrepareFragments(const FragmentLayout&) { return false; }
+  virtual ExecStatus RunFragments(Machine&, FragmentBatch&) { return ExecStatus::BadProgram; }
 };
 
 struct Texture {

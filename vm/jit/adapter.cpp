@@ -83,8 +83,9 @@ bool LayoutOf(const Program& p, Layout& out) {
   return sizeof(Vec) == sizeof(float) * 4 * kLanes;
 }
 
-ExecStatus Invoke(ShaderFn fn, Machine& m) {
+ExecStatus Invoke(ShaderFn fn, Machine& m, FragmentBatch* frag) {
   Ctx c{};
+  c.frag = frag;
   c.regs = m.Reg(File::Temp, 0)[0].data();
   std::array<uint8_t, 2048> bools;  // b#: at most 2048 (vm::Load's limit)
   if (const Constants* k = m.constants_) {

@@ -10,6 +10,7 @@
 #include <span>
 #include <vector>
 
+#include "vm/exec/engine.h"
 #include "vm/exec/machine.h"
 
 namespace hlslc::vm::jit {
@@ -42,6 +43,7 @@ struct Ctx {
   uint64_t stepLimit;
   uint64_t steps;   // out: instructions executed (as the interpreter counts them)
   uint64_t killed;  // in/out: texkill lanes (LaneMask bits)
+  FragmentBatch* frag;  // a fused fragment function's batch (vm/exec/engine.h), else null
 };
 
 using ShaderFn = int32_t (*)(Ctx*);
@@ -54,6 +56,7 @@ struct Helper {
 std::span<const Helper> Helpers();
 
 // Runs `fn` over m's batch as the interpreter would (several threads may run one fn on their own Machines).
-ExecStatus Invoke(ShaderFn fn, Machine& m);
+// With `frag`: a fused fragment function (Translate's FragmentLayout) over that batch.
+ExecStatus Invoke(ShaderFn fn, Machine& m, FragmentBatch* frag = nullptr);
 
 }  // namespace hlslc::vm::jit

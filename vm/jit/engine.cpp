@@ -14,6 +14,7 @@
 #include <llvm/Target/TargetMachine.h>
 
 #include <map>
+#include <mutex>
 
 #include "vm/jit/adapter.h"
 #include "vm/jit/jit.h"
@@ -22,6 +23,8 @@
 namespace hlslc::vm::jit {
 
 struct Engine::State {
+  Engine* engine = nullptr;
+  std::mutex m;  // the cache and the JIT: tile workers prepare fragment functions concurrently
   std::unique_ptr<llvm::orc::LLJIT> jit;
   std::unique_ptr<llvm::TargetMachine> tm;
   std::map<std::string, ShaderFn> cache;
@@ -32,13 +35,28 @@ struct Engine::State {
 
 namespace {
 
+ShaderFn Build(Engine::State& s, const Program& p, const FragmentLayout* frag, std::string& why);
+
 class Runner : public BatchRunner {
  public:
-  explicit Runner(ShaderFn fn) : fn_(fn) {}
+  Runner(ShaderFn fn, Engine::State& s, const Program& p) : fn_(fn), s_(s), p_(p) {}
   ExecStatus Run(Machine& m) override { return Invoke(fn_, m); }
+  bool PrepareFragments(const FragmentLayout& layout) override {
+    if (!s_.engine->fragments || !p_.version.IsPixel()) return false;
+    std::string why;
+    frag_ = Build(s_, p_, &layout, why);
+    if (frag_) {
+      std::lock_guard<std::mutex> lock(s_.m);
+      ++s_.engine->fragmentStages;
+    }
+    return frag_ != nullptr;
+  }
+  ExecStatus RunFragments(Machine& m, FragmentBatch& b) override { return Invoke(frag_, m, &b); }
 
  private:
-  ShaderFn fn_;
+  ShaderFn fn_, frag_ = nullptr;
+  Engine::State& s_;
+  const Program& p_;
 };
 
 // The program's content (the cache key): everything translation reads.
@@ -62,9 +80,72 @@ std::string Key(const Program& p) {
 
 std::string Text(llvm::Error e) { return llvm::toString(std::move(e)); }
 
+// The compiled function of `p` (with `frag`: its fused fragment function for that layout), from the cache or
+// compiled now; null with `why`.
+ShaderFn Build(Engine::State& s, const Program& p, const FragmentLayout* frag, std::string& why) {
+  std::string key = Key(p);
+  if (frag) {
+    key += "frag";
+    auto put = [&](auto v) { key.append(reinterpret_cast<const char*>(&v), sizeof v); };
+    put(frag->planeStride);
+    for (const FragmentLayout::Comp& c : frag->comps) put(c.file), put(c.index), put(c.comp);
+  }
+  std::lock_guard<std::mutex> lock(s.m);
+  auto it = s.cache.find(key);
+  if (it != s.cache.end()) return it->second;
+  Layout layout;
+  if (!LayoutOf(p, layout)) {
+    why = "the machine's register layout is not the one the JIT was written for";
+    return nullptr;
+  }
+  auto ctx = std::make_unique<llvm::LLVMContext>();
+  auto mod = std::make_unique<llvm::Module>("hlslc", *ctx);
+  mod->setDataLayout(s.tm->createDataLayout());
+  mod->setTargetTriple(s.tm->getTargetTriple().str());
+  std::string name = "hlslc_shader_" + std::to_string(s.next++);
+  if (!Translate(p, layout, name, *mod, s.chunkLanes, why, frag)) return nullptr;
+  std::string verify;
+  llvm::raw_string_ostream vs(verify);
+  if (llvm::verifyModule(*mod, &vs)) {
+    why = "internal error: the translated function does not verify: " + vs.str();
+    return nullptr;
+  }
+  {
+    llvm::LoopAnalysisManager lam;
+    llvm::FunctionAnalysisManager fam;
+    llvm::CGSCCAnalysisManager cgam;
+    llvm::ModuleAnalysisManager mam;
+    llvm::PassBuilder pb(s.tm.get());
+    pb.registerModuleAnalyses(mam);
+    pb.registerCGSCCAnalyses(cgam);
+    pb.registerFunctionAnalyses(fam);
+    pb.registerLoopAnalyses(lam);
+    pb.crossRegisterProxies(lam, fam, cgam, mam);
+    llvm::ModulePassManager mpm = pb.buildPerModuleDefaultPipeline(llvm::OptimizationLevel::O2);
+    mpm.run(*mod, mam);
+  }
+  if (s.engine->keepIr) {
+    s.lastIr.clear();
+    llvm::raw_string_ostream os(s.lastIr);
+    mod->print(os, nullptr);
+  }
+  if (llvm::Error err = s.jit->addIRModule(llvm::orc::ThreadSafeModule(std::move(mod), std::move(ctx)))) {
+    why = "the JIT failed: " + Text(std::move(err));
+    return nullptr;
+  }
+  auto sym = s.jit->lookup(name);
+  if (!sym) {
+    why = "the JIT failed: " + Text(sym.takeError());
+    return nullptr;
+  }
+  ShaderFn fn = sym->toPtr<ShaderFn>();
+  s.cache.emplace(std::move(key), fn);
+  return fn;
+}
+
 }  // namespace
 
-Engine::Engine() : s_(std::make_unique<State>()) {}
+Engine::Engine() : s_(std::make_unique<State>()) { s_->engine = this; }
 Engine::~Engine() = default;
 
 std::unique_ptr<Engine> Engine::Create(std::string& error) {
@@ -135,57 +216,9 @@ std::unique_ptr<BatchRunner> Engine::Prepare(const Program& p, const Numerics& n
 
 std::unique_ptr<BatchRunner> Engine::Compile(const Program& p, std::string& why) {
   if (!why.empty()) return nullptr;
-  std::string key = Key(p);
-  auto it = s_->cache.find(key);
-  if (it != s_->cache.end()) return std::make_unique<Runner>(it->second);
-  Layout layout;
-  if (!LayoutOf(p, layout)) {
-    why = "the machine's register layout is not the one the JIT was written for";
-    return nullptr;
-  }
-  auto ctx = std::make_unique<llvm::LLVMContext>();
-  auto mod = std::make_unique<llvm::Module>("hlslc", *ctx);
-  mod->setDataLayout(s_->tm->createDataLayout());
-  mod->setTargetTriple(s_->tm->getTargetTriple().str());
-  std::string name = "hlslc_shader_" + std::to_string(s_->next++);
-  if (!Translate(p, layout, name, *mod, s_->chunkLanes, why)) return nullptr;
-  std::string verify;
-  llvm::raw_string_ostream vs(verify);
-  if (llvm::verifyModule(*mod, &vs)) {
-    why = "internal error: the translated function does not verify: " + vs.str();
-    return nullptr;
-  }
-  {
-    llvm::LoopAnalysisManager lam;
-    llvm::FunctionAnalysisManager fam;
-    llvm::CGSCCAnalysisManager cgam;
-    llvm::ModuleAnalysisManager mam;
-    llvm::PassBuilder pb(s_->tm.get());
-    pb.registerModuleAnalyses(mam);
-    pb.registerCGSCCAnalyses(cgam);
-    pb.registerFunctionAnalyses(fam);
-    pb.registerLoopAnalyses(lam);
-    pb.crossRegisterProxies(lam, fam, cgam, mam);
-    llvm::ModulePassManager mpm = pb.buildPerModuleDefaultPipeline(llvm::OptimizationLevel::O2);
-    mpm.run(*mod, mam);
-  }
-  if (keepIr) {
-    s_->lastIr.clear();
-    llvm::raw_string_ostream os(s_->lastIr);
-    mod->print(os, nullptr);
-  }
-  if (llvm::Error err = s_->jit->addIRModule(llvm::orc::ThreadSafeModule(std::move(mod), std::move(ctx)))) {
-    why = "the JIT failed: " + Text(std::move(err));
-    return nullptr;
-  }
-  auto sym = s_->jit->lookup(name);
-  if (!sym) {
-    why = "the JIT failed: " + Text(sym.takeError());
-    return nullptr;
-  }
-  ShaderFn fn = sym->toPtr<ShaderFn>();
-  s_->cache.emplace(std::move(key), fn);
-  return std::make_unique<Runner>(fn);
+  ShaderFn fn = Build(*s_, p, nullptr, why);
+  if (!fn) return nullptr;
+  return std::make_unique<Runner>(fn, *s_, p);
 }
 
 }  // namespace hlslc::vm::jit

@@ -31,11 +31,18 @@ class Engine : public ShaderEngine {
   // Since the caller last cleared them: the programs Prepare gave a runner, and why the others got none.
   int prepared = 0;
   std::vector<std::string> fallbacks;
+  // The fused fragment stage (ShaderRunner::PrepareFragments, vm/exec/engine.h): on unless cleared (then the
+  // rasterizer interpolates and writes around the compiled pixel shader, as before the fused stage).
+  bool fragments = true;
+  // Since the caller last cleared it: the PrepareFragments calls that got a fused function (one per draw and
+  // thread; tile workers call it concurrently, so read it only after the draws).
+  int fragmentStages = 0;
+
+  struct State;  // (opaque)
 
  private:
   Engine();
   std::unique_ptr<BatchRunner> Compile(const Program& p, std::string& why);
-  struct State;
   std::unique_ptr<State> s_;
 };
 

@@ -30,8 +30,8 @@ bool IsRegisterFile(File f) {
 class Tx {
  public:
   // w: the lanes of the vectors (the batch's, or a divisor of it: then the function loops over chunks of w lanes)
-  Tx(const Program& p, const Layout& lay, L::Module& m, int w)
-      : p_(p), lay_(lay), W_(w), chunks_(lay.lanes / w), mod_(m), c_(m.getContext()), B(c_), EB(c_) {
+  Tx(const Program& p, const Layout& lay, L::Module& m, int w, const FragmentLayout* frag)
+      : p_(p), lay_(lay), W_(w), chunks_(lay.lanes / w), frag_(frag), mod_(m), c_(m.getContext()), B(c_), EB(c_) {
     f32 = L::Type::getFloatTy(c_);
     i1 = L::Type::getInt1Ty(c_);
     i8 = L::Type::getInt8Ty(c_);
@@ -175,6 +175,15 @@ class Tx {
   const Program& p_;
   const Layout& lay_;
   const int W_, chunks_;
+  const FragmentLayout* frag_;
+  // the fused fragment function's batch (FragmentBatch's fields, loaded at entry)
+  L::Value *fN_ = nullptr, *fSlot_ = nullptr, *fPlanes_ = nullptr, *fDx_ = nullptr, *fDy_ = nullptr, *fZ_ = nullptr,
+           *fQi_ = nullptr, *fLive_ = nullptr, *fDepth_ = nullptr, *fColor_ = nullptr, *fPixels_ = nullptr;
+  void LoadFragmentBatch(L::Value* fb);
+  void Interpolation(L::Value* chunk);
+  void FragmentOutput(L::Value* chunk);
+  L::Value* I64(int64_t v) { return L::ConstantInt::get(i64, uint64_t(v)); }
+  L::Value* Concat(std::vector<L::Value*> parts);
   L::Module& mod_;
   L::LLVMContext& c_;
   L::IRBuilder<> B, EB;
@@ -817,6 +826,7 @@ bool Tx::Run(const std::string& name, std::string& why) {
   cb_ = field(offsetof(Ctx, cb), ptr);
   nb_ = field(offsetof(Ctx, nb), i64);
   stepLimit_ = field(offsetof(Ctx, stepLimit), i64);
+  if (frag_) LoadFragmentBatch(field(offsetof(Ctx, frag), ptr));
   m_ = Slot(vm, "m");
   steps_ = Slot(i64, "steps");
   killed_ = Slot(vm, "killed");
@@ -838,6 +848,7 @@ bool Tx::Run(const std::string& name, std::string& why) {
   for (auto& d : d_) B.CreateStore(C(0), d);  // the interpreter's `V d{}`
   for (auto& [key, slots] : cache_)
     for (int c = 0; c < 4; ++c) St(slots[size_t(c)], B.CreateAlignedLoad(vf, RegPtr(File(key.first), key.second, c), L::Align(4)));
+  if (frag_) Interpolation(chunk);
   B.CreateBr(body);
   B.SetInsertPoint(exit_);
   statusPhi_ = B.CreatePHI(i32, 4, "status");
@@ -859,13 +870,173 @@ bool Tx::Run(const std::string& name, std::string& why) {
   B.CreateStore(steps, B.CreateConstGEP1_64(i8, ctx_, offsetof(Ctx, steps)));  // the same in every chunk
   L::Value* over = B.CreateICmpUGT(steps, stepLimit_);
   L::Value* st = B.CreateSelect(over, L::ConstantInt::get(i32, uint64_t(ExecStatus::StepLimit)), L::ConstantInt::get(i32, 0));
+  if (frag_) {  // the depth test and colour writes of the chunk's quads, unless the step limit stopped the batch
+    L::BasicBlock* stop = NewBlock("limit");
+    L::BasicBlock* out = NewBlock("out");
+    B.CreateCondBr(over, stop, out);
+    B.SetInsertPoint(stop);
+    statusPhi_->addIncoming(st, stop);
+    B.CreateBr(exit_);
+    B.SetInsertPoint(out);
+    FragmentOutput(chunk);
+  }
   L::Value* next = B.CreateAdd(chunk, L::ConstantInt::get(i64, 1));
-  chunk->addIncoming(next, finish_);
-  statusPhi_->addIncoming(st, finish_);
-  B.CreateCondBr(B.CreateAnd(B.CreateICmpULT(next, L::ConstantInt::get(i64, uint64_t(chunks_))), B.CreateNot(over)), head, exit_);
+  chunk->addIncoming(next, B.GetInsertBlock());
+  statusPhi_->addIncoming(st, B.GetInsertBlock());
+  L::Value* more = B.CreateAnd(B.CreateICmpULT(next, L::ConstantInt::get(i64, uint64_t(chunks_))), B.CreateNot(over));
+  // (the fused function stops after the last chunk with quads: the others' lanes are written nowhere, and a
+  // straight-line program's step count is the same in every chunk)
+  if (frag_) more = B.CreateAnd(more, B.CreateICmpSLT(B.CreateMul(next, I64(W_ / 4)), fN_));
+  B.CreateCondBr(more, head, exit_);
   B.SetInsertPoint(exit_);
   B.CreateRet(statusPhi_);
   return done(true);
+}
+
+// ---- the fused fragment function (FragmentLayout, vm/exec/engine.h; the operations of vm/raster/tile.cpp's
+// Tile::Interpolate and Tile::Flush) ----
+
+void Tx::LoadFragmentBatch(L::Value* fb) {
+  auto field = [&](size_t off, L::Type* t) { return EB.CreateLoad(t, EB.CreateConstGEP1_64(i8, fb, off)); };
+  fN_ = EB.CreateSExt(field(offsetof(FragmentBatch, n), i32), i64);
+  fSlot_ = field(offsetof(FragmentBatch, slot), ptr);
+  fPlanes_ = field(offsetof(FragmentBatch, planes), ptr);
+  fDx_ = field(offsetof(FragmentBatch, dx), ptr);
+  fDy_ = field(offsetof(FragmentBatch, dy), ptr);
+  fZ_ = field(offsetof(FragmentBatch, z), ptr);
+  fQi_ = field(offsetof(FragmentBatch, qi), ptr);
+  fLive_ = field(offsetof(FragmentBatch, live), i64);
+  fDepth_ = field(offsetof(FragmentBatch, depth), ptr);
+  fColor_ = field(offsetof(FragmentBatch, color), ptr);
+  fPixels_ = EB.CreateConstGEP1_64(i8, fb, offsetof(FragmentBatch, pixels));
+}
+
+// Vectors of equal width joined in order (a power-of-two count).
+L::Value* Tx::Concat(std::vector<L::Value*> parts) {
+  while (parts.size() > 1) {
+    std::vector<L::Value*> next;
+    for (size_t i = 0; i + 1 < parts.size(); i += 2) {
+      const unsigned n = L::cast<L::FixedVectorType>(parts[i]->getType())->getNumElements();
+      std::vector<int> idx;
+      for (unsigned k = 0; k < 2 * n; ++k) idx.push_back(int(k));
+      next.push_back(B.CreateShuffleVector(parts[i], parts[i + 1], idx));
+    }
+    parts = std::move(next);
+  }
+  return parts[0];
+}
+
+// The chunk's interpolated inputs, into the registers (their cached values) before the program: per lane the
+// planes of its quad's slot (all the chunk's quads of one triangle, the common case: the coefficients broadcast;
+// else built quad by quad), q = (c + a dx) + b dy of 1/w, 0 -> 1e-30, r = 1 / q, each component ((c + a dx) +
+// b dy) * r; lanes of quads at or past n get 0 (Tile::Flush's zeros of a partial batch).
+void Tx::Interpolation(L::Value* chunk) {
+  const int QW = W_ / 4;
+  const size_t planes = 1 + frag_->comps.size(), stride = frag_->planeStride;
+  L::Value* q0 = B.CreateMul(chunk, I64(QW));
+  L::Value* qLast = B.CreateAdd(q0, I64(QW - 1));
+  auto slotAt = [&](L::Value* q) { return B.CreateSExt(B.CreateLoad(i32, B.CreateGEP(i32, fSlot_, q)), i64); };
+  L::Value* s0 = slotAt(q0);
+  L::Value* uniform = B.CreateAnd(B.CreateICmpSLT(qLast, fN_), B.CreateICmpEQ(s0, slotAt(qLast)));
+  L::BasicBlock* one = NewBlock("planes1");
+  L::BasicBlock* each = NewBlock("planesq");
+  L::BasicBlock* join = NewBlock("interp");
+  B.CreateCondBr(uniform, one, each);
+  auto coef = [&](L::Value* base, size_t k) {
+    return B.CreateLoad(f32, B.CreateGEP(f32, fPlanes_, B.CreateAdd(base, I64(int64_t(k)))));
+  };
+  std::vector<L::Value*> fast(3 * planes), slow(3 * planes);
+  B.SetInsertPoint(one);
+  {
+    L::Value* base = B.CreateMul(s0, I64(int64_t(stride)));
+    for (size_t k = 0; k < 3 * planes; ++k) fast[k] = B.CreateVectorSplat(unsigned(W_), coef(base, k));
+    B.CreateBr(join);
+  }
+  B.SetInsertPoint(each);
+  {
+    std::vector<L::Value*> bases;
+    for (int j = 0; j < QW; ++j) {
+      L::Value* q = B.CreateAdd(q0, I64(j));
+      L::Value* sq = B.CreateSelect(B.CreateICmpSLT(q, fN_), slotAt(q), s0);
+      bases.push_back(B.CreateMul(sq, I64(int64_t(stride))));
+    }
+    for (size_t k = 0; k < 3 * planes; ++k) {
+      std::vector<L::Value*> parts;
+      for (int j = 0; j < QW; ++j) parts.push_back(B.CreateVectorSplat(4, coef(bases[size_t(j)], k)));
+      slow[k] = Concat(parts);
+    }
+    B.CreateBr(join);
+  }
+  B.SetInsertPoint(join);
+  std::vector<L::Value*> pc(3 * planes);
+  for (size_t k = 0; k < 3 * planes; ++k) {
+    L::PHINode* phi = B.CreatePHI(vf, 2);
+    phi->addIncoming(fast[k], one);
+    phi->addIncoming(slow[k], each);
+    pc[k] = phi;
+  }
+  L::Value* l0 = B.CreateMul(chunk, I64(W_));
+  // (a quad's offsets at a time: tile.cpp has just stored them four floats at a time, and one wider load of
+  // several such stores would wait for them to retire instead of forwarding them)
+  auto offsets = [&](L::Value* base) {
+    std::vector<L::Value*> parts;
+    for (int j = 0; j < QW; ++j)
+      parts.push_back(B.CreateAlignedLoad(L::FixedVectorType::get(f32, 4), B.CreateGEP(f32, base, B.CreateAdd(l0, I64(4 * j))), L::Align(4)));
+    return Concat(parts);
+  };
+  L::Value* dx = offsets(fDx_);
+  L::Value* dy = offsets(fDy_);
+  auto plane = [&](size_t k) {  // `(c + a dx) + b dy`
+    return B.CreateFAdd(B.CreateFAdd(pc[3 * k], B.CreateFMul(pc[3 * k + 1], dx)), B.CreateFMul(pc[3 * k + 2], dy));
+  };
+  L::Value* iw = plane(0);
+  iw = Sel(B.CreateFCmpOEQ(iw, C(0)), C(1e-30f), iw);
+  L::Value* r = B.CreateFDiv(C(1), iw);
+  L::Value* lanes = B.CreateAdd(B.CreateVectorSplat(unsigned(W_), l0), LaneIota());
+  L::Value* in = B.CreateICmpSLT(lanes, B.CreateVectorSplat(unsigned(W_), B.CreateMul(fN_, I64(4))));
+  for (size_t k = 0; k + 1 < planes; ++k) {
+    const FragmentLayout::Comp& c = frag_->comps[k];
+    Store(c.file, c.index, c.comp, Sel(in, B.CreateFMul(plane(k + 1), r), C(0)));
+  }
+}
+
+// After the program (the chunk's registers final): quad by quad in lane order, the pixels that are covered, not
+// killed and nearer than the tile's depth (`z < old`, false for NaN) take their depth and oC0 (Tile::Flush).
+void Tx::FragmentOutput(L::Value* chunk) {
+  const int QW = W_ / 4;
+  L::Value* l0 = B.CreateMul(chunk, I64(W_));
+  L::Value* live = B.CreateLShr(fLive_, l0);
+  L::Value* killed = B.CreateZExtOrTrunc(B.CreateBitCast(Ld(killed_), iL), i64);
+  L::Value* out = B.CreateAnd(live, B.CreateNot(killed));
+  V4 color;
+  for (int c = 0; c < 4; ++c) color[size_t(c)] = Read(File::ColorOut, 0, c);
+  auto* v4 = L::FixedVectorType::get(f32, 4);
+  auto* m4 = L::FixedVectorType::get(i1, 4);
+  auto* i4 = L::IntegerType::get(c_, 4);
+  for (int j = 0; j < QW; ++j) {
+    L::Value* m = B.CreateAnd(B.CreateLShr(out, I64(4 * j)), I64(15));
+    L::BasicBlock* quad = NewBlock("quad");
+    L::BasicBlock* cont = NewBlock("quadnext");
+    B.CreateCondBr(B.CreateICmpNE(m, I64(0)), quad, cont);
+    B.SetInsertPoint(quad);
+    L::Value* q = B.CreateAdd(B.CreateMul(chunk, I64(QW)), I64(j));
+    L::Value* qi = B.CreateSExt(B.CreateLoad(i32, B.CreateGEP(i32, fQi_, q)), i64);
+    L::Value* tz = B.CreateGEP(f32, fDepth_, B.CreateMul(qi, I64(4)));
+    L::Value* tc = B.CreateGEP(f32, fColor_, B.CreateMul(qi, I64(16)));
+    L::Value* z = B.CreateAlignedLoad(v4, B.CreateGEP(f32, fZ_, B.CreateMul(q, I64(4))), L::Align(4));
+    L::Value* old = B.CreateAlignedLoad(v4, tz, L::Align(16));
+    L::Value* ok = B.CreateAnd(B.CreateBitCast(B.CreateTrunc(m, i4), m4), B.CreateFCmpOLT(z, old));
+    B.CreateAlignedStore(Sel(ok, z, old), tz, L::Align(16));
+    for (int c = 0; c < 4; ++c) {
+      L::Value* cq = B.CreateShuffleVector(color[size_t(c)], {4 * j, 4 * j + 1, 4 * j + 2, 4 * j + 3});
+      L::Value* at = B.CreateConstGEP1_64(f32, tc, uint64_t(4 * c));
+      B.CreateAlignedStore(Sel(ok, cq, B.CreateAlignedLoad(v4, at, L::Align(16))), at, L::Align(16));
+    }
+    L::Value* pass = B.CreateZExt(B.CreateUnaryIntrinsic(L::Intrinsic::ctpop, B.CreateBitCast(ok, i4)), i64);
+    B.CreateStore(B.CreateAdd(B.CreateLoad(i64, fPixels_), pass), fPixels_);
+    B.CreateBr(cont);
+    B.SetInsertPoint(cont);
+  }
 }
 
 // Straight-line programs without texture reads run in chunks of the host's vector width: every lane is then
@@ -890,10 +1061,20 @@ bool Chunkable(const Program& p) {
 }  // namespace
 
 bool Translate(const Program& p, const Layout& layout, const std::string& name, llvm::Module& m, int chunkLanes,
-               std::string& why) {
+               std::string& why, const FragmentLayout* frag) {
   int w = layout.lanes;
   if (chunkLanes >= 4 && chunkLanes % 4 == 0 && layout.lanes % chunkLanes == 0 && Chunkable(p)) w = chunkLanes;
-  Tx t(p, layout, m, w);
+  if (frag && (!p.version.IsPixel() || frag->planeStride != 3 * (1 + frag->comps.size()))) {
+    why = "not a fragment layout of this pixel shader";
+    return false;
+  }
+  if (frag)
+    for (const FragmentLayout::Comp& c : frag->comps)
+      if (!IsRegisterFile(c.file) || c.index < 0 || c.index >= layout.size[size_t(c.file)] || c.comp < 0 || c.comp > 3) {
+        why = "an interpolated input beyond its file";
+        return false;
+      }
+  Tx t(p, layout, m, w, frag);
   return t.Run(name, why);
 }
 

@@ -17,7 +17,10 @@ namespace hlslc::vm::jit {
 // Adds the function to `m`; false with `why` when the program uses something the JIT does not translate
 // (the interpreter runs it then). `chunkLanes`: the host's vector width in floats; straight-line programs
 // without texture reads loop over chunks of that many lanes (the rest work on the whole batch at once).
+// With `frag` (a pixel shader writing oC0 only): the fused fragment function of vm/exec/engine.h's
+// FragmentLayout, called with Ctx::frag set: each chunk's interpolated inputs are computed from the batch's
+// planes instead of loaded, and after the program its quads' depth test and colour write go to the tile buffers.
 bool Translate(const Program& p, const Layout& layout, const std::string& name, llvm::Module& m, int chunkLanes,
-               std::string& why);
+               std::string& why, const FragmentLayout* frag = nullptr);
 
 }  // namespace hlslc::vm::jit

@@ -8,7 +8,8 @@
 // the triangle's columns at once in double vectors; a pixel is covered when w > 0 for all three edges, or w == 0
 // on an edge that is a top or left edge (the tie rule; setup.cpp). z and the varyings come from plane equations
 // set up in double once per triangle and tile and evaluated in float (PlaneSetup, Interpolate; docs/vm.md "The
-// pipeline").
+// pipeline"). A pixel shader's runner may take a batch's whole fragment stage instead (interpolation, shading,
+// depth test and colour writes: ShaderRunner::PrepareFragments, vm/jit's fused function) with the same bits.
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "vm/raster/tile.cpp"
 #ifndef HWY_DISABLED_TARGETS
@@ -39,10 +40,10 @@ constexpr int kQuads = kLanes / 4;
 struct Batch {
   int n = 0;
   int qx[kQuads], qy[kQuads];
-  int qi[kQuads];          // the quad's index in the tile buffers (TileBuffers)
+  int32_t qi[kQuads];      // the quad's index in the tile buffers (TileBuffers)
   uint32_t cover[kQuads];  // 4 bits: the pixels the triangle covers and that passed the early depth test
   float z[kQuads][4];
-  int slot[kQuads];        // the quad's triangle: its planes in Tile::planes_ (one slot per run of a triangle)
+  int32_t slot[kQuads] = {};  // the quad's triangle: its planes in Tile::planes_ (one slot per run of a triangle)
   // each lane's pixel relative to its triangle's reference point (Planes): small integers, exact
   alignas(64) float dx[kLanes] = {}, dy[kLanes] = {};
   int slots = 0;
@@ -72,6 +73,20 @@ class Tile {
     planeStride_ = 3 * (1 + comps_.size());
     planes_.assign(size_t(kQuads) * planeStride_, 0.f);
     cur_.assign(planeStride_, 0.f);
+    // The seam for vm/jit's fused fragment stage (ShaderRunner::PrepareFragments, vm/exec/engine.h): the runner
+    // then interpolates, shades, tests depth and writes colour in one call per batch (Flush). Only oC0: a
+    // shader writing more render targets keeps this file's path.
+    const bool extra = ctx_.writesColor[1] || ctx_.writesColor[2] || ctx_.writesColor[3];
+    if (ShaderRunner* runner = w_.vm.runner; runner && !extra && colorFile_ == File::ColorOut) {
+      FragmentLayout layout;
+      layout.planeStride = planeStride_;
+      for (size_t k = 0; k < ctx_.varyings->size(); ++k) {
+        const Varying& v = (*ctx_.varyings)[k];
+        for (int c = 0; c < 4; ++c)
+          if ((v.psReads >> c) & 1) layout.comps.push_back({v.psFile, v.psIndex, c});
+      }
+      fused_ = runner->PrepareFragments(layout);
+    }
   }
   // Rasterises tile `tile` into the tile buffers and writes them to the target (also when the shader fails:
   // the tile's pixels are then final either way). False with the worker's error when the shader fails.
@@ -116,6 +131,7 @@ class Tile {
   int rx_ = 0, ry_ = 0;                // the current triangle's reference point (integers)
   float zPlane_[3] = {};               // its z plane
   bool failed_ = false;
+  bool fused_ = false;  // the runner does the fragment stage (Flush)
 };
 
 bool Tile::Run(int tile) {
@@ -458,12 +474,14 @@ void Tile::Interpolate() {
 bool Tile::Flush() {
   if (b_.n == 0) return true;
   Machine& vm = w_.vm;
-  Interpolate();
+  if (!fused_) Interpolate();
   // The inputs are not cleared by Reset (Machine::SetInputs): the lanes of a partial batch get zeros, so every
-  // lane is the same whichever batches ran before (and so whichever thread ran the tile).
+  // lane is the same whichever batches ran before (and so whichever thread ran the tile). (The fused stage
+  // gives the interpolated components of those lanes zeros itself.)
   if (b_.n < kQuads) {
-    for (Vec* r : inputs_)
-      for (auto& c : *r) std::fill(c.begin() + 4 * b_.n, c.end(), 0.f);
+    if (!fused_)
+      for (Vec* r : inputs_)
+        for (auto& c : *r) std::fill(c.begin() + 4 * b_.n, c.end(), 0.f);
     if (ctx_.readsMisc)
       for (Vec* r : {vpos_, vface_})
         for (auto& c : *r) std::fill(c.begin() + 4 * b_.n, c.end(), 0.f);
@@ -471,7 +489,20 @@ bool Tile::Flush() {
   LaneMask live = 0;
   for (int q = 0; q < b_.n; ++q) live |= LaneMask(b_.cover[q]) << (4 * q);
   vm.liveMask = live;
-  ExecStatus st = vm.Run();
+  FragmentBatch fb{};
+  if (fused_) {
+    fb.n = b_.n;
+    fb.slot = b_.slot;
+    fb.planes = planes_.data();
+    fb.dx = b_.dx;
+    fb.dy = b_.dy;
+    fb.z = &b_.z[0][0];
+    fb.qi = b_.qi;
+    fb.live = live;
+    fb.depth = tz_;
+    fb.color = tc_;
+  }
+  ExecStatus st = fused_ ? vm.runner->RunFragments(vm, fb) : vm.Run();
   if (st != ExecStatus::Ok) {
     vm.Reset();
     w_.error = st == ExecStatus::StepLimit
@@ -481,6 +512,14 @@ bool Tile::Flush() {
     b_.slots = 0;
     slotTri_ = nullptr;
     return false;
+  }
+  if (fused_) {  // the runner has written the tile buffers
+    w_.stats.pixels += fb.pixels;
+    vm.Reset();
+    b_.n = 0;
+    b_.slots = 0;
+    slotTri_ = nullptr;
+    return true;
   }
   const Vec& color = vm.Reg(colorFile_, 0);
   const Vec* extra[3] = {};

@@ -194,8 +194,11 @@ std::optional<ir::Function> Lowerer::Run() {
     }
     auto [name, index] = SplitSemantic(sem);
     // fxc ignores a POSITION input of a pixel shader below ps_3_0 that the shader never reads (the vertex
-    // shader's output struct reused as the pixel shader's input); reading it is X4502 (driver.cpp).
-    const bool ignorable = input && req_.stage == isa::ShaderType::Pixel && req_.shaderMajor < 3 && name == "POSITION";
+    // shader's output struct reused as the pixel shader's input); reading it is X4502 (driver.cpp). The other
+    // vertex-shader-only outputs of such a struct, FOG and PSIZE, are treated the same way (by analogy: the
+    // vs_1_1 structs of the time carry a FOG member that their ps_1_x/ps_2_0 shader never reads).
+    const bool ignorable = input && req_.stage == isa::ShaderType::Pixel && req_.shaderMajor < 3 &&
+                           (name == "POSITION" || name == "FOG" || name == "PSIZE");
     if (!ignorable && !ValidSemantic(req_.stage, req_.shaderMajor, input, name, index)) {
       diags_.Error(semLoc, 4502, fmt::format("invalid {} {} semantic '{}'", req_.profile, input ? "input" : "output", semantic));
       return -1;

@@ -27,7 +27,7 @@ add_library(hlslc_opt STATIC opt/unroll.cpp opt/const_fold.cpp opt/copy_prop.cpp
 hlslc_headers(hlslc_opt compiler/opt)
 target_link_libraries(hlslc_opt PUBLIC hlslc_ir hlslc_profiles)
 
-add_library(hlslc_codegen STATIC codegen/select.cpp codegen/flow.cpp codegen/regalloc.cpp codegen/emit.cpp)
+add_library(hlslc_codegen STATIC codegen/select.cpp codegen/lanes.cpp codegen/flow.cpp codegen/regalloc.cpp codegen/emit.cpp)
 hlslc_headers(hlslc_codegen compiler/codegen)
 target_link_libraries(hlslc_codegen PUBLIC hlslc_ir hlslc_profiles)
 

@@ -81,6 +81,11 @@ struct Emitter {
     // Unused lanes: identity when that keeps the swizzle simple, else repeat the previous lane.
     bool identityUsed = true;
     for (int l = 0; l < 4; ++l) identityUsed = identityUsed && (s[size_t(l)] < 0 || s[size_t(l)] == l);
+    // ps_2_x without arbitrary swizzles: the unused lanes of .yzxw, .zxyw and .wzyx are those patterns' own
+    // (r.yz = v.zy reads .wzyx), so the encoded swizzle is the legal one codegen chose
+    std::array<int, 4> legal{};
+    if (!identityUsed && !p.arbitrarySwizzle && p.IsPixel() && p.major == 2 && isa::Ps20SwizzleFor(s, legal))
+      return isa::MakeSwizzle(legal[0], legal[1], legal[2], legal[3]);
     int last = first;
     for (int l = 0; l < 4; ++l) {
       if (s[size_t(l)] < 0) s[size_t(l)] = identityUsed || p.arbitrarySwizzle ? l : last;

@@ -14,6 +14,7 @@
 
 #include "compiler/codegen/codegen.h"
 #include "compiler/codegen/flow.h"
+#include "compiler/codegen/lanes.h"
 
 namespace hlslc::codegen {
 
@@ -745,22 +746,7 @@ class Selector {
       m.loc = loc;
       Push(m, true);
     };
-    uint8_t inPlace = 0;
-    std::array<int8_t, 4> same{-1, -1, -1, -1};
-    for (int l = 0; l < 4; ++l)
-      if (o.lane[size_t(l)] == l) inPlace = uint8_t(inPlace | (1 << l)), same[size_t(l)] = int8_t(l);
-    if (inPlace) copy(inPlace, same);
-    uint8_t done = inPlace;
-    for (int l = 0; l < 4; ++l) {
-      int8_t src = o.lane[size_t(l)];
-      if (src < 0 || (done & (1 << l))) continue;
-      uint8_t mask = 0;
-      std::array<int8_t, 4> lanes{-1, -1, -1, -1};
-      for (int l2 = l; l2 < 4; ++l2)
-        if (o.lane[size_t(l2)] == src && !(done & (1 << l2))) mask = uint8_t(mask | (1 << l2)), lanes[size_t(l2)] = src;
-      copy(mask, lanes);
-      done = uint8_t(done | mask);
-    }
+    for (const auto& [mask, lanes] : CoverLanes(o.lane)) copy(mask, lanes);
     Operand r;
     r.kind = OperandKind::VReg;
     r.id = t;
@@ -968,24 +954,13 @@ class Selector {
             m.srcs = {src};
             Push(m, true);
           } else {
-            // ps_2_0 has no arbitrary swizzle: one mov per source component, each a replicate (r.zw = v.xy is
-            // mov r.z, v.x / mov r.w, v.y), the lanes already in place in one mov
-            uint8_t done = 0;
-            for (int l = 0; l < 4; ++l) {
-              int8_t from = src.lane[size_t(l)];
-              if (from < 0 || (done & (1 << l))) continue;
-              bool inPlace = from == l;
+            // ps_2_0 has no arbitrary swizzle: the fewest movs with the swizzles it has (CoverLanes: r.zw = v.xy
+            // is mov r.z, v.x / mov r.w, v.y; r.xyz = v.xzy is mov r.x, v.x / mov r.yz, v.wzyx)
+            for (const auto& [mask, lanes] : CoverLanes(src.lane)) {
               MInst g = m;
-              g.dst.mask = 0;
+              g.dst.mask = mask;
               Operand gs = src;
-              gs.lane = {-1, -1, -1, -1};
-              for (int l2 = l; l2 < 4; ++l2) {
-                int8_t f2 = src.lane[size_t(l2)];
-                if (f2 < 0 || (done & (1 << l2)) || (inPlace ? f2 != l2 : f2 != from)) continue;
-                g.dst.mask = uint8_t(g.dst.mask | (1 << l2));
-                gs.lane[size_t(l2)] = f2;
-              }
-              done = uint8_t(done | g.dst.mask);
+              gs.lane = lanes;
               g.srcs = {gs};
               Push(g, true);
             }

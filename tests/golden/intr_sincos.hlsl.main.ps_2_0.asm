@@ -36,7 +36,7 @@
     sincos r3.xy, r0.w, c2, c3
     mov r0.x, r1.y
     mov r0.y, r2.x
-    mov r0.zw, r3.yyyx
+    mov r0.zw, r3.wzyx
     mov oC0, r0
 
 // approximately 38 instruction slots used

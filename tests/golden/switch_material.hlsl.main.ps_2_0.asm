@@ -36,8 +36,8 @@
     add r0.x, c0.x, c3.x
     mul r0.x, r0.x, r0.x
     mov r3.yw, c1
-    mov r3.x, c1.z
     mov r3.z, c1.x
+    mov r3.x, c1.z
     mul r3, r3, c4
     cmp r3, -r0.x, r3, c5
     cmp r2, -r0.y, r2, r3

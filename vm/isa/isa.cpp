@@ -93,15 +93,23 @@ const char* UsageName(DclUsage u) {
   return i < std::size(kNames) ? kNames[i] : "unknown";
 }
 
-bool IsPs20Swizzle(const std::array<int, 4>& want) {
+bool Ps20SwizzleFor(const std::array<int, 4>& want, std::array<int, 4>& out) {
   static constexpr int kLegal[][4] = {{0, 1, 2, 3}, {0, 0, 0, 0}, {1, 1, 1, 1}, {2, 2, 2, 2}, {3, 3, 3, 3},
                                       {1, 2, 0, 3}, {2, 0, 1, 3}, {3, 2, 1, 0}};
   for (const auto& s : kLegal) {
     bool ok = true;
     for (int l = 0; l < 4; ++l) ok = ok && (want[size_t(l)] < 0 || want[size_t(l)] == s[l]);
-    if (ok) return true;
+    if (ok) {
+      for (int l = 0; l < 4; ++l) out[size_t(l)] = s[l];
+      return true;
+    }
   }
   return false;
+}
+
+bool IsPs20Swizzle(const std::array<int, 4>& want) {
+  std::array<int, 4> unused{};
+  return Ps20SwizzleFor(want, unused);
 }
 
 SlotCount CountSlots(const Program& program) {

@@ -77,6 +77,8 @@ constexpr int SwizzleComp(uint8_t swz, int i) { return (swz >> (2 * i)) & 3; }
 // ps_2_0's swizzles (no arbitrary swizzle): .xyzw, the replicates, .yzxw, .zxyw, .wzyx. `lanes` holds the
 // component each lane reads, -1 for lanes nobody reads.
 bool IsPs20Swizzle(const std::array<int, 4>& lanes);
+// The ps_2_0 swizzle that reads `lanes` (-1: any), written to `out`; false when there is none.
+bool Ps20SwizzleFor(const std::array<int, 4>& lanes, std::array<int, 4>& out);
 
 struct Dst {
   RegType type = RegType::Temp;

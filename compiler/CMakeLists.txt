@@ -64,7 +64,8 @@ target_link_libraries(hlslc_reflect PUBLIC hlslc_driver hlslc_isa nlohmann_json:
 
 # The effect binary (compiler/effect, docs/effects.md): fx_2_0 .fxo writing from the reflected effect, reading
 # and listing; above reflection.
-add_library(hlslc_effect STATIC effect/states.cpp effect/fxo_write.cpp effect/fxo_read.cpp effect/fxo_list.cpp)
+add_library(hlslc_effect STATIC effect/states.cpp effect/fxo_write.cpp effect/fxo_read.cpp effect/fxo_list.cpp
+            effect/fxlc.cpp effect/fxlc_list.cpp)
 hlslc_headers(hlslc_effect compiler/effect)
 target_link_libraries(hlslc_effect PUBLIC hlslc_reflect hlslc_isa)
 

@@ -98,8 +98,8 @@ PY
   for f in "$S"/fuzz_compile/*.hlsl; do
     for p in ps_2_0 ps_3_0; do "$hlslc" /nologo /T $p /E main "$f" /Fo "$S/fuzz_vm/$(basename "$f" .hlsl).$p.bin" >/dev/null 2>&1 || true; done
   done
-  # Effect binaries: every sample effect written as fx_2_0.
-  for f in samples/*.fx; do "$hlslc" /nologo /T fx_2_0 "$f" /Fo "$S/fuzz_fxo/$(basename "$f" .fx).fxo" >/dev/null 2>&1 || true; done
+  # Effect binaries: every sample effect and golden effect (expressions included) written as fx_2_0.
+  for f in samples/*.fx tests/golden/effect_*.fx; do "$hlslc" /nologo /T fx_2_0 "$f" /Fo "$S/fuzz_fxo/$(basename "$f" .fx).fxo" >/dev/null 2>&1 || true; done
   # Scenes: the samples' scenes (the harness's work directory holds copies of their effects).
   cp samples/*.toml "$S"/fuzz_scene/
   for t in $TARGETS; do echo "$t: $(ls "$S/$t" | wc -l) seeds in $S/$t"; done

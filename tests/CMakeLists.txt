@@ -13,7 +13,7 @@ add_executable(hlslc_unit_tests $<TARGET_OBJECTS:hlslc_catch_main> unit/test_pp.
                unit/test_fold.cpp unit/test_scaling.cpp
                unit/test_scene.cpp unit/test_vm_numeric.cpp unit/test_limits.cpp unit/test_load.cpp unit/test_reflect.cpp
                unit/test_precision.cpp unit/test_ir_verify.cpp unit/test_structured.cpp unit/test_promote.cpp unit/test_flatten.cpp unit/test_flowgen.cpp
-               unit/test_flow_choice.cpp unit/test_effect.cpp unit/test_vm_plan.cpp unit/test_unroll.cpp)
+               unit/test_flow_choice.cpp unit/test_effect.cpp unit/test_effect_fxlc.cpp unit/test_vm_plan.cpp unit/test_unroll.cpp)
 target_link_libraries(hlslc_unit_tests PRIVATE hlslc_driver hlslc_scene hlslc_reflect hlslc_effect Catch2::Catch2)
 target_compile_definitions(hlslc_unit_tests PRIVATE HLSLC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_test(NAME unit COMMAND hlslc_unit_tests)

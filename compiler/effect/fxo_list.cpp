@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "compiler/effect/effect.h"
+#include "compiler/effect/fxlc.h"
 #include "compiler/effect/states.h"
 #include "vm/isa/isa.h"
 
@@ -97,7 +98,8 @@ void AnnotationsText(const Binary& b, const std::vector<Annotation>& in, const s
 }
 
 // A state by name with its value; the resource (shader or parameter name) that belongs to it.
-std::string StateText(const Binary& b, const State& s, const Resource* res, bool inSampler) {
+// `expression` gets the listing of an expression state's code (lines indented 4).
+std::string StateText(const Binary& b, const State& s, const Resource* res, bool inSampler, std::string& expression) {
   const StateInfo* info = StateByOp(s.operation);
   std::string name = info ? info->name : fmt::format("state{}", s.operation);
   if (info && info->maxIndex > 0 && (!inSampler || s.index)) name += fmt::format("[{}]", s.index);
@@ -114,6 +116,15 @@ std::string StateText(const Binary& b, const State& s, const Resource* res, bool
     }
     value = fmt::format("object {}: {} ({} bytes)", s.value.objects.empty() ? 0 : s.value.objects[0], version,
                         res->bytes.size());
+  } else if (res && res->usage == 0 && s.type.cls != kClassObject) {
+    value = fmt::format("expression ({} bytes)", res->bytes.size());
+    std::vector<uint32_t> w(res->bytes.size() / 4);
+    if (!w.empty()) std::memcpy(w.data(), res->bytes.data(), w.size() * 4);
+    std::string why;
+    auto text = DisassembleExpression(w, why);
+    expression = text ? *text : "    // (malformed: " + why + ")\n";
+  } else if (!res && s.value.objects.size() == 1 && (s.type.type == kTypeVertexShader || s.type.type == kTypePixelShader)) {
+    value = fmt::format("NULL (object {})", s.value.objects[0]);
   } else {
     value = ValueText(b, s.type, s.value);
     if (info && info->values != StateEnum::None && s.value.dwords.size() == 1) {
@@ -136,6 +147,20 @@ std::string StateText(const Binary& b, const State& s, const Resource* res, bool
   return name + " = " + value;
 }
 
+// The state line and, under it, its expression code indented by `indent` more.
+std::string StateLines(const Binary& b, const State& s, const Resource* res, bool inSampler, const std::string& indent) {
+  std::string expression;
+  std::string out = indent + StateText(b, s, res, inSampler, expression) + ";\n";
+  size_t at = 0;
+  while (at < expression.size()) {
+    size_t nl = expression.find('\n', at);
+    if (nl == std::string::npos) nl = expression.size();
+    out += indent + expression.substr(at, nl - at) + "\n";
+    at = nl + 1;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string Listing(const Binary& b) {
@@ -156,7 +181,7 @@ std::string Listing(const Binary& b) {
       const Resource* res = nullptr;
       for (const Resource& r : b.resources)
         if (r.technique == kNoTechnique && r.index == i && r.state == s) res = &r;
-      out += "    " + StateText(b, p.value.samplerStates[s], res, true) + ";\n";
+      out += StateLines(b, p.value.samplerStates[s], res, true, "    ");
     }
   }
   struct Shader {
@@ -176,8 +201,9 @@ std::string Listing(const Binary& b) {
         const Resource* res = nullptr;
         for (const Resource& r : b.resources)
           if (r.technique == t && r.index == p && r.state == s) res = &r;
-        out += "    " + StateText(b, pass.states[s], res, false) + ";\n";
-        if (res && res->usage == 0 && !res->bytes.empty())
+        out += StateLines(b, pass.states[s], res, false, "    ");
+        bool shader = pass.states[s].type.type == kTypeVertexShader || pass.states[s].type.type == kTypePixelShader;
+        if (res && res->usage == 0 && shader && !res->bytes.empty())
           shaders.push_back({fmt::format("technique {}, pass {}, {}", tech.name.empty() ? "<unnamed>" : tech.name,
                                          pass.name.empty() ? "<unnamed>" : pass.name,
                                          StateByOp(pass.states[s].operation)->name),

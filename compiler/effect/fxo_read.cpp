@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "compiler/effect/effect.h"
+#include "compiler/effect/fxlc.h"
 #include "compiler/effect/states.h"
 
 namespace hlslc::effect {
@@ -299,8 +300,20 @@ class Reader {
         return Bad(pos_, fmt::format("a resource for state {} of {}", r.state, t.passes[r.index].states.size()));
       st = &t.passes[r.index].states[r.state];
     }
-    if (st->value.objects.empty()) return Bad(pos_, "a resource for a state whose value is not an object");
     if (r.usage > 2) return Bad(pos_, fmt::format("resource usage {} (0 to 2)", r.usage));
+    uint32_t type = st->type.type;
+    bool numeric = st->type.cls <= kClassMatrixColumns && (type == kTypeBool || type == kTypeInt || type == kTypeFloat);
+    bool sampler = st->type.cls == kClassObject && type >= kTypeSampler && type <= kTypeSamplerCube;
+    if (r.usage == 0 && numeric) {  // an expression (FXLC code) computing the state's value
+      if (r.bytes.empty() || r.bytes.size() % 4) return Bad(pos_, "an expression that is not whole dwords");
+      std::vector<uint32_t> w(r.bytes.size() / 4);
+      std::memcpy(w.data(), r.bytes.data(), r.bytes.size());
+      std::string why;
+      if (!DisassembleExpression(w, why)) return Bad(pos_, "an expression: " + why);
+      return true;
+    }
+    if (!(r.usage == 1 && (numeric || sampler)) && st->value.objects.empty())
+      return Bad(pos_, "a resource for a state whose value is not an object");
     if (r.usage == 1 && (r.bytes.empty() || r.bytes.back() != '\0'))
       return Bad(pos_, "a parameter name without its NUL");
     return true;

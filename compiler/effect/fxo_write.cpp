@@ -9,8 +9,11 @@
 #include <map>
 
 #include "compiler/effect/effect.h"
+#include "compiler/effect/fxlc.h"
 #include "compiler/effect/states.h"
 #include "compiler/parse/parser.h"
+#include "profiles/check.h"
+#include "vm/isa/assemble.h"
 #include "compiler/pp/preprocessor.h"
 #include "compiler/sema/types.h"
 
@@ -380,16 +383,21 @@ class Writer {
   void Parameter(const ast::VarDecl& v, const reflect::Parameter& rp, uint32_t index) {
     TypeDesc t;
     if (!Describe(rp.type, rp.name, rp.semantic, v.loc, t)) return;
+    paramTypes_[rp.name] = t;
     ParamRecord rec;
     rec.flags = (v.mods & ast::kShared) ? 1u : 0u;
     TypedefAt td = Typedef(t);
     std::vector<uint32_t> value;
     if (t.cls == kClassObject) {
-      if (t.elements) {
+      if (t.elements && IsTextureType(t.type) && t.elements <= 65536) {  // an object per element, as d3dx9 reads
+        for (uint32_t e = 0; e < t.elements; ++e) value.push_back(NewObject("", true));
+      } else if (t.elements) {
         Unsupported(v.loc, fmt::format("an array of {} objects ('{}') in an effect binary", rp.type.name, v.name));
         return;
       }
-      if (IsSamplerType(t.type)) {
+      if (t.elements) {
+        // the texture array's objects, above
+      } else if (IsSamplerType(t.type)) {
         value.push_back(0);
         for (size_t s = 0; s < v.states.size(); ++s) {
           Where where{kNoTechnique, index, uint32_t(value[0])};
@@ -446,6 +454,159 @@ class Writer {
     }
   }
 
+  // The shape of a numeric state's value of `n` numbers: fixed by the state, or (shader constants F, B, I) a
+  // scalar, a vector of up to 4 or rows of 4. False when `n` does not fit.
+  // The number of numbers a state takes, 0 when the shader-constant states F, B and I take any.
+  static size_t WantCount(const StateInfo& info, uint32_t op) {
+    switch (info.kind) {
+      case StateKind::Bool:
+      case StateKind::Int:
+      case StateKind::Float: return 1;
+      case StateKind::Vector3: return 3;
+      case StateKind::Vector4: return 4;
+      case StateKind::Matrix: return 16;
+      case StateKind::ConstRows: return 4 * ((op - 148) % 8 - 3);  // ...Constant1 to 4
+      default: return 0;
+    }
+  }
+  static bool NumericShape(const StateInfo& info, uint32_t op, size_t n, TypeDesc& t) {
+    t.type = info.kind == StateKind::Bool || info.kind == StateKind::ConstBool ? kTypeBool
+             : info.kind == StateKind::Int || info.kind == StateKind::ConstInt ? kTypeInt
+                                                                                 : kTypeFloat;
+    size_t want = WantCount(info, op);
+    if (!want) want = n;
+    if (n != want || n == 0 || (n > 4 && n % 4) || n > 4 * 256) return false;
+    t.cls = n == 1 ? kClassScalar : n <= 4 ? kClassVector : kClassMatrixRows;
+    t.rows = n <= 4 ? 1 : uint32_t(n / 4);
+    t.columns = n <= 4 ? uint32_t(n) : 4;
+    return true;
+  }
+  static std::string ShapeText(const StateInfo& info, uint32_t op) {
+    switch (info.kind) {
+      case StateKind::Bool:
+      case StateKind::Int:
+      case StateKind::Float: return "1 number";
+      case StateKind::Vector3: return "3 numbers";
+      case StateKind::Vector4: return "4 numbers";
+      case StateKind::Matrix: return "16 numbers";
+      case StateKind::ConstRows: return fmt::format("{} numbers", 4 * ((op - 148) % 8 - 3));
+      default: return "1 to 4 numbers or rows of 4";
+    }
+  }
+
+  // A numeric state (render, stage, light, transform, shader-constant states): literal numbers or value names;
+  // a parameter reference (<name>, usage-1 resource); or an expression over parameters (FXLC code, usage-0).
+  bool NumericState(const ast::StateAssign& s, const StateInfo& info, TypeDesc& t, std::vector<uint32_t>& value,
+                    std::string& resource, uint32_t& usage) {
+    uint32_t op = *StateOpByName(s.name);
+    if (s.isCompile || (!s.isRef && !s.value)) {
+      Unsupported(s.loc, fmt::format("this form of value for the state '{}'", info.name));
+      return false;
+    }
+    if (s.isRef) {  // State = <param>: d3dx9 reads the parameter's value
+      auto it = paramTypes_.find(s.refName);
+      const TypeDesc* p = it == paramTypes_.end() ? nullptr : &it->second;
+      size_t n = p && p->cls <= kClassMatrixColumns && !p->elements ? size_t(p->rows) * p->columns : 0;
+      if (!n || !NumericShape(info, op, n, t)) {
+        Unsupported(s.loc, fmt::format("the state '{}' naming '{}' (a numeric parameter of {} is referenced)",
+                                       info.name, s.refName, ShapeText(info, op)));
+        return false;
+      }
+      value.assign(n, 0);
+      resource = s.refName + std::string(1, '\0');
+      usage = 1;
+      return true;
+    }
+    const ast::Expr& e = *s.value;
+    std::vector<double> nums;
+    bool literal = false;
+    if (info.kind == StateKind::Bool || info.kind == StateKind::Int) {
+      if (auto x = EvalInt(e, info.values)) nums = {double(info.kind == StateKind::Bool ? (*x != 0) : int32_t(*x))}, literal = true;
+    } else {
+      literal = ast::FlattenLiterals(e, nums, 4096);
+    }
+    if (literal) {
+      if (!NumericShape(info, op, nums.size(), t)) {
+        Unsupported(e.loc, fmt::format("the value of the state '{}' ({} literal numbers; it takes {})", info.name,
+                                       nums.size(), ShapeText(info, op)));
+        return false;
+      }
+      for (double d : nums) {
+        if (t.type == kTypeFloat) value.push_back(FloatBits(d));
+        else if (t.type == kTypeBool) value.push_back(d != 0 ? 1u : 0u);
+        else value.push_back(uint32_t(int64_t(std::clamp(d, -2147483648.0, 4294967295.0))));
+      }
+      return true;
+    }
+    // An expression: FXLC code d3dx9 evaluates when the pass is applied.
+    ParameterLookup params = [this](const std::string& name) -> const TypeDesc* {
+      auto it = paramTypes_.find(name);
+      if (it == paramTypes_.end()) return nullptr;
+      const TypeDesc& p = it->second;
+      bool numeric = (p.type == kTypeFloat || p.type == kTypeInt || p.type == kTypeBool) &&
+                     (p.cls == kClassScalar || p.cls == kClassVector || p.cls == kClassMatrixRows) && !p.elements;
+      return numeric ? &p : nullptr;
+    };
+    StateEnum en = info.values;
+    ValueNameLookup names = [en](const std::string& name) -> std::optional<uint32_t> {
+      if (auto x = EnumValue(en, name)) return x;
+      std::string l = Lower(name);
+      if (l == "true") return 1u;
+      if (l == "false") return 0u;
+      return std::nullopt;
+    };
+    uint32_t n = uint32_t(WantCount(info, op));
+    ExpressionError err;
+    auto blob = CompileExpression(e, n, params, names, err);
+    if (!blob) {
+      Unsupported(err.loc.line ? err.loc : e.loc,
+                  fmt::format("{} in the value of the state '{}'", err.what, info.name));
+      return false;
+    }
+    if (!NumericShape(info, op, n, t)) {
+      Unsupported(e.loc, fmt::format("the value of the state '{}' ({} components; it takes {})", info.name, n,
+                                     ShapeText(info, op)));
+      return false;
+    }
+    value.assign(n, 0);
+    resource.assign(blob->size() * 4, '\0');
+    std::memcpy(resource.data(), blob->data(), resource.size());
+    usage = 0;
+    return true;
+  }
+
+  // VertexShader = asm { ... }: the block assembled (the hlslc asm assembler), checked against the profile its
+  // version names, encoded. nullopt after an error at the block.
+  std::optional<std::vector<uint32_t>> AsmShader(const ast::StateAssign& s, bool pixel) {
+    isa::AsmError ae;
+    auto prog = isa::Assemble(s.asmText, ae);
+    if (!prog) {
+      diags_.Error(s.loc, 3000, fmt::format("syntax error: in the asm block, line {}: {}", ae.line, ae.message));
+      return std::nullopt;
+    }
+    if (prog->version.IsPixel() != pixel) {
+      diags_.Error(s.loc, 3020, fmt::format("type mismatch: {} assigned {} assembly", s.name, prog->version.Name()));
+      return std::nullopt;
+    }
+    const profiles::Profile* profile = profiles::FindProfile(prog->version.Name());
+    if (!profile) {
+      Unsupported(s.loc, fmt::format("an asm block for {}", prog->version.Name()));
+      return std::nullopt;
+    }
+    profiles::CheckResult check = profiles::Check(*prog, *profile);
+    for (const profiles::Violation& v : check.violations)
+      diags_.Error(s.loc, v.code, v.instruction >= 0 ? fmt::format("asm instruction {}: {}", v.instruction + 1, v.message)
+                                                     : v.message);
+    if (!check.Fits()) return std::nullopt;
+    std::vector<uint32_t> code = isa::Encode(*prog);
+    isa::DecodeError de;
+    if (!isa::Decode(code, de)) {
+      Unsupported(s.loc, "this asm block (its encoding does not decode: " + de.message + ")");
+      return std::nullopt;
+    }
+    return code;
+  }
+
   // One state of a pass or sampler_state: its typedef and value in the pool, a resource when it names a shader
   // or a texture. nullopt (after an X9001) for what cannot be encoded.
   std::optional<StateRec> StateRecord(const ast::StateAssign& s, const std::vector<uint32_t>* tokens, Where where,
@@ -469,83 +630,85 @@ class Writer {
     }
     TypeDesc t;
     std::vector<uint32_t> value;
-    auto plainValue = [&]() -> const ast::Expr* {
-      if (s.isCompile || s.isRef || !s.value) {
-        Unsupported(s.loc, fmt::format("this form of value for the state '{}'", info->name));
-        return nullptr;
-      }
-      return s.value.get();
-    };
+    std::string resource;  // the bytes of the state's resource
+    uint32_t usage = 0;
+    bool hasResource = false;
     switch (info->kind) {
-      case StateKind::Bool:
-      case StateKind::Int: {
-        const ast::Expr* e = plainValue();
-        if (!e) return std::nullopt;
-        auto x = EvalInt(*e, info->values);
-        if (!x) {
-          Unsupported(e->loc, fmt::format("the value of the state '{}' (a constant number or value name is encoded; "
-                                          "expressions and parameters need preshader code)", info->name));
-          return std::nullopt;
-        }
-        t.type = info->kind == StateKind::Bool ? kTypeBool : kTypeInt;
-        t.rows = t.columns = 1;
-        value.push_back(info->kind == StateKind::Bool ? (*x != 0 ? 1u : 0u) : *x);
-        break;
-      }
-      case StateKind::Float:
-      case StateKind::Vector4:
-      case StateKind::Vector3: {
-        const ast::Expr* e = plainValue();
-        if (!e) return std::nullopt;
-        size_t n = info->kind == StateKind::Float ? 1 : info->kind == StateKind::Vector4 ? 4 : 3;
-        std::vector<double> nums;
-        if (!ast::FlattenLiterals(*e, nums, 16) || nums.size() != n) {
-          Unsupported(e->loc, fmt::format("the value of the state '{}' ({} literal number{} are encoded)", info->name,
-                                          n, n == 1 ? "" : "s"));
-          return std::nullopt;
-        }
-        t.type = kTypeFloat;
-        t.cls = n == 1 ? kClassScalar : kClassVector;
-        t.rows = 1;
-        t.columns = uint32_t(n);
-        for (double d : nums) value.push_back(FloatBits(d));
-        break;
-      }
       case StateKind::Shader: {
-        if (!s.isCompile || !tokens) {
-          Unsupported(s.loc, fmt::format("the state '{}' set other than by 'compile profile function()'", info->name));
-          return std::nullopt;
-        }
         t.type = *op == 146 ? kTypeVertexShader : kTypePixelShader;
         t.cls = kClassObject;
-        uint32_t id = NewObject("", false);
-        value.push_back(id);
-        std::string bytes(tokens->size() * 4, '\0');
-        if (!bytes.empty()) std::memcpy(bytes.data(), tokens->data(), bytes.size());
-        resources_.push_back({where.technique, where.index, where.technique == kNoTechnique ? kNoTechnique : 0,
-                              where.state, 0, std::move(bytes)});
+        if (!s.isCompile && !s.isRef && s.value &&
+            ((s.value->kind == ast::ExprKind::Ident && Lower(s.value->op) == "null") ||
+             (s.value->kind == ast::ExprKind::IntLit && s.value->ival == 0))) {
+          value.push_back(NewObject("", false));  // NULL: an object without data, which d3dx9 sets as no shader
+          break;
+        }
+        if (s.isAsm) {
+          auto code = AsmShader(s, *op == 147);
+          if (!code) return std::nullopt;
+          value.push_back(NewObject("", false));
+          resource.assign(code->size() * 4, '\0');
+          if (!resource.empty()) std::memcpy(resource.data(), code->data(), resource.size());
+          hasResource = true;
+          break;
+        }
+        if (!s.isCompile || !tokens) {
+          Unsupported(s.loc, fmt::format("the state '{}' set other than by 'compile profile function()' or NULL",
+                                         info->name));
+          return std::nullopt;
+        }
+        value.push_back(NewObject("", false));
+        resource.assign(tokens->size() * 4, '\0');
+        if (!resource.empty()) std::memcpy(resource.data(), tokens->data(), resource.size());
+        hasResource = true;
         break;
       }
-      case StateKind::Texture: {
+      case StateKind::Texture:
+      case StateKind::Sampler: {
         std::string name;
         if (s.isRef) name = s.refName;
         else if (s.value && s.value->kind == ast::ExprKind::Ident) name = s.value->op;
+        bool texture = info->kind == StateKind::Texture;
+        // an element of a texture array, Texture = (Maps[1]): the name "Maps[1]", which d3dx9 looks up as such
+        const ast::Expr* x = s.value.get();
+        if (texture && x && x->kind == ast::ExprKind::Index && x->args.size() == 2 && x->args[0] && x->args[1] &&
+            x->args[0]->kind == ast::ExprKind::Ident && x->args[1]->kind == ast::ExprKind::IntLit) {
+          auto it = paramTypes_.find(x->args[0]->op);
+          if (it != paramTypes_.end() && IsTextureType(it->second.type) && x->args[1]->ival >= 0 &&
+              uint64_t(x->args[1]->ival) < it->second.elements)
+            name = fmt::format("{}[{}]", x->args[0]->op, x->args[1]->ival);
+        }
         if (name.empty()) {
-          Unsupported(s.loc, "a Texture state that does not name a texture parameter (Texture = <name>)");
+          Unsupported(s.loc, texture ? "a Texture state that does not name a texture parameter (Texture = <name>)"
+                                     : "a Sampler state that does not name a sampler parameter (Sampler[n] = <name>)");
           return std::nullopt;
         }
-        t.type = kTypeTexture;
         t.cls = kClassObject;
-        value.push_back(NewObject("", false));
-        resources_.push_back({where.technique, where.index, where.technique == kNoTechnique ? kNoTechnique : 0,
-                              where.state, 1, name + std::string(1, '\0')});
+        if (texture) {
+          t.type = kTypeTexture;
+          value.push_back(NewObject("", false));
+        } else {
+          auto it = paramTypes_.find(name);
+          if (it == paramTypes_.end() || !IsSamplerType(it->second.type) || it->second.elements) {
+            Unsupported(s.loc, fmt::format("the Sampler state naming '{}' (a sampler parameter is referenced)", name));
+            return std::nullopt;
+          }
+          t.type = it->second.type;
+          value.push_back(0);  // a sampler value with no states of its own: d3dx9 applies the named sampler's
+        }
+        resource = name + std::string(1, '\0');
+        usage = 1;
+        hasResource = true;
         break;
       }
-      case StateKind::Matrix:
-      case StateKind::Unsupported:
-        Unsupported(s.loc, fmt::format("the state '{}' in an effect binary", info->name));
-        return std::nullopt;
+      default:
+        if (!NumericState(s, *info, t, value, resource, usage)) return std::nullopt;
+        hasResource = !resource.empty();
+        break;
     }
+    if (hasResource)
+      resources_.push_back({where.technique, where.index, where.technique == kNoTechnique ? kNoTechnique : 0,
+                            where.state, usage, std::move(resource)});
     TypedefAt td = Typedef(t);
     rec.valueOff = pool_.Dwords(value);
     rec.typedefOff = Names(td);
@@ -556,6 +719,7 @@ class Writer {
   Pool pool_;
   uint32_t nextObject_ = 1;  // object 0 is never used
   std::vector<ParamRecord> params_;
+  std::map<std::string, TypeDesc> paramTypes_;  // the parameters written so far, by name
   std::vector<Technique> techniques_;
   std::vector<ObjectData> objectData_;
   std::vector<Resource> resources_;

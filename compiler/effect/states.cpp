@@ -165,22 +165,22 @@ constexpr StateInfo kStates[kStateCount] = {
     {"LightEnable", K::Bool, E::None, 65535},           // 145
     {"VertexShader", K::Shader, E::None, 0},            // 146
     {"PixelShader", K::Shader, E::None, 0},             // 147
-    {"VertexShaderConstantF", K::Unsupported, E::None, 65535},
-    {"VertexShaderConstantB", K::Unsupported, E::None, 65535},
-    {"VertexShaderConstantI", K::Unsupported, E::None, 65535},
-    {"VertexShaderConstant", K::Unsupported, E::None, 65535},
-    {"VertexShaderConstant1", K::Unsupported, E::None, 65535},
-    {"VertexShaderConstant2", K::Unsupported, E::None, 65535},
-    {"VertexShaderConstant3", K::Unsupported, E::None, 65535},
-    {"VertexShaderConstant4", K::Unsupported, E::None, 65535},
-    {"PixelShaderConstantF", K::Unsupported, E::None, 65535},  // 156
-    {"PixelShaderConstantB", K::Unsupported, E::None, 65535},
-    {"PixelShaderConstantI", K::Unsupported, E::None, 65535},
-    {"PixelShaderConstant", K::Unsupported, E::None, 65535},
-    {"PixelShaderConstant1", K::Unsupported, E::None, 65535},
-    {"PixelShaderConstant2", K::Unsupported, E::None, 65535},
-    {"PixelShaderConstant3", K::Unsupported, E::None, 65535},
-    {"PixelShaderConstant4", K::Unsupported, E::None, 65535},
+    {"VertexShaderConstantF", K::ConstFloat, E::None, 65535},
+    {"VertexShaderConstantB", K::ConstBool, E::None, 65535},
+    {"VertexShaderConstantI", K::ConstInt, E::None, 65535},
+    {"VertexShaderConstant", K::ConstFloat, E::None, 65535},
+    {"VertexShaderConstant1", K::ConstRows, E::None, 65535},
+    {"VertexShaderConstant2", K::ConstRows, E::None, 65535},
+    {"VertexShaderConstant3", K::ConstRows, E::None, 65535},
+    {"VertexShaderConstant4", K::ConstRows, E::None, 65535},
+    {"PixelShaderConstantF", K::ConstFloat, E::None, 65535},  // 156
+    {"PixelShaderConstantB", K::ConstBool, E::None, 65535},
+    {"PixelShaderConstantI", K::ConstInt, E::None, 65535},
+    {"PixelShaderConstant", K::ConstFloat, E::None, 65535},
+    {"PixelShaderConstant1", K::ConstRows, E::None, 65535},
+    {"PixelShaderConstant2", K::ConstRows, E::None, 65535},
+    {"PixelShaderConstant3", K::ConstRows, E::None, 65535},
+    {"PixelShaderConstant4", K::ConstRows, E::None, 65535},
     // Sampler states: index = sampler 0-260 in a pass, 0 in sampler_state { }.
     {"Texture", K::Texture, E::None, 260},              // 164
     {"AddressU", K::Int, E::Address, 260},
@@ -196,7 +196,7 @@ constexpr StateInfo kStates[kStateCount] = {
     {"SRGBTexture", K::Bool, E::None, 260},
     {"ElementIndex", K::Int, E::None, 260},             // 176
     {"DMAPOffset", K::Int, E::None, 260},
-    {"Sampler", K::Unsupported, E::None, 260},          // 178
+    {"Sampler", K::Sampler, E::None, 260},              // 178
 };
 
 // Names fxc also accepts for a state (the D3DTS_ transform names without "Transform").

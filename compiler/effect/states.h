@@ -19,7 +19,11 @@ enum class StateKind : uint8_t {
   Matrix,    // FLOAT 4x4 (transforms)
   Shader,    // VERTEXSHADER / PIXELSHADER object
   Texture,   // TEXTURE object (a reference to a texture parameter)
-  Unsupported,  // shader constants, Sampler: not written by hlslc
+  ConstFloat,   // VertexShaderConstantF / PixelShaderConstantF (and the unsuffixed name): FLOAT, 1 to 4 per register
+  ConstBool,    // ...ConstantB: BOOL, one per register
+  ConstInt,     // ...ConstantI: INT, 4 per register
+  ConstRows,    // ...Constant1 to 4: FLOAT 1 to 4 registers of 4 (float4, float4x2, float4x3, float4x4)
+  Sampler,      // Sampler[n] = <s>: a reference to a sampler parameter
 };
 
 // The value names of an enumerated state (D3DBLEND, D3DCMPFUNC, ...); None for plain numbers.

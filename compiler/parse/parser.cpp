@@ -434,6 +434,23 @@ class Parser {
       if (!Expect("]")) return false;
     }
     if (!Expect("=")) return false;
+    if (Is("asm") && Peek(1).Is("{")) {  // an assembly shader: its tokens as text for the assembler
+      Advance();
+      Advance();
+      s.isAsm = true;
+      s.asmLine = Peek().loc.line;
+      int depth = 1;
+      while (!AtEnd()) {
+        if (Is("{")) ++depth;
+        if (Is("}") && --depth == 0) break;
+        const Token& t = Advance();
+        if (t.startOfLine && !s.asmText.empty()) s.asmText += '\n';
+        else if (t.spaceBefore && !s.asmText.empty()) s.asmText += ' ';
+        s.asmText += t.text;
+      }
+      if (!Expect("}")) return false;
+      return Expect(";");
+    }
     if (Is("compile")) {
       Advance();
       s.isCompile = true;

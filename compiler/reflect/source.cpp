@@ -215,6 +215,8 @@ State MakeState(const ast::StateAssign& s) {
     for (size_t i = 0; i < s.compileArgs.size(); ++i)
       args += (i ? ", " : "") + (s.compileArgs[i] ? ExprText(*s.compileArgs[i]) : std::string());
     st.value = fmt::format("compile {} {}({})", s.profile, s.func, args);
+  } else if (s.isAsm) {
+    st.value = "asm { ... }";
   } else if (s.isRef) {
     st.value = "<" + s.refName + ">";
   } else if (s.value) {

@@ -253,6 +253,9 @@ class Lowerer {
   void Marker(ir::Op op, std::vector<ir::ValueId> args, int param, const SourceLoc& loc);
   void CloseBlock(size_t openedAt);
   bool CheckMirrored(const Journal& j, const std::vector<Mirror>& ms, const SourceLoc& loc);
+  // After a branch of an if on a run-time condition: a sampler variable from outside it that the branch set to
+  // another sampler is X3512 (a sampler is chosen by literal expressions only; D3D9 has no run-time choice).
+  void CheckSamplerChoice(const SourceLoc& loc);
   // hint Branch: kept as D3D9 flow control; Flatten: opt::Flatten turns it into selects
   void StructuredIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
                     const WriteSet& writes, const SourceLoc& loc, ir::FlowHint hint = ir::FlowHint::Branch);

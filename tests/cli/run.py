@@ -52,6 +52,7 @@ def walk_fxo(data):
         return v
     nparams, ntech, _, nobjects = take(), take(), take(), take()
     params = []
+    types = {}  # (technique, pass, state) -> (type, class) of the state's typedef
     for _ in range(nparams):
         td, _val, _flags, nanno = take(), take(), take(), take()
         params.append(string(u32(base + td + 8)))
@@ -66,8 +67,9 @@ def walk_fxo(data):
             pos += 8 * pnanno
             states = []
             for _ in range(nstates):
-                op, index, _td, _val = take(), take(), take(), take()
+                op, index, td, _val = take(), take(), take(), take()
                 states.append((op, index))
+                types[(len(techs), len(passes), len(states) - 1)] = (u32(base + td), u32(base + td + 4))
             passes.append((pname, states))
         techs.append((name, passes))
     nobj, nres = take(), take()
@@ -76,12 +78,41 @@ def walk_fxo(data):
         assert 0 < oid < nobjects
         pos += (size + 3) // 4 * 4
     for _ in range(nres):
-        pos += 16
+        tech, index, _element, state = take(), take(), take(), take()
         usage, size = take(), take()
         assert usage in (0, 1)
+        ptype, pclass = types.get((tech, index, state), (None, None))
+        if usage == 0 and pclass is not None and pclass < 4:
+            expression(data[pos:pos + size])  # a numeric state computed by FXLC code
         pos += (size + 3) // 4 * 4
     assert pos == len(data), (pos, len(data))
     return techs, params, nobjects
+
+
+def expression(blob):
+    """An FXLC expression blob as d3dx9's preshader reader walks it: the version token 0x46580200, comment
+    sections (0xFFFE | dwords << 16, then a fourcc) holding CTAB, CLIT and FXLC, the end token 0x0000FFFF; the
+    instruction count and each instruction's operands (3 dwords) exactly fill the FXLC section."""
+    import struct
+    assert len(blob) % 4 == 0 and len(blob) >= 8
+    w = struct.unpack("<%dI" % (len(blob) // 4), blob)
+    assert w[0] == 0x46580200 and w[-1] == 0x0000FFFF, (hex(w[0]), hex(w[-1]))
+    at, sections = 1, {}
+    while at < len(w) - 1:
+        assert w[at] & 0xFFFF == 0xFFFE
+        n = w[at] >> 16
+        sections[w[at + 1]] = w[at + 2: at + 1 + n]
+        at += 1 + n
+    assert at == len(w) - 1
+    assert set(sections) == {0x42415443, 0x54494C43, 0x434C5846}, sections.keys()  # CTAB, CLIT, FXLC
+    clit = sections[0x54494C43]
+    assert clit[0] % 4 == 0 and len(clit) == 1 + 2 * clit[0]
+    code = sections[0x434C5846]
+    p = 1
+    for _ in range(code[0]):
+        assert 1 <= code[p] & 0xFFFF <= 4
+        p += 2 + 3 * (code[p + 1] + 1)
+    assert p == len(code), (p, len(code))
 
 
 def run(hlslc, args, cwd, timeout=60):
@@ -245,6 +276,19 @@ def main():
             except Exception as e:  # noqa: BLE001 - any failure
                 got = repr(e)
             check(f"{fx.name} .fxo techniques and passes", r[0] == 0 and want and got == want, f"{got} vs {want} {r[2]}")
+        # the states beyond literal render states (tests/golden/effect_expressions.fx): transforms, shader
+        # constants, Sampler[n], NULL shaders, parameter references and FXLC expressions (walked by expression())
+        ex = ROOT / "tests" / "golden" / "effect_expressions.fx"
+        r = run(hlslc, ["/T", "fx_2_0", str(ex), "/Fo", "ex.fxo"], tmp)
+        try:
+            got = walk_fxo((tmp / "ex.fxo").read_bytes())[0]
+        except Exception as e:  # noqa: BLE001 - any failure
+            got = repr(e)
+        want = [("Literals", [("Transforms", [(125, 1), (124, 0), (126, 2), (148, 4), (148, 8), (155, 12), (160, 3),
+                                               (157, 2), (158, 0), (178, 0), (178, 1), (146, 0), (147, 0)])]),
+                ("Computed", [("FromParameters", [(0, 0), (10, 0), (16, 0), (20, 0), (18, 0), (19, 0), (6, 0),
+                                                  (133, 0), (135, 0), (125, 0), (148, 0), (146, 0), (147, 0)])])]
+        check("effect_expressions.fx .fxo walked", r[0] == 0 and got == want, f"{got} {r[2]}")
         r = run(hlslc, ["disasm", "e.fxo"], tmp)
         check("disasm of an .fxo", r[0] == 0 and "technique T" in r[1] and "pass P0" in r[1] and
               "CullMode = NONE (1);" in r[1] and "ps_2_0" in r[1], r[1] + r[2])
@@ -256,9 +300,10 @@ def main():
             check(f"disasm {name}", r[0] == 1 and "malformed fx_2_0 effect: offset 0x" in r[2] and r[1] == "", r[1] + r[2])
         r = run(hlslc, ["/T", "fx_2_0", "e.fx", "/Fh", "e.h"], tmp)
         check("fx_2_0 /Fh", r[0] == 0 and "{\n      1,   9, 255, 254," in (tmp / "e.h").read_text(), r[2])
-        (tmp / "bad.fx").write_text(FX.replace("CullMode = None;", "ViewTransform = k;"))
+        (tmp / "bad.fx").write_text(FX.replace("CullMode = None;", "ViewTransform = k % 2;"))
         r = run(hlslc, ["/T", "fx_2_0", "bad.fx", "/Fo", "bad.fxo"], tmp)
-        check("fx_2_0 /Fo X9001", r[0] == 1 and "bad.fx(4," in r[2] and "error X9001: not supported by hlslc: the state 'ViewTransform'" in r[2]
+        check("fx_2_0 /Fo X9001", r[0] == 1 and "bad.fx(4," in r[2] and
+              "error X9001: not supported by hlslc: the operator '%' in the value of the state 'ViewTransform'" in r[2]
               and not (tmp / "bad.fxo").exists(), r[2])
 
         # asm: the program must fit the profile of its version line.

@@ -289,10 +289,15 @@ TEST_CASE("effect: what cannot be encoded is a located X9001 and no binary") {
     const char* what;
   };
   const Case cases[] = {
-      {"WorldTransform[0] = float4x4(1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1);", "the state 'WorldTransform'"},
-      {"AlphaRef = k * 2;", "the value of the state 'AlphaRef'"},
+      {"WorldTransform[0] = float4x4(1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0);", "(15 literal numbers; it takes 16 numbers)"},
+      {"AlphaRef = k % 2;", "the operator '%' in the value of the state 'AlphaRef'"},
+      {"AlphaRef = nothing * 2;", "the name 'nothing' (a numeric parameter or value name is read)"},
       {"NoSuchState = 1;", "the state 'NoSuchState' (not in the fx_2_0 state table)"},
-      {"VertexShaderConstantF[0] = k;", "the state 'VertexShaderConstantF'"},
+      {"VertexShaderConstantF[0] = float3x2(1,2,3,4,5,6);", "(6 literal numbers; it takes 1 to 4 numbers or rows of 4)"},
+      {"PixelShaderConstant2[0] = float4(1,2,3,4);", "(4 literal numbers; it takes 8 numbers)"},
+      {"FogStart = <nothing>;", "the state 'FogStart' naming 'nothing'"},
+      {"Sampler[0] = <k>;", "the Sampler state naming 'k'"},
+      {"VertexShader = <k>;", "the state 'VertexShader' set other than by"},
   };
   for (const Case& c : cases) {
     std::string src = std::string("float k;\nfloat4 PS() : COLOR { return k; }\ntechnique t { pass p {\n  ") + c.state +

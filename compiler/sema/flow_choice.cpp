@@ -104,7 +104,8 @@ std::optional<ir::Function> LowerEntry(const ast::TranslationUnit& unit, const E
     }
     bool retry = trial.HasErrors() && !l.UnrollFailures().empty();
     for (const Diagnostic& d : trial.All())
-      if (d.severity == Severity::Error && d.code != 3511) retry = false;
+      if (d.severity == Severity::Error && d.code != 3511 && d.code != 3512) retry = false;  // X3512: a sampler
+                                                                      // assigned in the loop, reported either way
     if (!retry) {
       diags.Absorb(trial);
       return fn;

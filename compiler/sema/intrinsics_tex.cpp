@@ -119,6 +119,12 @@ Val Lowerer::TexIntrinsic(const std::string& name, std::vector<Val>& args, const
   bool grad = form.grad || args.size() == 4;
   size_t want = grad ? 4 : 2;
   if (args.size() != want || (form.control && grad)) return noMatch("");
+  if (args[0].object == kAmbiguousObject) {
+    diags_.Error(call.args[0]->loc, 3512, "a sampler must be chosen by a literal expression: this sampler variable "
+                                          "was assigned another sampler under a run-time condition (an if or loop "
+                                          "before this)");
+    return Error();
+  }
   if (args[0].object < 0 || args[0].type.base != Base::Sampler) {
     diags_.Error(call.args[0]->loc, 3013, fmt::format("'{}': no matching {} parameter intrinsic function (first "
                                                       "argument must be a sampler)", name, args.size()));

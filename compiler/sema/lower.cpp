@@ -1079,15 +1079,8 @@ void Lowerer::Statement(const ast::Stmt& s) {
         return;
       }
       Val cond = Bool(c, s.expr->loc);
-      bool counter = false;  // a counter-only condition opt::Unroll folds: the choice is made there
-      std::function<void()> thenFn = [&] {
-        Statement(*s.body[0]);
-        if (!counter) CheckSamplerChoice(s.expr->loc);
-      };
-      std::function<void()> elseFn = [&] {
-        Statement(*s.body[1]);
-        if (!counter) CheckSamplerChoice(s.expr->loc);
-      };
+      std::function<void()> thenFn = [&] { Statement(*s.body[0]); };
+      std::function<void()> elseFn = [&] { Statement(*s.body[1]); };
       // kept: D3D9 flow control; else an If [Flatten] that opt::Flatten turns into selects, or that opt::Unroll
       // folds (a condition computed from the counters of loops it unrolls: a break in it is a Break there)
       WriteSet w;
@@ -1096,7 +1089,6 @@ void Lowerer::Statement(const ast::Stmt& s) {
       if (!keep && cond.comps.size() == 1 && CounterOnly(cond.comps[0].id)) {
         std::erase(w.names, std::string("$brk"));
         counterIf_ = true;
-        counter = true;
       }
       StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc,
                    keep ? ir::FlowHint::Branch : ir::FlowHint::Flatten);
@@ -1115,18 +1107,6 @@ void Lowerer::Statement(const ast::Stmt& s) {
       }
       Loop(s);
       return;
-  }
-}
-
-void Lowerer::CheckSamplerChoice(const SourceLoc& loc) {
-  if (journals_.empty()) return;
-  for (const auto& [var, old] : journals_.back().saved) {
-    if (var->object == old.second || var->type.cls != Class::Object) continue;
-    diags_.Error(loc, 3512,
-                 fmt::format("sampler '{}' must be chosen by a literal expression: this if assigns it another "
-                             "sampler on a run-time condition",
-                             var->name));
-    var->object = old.second;  // reported once
   }
 }
 

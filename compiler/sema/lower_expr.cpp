@@ -808,7 +808,11 @@ void Lowerer::Store(const LValue& lv, const Val& v, const SourceLoc& loc) {
     return;
   }
   for (size_t k = 0; k < lv.indices.size(); ++k) lv.var->comps[size_t(lv.indices[k])] = v.comps[k];
-  if (v.object >= 0) lv.var->object = v.object;
+  if (v.object >= 0 || v.object == kAmbiguousObject) {
+    if (v.object != lv.var->object)  // the regions open around this write end with the variable ambiguous
+      for (size_t j = size_t(std::max(lv.var->born, 0)); j < journals_.size(); ++j) journals_[j].objectChanged[lv.var] = true;
+    lv.var->object = v.object;
+  }
 }
 
 Val Lowerer::DynamicIndex(const ast::Expr& e, const Val& base, const Val& idxIn) {

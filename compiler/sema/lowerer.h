@@ -27,6 +27,9 @@ struct Val {
 
 // Val::object of a sampler member k of a struct uniform's sampler part: part + (k << kObjectMemberShift)
 constexpr int kObjectMemberShift = 16;
+// Val::object of a sampler variable that flow control on a run-time value (an if, a loop) assigned another
+// sampler: which one it holds is not known while lowering, so sampling it is X3512.
+constexpr int kAmbiguousObject = -2;
 // The number of sampler members (at any depth) in a struct type, as ir::Uniform::samplerMembers counts them.
 int SamplerLeaves(const Type& t);
 
@@ -46,6 +49,7 @@ struct Var {
 struct Journal {
   std::vector<std::pair<Var*, std::pair<std::vector<Comp>, int>>> saved;  // var -> (comps, object) before
   std::unordered_map<const Var*, size_t> seen;
+  std::unordered_map<const Var*, bool> objectChanged;  // sampler variables assigned another sampler in the region
 };
 
 // for (int i = A; i < N; i++) with A constant, N constant or an int uniform, and a step of i++ / ++i / i += k
@@ -253,9 +257,6 @@ class Lowerer {
   void Marker(ir::Op op, std::vector<ir::ValueId> args, int param, const SourceLoc& loc);
   void CloseBlock(size_t openedAt);
   bool CheckMirrored(const Journal& j, const std::vector<Mirror>& ms, const SourceLoc& loc);
-  // After a branch of an if on a run-time condition: a sampler variable from outside it that the branch set to
-  // another sampler is X3512 (a sampler is chosen by literal expressions only; D3D9 has no run-time choice).
-  void CheckSamplerChoice(const SourceLoc& loc);
   // hint Branch: kept as D3D9 flow control; Flatten: opt::Flatten turns it into selects
   void StructuredIf(const Val& cond, const std::function<void()>& thenFn, const std::function<void()>* elseFn,
                     const WriteSet& writes, const SourceLoc& loc, ir::FlowHint hint = ir::FlowHint::Branch);

@@ -200,6 +200,8 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
   if (!counterIf) flatDepth_ += flat;
   scopes_.emplace_back();
   thenFn();
+  // a branch that certainly exits (return, break, continue) leaves its sampler assignments behind it
+  if (Dead()) journals_.back().objectChanged.clear();
   scopes_.pop_back();
   StoreMirrors(ms, loc);
   std::vector<std::vector<Comp>> thenEnd, elseEnd = before;
@@ -209,8 +211,10 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
   if (elseFn) {
     opened = func_.insts.size();
     Marker(ir::Op::Else, {}, 0, loc);
+    auto changedInThen = journals_.back().objectChanged;
     scopes_.emplace_back();
     (*elseFn)();
+    if (Dead()) journals_.back().objectChanged = std::move(changedInThen);
     scopes_.pop_back();
     StoreMirrors(ms, loc);
     for (size_t k = 0; k < ms.size(); ++k) elseEnd[k] = ms[k].var->comps;
@@ -222,10 +226,11 @@ void Lowerer::StructuredIf(const Val& cond, const std::function<void()>& thenFn,
   if (!counterIf) flatDepth_ -= flat;
   Journal j = std::move(journals_.back());
   journals_.pop_back();
-  // restore what the branches wrote (the journal's values are the ones before the if), then reload the mirrors
+  // restore what the branches wrote (the journal's values are the ones before the if), then reload the mirrors;
+  // a sampler variable a branch assigned another sampler is ambiguous after the if
   for (auto& [var, old] : j.saved) {
     var->comps = old.first;
-    var->object = old.second;
+    var->object = j.objectChanged.count(var) ? kAmbiguousObject : old.second;
   }
   // an if on a counter-only condition in a loop opt::Unroll unrolls: a break in it is the Break marker, and the
   // flag only makes the rest of the branch dead (it is 0 again here), so it is not mirrored
@@ -435,7 +440,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s, bool unroll) {
   journals_.pop_back();
   for (auto& [var, old] : j.saved) {
     var->comps = old.first;
-    var->object = old.second;
+    var->object = j.objectChanged.count(var) ? kAmbiguousObject : old.second;  // as after an if
   }
   CheckMirrored(j, ms, s.loc);
   // The mirrors point at variables of the loop's own scope too (the for-init `int i`): load them before that

@@ -209,6 +209,7 @@ CompileResult Compile(const std::string& source, const CompileOptions& opt, Sour
     for (const ast::Technique& t : unit.techniques)
       for (const ast::Pass& p : t.passes)
         for (const ast::StateAssign& s : p.states) {
+          any = any || s.isAsm;  // an assembled shader (written by the effect writer) counts as one
           if (!s.isCompile) continue;
           const profiles::Profile* prof = FindTarget(opt, s.profile);
           bool vs = IEquals(s.name, "vertexshader"), ps = IEquals(s.name, "pixelshader");

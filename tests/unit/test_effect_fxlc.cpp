@@ -467,3 +467,42 @@ technique t { pass p {
     CHECK(Run(blob, p2) == std::vector<double>{want2[i]});
   }
 }
+
+TEST_CASE("effect: asm blocks: an effect of asm shaders only; the version on its own line; errors at the state") {
+  Written ok = Write(R"(technique t { pass p {
+  VertexShader = asm {
+    vs_1_1
+    dcl_position v0
+    mov oPos, v0
+  };
+  PixelShader = asm {
+    ps_2_0
+    mov oC0, c0
+  };
+} }
+)");
+  INFO(ok.diags);
+  REQUIRE(ok.bin);
+  effect::Binary fx = ReadOk(*ok.bin);
+  REQUIRE(fx.resources.size() == 2);
+  // ps_2_0 (0xFFFF0200), mov oC0 (0x800F0800), c0 (0xA0E40000), end
+  CHECK(Words(fx.resources[1].bytes) ==
+        std::vector<uint32_t>{0xFFFF0200u, 0x02000001u, 0x800F0800u, 0xA0E40000u, 0x0000FFFFu});
+  struct Case {
+    const char* block;
+    const char* diag;
+  };
+  const Case cases[] = {
+      {"VertexShader = asm { vs_2_0 mov oPos, c0 };", "error X3000: syntax error: in the asm block, line 1: 'mov oPos, c0' after the version"},
+      {"VertexShader = asm {\n vs_2_0\n bogus r0\n };", "error X3000: syntax error: in the asm block, line 2: unknown instruction 'bogus'"},
+      {"VertexShader = asm {\n ps_2_0\n mov oC0, c0\n };", "error X3020: type mismatch: VertexShader assigned ps_2_0 assembly"},
+      {"VertexShader = asm {\n vs_2_0\n mov r40, c0\n };", "error X4560:"},
+  };
+  for (const Case& c : cases) {
+    Written w = Write(std::string("technique t { pass p {\n") + c.block + "\n} }\n");
+    INFO(c.block << "\n" << w.diags);
+    CHECK_FALSE(w.bin);
+    CHECK(w.diags.find("t.fx(2,") != std::string::npos);
+    CHECK(w.diags.find(c.diag) != std::string::npos);
+  }
+}

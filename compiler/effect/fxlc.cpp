@@ -97,19 +97,31 @@ class Compiler {
     return {kTabImmediate, uint32_t(lits_.size() - 1)};
   }
 
-  std::optional<Comps> Param(const ast::Expr& e) {
+  // A parameter, an element of one or a struct member (Colors[1], Fog.start): d3dx9 finds the input by this name.
+  std::optional<Comps> Param(const std::string& name, const SourceLoc& loc) {
     for (const Input& in : inputs_)
-      if (in.name == e.op) return Components(in);
-    const TypeDesc* t = params_(e.op);
-    if (!t) return Fail(e.loc, fmt::format("the name '{}' (a numeric parameter or value name is read)", e.op));
+      if (in.name == name) return Components(in);
+    const TypeDesc* t = params_(name);
+    if (!t) return Fail(loc, fmt::format("the name '{}' (a numeric parameter or value name is read)", name));
     Input in;
-    in.name = e.op;
+    in.name = name;
     in.type = *t;
     in.reg = nextReg_;
     in.regs = t->cls == kClassMatrixRows ? t->rows : 1;
     nextReg_ += in.regs;
     inputs_.push_back(in);
     return Components(in);
+  }
+  // The name of a parameter, element or member access (a, a[2], a.b, a[1].b), or nullopt.
+  static std::optional<std::string> Path(const ast::Expr& e, int depth) {
+    if (depth > 16) return std::nullopt;
+    if (e.kind == ast::ExprKind::Ident) return e.op;
+    if (e.kind == ast::ExprKind::Index && e.args.size() == 2 && e.args[0] && e.args[1] &&
+        e.args[1]->kind == ast::ExprKind::IntLit && e.args[1]->ival >= 0)
+      if (auto base = Path(*e.args[0], depth + 1)) return fmt::format("{}[{}]", *base, e.args[1]->ival);
+    if (e.kind == ast::ExprKind::Member && e.args.size() == 1 && e.args[0])
+      if (auto base = Path(*e.args[0], depth + 1)) return *base + "." + e.op;
+    return std::nullopt;
   }
   static Comps Components(const Input& in) {
     Comps c;
@@ -190,7 +202,7 @@ class Compiler {
       case ast::ExprKind::FloatLit: return Comps{Literal(e.fval)};
       case ast::ExprKind::Ident: {
         if (auto x = names_(e.op)) return Comps{Literal(double(*x))};
-        return Param(e);
+        return Param(e.op, e.loc);
       }
       case ast::ExprKind::Unary:
         if (e.op != "-" && e.op != "+" && e.op != "!") return Fail(e.loc, fmt::format("the operator '{}'", e.op));
@@ -239,8 +251,14 @@ class Compiler {
         if (all.size() != n) return Fail(e.loc, fmt::format("'{}' from {} components", e.op, all.size()));
         return all;
       }
+      case ast::ExprKind::Index: {
+        auto path = Path(e, 0);
+        if (!path) return Fail(e.loc, "an index other than a literal into a parameter array");
+        return Param(*path, e.loc);
+      }
       case ast::ExprKind::Member: {
         if (e.args.size() != 1 || !e.args[0]) return Fail(e.loc, "a malformed member access");
+        if (auto path = Path(e, 0); path && params_(*path)) return Param(*path, e.loc);  // a struct member
         auto v = Eval(*e.args[0], depth + 1);
         if (!v) return std::nullopt;
         Comps out;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 
@@ -456,6 +457,39 @@ class Writer {
 
   // The shape of a numeric state's value of `n` numbers: fixed by the state, or (shader constants F, B, I) a
   // scalar, a vector of up to 4 or rows of 4. False when `n` does not fit.
+  // The typedef of a parameter, an element or a struct member by its d3dx9 name (Colors[1], Fog.start,
+  // Lights[0].dir), or null. Element and member typedefs are kept in pathTypes_ (stable addresses).
+  const TypeDesc* ParameterPath(const std::string& name) {
+    size_t end = name.find_first_of("[.");
+    auto it = paramTypes_.find(name.substr(0, end));
+    if (it == paramTypes_.end()) return nullptr;
+    if (end == std::string::npos) return &it->second;
+    TypeDesc t = it->second;
+    size_t at = end;
+    while (at < name.size()) {
+      if (name[at] == '[') {
+        size_t close = name.find(']', at);
+        if (close == std::string::npos || !t.elements) return nullptr;
+        unsigned long k = std::strtoul(name.c_str() + at + 1, nullptr, 10);
+        if (k >= t.elements) return nullptr;
+        t.elements = 0;
+        at = close + 1;
+      } else if (name[at] == '.') {
+        size_t next = name.find_first_of("[.", at + 1);
+        std::string field = name.substr(at + 1, next == std::string::npos ? std::string::npos : next - at - 1);
+        if (t.cls != kClassStruct || t.elements) return nullptr;
+        const TypeDesc* m = nullptr;
+        for (const TypeDesc& x : t.members) m = x.name == field ? &x : m;
+        if (!m) return nullptr;
+        t = TypeDesc(*m);
+        at = next == std::string::npos ? name.size() : next;
+      } else {
+        return nullptr;
+      }
+    }
+    return &(pathTypes_[name] = std::move(t));
+  }
+
   // The number of numbers a state takes, 0 when the shader-constant states F, B and I take any.
   static size_t WantCount(const StateInfo& info, uint32_t op) {
     switch (info.kind) {
@@ -540,9 +574,9 @@ class Writer {
     }
     // An expression: FXLC code d3dx9 evaluates when the pass is applied.
     ParameterLookup params = [this](const std::string& name) -> const TypeDesc* {
-      auto it = paramTypes_.find(name);
-      if (it == paramTypes_.end()) return nullptr;
-      const TypeDesc& p = it->second;
+      const TypeDesc* found = ParameterPath(name);
+      if (!found) return nullptr;
+      const TypeDesc& p = *found;
       bool numeric = (p.type == kTypeFloat || p.type == kTypeInt || p.type == kTypeBool) &&
                      (p.cls == kClassScalar || p.cls == kClassVector || p.cls == kClassMatrixRows) && !p.elements;
       return numeric ? &p : nullptr;
@@ -728,6 +762,7 @@ class Writer {
   uint32_t nextObject_ = 1;  // object 0 is never used
   std::vector<ParamRecord> params_;
   std::map<std::string, TypeDesc> paramTypes_;  // the parameters written so far, by name
+  std::map<std::string, TypeDesc> pathTypes_;   // elements and members named in expressions (ParameterPath)
   std::vector<Technique> techniques_;
   std::vector<ObjectData> objectData_;
   std::vector<Resource> resources_;

@@ -506,3 +506,32 @@ TEST_CASE("effect: asm blocks: an effect of asm shaders only; the version on its
     CHECK(w.diags.find(c.diag) != std::string::npos);
   }
 }
+
+TEST_CASE("effect: expressions read array elements and struct members by their d3dx9 names") {
+  Written w = Write(std::string(R"(struct FogParams { float start; float4 tint; };
+FogParams Fog = {5, 1, 0.5, 0.25, 1};
+float4 Colors[2] = {0, 0, 0, 0, 0.5, 0.25, 0.125, 1};
+)") + kShaders + R"(
+technique t { pass p {
+  FogStart = Fog.start * 2;
+  LightDiffuse[0] = Colors[1];
+  LightAmbient[0] = Fog.tint.zyxw;
+  PixelShader = compile ps_2_0 PS(); } }
+)");
+  INFO(w.diags);
+  REQUIRE(w.bin);
+  effect::Binary fx = ReadOk(*w.bin);
+  auto blob = [&](uint32_t s) {
+    const effect::Resource* r = ResourceOf(fx, 0, 0, s);
+    REQUIRE(r);
+    return Words(r->bytes);
+  };
+  CHECK(Run(blob(0), {{"Fog.start", {3}}}) == std::vector<double>{6});
+  CHECK(Run(blob(1), {{"Colors[1]", {0.5, 0.25, 0.125, 1}}}) == std::vector<double>{0.5, 0.25, 0.125, 1});
+  CHECK(Run(blob(2), {{"Fog.tint", {1, 0.5, 0.25, 0.75}}}) == std::vector<double>{0.25, 0.5, 1, 0.75});
+  Written bad = Write(std::string("float4 Colors[2];\n") + kShaders +
+                      "technique t { pass p {\n LightDiffuse[0] = Colors[2];\n PixelShader = compile ps_2_0 PS(); } }\n");
+  CHECK_FALSE(bad.bin);
+  CHECK(bad.diags.find("t.fx(6,") != std::string::npos);
+  CHECK(bad.diags.find("the name 'Colors[2]'") != std::string::npos);
+}

@@ -56,7 +56,6 @@ struct StateAssign {
   std::vector<ExprPtr> compileArgs;
   bool isAsm = false;       // VertexShader = asm { vs_2_0 ... };
   std::string asmText;      // the block's tokens as text, one source line per line
-  uint32_t asmLine = 0;     // the source line of the block's first token
 };
 
 struct VarDecl {

@@ -438,7 +438,6 @@ class Parser {
       Advance();
       Advance();
       s.isAsm = true;
-      s.asmLine = Peek().loc.line;
       int depth = 1;
       while (!AtEnd()) {
         if (Is("{")) ++depth;

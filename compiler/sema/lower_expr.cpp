@@ -455,7 +455,7 @@ Val Lowerer::Expr(const ast::Expr& e) {
       };
       auto k = ConstScalar(c, true);
       if (k && !(allConst(a) && allConst(b) && a.type.IsNumeric() && b.type.IsNumeric())) return *k != 0 ? a : b;
-      if (a.type.cls == Class::Object || b.type.cls == Class::Object) {  // samplers: no run-time choice
+      if (a.type.base == Base::Sampler || b.type.base == Base::Sampler) {  // samplers: no run-time choice
         if (a.object >= 0 && a.object == b.object) return a;
         diags_.Error(e.args[0]->loc, 3512, "a sampler must be chosen by a literal expression: this conditional "
                                            "chooses between samplers on a run-time value");

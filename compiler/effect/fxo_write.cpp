@@ -665,7 +665,7 @@ class Writer {
     }
     StateRec rec;
     rec.op = *op;
-    rec.index = s.index >= 0 ? uint32_t(s.index) : 0;
+    rec.index = s.index >= 0 ? uint32_t(s.index) : StateDefaultIndex(s.name);
     if (s.index >= 0 && uint32_t(s.index) > info->maxIndex) {
       Unsupported(s.loc, fmt::format("the index [{}] on the state '{}' (at most {})", s.index, info->name, info->maxIndex));
       return std::nullopt;

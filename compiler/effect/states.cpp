@@ -200,8 +200,14 @@ constexpr StateInfo kStates[kStateCount] = {
 };
 
 // Names fxc also accepts for a state (the D3DTS_ transform names without "Transform").
-constexpr std::pair<const char*, uint32_t> kAliases[] = {
-    {"Projection", 123}, {"View", 124}, {"World", 125}, {"World1", 125}, {"PointSizeMin", 61}, {"PointSizeMax", 62},
+// World1 is D3DTS_WORLD1, the world matrix at index 1 (D3DTS_WORLDMATRIX(1)).
+struct Alias {
+  const char* name;
+  uint32_t op, index;
+};
+constexpr Alias kAliases[] = {
+    {"Projection", 123, 0}, {"View", 124, 0}, {"World", 125, 0}, {"World1", 125, 1}, {"PointSizeMin", 61, 0},
+    {"PointSizeMax", 62, 0},
 };
 
 struct EnumEntry {
@@ -290,9 +296,15 @@ const StateInfo* StateByOp(uint32_t op) { return op < kStateCount ? &kStates[op]
 std::optional<uint32_t> StateOpByName(std::string_view name) {
   for (uint32_t i = 0; i < kStateCount; ++i)
     if (IEqual(name, kStates[i].name)) return i;
-  for (auto [alias, op] : kAliases)
-    if (IEqual(name, alias)) return op;
+  for (const Alias& a : kAliases)
+    if (IEqual(name, a.name)) return a.op;
   return std::nullopt;
+}
+
+uint32_t StateDefaultIndex(std::string_view name) {
+  for (const Alias& a : kAliases)
+    if (IEqual(name, a.name)) return a.index;
+  return 0;
 }
 
 std::optional<uint32_t> EnumValue(StateEnum e, std::string_view name) {

@@ -46,6 +46,8 @@ inline constexpr uint32_t kFirstSamplerState = 164;  // Texture; sampler_state {
 const StateInfo* StateByOp(uint32_t op);
 // The operation of a state name as written in a pass (sampler states included: MinFilter[0] = ...), or nullopt.
 std::optional<uint32_t> StateOpByName(std::string_view name);
+// The index a state name implies when none is written (World1: 1), else 0.
+uint32_t StateDefaultIndex(std::string_view name);
 // An enumeration value name (case-insensitive, with or without the D3D prefix) to its number.
 std::optional<uint32_t> EnumValue(StateEnum e, std::string_view name);
 // The name of a value of an enumerated state, or "" when no name has that number.

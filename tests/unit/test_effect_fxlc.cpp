@@ -535,3 +535,23 @@ technique t { pass p {
   CHECK(bad.diags.find("t.fx(6,") != std::string::npos);
   CHECK(bad.diags.find("the name 'Colors[2]'") != std::string::npos);
 }
+
+TEST_CASE("effect: the D3DTS_ transform names: World1 is the world matrix at index 1") {
+  Written w = Write(std::string(kShaders) + R"(
+technique t { pass p {
+  World1 = {1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1};
+  World = {1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1};
+  View = {1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1};
+  PixelShader = compile ps_2_0 PS(); } }
+)");
+  INFO(w.diags);
+  REQUIRE(w.bin);
+  effect::Binary fx = ReadOk(*w.bin);
+  const auto& st = fx.techniques[0].passes[0].states;
+  REQUIRE(st.size() == 4);
+  CHECK(st[0].operation == 125);
+  CHECK(st[0].index == 1);
+  CHECK(st[1].operation == 125);
+  CHECK(st[1].index == 0);
+  CHECK(st[2].operation == 124);
+}

@@ -19,7 +19,11 @@ enum class StateKind : uint8_t {
   Matrix,    // FLOAT 4x4 (transforms)
   Shader,    // VERTEXSHADER / PIXELSHADER object
   Texture,   // TEXTURE object (a reference to a texture parameter)
-  Unsupported,  // shader constants, Sampler: not written by hlslc
+  ConstFloat,   // VertexShaderConstantF / PixelShaderConstantF (and the unsuffixed name): FLOAT, 1 to 4 per register
+  ConstBool,    // ...ConstantB: BOOL, one per register
+  ConstInt,     // ...ConstantI: INT, 4 per register
+  ConstRows,    // ...Constant1 to 4: FLOAT 1 to 4 registers of 4 (float4, float4x2, float4x3, float4x4)
+  Sampler,      // Sampler[n] = <s>: a reference to a sampler parameter
 };
 
 // The value names of an enumerated state (D3DBLEND, D3DCMPFUNC, ...); None for plain numbers.
@@ -42,6 +46,8 @@ inline constexpr uint32_t kFirstSamplerState = 164;  // Texture; sampler_state {
 const StateInfo* StateByOp(uint32_t op);
 // The operation of a state name as written in a pass (sampler states included: MinFilter[0] = ...), or nullopt.
 std::optional<uint32_t> StateOpByName(std::string_view name);
+// The index a state name implies when none is written (World1: 1), else 0.
+uint32_t StateDefaultIndex(std::string_view name);
 // An enumeration value name (case-insensitive, with or without the D3D prefix) to its number.
 std::optional<uint32_t> EnumValue(StateEnum e, std::string_view name);
 // The name of a value of an enumerated state, or "" when no name has that number.

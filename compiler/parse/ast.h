@@ -63,6 +63,8 @@ struct StateAssign {
   std::string func;
   SourceLoc funcLoc;
   std::vector<ExprPtr> compileArgs;
+  bool isAsm = false;       // VertexShader = asm { vs_2_0 ... };
+  std::string asmText;      // the block's tokens as text, one source line per line
 };
 
 struct VarDecl {

@@ -438,6 +438,12 @@ Val Lowerer::Expr(const ast::Expr& e) {
       };
       auto k = ConstScalar(c, true);
       if (k && !(allConst(a) && allConst(b) && a.type.IsNumeric() && b.type.IsNumeric())) return *k != 0 ? a : b;
+      if (a.type.base == Base::Sampler || b.type.base == Base::Sampler) {  // samplers: no run-time choice
+        if (a.object >= 0 && a.object == b.object) return a;
+        diags_.Error(e.args[0]->loc, 3512, "a sampler must be chosen by a literal expression: this conditional "
+                                           "chooses between samplers on a run-time value");
+        return a;  // reported: the first arm, so that its uses do not report again
+      }
       size_t selectFrom = func_.insts.size();
       bool ok;
       Type t = CommonType(a.type, b.type, e.loc, ok);
@@ -785,7 +791,11 @@ void Lowerer::Store(const LValue& lv, const Val& v, const SourceLoc& loc) {
     return;
   }
   for (size_t k = 0; k < lv.indices.size(); ++k) lv.var->comps[size_t(lv.indices[k])] = v.comps[k];
-  if (v.object >= 0) lv.var->object = v.object;
+  if (v.object >= 0 || v.object == kAmbiguousObject) {
+    if (v.object != lv.var->object)  // the regions open around this write end with the variable ambiguous
+      for (size_t j = size_t(std::max(lv.var->born, 0)); j < journals_.size(); ++j) journals_[j].objectChanged[lv.var] = true;
+    lv.var->object = v.object;
+  }
 }
 
 Val Lowerer::DynamicIndex(const ast::Expr& e, const Val& base, const Val& idxIn) {

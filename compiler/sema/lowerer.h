@@ -23,6 +23,9 @@ struct Val {
 
 // Val::object of a sampler member k of a struct uniform's sampler part: part + (k << kObjectMemberShift)
 constexpr int kObjectMemberShift = 16;
+// Val::object of a sampler variable that flow control on a run-time value (an if, a loop) assigned another
+// sampler: which one it holds is not known while lowering, so sampling it is X3512.
+constexpr int kAmbiguousObject = -2;
 // The number of sampler members (at any depth) in a struct type, as ir::Uniform::samplerMembers counts them.
 int SamplerLeaves(const Type& t);
 
@@ -42,6 +45,7 @@ struct Var {
 struct Journal {
   std::vector<std::pair<Var*, std::pair<std::vector<Comp>, int>>> saved;  // var -> (comps, object) before
   std::unordered_map<const Var*, size_t> seen;
+  std::unordered_map<const Var*, bool> objectChanged;  // sampler variables assigned another sampler in the region
 };
 
 // for (int i = A; i < N; i++) with A constant, N constant or an int uniform, and a step of i++ / ++i / i += k

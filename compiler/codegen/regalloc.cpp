@@ -197,28 +197,34 @@ void AllocateRegisters(Selection& sel) {
   std::priority_queue<Busy, std::vector<Busy>, std::greater<Busy>> busy;
   std::vector<uint8_t> freeMask;             // per register: components free
   RegSet anyFree, prefixFree[5];             // prefixFree[w]: components 0..w-1 free
-  auto index = [&](int r, bool insert) {
-    uint8_t m = freeMask[size_t(r)];
-    auto apply = [&](RegSet& set, bool in) {
-      if (insert && in) set.Insert(r);
-      else if (!insert) set.Erase(r);
+  // Register r's free components become m: r joins or leaves only the indexes whose test changes.
+  auto setMask = [&](int r, uint8_t m) {
+    const uint8_t was = freeMask[size_t(r)];
+    freeMask[size_t(r)] = m;
+    auto update = [&](RegSet& set, bool before, bool now) {
+      if (before == now) return;
+      if (now) set.Insert(r);
+      else set.Erase(r);
     };
-    apply(anyFree, m != 0);
-    for (int w = 1; w <= 4; ++w) apply(prefixFree[w], (m & ((1 << w) - 1)) == (1 << w) - 1);
+    update(anyFree, was != 0, m != 0);
+    for (int w = 1; w <= 4; ++w) {
+      const int all = (1 << w) - 1;
+      update(prefixFree[w], (was & all) == all, (m & all) == all);
+    }
   };
   auto ensure = [&](int r) {
     while (regs.size() <= size_t(r)) {
       regs.emplace_back();
       freeMask.push_back(0xF);
-      index(int(regs.size() - 1), true);
+      const int added = int(regs.size() - 1);
+      anyFree.Insert(added);
+      for (int w = 1; w <= 4; ++w) prefixFree[w].Insert(added);
     }
   };
   auto occupy = [&](int r, int c, int s, int e) {
     ensure(r);
-    index(r, false);
     regs[size_t(r)][size_t(c)] = {s, e};
-    freeMask[size_t(r)] = uint8_t(freeMask[size_t(r)] & ~(1 << c));
-    index(r, true);
+    setMask(r, uint8_t(freeMask[size_t(r)] & ~(1 << c)));
     busy.push({e, s, r, c});
   };
   auto release = [&](int s) {
@@ -227,9 +233,7 @@ void AllocateRegisters(Selection& sel) {
       busy.pop();
       const Slot& slot = regs[size_t(b.reg)][size_t(b.comp)];
       if (slot.def != b.def || slot.end != b.end) continue;  // taken again since (a fixed register)
-      index(b.reg, false);
-      freeMask[size_t(b.reg)] = uint8_t(freeMask[size_t(b.reg)] | (1 << b.comp));
-      index(b.reg, true);
+      setMask(b.reg, uint8_t(freeMask[size_t(b.reg)] | (1 << b.comp)));
     }
   };
   // Dependent reads (ps_2_x/ps_3_0), in the checker's terms: taint[r] = -1 while r was never written, else the

@@ -115,10 +115,12 @@ class Parser {
   }
 
   // ---- token helpers ----
-  const Token& Peek(size_t k = 0) const { return t_[std::min(pos_ + k, t_.size() - 1)]; }
+  // Inlined at every call (GCC kept them out of line): the parser asks them about 2,000 times per article shader,
+  // and inlined, Token::Is compares against the literal it is given.
+  [[gnu::always_inline]] const Token& Peek(size_t k = 0) const { return t_[std::min(pos_ + k, t_.size() - 1)]; }
   bool AtEnd() const { return Peek().kind == TokenKind::End; }
-  bool Is(const char* p, size_t k = 0) const { return Peek(k).Is(p); }
-  bool Accept(const char* p) {
+  [[gnu::always_inline]] bool Is(const char* p, size_t k = 0) const { return Peek(k).Is(p); }
+  [[gnu::always_inline]] bool Accept(const char* p) {
     if (Is(p)) {
       ++pos_;
       return true;
@@ -141,7 +143,7 @@ class Parser {
     reported_ = true;
     return false;
   }
-  bool Expect(const char* p) {
+  [[gnu::always_inline]] bool Expect(const char* p) {
     if (Accept(p)) return true;
     return Unexpected();
   }
@@ -199,7 +201,7 @@ class Parser {
   uint32_t Modifiers() {
     uint32_t m = 0;
     while (IsModifier(Peek())) {
-      const std::string& s = Advance().text;
+      const std::string_view s = Advance().text;
       if (s == "static") m |= kStatic;
       else if (s == "const") m |= kConst;
       else if (s == "uniform") m |= kUniform;
@@ -225,11 +227,13 @@ class Parser {
     Advance();
     name = tok.text;
     typeDims_.clear();
+    // Compares as string_views: the size first, no strlen (std::string == const char* runs compare in full).
+    auto is = [&name](std::string_view w) { return std::string_view(name) == w; };
     if (auto it = typedefs_.find(name); it != typedefs_.end()) {
       if (auto d = typedefDims_.find(name); d != typedefDims_.end()) typeDims_ = d->second;
       name = it->second;
     }
-    if ((name == "vector" || name == "matrix") && Accept("<")) {
+    if ((is("vector") || is("matrix")) && Accept("<")) {
       std::string base = Peek().text;
       if (!IsBuiltinTypeName(base)) return Unexpected();
       Advance();
@@ -239,15 +243,15 @@ class Parser {
         dims.push_back(Advance().text);
       }
       if (!Expect(">")) return false;
-      if (name == "vector" && dims.size() == 1) name = base + dims[0];
-      else if (name == "matrix" && dims.size() == 2) name = base + dims[0] + "x" + dims[1];
+      if (is("vector") && dims.size() == 1) name = base + dims[0];
+      else if (is("matrix") && dims.size() == 2) name = base + dims[0] + "x" + dims[1];
       else return Unexpected();
-    } else if (name == "vector") {
+    } else if (is("vector")) {
       name = "float4";
-    } else if (name == "matrix") {
+    } else if (is("matrix")) {
       name = "float4x4";
     }
-    if ((name == "texture" || name == "sampler" || name.rfind("sampler", 0) == 0) && Is("<")) {
+    if ((is("texture") || is("sampler") || std::string_view(name).starts_with("sampler")) && Is("<")) {
       // texture<float4> / sampler<...>: template argument ignored
       while (!AtEnd() && !Accept(">")) Advance();
     }
@@ -302,8 +306,9 @@ class Parser {
     if (AtEnd()) return true;
     if (Accept(";")) return true;
     const Token& tok = Peek();
-    if (tok.kind == TokenKind::Identifier && (IEquals(tok.text, "technique") || tok.text == "technique9" ||
-                                              tok.text == "technique10" || tok.text == "technique11"))
+    if (tok.kind == TokenKind::Identifier &&
+        (IEquals(tok.text, "technique") || std::string_view(tok.text) == "technique9" ||
+         std::string_view(tok.text) == "technique10" || std::string_view(tok.text) == "technique11"))
       return TechniqueDecl();
     if (tok.Is("struct") && Peek(1).kind == TokenKind::Identifier && (Peek(2).Is("{"))) return StructDef();
     if (tok.Is("typedef")) return TypedefDecl();
@@ -1157,10 +1162,10 @@ class Parser {
         return e;
       }
       case TokenKind::Identifier: {
-        if (tok.text == "true" || tok.text == "false") {
+        if (const std::string_view t = tok.text; t == "true" || t == "false") {
           Advance();
           auto e = Make(ExprKind::BoolLit, tok.loc);
-          e->ival = tok.text == "true";
+          e->ival = t == "true";
           return e;
         }
         if (IsTypeName(tok)) {

@@ -167,7 +167,9 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
       space = true;
       continue;
     }
-    Token t;
+    // The token is built in place at the end of the list (no temporary to move in and destroy); an unexpected
+    // character pops it again.
+    Token& t = out.emplace_back();
     t.startOfLine = sol;
     t.spaceBefore = space;
     sol = false;
@@ -205,8 +207,8 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
         ++i;
       }
       t.kind = isFloat ? TokenKind::FloatLit : TokenKind::IntLit;
-    } else if (c == '<' && out.size() >= 2 && out.back().text == "include" && out[out.size() - 2].Is("#") &&
-               out[out.size() - 2].startOfLine) {
+    } else if (c == '<' && out.size() >= 3 && out[out.size() - 2].text == "include" && out[out.size() - 3].Is("#") &&
+               out[out.size() - 3].startOfLine) {
       // #include <dir\file.fxh>: a header name, taken whole (backslashes and all) up to '>' on the line
       size_t close = i + 1;
       while (close < text.size() && text[close] != '>' && text[close] != '\n') ++close;
@@ -233,15 +235,15 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
       t.kind = TokenKind::Punct;
       size_t len = PunctLen(text, i);
       if (len == 1 && !std::strchr("+-*/%<>=!&|^~?:;,.()[]{}#@", c)) {
+        out.pop_back();
         diags.Error(locAt(i, i + 1), 3000, std::string("syntax error: unexpected character '") + c + "'");
         ++i;
         continue;
       }
       i += len;
     }
-    t.text.assign(text, start, i - start);
+    t.text.assign(text.data() + start, i - start);
     t.loc = locAt(start, i);
-    out.push_back(std::move(t));
   }
   Token end;
   end.kind = TokenKind::End;

@@ -14,8 +14,9 @@ struct Token {
   SourceLoc loc;
   bool startOfLine = false;
   bool spaceBefore = false;
-  // text == p, without strlen: the parser asks this of nearly every token.
-  bool Is(const char* p) const {
+  // text == p, without strlen: the parser asks this of nearly every token. Always inlined, so that a call with a
+  // literal compares against its known characters (out of line it was a tenth of the parser's instructions).
+  [[gnu::always_inline]] bool Is(const char* p) const {
     if (kind != TokenKind::Punct && kind != TokenKind::Identifier) return false;
     size_t n = text.size();
     for (size_t i = 0; i < n; ++i)

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include "compiler/sema/intrinsics_table.h"
 #include "compiler/sema/lowerer.h"
@@ -40,7 +41,7 @@ std::span<const IntrinsicDef> CoreIntrinsics() { return kCore; }
 const IntrinsicDef* FindIntrinsic(std::string_view name) {
   for (auto table : {CoreIntrinsics(), MathIntrinsics(), TexIntrinsics()})
     for (const IntrinsicDef& d : table)
-      if (name == d.name) return &d;
+      if (!name.empty() && name[0] == d.name[0] && name == d.name) return &d;  // no strlen per row
   return nullptr;
 }
 
@@ -113,6 +114,8 @@ Val Lowerer::HalfResult(Val r) {
 }
 
 Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, const ast::Expr& call) {
+  // Compared as a string_view: the size first, no strlen per test (std::string == "..." compares in full).
+  const std::string_view fn = name;
   using ir::Op;
   const SourceLoc& loc = call.loc;
   auto floatType = [](Type t) {
@@ -158,7 +161,7 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
     sum.type = Type::Scalar(Base::Float);
     return sum;
   };
-  if (name == "any" || name == "all") {
+  if (fn == "any" || fn == "all") {
     if (args[0].comps.empty()) return Error();
     if (args[0].comps.size() == 1) {
       Val r = Bool(args[0], loc);
@@ -167,12 +170,12 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
     }
     Val n = countTrue(args[0]);
     // any: sat(count); all: sat(count - (N - 1)), both exactly 0 or 1
-    if (name == "all") n = Map2(Op::Add, n, ConstVal(1.f - float(args[0].comps.size()), loc), loc);
+    if (fn == "all") n = Map2(Op::Add, n, ConstVal(1.f - float(args[0].comps.size()), loc), loc);
     Val r = Map(Op::Sat, n, loc);
     r.type = Type::Scalar(Base::Bool);
     return r;
   }
-  if (name == "clip") {
+  if (fn == "clip") {
     if (req_.stage != isa::ShaderType::Pixel) {
       diags_.Error(loc, 4532, "cannot map expression to vertex shader instruction set");
       return Error();
@@ -204,38 +207,38 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
     v.type = Type::Void();
     return v;
   }
-  if (name == "saturate") return Map(Op::Sat, args[0], loc);
-  if (name == "abs") return Map(Op::Abs, args[0], loc);
-  if (name == "frac") return Map(Op::Frc, args[0], loc);
-  if (name == "floor") return Map2(Op::Add, args[0], Map(Op::Neg, Map(Op::Frc, args[0], loc), loc), loc);
-  if (name == "ceil") return Map2(Op::Add, args[0], Map(Op::Frc, Map(Op::Neg, args[0], loc), loc), loc);
-  if (name == "rcp") return PerScalar(Op::Rcp, args[0], loc);
-  if (name == "rsqrt") return PerScalar(Op::Rsq, args[0], loc);
-  if (name == "sqrt") return sqrtOf(args[0]);
-  if (name == "exp2") return PerScalar(Op::Exp2, args[0], loc);
-  if (name == "log2") return PerScalar(Op::Log2, args[0], loc);
-  if (name == "exp") {
+  if (fn == "saturate") return Map(Op::Sat, args[0], loc);
+  if (fn == "abs") return Map(Op::Abs, args[0], loc);
+  if (fn == "frac") return Map(Op::Frc, args[0], loc);
+  if (fn == "floor") return Map2(Op::Add, args[0], Map(Op::Neg, Map(Op::Frc, args[0], loc), loc), loc);
+  if (fn == "ceil") return Map2(Op::Add, args[0], Map(Op::Frc, Map(Op::Neg, args[0], loc), loc), loc);
+  if (fn == "rcp") return PerScalar(Op::Rcp, args[0], loc);
+  if (fn == "rsqrt") return PerScalar(Op::Rsq, args[0], loc);
+  if (fn == "sqrt") return sqrtOf(args[0]);
+  if (fn == "exp2") return PerScalar(Op::Exp2, args[0], loc);
+  if (fn == "log2") return PerScalar(Op::Log2, args[0], loc);
+  if (fn == "exp") {
     Val s = Map2(Op::Mul, args[0], ConstVal(1.44269504f, loc), loc);
     return PerScalar(Op::Exp2, s, loc);
   }
-  if (name == "log") return Map2(Op::Mul, PerScalar(Op::Log2, args[0], loc), ConstVal(0.693147182f, loc), loc);
-  if (name == "min" || name == "max") {
+  if (fn == "log") return Map2(Op::Mul, PerScalar(Op::Log2, args[0], loc), ConstVal(0.693147182f, loc), loc);
+  if (fn == "min" || fn == "max") {
     if (!unify(args)) return Error();
-    return Map2(name == "min" ? Op::Min : Op::Max, args[0], args[1], loc);
+    return Map2(fn == "min" ? Op::Min : Op::Max, args[0], args[1], loc);
   }
-  if (name == "step") {
+  if (fn == "step") {
     if (!unify(args)) return Error();
     return Map2(Op::Sge, args[1], args[0], loc);
   }
-  if (name == "clamp") {
+  if (fn == "clamp") {
     if (!unify(args)) return Error();
     return Map2(Op::Min, Map2(Op::Max, args[0], args[1], loc), args[2], loc);
   }
-  if (name == "lerp") {
+  if (fn == "lerp") {
     if (!unify(args)) return Error();
     return Map3(Op::Lrp, args[2], args[1], args[0], loc);
   }
-  if (name == "pow") {
+  if (fn == "pow") {
     if (!unify(args)) return Error();
     Val r;
     r.type = args[0].type;
@@ -246,7 +249,7 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
     }
     return r;
   }
-  if (name == "dot") {
+  if (fn == "dot") {
     if (!unify(args)) return Error();
     if (args[0].type.cls == Class::Matrix) {
       diags_.Error(loc, 3013, "'dot': no matching 2 parameter intrinsic function (matrix arguments)");
@@ -254,16 +257,16 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
     }
     return dot(args[0], args[1]);
   }
-  if (name == "length" || name == "distance") {
+  if (fn == "length" || fn == "distance") {
     Val v = args[0];
-    if (name == "distance") {
+    if (fn == "distance") {
       if (!unify(args)) return Error();
       v = Map2(Op::Add, args[0], Map(Op::Neg, args[1], loc), loc);
     }
     if (v.comps.size() == 1) return Map(Op::Abs, v, loc);
     return sqrtOf(dot(v, v));
   }
-  if (name == "normalize") {
+  if (fn == "normalize") {
     Val v = args[0];
     v.type = floatType(v.type);
     if (v.type.cls == Class::Matrix) {
@@ -277,13 +280,13 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
     Val inv = PerScalar(Op::Rsq, dot(v, v), loc);
     return Map2(Op::Mul, v, inv, loc);
   }
-  if (name == "reflect") {
+  if (fn == "reflect") {
     if (!unify(args)) return Error();
     Val d = dot(args[0], args[1]);
     Val twoD = Map(Op::Neg, Map2(Op::Add, d, d, loc), loc);
     return Map3(Op::Mad, twoD, args[1], args[0], loc);
   }
-  if (name == "cross") {
+  if (fn == "cross") {
     Type t3 = Type::Vector(Base::Float, 3);
     if (args[0].comps.size() != 3 || args[1].comps.size() != 3) {
       diags_.Error(loc, 3013, "'cross': no matching 2 parameter intrinsic function (float3 arguments expected)");
@@ -292,7 +295,7 @@ Val Lowerer::IntrinsicImpl(const std::string& name, std::vector<Val>& args, cons
     Val a = Convert(args[0], t3, loc, true), b = Convert(args[1], t3, loc, true);
     return FromValue(b_.Binary(Op::Cross, Materialize(a, loc), Materialize(b, loc), 3, loc), t3);
   }
-  if (name == "mul") {
+  if (fn == "mul") {
     Val a = args[0], b = args[1];
     const Type& ta = a.type;
     const Type& tb = b.type;

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
+#include <string_view>
 
 #include "compiler/sema/lowerer.h"
 
@@ -191,6 +192,8 @@ Type Lowerer::CommonType(const Type& a, const Type& b, const SourceLoc& loc, boo
 }
 
 Val Lowerer::Binary(const std::string& op, Val a, Val b, const SourceLoc& loc) {
+  // Compared as a string_view: the size first, no strlen per test (std::string == "..." compares in full).
+  const std::string_view opv = op;
   if (a.IsError() || b.IsError()) return Error();
   bool ok;
   Type t = CommonType(a.type, b.type, loc, ok);
@@ -202,17 +205,17 @@ Val Lowerer::Binary(const std::string& op, Val a, Val b, const SourceLoc& loc) {
   (void)bt;
   using ir::Op;
   Val r;
-  if (op == "+") r = Map2(Op::Add, a, b, loc);
-  else if (op == "-") r = Map2(Op::Add, a, Map(Op::Neg, b, loc), loc);
-  else if (op == "*") r = Map2(Op::Mul, a, b, loc);
-  else if (op == "/" || op == "%") {
+  if (opv == "+") r = Map2(Op::Add, a, b, loc);
+  else if (opv == "-") r = Map2(Op::Add, a, Map(Op::Neg, b, loc), loc);
+  else if (opv == "*") r = Map2(Op::Mul, a, b, loc);
+  else if (opv == "/" || opv == "%") {
     bool isInt = t.base == Base::Int || t.base == Base::Uint || t.base == Base::Bool;
     auto allConst = [&](const Val& v) {
       for (const Comp& c : v.comps)
         if (func_.insts[c.id].op != Op::Const) return false;
       return true;
     };
-    if (allConst(a) && allConst(b) && (op == "%" || isInt)) {
+    if (allConst(a) && allConst(b) && (opv == "%" || isInt)) {
       // constants: C semantics (truncating int division, fmod), folded exactly
       std::vector<float> vals;
       for (size_t k = 0; k < std::max(a.comps.size(), b.comps.size()); ++k) {
@@ -221,10 +224,10 @@ Val Lowerer::Binary(const std::string& op, Val a, Val b, const SourceLoc& loc) {
         float fa = func_.insts[ca.id].f[ca.c];
         float fb = func_.insts[cb.id].f[cb.c];
         if (isInt && fb == 0) {
-          diags_.Error(loc, 3684, op == "/" ? "integer divide by zero" : "integer modulus by zero");
+          diags_.Error(loc, 3684, opv == "/" ? "integer divide by zero" : "integer modulus by zero");
           return Error();
         }
-        vals.push_back(op == "%" ? std::fmod(fa, fb) : std::trunc(fa / fb));
+        vals.push_back(opv == "%" ? std::fmod(fa, fb) : std::trunc(fa / fb));
       }
       Val c;
       if (vals.size() > 4) {
@@ -238,35 +241,35 @@ Val Lowerer::Binary(const std::string& op, Val a, Val b, const SourceLoc& loc) {
     // q = a / b; int: truncated toward zero, computed as a * rcp(b) scaled up by 2^-22 so an exact quotient is not
     // truncated to the integer below it (exact for |a| < 2^21)
     Val q = Map2(Op::Mul, a, PerScalar(Op::Rcp, b, loc), loc);
-    if (op == "/" && !isInt) {
+    if (opv == "/" && !isInt) {
       r = q;
     } else {
       if (isInt) q = Map2(Op::Mul, q, ConstVal(1.0f + 0x1p-22f, loc), loc);
       q.type = t;
       Val tq = Trunc(q, loc);
-      if (op == "/") r = tq;
+      if (opv == "/") r = tq;
       else r = Map2(Op::Add, a, Map(Op::Neg, Map2(Op::Mul, b, tq, loc), loc), loc);  // a - b * trunc(a / b)
     }
-  } else if (op == "<") r = Map2(Op::Slt, a, b, loc);
-  else if (op == ">") r = Map2(Op::Slt, b, a, loc);
-  else if (op == "<=") r = Map2(Op::Sge, b, a, loc);
-  else if (op == ">=") r = Map2(Op::Sge, a, b, loc);
-  else if ((op == "==" || op == "!=") && (t.base == Base::Int || t.base == Base::Uint || t.base == Base::Bool)) {
+  } else if (opv == "<") r = Map2(Op::Slt, a, b, loc);
+  else if (opv == ">") r = Map2(Op::Slt, b, a, loc);
+  else if (opv == "<=") r = Map2(Op::Sge, b, a, loc);
+  else if (opv == ">=") r = Map2(Op::Sge, a, b, loc);
+  else if ((opv == "==" || opv == "!=") && (t.base == Base::Int || t.base == Base::Uint || t.base == Base::Bool)) {
     // integer-valued operands: a == b exactly when (a - b)^2 <= 0 (the square of a non-zero integer is at least
     // 1, or +inf), one comparison instead of two and a product: add, mul, cmp at ps_2_0 (and select-fold then
     // folds an lrp on it into the cmp) where the two-comparison form takes add, cmp, add, cmp, mul
     Val d = Map2(Op::Add, a, Map(Op::Neg, b, loc), loc);
     Val negSq = Map(Op::Neg, Map2(Op::Mul, d, d, loc), loc);
-    r = Map2(op == "==" ? Op::Sge : Op::Slt, negSq, ConstVal(0.f, loc), loc);
-  } else if (op == "==") r = Map2(Op::Mul, Map2(Op::Sge, a, b, loc), Map2(Op::Sge, b, a, loc), loc);
-  else if (op == "!=") r = Map2(Op::Add, Map2(Op::Slt, a, b, loc), Map2(Op::Slt, b, a, loc), loc);
-  else if (op == "&&") r = Map2(Op::Mul, Bool(a, loc), Bool(b, loc), loc);
-  else if (op == "||") r = Map(Op::Sat, Map2(Op::Add, Bool(a, loc), Bool(b, loc), loc), loc);
+    r = Map2(opv == "==" ? Op::Sge : Op::Slt, negSq, ConstVal(0.f, loc), loc);
+  } else if (opv == "==") r = Map2(Op::Mul, Map2(Op::Sge, a, b, loc), Map2(Op::Sge, b, a, loc), loc);
+  else if (opv == "!=") r = Map2(Op::Add, Map2(Op::Slt, a, b, loc), Map2(Op::Slt, b, a, loc), loc);
+  else if (opv == "&&") r = Map2(Op::Mul, Bool(a, loc), Bool(b, loc), loc);
+  else if (opv == "||") r = Map(Op::Sat, Map2(Op::Add, Bool(a, loc), Bool(b, loc), loc), loc);
   else {
     NotSupported(loc, fmt::format("the '{}' operator (integer bit operations do not exist in shader model 1-3)", op));
     return Error();
   }
-  bool compare = op == "<" || op == ">" || op == "<=" || op == ">=" || op == "==" || op == "!=" || op == "&&" || op == "||";
+  bool compare = opv == "<" || opv == ">" || opv == "<=" || opv == ">=" || opv == "==" || opv == "!=" || opv == "&&" || opv == "||";
   r.type = t;
   if (compare) r.type.base = Base::Bool;
   return r;

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <string_view>
+#include <utility>
+
 namespace hlslc::sema {
 
 int Type::Components() const {
@@ -68,11 +71,13 @@ bool Type::SameAs(const Type& o) const {
   }
 }
 
-Type BuiltinType(const std::string& n) {
+Type BuiltinType(const std::string& name) {
+  // Compared as string_views (the size first, no strlen, no substring copies): asked of every declaration's type.
+  const std::string_view n = name;
   if (n == "void") return Type::Void();
   if (n == "string") return Type::Make(Class::Object, Base::String, 1, 1);
-  if (n.rfind("texture", 0) == 0 || n.rfind("Texture", 0) == 0) return Type::Make(Class::Object, Base::Texture, 1, 1);
-  if (n.rfind("sampler", 0) == 0 || n == "SamplerState") {
+  if (n.starts_with("texture") || n.starts_with("Texture")) return Type::Make(Class::Object, Base::Texture, 1, 1);
+  if (n.starts_with("sampler") || n == "SamplerState") {
     Type t = Type::Make(Class::Object, Base::Sampler, 1, 1);
     if (n == "sampler1D") t.samplerDim = 1;
     else if (n == "sampler3D") t.samplerDim = 3;
@@ -80,14 +85,13 @@ Type BuiltinType(const std::string& n) {
     else t.samplerDim = 2;
     return t;
   }
-  static const std::pair<const char*, Base> kBases[] = {
+  static constexpr std::pair<std::string_view, Base> kBases[] = {
       {"min16float", Base::Half}, {"min10float", Base::Half}, {"min16int", Base::Int}, {"min12int", Base::Int},
       {"min16uint", Base::Uint}, {"float", Base::Float}, {"half", Base::Half}, {"double", Base::Double},
       {"int", Base::Int}, {"uint", Base::Uint}, {"dword", Base::Uint}, {"bool", Base::Bool}};
-  for (auto& [name, base] : kBases) {
-    std::string_view sv(name);
-    if (n.compare(0, sv.size(), sv) != 0) continue;
-    std::string rest = n.substr(sv.size());
+  for (auto& [sv, base] : kBases) {
+    if (!n.starts_with(sv)) continue;
+    const std::string_view rest = n.substr(sv.size());
     if (rest.empty()) return Type::Scalar(base);
     if (rest.size() == 1 && rest[0] >= '1' && rest[0] <= '4') return Type::Vector(base, rest[0] - '0');
     if (rest.size() == 3 && rest[1] == 'x' && rest[0] >= '1' && rest[0] <= '4' && rest[2] >= '1' && rest[2] <= '4')

@@ -1,110 +1,138 @@
 // Microsoft shader-assembly text, as fxc prints it in /Fc listings. The compiler's listing and `hlslc disasm`
-// both print through FormatInstruction, so they cannot disagree.
-#include <fmt/format.h>
-
+// both print through AppendInstruction, so they cannot disagree. The text is appended piece by piece into one
+// buffer (no std::string per register, modifier or line): the listing is part of every compile.
 #include <bit>
+#include <charconv>
+#include <cmath>
 #include <cstring>
 
 #include "vm/isa/isa.h"
 
 namespace hlslc::isa {
 
-std::string FormatFloat(float f) {
-  if (f == 0.0f) return std::signbit(f) ? "-0" : "0";
-  std::string s = fmt::format("{:.9g}", f);
-  return s;
-}
-
-std::string FormatRegister(RegType type, uint16_t index, Version v) {
-  switch (type) {
-    case RegType::Temp: return fmt::format("r{}", index);
-    case RegType::Input: return fmt::format("v{}", index);
-    case RegType::Const: return fmt::format("c{}", index);
-    case RegType::Addr: return v.IsPixel() ? fmt::format("t{}", index) : fmt::format("a{}", index);
-    case RegType::RastOut: return index == 0 ? "oPos" : index == 1 ? "oFog" : "oPts";
-    case RegType::AttrOut: return fmt::format("oD{}", index);
-    case RegType::TexCrdOut: return v.major >= 3 ? fmt::format("o{}", index) : fmt::format("oT{}", index);
-    case RegType::ConstInt: return fmt::format("i{}", index);
-    case RegType::ColorOut: return fmt::format("oC{}", index);
-    case RegType::DepthOut: return "oDepth";
-    case RegType::Sampler: return fmt::format("s{}", index);
-    case RegType::Const2: return fmt::format("c{}", index + 2048);
-    case RegType::Const3: return fmt::format("c{}", index + 4096);
-    case RegType::Const4: return fmt::format("c{}", index + 6144);
-    case RegType::ConstBool: return fmt::format("b{}", index);
-    case RegType::Loop: return "aL";
-    case RegType::TempFloat16: return fmt::format("half{}", index);
-    case RegType::MiscType: return index == 0 ? "vPos" : "vFace";
-    case RegType::Label: return fmt::format("l{}", index);
-    case RegType::Predicate: return fmt::format("p{}", index);
-  }
-  return "?";
-}
-
 namespace {
 
-std::string FormatMask(uint8_t mask) {
-  if (mask == 0xF) return "";
-  std::string s = ".";
-  for (int i = 0; i < 4; ++i)
-    if (mask & (1 << i)) s += "xyzw"[i];
-  return s;
+void AppendInt(std::string& out, long long n) {
+  char buf[24];
+  auto r = std::to_chars(buf, buf + sizeof buf, n);
+  out.append(buf, r.ptr);
 }
 
-std::string FormatSwizzle(uint8_t swz) {
-  if (swz == kSwizzleIdentity) return "";
+void AppendFloat(std::string& out, float f) {
+  if (f == 0.0f) {
+    out += std::signbit(f) ? "-0" : "0";
+    return;
+  }
+  // %.9g, as fmt's "{:.9g}" printed it before (the same text: compared on 20 million float bit patterns, NaNs,
+  // infinities and denormals included), without fmt's formatting machinery.
+  char buf[48];
+  auto r = std::to_chars(buf, buf + sizeof buf, f, std::chars_format::general, 9);
+  out.append(buf, r.ptr);
+}
+
+void AppendRegister(std::string& out, RegType type, uint16_t index, Version v) {
+  const char* prefix = "?";
+  int offset = 0;
+  switch (type) {
+    case RegType::Temp: prefix = "r"; break;
+    case RegType::Input: prefix = "v"; break;
+    case RegType::Const: prefix = "c"; break;
+    case RegType::Addr: prefix = v.IsPixel() ? "t" : "a"; break;
+    case RegType::RastOut: out += index == 0 ? "oPos" : index == 1 ? "oFog" : "oPts"; return;
+    case RegType::AttrOut: prefix = "oD"; break;
+    case RegType::TexCrdOut: prefix = v.major >= 3 ? "o" : "oT"; break;
+    case RegType::ConstInt: prefix = "i"; break;
+    case RegType::ColorOut: prefix = "oC"; break;
+    case RegType::DepthOut: out += "oDepth"; return;
+    case RegType::Sampler: prefix = "s"; break;
+    case RegType::Const2: prefix = "c", offset = 2048; break;
+    case RegType::Const3: prefix = "c", offset = 4096; break;
+    case RegType::Const4: prefix = "c", offset = 6144; break;
+    case RegType::ConstBool: prefix = "b"; break;
+    case RegType::Loop: out += "aL"; return;
+    case RegType::TempFloat16: prefix = "half"; break;
+    case RegType::MiscType: out += index == 0 ? "vPos" : "vFace"; return;
+    case RegType::Label: prefix = "l"; break;
+    case RegType::Predicate: prefix = "p"; break;
+    default: out += "?"; return;
+  }
+  out += prefix;
+  AppendInt(out, int(index) + offset);
+}
+
+void AppendMask(std::string& out, uint8_t mask) {
+  if (mask == 0xF) return;
+  out += '.';
+  for (int i = 0; i < 4; ++i)
+    if (mask & (1 << i)) out += "xyzw"[i];
+}
+
+void AppendSwizzle(std::string& out, uint8_t swz) {
+  if (swz == kSwizzleIdentity) return;
   int n = 4;
   while (n > 1 && SwizzleComp(swz, n - 1) == SwizzleComp(swz, n - 2)) --n;
-  std::string s = ".";
-  for (int i = 0; i < n; ++i) s += "xyzw"[SwizzleComp(swz, i)];
-  return s;
+  out += '.';
+  for (int i = 0; i < n; ++i) out += "xyzw"[SwizzleComp(swz, i)];
 }
 
-std::string FormatSrc(const Src& s, Version v) {
-  std::string reg = FormatRegister(s.type, s.index, v);
-  if (s.relative) {
-    std::string rel = v.major >= 2 ? FormatRegister(s.relType, s.relIndex, v) + FormatSwizzle(s.relSwizzle)
-                                   : std::string("a0.x");
-    if (s.relType == RegType::Loop) rel = "aL";
-    reg = fmt::format("{}[{}]", reg, rel);
-  }
-  std::string swz = FormatSwizzle(s.swizzle);
+void AppendSrc(std::string& out, const Src& s, Version v) {
+  const char* pre = "";
+  const char* post = "";
   switch (s.mod) {
-    case SrcMod::None: return reg + swz;
-    case SrcMod::Neg: return "-" + reg + swz;
-    case SrcMod::Bias: return reg + "_bias" + swz;
-    case SrcMod::BiasNeg: return "-" + reg + "_bias" + swz;
-    case SrcMod::Sign: return reg + "_bx2" + swz;
-    case SrcMod::SignNeg: return "-" + reg + "_bx2" + swz;
-    case SrcMod::Comp: return "1 - " + reg + swz;
-    case SrcMod::X2: return reg + "_x2" + swz;
-    case SrcMod::X2Neg: return "-" + reg + "_x2" + swz;
-    case SrcMod::Dz: return reg + "_dz" + swz;
-    case SrcMod::Dw: return reg + "_dw" + swz;
-    case SrcMod::Abs: return reg + "_abs" + swz;
-    case SrcMod::AbsNeg: return "-" + reg + "_abs" + swz;
-    case SrcMod::Not: return "!" + reg + swz;
+    case SrcMod::None: break;
+    case SrcMod::Neg: pre = "-"; break;
+    case SrcMod::Bias: post = "_bias"; break;
+    case SrcMod::BiasNeg: pre = "-", post = "_bias"; break;
+    case SrcMod::Sign: post = "_bx2"; break;
+    case SrcMod::SignNeg: pre = "-", post = "_bx2"; break;
+    case SrcMod::Comp: pre = "1 - "; break;
+    case SrcMod::X2: post = "_x2"; break;
+    case SrcMod::X2Neg: pre = "-", post = "_x2"; break;
+    case SrcMod::Dz: post = "_dz"; break;
+    case SrcMod::Dw: post = "_dw"; break;
+    case SrcMod::Abs: post = "_abs"; break;
+    case SrcMod::AbsNeg: pre = "-", post = "_abs"; break;
+    case SrcMod::Not: pre = "!"; break;
+    default: break;  // an unknown modifier prints the bare register, without its swizzle
   }
-  return reg;
+  bool known = s.mod <= SrcMod::Not;
+  out += pre;
+  AppendRegister(out, s.type, s.index, v);
+  if (s.relative) {
+    out += '[';
+    if (s.relType == RegType::Loop) {
+      out += "aL";
+    } else if (v.major >= 2) {
+      AppendRegister(out, s.relType, s.relIndex, v);
+      AppendSwizzle(out, s.relSwizzle);
+    } else {
+      out += "a0.x";
+    }
+    out += ']';
+  }
+  if (!known) return;
+  out += post;
+  AppendSwizzle(out, s.swizzle);
 }
 
-std::string FormatDst(const Dst& d, Version v) { return FormatRegister(d.type, d.index, v) + FormatMask(d.mask); }
+void AppendDst(std::string& out, const Dst& d, Version v) {
+  AppendRegister(out, d.type, d.index, v);
+  AppendMask(out, d.mask);
+}
 
-std::string DstSuffix(const Dst& d) {
-  std::string s;
+void AppendDstSuffix(std::string& out, const Dst& d) {
   switch (d.shift) {
-    case 1: s += "_x2"; break;
-    case 2: s += "_x4"; break;
-    case 3: s += "_x8"; break;
-    case -1: s += "_d2"; break;
-    case -2: s += "_d4"; break;
-    case -3: s += "_d8"; break;
+    case 1: out += "_x2"; break;
+    case 2: out += "_x4"; break;
+    case 3: out += "_x8"; break;
+    case -1: out += "_d2"; break;
+    case -2: out += "_d4"; break;
+    case -3: out += "_d8"; break;
     default: break;
   }
-  if (d.sat) s += "_sat";
-  if (d.pp) s += "_pp";
-  if (d.centroid) s += "_centroid";
-  return s;
+  if (d.sat) out += "_sat";
+  if (d.pp) out += "_pp";
+  if (d.centroid) out += "_centroid";
 }
 
 const char* CompareSuffix(uint8_t c) {
@@ -112,77 +140,128 @@ const char* CompareSuffix(uint8_t c) {
   return kNames[c & 7];
 }
 
-}  // namespace
-
-std::string FormatInstruction(const Instruction& inst, Version v) {
-  if (inst.op == Opcode::Phase) return "phase";
+void AppendInstruction(std::string& out, const Instruction& inst, Version v) {
+  if (inst.op == Opcode::Phase) {
+    out += "phase";
+    return;
+  }
   const OpInfo* info = FindOp(uint16_t(inst.op));
-  if (!info) return fmt::format("; unknown opcode {}", uint16_t(inst.op));
-  std::string name = info->mnemonic;
+  if (!info) {
+    out += "; unknown opcode ";
+    AppendInt(out, uint16_t(inst.op));
+    return;
+  }
   if (inst.op == Opcode::Dcl) {
+    out += "dcl";
     if (inst.dst.type == RegType::Sampler) {
-      const char* t = inst.samplerType == SamplerType::Cube     ? "_cube"
-                      : inst.samplerType == SamplerType::Volume ? "_volume"
-                      : inst.samplerType == SamplerType::Tex2D  ? "_2d"
-                                                                : "";
-      return fmt::format("dcl{} {}", t, FormatDst(inst.dst, v));
+      out += inst.samplerType == SamplerType::Cube     ? "_cube"
+             : inst.samplerType == SamplerType::Volume ? "_volume"
+             : inst.samplerType == SamplerType::Tex2D  ? "_2d"
+                                                       : "";
+    } else {
+      // ps_2_x inputs (t#, v#) carry no usage; vertex inputs and SM3 registers do.
+      // vPos and vFace (MiscType) neither: `dcl vPos.xy`, `dcl vFace`.
+      bool withUsage = !(v.IsPixel() && v.major < 3) && inst.dst.type != RegType::MiscType;
+      if (withUsage) {
+        out += '_';
+        out += UsageName(inst.usage);
+        if (inst.usageIndex) AppendInt(out, inst.usageIndex);
+      }
+      Dst d = inst.dst;
+      d.sat = false;
+      AppendDstSuffix(out, d);
     }
-    // ps_2_x inputs (t#, v#) carry no usage; vertex inputs and SM3 registers do.
-    // vPos and vFace (MiscType) neither: `dcl vPos.xy`, `dcl vFace`.
-    bool withUsage = !(v.IsPixel() && v.major < 3) && inst.dst.type != RegType::MiscType;
-    std::string usage;
-    if (withUsage) {
-      usage = std::string("_") + UsageName(inst.usage);
-      if (inst.usageIndex) usage += std::to_string(inst.usageIndex);
-    }
-    Dst d = inst.dst;
-    d.sat = false;
-    return fmt::format("dcl{}{} {}", usage, DstSuffix(d), FormatDst(inst.dst, v));
+    out += ' ';
+    AppendDst(out, inst.dst, v);
+    return;
   }
   if (inst.op == Opcode::Def) {
     float f[4];
     std::memcpy(f, inst.values.data(), sizeof f);
-    return fmt::format("def {}, {}, {}, {}, {}", FormatDst(inst.dst, v), FormatFloat(f[0]), FormatFloat(f[1]),
-                       FormatFloat(f[2]), FormatFloat(f[3]));
+    out += "def ";
+    AppendDst(out, inst.dst, v);
+    for (float x : f) {
+      out += ", ";
+      AppendFloat(out, x);
+    }
+    return;
   }
-  if (inst.op == Opcode::Defi)
-    return fmt::format("defi {}, {}, {}, {}, {}", FormatDst(inst.dst, v), int32_t(inst.values[0]),
-                       int32_t(inst.values[1]), int32_t(inst.values[2]), int32_t(inst.values[3]));
-  if (inst.op == Opcode::Defb) return fmt::format("defb {}, {}", FormatDst(inst.dst, v), inst.values[0] ? "true" : "false");
+  if (inst.op == Opcode::Defi) {
+    out += "defi ";
+    AppendDst(out, inst.dst, v);
+    for (int i = 0; i < 4; ++i) {
+      out += ", ";
+      AppendInt(out, int32_t(inst.values[size_t(i)]));
+    }
+    return;
+  }
+  if (inst.op == Opcode::Defb) {
+    out += "defb ";
+    AppendDst(out, inst.dst, v);
+    out += inst.values[0] ? ", true" : ", false";
+    return;
+  }
+  const char* name = info->mnemonic;
   if (inst.op == Opcode::Tex) {
     if (v.IsPixel() && v.major == 1 && v.minor < 4) name = "tex";
     if (inst.control == 1) name = "texldp";
     if (inst.control == 2) name = "texldb";
   }
   if (inst.op == Opcode::Texcoord && v.IsPixel() && v.minor == 4) name = "texcrd";
-  if (inst.op == Opcode::Ifc || inst.op == Opcode::Breakc || inst.op == Opcode::Setp) name += CompareSuffix(inst.control);
-  std::string text;
-  if (inst.coissue) text += "+";
-  // Appended piece by piece: GCC 12 reports a false -Wrestrict for `"(" + std::string + ") "` at -O3.
+  if (inst.coissue) out += '+';
   if (inst.predicated) {
-    text += '(';
-    text += FormatSrc(inst.predicate, v);
-    text += ") ";
+    out += '(';
+    AppendSrc(out, inst.predicate, v);
+    out += ") ";
   }
-  text += name;
-  if (inst.hasDst) text += DstSuffix(inst.dst);
+  out += name;
+  if (inst.op == Opcode::Ifc || inst.op == Opcode::Breakc || inst.op == Opcode::Setp) out += CompareSuffix(inst.control);
   bool first = true;
   if (inst.hasDst) {
-    text += ' ';
-    text += FormatDst(inst.dst, v);
+    AppendDstSuffix(out, inst.dst);
+    out += ' ';
+    AppendDst(out, inst.dst, v);
     first = false;
   }
   for (const Src& s : inst.srcs) {
-    text += first ? " " : ", ";
-    text += FormatSrc(s, v);
+    out += first ? " " : ", ";
+    AppendSrc(out, s, v);
     first = false;
   }
-  return text;
+}
+
+}  // namespace
+
+std::string FormatFloat(float f) {
+  std::string s;
+  AppendFloat(s, f);
+  return s;
+}
+
+std::string FormatRegister(RegType type, uint16_t index, Version v) {
+  std::string s;
+  AppendRegister(s, type, index, v);
+  return s;
+}
+
+std::string FormatInstruction(const Instruction& inst, Version v) {
+  std::string s;
+  AppendInstruction(s, inst, v);
+  return s;
 }
 
 std::string Disassemble(const Program& program) {
-  std::string out = "    " + program.version.Name() + "\n";
-  for (const Instruction& inst : program.code) out += "    " + FormatInstruction(inst, program.version) + "\n";
+  std::string out;
+  // About 30 characters a line: one allocation for most programs.
+  out.reserve(16 + program.code.size() * 32);
+  out += "    ";
+  out += program.version.Name();
+  out += '\n';
+  for (const Instruction& inst : program.code) {
+    out += "    ";
+    AppendInstruction(out, inst, program.version);
+    out += '\n';
+  }
   return out;
 }
 

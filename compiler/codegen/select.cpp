@@ -1295,7 +1295,7 @@ class Selector {
     }
   }
 
-  std::vector<Operand> CompareOperands(ir::ValueId cond, const SourceLoc& loc, uint8_t& control) {
+  OperandList CompareOperands(ir::ValueId cond, const SourceLoc& loc, uint8_t& control) {
     Comparison c = ConditionOf(f_, cond);
     control = c.control;
     const std::array<int8_t, 4> rep{0, 0, 0, 0};

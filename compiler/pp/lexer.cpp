@@ -12,7 +12,8 @@ namespace {
 // ASCII classes (the "C" locale's isalpha/isalnum/isdigit/isxdigit, which is the only locale hlslc runs in), as
 // inline tests rather than a libc call per character.
 // One table lookup per character in the scan loops: bit 1 identifier character, 2 identifier start, 4 blank
-// (space, \t, \r, \f, \v; not \n), 8 decimal digit, 16 hex digit.
+// (space, \t, \r, \f, \v; not \n), 8 decimal digit, 16 hex digit, 32 a one-character punctuator, 64 a number
+// suffix (f F h H l L).
 constexpr std::array<uint8_t, 256> kClass = [] {
   std::array<uint8_t, 256> t{};
   for (int c = 'a'; c <= 'z'; ++c) t[size_t(c)] |= 1 | 2;
@@ -22,6 +23,9 @@ constexpr std::array<uint8_t, 256> kClass = [] {
   for (int c = 'a'; c <= 'f'; ++c) t[size_t(c)] |= 16;
   for (int c = 'A'; c <= 'F'; ++c) t[size_t(c)] |= 16;
   for (char c : {' ', '\t', '\r', '\f', '\v'}) t[size_t(uint8_t(c))] |= 4;
+  for (const char* p = "+-*/%<>=!&|^~?:;,.()[]{}#@"; *p; ++p) t[size_t(uint8_t(*p))] |= 32;
+  for (const char* p = "fFhHlL"; *p; ++p) t[size_t(uint8_t(*p))] |= 64;
+  t[0] |= 32 | 64;  // as std::strchr(set, c) tested before: it finds '\0' (the set's terminator) in every set
   return t;
 }();
 bool Is(char c, uint8_t bits) { return (kClass[uint8_t(c)] & bits) != 0; }
@@ -200,7 +204,7 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
           }
         }
       }
-      if (i < text.size() && std::strchr("fFhHlL", text[i])) {
+      if (i < text.size() && Is(text[i], 64)) {
         if (text[i] == 'f' || text[i] == 'F' || text[i] == 'h' || text[i] == 'H') isFloat = true;
         ++i;
       } else if (i < text.size() && (text[i] == 'u' || text[i] == 'U')) {
@@ -234,7 +238,7 @@ std::vector<Token> Lex(const std::string& src, uint32_t fileId, DiagEngine& diag
     } else {
       t.kind = TokenKind::Punct;
       size_t len = PunctLen(text, i);
-      if (len == 1 && !std::strchr("+-*/%<>=!&|^~?:;,.()[]{}#@", c)) {
+      if (len == 1 && !Is(c, 32)) {
         out.pop_back();
         diags.Error(locAt(i, i + 1), 3000, std::string("syntax error: unexpected character '") + c + "'");
         ++i;

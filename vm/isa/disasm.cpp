@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <string_view>
 
 #include "vm/isa/isa.h"
 
@@ -12,13 +13,53 @@ namespace hlslc::isa {
 
 namespace {
 
-void AppendInt(std::string& out, long long n) {
+// Appends through a small buffer, flushed to the string when full and at the end: one std::string append per
+// line instead of one per character and piece (each with its capacity test, and strlen for a piece).
+class Writer {
+ public:
+  explicit Writer(std::string& out) : out_(out) {}
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+  ~Writer() { Flush(); }
+  Writer& operator+=(char c) {
+    if (n_ == sizeof buf_) Flush();
+    buf_[n_++] = c;
+    return *this;
+  }
+  Writer& operator+=(std::string_view s) {
+    append(s.data(), s.data() + s.size());
+    return *this;
+  }
+  void append(const char* first, const char* last) {
+    const size_t len = size_t(last - first);
+    if (n_ + len > sizeof buf_) {
+      Flush();
+      if (len > sizeof buf_) {
+        out_.append(first, len);
+        return;
+      }
+    }
+    std::memcpy(buf_ + n_, first, len);
+    n_ += len;
+  }
+  void Flush() {
+    out_.append(buf_, n_);
+    n_ = 0;
+  }
+
+ private:
+  std::string& out_;
+  char buf_[256];
+  size_t n_ = 0;
+};
+
+void AppendInt(Writer& out, long long n) {
   char buf[24];
   auto r = std::to_chars(buf, buf + sizeof buf, n);
   out.append(buf, r.ptr);
 }
 
-void AppendFloat(std::string& out, float f) {
+void AppendFloat(Writer& out, float f) {
   if (f == 0.0f) {
     out += std::signbit(f) ? "-0" : "0";
     return;
@@ -30,7 +71,7 @@ void AppendFloat(std::string& out, float f) {
   out.append(buf, r.ptr);
 }
 
-void AppendRegister(std::string& out, RegType type, uint16_t index, Version v) {
+void AppendRegister(Writer& out, RegType type, uint16_t index, Version v) {
   const char* prefix = "?";
   int offset = 0;
   switch (type) {
@@ -60,14 +101,14 @@ void AppendRegister(std::string& out, RegType type, uint16_t index, Version v) {
   AppendInt(out, int(index) + offset);
 }
 
-void AppendMask(std::string& out, uint8_t mask) {
+void AppendMask(Writer& out, uint8_t mask) {
   if (mask == 0xF) return;
   out += '.';
   for (int i = 0; i < 4; ++i)
     if (mask & (1 << i)) out += "xyzw"[i];
 }
 
-void AppendSwizzle(std::string& out, uint8_t swz) {
+void AppendSwizzle(Writer& out, uint8_t swz) {
   if (swz == kSwizzleIdentity) return;
   int n = 4;
   while (n > 1 && SwizzleComp(swz, n - 1) == SwizzleComp(swz, n - 2)) --n;
@@ -75,7 +116,7 @@ void AppendSwizzle(std::string& out, uint8_t swz) {
   for (int i = 0; i < n; ++i) out += "xyzw"[SwizzleComp(swz, i)];
 }
 
-void AppendSrc(std::string& out, const Src& s, Version v) {
+void AppendSrc(Writer& out, const Src& s, Version v) {
   const char* pre = "";
   const char* post = "";
   switch (s.mod) {
@@ -115,12 +156,12 @@ void AppendSrc(std::string& out, const Src& s, Version v) {
   AppendSwizzle(out, s.swizzle);
 }
 
-void AppendDst(std::string& out, const Dst& d, Version v) {
+void AppendDst(Writer& out, const Dst& d, Version v) {
   AppendRegister(out, d.type, d.index, v);
   AppendMask(out, d.mask);
 }
 
-void AppendDstSuffix(std::string& out, const Dst& d) {
+void AppendDstSuffix(Writer& out, const Dst& d) {
   switch (d.shift) {
     case 1: out += "_x2"; break;
     case 2: out += "_x4"; break;
@@ -140,7 +181,7 @@ const char* CompareSuffix(uint8_t c) {
   return kNames[c & 7];
 }
 
-void AppendInstruction(std::string& out, const Instruction& inst, Version v) {
+void AppendInstruction(Writer& out, const Instruction& inst, Version v) {
   if (inst.op == Opcode::Phase) {
     out += "phase";
     return;
@@ -234,19 +275,28 @@ void AppendInstruction(std::string& out, const Instruction& inst, Version v) {
 
 std::string FormatFloat(float f) {
   std::string s;
-  AppendFloat(s, f);
+  {
+    Writer w(s);
+    AppendFloat(w, f);
+  }
   return s;
 }
 
 std::string FormatRegister(RegType type, uint16_t index, Version v) {
   std::string s;
-  AppendRegister(s, type, index, v);
+  {
+    Writer w(s);
+    AppendRegister(w, type, index, v);
+  }
   return s;
 }
 
 std::string FormatInstruction(const Instruction& inst, Version v) {
   std::string s;
-  AppendInstruction(s, inst, v);
+  {
+    Writer w(s);
+    AppendInstruction(w, inst, v);
+  }
   return s;
 }
 
@@ -254,13 +304,16 @@ std::string Disassemble(const Program& program) {
   std::string out;
   // About 30 characters a line: one allocation for most programs.
   out.reserve(16 + program.code.size() * 32);
-  out += "    ";
-  out += program.version.Name();
-  out += '\n';
-  for (const Instruction& inst : program.code) {
-    out += "    ";
-    AppendInstruction(out, inst, program.version);
-    out += '\n';
+  {
+    Writer w(out);
+    w += "    ";
+    w += program.version.Name();
+    w += '\n';
+    for (const Instruction& inst : program.code) {
+      w += "    ";
+      AppendInstruction(w, inst, program.version);
+      w += '\n';
+    }
   }
   return out;
 }

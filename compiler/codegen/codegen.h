@@ -10,14 +10,13 @@
 //                free components), minimising the number of registers
 //   emit.cpp     builds the isa::Program (dcl, def, code), the constant table, the listing and the C header
 #pragma once
-#include <algorithm>
-#include <initializer_list>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "compiler/ir/ir.h"
 #include "profiles/profiles.h"
+#include "vm/isa/inline_list.h"
 
 namespace hlslc::codegen {
 
@@ -34,88 +33,10 @@ struct Operand {
   uint32_t relValue = 0;  // A0: the ir value a0.x must hold (selection loads it before the instruction)
 };
 
-// An instruction's sources: up to four in place (a D3D9 instruction has at most four), more on the heap, with
-// the std::vector operations selection uses. Building, copying and moving an MInst then allocates nothing (a
-// std::vector per instruction was a third of selection's allocations), as ir::ArgList does for the IR.
-class OperandList {
- public:
-  using value_type = Operand;
-  using iterator = Operand*;
-  using const_iterator = const Operand*;
-  OperandList() = default;
-  OperandList(std::initializer_list<Operand> l) { Assign(l.begin(), l.size()); }
-  OperandList(const OperandList& o) { Assign(o.data(), o.size_); }
-  OperandList(OperandList&& o) noexcept { Steal(o); }
-  OperandList& operator=(const OperandList& o) {
-    if (this != &o) Assign(o.data(), o.size_);
-    return *this;
-  }
-  OperandList& operator=(OperandList&& o) noexcept {
-    if (this != &o) {
-      Free();
-      Steal(o);
-    }
-    return *this;
-  }
-  OperandList& operator=(std::initializer_list<Operand> l) {
-    Assign(l.begin(), l.size());
-    return *this;
-  }
-  ~OperandList() { Free(); }
-
-  size_t size() const { return size_; }
-  bool empty() const { return size_ == 0; }
-  Operand* data() { return heap_ ? heap_ : inline_; }
-  const Operand* data() const { return heap_ ? heap_ : inline_; }
-  Operand* begin() { return data(); }
-  Operand* end() { return data() + size_; }
-  const Operand* begin() const { return data(); }
-  const Operand* end() const { return data() + size_; }
-  Operand& operator[](size_t i) { return data()[i]; }
-  const Operand& operator[](size_t i) const { return data()[i]; }
-  Operand& front() { return data()[0]; }
-  Operand& back() { return data()[size_ - 1]; }
-  const Operand& front() const { return data()[0]; }
-  const Operand& back() const { return data()[size_ - 1]; }
-  void clear() { size_ = 0; }
-  void push_back(const Operand& v) {
-    if (size_ == cap_) Grow(size_t(cap_) * 2);
-    data()[size_++] = v;
-  }
-
- private:
-  static constexpr uint32_t kInline = 4;
-  void Assign(const Operand* p, size_t n) {
-    if (n > cap_) Grow(n);
-    std::copy(p, p + n, data());
-    size_ = uint32_t(n);
-  }
-  void Grow(size_t n) {
-    auto* h = new Operand[n];
-    std::copy(data(), data() + size_, h);
-    delete[] heap_;
-    heap_ = h;
-    cap_ = uint32_t(n);
-  }
-  void Free() {
-    delete[] heap_;
-    heap_ = nullptr;
-    cap_ = kInline;
-    size_ = 0;
-  }
-  void Steal(OperandList& o) {
-    size_ = o.size_;
-    cap_ = o.cap_;
-    heap_ = o.heap_;
-    if (!heap_) std::copy(o.inline_, o.inline_ + size_, inline_);
-    o.heap_ = nullptr;
-    o.cap_ = kInline;
-    o.size_ = 0;
-  }
-  Operand inline_[kInline];
-  Operand* heap_ = nullptr;
-  uint32_t size_ = 0, cap_ = kInline;
-};
+// An instruction's sources: up to four in place (a D3D9 instruction has at most four), more on the heap.
+// Building, copying and moving an MInst then allocates nothing (a std::vector per instruction was a third of
+// selection's allocations).
+using OperandList = isa::InlineList<Operand, 4>;
 
 struct Dest {
   bool isOutput = false;

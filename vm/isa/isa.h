@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "vm/isa/inline_list.h"
+
 namespace hlslc::isa {
 
 enum class Opcode : uint16_t {
@@ -105,7 +107,7 @@ struct Instruction {
   Src predicate;  // when predicated
   bool hasDst = false;
   Dst dst;
-  std::vector<Src> srcs;
+  InlineList<Src, 4> srcs;  // at most four in every instruction set (texldd); more stay possible, on the heap
   // dcl
   DclUsage usage = DclUsage::Position;
   uint8_t usageIndex = 0;

@@ -16,6 +16,7 @@
 
 #include "compiler/ir/ir.h"
 #include "profiles/profiles.h"
+#include "vm/isa/inline_list.h"
 
 namespace hlslc::codegen {
 
@@ -31,6 +32,11 @@ struct Operand {
   RelKind rel = RelKind::None;
   uint32_t relValue = 0;  // A0: the ir value a0.x must hold (selection loads it before the instruction)
 };
+
+// An instruction's sources: up to four in place (a D3D9 instruction has at most four), more on the heap.
+// Building, copying and moving an MInst then allocates nothing (a std::vector per instruction was a third of
+// selection's allocations).
+using OperandList = isa::InlineList<Operand, 4>;
 
 struct Dest {
   bool isOutput = false;
@@ -51,7 +57,7 @@ struct MInst {
   bool componentWise = true;  // operand lanes are indexed by destination component (else by position: dp3/dp4)
   uint8_t control = 0;        // if_comp / break_comp / setp comparison (1 gt, 2 eq, 3 ge, 4 lt, 5 ne, 6 le)
   int8_t predicate = 0;       // 1: (p0) instr, -1: (!p0) instr
-  std::vector<Operand> srcs;
+  OperandList srcs;
   SourceLoc loc;
 };
 

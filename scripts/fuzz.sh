@@ -70,6 +70,8 @@ seed() {
   # Likewise the 1,040 nested exit guards before X3095 (0.13 s at one profile in a release build; past the 10 s
   # timeout at the target's every-profile compile under the sanitizers).
   rm -f "$S"/fuzz_compile/x3095_guards_too_deep.hlsl
+  # And the nested loops unrolled up to the instruction limit before X3511 (0.4 s at one profile in a release build).
+  rm -f "$S"/fuzz_compile/x3511_nested_too_large.hlsl "$S"/fuzz_compile/x3511_nested_while_too_large.hlsl
   python3 - "$S"/fuzz_compile tests/exec/*.shader_test <<'PY'
 import pathlib, sys
 out = pathlib.Path(sys.argv[1])

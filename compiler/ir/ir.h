@@ -181,7 +181,8 @@ class ArgList {
 // LoopIndex(loop) (width 1, arity 0) is the loop's counter `start + k * step` in iteration k (aL); it may be
 // used only inside that loop (it is defined by the Loop marker, so it dominates the whole body).
 // LoopInfo::hint Unroll (sema's counted loops with a constant trip, EntryRequest::unrollPass), and every loop of a
-// target without flow control: opt::Unroll replaces the loop by `trip` copies of its body, LoopIndex by constants.
+// target without flow control: opt::Unroll replaces the loop by `trip` copies of its body, LoopIndex by constants;
+// a Break/BreakIf on a run-time value becomes an exit flag and If [Flatten] guards over the rest of the copies.
 //
 // NO CONTINUE, NO RETURN OPS. D3D9 has no `continue`, and the front end gives every function one exit: `continue`
 // and an early `return` inside control flow become a flag variable plus an If guarding the rest of the iteration

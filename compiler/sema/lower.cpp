@@ -1089,6 +1089,10 @@ void Lowerer::Statement(const ast::Stmt& s) {
       if (!keep && cond.comps.size() == 1 && CounterOnly(cond.comps[0].id)) {
         std::erase(w.names, std::string("$brk"));
         counterIf_ = true;
+        // a continue or return under it: sema's unrolling knows the flag in every iteration, opt::Unroll's copies
+        // only after flatten forwards it (the same code, composed differently): sema's (unroll_loop.cpp)
+        for (const std::string& n : w.names)
+          if (n == "$cont" || n == "$retf") RejectUnroll();
       }
       StructuredIf(cond, thenFn, s.body.size() > 1 ? &elseFn : nullptr, w, s.expr->loc,
                    keep ? ir::FlowHint::Branch : ir::FlowHint::Flatten);

@@ -11,6 +11,10 @@
 
 namespace hlslc::sema {
 
+namespace {
+constexpr size_t kMaxUnrolledInsts = size_t(1) << 18;  // as opt::Unroll's kMaxInsts
+}  // namespace
+
 using ast::ExprKind;
 using ast::StmtKind;
 Var* Lowerer::HiddenVar(const std::string& name, const Type& t, const SourceLoc& loc) {
@@ -76,7 +80,10 @@ void Lowerer::Guarded(const SourceLoc& loc, const std::function<void()>& fn, con
   Frame& fr = frames_.back();
   std::vector<Comp> key = ExitKey();
   Val exited = ExitFlag(loc);
-  if (ConstScalar(exited) || key == fr.guardKey) {  // no exit can have happened, or already guarded by it
+  // no exit can have happened, or already guarded by it. Not an unrolling decision (UnrollDecision): in a loop left to
+  // opt::Unroll the flags are Loads, which the pass's guards of the copies test as sema's unrolling tests the values
+  const bool noExit = exited.comps.size() == 1 && func_.insts[exited.comps[0].id].op == ir::Op::Const;
+  if (noExit || key == fr.guardKey) {
     fn();
     return;
   }
@@ -226,6 +233,15 @@ void Lowerer::Loop(const ast::Stmt& s) {
                                             "({} iterations)",
                                             limit));
       failed = true;
+      break;
+    }
+    // nested loops multiply: past kMaxUnrolledInsts instructions the unrolled code cannot fit any profile
+    // (opt::Unroll's limit; 1024 x 1024 nested iterations took 19 s and 1.8 GB before)
+    if (func_.insts.size() > kMaxUnrolledInsts) {
+      UnrollFailed(s);
+      diags_.Error(s.loc, 3511, fmt::format("unable to unroll loop, unrolled loop is too large (more than {} "
+                                            "instructions)",
+                                            kMaxUnrolledInsts));
       break;
     }
     scopes_.emplace_back();

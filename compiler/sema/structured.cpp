@@ -340,8 +340,10 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s, bool unroll) {
   WriteSet all = body;
   if (s.expr && !counted) CollectWrites(*s.expr, all);
   if (s.step && !counted) CollectWrites(*s.step, all);
-  // a break in this loop sets this loop's flag (made below), not an enclosing loop's "$brk" that Track would find
-  if (unroll) std::erase(all.names, std::string("$brk"));
+  // A loop left to opt::Unroll: its break flag lives across the iterations (0 before the loop, only ever set), so
+  // the pass's guards of the copies test it (opt/unroll.cpp MonotoneExit) as sema's unrolling tests its one flag.
+  // It is made here, in the loop's scope, so Track finds it rather than an enclosing loop's "$brk".
+  Var* unrollBrk = unroll ? HiddenVar("$brk", Type::Scalar(Base::Bool), s.loc) : nullptr;
   std::vector<Mirror> ms = Track(all);
   StoreMirrors(ms, s.loc);
   func_.loops.push_back(info);
@@ -355,7 +357,7 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s, bool unroll) {
   Frame& fr = frames_.back();
   Comp retAtTop = fr.retFlag ? fr.retFlag->comps[0] : Comp{0, 0};
   LoopCtx ctx;
-  ctx.brk = HiddenVar("$brk", Type::Scalar(Base::Bool), s.loc);
+  ctx.brk = unrollBrk ? unrollBrk : HiddenVar("$brk", Type::Scalar(Base::Bool), s.loc);
   ctx.structured = true;
   ctx.mirrors = ms;
   ctx.flatBase = flatDepth_;
@@ -411,7 +413,6 @@ bool Lowerer::StructuredLoop(const ast::Stmt& s, bool unroll) {
     }
   }
   StoreMirrors(ms, s.loc);
-  if (unroll && !certain && !dynamic.empty()) RejectUnroll();  // a run-time break: sema unrolls it (unroll_loop.cpp)
   if (certain) {
     Marker(ir::Op::Break, {}, 0, s.loc);
   } else if (!dynamic.empty()) {

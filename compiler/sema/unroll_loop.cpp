@@ -1,7 +1,9 @@
 // Lowering, part 7: counted loops left to opt::Unroll (EntryRequest::unrollPass; docs/architecture.md "Flattened
-// control flow"). A `for (int i = A; i < N; i += s)` with a constant trip (at most 1024, or n for [unroll(n)]) and
-// no continue or return in its body is emitted as a structured Loop with LoopInfo::hint Unroll and the
-// counter as LoopIndex (StructuredLoop), on every profile; opt::Unroll copies the body per iteration.
+// control flow"). A `for (int i = A; i < N; i += s)` with a constant trip (at most 1024, or n for [unroll(n)]) whose
+// body does not write the counter is emitted as a structured Loop with LoopInfo::hint Unroll and the counter as
+// LoopIndex (StructuredLoop), on every profile; opt::Unroll copies the body per iteration. Continue, return and
+// breaks under run-time conditions are the flags and guards of a kept loop, the loop's break flag kept across the
+// iterations; opt::Unroll guards the copies after a run-time exit.
 //
 // Sema's own unrolling takes decisions on the counter's constant value in each iteration; here the counter is a
 // run-time value, so the decisions are taken on "counter-only" values (computed from LoopIndex and constants
@@ -11,8 +13,9 @@
 //     or vector, are Lrps marked ir::kLrpSelect / ir::kLrpPick (exact picks once the weight is constant);
 //   - a uniform array at a counter-only index is UniformIndexed, which opt::Unroll folds to the register.
 // A break under a counter-only if is a Break in that If, which opt::Unroll keeps in the copy that takes it (the
-// copies end there); a break under any other condition is flattened into the break flag, which would need a BreakIf:
-// the loop is rejected (StructuredLoop).
+// copies end there); a break under any other condition is flattened into the break flag, the loop's end a BreakIf
+// on it. A continue or return under a counter-only if rejects the loop (lower.cpp: sema knows that flag in every
+// iteration, where the copies' code would be composed differently).
 // Any other decision on a value that sema's unrolling might see as a constant (a value computed from a variable the
 // loop writes, which is a Load here, or a counter-only value where no form above applies) rejects the loop: it is
 // recorded (UnrollRejected) and LowerEntry lowers the entry again with that loop unrolled by sema. So is an index
@@ -35,7 +38,7 @@ bool Lowerer::UnrollInPass(const ast::Stmt& s) {
   WriteSet w;
   CollectWrites(*s.body[0], w);
   for (const std::string& n : w.names)
-    if (n == "$cont" || n == "$retf" || n == c->var) return false;  // a break: StructuredLoop (below)
+    if (n == c->var) return false;  // the body moves the counter
   // inside a loop sema unrolls, an iteration may be dropped (IterationSnapshot): that loop's business
   for (const Frame& f : frames_)
     for (const LoopCtx& l : f.loops)

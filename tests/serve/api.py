@@ -33,16 +33,12 @@ BROKEN_PS = """float4 main() : COLOR
 """
 
 
-# Unrolls to a million operations: the compile runs for tens of seconds, past a 1 s time limit.
-SLOW_PS = """float4 main(float2 uv : TEXCOORD0) : COLOR
-{
-    float4 c = float4(uv, 0, 1);
-    for (int i = 0; i < 1000; i++)
-        for (int j = 0; j < 1000; j++)
-            c = c * 0.999 + 0.001;
-    return c;
-}
-"""
+# Inlines 2^17 calls (each function calls the next one down twice): about 3 s of compile, past a 1 s time limit.
+# (Nested loops of a million iterations were the slow case before unrolling got its instruction limit: X3511 now,
+# in a fraction of a second.)
+SLOW_PS = "\n".join(["float f0(float x) { return x * 0.999 + 0.001; }"] +
+                    [f"float f{k}(float x) {{ return f{k - 1}(x) + f{k - 1}(x * 0.5); }}" for k in range(1, 18)] +
+                    ["float4 main(float2 uv : TEXCOORD0) : COLOR { return f17(uv.x); }", ""])
 
 
 class Server:

@@ -208,7 +208,7 @@ TEST_CASE("unroll: a loop kept inside an unrolled one gets a LoopInfo per copy")
   CHECK(RunK(f) == 1011.f * 3);
 }
 
-TEST_CASE("unroll: a break on a constant ends the copies; on a run-time value, or past 1024 iterations (X3511), the loop is left") {
+TEST_CASE("unroll: a break on a constant ends the copies, one on a run-time value guards them; past 1024 iterations, X3511") {
   ir::Function f = Base();
   ir::LoopInfo l;
   l.trip = 4;
@@ -245,8 +245,21 @@ TEST_CASE("unroll: a break on a constant ends the copies; on a run-time value, o
     }
   opt::Reorder(f);
   REQUIRE(Check(f) == "ok");
-  CHECK_FALSE(opt::Unroll(f, c.ctx));
-  CHECK(Count(f, ir::Op::Loop) == 1);
+  // the same break on a run-time value (breakif x: x != 0, not a 0/1 value): an exit flag, the copies guarded;
+  // acc is the last i stored: x = 0 never breaks (3), x = 0.5 or -2 breaks in the first copy (0)
+  auto runX = [](const ir::Function& fn, float x) {
+    Interp it{fn, {{x, 0, 0, 0}}, {}};
+    it.Run();
+    return it.outputs[0][0];
+  };
+  for (float x : {0.f, 0.5f, -2.f}) CHECK(runX(f, x) == (x == 0 ? 3.f : 0.f));
+  REQUIRE(opt::Unroll(f, c.ctx));
+  REQUIRE(Check(f) == "ok");
+  CHECK(Count(f, ir::Op::Loop) == 0);
+  for (float x : {0.f, 0.5f, -2.f}) CHECK(runX(f, x) == (x == 0 ? 3.f : 0.f));
+  opt::Flatten(f, c.ctx);
+  REQUIRE(Check(f) == "ok");
+  for (float x : {0.f, 0.5f, -2.f}) CHECK(runX(f, x) == (x == 0 ? 3.f : 0.f));
 
   ir::Function big = CountedLoop(ir::FlowHint::Unroll, 1025);
   CHECK_FALSE(opt::Unroll(big, c.ctx));
@@ -255,6 +268,116 @@ TEST_CASE("unroll: a break on a constant ends the copies; on a run-time value, o
   ir::Function limit = CountedLoop(ir::FlowHint::Unroll, 1024);
   CHECK(opt::Unroll(limit, d.ctx));
   CHECK_FALSE(d.diags.HasErrors());
+}
+
+namespace {
+
+// acc = 0; loop (i = 0..3) { acc += K[i].x; if (t < acc) break; }   (t = input 0 .x; the break as a BreakIf on
+// t < acc, or, with `keptIf`, a Break inside an If [Branch] on t < i placed before the add)
+ir::Function RuntimeBreakLoop(bool keptIf) {
+  ir::Function f = Base();
+  f.inputs.push_back({"TEXCOORD", 0, 4, {}});
+  ir::LoopInfo l;
+  l.trip = 4;
+  l.usesIndex = true;
+  l.hint = ir::FlowHint::Unroll;
+  f.loops.push_back(l);
+  ir::ValueId t = Append(f, ir::Op::Swizzle, 1, {Append(f, ir::Op::Input, 4)});
+  Append(f, ir::Op::Store, 1, {Const1(f, 0)}, 0);
+  Append(f, ir::Op::Loop, 1, {}, 0);
+  ir::ValueId i = Append(f, ir::Op::LoopIndex, 1, {}, 0);
+  if (keptIf) {
+    Append(f, ir::Op::If, 1, {Append(f, ir::Op::Slt, 1, {t, i})}, int(ir::FlowHint::Branch));
+    Append(f, ir::Op::Break, 1);
+    Append(f, ir::Op::EndIf, 1);
+  }
+  ir::ValueId u = Append(f, ir::Op::Swizzle, 1, {Append(f, ir::Op::UniformIndexed, 4, {i}, 0, 0)});
+  ir::ValueId a = Append(f, ir::Op::Add, 1, {Append(f, ir::Op::Load, 1, {}, 0), u});
+  Append(f, ir::Op::Store, 1, {a}, 0);
+  if (!keptIf) Append(f, ir::Op::BreakIf, 1, {Append(f, ir::Op::Slt, 1, {t, a})});
+  Append(f, ir::Op::EndLoop, 1);
+  OutputScalar(f, Append(f, ir::Op::Load, 1, {}, 0));
+  return f;
+}
+
+float RunKT(const ir::Function& f, float t) {
+  Interp it{f, {{t, 0, 0, 0}}, {}};
+  it.uniforms["K"] = {{1, 0, 0, 0}, {10, 0, 0, 0}, {1000, 0, 0, 0}, {100000, 0, 0, 0}};
+  it.Run();
+  return it.outputs[0][0];
+}
+
+}  // namespace
+
+TEST_CASE("unroll: a break on a run-time value is an exit flag, the rest of the copies under its guard") {
+  for (bool keptIf : {false, true}) {
+    INFO("break in a kept if: " << keptIf);
+    ir::Function looped = RuntimeBreakLoop(keptIf);
+    REQUIRE(Check(looped) == "ok");
+    // by hand, acc after each iteration: 1, 11, 1011, 101011
+    //   BreakIf t < acc: t = 0.5 breaks after the first add (1), t = 5 after the second (11), t = 2e5 never
+    //   If (t < i) break before the add: t = 0.5 breaks at i = 1 (1), t = 1.5 at i = 2 (11), t = 5 never
+    const std::vector<std::pair<float, float>> want =
+        keptIf ? std::vector<std::pair<float, float>>{{0.5f, 1}, {1.5f, 11}, {5, 101011}}
+               : std::vector<std::pair<float, float>>{{0.5f, 1}, {5, 11}, {2e5f, 101011}};
+    for (auto [t, r] : want) CHECK(RunKT(looped, t) == r);
+    for (bool keep : {true, false}) {
+      INFO("keepFlowControl " << keep);
+      ir::Function f = looped;
+      Ctx c(keep ? "ps_3_0" : "ps_2_0", keep);
+      REQUIRE(opt::Unroll(f, c.ctx));
+      REQUIRE(Check(f) == "ok");
+      CHECK(Count(f, ir::Op::Loop) == 0);
+      CHECK(Count(f, ir::Op::Break) == 0);
+      CHECK(Count(f, ir::Op::BreakIf) == 0);
+      CHECK(f.loops.empty());
+      CHECK_FALSE(c.diags.HasErrors());
+      for (auto [t, r] : want) CHECK(RunKT(f, t) == r);
+      // and flattened: straight-line where the target has no flow control
+      opt::Flatten(f, c.ctx);
+      REQUIRE(Check(f) == "ok");
+      if (!keep) {
+        opt::Promote(f, c.ctx);
+        ir::Compact(f);
+        REQUIRE(Check(f) == "ok");
+        CHECK(ir::IsStraightLine(f));
+      }
+      for (auto [t, r] : want) CHECK(RunKT(f, t) == r);
+    }
+  }
+}
+
+TEST_CASE("unroll: nested loops whose copies pass the instruction limit are X3511 at the outer loop, quickly") {
+  // loop i (1024) { loop j (1024) { acc += K[0].x * j } }: 1M copies of the inner body
+  ir::Function f = Base();
+  ir::LoopInfo outer;
+  outer.trip = 1024;
+  outer.usesIndex = true;
+  outer.hint = ir::FlowHint::Unroll;
+  outer.loc.line = 3;
+  ir::LoopInfo inner = outer;
+  inner.loc.line = 4;
+  f.loops = {outer, inner};
+  Append(f, ir::Op::Store, 1, {Const1(f, 0)}, 0);
+  Append(f, ir::Op::Loop, 1, {}, 0);
+  Append(f, ir::Op::Loop, 1, {}, 1);
+  ir::ValueId j = Append(f, ir::Op::LoopIndex, 1, {}, 1);
+  ir::ValueId u = Append(f, ir::Op::Swizzle, 1, {Append(f, ir::Op::Uniform, 4, {}, 0, 0)});
+  ir::ValueId a = Append(f, ir::Op::Load, 1, {}, 0);
+  Append(f, ir::Op::Store, 1, {Append(f, ir::Op::Mad, 1, {u, j, a})}, 0);
+  Append(f, ir::Op::EndLoop, 1);
+  Append(f, ir::Op::EndLoop, 1);
+  OutputScalar(f, Append(f, ir::Op::Load, 1, {}, 0));
+  REQUIRE(Check(f) == "ok");
+  Ctx c("ps_3_0", true);
+  opt::Unroll(f, c.ctx);
+  REQUIRE(Check(f) == "ok");
+  REQUIRE(c.diags.All().size() == 1);
+  const Diagnostic& d = c.diags.All()[0];
+  CHECK(d.code == 3511);
+  CHECK(d.message.find("too large") != std::string::npos);
+  CHECK(d.loc.line == 3);  // at the outer loop
+  CHECK(f.insts.size() < 1000);                // the copies are gone
 }
 
 TEST_CASE("unroll: marked selects pick, constant indices name the element (also in const-fold)") {
@@ -363,6 +486,45 @@ float4 main(float4 p : POSITION) : POSITION {
   return r;
 })",
        {"vs_1_1", "vs_2_0", "vs_3_0"}},
+      // continue, a break and a return under run-time conditions: exit flags, the copies under guards
+      {R"(float4 K[4];
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float4 r = 0;
+  for (int i = 0; i < 4; i++) {
+    r.z += 1;
+    if (i > uv.x * 4 - 0.5) continue;
+    r += K[i] * uv.y;
+  }
+  return r;
+})",
+       {"ps_2_0", "ps_3_0"}},
+      {R"(float4 K[4];
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float4 r = 0;
+  for (int i = 0; i < 4; i++) {
+    if (uv.x * 4 < i) break;
+    r += K[i];
+  }
+  return r;
+})",
+       {"ps_2_0", "ps_3_0"}},
+      {R"(float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float4 r = 0;
+  for (int i = 0; i < 3; i++)
+    for (int j = 0; j < 3; j++) {
+      if (j > uv.x * 4 - i - 0.5) break;
+      r.x += 1;
+    }
+  return r;
+})",
+       {"ps_2_0", "ps_3_0"}},
+      {R"(float find(float x) {
+  for (int i = 0; i < 4; i++)
+    if (x < i * 0.25 + 0.1) return i;
+  return 9;
+}
+float4 main(float2 uv : TEXCOORD0) : COLOR { return float4(find(uv.x), find(uv.y), 0, 1); })",
+       {"ps_2_0", "ps_3_0"}},
   };
   for (const Case& c : cases)
     for (const char* profile : c.profiles) {
@@ -376,6 +538,36 @@ float4 main(float4 p : POSITION) : POSITION {
       CHECK_FALSE(sema.unrolledByPass);
       CHECK(pass.text == sema.text);
     }
+}
+
+TEST_CASE("unroll: continue and return on run-time values in a vertex shader: the front end's slot counts") {
+  // the copies' merges come in another order than sema's unrolling emits them (and one slt gets its _sat): the
+  // same instructions
+  const char* src = R"(float4 M[4];
+float t;
+float4 main(float4 p : POSITION) : POSITION {
+  float4 r = 0;
+  for (int i = 0; i < 4; i++) {
+    if (i > t) continue;
+    r += M[i] * p.x;
+    if (p.y > i) return r;
+  }
+  return r * 2;
+})";
+  auto slots = [](const std::string& l) {
+    size_t at = l.find("approximately ");
+    return at == std::string::npos ? -1 : std::stoi(l.substr(at + 14));
+  };
+  for (const char* profile : {"vs_1_1", "vs_2_0", "vs_3_0"}) {
+    INFO(profile);
+    Listing pass = CompileWith(src, profile, true);
+    Listing sema = CompileWith(src, profile, false);
+    REQUIRE(pass.ok);
+    REQUIRE(sema.ok);
+    CHECK(pass.unrolledByPass);
+    CHECK(slots(pass.text) > 0);
+    CHECK(slots(pass.text) == slots(sema.text));
+  }
 }
 
 TEST_CASE("unroll: loops the pass cannot take stay sema's, with sema's diagnostics") {

@@ -1,5 +1,5 @@
 // Swizzle merging: x.yzx.zy -> x.xz; compose(a, b, c).y -> b; compose(a, b, c).xy -> compose(a, b) (parts
-// whole and in order); compose(x.x, x.y, x.z) -> x.xyz; and swizzles sink into single-use component-wise
+// whole and in order), compose(a, b, const2).xyz -> compose(a, b, const2.x) (a constant part taken in part); compose(x.x, x.y, x.z) -> x.xyz; and swizzles sink into single-use component-wise
 // operations: (a * b).xyz -> a.xyz * b.xyz, so a float4 result truncated to float3 is computed as float3 and
 // can be fused (mad) and written straight to a float3 output; compose(a, compose(b, c)) -> compose(a, b, c).
 #include "compiler/opt/pass.h"
@@ -99,6 +99,44 @@ bool SwizzleFold(ir::Function& f, const PassContext&) {
             in.op = ir::Op::Compose;
             in.args = parts;
             changed = true;
+          } else if (!whole && uses[in.args[0]] == 1) {
+            // runs of components of a part, in order, and one a constant part only partly taken:
+            // compose(a, b, const2).xyz -> compose(a, b, const2.x) (const-fold makes the last a literal)
+            ir::ArgList runs;
+            bool ok = true, constPart = false;
+            for (size_t q = 0; q < picks.size() && ok;) {
+              ir::ValueId part = picks[q].first;
+              size_t r = q;
+              while (r < picks.size() && picks[r].first == part && picks[r].second == picks[q].second + (r - q)) ++r;
+              const int w = f.insts[part].width;
+              if (picks[q].second == 0 && int(r - q) == w) {
+                runs.push_back(part);
+              } else if (f.insts[part].op == ir::Op::Const) {
+                ir::Inst sw;
+                sw.op = ir::Op::Swizzle;
+                sw.width = uint8_t(r - q);
+                for (size_t c = q; c < r; ++c) sw.swz[c - q] = picks[c].second;
+                sw.args = {part};
+                sw.kind = f.insts[part].kind;
+                sw.loc = f.insts[i].loc;
+                runs.push_back(Append(f, std::move(sw)));
+                constPart = true;
+              } else {
+                ok = false;
+              }
+              q = r;
+            }
+            if (ok && constPart && runs.size() > 1) {
+              ir::Inst& c = f.insts[i];  // Append may move the list
+              c.op = ir::Op::Compose;
+              c.args = runs;
+              changed = appended = true;
+            } else if (constPart) {
+              // not taken: the appended swizzles have no user (Reorder drops dead values on structured IR; DCE
+              // removes them in straight-line code)
+              for (ir::ValueId a : runs)
+                if (a >= n) f.insts[a].dead = true;
+            }
           }
         }
       }

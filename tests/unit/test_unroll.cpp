@@ -695,3 +695,38 @@ TEST_CASE("swizzle-fold: a compose of a compose is one compose of the parts") {
         "%0:4 = input TEXCOORD0\n%1:1 = swizzle %0.x\n%2:1 = add %1, %1\n%3:1 = mul %1, %1\n%4:2 = swizzle %0.zw\n"
         "%5:4 = compose %2, %3, %4\noutput COLOR0, %5\n");
 }
+
+TEST_CASE("swizzle-fold: a swizzle of a compose taking part of a constant part is a compose with that part's components") {
+  // compose(x, y, const(0, 5)).xyz -> compose(x, y, const(0, 5).x): the swizzle is gone, the constant part one wide
+  ir::Function f;
+  f.inputs.push_back({"TEXCOORD", 0, 4, {}});
+  f.outputs.push_back({"COLOR", 0, 4, {}});
+  ir::ValueId in = Append(f, ir::Op::Input, 4);
+  ir::ValueId x = Append(f, ir::Op::Swizzle, 1, {in});
+  ir::ValueId y = Append(f, ir::Op::Swizzle, 1, {in});
+  f.insts[y].swz = {1, 0, 0, 0};
+  ir::ValueId k = Append(f, ir::Op::Const, 2);
+  f.insts[k].f = {0, 5, 0, 0};
+  ir::ValueId c = Append(f, ir::Op::Compose, 4, {x, y, k});
+  ir::ValueId s = Append(f, ir::Op::Swizzle, 3, {c});
+  f.insts[s].swz = {0, 1, 2, 0};
+  ir::ValueId w = Append(f, ir::Op::Swizzle, 1, {in});
+  f.insts[w].swz = {3, 0, 0, 0};
+  Append(f, ir::Op::Output, 4, {Append(f, ir::Op::Compose, 4, {s, w})}, 0);
+  REQUIRE(Check(f) == "ok");
+  ir::Function before = f;
+  const profiles::Profile& p = *profiles::FindProfile("ps_2_0");
+  opt::PassContext ctx{p, p.Version()};
+  REQUIRE(opt::SwizzleFold(f, ctx));
+  opt::Dce(f, ctx);
+  ir::Compact(f);
+  REQUIRE(Check(f) == "ok");
+  for (const ir::Inst& i : f.insts)
+    if (i.op == ir::Op::Swizzle) CHECK(f.insts[i.args[0]].op != ir::Op::Compose);
+  // by hand: (u, v, 0, w) for the input (u, v, 7, w)
+  for (const ir::Function* g : {&before, &f}) {
+    Interp it{*g, {{0.25f, 0.5f, 7, 0.75f}}, {}};
+    it.Run();
+    CHECK(it.outputs[0] == V4{0.25f, 0.5f, 0, 0.75f});
+  }
+}

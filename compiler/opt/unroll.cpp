@@ -46,6 +46,8 @@ class Unroller {
     loopDepth_.assign(f.loops.size(), 0);
     exitVar_.assign(f.loops.size(), -1);
     guardVar_.assign(f.loops.size(), -1);
+    known_.resize(f.vars.size());
+    for (size_t v = 0; v < f.vars.size(); ++v) known_[v].assign(size_t(std::max(1, f.vars[v].elements)), kNone);
     exitMaybe_.assign(f.loops.size(), false);
     out_.insts.reserve(f.insts.size() * 2);
   }
@@ -118,6 +120,7 @@ class Unroller {
           if (!outermost) return Result::Broke;  // unwinds to the outermost loop being unrolled
           // the compile fails: the copies go (the IR stays valid), the loop is reported
           out_.insts.resize(mark);
+          ForgetKnown();
           levels_.resize(levelsMark);
           loops_.resize(loopsMark);
           keptDepth_ = depth;
@@ -151,6 +154,7 @@ class Unroller {
         lv.pending = false;
         ir::Inst n = in;
         Emit(std::move(n));
+        ForgetKnown();
         if (in.op == ir::Op::Else) {
           lv.exitedThen = lv.exited;
           lv.exited = false;
@@ -198,6 +202,7 @@ class Unroller {
             e.width = 1;
             e.loc = loc;
             Emit(std::move(e));
+            known_[size_t(exitVar_[loop])][0] = kNone;  // merged after the If
           }
           exitMaybe_[loop] = true;
           levels_.back().pending = true;
@@ -227,7 +232,21 @@ class Unroller {
         map_[i] = folded;
         continue;
       }
+      if (n.op == ir::Op::Load && n.args.empty() && known_[size_t(n.param)][size_t(n.param2)] != kNone) {
+        map_[i] = known_[size_t(n.param)][size_t(n.param2)];  // the value the copy stored: its decisions fold
+        continue;
+      }
+      const ir::Op op = n.op;
+      const int var = n.param, elem = n.param2;
+      const bool constElem = n.op == ir::Op::Load ? n.args.empty() : n.args.size() == 1;
+      const ir::ValueId stored = n.op == ir::Op::Store ? n.args[0] : kNone;
       map_[i] = Emit(std::move(n));
+      if (op == ir::Op::Load && constElem) known_[size_t(var)][size_t(elem)] = map_[i];
+      if (op == ir::Op::Store) {
+        if (constElem) known_[size_t(var)][size_t(elem)] = stored;
+        else std::fill(known_[size_t(var)].begin(), known_[size_t(var)].end(), kNone);
+      }
+      if (ir::IsMarker(op) && op != ir::Op::If) ForgetKnown();  // entering a then-block keeps what is known
     }
     return Result::Done;
   }
@@ -269,6 +288,7 @@ class Unroller {
     st.param = var;
     st.loc = loc;
     Emit(std::move(st));
+    if (size_t(var) < known_.size()) known_[size_t(var)][0] = c;
   }
   int NewExitVar(const SourceLoc& loc) {
     ir::VarInfo v;
@@ -277,6 +297,7 @@ class Unroller {
     v.kind = ir::ValueKind::Bool;
     v.loc = loc;
     f_.vars.push_back(v);
+    known_.emplace_back(1, kNone);
     return int(f_.vars.size() - 1);
   }
   // Whether the value is 0 or 1 (the front end's conditions: comparisons, exit flags and their combinations).
@@ -376,8 +397,12 @@ class Unroller {
     Emit(std::move(m));
     ++lv.guards;
   }
+  void ForgetKnown() {
+    for (auto& k : known_) std::fill(k.begin(), k.end(), kNone);
+  }
   void CloseGuards() {
     Level& lv = levels_.back();
+    if (lv.guards > 0) ForgetKnown();
     for (; lv.guards > 0; --lv.guards) {
       ir::Inst e;
       e.op = ir::Op::EndIf;
@@ -452,6 +477,9 @@ class Unroller {
   std::vector<int> guardVar_;     // per old loop being unrolled: the body's own flag its guards test (MonotoneExit)
   std::vector<bool> exitMaybe_;   // per old loop being unrolled: a run-time exit in an earlier copy
   int unrolling_ = 0;             // loops being unrolled around the current point
+  // per variable element, the value it holds in the output since the last marker that ends a block (a Store's
+  // value or a Load's), or kNone: the copies' Loads of what an earlier copy stored fold (a loop-carried counter)
+  std::vector<std::vector<ir::ValueId>> known_;
   bool tooLarge_ = false;         // the copies passed kMaxInsts (X3511)
   int keptDepth_ = 0;            // Ifs copied as Ifs (not folded) open at this point of the copy
   bool changed_ = false;

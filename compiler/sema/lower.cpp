@@ -1073,7 +1073,7 @@ void Lowerer::Statement(const ast::Stmt& s) {
           return;
         }
       }
-      if (auto k = ConstScalar(c, true)) {
+      if (auto k = ConstScalar(c, true, true)) {
         if (*k != 0) Statement(*s.body[0]);
         else if (s.body.size() > 1) Statement(*s.body[1]);
         return;

@@ -69,11 +69,11 @@ Val Lowerer::ConstVec(const std::vector<float>& v, const SourceLoc& loc) {
   return FromValue(b_.Const(a, int(v.size()), loc), Type::Vector(Base::Float, int(v.size())));
 }
 
-std::optional<float> Lowerer::ConstScalar(const Val& v, bool counterOk) {
+std::optional<float> Lowerer::ConstScalar(const Val& v, bool counterOk, bool loadOk) {
   if (v.comps.size() != 1) return std::nullopt;
   const ir::Inst& in = func_.insts[v.comps[0].id];
   if (in.op != ir::Op::Const) {
-    if (!unrollStack_.empty()) UnrollDecision(v.comps[0].id, counterOk);
+    if (!unrollStack_.empty()) UnrollDecision(v.comps[0].id, counterOk, loadOk);
     return std::nullopt;
   }
   return in.f[v.comps[0].c];

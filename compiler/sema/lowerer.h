@@ -141,7 +141,9 @@ class Lowerer {
   // nullopt for a value that is not a constant. Inside a loop left to opt::Unroll, a value that would be a constant
   // in sema's unrolling (it depends on the counter or on a variable the loop writes) rejects the loop, unless
   // `counterOk` (the caller handles a counter-only value: unroll_loop.cpp)
-  std::optional<float> ConstScalar(const Val& v, bool counterOk = false);
+  // counterOk: a counter-only value is no decision (opt::Unroll folds it); loadOk: nor is one computed from values
+  // the loop carries (Loads: opt::Unroll forwards the copies' Stores to them while copying), an if's condition
+  std::optional<float> ConstScalar(const Val& v, bool counterOk = false, bool loadOk = false);
   template <class F>
   Val Chunked(std::initializer_list<const Val*> ops, const Type& t, F&& one);
   Val Map(ir::Op op, const Val& a, const SourceLoc& loc);  // component-wise unary
@@ -278,7 +280,7 @@ class Lowerer {
   enum : int { kDepCounter = 1, kDepLoad = 2, kDepOther = 4 };
   int LoopDependence(ir::ValueId v);      // kDep* bits: what v depends on inside the outermost such loop
   bool CounterOnly(ir::ValueId v) { return !unrollStack_.empty() && LoopDependence(v) == kDepCounter; }
-  void UnrollDecision(ir::ValueId v, bool counterOk);  // ConstScalar's hook
+  void UnrollDecision(ir::ValueId v, bool counterOk, bool loadOk = false);  // ConstScalar's hook
   void RejectUnroll();                                  // the outermost such loop goes to sema's unrolling
   // true when the counter-only scalar v is an integer in [lo, hi) in every iteration (else the loop is rejected)
   bool CounterInRange(Comp v, int lo, int hi);

@@ -16,8 +16,10 @@
 // copies end there); a break under any other condition is flattened into the break flag, the loop's end a BreakIf
 // on it. A continue or return under a counter-only if rejects the loop (lower.cpp: sema knows that flag in every
 // iteration, where the copies' code would be composed differently).
-// Any other decision on a value that sema's unrolling might see as a constant (a value computed from a variable the
-// loop writes, which is a Load here, or a counter-only value where no form above applies) rejects the loop: it is
+// An if on a value computed from a variable the loop writes (a Load here) is a structured If too: opt::Unroll
+// forwards what its copies store to their Loads while copying, so the condition folds where sema's unrolling would
+// see a constant. Any other decision on a value that sema's unrolling might see as a constant (a ?: or an index
+// computed from such a Load, or a counter-only value where no form above applies) rejects the loop: it is
 // recorded (UnrollRejected) and LowerEntry lowers the entry again with that loop unrolled by sema. So is an index
 // out of bounds in some iteration (sema's X3504 or its iteration snapshot), and an error anywhere.
 #include <algorithm>
@@ -118,9 +120,9 @@ int Lowerer::LoopDependence(ir::ValueId v) {
   return dep;
 }
 
-void Lowerer::UnrollDecision(ir::ValueId v, bool counterOk) {
+void Lowerer::UnrollDecision(ir::ValueId v, bool counterOk, bool loadOk) {
   int dep = LoopDependence(v);
-  if ((dep & kDepLoad) || (dep == kDepCounter && !counterOk)) RejectUnroll();
+  if (((dep & kDepLoad) && !loadOk) || (dep == kDepCounter && !counterOk)) RejectUnroll();
 }
 
 void Lowerer::RejectUnroll() {

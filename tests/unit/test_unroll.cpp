@@ -347,6 +347,32 @@ TEST_CASE("unroll: a break on a run-time value is an exit flag, the rest of the 
   }
 }
 
+TEST_CASE("unroll: a copy's Load of what an earlier copy stored is that value, so a break on it folds") {
+  // acc = 0; loop (4) { acc += 1.5; breakif acc >= 4; }: 1.5, 3, 4.5 -> the third copy breaks, no guard
+  ir::Function f = Base();
+  ir::LoopInfo l;
+  l.trip = 4;
+  l.hint = ir::FlowHint::Unroll;
+  f.loops.push_back(l);
+  Append(f, ir::Op::Store, 1, {Const1(f, 0)}, 0);
+  Append(f, ir::Op::Loop, 1, {}, 0);
+  ir::ValueId a = Append(f, ir::Op::Add, 1, {Append(f, ir::Op::Load, 1, {}, 0), Const1(f, 1.5f)});
+  Append(f, ir::Op::Store, 1, {a}, 0);
+  Append(f, ir::Op::BreakIf, 1, {Append(f, ir::Op::Sge, 1, {a, Const1(f, 4)})});
+  Append(f, ir::Op::EndLoop, 1);
+  OutputScalar(f, Append(f, ir::Op::Load, 1, {}, 0));
+  REQUIRE(Check(f) == "ok");
+  CHECK(RunK(f) == 4.5f);
+  Ctx c("ps_3_0", true);
+  REQUIRE(opt::Unroll(f, c.ctx));
+  REQUIRE(Check(f) == "ok");
+  CHECK(Count(f, ir::Op::Loop) == 0);
+  CHECK(Count(f, ir::Op::If) == 0);  // the break was constant in every copy
+  CHECK(Count(f, ir::Op::BreakIf) == 0);
+  CHECK(Count(f, ir::Op::Add) == 0);  // folded: 4.5 is a literal
+  CHECK(RunK(f) == 4.5f);
+}
+
 TEST_CASE("unroll: nested loops whose copies pass the instruction limit are X3511 at the outer loop, quickly") {
   // loop i (1024) { loop j (1024) { acc += K[0].x * j } }: 1M copies of the inner body
   ir::Function f = Base();
@@ -518,6 +544,23 @@ float4 main(float2 uv : TEXCOORD0) : COLOR {
   return r;
 })",
        {"ps_2_0", "ps_3_0"}},
+      // ifs on values the loop carries: the pass forwards the copies' Stores to their Loads while copying, so a
+      // break on a constant one ends the copies (s = 1.5, 3, 4.5: two copies), a run-time one guards them
+      {R"(float4 K[4];
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float4 r = 0;
+  float s = 0;
+  for (int i = 0; i < 4; i++) { s += 1.5; if (s > 4) break; r += K[i] * s; }
+  return r;
+})",
+       {"ps_2_0", "ps_3_0"}},
+      {R"(float4 K[4];
+float4 main(float2 uv : TEXCOORD0) : COLOR {
+  float4 r = 0;
+  for (int i = 0; i < 4; i++) { if (r.x > uv.x) break; r += K[i]; }
+  return r;
+})",
+       {"ps_2_0", "ps_3_0"}},
       {R"(float find(float x) {
   for (int i = 0; i < 4; i++)
     if (x < i * 0.25 + 0.1) return i;
@@ -571,16 +614,7 @@ float4 main(float4 p : POSITION) : POSITION {
 }
 
 TEST_CASE("unroll: loops the pass cannot take stay sema's, with sema's diagnostics") {
-  // a break, a bound the body writes, an index out of bounds in some iteration (X3504), too many iterations
-  const char* brk = R"(float4 K[4];
-float4 main(float2 uv : TEXCOORD0) : COLOR {
-  float4 r = 0;
-  for (int i = 0; i < 4; i++) { if (r.x > uv.x) break; r += K[i]; }
-  return r;
-})";
-  Listing l = CompileWith(brk, "ps_2_0", true);
-  CHECK(l.ok);
-  CHECK_FALSE(l.unrolledByPass);
+  // an array of arrays, an index out of bounds in some iteration (X3504), too many iterations
   // an array of arrays read at a counter (a[k][0]): sema's select (the pass's form cost a mov more)
   const char* nested = R"(float4 K[6];
 float4 main(float2 uv : TEXCOORD0) : COLOR {

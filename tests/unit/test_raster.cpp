@@ -334,6 +334,90 @@ TEST_CASE("a clearing draw gives the pixels of a clear before the draw, also whe
   }
 }
 
+// A mesh big enough that every stage takes the threads (vertex batches, the setup runs and their bins, the
+// tiles): a 128x64-cell grid over the whole viewport (8385 vertices, 16384 triangles in 8 setup runs) with
+// z = 0.45 (x - 0.3 y) + 0.005 (w = 1), so the near plane z = 0 cuts cells diagonally and the clipped polygons'
+// varyings (kept by each setup run apart from the projected vertices) are interpolated too. t0 = (x, y, 0.5, 1)
+// is the colour: right of the plane (x - 0.3 y > -1/90) each pixel has its clip-space x and y, left of it the
+// clear colour. 1, 2 and 3 threads, twice each into the same target (the second frame in the kept buffers), give
+// the same bits and statistics.
+TEST_CASE("a big clipped mesh draws the same bits on every thread count") {
+  const int W = 200, H = 130, GX = 128, GY = 64;
+  vm::Program vs = Load("vs_2_0\ndcl_position v0\ndcl_texcoord v1\nmov oPos, v0\nmov oT0, v1");
+  vm::Program ps = Load("ps_2_0\ndcl t0\nmov oC0, t0");
+  vm::Mesh mesh;
+  vm::Attribute pos{isa::DclUsage::Position, 0, {}}, uv{isa::DclUsage::TexCoord, 0, {}};
+  for (int j = 0; j <= GY; ++j)
+    for (int i = 0; i <= GX; ++i) {
+      const float x = -1 + 2 * float(i) / GX, y = -1 + 2 * float(j) / GY;
+      pos.data.push_back({x, y, 0.45f * (x - 0.3f * y) + 0.005f, 1});
+      uv.data.push_back({x, y, 0.5f, 1});
+    }
+  for (int j = 0; j < GY; ++j)
+    for (int i = 0; i < GX; ++i) {
+      const uint32_t v = uint32_t(j * (GX + 1) + i), r = uint32_t(GX + 1);
+      mesh.indices.insert(mesh.indices.end(), {v, v + 1, v + r + 1, v, v + r + 1, v + r});
+    }
+  mesh.attributes = {pos, uv};
+  vm::ShaderBinding vb, pb;
+  vb.program = &vs;
+  pb.program = &ps;
+  const std::array<float, 4> clear = {-9, -9, -9, -9};
+  vm::Target first;
+  vm::DrawStats firstStats;
+  for (int threads : {1, 2, 3}) {
+    vm::Target target;
+    for (int frame = 0; frame < 2; ++frame) {
+      INFO("threads " << threads << " frame " << frame);
+      vm::DrawOptions o;
+      o.threads = threads;
+      o.clear = clear;
+      target.SetSize(W, H);
+      vm::DrawStats stats;
+      std::string error;
+      REQUIRE(vm::Draw(mesh, vb, pb, vm::Cull::None, target, stats, error, o));
+      CHECK(stats.vertices == uint64_t((GX + 1) * (GY + 1)));
+      CHECK(stats.triangles == uint64_t(2 * GX * GY));
+      CHECK(stats.clipped > 0);
+      if (threads == 1 && frame == 0) {
+        first = target;
+        firstStats = stats;
+        // against the plane, away from it by a margin (a pixel is 0.01 in x): the pixels within 0.025 of the plane
+        // on its right are the clipped polygons' (the cells that cross it)
+        int drawn = 0, cleared = 0, nearPlane = 0;
+        for (int py = 0; py < H; ++py)
+          for (int px = 0; px < W; ++px) {
+            const float x = 2.f * float(px) / W - 1, y = 1 - 2.f * float(py) / H;
+            const float* c = &target.rgba[size_t(py * W + px) * 4];
+            INFO("pixel " << px << ", " << py);
+            if (x - 0.3f * y > -1.f / 90 + 0.012f) {
+              ++drawn;
+              nearPlane += x - 0.3f * y < -1.f / 90 + 0.025f;
+              REQUIRE(c[0] == Approx(x).margin(1e-4));
+              REQUIRE(c[1] == Approx(y).margin(1e-4));
+              REQUIRE(c[2] == Approx(0.5f));
+            } else if (x - 0.3f * y < -1.f / 90 - 0.03f) {
+              ++cleared;
+              REQUIRE(c[0] == -9.f);
+              REQUIRE(target.depth[size_t(py * W + px)] == 1.f);
+            }
+          }
+        CHECK(drawn > W * H / 3);
+        CHECK(nearPlane > H);
+        CHECK(cleared > W * H / 3);
+        continue;
+      }
+      CHECK(target.rgba == first.rgba);
+      CHECK(target.depth == first.depth);
+      CHECK(stats.pixels == firstStats.pixels);
+      CHECK(stats.quads == firstStats.quads);
+      CHECK(stats.instructions == firstStats.instructions);
+      CHECK(stats.clipped == firstStats.clipped);
+      CHECK(stats.culled == firstStats.culled);
+    }
+  }
+}
+
 // The draw's thread pool (vm/raster/raster.h, internal): every item of every run is done exactly once, whether
 // or not the pool threads wake in time to join a run, over many runs in a row (each its own generation).
 TEST_CASE("the draw's thread pool runs every item once per run") {

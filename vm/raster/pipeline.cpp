@@ -224,6 +224,7 @@ bool DrawTiles(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cu
   verts.stride = 4 + varyings.size() * 4;
   verts.count = n;
   verts.data.resize(n * verts.stride);  // every float is written below
+  SizeProjection(verts, varyings.size(), scratch);
   // Vertex batches over the threads: batch b always holds vertices 64b..64b+63, so which thread shades it changes
   // no bit (nor the instruction count, a sum over batches); the error is the first failing batch's.
   const size_t batches = (n + kLanes - 1) / kLanes;
@@ -286,6 +287,8 @@ bool DrawTiles(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cu
           }
         }
       }
+      // projected here, while the batch's vertices are in the cache (a vertex's projection depends on it alone)
+      ProjectVertices(verts, varyings.size(), target.width, target.height, base, std::min(n, base + kLanes), scratch);
     }
   };
   if (vsThreads > 1)
@@ -337,7 +340,7 @@ bool DrawTiles(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cu
   ctx.clear = options.clear ? &*options.clear : nullptr;
 
   // ---- tiles over threads (the image and the statistics do not depend on the thread count) ----
-  const int tiles = int(setup.bins.size());
+  const int tiles = int(setup.binSize.size());
   threads = std::max(1, std::min(threads, tiles));
   std::vector<std::unique_ptr<TileWorker>> workers;
   std::vector<std::unique_ptr<ShaderRunner>> psRunners;
@@ -356,9 +359,9 @@ bool DrawTiles(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cu
   std::vector<int>& order = scratch.tileOrder;
   order.clear();
   for (int t = 0; t < tiles; ++t)
-    if (ctx.clear || !setup.bins[size_t(t)].empty()) order.push_back(t);
+    if (ctx.clear || setup.binSize[size_t(t)] != 0) order.push_back(t);
   if (threads > 1)
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return setup.bins[size_t(a)].size() > setup.bins[size_t(b)].size(); });
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return setup.binSize[size_t(a)] > setup.binSize[size_t(b)]; });
   TileSchedule schedule;
   schedule.order = &order;
   schedule.done = &scratch.tileDone;
@@ -389,6 +392,7 @@ bool DrawTiles(const Mesh& mesh, ShaderBinding& vsb, ShaderBinding& psb, Cull cu
 bool Draw(const Mesh& mesh, ShaderBinding& vs, ShaderBinding& ps, Cull cull, Target& target, DrawStats& stats,
           std::string& error, const DrawOptions& options) {
   Scratch& scratch = target.scratch.Get();
+  if (options.threads != 1) scratch.pool.Wake();  // the pool of the last draw, if it had one
   const size_t tiles = size_t((target.width + kTile - 1) / kTile) * size_t((target.height + kTile - 1) / kTile);
   scratch.tileDone.assign(tiles, 0);
   const bool ok = DrawTiles(mesh, vs, ps, cull, target, stats, error, options);
@@ -428,6 +432,17 @@ void ThreadPool::Run(int n, const std::function<void(int)>& fn) {
   fn(0);
   open_.store(0);
   while (active_.load() != 0) std::this_thread::yield();
+}
+
+void ThreadPool::Wake() {
+  if (threads_.empty()) return;
+  {
+    std::lock_guard<std::mutex> lock(m_);
+    job_ = nullptr;
+    width_ = 0;  // no thread takes part (open_ stays as it is)
+    generation_.store(generation_.load() + 1, std::memory_order_release);
+  }
+  wake_.notify_all();
 }
 
 void ThreadPool::Worker(int index) {

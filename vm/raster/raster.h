@@ -33,6 +33,9 @@ class ThreadPool {
   ThreadPool& operator=(const ThreadPool&) = delete;
   ~ThreadPool();
   void Run(int n, const std::function<void(int)>& fn);
+  // Wakes the pool's threads (if any) into their spin without work: a draw calls it first thing, so that threads
+  // asleep since the last draw are awake when its first stage comes, tens of microseconds later.
+  void Wake();
 
  private:
   void Worker(int index);
@@ -77,7 +80,8 @@ struct Varying {
 // carry the sign; setup.cpp), and the pixel bounds (x0, y0 even).
 struct SetupTri {
   float x[3], y[3], z[3], invW[3];
-  uint32_t vary[3];  // offsets of the vertices' varyings (divided by w) in Setup::vary
+  uint32_t vary[3];  // offsets of the vertices' varyings (divided by w) from varyBase
+  const float* varyBase = nullptr;  // Setup::vary, or the run's vary for a clipped polygon's triangles
   double area;
   double ex[3], ey[3], px[3], py[3];  // per edge: ±double(q.x - p.x), ±double(q.y - p.y), p.x, p.y (p the lesser)
   bool topLeft[3];
@@ -85,10 +89,28 @@ struct SetupTri {
   float face;  // vFace: +1 front (clockwise on screen), -1 back
 };
 
-struct Setup {
+
+// A run of primitives (2048 of them, setup.cpp kSetupRun; the last one fewer) set up by one thread, binned into the tiles by the
+// same thread: the draw's triangles are the runs' in run order (draw order), and a tile rasterises run after run
+// the triangles of each run that touch it, so nothing is joined or copied after the runs. The triangles of
+// clipped polygons have their varyings in `vary`, the rest in Setup::vary (SetupTri::varyBase, set when the run
+// is done).
+struct SetupRun {
   std::vector<SetupTri> tris;
-  std::vector<float> vary;  // stride = 4 * varyings per vertex
-  std::vector<std::vector<uint32_t>> bins;  // per tile, the triangles that touch it, in draw order
+  std::vector<uint8_t> clippedTri;  // per triangle: its varyings are in this run's `vary`
+  std::vector<float> vary;
+  std::vector<float> clipScreen, poly;  // a clipped polygon's vertices (scratch)
+  // the bins: the triangles (indices into tris, in draw order) that touch tile t are
+  // binTris[binStart[t] .. binStart[t + 1])
+  std::vector<uint32_t> binStart, binTris;
+  uint64_t triangles = 0, culled = 0, clipped = 0;
+  std::string error;
+};
+
+struct Setup {
+  std::vector<SetupRun> runs;  // the triangles, in runs of primitives in draw order
+  std::vector<float> vary;     // the projected vertices' varyings divided by w; stride = 4 * varyings per vertex
+  std::vector<uint32_t> binSize;  // per tile: the triangles of every run that touch it
   int tilesX = 0, tilesY = 0;
 };
 
@@ -134,39 +156,33 @@ struct TileWorker {
   int failedTile = -1;
 };
 
-// The runs of primitives SetupTriangles sets up apart (over threads) and then joins in draw order: those of
-// clipped polygons have their varyings in `vary` (offsets local to it, moved when the runs are joined), the rest
-// share the projected vertices.
-struct SetupRun {
-  std::vector<SetupTri> tris;
-  std::vector<uint8_t> clippedTri;  // per triangle: its varyings are in this run's `vary`
-  std::vector<float> vary;
-  std::vector<float> clipScreen, poly;  // a clipped polygon's vertices (scratch)
-  uint64_t triangles = 0, culled = 0, clipped = 0;
-  std::string error;
-};
 
 // What a draw keeps for the next one (Target::scratch): every buffer keeps its capacity.
 struct Scratch {
   int threads = 1;  // the last draw's thread count: Target::Resize clears with as many
   ThreadPool pool;
   ClipVertices verts;
-  std::vector<float> screen;  // the projected vertices
-  std::vector<SetupRun> runs;
-  std::vector<size_t> runTriBase, runVaryBase;  // where each run's triangles and varyings go when joined
+  std::vector<float> screen;  // the projected vertices: x, y, z, 1/w, then the varyings divided by w
   Setup setup;
   std::vector<int> tileOrder;
   std::vector<uint8_t> tileDone;  // per tile: its pixels are final (DrawOptions::clear: cleared at least)
   std::vector<std::unique_ptr<TileBuffers>> tileBuffers;  // one per thread
 };
 
-// Clipping, projection, culling and setup of every triangle, then binning, over `threads` threads (the result
-// does not depend on the count); counts triangles, culled and clipped into `stats`. False with `error` for an
-// index out of range.
+// Sizes Scratch::screen and Setup::vary for the draw's vertices (every float is then written by ProjectVertices).
+void SizeProjection(const ClipVertices& verts, size_t varyings, Scratch& scratch);
+// Projects vertices [first, last) (perspective divide and viewport) into Scratch::screen and their varyings into
+// Setup::vary; the vertex stage calls it for each batch it shades, so the vertices are still in the cache.
+void ProjectVertices(const ClipVertices& verts, size_t varyings, int width, int height, size_t first, size_t last,
+                     Scratch& scratch);
+
+// Clipping, culling and setup of every triangle of the projected vertices, and binning, in runs of primitives over
+// `threads` threads (the result does not depend on the count); counts triangles, culled and clipped into
+// `stats`. False with `error` for an index out of range.
 bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t varyings, Cull cull, int width, int height,
                     int threads, Scratch& scratch, DrawStats& stats, std::string& error);
 
-// The tiles of a draw handed out to the threads: the indices (into Setup::bins) in `order`, through an atomic
+// The tiles of a draw handed out to the threads: the indices (tile indices, as for Setup::binSize) in `order`, through an atomic
 // counter. A tile that fails stops the tiles after it in tile order (failedTile: the first that failed).
 struct TileSchedule {
   const std::vector<int>* order = nullptr;

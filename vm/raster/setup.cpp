@@ -153,96 +153,86 @@ void SetupPrimitives(const Mesh& mesh, const ClipVertices& verts, const std::vec
   }
 }
 
+// The run's triangles into the tiles their bounds touch, in draw order (a counting sort: the counts, their
+// running sums, then the triangles placed from the last one back).
+void BinRun(int tilesX, int tilesY, SetupRun& r) {
+  const size_t tiles = size_t(tilesX) * size_t(tilesY);
+  std::vector<uint32_t>& start = r.binStart;
+  start.assign(tiles + 1, 0);
+  auto each = [&](const SetupTri& tri, auto&& f) {
+    if (tri.x1 < tri.x0 || tri.y1 < tri.y0) return;
+    for (int ty = tri.y0 / kTile; ty <= tri.y1 / kTile; ++ty)
+      for (int tx = tri.x0 / kTile; tx <= tri.x1 / kTile; ++tx) f(size_t(ty) * size_t(tilesX) + size_t(tx));
+  };
+  for (const SetupTri& tri : r.tris) each(tri, [&](size_t t) { ++start[t]; });
+  uint32_t sum = 0;
+  for (size_t t = 0; t < tiles; ++t) start[t] = sum += start[t];  // the end of each tile's list
+  start[tiles] = sum;
+  r.binTris.resize(sum);
+  for (size_t i = r.tris.size(); i-- > 0;) each(r.tris[i], [&](size_t t) { r.binTris[--start[t]] = uint32_t(i); });
+}
+
 }  // namespace
 
-// Over `threads` threads, in runs of primitives joined in draw order: the triangles, their varyings, the
-// statistics, the first error and the bins are the same for every thread count.
+void SizeProjection(const ClipVertices& verts, size_t nv, Scratch& scratch) {
+  scratch.screen.resize(verts.count * (4 + nv * 4));
+  scratch.setup.vary.resize(verts.count * nv * 4);
+}
+
+void ProjectVertices(const ClipVertices& verts, size_t nv, int W, int H, size_t first, size_t last, Scratch& scratch) {
+  const size_t stride = verts.stride, sstride = 4 + nv * 4, vstride = nv * 4;
+  float* screen = scratch.screen.data();
+  float* vary = scratch.setup.vary.data();
+  for (size_t i = first; i < last; ++i) {
+    Project(&verts.data[i * stride], nv, W, H, screen + i * sstride);
+    // (with no varyings, vstride 0, vary may be null: copy_n of nothing)
+    std::copy_n(screen + i * sstride + 4, vstride, vary + i * vstride);
+  }
+}
+
+// Over `threads` threads, in runs of primitives each set up and binned by one thread; the tiles take the runs in
+// draw order, so the triangles, their varyings, the statistics, the first error and the bins are the same for
+// every thread count.
 bool SetupTriangles(const Mesh& mesh, const ClipVertices& verts, size_t nv, Cull cull, int W, int H, int threads,
                     Scratch& scratch, DrawStats& stats, std::string& error) {
   Setup& out = scratch.setup;
-  const size_t n = verts.count, stride = verts.stride, sstride = 4 + nv * 4;
-  const size_t vstride = nv * 4;
   // Threads only for big meshes (kMinPrimitives each at least): for fewer, setup takes about a millisecond and a
   // thread's start and join cost as much, more on a loaded machine.
   constexpr size_t kMinPrimitives = 4096;
   threads = std::max(1, std::min(threads, int(mesh.indices.size() / 3 / kMinPrimitives)));
-  // Every vertex projected once (the triangles that need no clipping share them); every float is written.
-  std::vector<float>& screen = scratch.screen;
-  screen.resize(n * sstride);
-  out.vary.resize(n * vstride);
-  constexpr size_t kVertexRun = 4096;
-  ParallelFor(scratch.pool, threads, (n + kVertexRun - 1) / kVertexRun, [&](size_t r) {
-    for (size_t i = r * kVertexRun; i < std::min(n, (r + 1) * kVertexRun); ++i) {
-      Project(&verts.data[i * stride], nv, W, H, &screen[i * sstride]);
-      // data() + offset: with no varyings (vstride 0) out.vary is empty and operator[] would bind to null
-      if (vstride) std::copy_n(screen.data() + i * sstride + 4, vstride, out.vary.data() + i * vstride);
-    }
-  });
+  out.tilesX = (W + kTile - 1) / kTile;
+  out.tilesY = (H + kTile - 1) / kTile;
   const bool strip = mesh.topology == Topology::TriangleStrip;
   const size_t ni = mesh.indices.size();
   const size_t prims = ni < 3 ? 0 : strip ? ni - 2 : ni / 3;
-  std::vector<SetupRun>& runs = scratch.runs;
+  std::vector<SetupRun>& runs = out.runs;
   runs.resize((prims + kSetupRun - 1) / kSetupRun);
-  for (SetupRun& r : runs) {
+  const float* projectedVary = out.vary.data();
+  ParallelFor(scratch.pool, threads, runs.size(), [&](size_t k) {
+    SetupRun& r = runs[k];
     r.tris.clear();
     r.clippedTri.clear();
     r.vary.clear();
     r.triangles = r.culled = r.clipped = 0;
     r.error.clear();
-  }
-  ParallelFor(scratch.pool, threads, runs.size(), [&](size_t r) {
-    SetupPrimitives(mesh, verts, screen, nv, cull, W, H, r * kSetupRun, std::min(prims, (r + 1) * kSetupRun), runs[r]);
+    SetupPrimitives(mesh, verts, scratch.screen, nv, cull, W, H, k * kSetupRun, std::min(prims, (k + 1) * kSetupRun), r);
+    // the varyings' storage is final now
+    for (size_t i = 0; i < r.tris.size(); ++i) r.tris[i].varyBase = r.clippedTri[i] ? r.vary.data() : projectedVary;
+    BinRun(out.tilesX, out.tilesY, r);
   });
-  // The runs joined in draw order, each copied by one thread to its fixed place (the offsets are prefix sums of
-  // the runs' sizes, so the result is the same for any thread count); out.tris is resized, not cleared, so that
-  // frames after the first write the triangles once instead of zeroing them first.
-  size_t total = 0, totalVary = 0;
-  std::vector<size_t>& triBase = scratch.runTriBase;
-  std::vector<size_t>& varyBase = scratch.runVaryBase;
-  triBase.resize(runs.size());
-  varyBase.resize(runs.size());
-  const size_t vary0 = out.vary.size();
-  for (size_t k = 0; k < runs.size(); ++k) {
-    const SetupRun& r = runs[k];
+  const size_t tiles = size_t(out.tilesX) * size_t(out.tilesY);
+  out.binSize.assign(tiles, 0);
+  for (const SetupRun& r : runs) {
     stats.triangles += r.triangles;
     stats.culled += r.culled;
     stats.clipped += r.clipped;
     if (!r.error.empty()) {  // the first error in draw order; the primitives after it were not set up
       error = r.error;
-      out.tris.clear();
+      runs.clear();
       return false;
     }
-    triBase[k] = total;
-    varyBase[k] = vary0 + totalVary;
-    total += r.tris.size();
-    totalVary += r.vary.size();
+    for (size_t t = 0; t < tiles; ++t) out.binSize[t] += r.binStart[t + 1] - r.binStart[t];
   }
-  out.tris.resize(total);
-  out.vary.resize(vary0 + totalVary);
-  ParallelFor(scratch.pool, threads, runs.size(), [&](size_t k) {
-    const SetupRun& r = runs[k];
-    const uint32_t base = uint32_t(varyBase[k]);
-    SetupTri* dst = out.tris.data() + triBase[k];
-    for (size_t i = 0; i < r.tris.size(); ++i) {
-      dst[i] = r.tris[i];
-      if (r.clippedTri[i])
-        for (uint32_t& o : dst[i].vary) o += base;
-    }
-    std::copy(r.vary.begin(), r.vary.end(), out.vary.begin() + std::ptrdiff_t(varyBase[k]));
-  });
-  // binning: each tile lists the triangles whose bounds touch it, in draw order (a row of tiles per task)
-  out.tilesX = (W + kTile - 1) / kTile;
-  out.tilesY = (H + kTile - 1) / kTile;
-  out.bins.resize(size_t(out.tilesX) * size_t(out.tilesY));
-  for (auto& bin : out.bins) bin.clear();
-  ParallelFor(scratch.pool, threads, size_t(out.tilesY), [&](size_t row) {
-    const int ty = int(row);
-    for (size_t i = 0; i < out.tris.size(); ++i) {
-      const SetupTri& tri = out.tris[i];
-      if (tri.x1 < tri.x0 || tri.y1 < tri.y0 || ty < tri.y0 / kTile || ty > tri.y1 / kTile) continue;
-      for (int tx = tri.x0 / kTile; tx <= tri.x1 / kTile; ++tx) out.bins[size_t(ty) * size_t(out.tilesX) + size_t(tx)].push_back(uint32_t(i));
-    }
-  });
   return true;
 }
 

@@ -126,8 +126,7 @@ bool Tile::Run(int tile) {
   const int X1 = std::min(target_.width, X0_ + kTile) - 1, Y1 = std::min(target_.height, Y0_ + kTile) - 1;
   w_px_ = X1 - X0_ + 1;
   h_px_ = Y1 - Y0_ + 1;
-  const std::vector<uint32_t>& bin = s.bins[size_t(tile)];
-  if (bin.empty()) {  // (the schedule hands out an empty tile only when the draw clears)
+  if (s.binSize[size_t(tile)] == 0) {  // (the schedule hands out an empty tile only when the draw clears)
     if (ctx_.clear) FillTarget();
     return true;
   }
@@ -139,8 +138,10 @@ bool Tile::Run(int tile) {
   b_.slots = 0;
   slotTri_ = nullptr;
   failed_ = false;
-  for (uint32_t i : bin) {
-    Triangle(s.tris[i], X0_, X1, Y0_, Y1);
+  for (const SetupRun& r : s.runs) {  // the runs in draw order, each run's triangles of the tile in draw order
+    const uint32_t* bin = r.binTris.data();
+    for (uint32_t k = r.binStart[size_t(tile)], e = r.binStart[size_t(tile) + 1]; k < e && !failed_; ++k)
+      Triangle(r.tris[bin[k]], X0_, X1, Y0_, Y1);
     if (failed_) break;
   }
   const bool ok = !failed_ && Flush();
@@ -271,7 +272,7 @@ struct PlaneSetup {
 void Tile::Planes(const SetupTri& t, float* out) const {
   const PlaneSetup ps(t, rx_, ry_);
   ps.Plane(t.invW[0], t.invW[1], t.invW[2], out);
-  const float* vary = ctx_.setup->vary.data();
+  const float* vary = t.varyBase;
   const float *va = vary + t.vary[0], *vb = vary + t.vary[1], *vc = vary + t.vary[2];
   for (size_t k = 0; k < comps_.size(); ++k) {
     const size_t j = comps_[k].at;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "compiler/support/diag.h"
+#include "vm/isa/inline_list.h"
 #include "vm/isa/isa.h"
 
 namespace hlslc::ir {
@@ -60,100 +61,13 @@ struct CompRef {
 // stored in place (every well-formed instruction has at most four: a Compose's parts are at least one component
 // wide and it is at most four wide) and more on the heap. Building, copying and moving an instruction then
 // allocates nothing: one std::vector per instruction was a third of the compiler's allocations.
-class ArgList {
+class ArgList : public isa::InlineList<ValueId, 4> {
  public:
-  using value_type = ValueId;
-  using iterator = ValueId*;
-  using const_iterator = const ValueId*;
   ArgList() = default;
-  ArgList(std::initializer_list<ValueId> l) { Assign(l.begin(), l.size()); }
-  ArgList(const std::vector<ValueId>& v) { Assign(v.data(), v.size()); }  // NOLINT: converts as before
-  ArgList(const ArgList& o) { Assign(o.data(), o.size_); }
-  ArgList(ArgList&& o) noexcept { Steal(o); }
-  ArgList& operator=(const ArgList& o) {
-    if (this != &o) Assign(o.data(), o.size_);
-    return *this;
-  }
-  ArgList& operator=(ArgList&& o) noexcept {
-    if (this != &o) {
-      Free();
-      Steal(o);
-    }
-    return *this;
-  }
-  ArgList& operator=(std::initializer_list<ValueId> l) {
-    Assign(l.begin(), l.size());
-    return *this;
-  }
-  ArgList& operator=(const std::vector<ValueId>& v) {
-    Assign(v.data(), v.size());
-    return *this;
-  }
-  ~ArgList() { Free(); }
-
-  size_t size() const { return size_; }
-  bool empty() const { return size_ == 0; }
-  ValueId* data() { return heap_ ? heap_ : inline_; }
-  const ValueId* data() const { return heap_ ? heap_ : inline_; }
-  ValueId* begin() { return data(); }
-  ValueId* end() { return data() + size_; }
-  const ValueId* begin() const { return data(); }
-  const ValueId* end() const { return data() + size_; }
-  ValueId& operator[](size_t i) { return data()[i]; }
-  const ValueId& operator[](size_t i) const { return data()[i]; }
-  ValueId& front() { return data()[0]; }
-  ValueId& back() { return data()[size_ - 1]; }
-  const ValueId& front() const { return data()[0]; }
-  const ValueId& back() const { return data()[size_ - 1]; }
-  void clear() { size_ = 0; }
-  void push_back(ValueId v) {
-    if (size_ == cap_) Grow(size_t(cap_) * 2);
-    data()[size_++] = v;
-  }
-  iterator erase(const_iterator first, const_iterator last) {
-    ValueId* d = data();
-    size_t a = size_t(first - d), b = size_t(last - d);
-    std::memmove(d + a, d + b, (size_ - b) * sizeof(ValueId));
-    size_ -= uint32_t(b - a);
-    return d + a;
-  }
-  iterator erase(const_iterator at) { return erase(at, at + 1); }
-  bool operator==(const ArgList& o) const {
-    return size_ == o.size_ && (size_ == 0 || std::memcmp(data(), o.data(), size_ * sizeof(ValueId)) == 0);
-  }
-
- private:
-  static constexpr uint32_t kInline = 4;
-  void Assign(const ValueId* p, size_t n) {
-    if (n > cap_) Grow(n);
-    if (n) std::memmove(data(), p, n * sizeof(ValueId));
-    size_ = uint32_t(n);
-  }
-  void Grow(size_t n) {
-    auto* h = new ValueId[n];
-    if (size_) std::memcpy(h, data(), size_ * sizeof(ValueId));
-    delete[] heap_;
-    heap_ = h;
-    cap_ = uint32_t(n);
-  }
-  void Free() {
-    delete[] heap_;
-    heap_ = nullptr;
-    cap_ = kInline;
-    size_ = 0;
-  }
-  void Steal(ArgList& o) {
-    size_ = o.size_;
-    cap_ = o.cap_;
-    heap_ = o.heap_;
-    if (!heap_ && size_) std::memcpy(inline_, o.inline_, size_ * sizeof(ValueId));
-    o.heap_ = nullptr;
-    o.cap_ = kInline;
-    o.size_ = 0;
-  }
-  uint32_t size_ = 0, cap_ = kInline;
-  ValueId inline_[kInline] = {};
-  ValueId* heap_ = nullptr;
+  ArgList(std::initializer_list<ValueId> l) : InlineList(l) {}
+  ArgList(const std::vector<ValueId>& v) : InlineList(v.data(), v.size()) {}  // NOLINT: converts as before
+  ArgList& operator=(std::initializer_list<ValueId> l) { return *this = ArgList(l); }
+  ArgList& operator=(const std::vector<ValueId>& v) { return *this = ArgList(v); }
 };
 
 // ============================================================================================================

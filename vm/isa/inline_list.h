@@ -1,7 +1,7 @@
 // A list of a few values kept in place: up to N without allocating, more on the heap, with the std::vector
 // operations its users need. An instruction's sources (isa::Instruction::srcs, codegen's MInst::srcs) are at most
-// four, and a std::vector per instruction was a large share of the compiler's allocations (as ir::ArgList is
-// for the IR's arguments).
+// four, and a std::vector per instruction was a large share of the compiler's allocations; ir::ArgList, the IR's
+// arguments, is one too.
 #pragma once
 #include <algorithm>
 #include <cstddef>
@@ -18,6 +18,7 @@ class InlineList {
   using const_iterator = const T*;
   InlineList() = default;
   InlineList(std::initializer_list<T> l) { Assign(l.begin(), l.size()); }
+  InlineList(const T* p, size_t n) { Assign(p, n); }
   InlineList(const InlineList& o) { Assign(o.data(), o.size_); }
   InlineList(InlineList&& o) noexcept { Steal(o); }
   InlineList& operator=(const InlineList& o) {
@@ -56,6 +57,15 @@ class InlineList {
     if (size_ == cap_) Grow(size_t(cap_) * 2);
     data()[size_++] = v;
   }
+  iterator erase(const_iterator first, const_iterator last) {
+    T* d = data();
+    const size_t a = size_t(first - d), b = size_t(last - d);
+    std::copy(d + b, d + size_, d + a);
+    size_ -= uint32_t(b - a);
+    return d + a;
+  }
+  iterator erase(const_iterator at) { return erase(at, at + 1); }
+  bool operator==(const InlineList& o) const { return size_ == o.size_ && std::equal(begin(), end(), o.begin()); }
 
  private:
   void Assign(const T* p, size_t n) {

@@ -72,6 +72,8 @@ seed() {
   rm -f "$S"/fuzz_compile/x3095_guards_too_deep.hlsl
   # And the nested loops unrolled up to the instruction limit before X3511 (0.4 s at one profile in a release build).
   rm -f "$S"/fuzz_compile/x3511_nested_too_large.hlsl "$S"/fuzz_compile/x3511_nested_while_too_large.hlsl
+  # And the call tree inlined up to the instruction limit before X5608 (0.25 s at one profile in a release build).
+  rm -f "$S"/fuzz_compile/x5608_inline_too_large.hlsl
   python3 - "$S"/fuzz_compile tests/exec/*.shader_test <<'PY'
 import pathlib, sys
 out = pathlib.Path(sys.argv[1])

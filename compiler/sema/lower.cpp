@@ -897,6 +897,14 @@ Val Lowerer::InlineCall(const ast::FuncDecl& f, const ast::Expr& call, const std
     diags_.Error(call.loc, 3500, fmt::format("'{}': recursive function calls are not allowed", f.name));
     return Error();
   }
+  if (++inlinedCalls_ > kMaxInlinedCalls || func_.insts.size() > kMaxInlinedInsts) {
+    if (!inlineLimitReported_)
+      diags_.Error(call.loc, 5608, fmt::format("Compiled shader code uses too many instruction slots: inlining '{}' "
+                                               "passes {} inlined calls or {} instructions, more than any profile "
+                                               "runs", f.name, kMaxInlinedCalls, kMaxInlinedInsts));
+    inlineLimitReported_ = true;
+    return Error();
+  }
   std::vector<Val> args;
   if (evaluated) args = *evaluated;
   else

@@ -168,6 +168,11 @@ class Lowerer {
   std::map<std::string, Var> statics_;
   std::vector<std::map<std::string, Var>> scopes_;
   std::vector<const ast::FuncDecl*> callStack_;
+  // Inlining is bounded as unrolling is (lower_flow.cpp): past kMaxInlinedCalls calls, or with the function past
+  // 2^18 instructions, a call is X5608 (a call tree doubling at each of 24 levels ran out of memory after 11 s)
+  static constexpr size_t kMaxInlinedCalls = size_t(1) << 18, kMaxInlinedInsts = size_t(1) << 18;
+  size_t inlinedCalls_ = 0;
+  bool inlineLimitReported_ = false;
   // Exits in flattened code (break, continue, early return): each is a hidden 0/1 variable ("$brk", "$cont",
   // "$retf") that the exit sets; the statements after an exit that may have happened run guarded by "no exit
   // yet" (an If [Flatten]), so opt::Flatten merges them like any other variable.

@@ -33,12 +33,15 @@ BROKEN_PS = """float4 main() : COLOR
 """
 
 
-# Inlines 2^17 calls (each function calls the next one down twice): about 3 s of compile, past a 1 s time limit.
-# (Nested loops of a million iterations were the slow case before unrolling got its instruction limit: X3511 now,
-# in a fraction of a second.)
-SLOW_PS = "\n".join(["float f0(float x) { return x * 0.999 + 0.001; }"] +
-                    [f"float f{k}(float x) {{ return f{k - 1}(x) + f{k - 1}(x * 0.5); }}" for k in range(1, 18)] +
-                    ["float4 main(float2 uv : TEXCOORD0) : COLOR { return f17(uv.x); }", ""])
+# A slow request within every limit: fitting four passes of a shader that inlines 2^14 calls (each function calls
+# the next one down twice) compiles it at every pixel profile, about 11 s here (load 3), past a 1 s time limit.
+# (Inlining past 2^18 instructions is X5608 now, as nested unrolling past that is X3511; both were the slow cases
+# before.)
+SLOW_FX = "\n".join(["float f0(float x) { return x * 0.999 + 0.001; }"] +
+                     [f"float f{k}(float x) {{ return f{k - 1}(x) + f{k - 1}(x * 0.5); }}" for k in range(1, 15)] +
+                     ["float4 PS(float2 uv : TEXCOORD0, uniform float k) : COLOR { return f14(uv.x * k); }",
+                      "technique T { " + " ".join(f"pass P{i} {{ PixelShader = compile ps_3_0 PS({i + 1}); }}" for i in range(4)) + " }",
+                      ""])
 
 
 class Server:
@@ -219,7 +222,7 @@ def main():
     # The time limit: the worker is stopped and the answer is 504; the server goes on serving.
     t = Server(args.hlslc, "--time-limit", "1")
     try:
-        st, body = t.api("/api/compile", {"source": SLOW_PS, "profile": "ps_3_sw"})
+        st, body = t.api("/api/fit", {"source": SLOW_FX})
         check("time limit 504", st == 504 and "longer than the limit of 1 s" in body["error"], (st, body))
         st, body = t.api("/api/compile", {"source": FLAT_PS, "profile": "ps_2_0"})
         check("served after a timeout", st == 200 and body["ok"], (st, body))

@@ -55,6 +55,14 @@ TEST_CASE("the assembler rejects register numbers beyond 2047 and misplaced co-i
   CHECK(AsmError("ps_1_1\nmov r0.rgb, v0\n+mov r0.a, v1\n").empty());
 }
 
+TEST_CASE("the assembler rejects an instruction on the version's line", "[isa][asm]") {
+  // `vs_2_0 bogus r0` assembled as an empty vs_2_0 (the rest of the line dropped silently)
+  CHECK(AsmError("vs_2_0 bogus r0\nmov oPos, v0\n").find("after the version") != std::string::npos);
+  CHECK(AsmError("ps_2_0 mov oC0, c0\n").find("one instruction a line") != std::string::npos);
+  CHECK(AsmError("vs_2_0   \nmov oPos, v0\n").empty());
+  CHECK(AsmError("vs_2_0 // a comment\nmov oPos, v0\n").empty());
+}
+
 TEST_CASE("the assembler takes a comparison suffix only on if, break and setp", "[isa][asm]") {
   // found by fuzz_asm: `mad_gt` assembled with the comparison in the token's control field, which the
   // disassembly does not show, so asm -> disasm -> asm changed the bytes

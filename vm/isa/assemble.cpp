@@ -277,6 +277,8 @@ std::optional<Program> Assemble(const std::string& text, AsmError& error) {
         ps.v.major = uint8_t(op[3] - '0');
         ps.v.minor = op[5] == 'x' || op[5] == 'a' || op[5] == 'b' ? 1 : uint8_t(op[5] - '0');
         if (!Version::FromToken(ps.v.Token())) return fail(fmt::format("unknown shader version '{}'", op));
+        // `vs_2_0 mov r0, v0` on one line: an instruction after the version would be dropped silently
+        if (!rest.empty()) return fail(fmt::format("'{}' after the version '{}': one instruction a line", rest, op));
         prog.version = ps.v;
         haveVersion = true;
         continue;

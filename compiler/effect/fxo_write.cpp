@@ -612,14 +612,6 @@ class Writer {
   // VertexShader = asm { ... }: the block assembled (the hlslc asm assembler), checked against the profile its
   // version names, encoded. nullopt after an error at the block.
   std::optional<std::vector<uint32_t>> AsmShader(const ast::StateAssign& s, bool pixel) {
-    // the assembler reads the version line's first word only: anything after it on the line would be lost
-    std::string first = s.asmText.substr(0, s.asmText.find('\n'));
-    if (first.find(' ') != std::string::npos) {
-      diags_.Error(s.loc, 3000, fmt::format("syntax error: in the asm block, line 1: '{}' after the version: the "
-                                            "version ({}) goes on a line of its own",
-                                            first.substr(first.find(' ') + 1), first.substr(0, first.find(' '))));
-      return std::nullopt;
-    }
     isa::AsmError ae;
     auto prog = isa::Assemble(s.asmText, ae);
     if (!prog) {
